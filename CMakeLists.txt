@@ -1,0 +1,31 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(plp_rosplan)
+
+find_package(catkin REQUIRED COMPONENTS
+  message_generation std_msgs std_srvs diagnostic_msgs geometry_msgs actionlib_msgs
+  rosplan_knowledge_msgs rosplan_dispatch_msgs)
+
+catkin_python_setup()
+
+# Every .msg/.srv in msg/ and srv/ is generated; adding a file needs no edit here.
+file(GLOB PLP_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
+file(GLOB PLP_SRVS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
+if(PLP_MSGS)
+  add_message_files(FILES ${PLP_MSGS})
+endif()
+if(PLP_SRVS)
+  add_service_files(FILES ${PLP_SRVS})
+endif()
+if(PLP_MSGS OR PLP_SRVS)
+  generate_messages(DEPENDENCIES std_msgs diagnostic_msgs geometry_msgs
+    rosplan_knowledge_msgs rosplan_dispatch_msgs)
+endif()
+
+catkin_package(CATKIN_DEPENDS message_runtime rospy std_msgs std_srvs diagnostic_msgs
+  geometry_msgs actionlib_msgs rosplan_knowledge_msgs rosplan_dispatch_msgs)
+
+file(GLOB PLP_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
+if(PLP_SCRIPTS)
+  catkin_install_python(PROGRAMS ${PLP_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+install(DIRECTORY launch plps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} OPTIONAL)

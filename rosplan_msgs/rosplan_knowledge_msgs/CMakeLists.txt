@@ -1,0 +1,7 @@
+cmake_minimum_required(VERSION 3.0.2)
+project(rosplan_knowledge_msgs)
+find_package(catkin REQUIRED COMPONENTS message_generation std_msgs diagnostic_msgs)
+add_message_files(DIRECTORY msg)
+add_service_files(DIRECTORY srv)
+generate_messages(DEPENDENCIES std_msgs diagnostic_msgs)
+catkin_package(CATKIN_DEPENDS message_runtime std_msgs diagnostic_msgs)

@@ -1,0 +1,4 @@
+rosplan_knowledge_msgs/ExprComposite probability
+rosplan_knowledge_msgs/DomainFormula[] add_effects
+rosplan_knowledge_msgs/DomainFormula[] del_effects
+rosplan_knowledge_msgs/DomainAssignment[] assign_effects

@@ -1,0 +1,253 @@
+"""Typed model of the PDDL subset plp_rosplan reads and writes.
+
+Identifiers are stored as written after lower-casing (VAL, and therefore ROSPlan, lower-cases every
+identifier).  Variables keep their leading ``?``.  Every node is a frozen dataclass so that formulas can
+be compared, hashed and shared.  ``line`` fields hold the 1-based source line (0 when built in code) and
+take no part in equality.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional, Union
+
+# ---------------------------------------------------------------- terms and numeric expressions
+
+
+@dataclass(frozen=True)
+class Variable:
+    name: str  # with the leading "?"
+
+
+@dataclass(frozen=True)
+class Constant:
+    """An object or domain constant used as an argument."""
+    name: str
+
+
+Term = Union[Variable, Constant]
+
+
+@dataclass(frozen=True)
+class Number:
+    value: float
+
+
+@dataclass(frozen=True)
+class FunctionTerm:
+    """A numeric fluent applied to arguments, e.g. ``(energy ?r)``."""
+    name: str
+    args: tuple[Term, ...] = ()
+
+
+@dataclass(frozen=True)
+class BinaryOp:
+    op: str  # "+", "-", "*", "/"
+    lhs: "NumericExpr"
+    rhs: "NumericExpr"
+
+
+@dataclass(frozen=True)
+class UnaryMinus:
+    operand: "NumericExpr"
+
+
+@dataclass(frozen=True)
+class Special:
+    """``?duration``, ``#t`` or ``total-time``."""
+    name: str
+
+
+NumericExpr = Union[Number, FunctionTerm, BinaryOp, UnaryMinus, Special]
+
+# ---------------------------------------------------------------- goal descriptions (conditions)
+
+
+@dataclass(frozen=True)
+class Atom:
+    predicate: str
+    args: tuple[Term, ...] = ()
+    line: int = field(default=0, compare=False)
+
+
+@dataclass(frozen=True)
+class Not:
+    operand: "Formula"
+
+
+@dataclass(frozen=True)
+class And:
+    operands: tuple["Formula", ...]
+
+
+@dataclass(frozen=True)
+class Or:
+    operands: tuple["Formula", ...]
+
+
+@dataclass(frozen=True)
+class Imply:
+    antecedent: "Formula"
+    consequent: "Formula"
+
+
+@dataclass(frozen=True)
+class Forall:
+    variables: tuple["TypedName", ...]
+    body: "Formula"
+
+
+@dataclass(frozen=True)
+class Exists:
+    variables: tuple["TypedName", ...]
+    body: "Formula"
+
+
+@dataclass(frozen=True)
+class Comparison:
+    op: str  # ">", ">=", "<", "<=", "="
+    lhs: NumericExpr
+    rhs: NumericExpr
+
+
+@dataclass(frozen=True)
+class Timed:
+    """A temporal annotation inside a durative action: ``at start``, ``over all`` or ``at end``."""
+    when: str  # "start", "all", "end"
+    formula: "Formula"
+
+
+Formula = Union[Atom, Not, And, Or, Imply, Forall, Exists, Comparison, Timed]
+
+# ---------------------------------------------------------------- effects
+
+
+@dataclass(frozen=True)
+class Assign:
+    """Numeric effect. ``op`` is one of assign, increase, decrease, scale-up, scale-down."""
+    op: str
+    target: FunctionTerm
+    value: NumericExpr
+
+
+@dataclass(frozen=True)
+class When:
+    condition: Formula
+    effect: "Effect"
+
+
+@dataclass(frozen=True)
+class ForallEffect:
+    variables: tuple["TypedName", ...]
+    effect: "Effect"
+
+
+# An effect is a conjunction (And) of: Atom (add), Not(Atom) (delete), Assign, When, ForallEffect,
+# each possibly wrapped in Timed for durative actions.
+Effect = Union[Atom, Not, And, Assign, When, ForallEffect, Timed]
+
+# ---------------------------------------------------------------- declarations
+
+
+@dataclass(frozen=True)
+class TypedName:
+    """A typed variable, parameter or object: ``?v - robot`` or ``kenny - robot``."""
+    name: str
+    type: str = "object"
+
+
+@dataclass(frozen=True)
+class Signature:
+    """A predicate or function declaration."""
+    name: str
+    params: tuple[TypedName, ...] = ()
+    line: int = field(default=0, compare=False)
+
+
+@dataclass(frozen=True)
+class Action:
+    """A classical ``:action`` (``duration is None``) or a ``:durative-action``.
+
+    For durative actions ``condition`` and ``effect`` hold ``Timed`` parts; ``duration`` is the
+    duration constraint as written (usually ``Comparison("=", Special("?duration"), ...)``).
+    """
+    name: str
+    params: tuple[TypedName, ...]
+    condition: Optional[Formula]
+    effect: Optional[Effect]
+    duration: Optional[Formula] = None
+    line: int = field(default=0, compare=False)
+
+    @property
+    def durative(self) -> bool:
+        return self.duration is not None
+
+
+@dataclass
+class Domain:
+    name: str
+    requirements: tuple[str, ...] = ()
+    types: list[TypedName] = field(default_factory=list)  # name + parent ("object" at the root)
+    constants: list[TypedName] = field(default_factory=list)
+    predicates: list[Signature] = field(default_factory=list)
+    functions: list[Signature] = field(default_factory=list)
+    actions: list[Action] = field(default_factory=list)
+    source: str = ""  # file name, for messages
+
+    def predicate(self, name: str) -> Optional[Signature]:
+        return next((p for p in self.predicates if p.name == name), None)
+
+    def function(self, name: str) -> Optional[Signature]:
+        return next((f for f in self.functions if f.name == name), None)
+
+    def action(self, name: str) -> Optional[Action]:
+        return next((a for a in self.actions if a.name == name), None)
+
+
+@dataclass(frozen=True)
+class InitFact:
+    """A ground literal of ``:init``; ``negative`` for ``(not p)``."""
+    atom: Atom
+    negative: bool = False
+
+
+@dataclass(frozen=True)
+class InitFunction:
+    term: FunctionTerm
+    value: float
+
+
+@dataclass(frozen=True)
+class TimedLiteral:
+    """``(at T lit)`` in ``:init``: a fact or a function value that becomes true at time T."""
+    time: float
+    item: Union[InitFact, InitFunction]
+
+
+@dataclass(frozen=True)
+class Metric:
+    optimization: str  # "minimize" | "maximize"
+    expr: NumericExpr
+
+
+@dataclass
+class Problem:
+    name: str
+    domain_name: str
+    objects: list[TypedName] = field(default_factory=list)
+    facts: list[InitFact] = field(default_factory=list)
+    functions: list[InitFunction] = field(default_factory=list)
+    timed: list[TimedLiteral] = field(default_factory=list)
+    goal: Optional[Formula] = None
+    metric: Optional[Metric] = None
+    source: str = ""
+
+
+@dataclass
+class PDDLError(Exception):
+    """A syntax or semantic error in a PDDL text, reported as ``file:line: message``."""
+    source: str
+    line: int
+    message: str
+
+    def __str__(self) -> str:
+        return f"{self.source or '<string>'}:{self.line}: {self.message}"

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Builds the catkin workspace .ws/ (its src/ links to this package and the two ROSPlan message
+# packages) and writes env.sh. CMake is re-run only when the set of message files changes.
+set -euo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+ws="$root/.ws"
+mkdir -p "$ws/src"
+ln -sfn "$root" "$ws/src/plp_rosplan"
+for pkg in rosplan_dispatch_msgs rosplan_knowledge_msgs; do
+  ln -sfn "$root/rosplan_msgs/$pkg" "$ws/src/$pkg"
+done
+
+interface_list="$(cd "$root" && ls msg srv rosplan_msgs/*/msg rosplan_msgs/*/srv rosplan_msgs/*/action \
+  scripts CMakeLists.txt 2>/dev/null | md5sum)"
+force=()
+if [ "$(cat "$ws/.interfaces" 2>/dev/null)" != "$interface_list" ]; then force=(--force-cmake); fi
+
+log="$ws/build.log"
+if ! (cd "$ws" && catkin_make "${force[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3 \
+      -DCATKIN_ENABLE_TESTING=OFF >"$log" 2>&1); then
+  tail -n 40 "$log"
+  echo "[build] catkin_make failed; full log: $log" >&2
+  exit 1
+fi
+echo "$interface_list" >"$ws/.interfaces"
+
+cat >"$root/env.sh" <<ENV
+# Made by 'make build'. 'source env.sh' gives ROS 1, the built workspace and the virtualenv.
+# catkin's setup script reads unset variables, so 'set -u' callers are let through it.
+case \$- in *u*) _plp_nounset=1; set +u ;; esac
+_CATKIN_SETUP_DIR="$ws/devel" . "$ws/devel/setup.sh"
+VIRTUAL_ENV_DISABLE_PROMPT=1 . "$root/.venv/bin/activate"
+export ROS_HOME="\${ROS_HOME:-$ws/ros_home}"
+if [ -n "\${_plp_nounset:-}" ]; then set -u; fi
+unset _plp_nounset
+ENV
+echo "[build] workspace ready; source $root/env.sh"

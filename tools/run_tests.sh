@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Runs the unit tests (pytest, no ROS master) and the integration tests (each rostest file starts its
+# own master). Exit status is non-zero if anything failed or if no test ran at all.
+set -uo pipefail
+root="$(cd "$(dirname "$0")/.." && pwd)"
+what="${1:-all}"
+# shellcheck disable=SC1091
+source "$root/env.sh"
+cd "$root"
+status=0
+
+if [ "$what" = unit ] || [ "$what" = all ]; then
+  echo "== unit tests (pytest)"
+  python -m pytest test/unit -q -p no:cacheprovider
+  rc=$?
+  if [ $rc -eq 5 ]; then echo "pytest collected no tests: that is a failure"; status=1
+  elif [ $rc -ne 0 ]; then status=1; fi
+fi
+
+if [ "$what" = rostest ] || [ "$what" = all ]; then
+  echo "== integration tests (rostest)"
+  passed=0; failed=0; failed_names=()
+  shopt -s nullglob
+  files=(test/rostest/*.test)
+  [ ${#files[@]} -gt 0 ] || echo "no rostest files in test/rostest"
+  for file in "${files[@]}"; do
+    name="$(basename "$file")"
+    log="$root/.ws/rostest-${name%.test}.log"
+    if rostest --text plp_rosplan "$name" >"$log" 2>&1; then
+      passed=$((passed + 1)); echo "  PASS $name"
+    else
+      failed=$((failed + 1)); failed_names+=("$name"); echo "  FAIL $name (log: $log)"
+      grep -E 'FAIL|ERROR|Error|assert' "$log" | head -n 20 | sed 's/^/      /'
+    fi
+  done
+  echo "rostest: $passed passed, $failed failed"
+  [ $failed -eq 0 ] || status=1
+fi
+exit $status
