@@ -10,14 +10,18 @@ catkin_python_setup()
 # Every .msg/.srv in msg/ and srv/ is generated; adding a file needs no edit here.
 file(GLOB PLP_MSGS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/msg ${CMAKE_CURRENT_SOURCE_DIR}/msg/*.msg)
 file(GLOB PLP_SRVS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/srv ${CMAKE_CURRENT_SOURCE_DIR}/srv/*.srv)
+file(GLOB PLP_ACTIONS RELATIVE ${CMAKE_CURRENT_SOURCE_DIR}/action ${CMAKE_CURRENT_SOURCE_DIR}/action/*.action)
 if(PLP_MSGS)
   add_message_files(FILES ${PLP_MSGS})
 endif()
 if(PLP_SRVS)
   add_service_files(FILES ${PLP_SRVS})
 endif()
-if(PLP_MSGS OR PLP_SRVS)
-  generate_messages(DEPENDENCIES std_msgs diagnostic_msgs geometry_msgs
+if(PLP_ACTIONS)
+  add_action_files(FILES ${PLP_ACTIONS})
+endif()
+if(PLP_MSGS OR PLP_SRVS OR PLP_ACTIONS)
+  generate_messages(DEPENDENCIES std_msgs diagnostic_msgs geometry_msgs actionlib_msgs
     rosplan_knowledge_msgs rosplan_dispatch_msgs)
 endif()
 

@@ -10,8 +10,8 @@ for pkg in rosplan_dispatch_msgs rosplan_knowledge_msgs; do
   ln -sfn "$root/rosplan_msgs/$pkg" "$ws/src/$pkg"
 done
 
-interface_list="$(cd "$root" && ls msg srv rosplan_msgs/*/msg rosplan_msgs/*/srv rosplan_msgs/*/action \
-  scripts CMakeLists.txt 2>/dev/null | md5sum)"
+interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs CMakeLists.txt -type f 2>/dev/null || true; } \
+  | sort | md5sum)"
 force=()
 if [ "$(cat "$ws/.interfaces" 2>/dev/null)" != "$interface_list" ]; then force=(--force-cmake); fi
 

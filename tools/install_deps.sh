@@ -23,6 +23,8 @@ if [ ! -x "$venv/bin/python" ]; then
 fi
 if ! cmp -s "$root/requirements.txt" "$stamp"; then
   echo "[deps] installing pinned PyPI packages"
-  "$venv/bin/pip" install -q --disable-pip-version-check -r "$root/requirements.txt"
+  # This machine's pip configuration names optional local indexes; their "is ignored" notes are noise.
+  "$venv/bin/pip" install -q --disable-pip-version-check -r "$root/requirements.txt" \
+    2> >(grep -v "^WARNING: Location 'file:" >&2)
   cp "$root/requirements.txt" "$stamp"
 fi
