@@ -1,0 +1,1 @@
+"""What happened during an execution: the journal (JSON lines), the summary table and the timeline."""
