@@ -1,0 +1,46 @@
+"""The plan as the parsers produce it and the dispatchers consume it (ROSPlan's ActionDispatch, in core form).
+
+Kept free of ROS so that plan parsing, the Esterel graph and the dispatch schedulers can be tested
+without a master; ``planning/nodes/messages.py`` converts these to and from the wire types.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+CANCEL_ACTION = "cancel_action"  # the ActionDispatch name every ROSPlan action interface treats as "stop"
+
+
+@dataclass(frozen=True)
+class PlanAction:
+    """One grounded action of a plan: ``parameters`` pairs operator parameter keys with objects."""
+    action_id: int
+    name: str
+    parameters: tuple[tuple[str, str], ...] = ()
+    duration: float = 0.0
+    dispatch_time: float = 0.0
+    plan_id: int = 0
+
+    @property
+    def bindings(self) -> dict[str, str]:
+        return dict(self.parameters)
+
+    @property
+    def argument_values(self) -> tuple[str, ...]:
+        return tuple(value for _, value in self.parameters)
+
+    def as_cancel(self) -> "PlanAction":
+        """The copy sent to stop this action while it runs."""
+        return replace(self, name=CANCEL_ACTION)
+
+    def __str__(self) -> str:
+        return "(" + " ".join((self.name,) + self.argument_values) + ")"
+
+
+class FeedbackStatus:
+    """``rosplan_dispatch_msgs/ActionFeedback`` status codes (HEAD, integer form)."""
+    PRECONDITION_FALSE = 0
+    ENABLED = 1  # also ACTION_DISPATCHED_TO_GOAL_STATE
+    SUCCEEDED = 2  # ACTION_SUCCEEDED_TO_GOAL_STATE
+    DISPATCHED_TO_START_STATE = 3
+    SUCCEEDED_TO_START_STATE = 4
+    FAILED = 10
