@@ -1,0 +1,36 @@
+"""The ``plp`` command: ``plp validate|compile|generate|calibrate ...``.
+
+Each subcommand lives in its own package as a module with ``add_command(subcommands)``, which adds
+its parser and sets ``run`` (a function from the parsed arguments to an exit status).  To add one,
+append its module to :data:`COMMAND_MODULES`.
+"""
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+COMMAND_MODULES: tuple[str, ...] = (
+    "plp_rosplan.plp.validate",
+)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="plp", description="PLP toolchain for plp_rosplan")
+    subcommands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for module_name in COMMAND_MODULES:
+        importlib.import_module(module_name).add_command(subcommands)
+    return parser
+
+
+def run(argv: list[str] | None = None) -> int:
+    arguments = build_parser().parse_args(argv)
+    return arguments.run(arguments)
+
+
+def main(argv: list[str] | None = None) -> None:
+    sys.exit(run(argv))
+
+
+if __name__ == "__main__":
+    main()

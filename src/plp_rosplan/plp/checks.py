@@ -1,0 +1,185 @@
+"""Semantic checks of a loaded PLP, after the schema: what XML Schema cannot say.
+
+Errors (the PLP cannot be used): a name declared twice, a probability outside [0, 1], probabilities
+of the outcomes of one condition summing over 1, a distribution whose constant parameters are
+impossible, a frequency that is not positive.  (An expression that does not parse is reported by the
+reader, as a warning.)  Warnings (it loads, what depends on it is unusable): a
+name used but declared nowhere, a PLP without its goal.
+
+"Outcomes of one condition": a run of an achieve or maintain module ends in success or in one of its
+failure modes, so for one condition, P(success | c) + sum of P(failure mode | c) cannot exceed 1
+(entries are matched by their condition as written, whatever its key_description).  The entries of
+one outcome for *different* conditions are not summed: P(s | c1) = 0.9 and P(s | c2) = 0.8 is fine.
+"""
+from __future__ import annotations
+
+from dataclasses import fields, is_dataclass
+from typing import Any, Iterator
+
+from plp_rosplan.plp.conditions import (
+    AndCondition, AssignmentEffect, ConditionalEffect, ExistsCondition, ForallCondition,
+    ForallEffect, FormulaCondition, NameUse, NotCondition, NotEffect, OrCondition, ParameterRef,
+    PredicateCondition, PredicateEffect, RangeCondition, condition_names, effect_names,
+    format_condition)
+from plp_rosplan.plp.diagnostics import DiagnosticSink
+from plp_rosplan.plp.evaluation import constant_number
+from plp_rosplan.plp.expressions import (
+    Absolute, Arithmetic, Boolean, Call, Compare, Field, Index, Indexed, Logical, Name, Negate, Not,
+    Null, Number, Pi, Previous, String, Unparsed, names_used)
+from plp_rosplan.plp.model import (
+    PLP, AchievePLP, ConditionObservation, DetectPLP, Exponential, Gamma, MaintainPLP, Normal,
+    ObservePLP, Parameter, Probability, ProbabilityTable, ProgressMeasure, Uniform)
+
+_EXPRESSIONS = (Number, String, Boolean, Null, Pi, Name, Indexed, Call, Field, Index, Previous,
+                Negate, Not, Absolute, Arithmetic, Compare, Logical, Unparsed)
+_CONDITIONS = (PredicateCondition, FormulaCondition, RangeCondition, NotCondition, ForallCondition,
+               ExistsCondition, AndCondition, OrCondition)
+_EFFECTS = (PredicateEffect, NotEffect, AssignmentEffect, ForallEffect, ConditionalEffect)
+_TOLERANCE = 1e-9
+
+
+def _nodes(node: Any) -> Iterator[Any]:
+    """Every model node under ``node`` (pre-order), not descending into expressions."""
+    if isinstance(node, tuple):
+        for item in node:
+            yield from _nodes(item)
+    elif is_dataclass(node) and not isinstance(node, _EXPRESSIONS):
+        yield node
+        for f in fields(node):
+            yield from _nodes(getattr(node, f.name))
+
+
+def _name_uses(node: Any, line: int = 0) -> Iterator[NameUse]:
+    if isinstance(node, tuple):
+        for item in node:
+            yield from _name_uses(item, line)
+    elif isinstance(node, _CONDITIONS):
+        yield from condition_names(node)
+    elif isinstance(node, _EFFECTS):
+        yield from effect_names(node)
+    elif isinstance(node, _EXPRESSIONS):
+        yield from (NameUse(n, line) for n in names_used(node))
+    elif isinstance(node, Parameter):
+        yield from (NameUse(f, node.line) for f in node.fields)
+    elif isinstance(node, ParameterRef):
+        yield from (NameUse(n, node.line or line) for n in (node.name, *node.fields))
+    elif isinstance(node, ConditionObservation):
+        yield NameUse(node.result_parameter_name, node.line)
+        yield from condition_names(node.condition)
+    elif is_dataclass(node):
+        here = getattr(node, "line", 0) or line
+        for f in fields(node):
+            if f.name not in ("name", "source"):
+                yield from _name_uses(getattr(node, f.name), here)
+
+
+def check_declarations(plp: PLP, sink: DiagnosticSink) -> None:
+    first_line: dict[str, int] = {}
+    for declaration in (*plp.parameters, *plp.variables, *plp.constants):
+        if declaration.name in first_line:
+            sink.error(declaration.line, f"'{declaration.name}' is declared twice (first at line "
+                                         f"{first_line[declaration.name]}); names must be unique")
+        else:
+            first_line[declaration.name] = declaration.line
+
+
+def check_names(plp: PLP, sink: DiagnosticSink) -> None:
+    declared = plp.declared_names
+    if isinstance(plp, DetectPLP) and plp.result_parameter_name:
+        uses = [NameUse(plp.result_parameter_name, plp.line)]
+    else:
+        uses = []
+    seen: set[NameUse] = set()
+    for use in [*uses, *_name_uses(plp)]:
+        if use.name not in declared and use not in seen:
+            seen.add(use)
+            sink.warning(use.line, f"'{use.name}' is used but declared nowhere in {plp.name} (not a "
+                                   "parameter, variable or constant)")
+
+
+def check_probabilities(plp: PLP, sink: DiagnosticSink) -> None:
+    for node in _nodes(plp):
+        if isinstance(node, Probability):
+            value = constant_number(node.value)
+            if value is not None and not 0 <= value <= 1:
+                sink.error(node.line, f"probability {value:g} is outside [0, 1]")
+    if isinstance(plp, (AchievePLP, MaintainPLP)):
+        outcomes = [("success", plp.success_probability)]
+        outcomes += [(f"failure mode at line {m.line}", m.probability) for m in plp.failure_modes]
+        outcomes.append(("general failure", plp.general_failure_probability))
+        _check_outcome_sums([(name, t) for name, t in outcomes if t is not None], sink)
+
+
+def _check_outcome_sums(outcomes: list[tuple[str, ProbabilityTable]], sink: DiagnosticSink) -> None:
+    by_condition: dict[str | None, list[tuple[str, float, int]]] = {}
+    for outcome, table in outcomes:
+        entries = [(None, table.unconditional)] if table.unconditional else []
+        entries += [(format_condition(c.condition), c.probability) for c in table.conditional]
+        for condition, probability in entries:
+            value = constant_number(probability.value)
+            if value is not None:
+                by_condition.setdefault(condition, []).append((outcome, value, probability.line))
+    for condition, terms in by_condition.items():
+        total = sum(value for _, value, _ in terms)
+        if len(terms) > 1 and total > 1 + _TOLERANCE:
+            given = f" | {condition}" if condition is not None else ""
+            parts = " + ".join(f"P({outcome}{given}) {value:g} (line {line})"
+                               for outcome, value, line in terms)
+            sink.error(terms[-1][2], f"{parts} = {total:g} > 1: the outcomes of one condition "
+                                     "cannot have probabilities summing over 1")
+
+
+def check_distributions(plp: PLP, sink: DiagnosticSink) -> None:
+    for node in _nodes(plp):
+        if isinstance(node, Uniform):
+            low, high = constant_number(node.lower_bound), constant_number(node.upper_bound)
+            if low is not None and high is not None and low > high:
+                sink.error(node.line, f"uniform distribution with lower_bound {low:g} above "
+                                      f"upper_bound {high:g}")
+        elif isinstance(node, Normal):
+            variance = constant_number(node.variance)
+            if variance is not None and variance < 0:
+                sink.error(node.line, f"normal distribution with negative variance {variance:g}")
+        elif isinstance(node, (Gamma, Exponential)):
+            named = {"k-shape": node.shape, "second parameter": node.scale} \
+                if isinstance(node, Gamma) else {"rate": node.rate}
+            for name, expr in named.items():
+                value = constant_number(expr)
+                if value is not None and value <= 0:
+                    kind = "gamma" if isinstance(node, Gamma) else "exp"
+                    sink.error(node.line, f"{kind} distribution with {name} {value:g}; it must "
+                                          "be positive")
+
+
+def check_frequencies(plp: PLP, sink: DiagnosticSink) -> None:
+    for node in _nodes(plp):
+        if isinstance(node, ProgressMeasure) and node.frequency <= 0:
+            sink.error(node.line, f"progress_measure frequency {node.frequency:g} must be positive "
+                                  "(checks per second)")
+        elif isinstance(node, Parameter) and node.read_frequency is not None \
+                and node.read_frequency <= 0:
+            sink.error(node.line, f"read_frequency {node.read_frequency:g} of '{node.name}' must be "
+                                  "positive")
+
+
+_GOALS = {AchievePLP: "achievement_goal", ObservePLP: "observation_goal",
+          MaintainPLP: "maintained_condition", DetectPLP: "detection_goal"}
+
+
+def check_goal(plp: PLP, sink: DiagnosticSink) -> None:
+    attribute = _GOALS[type(plp)]
+    if getattr(plp, attribute) is None:
+        element = "observation_goal_condition or observation_goal_parameter" \
+            if isinstance(plp, ObservePLP) else attribute
+        sink.warning(plp.line, f"{plp.kind.value} PLP {plp.name} has no {element}; it cannot be "
+                               "planned with or monitored")
+
+
+def check_plp_model(plp: PLP, sink: DiagnosticSink) -> None:
+    """Runs every semantic check of one PLP, reporting into ``sink``."""
+    check_declarations(plp, sink)
+    check_names(plp, sink)
+    check_probabilities(plp, sink)
+    check_distributions(plp, sink)
+    check_frequencies(plp, sink)
+    check_goal(plp, sink)

@@ -1,0 +1,405 @@
+"""Glue files: where a PLP's parameters live in ROS, and how its module is started and stopped.
+
+The original format is unchanged: ``import`` elements (``from`` module, ``python_class`` names) and
+``parameter_location`` elements pairing a ``param`` (with its index ``field``s, matched against the
+PLP's declaration) with a ``ROS_topic`` and an optional ``field_in_message``.  Extensions::
+
+    <plps:code_generator_glue xmlns:plps="PLP-schemas">
+      <import from="move_base_msgs.msg"><python_class>MoveBaseAction</python_class></import>
+
+      <!-- a parameter in an actionlib goal, result or feedback (or a service request/response) -->
+      <parameter_location>
+        <param name="target_pose"/>
+        <ROS_action name="/move_base" action_type="MoveBaseAction">
+          <field_in_message field_name="target_pose.pose" part="goal"/>
+        </ROS_action>
+      </parameter_location>
+
+      <!-- any parameter may sit at a field path inside its message; field_type is optional -->
+      <parameter_location>
+        <param name="x"/>
+        <ROS_topic name="/odom" message_type="nav_msgs/Odometry">
+          <field_in_message field_name="pose.pose.position.x"/>
+        </ROS_topic>
+      </parameter_location>
+
+      <!-- a PLP variable computed from parameters, so no dispatcher needs hand-written code -->
+      <variable_binding variable="distance_to_wall">
+        <expression value="min(laser_scan.ranges)"/>
+      </variable_binding>
+
+      <!-- what starts the module; by default, the channels that carry its execution parameters -->
+      <trigger><ROS_action name="/move_base" action_type="MoveBaseAction"/></trigger>
+
+      <!-- what stops it: a message or service call with constant fields; for an action, a cancel -->
+      <stop>
+        <ROS_topic name="/walk_cmd" message_type="String">
+          <field_value field_name="data" value="'stop'"/>
+        </ROS_topic>
+      </stop>
+    </plps:code_generator_glue>
+
+``part`` defaults to ``request``/``goal`` for execution parameters and to ``response``/``result`` for
+the others.  A message type is a class named by an ``import``, a ROS name (``pkg/Type``), a dotted
+Python name (``pkg.msg.Type``) or a std_msgs type (``String``, as the original toolchain assumed).
+Binding and ``field_value`` expressions use the PLP expression language; there, strings are quoted.
+"""
+from __future__ import annotations
+
+import dataclasses
+import importlib
+from dataclasses import dataclass, field
+from enum import Enum
+from pathlib import Path
+from typing import Iterable
+
+from lxml import etree
+
+from plp_rosplan.plp.conditions import ParameterRef
+from plp_rosplan.plp.diagnostics import DiagnosticSink
+from plp_rosplan.plp.expressions import Expr, FieldPath, ParseError, names_used, parse_field_path
+from plp_rosplan.plp.model import PLP, ParameterGroup
+from plp_rosplan.plp.reader import ExpressionReader, child, children, line_of
+from plp_rosplan.plp.xmlio import Document
+
+
+class ChannelKind(str, Enum):
+    """How a value travels; the value is the XML element name."""
+
+    TOPIC = "ROS_topic"
+    SERVICE = "ROS_service"
+    ACTION = "ROS_action"
+
+
+_TYPE_ATTRIBUTE = {ChannelKind.TOPIC: "message_type", ChannelKind.SERVICE: "service_type",
+                   ChannelKind.ACTION: "action_type"}
+
+
+class MessagePart(str, Enum):
+    """Which message of a channel holds a field: a topic has one, a service two, an action three."""
+
+    MESSAGE = "message"
+    REQUEST = "request"
+    RESPONSE = "response"
+    GOAL = "goal"
+    RESULT = "result"
+    FEEDBACK = "feedback"
+
+
+_SENT_PARTS = frozenset({MessagePart.REQUEST, MessagePart.GOAL})
+_CHANNEL_PARTS = {
+    ChannelKind.SERVICE: (MessagePart.REQUEST, MessagePart.RESPONSE),
+    ChannelKind.ACTION: (MessagePart.GOAL, MessagePart.RESULT, MessagePart.FEEDBACK),
+}
+
+STD_MSGS_TYPES = frozenset({
+    "Bool", "Byte", "ByteMultiArray", "Char", "ColorRGBA", "Duration", "Empty", "Float32",
+    "Float32MultiArray", "Float64", "Float64MultiArray", "Header", "Int16", "Int16MultiArray",
+    "Int32", "Int32MultiArray", "Int64", "Int64MultiArray", "Int8", "Int8MultiArray",
+    "MultiArrayDimension", "MultiArrayLayout", "String", "Time", "UInt16", "UInt16MultiArray",
+    "UInt32", "UInt32MultiArray", "UInt64", "UInt64MultiArray", "UInt8", "UInt8MultiArray"})
+"""Message types the glue may name without importing them (the original always imported String)."""
+
+
+@dataclass(frozen=True)
+class Channel:
+    """A topic, service or action server, with its type as written in the glue file."""
+
+    kind: ChannelKind
+    name: str
+    type_name: str
+    line: int = field(default=0, compare=False)
+
+
+@dataclass(frozen=True)
+class MessageField:
+    """Where in the channel's message a value is; ``part`` None means the default part."""
+
+    path: FieldPath
+    field_type: str | None = None
+    part: MessagePart | None = None
+    line: int = field(default=0, compare=False)
+
+
+@dataclass(frozen=True)
+class ParameterLocation:
+    """A parameter read from (or, for an execution parameter, sent on) a channel."""
+
+    parameter: ParameterRef
+    channel: Channel
+    field: MessageField | None = None
+    # `field` above hides dataclasses.field inside this class body.
+    line: int = dataclasses.field(default=0, compare=False)
+
+    def part(self, group: ParameterGroup) -> MessagePart:
+        """The message part holding the value, for a parameter of ``group``."""
+        if self.field is not None and self.field.part is not None:
+            return self.field.part
+        sent = group is ParameterGroup.EXECUTION
+        return {ChannelKind.TOPIC: MessagePart.MESSAGE,
+                ChannelKind.SERVICE: MessagePart.REQUEST if sent else MessagePart.RESPONSE,
+                ChannelKind.ACTION: MessagePart.GOAL if sent else MessagePart.RESULT}[
+            self.channel.kind]
+
+
+@dataclass(frozen=True)
+class FieldValue:
+    """A constant written into a trigger or stop message."""
+
+    path: FieldPath
+    value: Expr
+    line: int = field(default=0, compare=False)
+
+
+@dataclass(frozen=True)
+class ChannelCall:
+    """A message to publish, a service to call or an action goal to send (or cancel, for stop)."""
+
+    channel: Channel
+    field_values: tuple[FieldValue, ...] = ()
+    line: int = field(default=0, compare=False)
+
+
+@dataclass(frozen=True)
+class VariableBinding:
+    """``variable := expression`` over the PLP's parameters, evaluated when they change."""
+
+    variable: str
+    expression: Expr
+    line: int = field(default=0, compare=False)
+
+
+@dataclass(frozen=True)
+class PythonImport:
+    """``from module import classes`` (the module may be omitted, as in the original format)."""
+
+    module: str | None
+    classes: tuple[str, ...]
+    line: int = field(default=0, compare=False)
+
+
+@dataclass(frozen=True)
+class TypeName:
+    """A Python class by module and name, e.g. ``nav_msgs.msg`` and ``Odometry``."""
+
+    module: str
+    name: str
+
+    def __str__(self) -> str:
+        return f"{self.module}.{self.name}"
+
+
+@dataclass(frozen=True, kw_only=True)
+class Glue:
+    """The model of one glue file."""
+
+    source: Path | None = field(default=None, compare=False)
+    line: int = field(default=0, compare=False)
+    imports: tuple[PythonImport, ...] = ()
+    parameter_locations: tuple[ParameterLocation, ...] = ()
+    variable_bindings: tuple[VariableBinding, ...] = ()
+    trigger: ChannelCall | None = None
+    stop: ChannelCall | None = None
+
+    def location(self, parameter: ParameterRef) -> ParameterLocation | None:
+        return next((p for p in self.parameter_locations if p.parameter == parameter), None)
+
+    def binding(self, variable: str) -> VariableBinding | None:
+        return next((b for b in self.variable_bindings if b.variable == variable), None)
+
+    def trigger_channels(self, plp: PLP) -> tuple[Channel, ...]:
+        """What starts the module: the explicit trigger, else the execution parameters' channels."""
+        if self.trigger is not None:
+            return (self.trigger.channel,)
+        located = (self.location(p.ref) for p in plp.execution_parameters)
+        return tuple(dict.fromkeys(loc.channel for loc in located if loc is not None))
+
+    def resolve_type(self, channel: Channel) -> TypeName | None:
+        """The Python class of a channel's type, or None when the glue does not say where it is."""
+        written = channel.type_name.strip()
+        if "/" in written:
+            package, _, name = written.partition("/")
+            suffix = "srv" if channel.kind is ChannelKind.SERVICE else "msg"
+            return TypeName(f"{package}.{suffix}", name)
+        if "." in written:
+            module, _, name = written.rpartition(".")
+            return TypeName(module, name)
+        for imported in self.imports:
+            if imported.module and written in imported.classes:
+                return TypeName(imported.module, written)
+        if channel.kind is ChannelKind.TOPIC and written in STD_MSGS_TYPES:
+            return TypeName("std_msgs.msg", written)
+        return None
+
+    def channels(self) -> tuple[Channel, ...]:
+        calls = [c.channel for c in (self.trigger, self.stop) if c is not None]
+        return tuple(dict.fromkeys([*(p.channel for p in self.parameter_locations), *calls]))
+
+
+# ---------------------------------------------------------------- reading
+
+
+class GlueReader(ExpressionReader):
+    """Reads one glue document into a :class:`Glue`."""
+
+    def __init__(self, document: Document, sink: DiagnosticSink):
+        super().__init__(sink, None)
+        self.document = document
+
+    def path(self, element: etree._Element) -> FieldPath:
+        text = element.get("field_name", "")
+        try:
+            return parse_field_path(text)
+        except ParseError as error:
+            self.sink.error(line_of(element), f"field_name \"{text}\" is not a field path such as "
+                                              f"pose.position.x or ranges[0]: {error.detail}")
+            return FieldPath((text,))
+
+    @staticmethod
+    def channel(element: etree._Element) -> Channel:
+        kind = ChannelKind(element.tag)
+        return Channel(kind, element.get("name"), element.get(_TYPE_ATTRIBUTE[kind]),
+                       line_of(element))
+
+    def location(self, element: etree._Element) -> ParameterLocation:
+        param = child(element, "param")
+        where = next(c for c in children(element) if c.tag != "param")
+        message_field = child(where, "field_in_message")
+        part = message_field.get("part") if message_field is not None else None
+        return ParameterLocation(
+            ParameterRef(param.get("name"), tuple(f.get("value").strip()
+                                                  for f in children(param, "field")),
+                         line_of(param)),
+            self.channel(where),
+            MessageField(self.path(message_field), message_field.get("field_type"),
+                         MessagePart(part) if part else None, line_of(message_field))
+            if message_field is not None else None,
+            line_of(element))
+
+    def call(self, element: etree._Element) -> ChannelCall:
+        target = children(element)[0]
+        return ChannelCall(self.channel(target),
+                           tuple(FieldValue(self.path(v), self.expression(v), line_of(v))
+                                 for v in children(target, "field_value")),
+                           line_of(element))
+
+    def single_call(self, tag: str) -> ChannelCall | None:
+        elements = children(self.document.root, tag)
+        for extra in elements[1:]:
+            self.sink.error(line_of(extra), f"a second <{tag}> (the first is at line "
+                                            f"{line_of(elements[0])}); a glue file has at most one")
+        return self.call(elements[0]) if elements else None
+
+    def read(self) -> Glue:
+        root = self.document.root
+        locations = tuple(self.location(e) for e in children(root, "parameter_location"))
+        bindings = tuple(VariableBinding(e.get("variable"),
+                                         self.expression(child(e, "expression")), line_of(e))
+                         for e in children(root, "variable_binding"))
+        _report_repeats(((str(loc.parameter), loc.line) for loc in locations),
+                        "parameter_location for", self.sink)
+        _report_repeats(((b.variable, b.line) for b in bindings), "variable_binding for", self.sink)
+        return Glue(
+            source=self.document.path, line=line_of(root),
+            imports=tuple(PythonImport(e.get("from"),
+                                       tuple((c.text or "").strip()
+                                             for c in children(e, "python_class")), line_of(e))
+                          for e in children(root, "import")),
+            parameter_locations=locations, variable_bindings=bindings,
+            trigger=self.single_call("trigger"), stop=self.single_call("stop"))
+
+
+def _report_repeats(items: Iterable[tuple[str, int]], what: str, sink: DiagnosticSink) -> None:
+    first: dict[str, int] = {}
+    for key, line in items:
+        if key in first:
+            sink.error(line, f"a second {what} '{key}' (the first is at line {first[key]})")
+        else:
+            first[key] = line
+
+
+def read_glue(document: Document, sink: DiagnosticSink, *, check_imports: bool = False) -> Glue:
+    """The model of a schema-valid glue document, with the checks that need no PLP."""
+    glue = GlueReader(document, sink).read()
+    check_types(glue, sink, check_imports=check_imports)
+    return glue
+
+
+# ---------------------------------------------------------------- checks
+
+
+def check_types(glue: Glue, sink: DiagnosticSink, *, check_imports: bool) -> None:
+    """Warns about types the glue cannot place and, with ``check_imports``, those that fail to
+    import (never fatal: a machine without ROS just reports them)."""
+    resolved: dict[TypeName, int] = {}
+    for channel in glue.channels():
+        type_name = glue.resolve_type(channel)
+        if type_name is None:
+            sink.warning(channel.line, f"type '{channel.type_name}' of {channel.name} is not "
+                                       f"imported: add <import from=\"package.msg\"><python_class>"
+                                       f"{channel.type_name}</python_class></import> or write it "
+                                       "as package/Type")
+        else:
+            resolved.setdefault(type_name, channel.line)
+    for imported in glue.imports:
+        for name in imported.classes:
+            if imported.module:
+                resolved.setdefault(TypeName(imported.module, name), imported.line)
+    if check_imports:
+        for type_name, line in resolved.items():
+            problem = _import_problem(type_name)
+            if problem:
+                sink.warning(line, f"cannot import {type_name}: {problem}")
+
+
+def _import_problem(type_name: TypeName) -> str | None:
+    try:
+        module = importlib.import_module(type_name.module)
+    except Exception as error:  # any failure of a third-party import is only reported
+        return f"{type(error).__name__}: {error}"
+    return None if hasattr(module, type_name.name) else f"{type_name.module} has no {type_name.name}"
+
+
+def check_against_plp(glue: Glue, plp: PLP, sink: DiagnosticSink) -> None:
+    """Cross-checks a glue file with its PLP; ``sink`` belongs to the glue file."""
+    for location in glue.parameter_locations:
+        _check_location(location, plp, sink)
+    for binding in glue.variable_bindings:
+        if plp.variable(binding.variable) is None:
+            what = "a parameter" if plp.parameter(binding.variable) else "declared nowhere"
+            sink.error(binding.line, f"variable_binding for '{binding.variable}', which is {what} "
+                                     f"in {plp.name}; bindings compute the PLP's <var>s")
+        for name in names_used(binding.expression):
+            if name not in plp.declared_names:
+                sink.warning(binding.line, f"binding of '{binding.variable}' uses '{name}', which "
+                                           f"{plp.name} does not declare")
+    for parameter in plp.execution_parameters:
+        if glue.location(parameter.ref) is None:
+            sink.warning(glue.line, f"execution parameter '{parameter.ref}' of {plp.name} (line "
+                                    f"{parameter.line}) has no parameter_location; the module "
+                                    "cannot receive it")
+    if not glue.trigger_channels(plp):
+        sink.warning(glue.line, f"nothing starts {plp.name}: locate its execution parameters or "
+                                "add a <trigger>")
+
+
+def _check_location(location: ParameterLocation, plp: PLP, sink: DiagnosticSink) -> None:
+    ref = location.parameter
+    declared = plp.parameter(ref.name)
+    if declared is None:
+        sink.error(location.line, f"parameter_location for '{ref}', which is not a parameter of "
+                                  f"{plp.name}")
+        return
+    if declared.fields != ref.fields:
+        sink.error(location.line, f"parameter_location for '{ref}', but {plp.name} declares "
+                                  f"'{declared.ref}' (line {declared.line}); the fields must match")
+        return
+    part = location.part(declared.group)
+    sent = declared.group is ParameterGroup.EXECUTION
+    if part is not MessagePart.MESSAGE and (part in _SENT_PARTS) != sent:
+        allowed = [p.value for p in _CHANNEL_PARTS[location.channel.kind]
+                   if (p in _SENT_PARTS) == sent]
+        role = "is sent to the module" if sent else "is read from the module"
+        sink.error(location.field.line if location.field else location.line,
+                   f"'{ref}' ({declared.group.value}) {role}, so it belongs in the "
+                   f"{' or '.join(allowed)} of {location.channel.name}, not in the {part.value}")

@@ -1,0 +1,100 @@
+"""Reading PLP and glue XML files safely and validating them against the shipped schemas.
+
+Files from someone else are parsed without entity expansion, DTD loading or network access.  Files
+written for the original Detect schema (namespace ``http://tempuri.org/XMLSchema.xsd`` with qualified
+children) are rewritten in memory to the ``PLP-schemas`` form before validation, so they load too.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from lxml import etree
+
+from plp_rosplan.plp.diagnostics import DiagnosticSink
+from plp_rosplan.plp.schemas import SCHEMA_DIR
+
+PLP_NAMESPACE = "PLP-schemas"
+LEGACY_DETECT_NAMESPACE = "http://tempuri.org/XMLSchema.xsd"
+GLUE_ROOT = "code_generator_glue"
+SCHEMA_OF_ROOT = {
+    "achieve_plp": "achieve.xsd", "observe_plp": "observe.xsd", "maintain_plp": "maintain.xsd",
+    "detect_plp": "detect.xsd", GLUE_ROOT: "glue.xsd",
+}
+
+
+@dataclass(frozen=True)
+class Document:
+    """A parsed file whose root is a PLP or glue element; ``kind`` is the root's local name."""
+
+    path: Path
+    root: etree._Element
+    kind: str
+
+
+@lru_cache(maxsize=None)
+def _schema(file_name: str) -> etree.XMLSchema:
+    return etree.XMLSchema(etree.parse(str(SCHEMA_DIR / file_name)))
+
+
+def _parser() -> etree.XMLParser:
+    return etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
+                           huge_tree=False, remove_comments=True, remove_pis=True)
+
+
+def local_name(element: etree._Element) -> str:
+    return etree.QName(element).localname
+
+
+def _drop_legacy_namespace(root: etree._Element) -> None:
+    for element in root.iter(f"{{{LEGACY_DETECT_NAMESPACE}}}*"):
+        element.tag = local_name(element)
+    root.tag = f"{{{PLP_NAMESPACE}}}{root.tag}"
+    etree.cleanup_namespaces(root)
+
+
+def parse_root(path: Path, sink: DiagnosticSink) -> Document | None:
+    """Parses the file and checks its root; reports problems into ``sink`` and returns None on any."""
+    try:
+        tree = etree.parse(str(path), _parser())
+    except OSError as error:
+        sink.error(0, f"cannot read file: {error}")
+        return None
+    except etree.XMLSyntaxError as error:
+        sink.error(error.lineno or 0, f"not well-formed XML: {error.msg}")
+        return None
+    root = tree.getroot()
+    name, namespace = local_name(root), etree.QName(root).namespace
+    if name not in SCHEMA_OF_ROOT:
+        sink.error(root.sourceline or 0,
+                   f"root element <{name}> is not a PLP or glue file; expected one of "
+                   f"{', '.join(SCHEMA_OF_ROOT)}")
+        return None
+    if namespace == LEGACY_DETECT_NAMESPACE and name == "detect_plp":
+        _drop_legacy_namespace(root)
+    elif namespace != PLP_NAMESPACE:
+        sink.error(root.sourceline or 0,
+                   f"root element <{name}> must be in namespace '{PLP_NAMESPACE}' (write "
+                   f'<plps:{name} xmlns:plps="{PLP_NAMESPACE}" ...>), found '
+                   f"{repr(namespace) if namespace else 'no namespace'}")
+        return None
+    return Document(path, root, name)
+
+
+def validate(document: Document, sink: DiagnosticSink) -> bool:
+    """Checks the document against its schema; reports every violation with its line."""
+    schema = _schema(SCHEMA_OF_ROOT[document.kind])
+    if schema.validate(document.root):
+        return True
+    for entry in schema.error_log:
+        sink.error(entry.line, f"schema: {entry.message}")
+    return False
+
+
+def read_document(path: Path, sink: DiagnosticSink) -> Document | None:
+    """A parsed, schema-valid document, or None after reporting why not."""
+    document = parse_root(path, sink)
+    if document is None or not validate(document, sink):
+        return None
+    return document

@@ -1,0 +1,45 @@
+"""`plp validate`: output format and exit status."""
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+from plp_rosplan.cli import run
+
+LINE = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+): (?P<severity>error|warning): .+$")
+REPOSITORY = Path(__file__).resolve().parents[3]
+
+
+def test_validate_reference_examples_exits_0_and_prints_located_warnings(reference, capsys):
+    assert run(["validate", str(reference / "plp-examples")]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 6
+    assert all(LINE.match(line) and LINE.match(line)["severity"] == "warning" for line in lines)
+    assert any(":66: warning: 'begin_Aspeed'" in line for line in lines)
+
+
+def test_strict_makes_the_reference_examples_fail(reference, capsys):
+    assert run(["validate", "--strict", str(reference / "plp-examples")]) == 1
+    assert all(": error: " in line for line in capsys.readouterr().out.splitlines())
+
+
+def test_an_error_exits_1(fixtures, capsys):
+    path = fixtures / "broken" / "probability_range.xml"
+    assert run(["validate", str(path)]) == 1
+    out = capsys.readouterr().out
+    assert f"{path}:8: error: probability 1.5 is outside [0, 1]" in out.splitlines()
+
+
+def test_good_files_print_nothing(fixtures, capsys):
+    assert run(["validate", str(fixtures / "good")]) == 0
+    assert capsys.readouterr().out == ""
+
+
+def test_the_plp_script_runs_validate(fixtures):
+    env = dict(os.environ, PYTHONPATH=str(REPOSITORY / "src"))
+    done = subprocess.run([sys.executable, str(REPOSITORY / "scripts" / "plp"), "validate",
+                           str(fixtures / "broken" / "bad_frequency.xml")],
+                          capture_output=True, text=True, env=env, check=False)
+    assert done.returncode == 1
+    assert ":8: error: progress_measure frequency 0 must be positive" in done.stdout
