@@ -28,8 +28,11 @@ endif()
 catkin_package(CATKIN_DEPENDS message_runtime rospy std_msgs std_srvs diagnostic_msgs
   geometry_msgs actionlib_msgs rosplan_knowledge_msgs rosplan_dispatch_msgs)
 
+# Plain install, not catkin_install_python: its devel-space relays would pin /usr/bin/python3, which
+# lacks the virtualenv's packages, and would make every script name ambiguous for rosrun. From the
+# devel space, rosrun and roslaunch run scripts/ directly ("#!/usr/bin/env python3" = the venv's).
 file(GLOB PLP_SCRIPTS ${CMAKE_CURRENT_SOURCE_DIR}/scripts/*)
 if(PLP_SCRIPTS)
-  catkin_install_python(PROGRAMS ${PLP_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+  install(PROGRAMS ${PLP_SCRIPTS} DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 endif()
 install(DIRECTORY launch plps DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION} OPTIONAL)

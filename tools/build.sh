@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
-# Builds the catkin workspace .ws/ (its src/ links to this package and the two ROSPlan message
-# packages) and writes env.sh. CMake is re-run only when the set of message files changes.
+# Builds the catkin workspace (its src/ links to this package and the two ROSPlan message packages)
+# and writes env.sh. CMake is re-run only when the set of message files changes.
+# The workspace lives outside the repository: inside it, rosrun would find every script twice (once
+# through the workspace's link back to the package) and warn about a file-system loop.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-ws="$root/.ws"
+ws="${PLP_ROSPLAN_WS:-${XDG_CACHE_HOME:-$HOME/.cache}/plp_rosplan/ws-$(printf %s "$root" | md5sum | cut -c1-8)}"
 mkdir -p "$ws/src"
 ln -sfn "$root" "$ws/src/plp_rosplan"
 for pkg in rosplan_dispatch_msgs rosplan_knowledge_msgs; do
@@ -30,6 +32,7 @@ cat >"$root/env.sh" <<ENV
 case \$- in *u*) _plp_nounset=1; set +u ;; esac
 _CATKIN_SETUP_DIR="$ws/devel" . "$ws/devel/setup.sh"
 VIRTUAL_ENV_DISABLE_PROMPT=1 . "$root/.venv/bin/activate"
+export PLP_ROSPLAN_WS="$ws"
 export ROS_HOME="\${ROS_HOME:-$ws/ros_home}"
 if [ -n "\${_plp_nounset:-}" ]; then set -u; fi
 unset _plp_nounset

@@ -25,7 +25,7 @@ if [ "$what" = rostest ] || [ "$what" = all ]; then
   [ ${#files[@]} -gt 0 ] || echo "no rostest files in test/rostest"
   for file in "${files[@]}"; do
     name="$(basename "$file")"
-    log="$root/.ws/rostest-${name%.test}.log"
+    log="$PLP_ROSPLAN_WS/rostest-${name%.test}.log"
     if rostest --text plp_rosplan "$name" >"$log" 2>&1; then
       passed=$((passed + 1)); echo "  PASS $name"
     else
