@@ -192,6 +192,9 @@ class Domain:
     functions: list[Signature] = field(default_factory=list)
     actions: list[Action] = field(default_factory=list)
     source: str = ""  # file name, for messages
+    # Types declared without "- parent": their parent is "object" above, but ROSPlan's domain/types
+    # reports an empty super type for them (and "object" only for types written "- object").
+    untyped_types: tuple[str, ...] = ()
 
     def predicate(self, name: str) -> Optional[Signature]:
         return next((p for p in self.predicates if p.name == name), None)

@@ -1,0 +1,624 @@
+"""Fast hand-written PDDL reader: recursive descent over the flat token array of ``lexer``.
+
+A 10,000-fact problem loads in well under a second (general parser libraries take seconds): the
+tokens come from one regular expression, and the hot ``:init`` loop reads atoms directly from the
+token array.  Every identifier is lower-cased, as VAL (and therefore ROSPlan) does.  Errors raise
+``PDDLError(source, line, message)`` pointing at the offending token.
+
+``read_domain`` checks what a domain can check by itself (declared predicates, functions, constants
+and variables, arities); ``read_problem`` does the same against the domain when one is given.
+"""
+from __future__ import annotations
+
+from typing import Optional
+
+from .model import (Action, And, Assign, Atom, BinaryOp, Comparison, Constant, Domain, Effect, Exists,
+                    Forall, ForallEffect, Formula, FunctionTerm, Imply, InitFact, InitFunction, Metric,
+                    Not, NumericExpr, Number, Or, PDDLError, Problem, Signature, Special, Term, Timed,
+                    TimedLiteral, TypedName, UnaryMinus, Variable, When)
+from .lexer import TokenStream
+
+_COMPARISONS = (">", "<", ">=", "<=", "=")
+_ASSIGN_OPS = ("assign", "increase", "decrease", "scale-up", "scale-down")
+_DOMAIN_SECTIONS = (":requirements", ":types", ":constants", ":predicates", ":functions")
+_ACTION_SECTIONS = (":action", ":durative-action")
+_UNSUPPORTED = {":derived": "derived predicates", ":constraints": "constraints",
+                ":process": "processes", ":event": "events"}
+
+Scope = dict[str, str]  # variable (with "?") -> type
+
+
+def read_domain(text: str, source: str = "") -> Domain:
+    return _Reader(text, source).domain()
+
+
+def read_problem(text: str, source: str = "", domain: Optional[Domain] = None) -> Problem:
+    return _Reader(text, source, domain).problem()
+
+
+def read_domain_file(path: str) -> Domain:
+    return read_domain(_read_file(path), path)
+
+
+def read_problem_file(path: str, domain: Optional[Domain] = None) -> Problem:
+    return read_problem(_read_file(path), path, domain)
+
+
+def _read_file(path: str) -> str:
+    try:
+        with open(path, encoding="utf-8") as handle:
+            return handle.read()
+    except OSError as exc:
+        raise PDDLError(path, 0, f"cannot read the file: {exc.strerror}") from exc
+    except UnicodeDecodeError as exc:
+        raise PDDLError(path, 0, f"not UTF-8 text ({exc.reason} at byte {exc.start})") from exc
+
+
+def _is_number(token: str) -> bool:
+    try:
+        float(token)
+    except ValueError:
+        return False
+    return token[0] in "0123456789.-+"
+
+
+class _Reader(TokenStream):
+    def __init__(self, text: str, source: str, domain: Optional[Domain] = None):
+        super().__init__(text, source)
+        self.dom = domain
+        self.predicates: dict[str, Signature] = {}
+        self.functions: dict[str, Signature] = {}
+        self.constants: dict[str, str] = {}  # name -> type; domain constants, plus problem objects
+        self.durative = False
+        self.need_tag = False  # inside a durative :condition/:effect, literals must be time-tagged
+        self.tagged = 0  # depth of enclosing (at start/at end/over all)
+        self.known_types: Optional[set[str]] = None  # None: types are not checked
+        if domain is not None:
+            self.known_types = {t.name for t in domain.types} | {"object"}
+            self.predicates = {p.name: p for p in domain.predicates}
+            self.functions = {f.name: f for f in domain.functions}
+            self.constants = {c.name: c.type for c in domain.constants}
+
+    # ------------------------------------------------------------ file structure
+
+    def header(self, kind: str) -> str:
+        self.expect("(", "at the start of the file")
+        if self.peek() != "define":
+            raise self.error(f"expected 'define', found '{self.peek()}'")
+        self.pos += 1
+        self.expect("(", f"before '{kind}'")
+        if self.peek() != kind:
+            raise self.error(f"expected '({kind} NAME)', found '({self.peek()}'")
+        self.pos += 1
+        name = self.name(f"the {kind} name")
+        self.close(f"({kind} {name}")
+        return name
+
+    def sections(self, allowed: tuple[str, ...]) -> list[tuple[str, int]]:
+        """Keyword and start position of each top-level section; leaves pos past the final ')'."""
+        found: list[tuple[str, int]] = []
+        seen: set[str] = set()
+        while self.peek() == "(":
+            start = self.pos
+            keyword = self.peek(1)
+            if keyword in _UNSUPPORTED:
+                raise self.error(f"{_UNSUPPORTED[keyword]} ({keyword}) are not supported", start + 1)
+            if keyword not in allowed:
+                raise self.error(f"unknown section '{keyword}' (expected one of {', '.join(allowed)})",
+                                 start + 1)
+            if keyword in seen and keyword not in _ACTION_SECTIONS:
+                raise self.error(f"section '{keyword}' appears twice", start + 1)
+            seen.add(keyword)
+            found.append((keyword, start))
+            self.skip_balanced()
+        self.close("the define")
+        if self.peek() != "":
+            raise self.error(f"text after the end of the definition: '{self.peek()}'")
+        return found
+
+    def domain(self) -> Domain:
+        name = self.header("domain")
+        sections = self.sections(_DOMAIN_SECTIONS + _ACTION_SECTIONS)
+        dom = Domain(name=name, source=self.source)
+        self.known_types = {"object"}  # until (and unless) a :types section declares more
+        # Declarations first, whatever their position, so actions can be checked against them.
+        for keyword, start in sorted((s for s in sections if s[0] in _DOMAIN_SECTIONS),
+                                     key=lambda s: _DOMAIN_SECTIONS.index(s[0])):
+            self.pos = start + 2
+            if keyword == ":requirements":
+                dom.requirements = self.requirements()
+            elif keyword == ":types":
+                dom.types, dom.untyped_types = self.types()
+                self.known_types = {t.name for t in dom.types} | {"object"}
+            elif keyword == ":constants":
+                dom.constants = self.typed_list(variables=False, what="constant")
+                self.constants.update((c.name, c.type) for c in dom.constants)
+            elif keyword == ":predicates":
+                dom.predicates = self.signatures("predicate", self.predicates)
+            else:
+                dom.functions = self.signatures("function", self.functions)
+            self.close(keyword)
+        for keyword, start in sections:
+            if keyword in _ACTION_SECTIONS:
+                self.pos = start + 2
+                dom.actions.append(self.action(keyword == ":durative-action", dom))
+        return dom
+
+    def problem(self) -> Problem:
+        name = self.header("problem")
+        sections = self.sections((":domain", ":requirements", ":objects", ":init", ":goal", ":metric"))
+        prob = Problem(name=name, domain_name="", source=self.source)
+        order = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric")
+        for keyword, start in sorted(sections, key=lambda s: order.index(s[0])):
+            self.pos = start + 2
+            if keyword == ":domain":
+                prob.domain_name = self.name("the domain name")
+                if self.dom is not None and prob.domain_name != self.dom.name:
+                    raise self.error(f"the problem is for domain '{prob.domain_name}' but the domain "
+                                     f"read is '{self.dom.name}'", start + 2)
+            elif keyword == ":requirements":
+                self.requirements()
+            elif keyword == ":objects":
+                prob.objects = self.typed_list(variables=False, what="object")
+                self.constants.update((o.name, o.type) for o in prob.objects)
+            elif keyword == ":init":
+                self.init(prob)
+            elif keyword == ":goal":
+                prob.goal = self.formula({}, top=True)
+            else:
+                prob.metric = self.metric()
+            self.close(keyword)
+        if not prob.domain_name:
+            raise self.error("the problem has no (:domain NAME) section", 0)
+        return prob
+
+    # ------------------------------------------------------------ declarations
+
+    def requirements(self) -> tuple[str, ...]:
+        out = []
+        while self.peek() not in (")", ""):
+            tok = self.name("a requirement")
+            if not tok.startswith(":"):
+                raise self.error(f"requirement '{tok}' must start with ':'", self.pos - 1)
+            out.append(tok)
+        return tuple(out)
+
+    def types(self) -> tuple[list[TypedName], tuple[str, ...]]:
+        self.known_types = None  # parents may be declared later in the same list
+        declared = self.typed_list(variables=False, what="type", keep_bare=True)
+        types = [TypedName(t.name, t.type or "object") for t in declared]
+        bare = [t.name for t in declared if t.type == ""]
+        names = {t.name for t in types}
+        for parent in [t.type for t in types]:
+            # A parent used but never declared is a type with no super type (as in VAL).
+            if parent != "object" and parent not in names:
+                types.append(TypedName(parent, "object"))
+                bare.append(parent)
+                names.add(parent)
+        return types, tuple(bare)
+
+    def typed_list(self, variables: bool, what: str, keep_bare: bool = False) -> list[TypedName]:
+        """``a b - t c`` up to the closing ')'.  Untyped names get "object" (or "" if keep_bare)."""
+        out: list[TypedName] = []
+        pending: list[str] = []
+        while True:
+            tok = self.peek()
+            if tok == ")":
+                break
+            if tok == "-":
+                if not pending:
+                    raise self.error(f"'-' without a {what} name before it")
+                self.pos += 1
+                type_pos = self.pos
+                type_name = self.type_name()
+                if self.known_types is not None and type_name not in self.known_types:
+                    raise self.error(f"undeclared type '{type_name}'", type_pos)
+                out.extend(TypedName(n, type_name) for n in pending)
+                pending = []
+                continue
+            name = self.name(f"a {what} name or ')'")
+            if variables != name.startswith("?"):
+                raise self.error(f"expected a {what} {'variable (?name)' if variables else 'name'}, "
+                                 f"found '{name}'", self.pos - 1)
+            pending.append(name)
+        out.extend(TypedName(n, "" if keep_bare else "object") for n in pending)
+        return out
+
+    def type_name(self) -> str:
+        if self.peek() == "(":
+            raise self.error("'(either ...)' types are not supported; declare a common supertype")
+        return self.name("a type name")
+
+    def signatures(self, what: str, table: dict[str, Signature]) -> list[Signature]:
+        out: list[Signature] = []
+        while self.peek() == "(":
+            line = self.line()
+            self.pos += 1
+            name = self.name(f"a {what} name")
+            params = tuple(self.typed_list(variables=True, what="parameter"))
+            self.close(f"({what} {name}")
+            if name in table:
+                raise self.error(f"{what} '{name}' is declared twice", self.pos - 1)
+            sig = Signature(name, params, line)
+            table[name] = sig
+            out.append(sig)
+            if what == "function" and self.peek() == "-":
+                self.pos += 1
+                result = self.type_name()
+                if result != "number":
+                    raise self.error(f"function '{name}' returns '{result}'; only numeric functions "
+                                     "are supported", self.pos - 1)
+        return out
+
+    def action(self, durative: bool, dom: Domain) -> Action:
+        line = self.line()
+        name = self.name("the action name")
+        if dom.action(name) is not None:
+            raise self.error(f"action '{name}' is declared twice", self.pos - 1)
+        keys = {":parameters", ":precondition", ":effect"} if not durative else \
+            {":parameters", ":duration", ":condition", ":effect"}
+        params: tuple[TypedName, ...] = ()
+        parts: dict[str, object] = {}
+        scope: Scope = {}
+        self.durative = durative
+        while self.peek() != ")":
+            key = self.name("an action keyword")
+            if key not in keys:
+                raise self.error(f"unknown keyword '{key}' in action '{name}' (expected "
+                                 f"{', '.join(sorted(keys))})", self.pos - 1)
+            if key in parts:
+                raise self.error(f"'{key}' appears twice in action '{name}'", self.pos - 1)
+            if key == ":parameters":
+                self.expect("(", "to open the parameter list")
+                params = tuple(self.typed_list(variables=True, what="parameter"))
+                self.close("the parameter list")
+                scope = {p.name: p.type for p in params}
+                parts[key] = params
+            elif key in (":precondition", ":condition"):
+                self.need_tag = durative
+                parts[key] = self.formula(scope, top=True)
+            elif key == ":duration":
+                self.need_tag = False
+                parts[key] = self.formula(scope, top=True) or And(())
+            else:
+                self.need_tag = durative
+                parts[key] = self.effect(scope, top=True)
+        self.durative = self.need_tag = False
+        return Action(name, params, parts.get(":condition" if durative else ":precondition"),
+                      parts.get(":effect"), parts.get(":duration", And(()) if durative else None), line)
+
+    # ------------------------------------------------------------ terms and expressions
+
+    def term(self, scope: Scope) -> Term:
+        pos = self.pos
+        tok = self.name("an argument")
+        if tok.startswith("?"):
+            if tok not in scope:
+                raise self.error(f"variable '{tok}' is not a parameter or quantified variable here",
+                                 pos)
+            return Variable(tok)
+        if (self.dom is not None or self.predicates) and tok not in self.constants:
+            raise self.error(f"'{tok}' is not a declared {'object or ' if self.dom else ''}constant",
+                             pos)
+        return Constant(tok)
+
+    def args(self, scope: Scope, sig: Optional[Signature], what: str, name: str, pos: int
+             ) -> tuple[Term, ...]:
+        args = []
+        while self.peek() != ")":
+            if self.peek() == "(":
+                raise self.error(f"argument of {what} '{name}' must be a name or variable, not '('")
+            args.append(self.term(scope))
+        self.pos += 1
+        if sig is not None and len(sig.params) != len(args):
+            raise self.error(f"{what} '{name}' takes {len(sig.params)} argument(s), "
+                             f"{len(args)} given", pos)
+        return tuple(args)
+
+    def function_term(self, scope: Scope) -> FunctionTerm:
+        """Reads ``(f a b)`` after the '('."""
+        pos = self.pos
+        name = self.name("a function name")
+        sig = self.functions.get(name)
+        if sig is None and (self.functions or self.predicates):
+            raise self.error(f"undeclared function '{name}'", pos)
+        return FunctionTerm(name, self.args(scope, sig, "function", name, pos))
+
+    def numeric(self, scope: Scope) -> NumericExpr:
+        pos = self.pos
+        tok = self.next()
+        if tok == "(":
+            head = self.peek()
+            if head in ("+", "-", "*", "/"):
+                self.pos += 1
+                operands = []
+                while self.peek() != ")":
+                    operands.append(self.numeric(scope))
+                self.pos += 1
+                if head == "-" and len(operands) == 1:
+                    return UnaryMinus(operands[0])
+                if len(operands) < 2 or (head in "-/" and len(operands) > 2):
+                    raise self.error(f"'{head}' takes {'2' if head in '-/' else '2 or more'} operands, "
+                                     f"{len(operands)} given", pos)
+                expr = operands[0]
+                for operand in operands[1:]:
+                    expr = BinaryOp(head, expr, operand)
+                return expr
+            if head == "total-time":
+                self.pos += 1
+                self.close("(total-time")
+                return Special("total-time")
+            return self.function_term(scope)
+        if tok == ")":
+            raise self.error("expected a numeric expression, found ')'", pos)
+        if tok in ("?duration", "#t"):
+            if not self.durative:
+                raise self.error(f"'{tok}' is only allowed in durative actions", pos)
+            return Special(tok)
+        if tok == "total-time":
+            return Special(tok)
+        try:
+            return Number(float(tok))
+        except ValueError:
+            raise self.error(f"expected a number, a function term '(f ...)', ?duration or #t, found "
+                             f"'{tok}'", pos) from None
+
+    def atom(self, scope: Scope) -> Atom:
+        """Reads ``(p a b)`` after the '('."""
+        pos = self.pos
+        name = self.name("a predicate name")
+        sig = self.predicates.get(name)
+        if sig is None and (self.predicates or self.dom is not None):
+            raise self.error(f"undeclared predicate '{name}'", pos)
+        return Atom(name, self.args(scope, sig, "predicate", name, pos), self.line(pos))
+
+    def quantified_scope(self, scope: Scope) -> tuple[tuple[TypedName, ...], Scope]:
+        self.expect("(", "to open the quantified variables")
+        variables = tuple(self.typed_list(variables=True, what="variable"))
+        self.close("the quantified variables")
+        return variables, {**scope, **{v.name: v.type for v in variables}}
+
+    def timed_tag(self) -> Optional[str]:
+        """``start``/``end``/``all`` if the '(' just read opens ``(at start X)`` / ``(over all X)``."""
+        head, nxt, third = self.peek(), self.peek(1), self.peek(2)
+        if third != "(":
+            return None
+        if head == "at" and nxt in ("start", "end"):
+            return nxt
+        if head == "over" and nxt == "all":
+            return "all"
+        return None
+
+    # ------------------------------------------------------------ conditions and effects
+
+    def formula(self, scope: Scope, top: bool = False) -> Optional[Formula]:
+        start = self.pos
+        self.expect("(", "to open a condition")
+        head = self.peek()
+        if head == ")":
+            self.pos += 1
+            if not top:
+                raise self.error("empty '()' inside a condition", start)
+            return None
+        tag = self.timed_tag()
+        if tag is not None:
+            if not self.durative:
+                raise self.error(f"'{'over all' if tag == 'all' else 'at ' + tag}' is only allowed in "
+                                 "durative actions", start)
+            self.pos += 2
+            self.tagged += 1
+            body = self.formula(scope)
+            self.tagged -= 1
+            self.close("the time-tagged condition")
+            return Timed(tag, body)
+        if head in ("and", "or"):
+            self.pos += 1
+            operands = []
+            while self.peek() != ")":
+                operands.append(self.formula(scope))
+            self.pos += 1
+            return And(tuple(operands)) if head == "and" else Or(tuple(operands))
+        if head == "not":
+            self.pos += 1
+            operand = self.formula(scope)
+            self.close("(not")
+            return Not(operand)
+        if head == "imply":
+            self.pos += 1
+            antecedent = self.formula(scope)
+            consequent = self.formula(scope)
+            self.close("(imply")
+            return Imply(antecedent, consequent)
+        if head in ("forall", "exists"):
+            self.pos += 1
+            variables, inner = self.quantified_scope(scope)
+            body = self.formula(inner)
+            self.close(f"({head}")
+            return Forall(variables, body) if head == "forall" else Exists(variables, body)
+        self.require_tag(start, "condition")
+        if head in _COMPARISONS:
+            self.pos += 1
+            if head == "=" and self.is_object_equality():
+                left, right = self.term(scope), self.term(scope)
+                self.close("(=")
+                return Atom("=", (left, right), self.line(start))
+            lhs = self.numeric(scope)
+            rhs = self.numeric(scope)
+            self.close(f"the comparison '({head}'")
+            return Comparison(head, lhs, rhs)
+        return self.atom(scope)
+
+    def require_tag(self, start: int, what: str) -> None:
+        if self.need_tag and not self.tagged:
+            raise self.error(f"a {what} of a durative action must be inside (at start ...), "
+                             f"{'(over all ...) or ' if what == 'condition' else ''}(at end ...)",
+                             start)
+
+    def is_object_equality(self) -> bool:
+        """``(= ?a ?b)`` compares objects; ``(= ?duration 1)`` and ``(= (f) 2)`` compare numbers."""
+        first, second = self.peek(), self.peek(1)
+        numeric = ("(", "?duration", "#t", "total-time")
+        return (first not in numeric and second not in numeric and not _is_number(first)
+                and not _is_number(second))
+
+    def effect(self, scope: Scope, top: bool = False) -> Optional[Effect]:
+        start = self.pos
+        self.expect("(", "to open an effect")
+        head = self.peek()
+        if head == ")":
+            self.pos += 1
+            if not top:
+                raise self.error("empty '()' inside an effect", start)
+            return None
+        tag = self.timed_tag()
+        if tag is not None:
+            if not self.durative:
+                raise self.error(f"'at {tag}' is only allowed in durative actions", start)
+            if tag == "all":
+                raise self.error("effects can be 'at start' or 'at end', not 'over all'", start)
+            self.pos += 2
+            self.tagged += 1
+            body = self.effect(scope)
+            self.tagged -= 1
+            self.close("the time-tagged effect")
+            return Timed(tag, body)
+        if head == "and":
+            self.pos += 1
+            parts = []
+            while self.peek() != ")":
+                parts.append(self.effect(scope))
+            self.pos += 1
+            return And(tuple(parts))
+        if head in ("or", "imply", "exists") or head in _COMPARISONS:
+            raise self.error(f"'{head}' is a condition, not an effect", start + 1)
+        if head != "when" and head != "forall" and head not in _ASSIGN_OPS:
+            self.require_tag(start, "effect")
+        if head == "not":
+            self.pos += 1
+            self.expect("(", "after 'not' in an effect")
+            operand = self.atom(scope)
+            self.close("(not")
+            return Not(operand)
+        if head in _ASSIGN_OPS:
+            self.pos += 1
+            self.expect("(", f"to open the function term assigned by '{head}'")
+            target = self.function_term(scope)
+            value = self.numeric(scope)
+            self.close(f"({head}")
+            return Assign(head, target, value)
+        if head == "when":
+            self.pos += 1
+            condition = self.formula(scope)
+            body = self.effect(scope)
+            self.close("(when")
+            return When(condition, body)
+        if head == "forall":
+            self.pos += 1
+            variables, inner = self.quantified_scope(scope)
+            body = self.effect(inner)
+            self.close("(forall")
+            return ForallEffect(variables, body)
+        return self.atom(scope)
+
+    # ------------------------------------------------------------ problem sections
+
+    def init(self, prob: Problem) -> None:
+        toks = self.toks
+        predicates = self.predicates
+        checked = self.dom is not None
+        objects = self.constants
+        interned: dict[str, Constant] = {}
+        facts = prob.facts
+        while toks[self.pos] == "(":
+            pos = self.pos
+            head = toks[pos + 1]
+            if head in ("(", ")", ""):
+                raise self.error("expected a predicate name after '(' in :init", pos + 1)
+            if head not in ("not", "=", "at", "forall", "when", "and"):
+                # Hot path: a plain ground atom.
+                sig = predicates.get(head)
+                if checked and sig is None:
+                    raise self.error(f"undeclared predicate '{head}'", pos + 1)
+                end = pos + 2
+                while toks[end] != ")":
+                    tok = toks[end]
+                    if tok in ("(", ""):
+                        raise self.error(f"argument of predicate '{head}' must be an object name",
+                                         end)
+                    if checked and tok not in objects:
+                        raise self.error(f"'{tok}' is not a declared object or constant", end)
+                    end += 1
+                names = toks[pos + 2:end]
+                if sig is not None and len(names) != len(sig.params):
+                    raise self.error(f"predicate '{head}' takes {len(sig.params)} argument(s), "
+                                     f"{len(names)} given", pos + 1)
+                args = []
+                for name in names:
+                    const = interned.get(name)
+                    if const is None:
+                        const = interned[name] = Constant(name)
+                    args.append(const)
+                facts.append(InitFact(Atom(head, tuple(args), self.lines[pos])))
+                self.pos = end + 1
+                continue
+            if head == "at" and _is_number(toks[pos + 2]) and toks[pos + 3] == "(":
+                self.pos = pos + 2
+                time = float(self.next())
+                item = self.init_element(pos)
+                if isinstance(item, TimedLiteral):
+                    raise self.error("nested timed literal", pos)
+                self.close("the timed literal (at T ...)")
+                prob.timed.append(TimedLiteral(time, item))
+                continue
+            item = self.init_element(pos)
+            if isinstance(item, InitFact):
+                facts.append(item)
+            else:
+                prob.functions.append(item)
+
+    def init_element(self, start: int):
+        head = self.peek(1)
+        if head in ("forall", "when", "and", "or", "imply", "exists"):
+            raise self.error(f"'{head}' is not allowed in :init (only ground literals and "
+                             "(= (f ...) value))", start)
+        if head == "=":
+            self.pos += 2
+            self.expect("(", "to open the function term of '(= ...)' in :init")
+            term = self.function_term({})
+            value = self.numeric({})
+            self.close("(=")
+            return InitFunction(term, self.constant_value(value, start))
+        if head == "not":
+            self.pos += 2
+            self.expect("(", "after 'not'")
+            atom = self.atom({})
+            self.close("(not")
+            return InitFact(atom, negative=True)
+        self.pos += 1
+        return InitFact(self.atom({}))
+
+    def constant_value(self, expr: NumericExpr, pos: int) -> float:
+        """ROSPlan evaluates :init values, so ``(= (f) (* 2 3))`` is accepted as 6."""
+        if isinstance(expr, Number):
+            return expr.value
+        if isinstance(expr, UnaryMinus):
+            return -self.constant_value(expr.operand, pos)
+        if isinstance(expr, BinaryOp):
+            lhs, rhs = self.constant_value(expr.lhs, pos), self.constant_value(expr.rhs, pos)
+            if expr.op == "+":
+                return lhs + rhs
+            if expr.op == "-":
+                return lhs - rhs
+            if expr.op == "*":
+                return lhs * rhs
+            if rhs == 0:
+                raise self.error("division by zero in an :init value", pos)
+            return lhs / rhs
+        raise self.error("an :init value must be a number or an expression of numbers", pos)
+
+    def metric(self) -> Metric:
+        pos = self.pos
+        direction = self.name("'minimize' or 'maximize'")
+        if direction not in ("minimize", "maximize"):
+            raise self.error(f"expected 'minimize' or 'maximize', found '{direction}'", pos)
+        return Metric(direction, self.numeric({}))
