@@ -1,0 +1,1 @@
+"""The planning system: problem, planner, plan text, Esterel graph, dispatch and replanning cores."""

@@ -6,6 +6,7 @@ without a master; ``planning/nodes/messages.py`` converts these to and from the 
 from __future__ import annotations
 
 from dataclasses import dataclass, replace
+from typing import Sequence
 
 CANCEL_ACTION = "cancel_action"  # the ActionDispatch name every ROSPlan action interface treats as "stop"
 
@@ -44,3 +45,32 @@ class FeedbackStatus:
     DISPATCHED_TO_START_STATE = 3
     SUCCEEDED_TO_START_STATE = 4
     FAILED = 10
+
+
+# Keys of ``ActionFeedback.information`` with which an action interface says why an action failed.
+FAILURE_REASON = "reason"  # the reason, in words
+FAILURE_MODE = "failure_mode"  # a PLP failure mode's name, or one of FAILURE_KINDS
+# Failures that are not a PLP failure mode, as the PLP dispatchers name them (plp_rosplan.dispatch).
+FAILURE_KINDS = frozenset({"timeout", "progress_measure", "maintained_condition", "failure_termination_condition",
+                           "module", "busy", "parameters", "knowledge_base", "domain"})
+
+
+def describe_failure(information: Sequence[tuple[str, str]]) -> str:
+    """What ``ActionFeedback.information`` says about a failure, in words ("" when it says nothing).
+
+    ``failure mode 'cup_slipped': gripper reports empty``; the mode is not repeated when the reason
+    already names it (the PLP dispatchers' reasons often do), and other keys follow in parentheses.
+    """
+    values = dict(information)
+    reason = values.pop(FAILURE_REASON, "").strip()
+    mode = values.pop(FAILURE_MODE, "").strip()
+    label = ""
+    if mode:
+        label = mode.replace("_", " ") if mode in FAILURE_KINDS else f"failure mode '{mode}'"
+    if label and label.lower() in reason.lower():
+        label = ""
+    text = ": ".join(part for part in (label, reason) if part)
+    others = "; ".join(f"{key}: {value}" for key, value in values.items())
+    if others:
+        text = f"{text} ({others})" if text else others
+    return text

@@ -1,0 +1,25 @@
+<?xml version="1.0"?>
+<launch>
+  <arg name="node_name"         default="rosplan_planner_interface"/>
+  <arg name="use_problem_topic" default="true"/>
+  <arg name="problem_topic"     default="/rosplan_problem_interface/problem_instance"/>
+  <arg name="planner_topic"     default="planner_output"/>
+  <arg name="domain_path"       default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
+  <arg name="problem_path"      default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/problem.pddl"/>
+  <arg name="data_path"         default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/"/>
+  <!-- "embedded" (or empty): unified-planning in-process; else a shell command with DOMAIN and PROBLEM -->
+  <arg name="planner_command"   default="embedded"/>
+  <arg name="planner_interface" default="popf_planner_interface"/>
+  <arg name="planner_timeout"   default="60"/>
+
+  <node name="$(arg node_name)" pkg="plp_rosplan" type="$(arg planner_interface)" respawn="false" output="screen">
+    <param name="use_problem_topic" value="$(arg use_problem_topic)"/>
+    <param name="problem_topic"     value="$(arg problem_topic)"/>
+    <param name="planner_topic"     value="$(arg planner_topic)"/>
+    <param name="domain_path"       value="$(arg domain_path)"/>
+    <param name="problem_path"      value="$(arg problem_path)"/>
+    <param name="data_path"         value="$(arg data_path)"/>
+    <param name="planner_command"   value="$(arg planner_command)"/>
+    <param name="planner_timeout"   value="$(arg planner_timeout)"/>
+  </node>
+</launch>

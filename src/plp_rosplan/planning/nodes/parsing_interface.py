@@ -1,0 +1,121 @@
+"""``rosplan_parsing_interface``: planner output → CompletePlan (simple) or EsterelPlan (ROSPlan's parsers).
+
+Difference from ROSPlan: a plan line naming an unknown operator or lacking arguments is refused with
+its line number (``parse_plan_from_file`` answers ``plan_parsed: false``) instead of producing an
+action without parameters.
+"""
+from __future__ import annotations
+
+import threading
+from typing import Optional
+
+import rospy
+from rosplan_dispatch_msgs.msg import CompletePlan, EsterelPlan
+from rosplan_dispatch_msgs.srv import ParsingService, ParsingServiceResponse
+from rosplan_knowledge_msgs.srv import (GetAttributeService, GetDomainAttributeService,
+                                        GetDomainOperatorDetailsService)
+from std_msgs.msg import String
+from std_srvs.srv import Empty, EmptyResponse
+
+from plp_rosplan.kb.convert import item_from_msg
+from plp_rosplan.pddl.details import OperatorDetails
+from plp_rosplan.planning.esterel import build_esterel_plan
+from plp_rosplan.planning.nodes.common import (DEFAULT_KNOWLEDGE_BASE, KnowledgeBaseClient, KnowledgeBaseError,
+                                               param, private_name)
+from plp_rosplan.planning.nodes.messages import complete_plan_msg, esterel_msg, operator_details_of
+from plp_rosplan.planning.plan_text import PlanTextError, bind_plan, read_plan_lines
+
+SIMPLE, ESTEREL = "simple", "esterel"
+DEFAULT_NODE_NAMES = {SIMPLE: "rosplan_plan_parser", ESTEREL: "rosplan_parsing_interface"}
+
+
+class ParsingInterface:
+    def __init__(self, kind: str):
+        self.kind = kind
+        self.kb = KnowledgeBaseClient(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE))
+        self.epsilon = float(param("epsilon_time", 0.1))
+        self._lock = threading.Lock()
+        self._planner_output = ""
+        self._received = False
+        rospy.Subscriber(private_name(param("planner_topic", "planner_output")), String, self._output_callback,
+                         queue_size=1)
+        self.publisher = rospy.Publisher(private_name(param("plan_topic", "complete_plan")),
+                                         EsterelPlan if kind == ESTEREL else CompletePlan, queue_size=1, latch=True)
+        rospy.Service(private_name("parse_plan"), Empty, self._parse_received)
+        rospy.Service(private_name("parse_plan_from_file"), ParsingService, self._parse_file)
+
+    def _output_callback(self, message: String) -> None:
+        with self._lock:
+            self._planner_output = message.data
+            self._received = True
+
+    def _parse_received(self, _request) -> EmptyResponse:
+        with self._lock:
+            if not self._received:
+                rospy.loginfo("parse_plan: no planner output received since the last parse; nothing to parse")
+                return EmptyResponse()
+            self._received = False
+            text = self._planner_output
+        self.parse(text, "planner output")
+        return EmptyResponse()
+
+    def _parse_file(self, request) -> ParsingServiceResponse:
+        try:
+            with open(request.plan_path) as plan_file:
+                text = plan_file.read()
+        except OSError as error:
+            rospy.logwarn(f"parse_plan_from_file: cannot read '{request.plan_path}' ({error.strerror}); "
+                          "publishing an empty plan, as ROSPlan does")
+            text = ""
+        return ParsingServiceResponse(plan_parsed=self.parse(text, request.plan_path))
+
+    def parse(self, text: str, source: str) -> bool:
+        details: dict[str, Optional[OperatorDetails]] = {}
+
+        def operator(name: str) -> Optional[OperatorDetails]:
+            if name not in details:
+                try:
+                    reply = self.kb.call("domain/operator_details", GetDomainOperatorDetailsService, name)
+                    details[name] = operator_details_of(reply.op)
+                except KnowledgeBaseError as error:
+                    rospy.logwarn(f"operator '{name}': {error}")
+                    details[name] = None
+            return details[name]
+
+        def parameter_keys(name: str):
+            found = operator(name)
+            return None if found is None else [key for key, _ in found.formula.typed_parameters]
+
+        try:
+            actions = bind_plan(read_plan_lines(text), parameter_keys)
+        except PlanTextError as error:
+            rospy.logerr(f"{source}: {error}; nothing published")
+            return False
+        if self.kind == SIMPLE:
+            self.publisher.publish(complete_plan_msg(actions))
+        else:
+            now = rospy.Time.now().to_nsec()
+            plan = build_esterel_plan(actions, operator, self._timed_knowledge(), now, self.epsilon)
+            self.publisher.publish(esterel_msg(plan))
+        rospy.loginfo(f"{source}: parsed {len(actions)} action(s)")
+        return True
+
+    def _timed_knowledge(self) -> list:
+        try:
+            predicates = self.kb.call("domain/predicates", GetDomainAttributeService).items
+            return [item_from_msg(item) for predicate in predicates
+                    for item in self.kb.call("state/timed_knowledge", GetAttributeService, predicate.name).attributes]
+        except KnowledgeBaseError as error:
+            rospy.logwarn(f"timed knowledge not read, the plan graph has no timed-literal edges: {error}")
+            return []
+
+
+def main(kind: str = ESTEREL) -> None:
+    rospy.init_node(DEFAULT_NODE_NAMES[kind])
+    kind = str(param("parser", kind))
+    if kind not in (SIMPLE, ESTEREL):
+        rospy.logfatal(f"~parser is '{kind}': use 'simple' or 'esterel'")
+        return
+    ParsingInterface(kind)
+    rospy.loginfo(f"{kind} plan parser ready")
+    rospy.spin()

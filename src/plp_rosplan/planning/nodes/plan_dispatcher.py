@@ -1,0 +1,238 @@
+"""``rosplan_plan_dispatcher``: ROSPlan's simple and Esterel plan dispatchers over the event-driven core.
+
+Beyond ROSPlan: ``~dispatch_outcome`` (latched String) says how the last dispatch ended and why (with
+the ``reason`` and ``failure_mode`` a failed action's feedback carries in ``information``);
+``~precondition_wait`` and ``~action_timeout_margin`` tune the waits of ``planning.dispatch``.
+"""
+from __future__ import annotations
+
+import threading
+from typing import Optional, Union
+
+import actionlib
+import rospy
+from rosplan_dispatch_msgs.msg import (ActionDispatch, ActionFeedback, CompletePlan, EsterelPlan as EsterelPlanMsg,
+                                       NonBlockingDispatchAction, NonBlockingDispatchFeedback,
+                                       NonBlockingDispatchResult)
+from rosplan_dispatch_msgs.srv import DispatchService, DispatchServiceResponse
+from rosplan_knowledge_msgs.msg import StatusUpdate
+from rosplan_knowledge_msgs.srv import (GetAttributeService, GetDomainOperatorDetailsService,
+                                        KnowledgeQueryService)
+from std_msgs.msg import String
+from std_srvs.srv import Empty, EmptyResponse
+
+from plp_rosplan.kb.convert import item_to_msg
+from plp_rosplan.planning.dispatch import (AtStartConditions, Dispatch, DispatchOptions, DispatchResult,
+                                           EsterelDispatch, RealClock, SimpleDispatch)
+from plp_rosplan.planning.dot import DispatchView, plan_graph_dot
+from plp_rosplan.planning.esterel import EsterelPlan
+from plp_rosplan.planning.nodes.common import (DEFAULT_KNOWLEDGE_BASE, KnowledgeBaseClient, KnowledgeBaseError,
+                                               fail_service, param, private_name)
+from plp_rosplan.planning.nodes.messages import action_of, dispatch_msg, esterel_of, operator_details_of
+from plp_rosplan.planning.plan import PlanAction
+
+SIMPLE, ESTEREL = "simple", "esterel"
+DEFAULT_NODE_NAMES = {SIMPLE: "rosplan_simple_plan_dispatcher", ESTEREL: "rosplan_esterel_plan_dispatcher"}
+
+
+class GraphPublisher(threading.Thread):
+    """Publishes the DOT graph off the dispatch path: state changes only mark it stale."""
+
+    def __init__(self, publisher: rospy.Publisher, render):
+        super().__init__(daemon=True)
+        self._publisher = publisher
+        self._render = render
+        self._stale = threading.Event()
+
+    def mark_stale(self) -> None:
+        self._stale.set()
+
+    def run(self) -> None:
+        while not rospy.is_shutdown():
+            if self._stale.wait(0.5):
+                self._stale.clear()
+                self._publisher.publish(String(self._render()))
+
+
+class PlanDispatcher:
+    def __init__(self, kind: str):
+        self.kind = kind
+        self.kb = KnowledgeBaseClient(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE))
+        self.options = DispatchOptions(
+            timeout_actions=bool(param("timeout_actions", kind == ESTEREL)),
+            action_timeout_fraction=float(param("action_timeout_fraction", 0.0)),
+            action_timeout_margin=float(param("action_timeout_margin", DispatchOptions.action_timeout_margin)),
+            precondition_wait=float(param("precondition_wait", DispatchOptions.precondition_wait)))
+        self.display_edge_type = bool(param("display_edge_type", False))
+        self.conditions = AtStartConditions(self._operator_details, self._query)
+        self.plan: Union[list[PlanAction], EsterelPlan] = [] if kind == SIMPLE else EsterelPlan()
+        self.current: Optional[Dispatch] = None
+        self._busy = threading.Lock()
+        feedback_topic = private_name(param("action_feedback_topic", "action_feedback"))
+        # queue sizes above 1: a dispatch burst must not lose messages to a slow subscriber
+        self.dispatch_publisher = rospy.Publisher(private_name(param("action_dispatch_topic", "action_dispatch")),
+                                                  ActionDispatch, queue_size=100, latch=True)
+        self.feedback_publisher = rospy.Publisher(feedback_topic, ActionFeedback, queue_size=100, latch=True)
+        self.outcome_publisher = rospy.Publisher(private_name("dispatch_outcome"), String, queue_size=1, latch=True)
+        self.graph: Optional[GraphPublisher] = None
+        if kind == ESTEREL:
+            self.graph = GraphPublisher(rospy.Publisher(private_name(param("plan_graph_topic", "plan_graph")),
+                                                        String, queue_size=1000, latch=True), self.render_graph)
+            self.graph.start()
+            self.graph.mark_stale()
+        rospy.Subscriber(private_name(param("plan_topic", "complete_plan")),
+                         EsterelPlanMsg if kind == ESTEREL else CompletePlan, self._plan_callback, queue_size=1)
+        rospy.Subscriber(feedback_topic, ActionFeedback, self._feedback_callback, queue_size=1000)
+        rospy.Subscriber(self.kb.service_name("status/update"), StatusUpdate, self._knowledge_callback,
+                         queue_size=10)
+        self.action_server = actionlib.SimpleActionServer(private_name("dispatch_plan_action"),
+                                                          NonBlockingDispatchAction, self._dispatch_goal,
+                                                          auto_start=False)
+        self.action_server.register_preempt_callback(self._preempt_goal)
+        self.action_server.start()
+        rospy.Service(private_name("dispatch_plan"), DispatchService, self._dispatch_service)
+        rospy.Service(private_name("cancel_dispatch"), Empty, self._cancel_service)
+
+    # -------------------------------------------------------------- port used by the dispatch core
+    def dispatch(self, action: PlanAction) -> None:
+        self.dispatch_publisher.publish(dispatch_msg(action))
+
+    def feedback(self, action: PlanAction, status: int) -> None:
+        message = ActionFeedback(action_id=action.action_id, plan_id=action.plan_id, status=status)
+        self.feedback_publisher.publish(message)
+        self._forward(message)
+
+    def unmet_conditions(self, action: PlanAction) -> list[str]:
+        try:
+            return self.conditions.unmet(action)
+        except KnowledgeBaseError as error:
+            return [f"cannot ask the knowledge base: {error}"]
+
+    def changed(self) -> None:
+        if self.graph is not None:
+            self.graph.mark_stale()
+
+    # -------------------------------------------------------------- KB
+    def _operator_details(self, name: str):
+        try:
+            return operator_details_of(self.kb.call("domain/operator_details",
+                                                          GetDomainOperatorDetailsService, name).op)
+        except KnowledgeBaseError as error:
+            rospy.logwarn(f"operator '{name}': {error}")
+            return None
+
+    def _query(self, items) -> list[bool]:
+        return list(self.kb.call("query_state", KnowledgeQueryService, [item_to_msg(i) for i in items]).results)
+
+    def goals_achieved(self) -> bool:
+        try:
+            goals = self.kb.call("state/goals", GetAttributeService, "").attributes
+            return not goals or self.kb.call("query_state", KnowledgeQueryService, goals).all_true
+        except KnowledgeBaseError as error:
+            rospy.logerr(f"goal check: {error}")
+            return False
+
+    # -------------------------------------------------------------- topics
+    def _plan_callback(self, message) -> None:
+        try:
+            plan = [action_of(m) for m in message.plan] if self.kind == SIMPLE else esterel_of(message)
+        except ValueError as error:
+            rospy.logerr(f"plan refused: {error}")
+            return
+        self.plan = plan
+        if self.current is None or self.current.result is not None:
+            self.changed()
+        count = len(plan) if self.kind == SIMPLE else len(plan.actions)
+        rospy.loginfo(f"received a plan of {count} action(s)")
+
+    def _feedback_callback(self, message: ActionFeedback) -> None:
+        if getattr(message, "_connection_header", {}).get("callerid") == rospy.get_name():
+            return  # our own "dispatched" echo
+        current = self.current
+        if current is not None:
+            current.on_feedback(message.action_id, message.status,
+                                [(pair.key, pair.value) for pair in message.information])
+        self._forward(message)
+
+    def _knowledge_callback(self, _message: StatusUpdate) -> None:
+        current = self.current
+        if current is not None:
+            current.on_knowledge_changed()
+
+    def _forward(self, message: ActionFeedback) -> None:
+        if self.action_server.is_active():
+            self.action_server.publish_feedback(NonBlockingDispatchFeedback(feedback=message))
+
+    # -------------------------------------------------------------- dispatch
+    def run(self) -> Optional[tuple[DispatchResult, bool]]:
+        """Dispatches the current plan to its end; None when a dispatch is already running."""
+        if not self._busy.acquire(blocking=False):
+            return None
+        try:
+            if self.kind == SIMPLE:
+                dispatch: Dispatch = SimpleDispatch(self.plan, self, RealClock(), self.options)
+            else:
+                dispatch = EsterelDispatch(self.plan, self, RealClock(), self.options)
+            self.current = dispatch
+            dispatch.start()
+            result = dispatch.wait()
+            achieved = self.goals_achieved()
+            line = ("dispatch succeeded" if result.success else f"dispatch failed: {result.reason}") + \
+                   f"; goals {'achieved' if achieved else 'not achieved'}"
+            (rospy.loginfo if result.success else rospy.logwarn)(line)
+            self.outcome_publisher.publish(String(result.reason if not result.success else line))
+            self.changed()
+            return result, achieved
+        finally:
+            self._busy.release()
+
+    def render_graph(self) -> str:
+        current = self.current
+        if isinstance(current, EsterelDispatch) and current.result is None:
+            view = DispatchView(set(current.received), set(current.dispatched), set(current.completed),
+                                set(current.state.active_edges))
+            return plan_graph_dot(current.plan, view, self.display_edge_type)
+        return plan_graph_dot(self.plan, DispatchView(), self.display_edge_type)
+
+    def _dispatch_service(self, _request) -> DispatchServiceResponse:
+        outcome = self.run()
+        if outcome is None:
+            fail_service("dispatch_plan: a dispatch is already running")
+        result, achieved = outcome
+        return DispatchServiceResponse(success=result.success, goal_achieved=achieved)
+
+    def _cancel_service(self, _request) -> EmptyResponse:
+        current = self.current
+        if current is not None and current.result is None:
+            rospy.loginfo("cancel_dispatch: cancelling the running dispatch")
+            current.cancel()
+        return EmptyResponse()
+
+    def _dispatch_goal(self, _goal) -> None:
+        outcome = self.run()
+        if outcome is None:
+            rospy.logwarn("dispatch_plan_action: a dispatch is already running; goal aborted")
+            self.action_server.set_aborted(NonBlockingDispatchResult(False, False))
+            return
+        result, achieved = outcome
+        answer = NonBlockingDispatchResult(success=result.success, goal_achieved=achieved)
+        if self.action_server.is_preempt_requested():
+            self.action_server.set_preempted(answer)
+        else:
+            self.action_server.set_succeeded(answer)
+
+    def _preempt_goal(self) -> None:
+        current = self.current
+        if current is not None and current.result is None:
+            current.cancel("dispatch cancelled by the action client")
+
+
+def main(kind: str = ESTEREL) -> None:
+    rospy.init_node(DEFAULT_NODE_NAMES[kind])
+    kind = str(param("dispatcher", kind))
+    if kind not in (SIMPLE, ESTEREL):
+        rospy.logfatal(f"~dispatcher is '{kind}': use 'simple' or 'esterel'")
+        return
+    PlanDispatcher(kind)
+    rospy.loginfo(f"{kind} plan dispatcher ready")
+    rospy.spin()

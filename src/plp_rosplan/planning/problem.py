@@ -1,0 +1,139 @@
+"""The PDDL problem text ROSPlan's problem interface writes from the knowledge base (reference §3.2).
+
+The text must match ROSPlan's byte for byte (its tests compare strings), so this writer follows the C++
+generator's layout: one objects line per type, an empty line after every predicate's facts, another
+after its timed literals if it has any, ``(not(`` without a space in goals, ``%g`` numbers.  It takes a
+``ProblemSnapshot`` (the KB services' answers as ``kb.items.KnowledgeItem``) so it is tested without a KB.
+One difference: a unary minus token prints as ``(- x)``, where ROSPlan prints nothing (its own KB
+never produces that token in problem expressions; it writes ``(- 0 x)``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Optional, Sequence
+
+from plp_rosplan.kb.items import EXPRESSION, FACT, KnowledgeItem
+from plp_rosplan.pddl.tokens import (ADD, CONSTANT, DIV, DURATION, EQUALS, FUNCTION, GREATER, GREATEREQ,
+                                     HASHT, LESS, LESSEQ, MUL, OPERATOR, SUB, TOTAL_TIME, UMINUS,
+                                     ExprToken)
+
+_OPERATOR_TEXT = {ADD: "(+", SUB: "(-", MUL: "(*", DIV: "(/", UMINUS: "(-"}
+_SPECIAL_TEXT = {HASHT: "#t", TOTAL_TIME: "(total-time)", DURATION: "?duration"}
+# ROSPlan's spacing, kept because generated problems are compared as strings.
+_COMPARISON_TEXT = {GREATER: "> ", GREATEREQ: ">= ", LESS: "<", LESSEQ: "<= ", EQUALS: "="}
+# Timed values are written relative to one second from now: the planner's time 0 is when the plan starts.
+_PLAN_START_DELAY = 1.0
+_NANOSECONDS = 1e9
+
+
+@dataclass
+class PredicateState:
+    name: str
+    facts: list[KnowledgeItem] = field(default_factory=list)  # state/propositions
+    timed: list[KnowledgeItem] = field(default_factory=list)  # state/timed_knowledge
+
+
+@dataclass
+class FunctionState:
+    name: str
+    values: list[KnowledgeItem] = field(default_factory=list)  # state/functions
+
+
+@dataclass
+class ProblemSnapshot:
+    """What the KB says, in the order ROSPlan asks: types → instances, predicates, functions, goals."""
+    domain_name: str
+    objects: list[tuple[str, list[str]]] = field(default_factory=list)  # (type, instances), domain order
+    predicates: list[PredicateState] = field(default_factory=list)
+    functions: list[FunctionState] = field(default_factory=list)
+    goals: list[KnowledgeItem] = field(default_factory=list)
+    metric: Optional[KnowledgeItem] = None
+    now: int = 0  # KB time in nanoseconds when the snapshot was taken
+
+
+def _number(value: float) -> str:
+    return "%g" % value
+
+
+def expression_text(tokens: Sequence[ExprToken]) -> str:
+    """Prefix tokens as PDDL, each token preceded by one space; operators close after their operands."""
+    parts: list[str] = []
+    operands_needed: list[int] = []
+    for token in tokens:
+        if token.expr_type == OPERATOR:
+            parts.append(" " + _OPERATOR_TEXT.get(token.op, "(?"))
+            operands_needed.append(1 if token.op == UMINUS else 2)
+            continue
+        if token.expr_type == CONSTANT:
+            parts.append(" " + _number(token.constant))
+        elif token.expr_type == FUNCTION:
+            parts.append(" " + _atom_text(token.function.name,
+                                          [value for _, value in token.function.typed_parameters]))
+        else:
+            parts.append(" " + _SPECIAL_TEXT.get(token.special_type, "#t"))
+        while operands_needed:
+            operands_needed[-1] -= 1
+            if operands_needed[-1] > 0:
+                break
+            operands_needed.pop()
+            parts.append(")")
+    parts.append(")" * len(operands_needed))
+    return "".join(parts)
+
+
+def _atom_text(name: str, values: Sequence[str]) -> str:
+    return "(" + name + "".join(" " + value for value in values) + ")"
+
+
+def _item_atom(item: KnowledgeItem) -> str:
+    return _atom_text(item.attribute_name, [value for _, value in item.values])
+
+
+def _literal_text(item: KnowledgeItem) -> str:
+    atom = _item_atom(item)
+    return f"(not {atom})" if item.is_negative else atom
+
+
+def _offset(time: int, now: int) -> str:
+    return _number((time - now) / _NANOSECONDS - _PLAN_START_DELAY)
+
+
+def problem_text(snapshot: ProblemSnapshot) -> str:
+    out = ["(define (problem task)\n", f"(:domain {snapshot.domain_name})\n", "(:objects\n"]
+    for type_name, instances in snapshot.objects:
+        if instances and type_name != "object":
+            out.append("    " + "".join(name + " " for name in instances) + "- " + type_name + "\n")
+    out.append(")\n(:init\n")
+    for predicate in snapshot.predicates:
+        out.extend(f"    {_literal_text(fact)}\n" for fact in predicate.facts)
+        out.append("\n")
+        out.extend(f"    (at {_offset(fact.initial_time, snapshot.now)} {_literal_text(fact)})\n"
+                   for fact in predicate.timed)
+        if predicate.timed:
+            out.append("\n")
+    later = snapshot.now + int(_PLAN_START_DELAY * _NANOSECONDS)
+    for function in snapshot.functions:
+        for value in function.values:
+            assignment = f"(= {_item_atom(value)} {_number(value.function_value)})"
+            if value.initial_time > later:
+                assignment = f"(at {_offset(value.initial_time, snapshot.now)} {assignment})"
+            out.append(f"    {assignment}\n")
+        out.append("\n")
+    out.append(")\n(:goal (and\n")
+    out.extend(f"    {condition_text(goal)}\n" for goal in snapshot.goals)
+    out.append("))\n")
+    metric = snapshot.metric
+    if metric is not None and metric.knowledge_type == EXPRESSION:
+        out.append(f"(:metric {metric.optimization}{expression_text(metric.expr)})\n")
+    out.append(")\n")
+    return "".join(out)
+
+
+def condition_text(item: KnowledgeItem) -> str:
+    """A FACT or INEQUALITY item as ROSPlan writes goals: ``(p a)``, ``(not(p a))``, ``(>=  (f a) 5)``."""
+    if item.knowledge_type == FACT:
+        text = _item_atom(item)
+    else:
+        text = ("(" + _COMPARISON_TEXT.get(item.ineq.comparison_type, "=") + expression_text(item.ineq.lhs)
+                + expression_text(item.ineq.rhs) + ")")
+    return f"(not{text})" if item.is_negative else text

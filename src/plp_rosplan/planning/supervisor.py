@@ -1,0 +1,175 @@
+"""Replanning: problem → plan → parse → dispatch from the current knowledge, until the goals hold.
+
+ROSPlan leaves this loop to its users (every demo has its own).  Here it is one bounded loop whose
+log says, for every attempt, why the previous one did not reach the goals.
+
+Other parts of the system (a PLP dispatcher whose observation refuted an assumption of the plan) may
+ask for a replan while the loop runs (``Supervision.request_replan``):
+
+- during dispatch, the running dispatch is cancelled and the next attempt says the given reason;
+- while the attempt is still generating, planning or parsing, its plan may already be stale, so it is
+  not dispatched: the next attempt plans again, and says the reason;
+- a request that reaches the dispatcher before its dispatch has begun is ignored by the dispatcher
+  (ROSPlan's ``cancel_dispatch`` cancels only a running dispatch); that plan then runs to its end and
+  the next attempt, if one is needed, still says the reason.
+"""
+from __future__ import annotations
+
+import json
+import threading
+from dataclasses import asdict, dataclass, field
+from enum import Enum
+from typing import Callable, Optional, Protocol
+
+
+class StepFailed(Exception):
+    """A pipeline step that did not succeed; the message says which and why."""
+
+
+@dataclass(frozen=True)
+class DispatchOutcome:
+    success: bool
+    goal_achieved: bool
+    reason: str = ""
+
+
+class PlanningPipeline(Protocol):
+    """The four ROSPlan steps and the cancel of a running dispatch; each raises ``StepFailed`` with
+    the reason when it does not succeed."""
+
+    def generate_problem(self) -> None: ...
+
+    def plan(self) -> None: ...
+
+    def parse(self) -> None: ...
+
+    def dispatch(self) -> DispatchOutcome: ...
+
+    def cancel_dispatch(self) -> None: ...
+
+
+@dataclass
+class SupervisionResult:
+    goal_achieved: bool
+    attempts: int
+    failures: list[str] = field(default_factory=list)  # one reason per failed attempt, in order
+
+    def describe(self) -> str:
+        if self.goal_achieved:
+            return f"goals achieved after {self.attempts} attempt(s)"
+        last = self.failures[-1] if self.failures else "no attempt was made"
+        return f"goals not achieved after {self.attempts} attempt(s); last failure: {last}"
+
+    def to_json(self) -> str:
+        """``{"goal_achieved", "attempts", "failures", "description"}``, for tools that record runs."""
+        return json.dumps({**asdict(self), "description": self.describe()})
+
+
+class Phase(Enum):
+    IDLE = "idle"
+    PREPARING = "preparing"  # generating the problem, planning or parsing
+    DISPATCHING = "dispatching"
+
+
+@dataclass(frozen=True)
+class _Failure:
+    reason: str
+    requested: bool = False  # a replan was asked for, rather than something going wrong
+
+    def next_attempt(self) -> str:
+        if self.requested:
+            return f"replanning because a replan was requested: {self.reason}"
+        return f"replanning because the previous attempt failed: {self.reason}"
+
+    def record(self) -> str:
+        return f"replan requested: {self.reason}" if self.requested else self.reason
+
+
+class Supervision:
+    """One supervised run: at most ``max_attempts`` attempts until a dispatch reports the goals achieved."""
+
+    def __init__(self, pipeline: PlanningPipeline, max_attempts: int, log: Callable[[str], None],
+                 should_stop: Callable[[], bool] = lambda: False):
+        self._pipeline = pipeline
+        self._max_attempts = max_attempts
+        self._log = log
+        self._should_stop = should_stop
+        self._lock = threading.Lock()
+        self._phase = Phase.IDLE
+        self._requested: Optional[str] = None  # reason of a replan asked for during this attempt
+
+    def run(self) -> SupervisionResult:
+        failures: list[str] = []
+        attempt = 0
+        why = "planning from the current knowledge base"
+        try:
+            while attempt < self._max_attempts and not self._should_stop():
+                attempt += 1
+                self._log(f"attempt {attempt}/{self._max_attempts}: {why}")
+                failure = self._attempt()
+                if failure is None:
+                    return SupervisionResult(True, attempt, failures)
+                failures.append(failure.record())
+                why = failure.next_attempt()
+        finally:
+            self._enter(Phase.IDLE)
+        return SupervisionResult(False, attempt, failures)
+
+    def request_replan(self, reason: str) -> tuple[bool, str]:
+        """Asks the run to drop its current plan and plan again; (accepted, what will happen)."""
+        reason = reason.strip() or "no reason given"
+        with self._lock:
+            if self._phase is Phase.IDLE:
+                return False, "no supervised run is planning or dispatching: there is nothing to replan"
+            self._requested = reason if self._requested is None else f"{self._requested}; {reason}"
+            dispatching = self._phase is Phase.DISPATCHING
+        if not dispatching:
+            return True, "the current attempt is still planning: it will plan again before dispatching"
+        try:
+            self._pipeline.cancel_dispatch()
+        except StepFailed as error:
+            with self._lock:
+                self._requested = None
+            return False, f"the running dispatch could not be cancelled: {error}"
+        return True, "the running dispatch is cancelled; the next attempt plans from the current knowledge base"
+
+    def _attempt(self) -> Optional[_Failure]:
+        """None when the goals are achieved, else why not."""
+        # a request made before this attempt generates its problem is answered by that problem
+        self._enter(Phase.PREPARING)
+        try:
+            self._pipeline.generate_problem()
+            self._pipeline.plan()
+            self._pipeline.parse()
+        except StepFailed as failure:
+            return _Failure(str(failure))
+        with self._lock:
+            requested, self._requested = self._requested, None
+            if requested is None:
+                self._phase = Phase.DISPATCHING
+        if requested is not None:
+            return _Failure(requested, requested=True)
+        try:
+            failure = _judge(self._pipeline.dispatch())
+        except StepFailed as error:
+            failure = _Failure(str(error))
+        with self._lock:
+            requested, self._requested = self._requested, None
+            self._phase = Phase.PREPARING
+        if failure is not None and requested is not None:
+            return _Failure(requested, requested=True)
+        return failure
+
+    def _enter(self, phase: Phase) -> None:
+        with self._lock:
+            self._phase = phase
+            self._requested = None
+
+
+def _judge(outcome: DispatchOutcome) -> Optional[_Failure]:
+    if outcome.success and outcome.goal_achieved:
+        return None
+    if not outcome.success:
+        return _Failure(f"dispatch failed: {outcome.reason or 'no reason given'}")
+    return _Failure("the plan was executed but the goals do not hold (the world differs from what the "
+                    "plan expected)")

@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""ROSPlan's PlannerInterfaceTests, with the embedded planner, plus the external-command path."""
+import os
+import tempfile
+import unittest
+
+import actionlib
+import rospkg
+import rospy
+import rostest
+from rosplan_dispatch_msgs.msg import PlanAction, PlanGoal
+from rosplan_dispatch_msgs.srv import PlanningService
+from std_msgs.msg import String
+from std_srvs.srv import Empty
+
+NODE = "/rosplan_planner_interface"
+FIXTURES = os.path.join(rospkg.RosPack().get_path("plp_rosplan"), "test", "fixtures", "pddl")
+TEST_DOMAIN = os.path.join(FIXTURES, "test_domain")
+
+
+class PlannerInterfaceTests(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("planner_interface_client")
+        rospy.wait_for_service(NODE + "/planning_server_params", 30)
+        cls.plan_service = rospy.ServiceProxy(NODE + "/planning_server_params", PlanningService)
+        cls.data_path = tempfile.mkdtemp()  # no trailing slash, as in ROSPlan's test
+
+    def plan(self, problem, command="embedded"):
+        return self.plan_service(os.path.join(TEST_DOMAIN, "domain.pddl"), os.path.join(TEST_DOMAIN, problem),
+                                 self.data_path, command, False).plan_found
+
+    def test_1_plan_found(self):
+        self.assertTrue(self.plan("test_problem.pddl"))
+
+    def test_2_planner_output_is_popf_text(self):
+        self.assertTrue(self.plan("test_problem.pddl"))
+        output = rospy.wait_for_message(NODE + "/planner_output", String, 10)
+        self.assertEqual(output.data, "0.000: (movetob ball)  [0.001]\n")
+        with open(os.path.join(self.data_path, "plan.pddl")) as plan_file:
+            self.assertIn("0.000: (movetob ball)  [0.001]\n", plan_file.read())
+
+    def test_3_no_solution(self):
+        self.assertFalse(self.plan("test_problem_no_solution.pddl"))
+        self.assertIn("no plan exists", rospy.wait_for_message(NODE + "/planning_outcome", String, 10).data)
+
+    def test_4_invalid_syntax(self):
+        self.assertFalse(self.plan("test_problem_invalid_syntax.pddl"))
+        self.assertIn("rejected its input", rospy.wait_for_message(NODE + "/planning_outcome", String, 10).data)
+
+    def test_5_external_command_output_is_read_as_popf(self):
+        raw_popf = os.path.join(FIXTURES, "amazon", "test_plan.pddl")
+        self.assertTrue(self.plan("test_problem.pddl", f"cat {raw_popf} # DOMAIN PROBLEM"))
+        output = rospy.wait_for_message(NODE + "/planner_output", String, 10).data
+        self.assertEqual(output.splitlines()[-1], "0.004: (unload-truck mydvd truck myhouse)  [0.001]")
+        self.assertEqual(len(output.splitlines()), 6)
+
+    def test_6_planning_server_uses_the_problem_topic(self):
+        with open(os.path.join(TEST_DOMAIN, "test_problem.pddl")) as problem:
+            text = problem.read()
+        publisher = rospy.Publisher("/rosplan_problem_interface/problem_instance", String, queue_size=1, latch=True)
+        publisher.publish(String(text))
+        rospy.sleep(1.0)
+        rospy.ServiceProxy(NODE + "/planning_server", Empty)()
+        self.assertEqual(rospy.wait_for_message(NODE + "/planner_output", String, 10).data,
+                         "0.000: (movetob ball)  [0.001]\n")
+        with open("/tmp/plp_rosplan_planner_test/problem.pddl") as written:
+            self.assertEqual(written.read(), text)
+
+    def test_7_planning_server_fails_the_call_without_a_plan(self):
+        rospy.set_param(NODE + "/use_problem_topic", False)
+        rospy.set_param(NODE + "/problem_path", os.path.join(TEST_DOMAIN, "test_problem_no_solution.pddl"))
+        try:
+            with self.assertRaises(rospy.ServiceException):
+                rospy.ServiceProxy(NODE + "/planning_server", Empty)()
+        finally:
+            rospy.set_param(NODE + "/use_problem_topic", True)
+            rospy.set_param(NODE + "/problem_path", "/tmp/plp_rosplan_planner_test/problem.pddl")
+
+    def test_8_start_planning_action(self):
+        client = actionlib.SimpleActionClient(NODE + "/start_planning", PlanAction)
+        self.assertTrue(client.wait_for_server(rospy.Duration(10)))
+        goal = PlanGoal(domain_path=os.path.join(TEST_DOMAIN, "domain.pddl"),
+                        problem_path=os.path.join(TEST_DOMAIN, "test_problem.pddl"), data_path=self.data_path,
+                        planner_command="", use_problem_topic=False)
+        client.send_goal_and_wait(goal, rospy.Duration(30))
+        self.assertEqual(client.get_state(), actionlib.GoalStatus.SUCCEEDED)
+        goal.problem_path = os.path.join(TEST_DOMAIN, "test_problem_no_solution.pddl")
+        client.send_goal_and_wait(goal, rospy.Duration(30))
+        self.assertEqual(client.get_state(), actionlib.GoalStatus.ABORTED)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("plp_rosplan", "planner_interface", PlannerInterfaceTests)
