@@ -1,0 +1,29 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!-- sim_button_detector: a Trigger service that looks once; the pose is published just before it answers.
+     The detector looks at the room the robot is in: button and room are only the planner's. -->
+<plps:code_generator_glue xmlns:plps="PLP-schemas">
+  <parameter_location>
+    <param name="button_pose">
+      <field value="button" />
+    </param>
+    <ROS_topic name="/button_detector/button_pose" message_type="geometry_msgs/PoseStamped" />
+  </parameter_location>
+
+  <parameter_location>
+    <param name="detection_succeeded" />
+    <ROS_service name="/button_detector/detect" service_type="std_srvs/Trigger">
+      <field_in_message field_name="success" part="response" />
+    </ROS_service>
+  </parameter_location>
+
+  <parameter_location>
+    <param name="detection_message" />
+    <ROS_service name="/button_detector/detect" service_type="std_srvs/Trigger">
+      <field_in_message field_name="message" part="response" />
+    </ROS_service>
+  </parameter_location>
+
+  <trigger>
+    <ROS_service name="/button_detector/detect" service_type="std_srvs/Trigger" />
+  </trigger>
+</plps:code_generator_glue>
