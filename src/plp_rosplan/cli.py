@@ -12,6 +12,9 @@ import sys
 
 COMMAND_MODULES: tuple[str, ...] = (
     "plp_rosplan.plp.validate",
+    "plp_rosplan.compiler.command",
+    "plp_rosplan.dispatch.command",
+    "plp_rosplan.monitor.command",
 )
 
 

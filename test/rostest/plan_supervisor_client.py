@@ -74,13 +74,16 @@ class PlanSupervisorTests(unittest.TestCase):
         self.assertGreater(result["attempts"], 1)
         self.assertEqual(result["attempts"], len(self.failures.messages) + 1)
         self.assertEqual(len(result["failures"]), result["attempts"] - 1)
-        self.assertTrue(all(f.startswith("dispatch failed: ") for f in result["failures"]), result["failures"])
+        # the simulated action's reason (ActionFeedback.information) reaches the supervisor's result
+        for failure in result["failures"]:
+            self.assertRegex(failure, r"^dispatch failed: action \d+ \((undock|dock|localise|goto_waypoint) [^)]*\) "
+                                      r"failed: simulated failure \(success probability 0\.7\)$")
         self.assertEqual(result["description"], f"goals achieved after {result['attempts']} attempt(s)")
         lines = [m.data for m in self.attempts.messages]
         self.assertEqual(len(lines), result["attempts"])
         self.assertEqual(lines[0], "attempt 1/40: planning from the current knowledge base")
         self.assertTrue(lines[1].startswith("attempt 2/40: replanning because the previous attempt failed: "
-                                            "dispatch failed: "), lines[1])
+                                            "dispatch failed: action "), lines[1])
 
     def test_3_replan_request_during_dispatch(self):
         self.forget_visited_waypoints()

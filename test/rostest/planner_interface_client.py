@@ -89,6 +89,49 @@ class PlannerInterfaceTests(unittest.TestCase):
         client.send_goal_and_wait(goal, rospy.Duration(30))
         self.assertEqual(client.get_state(), actionlib.GoalStatus.ABORTED)
 
+    def test_9_with_action_costs_the_cheaper_alternative_is_planned(self):
+        for hand, cart, chosen in ((105, 511, "(carry_by_hand box depot office)  [3.000]"),
+                                   (511, 105, "(carry_by_cart box depot office)  [5.000]")):
+            folder = tempfile.mkdtemp()
+            with open(os.path.join(folder, "domain.pddl"), "w") as domain:
+                domain.write(DELIVERY_DOMAIN % (hand, cart))
+            with open(os.path.join(folder, "problem.pddl"), "w") as problem:
+                problem.write(DELIVERY_PROBLEM)
+            reply = self.plan_service(os.path.join(folder, "domain.pddl"), os.path.join(folder, "problem.pddl"),
+                                      folder, "embedded", False)
+            self.assertTrue(reply.plan_found)
+            self.assertEqual(rospy.wait_for_message(NODE + "/planner_output", String, 10).data, f"0.000: {chosen}\n")
+            outcome = rospy.wait_for_message(NODE + "/planning_outcome", String, 10).data
+            self.assertIn("plan found (1 actions; cost 105 (the first plan, after ", outcome)
+            self.assertIn("no cheaper plan within 1.5 s", outcome)
+
+
+# Two alternatives with costs, as the PLP compiler writes them (-1000 ln(success probability)).
+DELIVERY_DOMAIN = """(define (domain delivery)
+  (:requirements :typing :durative-actions :action-costs)
+  (:types parcel place)
+  (:predicates (at ?p - parcel ?l - place) (free))
+  (:functions (total-cost))
+  (:durative-action carry_by_hand
+    :parameters (?p - parcel ?from ?to - place)
+    :duration (= ?duration 3)
+    :condition (and (at start (at ?p ?from)) (at start (free)))
+    :effect (and (at start (not (free))) (at start (not (at ?p ?from))) (at end (at ?p ?to)) (at end (free))
+                 (at end (increase (total-cost) %d))))
+  (:durative-action carry_by_cart
+    :parameters (?p - parcel ?from ?to - place)
+    :duration (= ?duration 5)
+    :condition (and (at start (at ?p ?from)) (at start (free)))
+    :effect (and (at start (not (free))) (at start (not (at ?p ?from))) (at end (at ?p ?to)) (at end (free))
+                 (at end (increase (total-cost) %d)))))
+"""
+DELIVERY_PROBLEM = """(define (problem deliver) (:domain delivery)
+  (:objects box - parcel depot office - place)
+  (:init (at box depot) (free) (= (total-cost) 0))
+  (:goal (at box office))
+  (:metric minimize (total-cost)))
+"""
+
 
 if __name__ == "__main__":
     rostest.rosrun("plp_rosplan", "planner_interface", PlannerInterfaceTests)

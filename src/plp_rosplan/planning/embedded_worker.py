@@ -190,7 +190,13 @@ def _cheapest(choice: EngineChoice, quiet_window: float, deadline: float, timeou
               engine_output) -> dict:
     """The cheapest plan aries finds (``cost_search``)."""
     search = cheapest_plan(choice.problem, quiet_window, deadline, engine_output)
-    reply = {"engine": choice.label, "warnings": choice.warnings}
+    warnings = list(choice.warnings)
+    if search.failures:
+        warnings.append(f"aries died searching {'; '.join(search.failures)}; other depths were searched")
+    reply = {"engine": choice.label, "warnings": warnings}
+    if search.plan is None and search.gave_up:
+        warnings.append("the cost search gave up; aries was asked for any plan instead")
+        return {**_first(choice, engine_output), "warnings": warnings}
     if search.plan is not None:
         return {**reply, "outcome": "plan_found", "plan": plan_text(choice.original_plan(search.plan)),
                 "quality": search.describe()}

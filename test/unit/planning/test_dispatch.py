@@ -112,7 +112,8 @@ def test_precondition_false_feedback_keeps_its_reason():
     dispatch = SimpleDispatch(plan_of("undock"), port, clock)
     dispatch.start()
     dispatch.on_feedback(0, FeedbackStatus.PRECONDITION_FALSE, [("reason", "(docked kenny) is false")])
-    assert dispatch.result.reason == "action 0 (undock kenny) reported its precondition false: (docked kenny) is false"
+    assert dispatch.result.reason == ("action 0 (undock kenny) reported its precondition false: "
+                                      "(docked kenny) is false")
 
 
 def test_false_precondition_waits_for_the_kb_then_gives_up():

@@ -241,11 +241,11 @@ DELIVERY_PROBLEM = """(define (problem deliver) (:domain delivery)
 """
 
 
-def delivery_request(tmp_path, hand, cart, problem=DELIVERY_PROBLEM, **kwargs):
+def delivery_request(tmp_path, hand, cart, problem=DELIVERY_PROBLEM, timeout=60.0):
     (tmp_path / "domain.pddl").write_text(DELIVERY_DOMAIN.replace("HAND", str(hand)).replace("CART", str(cart)))
     (tmp_path / "problem.pddl").write_text(problem)
     return PlanningRequest(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path),
-                           **{"quiet_window": 0.5, **kwargs})
+                           timeout=timeout, quiet_window=0.5)
 
 
 @pytest.mark.parametrize("hand, cart, chosen", [(105, 511, "carry_by_hand"), (511, 105, "carry_by_cart")])

@@ -90,7 +90,8 @@ class SimulatedActionNode:
             end_effects = self.behaviour.end_effects(bindings)
         except ValueError as error:  # MalformedDispatch, or effects the KB's predicates cannot hold
             rospy.logerr(f"{error}; answering ACTION_FAILED")
-            self._feedback(message, FeedbackStatus.FAILED, {FAILURE_REASON: str(error), FAILURE_MODE: "parameters"})
+            self._feedback(message, FeedbackStatus.FAILED,
+                           {FAILURE_REASON: str(error), FAILURE_MODE: "parameters"})
             return
         self._feedback(message, FeedbackStatus.ENABLED)
         self._apply(start_effects, action)
@@ -120,7 +121,8 @@ class SimulatedActionNode:
         except KnowledgeBaseError as error:
             rospy.logerr(f"action {action.action_id} {action}: effects not applied: {error}")
 
-    def _feedback(self, message: ActionDispatch, status: int, information: Optional[dict[str, str]] = None) -> None:
+    def _feedback(self, message: ActionDispatch, status: int,
+                  information: Optional[dict[str, str]] = None) -> None:
         self.feedback_publisher.publish(ActionFeedback(
             action_id=message.action_id, plan_id=message.plan_id, status=status,
             information=[KeyValue(key, value) for key, value in (information or {}).items()]))

@@ -1,0 +1,24 @@
+<?xml version="1.0"?>
+<!-- The main job: a service robot brings a cup of coffee to the office desk.
+     roslaunch plp_rosplan demo.launch seed:=N
+     The plp_demo node compiles plps/ to PDDL, generates the dispatchers, starts demo_system.launch,
+     asks the plan supervisor to reach the goal (replanning after failures), prints one line per
+     action and a summary, and writes its files to out_dir. The launch ends when the demo is done. -->
+<launch>
+  <arg name="seed" default="1"/>
+  <arg name="plp_dir" default="$(find plp_rosplan)/plps"/>
+  <arg name="problem_path" default="$(find plp_rosplan)/plps/problem_goal.pddl"/>
+  <arg name="out_dir" default="$(env HOME)/.ros/plp_rosplan_demo"/>
+  <arg name="timeout" default="150"/>
+  <!-- false keeps the demo node up after the run (a rostest reads its result), true ends the launch. -->
+  <arg name="exit_when_done" default="true"/>
+
+  <node pkg="plp_rosplan" type="plp_demo" name="plp_demo" output="screen" required="$(arg exit_when_done)">
+    <param name="seed" value="$(arg seed)"/>
+    <param name="plp_dir" value="$(arg plp_dir)"/>
+    <param name="problem_path" value="$(arg problem_path)"/>
+    <param name="out_dir" value="$(arg out_dir)"/>
+    <param name="timeout" value="$(arg timeout)"/>
+    <param name="stay_up" value="$(eval not arg('exit_when_done'))"/>
+  </node>
+</launch>

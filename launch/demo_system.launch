@@ -1,0 +1,37 @@
+<?xml version="1.0"?>
+<!-- Everything the coffee-delivery demo runs, started by the plp_demo node (demo.launch) once it has
+     compiled plps/ and generated the dispatchers: the durable knowledge base and the planning system
+     with the plan supervisor (interfaced_planning_system.launch), the generated dispatchers with the
+     PLP monitor, and the simulated building with its module nodes. -->
+<launch>
+  <arg name="domain_path"/>
+  <arg name="problem_path"/>
+  <arg name="generated_problem_path"/>
+  <arg name="data_path"/>
+  <arg name="persist_path"/>
+  <arg name="dispatchers_launch"/>
+  <arg name="monitor_log"/>
+  <arg name="seed" default="1"/>
+  <arg name="start_room" default="lab"/>
+
+  <include file="$(find plp_rosplan)/launch/interfaced_planning_system.launch">
+    <arg name="domain_path" value="$(arg domain_path)"/>
+    <arg name="problem_path" value="$(arg problem_path)"/>
+    <arg name="autom_gen_problem_path" value="$(arg generated_problem_path)"/>
+    <arg name="data_path" value="$(arg data_path)"/>
+    <arg name="persist_path" value="$(arg persist_path)"/>
+    <arg name="supervise" value="true"/>
+    <arg name="supervisor_autostart" value="false"/>
+    <arg name="max_attempts" value="8"/>
+  </include>
+
+  <include file="$(arg dispatchers_launch)">
+    <arg name="monitor" value="true"/>
+    <arg name="monitor_log" value="$(arg monitor_log)"/>
+  </include>
+
+  <include file="$(find plp_rosplan)/launch/sim_world.launch">
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="start_room" value="$(arg start_room)"/>
+  </include>
+</launch>

@@ -1,0 +1,175 @@
+"""Action durations and costs from a PLP's runtime distributions and probabilities.
+
+**Duration** = the expected runtime given success, in whole seconds (at least 1; the embedded
+temporal engine, aries, takes integer durations only): the mean of ``uniform`` ((a+b)/2),
+``normal`` (its mean), ``gamma`` (k * theta) or ``exp`` (1 / lambda), as
+:mod:`plp_rosplan.monitor.distributions` computes it.  A conditional table uses the
+mean of its entries' means (the planner cannot tell which condition will hold).  A distribution
+that depends on run-time values (``gateway_location(gateway).distance``), ``other_dist``, or no
+runtime at all gives :data:`DEFAULT_DURATION` seconds.  Maintain PLPs use ``runtime_given_success``,
+else ``time_until_true``; detect PLPs have no runtime in their schema.
+
+**Success probability** p: achieve and maintain ``success_probability``, else one minus
+``general_failure_probability``, else one minus the sum of the failure modes' probabilities; observe:
+(1 - ``failure_to_observe_probability``) times the probability the observation is correct;
+detect: ``success_prob_given_condition``.  A conditional table uses the mean of its entries (the
+conditions are mostly over non-observable parameters, so each is taken as equally likely).  With no
+probability at all, p = 1.
+
+**Cost** = round(-1000 ln p) (thousandths of a nat; integer costs, because aries takes no real
+ones), so the cheapest plan is the most likely to succeed.  p is floored at
+:data:`MIN_PROBABILITY` so that an impossible action still has a finite cost.  Every default and
+every averaged table is reported.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from plp_rosplan.monitor.distributions import DistributionError, concrete, parameter_expressions
+from plp_rosplan.plp.evaluation import Environment, constant_number
+from plp_rosplan.plp.expressions import Expr, Unparsed, format_expression, names_used
+from plp_rosplan.plp.model import (
+    PLP, AchievePLP, DetectPLP, Distribution, MaintainPLP, ObservePLP, ProbabilityTable,
+    RuntimeTable)
+
+DEFAULT_DURATION = 10
+COST_PER_NAT = 1000
+MIN_PROBABILITY = 0.001
+
+
+@dataclass(frozen=True)
+class Estimate:
+    """A number and, when it is not simply read from the PLP, why (to report) and where."""
+
+    value: float
+    note: str | None = None
+    line: int = 0
+
+
+class _NotConstant(Exception):
+    pass
+
+
+def _number(expr: Expr) -> float:
+    value = constant_number(expr)
+    if value is not None:
+        return float(value)
+    if isinstance(expr, Unparsed):
+        raise _NotConstant(f"'{expr.text}' is not a readable expression")
+    used = ", ".join(names_used(expr)) or format_expression(expr)
+    raise _NotConstant(f"it depends on run-time values ({used})")
+
+
+def distribution_mean(distribution: Distribution) -> float:
+    """The mean (by :mod:`plp_rosplan.monitor.distributions`, the one place distributions become
+    numbers); raises :class:`_NotConstant` with the reason when it is not a number here."""
+    try:
+        _, expressions = parameter_expressions(distribution)
+        for expression in expressions:
+            _number(expression)
+        return concrete(distribution, Environment()).mean()
+    except DistributionError as error:
+        raise _NotConstant(str(error)) from None
+
+
+def expected_runtime(table: RuntimeTable | None, what: str) -> Estimate:
+    """The expected runtime of ``table`` in seconds (not rounded), or the default (noted)."""
+    if table is None or (table.unconditional is None and not table.conditional):
+        return Estimate(DEFAULT_DURATION, f"no {what} is given; the default {DEFAULT_DURATION} s "
+                                          "is used")
+    try:
+        if table.unconditional is not None:
+            return Estimate(distribution_mean(table.unconditional), None, table.line)
+        means = [distribution_mean(entry.distribution) for entry in table.conditional]
+    except _NotConstant as reason:
+        return Estimate(DEFAULT_DURATION, f"{what} is not a constant ({reason}); the default "
+                                          f"{DEFAULT_DURATION} s is used", table.line)
+    mean = sum(means) / len(means)
+    return Estimate(mean, f"{what} depends on conditions: the mean of its {len(means)} entries "
+                          f"({mean:g} s) is used", table.line)
+
+
+class _Probabilities:
+    """Reads probability tables, keeping a note for each one that is not simply a number."""
+
+    def __init__(self) -> None:
+        self.notes: list[Estimate] = []
+
+    def table(self, table: ProbabilityTable | None, what: str) -> float | None:
+        """The probability (the mean of a conditional table), None when empty or not a constant."""
+        if table is None or (table.unconditional is None and not table.conditional):
+            return None
+        try:
+            if table.unconditional is not None:
+                return _number(table.unconditional.value)
+            values = [_number(entry.probability.value) for entry in table.conditional]
+        except _NotConstant as reason:
+            self.notes.append(Estimate(1.0, f"{what} is not a constant ({reason}); it is left out "
+                                            "of the cost", table.line))
+            return None
+        mean = sum(values) / len(values)
+        self.notes.append(Estimate(mean, f"{what} depends on conditions: the mean of its "
+                                         f"{len(values)} entries ({mean:g}) is used", table.line))
+        return mean
+
+    def complement(self, table: ProbabilityTable | None, what: str) -> float | None:
+        value = self.table(table, what)
+        return None if value is None else 1 - value
+
+
+def _success_factors(plp: PLP, read: _Probabilities) -> list[float | None]:
+    """The factors whose product is p, each None when the PLP does not give it."""
+    if isinstance(plp, (AchievePLP, MaintainPLP)):
+        direct = read.table(plp.success_probability, "success_probability")
+        if direct is not None:
+            return [direct]
+        general = read.complement(plp.general_failure_probability, "general_failure_probability")
+        if general is not None:
+            return [general]
+        modes = [read.table(m.probability, "a failure mode's probability") for m in plp.failure_modes]
+        modes = [m for m in modes if m is not None]
+        return [1 - sum(modes)] if modes else []
+    if isinstance(plp, ObservePLP):
+        observed = read.complement(plp.failure_to_observe_probability,
+                                   "failure_to_observe_probability")
+        correct = read.table(plp.correct_condition_observation_probability,
+                             "correct_condition_observation_probability")
+        given = plp.correct_param_observation_probability
+        if given is not None:
+            correct = read.table(given.probability_given_observed_value,
+                                 "probability_given_observed_value")
+            if correct is None:
+                correct = given.confidence_level
+        return [observed, correct]
+    if isinstance(plp, DetectPLP):
+        return [read.table(plp.success_prob_given_condition, "success_prob_given_condition")]
+    return []
+
+
+def success_probability(plp: PLP) -> tuple[float, list[Estimate]]:
+    """p, and the notes on how it was estimated (to report)."""
+    read = _Probabilities()
+    factors = [f for f in _success_factors(plp, read) if f is not None]
+    if not factors:
+        read.notes.append(Estimate(1.0, "no success probability is given; p = 1 (cost 0) is used",
+                                   plp.line))
+    return min(1.0, max(0.0, math.prod(factors))), read.notes
+
+
+def duration_estimate(plp: PLP) -> Estimate:
+    if isinstance(plp, MaintainPLP) and plp.runtime_given_success is None \
+            and plp.time_until_true is not None:
+        return expected_runtime(plp.time_until_true, "time_until_true")
+    if isinstance(plp, DetectPLP):
+        return Estimate(DEFAULT_DURATION, f"detect PLPs give no runtime; the default "
+                                          f"{DEFAULT_DURATION} s is used")
+    return expected_runtime(getattr(plp, "runtime_given_success", None), "runtime_given_success")
+
+
+def whole_seconds(seconds: float) -> int:
+    return max(1, round(seconds))
+
+
+def action_cost(probability: float) -> int:
+    return round(-COST_PER_NAT * math.log(max(probability, MIN_PROBABILITY)))

@@ -1,0 +1,89 @@
+"""The demo's preparation steps, without ROS: compile the PLPs, generate their dispatchers.
+
+Both go through the ``plp`` command line, the same contract a user has, so the demo shows the
+compiler's report and proves that the generated files run as written.
+"""
+from __future__ import annotations
+
+import shutil
+import subprocess
+import sys
+from dataclasses import dataclass
+from pathlib import Path
+
+
+class StepError(RuntimeError):
+    """A preparation step failed; the message holds the command's own output."""
+
+
+@dataclass(frozen=True)
+class DemoFiles:
+    """Where one demo run keeps everything it makes."""
+    out_dir: Path
+
+    @property
+    def domain(self) -> Path:
+        return self.out_dir / "pddl" / "domain.pddl"
+
+    @property
+    def initial_problem(self) -> Path:
+        """The user's problem completed by the compiler (resources, costs, metric): the KB loads it."""
+        return self.out_dir / "pddl" / "problem.pddl"
+
+    @property
+    def generated_problem(self) -> Path:
+        """What the problem interface writes from the live KB before each planning attempt."""
+        return self.out_dir / "pddl" / "generated_problem.pddl"
+
+    @property
+    def dispatchers(self) -> Path:
+        return self.out_dir / "dispatchers"
+
+    @property
+    def dispatchers_launch(self) -> Path:
+        return self.dispatchers / "dispatchers.launch"
+
+    @property
+    def knowledge(self) -> Path:
+        return self.out_dir / "knowledge.sqlite"
+
+    @property
+    def journal(self) -> Path:
+        return self.out_dir / "execution_log.jsonl"
+
+    @property
+    def timeline(self) -> Path:
+        return self.out_dir / "timeline.png"
+
+    @property
+    def monitor_log(self) -> Path:
+        return self.out_dir / "monitor_log.jsonl"
+
+    @property
+    def summary(self) -> Path:
+        return self.out_dir / "summary.txt"
+
+
+def fresh(files: DemoFiles) -> None:
+    """Removes what an earlier run left, so that the durable KB starts from the problem file."""
+    if files.out_dir.exists():
+        shutil.rmtree(files.out_dir)
+    files.out_dir.mkdir(parents=True)
+
+
+def run_plp(*arguments: str) -> str:
+    """Runs ``plp ARGUMENTS`` with this interpreter; returns its output or raises StepError."""
+    command = [sys.executable, "-m", "plp_rosplan.cli", *arguments]
+    result = subprocess.run(command, capture_output=True, text=True)
+    output = (result.stdout + result.stderr).strip()
+    if result.returncode != 0:
+        raise StepError(f"'plp {' '.join(arguments)}' failed (exit {result.returncode}):\n{output}")
+    return output
+
+
+def prepare(plp_dir: Path, problem: Path, files: DemoFiles) -> list[str]:
+    """Compiles (completing the user's problem) and generates; returns the commands' reports."""
+    fresh(files)
+    compiled = run_plp("compile", str(plp_dir), "-o", str(files.domain.parent), "--problem", str(problem))
+    generated = run_plp("generate", str(plp_dir), "-o", str(files.dispatchers))
+    return [compiled, generated]

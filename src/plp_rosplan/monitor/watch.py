@@ -1,0 +1,91 @@
+"""What the monitor listens to for each PLP, derived from its glue through the dispatcher's wiring
+(:func:`plp_rosplan.dispatch.wiring.wire`), so monitor and dispatcher read a glue file alike.
+
+A module starts when a message arrives on its trigger topic, or an actionlib goal on
+``<action>/goal``; the actionlib result (``<action>/result``) ends it, ``<action>/cancel`` and the
+glue's ``stop`` message on a topic preempt it (on the trigger topic itself, the stop is told from a
+start by its constant fields).  **A service call cannot be seen** by a third node in ROS 1: a module
+started through a service is seen only when a dispatcher drives it, from the dispatcher's
+``ACTION_ENABLED`` feedback (its parameters are then those of the ``action_dispatch`` message);
+a script that calls the service directly goes unseen.  Likewise values in a service response.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Mapping
+
+from plp_rosplan.dispatch.wiring import Route, Trigger, Wiring, wire
+from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, read_path
+from plp_rosplan.plp.glue import Channel, ChannelCall, ChannelKind, Glue
+from plp_rosplan.plp.model import PLP, Parameter
+
+
+@dataclass(frozen=True)
+class Watch:
+    """The channels of one PLP the monitor follows."""
+
+    plp: PLP
+    wiring: Wiring
+    topic_triggers: tuple[Trigger, ...]
+    action_triggers: tuple[Trigger, ...]
+    service_triggers: tuple[Trigger, ...]
+    stop: ChannelCall | None
+    """The glue's stop, when it is a message on a topic (one the monitor can see)."""
+
+    @property
+    def seen_only_through_dispatcher(self) -> bool:
+        """Whether the module's start cannot be observed on ROS (it is started by a service)."""
+        return bool(self.service_triggers) and not (self.topic_triggers or self.action_triggers)
+
+    @property
+    def triggered_parameters(self) -> frozenset[Parameter]:
+        return frozenset(r.parameter for t in (*self.topic_triggers, *self.action_triggers)
+                         for r in t.writings)
+
+
+def watch(plp: PLP, glue: Glue | None) -> Watch:
+    wiring = wire(plp, glue)
+    by_kind = {kind: tuple(t for t in wiring.triggers if t.channel.kind is kind)
+               for kind in ChannelKind}
+    stop = wiring.stop if wiring.stop is not None and \
+        wiring.stop.channel.kind is ChannelKind.TOPIC else None
+    return Watch(plp, wiring, by_kind[ChannelKind.TOPIC], by_kind[ChannelKind.ACTION],
+                 by_kind[ChannelKind.SERVICE], stop)
+
+
+def is_stop(stop: ChannelCall | None, channel: Channel, message: Any) -> bool:
+    """Whether ``message`` on ``channel`` is the glue's stop message: its channel, with the stop's
+    constant fields (a command topic may carry both starts and stops, e.g. ``data: 'stop'``)."""
+    if stop is None or stop.channel != channel:
+        return False
+    for constant in stop.field_values:
+        try:
+            if read_path(message, constant.path) != evaluate(constant.value, Environment()):
+                return False
+        except EvaluationError:
+            return False
+    return True
+
+
+def arguments(routes: tuple[Route, ...], message: Any) -> tuple[dict[Parameter, Any], list[str]]:
+    """The execution parameters a trigger message carries, and what could not be read from it."""
+    values, problems = {}, []
+    for route in routes:
+        path = route.location.field.path if route.location.field is not None else None
+        try:
+            values[route.parameter] = message if path is None else read_path(message, path)
+        except EvaluationError as error:
+            problems.append(f"{route.parameter.ref} from {route.channel.name}: {error}")
+    return values, problems
+
+
+def dispatched_arguments(plp: PLP, pddl_parameters: Mapping[str, str],
+                         dispatch: Mapping[str, str]) -> dict[Parameter, Any]:
+    """Execution parameters from an ``action_dispatch`` message's parameters (PDDL name ->
+    object), through the compiler's mapping of PDDL parameter names to PLP parameter names."""
+    values = {}
+    for key, value in dispatch.items():
+        parameter = plp.parameter(pddl_parameters.get(key, key))
+        if parameter is not None and parameter in plp.execution_parameters:
+            values[parameter] = value
+    return values

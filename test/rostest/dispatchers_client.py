@@ -1,0 +1,163 @@
+#!/usr/bin/env python3
+"""Plain module nodes driven through a plan by generated dispatchers only.
+
+The client does what a user does: `plp compile` the fetch PLPs, `plp generate` their dispatchers,
+then roslaunch the planning system (embedded planner) with the compiled domain and the generated
+dispatchers.launch as written, and asks the supervisor to reach (holding cup1).  The toy modules
+(started by dispatchers.test) misbehave once each: the locate module ignores its first command (a
+timeout), the grasp service slips once (the failure mode cup_slipped), so the supervisor replans
+twice.  The pose the locate module publishes must reach the move_base goal through the message
+store.
+"""
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+import traceback
+import unittest
+
+import rosgraph
+import roslaunch
+import rospy
+import rostest
+from move_base_msgs.msg import MoveBaseActionGoal
+from rosplan_dispatch_msgs.msg import ActionFeedback
+from rosplan_dispatch_msgs.srv import DispatchService
+from rosplan_knowledge_msgs.msg import KnowledgeItem
+from rosplan_knowledge_msgs.srv import KnowledgeQueryService
+from diagnostic_msgs.msg import KeyValue
+from std_msgs.msg import String
+
+from plp_rosplan import srv as plp_srv
+from plp_rosplan.kb.convert import deserialize_message
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+FIXTURES = os.path.join(HERE, "..", "fixtures", "dispatch")
+PLANNING_LAUNCH = os.path.join(HERE, "..", "..", "launch", "interfaced_planning_system.launch")
+SUCCEEDED, FAILED = 2, 10
+CUP1 = (1.5, 2.5)  # the pose dispatchers.test gives the toy locate module
+
+
+def plp(*arguments):
+    """Runs the plp command; returns its output, failing the test on a non-zero exit."""
+    completed = subprocess.run([sys.executable, "-m", "plp_rosplan.cli", *arguments],
+                               capture_output=True, text=True)
+    if completed.returncode != 0:
+        raise AssertionError(f"plp {' '.join(arguments)} failed:\n{completed.stdout}{completed.stderr}")
+    return completed.stdout
+
+
+class Recorder:
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.feedback = []  # (action_id, status, {key: value})
+        self.goals = []
+
+    def on_feedback(self, message):
+        with self.lock:
+            self.feedback.append((message.action_id, message.status,
+                                  {kv.key: kv.value for kv in message.information}))
+
+    def on_goal(self, message):
+        with self.lock:
+            self.goals.append(message.goal.target_pose)
+
+
+class DispatcherIntegrationTests(unittest.TestCase):
+    # rostest --text reports an error raised in setUpClass as a pass: it is kept and raised by
+    # every test instead.
+    setup_error = None
+    launch = None
+    work = ""
+
+    @classmethod
+    def setUpClass(cls):
+        try:
+            cls._start()
+        except Exception:
+            cls.setup_error = traceback.format_exc()
+
+    def setUp(self):
+        if self.setup_error:
+            self.fail(f"set-up failed:\n{self.setup_error}")
+
+    @classmethod
+    def _start(cls):
+        rospy.init_node("dispatchers_client")
+        cls.work = tempfile.mkdtemp(prefix="plp_rosplan_dispatchers_")
+        compiled, generated = os.path.join(cls.work, "compiled"), os.path.join(cls.work, "generated")
+        plp("compile", os.path.join(FIXTURES, "fetch"), "-o", compiled)
+        plp("generate", os.path.join(FIXTURES, "fetch"), "-o", generated)
+        cls.recorder = Recorder()
+        rospy.Subscriber("/rosplan_plan_dispatcher/action_feedback", ActionFeedback,
+                         cls.recorder.on_feedback, queue_size=100)
+        rospy.Subscriber("/toy/move_base/goal", MoveBaseActionGoal, cls.recorder.on_goal,
+                         queue_size=10)
+        planning = [PLANNING_LAUNCH,
+                    f"domain_path:={os.path.join(compiled, 'domain.pddl')}",
+                    f"problem_path:={os.path.join(FIXTURES, 'fetch_problem.pddl')}",
+                    f"autom_gen_problem_path:={os.path.join(cls.work, 'problem.pddl')}",
+                    f"data_path:={cls.work}/"]
+        dispatchers = os.path.join(generated, "dispatchers.launch")  # as generated, no argument
+        roslaunch.configure_logging(rospy.get_param("/run_id"))
+        cls.launch = roslaunch.parent.ROSLaunchParent(
+            rospy.get_param("/run_id"), [(planning[0], planning[1:]), dispatchers], is_core=False)
+        cls.launch.start()
+        cls._wait_for_dispatchers(3)
+        rospy.wait_for_service("/rosplan_plan_supervisor/supervise", 60)
+
+    @classmethod
+    def tearDownClass(cls):
+        if cls.launch is not None:
+            cls.launch.shutdown()
+        if cls.work:
+            shutil.rmtree(cls.work, ignore_errors=True)
+
+    @classmethod
+    def _wait_for_dispatchers(cls, count, timeout=60.0):
+        master = rosgraph.Master("/dispatchers_client")
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            _, subscribers, _ = master.getSystemState()
+            listening = dict(subscribers).get("/rosplan_plan_dispatcher/action_dispatch", [])
+            if len([n for n in listening if n.endswith("_dispatcher") and "plp_" in n]) >= count:
+                return
+            time.sleep(0.5)
+        raise AssertionError(f"the {count} generated dispatchers did not start within {timeout:g} s")
+
+    def test_the_goal_is_reached_through_generated_dispatchers_only(self):
+        reply = rospy.ServiceProxy("/rosplan_plan_supervisor/supervise", DispatchService)()
+        result = rospy.wait_for_message("/rosplan_plan_supervisor/result", String, 10).data
+        self.assertTrue(reply.success and reply.goal_achieved, result)
+        self.assertIn("after 3 attempt(s)", result)
+
+        with self.recorder.lock:
+            feedback = list(self.recorder.feedback)
+            goals = list(self.recorder.goals)
+        failures = [info for _, status, info in feedback if status == FAILED]
+        self.assertEqual([f.get("failure_mode") for f in failures], ["timeout", "cup_slipped"],
+                         feedback)
+        self.assertIn("runtime_given_success", failures[0]["reason"])
+        self.assertEqual(sum(1 for _, status, _ in feedback if status == SUCCEEDED), 3, feedback)
+
+        # The located pose went into the message store and from there into the move_base goal.
+        self.assertEqual(len(goals), 1)
+        self.assertEqual((goals[0].pose.position.x, goals[0].pose.position.y), CUP1)
+        self.assertEqual(goals[0].header.frame_id, "cup1")
+        stored = rospy.ServiceProxy("/rosplan_knowledge_base/message_store/get",
+                                    plp_srv.MessageStoreGet)("output_cup_pose(cup1)", "")
+        self.assertTrue(stored.found, stored.message)
+        pose = deserialize_message(stored.type, stored.md5sum, stored.data)
+        self.assertEqual((pose.position.x, pose.position.y), CUP1)
+
+        query = rospy.ServiceProxy("/rosplan_knowledge_base/query_state", KnowledgeQueryService)
+        holding = KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name="holding",
+                                values=[KeyValue("cup", "cup1")])
+        self.assertTrue(query([holding]).all_true)
+
+
+if __name__ == "__main__":
+    rostest.rosrun("plp_rosplan", "dispatchers", DispatcherIntegrationTests)
