@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
-# The main job. Until the service-robot demo lands this is a smoke run of what exists: the ROSPlan
-# message packages are built and carry ROSPlan's md5 sums.
+# The main job: the service robot brings a cup of coffee to the office desk (demo.launch), from the
+# PLP files in plps/ to a delivered cup. Exit status 0 only when the coffee was delivered.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
+seed="${SEED:-1}"
+out="${DEMO_OUT:-$root/out/demo}"
 # shellcheck disable=SC1091
 source "$root/env.sh"
-for type in rosplan_dispatch_msgs/ActionDispatch rosplan_dispatch_msgs/ActionFeedback \
-            rosplan_knowledge_msgs/KnowledgeItem; do
-  printf '%-40s %s\n' "$type" "$(rosmsg md5 "$type")"
-done
-python -m pytest -q -p no:cacheprovider "$root/test/unit/test_message_md5.py"
+roslaunch plp_rosplan demo.launch seed:="$seed" out_dir:="$out" 2>&1 \
+  | grep --line-buffered -v -E '^(\[plp_demo-[0-9]+\]|process has died|log file:|Initiating shutdown|\[(rosout|master)-?[0-9]*\] killing|shutting down processing monitor|\.\.\. shutting down|.*REQUIRED process)' \
+  || true
+grep -qx "coffee delivered" "$out/summary.txt"
