@@ -10,20 +10,26 @@ from __future__ import annotations
 import argparse
 from collections import defaultdict
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from plp_rosplan.monitor.calibrate import ModuleCalibration, Settings, calibrate_module, \
-    format_table
-from plp_rosplan.monitor.estimate import failure_mode_names
-from plp_rosplan.monitor.log import ExecutionRecord, LogError, read_log
-from plp_rosplan.monitor.monitor import file_digest
-from plp_rosplan.monitor.rewrite import RewriteError, rewrite_library
 from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.loader import Library, load_library
+
+if TYPE_CHECKING:
+    from plp_rosplan.monitor.calibrate import ModuleCalibration, Settings
+    from plp_rosplan.monitor.log import ExecutionRecord
+
+# The calibration modules are imported where they are used: they load scipy (a second here),
+# which the other plp subcommands, built into the same parser, must not pay for.
 
 
 def calibrate_library(library: Library, records: list[ExecutionRecord],
                       settings: Settings) -> tuple[list[ModuleCalibration], list[str]]:
     """The calibration of every PLP that has runs in ``records``, and notes about the others."""
+    from plp_rosplan.monitor.calibrate import calibrate_module
+    from plp_rosplan.monitor.estimate import failure_mode_names
+    from plp_rosplan.monitor.monitor import file_digest
+
     by_plp: dict[str, list[ExecutionRecord]] = defaultdict(list)
     for record in records:
         by_plp[record.plp].append(record)
@@ -42,6 +48,10 @@ def calibrate_library(library: Library, records: list[ExecutionRecord],
 
 
 def run(arguments: argparse.Namespace) -> int:
+    from plp_rosplan.monitor.calibrate import Settings, format_table
+    from plp_rosplan.monitor.log import LogError, read_log
+    from plp_rosplan.monitor.rewrite import RewriteError, rewrite_library
+
     settings = Settings(arguments.confidence, arguments.alpha, arguments.min_runs)
     plp_dir = Path(arguments.plp_dir)
     try:

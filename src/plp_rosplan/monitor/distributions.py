@@ -7,19 +7,22 @@ exponential (rate lambda); scipy wants a standard deviation and a scale of 1/rat
 
 When a conditional runtime table leaves several rows possible (a condition that cannot be decided),
 the runtime is the equal-weight :class:`Mixture` of those rows' distributions.
+
+numpy and scipy are imported by the methods that need them: the compiler only takes means, which
+are closed-form, and must not pay a second for loading scipy.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Iterable, Mapping, Sequence
-
-import numpy as np
-from scipy import optimize, stats
+from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
 from plp_rosplan.plp.expressions import Expr
 from plp_rosplan.plp.model import Distribution, Exponential, Gamma, Normal, OtherDistribution, Uniform
+
+if TYPE_CHECKING:
+    import numpy as np
 
 KINDS = ("uniform", "normal", "gamma", "exponential")
 PARAMETER_NAMES = {"uniform": ("lower_bound", "upper_bound"), "normal": ("mean", "variance"),
@@ -68,6 +71,8 @@ class RuntimeDistribution:
     def _family(self) -> tuple[Any, dict[str, float]]:
         # scipy's generic distribution and its arguments: freezing one costs milliseconds (it
         # builds its docstring), too much for a monitor that makes one per run.
+        from scipy import stats
+
         p = self.parameters
         if self.kind == "uniform":
             return stats.uniform, {"loc": p[0], "scale": p[1] - p[0]}
@@ -84,8 +89,15 @@ class RuntimeDistribution:
         return family(**arguments)
 
     def mean(self) -> float:
-        family, arguments = self._family()
-        return float(family.mean(**arguments))
+        # scipy's own formula (standard mean * scale + loc), so the result is the same float.
+        p = self.parameters
+        if self.kind == "uniform":
+            return float(0.5 * (p[1] - p[0]) + p[0])
+        if self.kind == "normal":
+            return float(0.0 * math.sqrt(p[1]) + p[0])
+        if self.kind == "gamma":
+            return float(p[0] * p[1])
+        return float(1.0 * (1.0 / p[0]))
 
     def quantile(self, level: float) -> float:
         family, arguments = self._family()
@@ -127,12 +139,18 @@ class Mixture:
             raise DistributionError("a mixture needs at least one distribution")
 
     def mean(self) -> float:
+        import numpy as np
+
         return float(np.mean([c.mean() for c in self.components]))
 
     def cdf(self, value: float) -> float:
+        import numpy as np
+
         return float(np.mean([c.cdf(value) for c in self.components]))
 
     def pdf(self, values: np.ndarray) -> np.ndarray:
+        import numpy as np
+
         return np.mean([c.pdf(values) for c in self.components], axis=0)
 
     def quantile(self, level: float) -> float:
@@ -143,6 +161,8 @@ class Mixture:
         high = max(c.quantile(level) for c in self.components)
         if high - low < 1e-12 or not 0.0 < level < 1.0:
             return low if level <= 0.0 else high
+        from scipy import optimize
+
         return float(optimize.brentq(lambda t: self.cdf(t) - level, low, high, xtol=1e-9))
 
     def describe(self) -> str:
@@ -204,6 +224,9 @@ def concrete(distribution: Distribution, env: Environment) -> RuntimeDistributio
 def fit(kind: str, samples: Iterable[float]) -> RuntimeDistribution:
     """The maximum-likelihood distribution of ``kind`` for the samples (uniform: their min and max;
     normal: mean and unbiased variance; gamma: shape and scale with location 0; exponential: 1/mean)."""
+    import numpy as np
+    from scipy import stats
+
     data = np.asarray(list(samples), dtype=float)
     if data.size < 2:
         raise DistributionError(f"fitting a {kind} distribution needs at least 2 samples")

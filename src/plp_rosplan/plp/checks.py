@@ -14,7 +14,8 @@ one outcome for *different* conditions are not summed: P(s | c1) = 0.9 and P(s |
 from __future__ import annotations
 
 from dataclasses import fields, is_dataclass
-from typing import Any, Iterator
+from functools import cache
+from typing import Any, Iterator, Sequence
 
 from plp_rosplan.plp.conditions import (
     AndCondition, AssignmentEffect, ConditionalEffect, ExistsCondition, ForallCondition,
@@ -38,15 +39,43 @@ _EFFECTS = (PredicateEffect, NotEffect, AssignmentEffect, ForallEffect, Conditio
 _TOLERANCE = 1e-9
 
 
-def _nodes(node: Any) -> Iterator[Any]:
-    """Every model node under ``node`` (pre-order), not descending into expressions."""
-    if isinstance(node, tuple):
-        for item in node:
-            yield from _nodes(item)
-    elif is_dataclass(node) and not isinstance(node, _EXPRESSIONS):
-        yield node
-        for f in fields(node):
-            yield from _nodes(getattr(node, f.name))
+@cache
+def _node_fields(kind: type) -> tuple[str, ...] | None:
+    """The fields of a model class, None for what is not a model node (expressions included).
+
+    Per class, because ``dataclasses.fields`` on every node made the checks the slowest part of
+    loading a library."""
+    if not is_dataclass(kind) or issubclass(kind, _EXPRESSIONS):
+        return None
+    return tuple(f.name for f in fields(kind))
+
+
+@cache
+def _name_use_fields(kind: type) -> tuple[str, ...] | None:
+    names = _node_fields(kind)
+    return None if names is None else tuple(n for n in names if n not in ("name", "source"))
+
+
+@cache
+def _may_use_names(kind: type) -> bool:
+    """False for the plain values (text, numbers, None) that :func:`_name_uses` has nothing in."""
+    return issubclass(kind, tuple) or is_dataclass(kind)
+
+
+def _nodes(root: Any) -> list[Any]:
+    """Every model node under ``root`` (pre-order), not descending into expressions."""
+    found = []
+    pending = [root]
+    while pending:
+        node = pending.pop()
+        if isinstance(node, tuple):
+            pending.extend(reversed(node))
+            continue
+        names = _node_fields(type(node))
+        if names is not None:
+            found.append(node)
+            pending.extend(getattr(node, name) for name in reversed(names))
+    return found
 
 
 def _name_uses(node: Any, line: int = 0) -> Iterator[NameUse]:
@@ -66,11 +95,14 @@ def _name_uses(node: Any, line: int = 0) -> Iterator[NameUse]:
     elif isinstance(node, ConditionObservation):
         yield NameUse(node.result_parameter_name, node.line)
         yield from condition_names(node.condition)
-    elif is_dataclass(node):
-        here = getattr(node, "line", 0) or line
-        for f in fields(node):
-            if f.name not in ("name", "source"):
-                yield from _name_uses(getattr(node, f.name), here)
+    else:
+        names = _name_use_fields(type(node))
+        if names is not None:
+            here = getattr(node, "line", 0) or line
+            for name in names:
+                value = getattr(node, name)
+                if _may_use_names(type(value)):
+                    yield from _name_uses(value, here)
 
 
 def check_declarations(plp: PLP, sink: DiagnosticSink) -> None:
@@ -97,8 +129,8 @@ def check_names(plp: PLP, sink: DiagnosticSink) -> None:
                                    "parameter, variable or constant)")
 
 
-def check_probabilities(plp: PLP, sink: DiagnosticSink) -> None:
-    for node in _nodes(plp):
+def check_probabilities(plp: PLP, nodes: Sequence[Any], sink: DiagnosticSink) -> None:
+    for node in nodes:
         if isinstance(node, Probability):
             value = constant_number(node.value)
             if value is not None and not 0 <= value <= 1:
@@ -129,8 +161,8 @@ def _check_outcome_sums(outcomes: list[tuple[str, ProbabilityTable]], sink: Diag
                                      "cannot have probabilities summing over 1")
 
 
-def check_distributions(plp: PLP, sink: DiagnosticSink) -> None:
-    for node in _nodes(plp):
+def check_distributions(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
+    for node in nodes:
         if isinstance(node, Uniform):
             low, high = constant_number(node.lower_bound), constant_number(node.upper_bound)
             if low is not None and high is not None and low > high:
@@ -151,8 +183,8 @@ def check_distributions(plp: PLP, sink: DiagnosticSink) -> None:
                                           "be positive")
 
 
-def check_frequencies(plp: PLP, sink: DiagnosticSink) -> None:
-    for node in _nodes(plp):
+def check_frequencies(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
+    for node in nodes:
         if isinstance(node, ProgressMeasure) and node.frequency <= 0:
             sink.error(node.line, f"progress_measure frequency {node.frequency:g} must be positive "
                                   "(checks per second)")
@@ -179,7 +211,8 @@ def check_plp_model(plp: PLP, sink: DiagnosticSink) -> None:
     """Runs every semantic check of one PLP, reporting into ``sink``."""
     check_declarations(plp, sink)
     check_names(plp, sink)
-    check_probabilities(plp, sink)
-    check_distributions(plp, sink)
-    check_frequencies(plp, sink)
+    nodes = _nodes(plp)
+    check_probabilities(plp, nodes, sink)
+    check_distributions(nodes, sink)
+    check_frequencies(nodes, sink)
     check_goal(plp, sink)

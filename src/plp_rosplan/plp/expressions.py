@@ -27,6 +27,7 @@ that :func:`parse_expression` returns.  The interpreter is :mod:`plp_rosplan.plp
 """
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from enum import Enum
 from typing import Container, Iterator, Union
@@ -253,7 +254,9 @@ class FieldPath:
 
 # ---------------------------------------------------------------- grammar
 
-_GRAMMAR = r"""
+_NAME_PATTERN = r"[A-Za-z_][A-Za-z0-9_]*"
+_NUMBER_PATTERN = r"(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?"
+_GRAMMAR = rf"""
 ?expression: or_test
 ?or_test: and_test | or_test OR and_test -> logical
 ?and_test: not_test | and_test AND not_test -> logical
@@ -288,8 +291,8 @@ OR: "or"i
 NOT: "not"i
 ADD_OP: "+" | "-"
 MUL_OP: "*" | "/"
-NAME: /[A-Za-z_][A-Za-z0-9_]*/
-NUMBER: /(\d+(\.\d*)?|\.\d+)([eE][+-]?\d+)?/
+NAME: /{_NAME_PATTERN}/
+NUMBER: /{_NUMBER_PATTERN}/
 INDEX: /-?\d+/
 STRING: /"([^"\\]|\\.)*"/ | /'([^'\\]|\\.)*'/
 %ignore /\s+/
@@ -307,13 +310,16 @@ def _unquote(text: str) -> str:
     return "".join(out)
 
 
+def _number(text: str) -> Number:
+    return Number(float(text) if any(c in text for c in ".eE") else int(text))
+
+
 @v_args(inline=True)
 class _ToAst(Transformer):
     """Turns lark parse trees into expression nodes."""
 
     def number(self, token: Token) -> Number:
-        text = str(token)
-        return Number(float(text) if any(c in text for c in ".eE") else int(text))
+        return _number(str(token))
 
     def string(self, token: Token) -> String:
         return String(_unquote(str(token)))
@@ -399,11 +405,39 @@ def _unbalanced(text: str) -> str:
     return ""
 
 
+# Most expressions in PLP files are a lone number or word ("0.9", "battery", "TRUE"); these are
+# read without lark (some twenty times faster), into the node the grammar makes.  Words the grammar
+# reserves are left to it, except TRUE, FALSE, NULL (in any letter case) and PI.
+_LONE_NUMBER = re.compile(rf"\s*({_NUMBER_PATTERN})\s*")
+_LONE_WORD = re.compile(rf"\s*({_NAME_PATTERN})\s*")
+_LITERAL_WORDS: dict[str, Expr] = {"true": Boolean(True), "false": Boolean(False), "null": Null()}
+_GRAMMAR_WORDS = frozenset({"and", "or", "not", "pi", "less", "less_equal", "greater",
+                            "greater_equal"})
+
+
+def _lone_token(text: str) -> Expr | None:
+    """The expression of a text that is one number or one word, None for anything else."""
+    number = _LONE_NUMBER.fullmatch(text)
+    if number:
+        return _number(number.group(1))
+    word = _LONE_WORD.fullmatch(text)
+    if word is None:
+        return None
+    name = word.group(1)
+    folded = name.lower()
+    if folded in _LITERAL_WORDS:
+        return _LITERAL_WORDS[folded]
+    if name == "PI":
+        return Pi()
+    return None if folded in _GRAMMAR_WORDS else Name(name)
+
+
 def parse_expression(text: str) -> Expr:
     """Parses one expression; raises :class:`ParseError` with the column of the problem."""
     if not text.strip():
         raise ParseError("empty expression")
-    return _parse(text, "expression")
+    lone = _lone_token(text)
+    return lone if lone is not None else _parse(text, "expression")
 
 
 def parse_field_path(text: str) -> FieldPath:

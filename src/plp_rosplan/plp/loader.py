@@ -18,14 +18,20 @@ from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, PLPError, ha
 from plp_rosplan.plp.glue import Glue, check_against_plp, read_glue
 from plp_rosplan.plp.model import PLP
 from plp_rosplan.plp.reader import read_plp
-from plp_rosplan.plp.xmlio import GLUE_ROOT, SCHEMA_OF_ROOT, local_name, read_document
+from plp_rosplan.plp.xmlio import GLUE_ROOT, SCHEMA_OF_ROOT, local_name, parse_file, read_document
+
+# A tree the library scan parsed already, handed on so that every file is parsed once.
+_Tree = etree._ElementTree | None
 
 
 def check_plp(path: str | Path) -> tuple[PLP | None, list[Diagnostic]]:
     """Reads and checks one PLP file (without its glue)."""
-    path = Path(path)
+    return _check_plp(Path(path), None)
+
+
+def _check_plp(path: Path, tree: _Tree) -> tuple[PLP | None, list[Diagnostic]]:
     sink = DiagnosticSink(path)
-    document = read_document(path, sink)
+    document = read_document(path, sink, tree)
     if document is not None and document.kind == GLUE_ROOT:
         sink.error(document.root.sourceline or 0, "this is a glue file, not a PLP")
         document = None
@@ -39,9 +45,13 @@ def check_plp(path: str | Path) -> tuple[PLP | None, list[Diagnostic]]:
 def check_glue(path: str | Path, plp: PLP | None = None, *,
                check_imports: bool = False) -> tuple[Glue | None, list[Diagnostic]]:
     """Reads and checks one glue file, against its PLP when given."""
-    path = Path(path)
+    return _check_glue(Path(path), None, plp, check_imports)
+
+
+def _check_glue(path: Path, tree: _Tree, plp: PLP | None,
+                check_imports: bool) -> tuple[Glue | None, list[Diagnostic]]:
     sink = DiagnosticSink(path)
-    document = read_document(path, sink)
+    document = read_document(path, sink, tree)
     if document is not None and document.kind != GLUE_ROOT:
         sink.error(document.root.sourceline or 0, f"this is a {document.kind}, not a glue file")
         document = None
@@ -103,18 +113,32 @@ def _root_kind(path: Path) -> str | None:
     return None
 
 
-def _files(paths: Iterable[str | Path]) -> list[tuple[Path, str | None]]:
-    """Each file to check once, with its root kind; folders keep only PLP and glue files."""
-    found: dict[Path, tuple[Path, str | None]] = {}
+def _scan(path: Path) -> tuple[str | None, _Tree]:
+    """The root kind as :func:`_root_kind` says, and the tree of a well-formed PLP or glue file."""
+    try:
+        tree = parse_file(path)
+    except (OSError, etree.XMLSyntaxError):
+        # Whether a broken file is a PLP or glue file to report depends on where it breaks.
+        return _root_kind(path), None
+    kind = local_name(tree.getroot())
+    return (kind, tree) if kind in SCHEMA_OF_ROOT else (None, None)
+
+
+def _files(paths: Iterable[str | Path]) -> dict[Path, tuple[Path, str | None, _Tree]]:
+    """Each file to check once (by resolved path), as given, with its root kind and tree; folders
+    keep only PLP and glue files."""
+    found: dict[Path, tuple[Path, str | None, _Tree]] = {}
     for given in map(Path, paths):
         if given.is_dir():
             for candidate in sorted(given.rglob("*.xml")):
-                kind = _root_kind(candidate)
-                if kind is not None:
-                    found.setdefault(candidate.resolve(), (candidate, kind))
-        else:
-            found.setdefault(given.resolve(), (given, _root_kind(given) if given.is_file() else None))
-    return list(found.values())
+                resolved = candidate.resolve()
+                if resolved not in found:
+                    kind, tree = _scan(candidate)
+                    if kind is not None:
+                        found[resolved] = (candidate, kind, tree)
+        elif given.resolve() not in found:
+            found[given.resolve()] = (given, *(_scan(given) if given.is_file() else (None, None)))
+    return found
 
 
 def survey(paths: Iterable[str | Path], *,
@@ -133,10 +157,13 @@ def survey(paths: Iterable[str | Path], *,
     plps: dict[str, PLP] = {}
     glues: dict[str, Glue] = {}
     files = _files(p for p in paths if p.exists())
-    glue_files = [path for path, kind in files if kind == GLUE_ROOT]
+    trees = {resolved: tree for resolved, (_, _, tree) in files.items()}
+    glue_files = [path for path, kind, _ in files.values() if kind == GLUE_ROOT]
     paired: set[Path] = set()
-    for path in (path for path, kind in files if kind != GLUE_ROOT):
-        plp, found = check_plp(path)
+    for resolved, (path, kind, _) in files.items():
+        if kind == GLUE_ROOT:
+            continue
+        plp, found = _check_plp(path, trees.pop(resolved, None))
         diagnostics += found
         if plp is None:
             continue
@@ -151,13 +178,15 @@ def survey(paths: Iterable[str | Path], *,
         diagnostics += _glue_location_warnings(plp, glue_path)
         if glue_path is not None:
             paired.add(glue_path.resolve())
-            glue, found = check_glue(glue_path, plp, check_imports=check_imports)
+            glue, found = _check_glue(glue_path, trees.pop(glue_path.resolve(), None), plp,
+                                      check_imports)
             diagnostics += found
             if glue is not None:
                 glues[plp.name] = glue
     for path in glue_files:
         if path.resolve() not in paired:
-            diagnostics += check_glue(path, check_imports=check_imports)[1]
+            diagnostics += _check_glue(path, trees.pop(path.resolve(), None), None,
+                                       check_imports)[1]
     unique = sorted(set(diagnostics))
     return Library(plps, glues, tuple(d for d in unique if not d.is_error)), unique
 

@@ -77,7 +77,8 @@ class ExpressionReader:
             return Unparsed(text, error.detail)
         if self.declared is None:
             return expr
-        return bare_words_as_strings(expr, self.declared | self.bound, is_value=is_value)
+        names = self.declared | self.bound if self.bound else self.declared
+        return bare_words_as_strings(expr, names, is_value=is_value)
 
     def scoped(self, variables: tuple[QuantifiedVariable, ...], read: Callable[[], T]) -> T:
         outer = self.bound
@@ -92,13 +93,20 @@ class PLPReader(ExpressionReader):
     """Reads one PLP document into its model class."""
 
     def __init__(self, document: Document, sink: DiagnosticSink):
-        root = document.root
         self.document = document
-        parameters = child(root, "parameters")
+        # The first child of each tag, as child(root, tag) finds it, indexed once: a PLP's reader
+        # looks up some thirty sections.
+        self.sections: dict[str, etree._Element] = {}
+        for element in children(document.root):
+            self.sections.setdefault(element.tag, element)
+        parameters = self.section("parameters")
         declared = {p.get("name") for group in children(parameters) for p in children(group, "param")}
         for section, tag in (("variables", "var"), ("constants", "constant")):
-            declared |= {e.get("name") for e in children(child(root, section), tag)}
+            declared |= {e.get("name") for e in children(self.section(section), tag)}
         super().__init__(sink, frozenset(declared))
+
+    def section(self, tag: str) -> etree._Element | None:
+        return self.sections.get(tag)
 
     # ------------------------------------------------------------ conditions and effects
 
@@ -235,10 +243,10 @@ class PLPReader(ExpressionReader):
 
     def common(self) -> dict[str, object]:
         root = self.document.root
-        parameters = child(root, "parameters")
+        parameters = self.section("parameters")
         groups = {group: self.parameters(child(parameters, group.value), group)
                   for group in ParameterGroup}
-        modules = child(root, "concurrent_modules")
+        modules = self.section("concurrent_modules")
         version = root.get("version")
         return {
             "name": root.get("name"), "version": float(version) if version else None,
@@ -248,21 +256,22 @@ class PLPReader(ExpressionReader):
             "input_parameters": groups[ParameterGroup.INPUT],
             "output_parameters": groups[ParameterGroup.OUTPUT],
             "non_observable": groups[ParameterGroup.NON_OBSERVABLE],
-            "variables": tuple(self.variable(v) for v in children(child(root, "variables"), "var")),
+            "variables": tuple(self.variable(v)
+                               for v in children(self.section("variables"), "var")),
             "constants": tuple(self.constant(c)
-                               for c in children(child(root, "constants"), "constant")),
+                               for c in children(self.section("constants"), "constant")),
             "required_resources": tuple(
-                self.resource(r) for r in children(child(root, "required_resources"), "resource")),
-            "preconditions": self.conditions(child(root, "preconditions")),
-            "concurrency_conditions": self.conditions(child(root, "concurrency_conditions")),
+                self.resource(r) for r in children(self.section("required_resources"), "resource")),
+            "preconditions": self.conditions(self.section("preconditions")),
+            "concurrency_conditions": self.conditions(self.section("concurrency_conditions")),
             "concurrent_modules": tuple(
                 ConcurrentModule(m.get("name"), Concurrency(m.get("concurrency_type")), line_of(m))
                 for m in children(modules, "module")),
             "complete_mutex": child(modules, "complete_mutex") is not None,
-            "side_effects": tuple(self.effect(e) for e in children(child(root, "side_effects"))),
+            "side_effects": tuple(self.effect(e) for e in children(self.section("side_effects"))),
             "progress_measures": tuple(
                 ProgressMeasure(self.only_condition(m), float(m.get("frequency")), line_of(m))
-                for m in children(child(root, "progress_measures"), "progress_measure")),
+                for m in children(self.section("progress_measures"), "progress_measure")),
         }
 
     def parameters(self, element: etree._Element | None,
@@ -295,46 +304,45 @@ class PLPReader(ExpressionReader):
     # ------------------------------------------------------------ the kinds
 
     def repeat(self) -> Repeat | None:
-        element = child(self.document.root, "repeat")
+        element = self.section("repeat")
         return None if element is None else Repeat(float(element.get("period")), line_of(element))
 
     def goal(self, tag: str) -> Condition | None:
-        element = child(self.document.root, tag)
+        element = self.section(tag)
         return None if element is None else self.only_condition(element)
 
     def read(self) -> PLP:
-        root, kind = self.document.root, PLP_CLASSES[self.document.kind]
+        kind = PLP_CLASSES[self.document.kind]
         common = self.common()
         if kind is AchievePLP:
             return AchievePLP(
                 **common, repeat=self.repeat(), achievement_goal=self.goal("achievement_goal"),
                 success_termination_conditions=self.conditions(
-                    child(root, "success_termination_condition")),
-                success_probability=self.probability_table(child(root, "success_probability")),
-                runtime_given_success=self.runtime(child(root, "runtime_given_success")),
-                failure_modes=self.failure_modes(child(root, "failure_modes")),
+                    self.section("success_termination_condition")),
+                success_probability=self.probability_table(self.section("success_probability")),
+                runtime_given_success=self.runtime(self.section("runtime_given_success")),
+                failure_modes=self.failure_modes(self.section("failure_modes")),
                 general_failure_probability=self.probability_table(
-                    child(root, "general_failure_probability")),
+                    self.section("general_failure_probability")),
                 failure_termination_conditions=self.conditions(
-                    child(root, "failure_termination_condition")),
-                runtime_given_failure=self.runtime(child(root, "runtime_given_failure")))
+                    self.section("failure_termination_condition")),
+                runtime_given_failure=self.runtime(self.section("runtime_given_failure")))
         if kind is ObservePLP:
             return self.observe(common)
         if kind is MaintainPLP:
             return self.maintain(common)
-        goal = child(root, "detection_goal")
+        goal = self.section("detection_goal")
         return DetectPLP(
             **common, detection_goal=self.goal("detection_goal"),
             result_parameter_name=goal.get("result_parameter_name") if goal is not None else None,
             success_prob_given_condition=self.probability_table(
-                child(root, "success_prob_given_condition")),
+                self.section("success_prob_given_condition")),
             failure_termination_conditions=self.conditions(
-                child(root, "failure_termination_condition")))
+                self.section("failure_termination_condition")))
 
     def observe(self, common: dict[str, object]) -> ObservePLP:
-        root = self.document.root
-        by_condition = child(root, "observation_goal_condition")
-        by_parameter = child(root, "observation_goal_parameter")
+        by_condition = self.section("observation_goal_condition")
+        by_parameter = self.section("observation_goal_parameter")
         goal: ConditionObservation | ParameterObservation | None = None
         if by_condition is not None:
             goal = ConditionObservation(self.only_condition(by_condition),
@@ -346,15 +354,15 @@ class PLPReader(ExpressionReader):
         return ObservePLP(
             **common, repeat=self.repeat(), observation_goal=goal,
             failure_to_observe_probability=self.probability_table(
-                child(root, "failure_to_observe_probability")),
+                self.section("failure_to_observe_probability")),
             failure_termination_conditions=self.conditions(
-                child(root, "failure_termination_condition")),
+                self.section("failure_termination_condition")),
             correct_condition_observation_probability=self.probability_table(
-                child(root, "correct_condition_observation_probability")),
+                self.section("correct_condition_observation_probability")),
             correct_param_observation_probability=self.correct_parameter_observation(
-                child(root, "correct_param_observation_probability")),
-            runtime_given_success=self.runtime(child(root, "runtime_given_success")),
-            runtime_given_failure=self.runtime(child(root, "runtime_given_failure")))
+                self.section("correct_param_observation_probability")),
+            runtime_given_success=self.runtime(self.section("runtime_given_success")),
+            runtime_given_failure=self.runtime(self.section("runtime_given_failure")))
 
     def correct_parameter_observation(
             self, element: etree._Element | None) -> CorrectParameterObservation | None:
@@ -376,9 +384,8 @@ class PLPReader(ExpressionReader):
         return self.condition(element)
 
     def maintain(self, common: dict[str, object]) -> MaintainPLP:
-        root = self.document.root
-        maintained = child(root, "maintained_condition")
-        success = child(root, "success_termination_condition")
+        maintained = self.section("maintained_condition")
+        success = self.section("success_termination_condition")
         return MaintainPLP(
             **common,
             maintained_condition=self.only_condition(maintained) if maintained is not None else None,
@@ -388,13 +395,14 @@ class PLPReader(ExpressionReader):
             success_termination_condition=self.termination(children(success)[0])
             if success is not None else None,
             failure_termination_conditions=tuple(
-                self.termination(c) for c in children(child(root, "failure_termination_conditions"))),
-            success_probability=self.probability_table(child(root, "success_probability")),
-            runtime_given_success=self.runtime(child(root, "runtime_given_success")),
-            failure_modes=self.failure_modes(child(root, "failure_modes")),
+                self.termination(c)
+                for c in children(self.section("failure_termination_conditions"))),
+            success_probability=self.probability_table(self.section("success_probability")),
+            runtime_given_success=self.runtime(self.section("runtime_given_success")),
+            failure_modes=self.failure_modes(self.section("failure_modes")),
             general_failure_probability=self.probability_table(
-                child(root, "general_failure_probability")),
-            runtime_given_failure=self.runtime(child(root, "runtime_given_failure")))
+                self.section("general_failure_probability")),
+            runtime_given_failure=self.runtime(self.section("runtime_given_failure")))
 
 
 def read_plp(document: Document, sink: DiagnosticSink) -> PLP:

@@ -43,6 +43,11 @@ def _parser() -> etree.XMLParser:
                            huge_tree=False, remove_comments=True, remove_pis=True)
 
 
+def parse_file(path: Path) -> etree._ElementTree:
+    """The file's XML tree; raises ``OSError`` or ``etree.XMLSyntaxError``."""
+    return etree.parse(str(path), _parser())
+
+
 def local_name(element: etree._Element) -> str:
     return etree.QName(element).localname
 
@@ -54,16 +59,19 @@ def _drop_legacy_namespace(root: etree._Element) -> None:
     etree.cleanup_namespaces(root)
 
 
-def parse_root(path: Path, sink: DiagnosticSink) -> Document | None:
-    """Parses the file and checks its root; reports problems into ``sink`` and returns None on any."""
-    try:
-        tree = etree.parse(str(path), _parser())
-    except OSError as error:
-        sink.error(0, f"cannot read file: {error}")
-        return None
-    except etree.XMLSyntaxError as error:
-        sink.error(error.lineno or 0, f"not well-formed XML: {error.msg}")
-        return None
+def parse_root(path: Path, sink: DiagnosticSink,
+               tree: etree._ElementTree | None = None) -> Document | None:
+    """Parses the file (unless ``tree`` is its :func:`parse_file` result, which this may change)
+    and checks its root; reports problems into ``sink`` and returns None on any."""
+    if tree is None:
+        try:
+            tree = parse_file(path)
+        except OSError as error:
+            sink.error(0, f"cannot read file: {error}")
+            return None
+        except etree.XMLSyntaxError as error:
+            sink.error(error.lineno or 0, f"not well-formed XML: {error.msg}")
+            return None
     root = tree.getroot()
     name, namespace = local_name(root), etree.QName(root).namespace
     if name not in SCHEMA_OF_ROOT:
@@ -92,9 +100,11 @@ def validate(document: Document, sink: DiagnosticSink) -> bool:
     return False
 
 
-def read_document(path: Path, sink: DiagnosticSink) -> Document | None:
-    """A parsed, schema-valid document, or None after reporting why not."""
-    document = parse_root(path, sink)
+def read_document(path: Path, sink: DiagnosticSink,
+                  tree: etree._ElementTree | None = None) -> Document | None:
+    """A parsed, schema-valid document, or None after reporting why not (``tree``: as in
+    :func:`parse_root`)."""
+    document = parse_root(path, sink, tree)
     if document is None or not validate(document, sink):
         return None
     return document

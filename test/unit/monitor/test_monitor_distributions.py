@@ -108,3 +108,16 @@ def test_fitting_needs_samples_it_can_use():
         fit("normal", [1.0])
     with pytest.raises(DistributionError, match="positive samples"):
         fit("gamma", [0.0, 1.0, 2.0])
+
+
+@pytest.mark.parametrize("kind, parameters", [
+    ("uniform", (1.0, 3.0)), ("uniform", (0.1, 0.7)), ("uniform", (-2.5, 1e9)), ("uniform", (3, 8)),
+    ("normal", (8.0, 5.0)), ("normal", (-0.0, 1.0)), ("normal", (1e-7, 1e-9)),
+    ("gamma", (4.0, 0.5)), ("gamma", (0.3, 7.1)), ("gamma", (3, 2)),
+    ("exponential", (2.0,)), ("exponential", (0.3,)), ("exponential", (7,)),
+])
+def test_mean_without_scipy_is_exactly_scipys(kind, parameters):
+    d = RuntimeDistribution(kind, parameters)
+    mean, by_scipy = d.mean(), float(d.scipy.mean())
+    assert type(mean) is float
+    assert (mean, math.copysign(1.0, mean)) == (by_scipy, math.copysign(1.0, by_scipy))

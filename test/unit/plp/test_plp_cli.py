@@ -43,3 +43,28 @@ def test_the_plp_script_runs_validate(fixtures):
                           capture_output=True, text=True, env=env, check=False)
     assert done.returncode == 1
     assert ":8: error: progress_measure frequency 0 must be positive" in done.stdout
+
+
+def _modules_loaded_after(code: str) -> set[str]:
+    env = dict(os.environ, PYTHONPATH=str(REPOSITORY / "src"))
+    done = subprocess.run([sys.executable, "-c", code + "\nimport sys\nprint(' '.join(sys.modules))"],
+                          capture_output=True, text=True, env=env, check=True)
+    return set(done.stdout.splitlines()[-1].split())
+
+
+# scipy costs about a second to import here; issue 8 gives `plp compile` of 1,000 PLPs 2 s in all.
+def test_building_the_plp_command_does_not_load_scipy():
+    loaded = _modules_loaded_after("import plp_rosplan.cli as cli\ncli.build_parser()")
+    assert "plp_rosplan.compiler.command" in loaded and "plp_rosplan.monitor.command" in loaded
+    assert "scipy" not in loaded
+
+
+def test_plp_compile_does_not_load_scipy(tmp_path):
+    coffee = REPOSITORY / "test" / "fixtures" / "compiler" / "coffee"
+    loaded = _modules_loaded_after(
+        "import contextlib, io\nimport plp_rosplan.cli as cli\n"
+        f"with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    assert cli.run(['compile', {str(coffee)!r}, '-o', {str(tmp_path)!r}]) == 0")
+    assert (tmp_path / "domain.pddl").is_file()
+    assert "plp_rosplan.compiler.compilation" in loaded
+    assert "scipy" not in loaded

@@ -4,8 +4,8 @@ import pytest
 from plp_rosplan.plp.expressions import (
     Absolute, Arithmetic, ArithmeticOperator, Boolean, Call, Compare, Comparison, Field, FieldPath,
     Index, Indexed, Logical, LogicalOperator, Name, Negate, Not, Null, Number, ParseError, Pi,
-    Previous, String, bare_words_as_strings, format_expression, names_used, parse_expression,
-    parse_field_path)
+    Previous, String, _lone_token, _parse, bare_words_as_strings, format_expression, names_used,
+    parse_expression, parse_field_path)
 
 REFERENCE_EXPRESSIONS = [
     "(|gateway_location(gateway).angle|/angular_speed)+(gateway_location(gateway).distance/linear_speed)",
@@ -134,3 +134,24 @@ def test_field_paths():
     for bad in ("pose..x", "a[x]", "a.b(c)", "1a", ""):
         with pytest.raises(ParseError):
             parse_field_path(bad)
+
+
+LONE_TOKENS = [
+    "0", "1", "10", "007", "0.9", " 0.2 ", "1.", ".5", "1e5", "1E+5", "2.5e-3", ".5e2", "\t3\n",
+    "123456789012345678901234567890", "battery", " clear_path ", "_x1", "abs", "min", "e5",
+    "TRUE", "true", "False", "fAlSe", "NULL", "null", "PI", "truex", "nullable", "andy", "pie",
+]
+LEFT_TO_THE_GRAMMAR = ["and", "OR", "not", "pi", "Pi", "less", "greater_equal", "1 + 2", "-1",
+                       "x.y", "f(x)", "1 2", "1e", "'0.9'", "x@pre", "(1)"]
+
+
+@pytest.mark.parametrize("text", LONE_TOKENS)
+def test_lone_numbers_and_words_skip_lark_and_give_the_grammars_node(text):
+    assert _lone_token(text) is not None
+    # repr, because Number(1) == Number(1.0)
+    assert repr(parse_expression(text)) == repr(_parse(text, "expression"))
+
+
+@pytest.mark.parametrize("text", LEFT_TO_THE_GRAMMAR)
+def test_reserved_words_and_anything_longer_go_through_lark(text):
+    assert _lone_token(text) is None
