@@ -93,8 +93,14 @@ def parse_root(path: Path, sink: DiagnosticSink,
 def validate(document: Document, sink: DiagnosticSink) -> bool:
     """Checks the document against its schema; reports every violation with its line."""
     schema = _schema(SCHEMA_OF_ROOT[document.kind])
-    if schema.validate(document.root):
-        return True
+    try:
+        if schema.validate(document.root):
+            return True
+    except etree.XMLSchemaValidateError as error:
+        # libxml2 gives up on unresolved entity references (entities are never expanded here).
+        sink.error(document.root.sourceline or 1, f"schema validation impossible: {error}; PLP and "
+                                                  "glue files must not use DOCTYPE entities")
+        return False
     for entry in schema.error_log:
         sink.error(entry.line, f"schema: {entry.message}")
     return False

@@ -317,3 +317,13 @@ def test_plp_without_glue_is_reported_once(fixtures, tmp_path):
         f"{tmp_path / 'navigate_glue.xml'})",
         f"no glue file for navigate (looked for {tmp_path / 'navigate_glue.xml'}): its execution "
         "parameters (origin, destination) have no mapping"]
+
+
+def test_a_doctype_entity_is_an_error_not_a_crash(tmp_path):
+    path = tmp_path / "entity.xml"
+    path.write_text('<?xml version="1.0"?>\n<!DOCTYPE x [<!ENTITY e "boom">]>\n'
+                    '<plps:detect_plp xmlns:plps="PLP-schemas" name="ent">&e;</plps:detect_plp>\n')
+    plp, diagnostics = check_plp(path)
+    assert plp is None
+    assert [(d.line, d.severity.value) for d in diagnostics] == [(3, "error")]
+    assert "must not use DOCTYPE entities" in diagnostics[0].message
