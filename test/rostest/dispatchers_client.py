@@ -10,16 +10,8 @@ twice.  The pose the locate module publishes must reach the move_base goal throu
 store.
 """
 import os
-import shutil
-import subprocess
-import sys
-import tempfile
 import threading
-import time
-import traceback
-import unittest
 
-import rosgraph
 import roslaunch
 import rospy
 import rostest
@@ -31,6 +23,7 @@ from rosplan_knowledge_msgs.srv import KnowledgeQueryService
 from diagnostic_msgs.msg import KeyValue
 from std_msgs.msg import String
 
+from generated_system import GeneratedSystemTestCase, plp
 from plp_rosplan import srv as plp_srv
 from plp_rosplan.kb.convert import deserialize_message
 
@@ -39,15 +32,6 @@ FIXTURES = os.path.join(HERE, "..", "fixtures", "dispatch")
 PLANNING_LAUNCH = os.path.join(HERE, "..", "..", "launch", "interfaced_planning_system.launch")
 SUCCEEDED, FAILED = 2, 10
 CUP1 = (1.5, 2.5)  # the pose dispatchers.test gives the toy locate module
-
-
-def plp(*arguments):
-    """Runs the plp command; returns its output, failing the test on a non-zero exit."""
-    completed = subprocess.run([sys.executable, "-m", "plp_rosplan.cli", *arguments],
-                               capture_output=True, text=True)
-    if completed.returncode != 0:
-        raise AssertionError(f"plp {' '.join(arguments)} failed:\n{completed.stdout}{completed.stderr}")
-    return completed.stdout
 
 
 class Recorder:
@@ -66,28 +50,12 @@ class Recorder:
             self.goals.append(message.goal.target_pose)
 
 
-class DispatcherIntegrationTests(unittest.TestCase):
-    # rostest --text reports an error raised in setUpClass as a pass: it is kept and raised by
-    # every test instead.
-    setup_error = None
-    launch = None
-    work = ""
+class DispatcherIntegrationTests(GeneratedSystemTestCase):
+    work_prefix = "plp_rosplan_dispatchers_"
 
     @classmethod
-    def setUpClass(cls):
-        try:
-            cls._start()
-        except Exception:
-            cls.setup_error = traceback.format_exc()
-
-    def setUp(self):
-        if self.setup_error:
-            self.fail(f"set-up failed:\n{self.setup_error}")
-
-    @classmethod
-    def _start(cls):
+    def start(cls):
         rospy.init_node("dispatchers_client")
-        cls.work = tempfile.mkdtemp(prefix="plp_rosplan_dispatchers_")
         compiled, generated = os.path.join(cls.work, "compiled"), os.path.join(cls.work, "generated")
         plp("compile", os.path.join(FIXTURES, "fetch"), "-o", compiled)
         plp("generate", os.path.join(FIXTURES, "fetch"), "-o", generated)
@@ -106,27 +74,8 @@ class DispatcherIntegrationTests(unittest.TestCase):
         cls.launch = roslaunch.parent.ROSLaunchParent(
             rospy.get_param("/run_id"), [(planning[0], planning[1:]), dispatchers], is_core=False)
         cls.launch.start()
-        cls._wait_for_dispatchers(3)
+        cls.wait_for_dispatchers(None, 3, "/dispatchers_client")
         rospy.wait_for_service("/rosplan_plan_supervisor/supervise", 60)
-
-    @classmethod
-    def tearDownClass(cls):
-        if cls.launch is not None:
-            cls.launch.shutdown()
-        if cls.work:
-            shutil.rmtree(cls.work, ignore_errors=True)
-
-    @classmethod
-    def _wait_for_dispatchers(cls, count, timeout=60.0):
-        master = rosgraph.Master("/dispatchers_client")
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            _, subscribers, _ = master.getSystemState()
-            listening = dict(subscribers).get("/rosplan_plan_dispatcher/action_dispatch", [])
-            if len([n for n in listening if n.endswith("_dispatcher") and "plp_" in n]) >= count:
-                return
-            time.sleep(0.5)
-        raise AssertionError(f"the {count} generated dispatchers did not start within {timeout:g} s")
 
     def test_the_goal_is_reached_through_generated_dispatchers_only(self):
         reply = rospy.ServiceProxy("/rosplan_plan_supervisor/supervise", DispatchService)()

@@ -7,57 +7,28 @@ a KB holding the compiled domain, and answer a dispatch of their action with ACT
 reason names the glue file and line of the missing type, instead of hanging or crashing.
 """
 import os
-import shutil
-import subprocess
-import sys
-import tempfile
 import threading
 import time
-import traceback
-import unittest
 
-import rosgraph
 import roslaunch
 import rospy
 import rostest
 from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 
+from generated_system import GeneratedSystemTestCase, plp
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 REFERENCE = os.path.join(HERE, "..", "fixtures", "dispatch", "reference")
 FAILED = 10
 
 
-def plp(*arguments):
-    completed = subprocess.run([sys.executable, "-m", "plp_rosplan.cli", *arguments],
-                               capture_output=True, text=True)
-    if completed.returncode != 0:
-        raise AssertionError(f"plp {' '.join(arguments)} failed:\n{completed.stdout}{completed.stderr}")
-    return completed.stdout
-
-
-class ReferenceDispatcherTests(unittest.TestCase):
-    # rostest --text reports an error raised in setUpClass as a pass: it is kept and raised by
-    # every test instead.
-    setup_error = None
-    launch = None
-    work = ""
+class ReferenceDispatcherTests(GeneratedSystemTestCase):
+    work_prefix = "plp_rosplan_reference_"
 
     @classmethod
-    def setUpClass(cls):
-        try:
-            cls._start()
-        except Exception:
-            cls.setup_error = traceback.format_exc()
-
-    def setUp(self):
-        if self.setup_error:
-            self.fail(f"set-up failed:\n{self.setup_error}")
-
-    @classmethod
-    def _start(cls):
+    def start(cls):
         rospy.init_node("dispatchers_reference_client")
-        cls.work = tempfile.mkdtemp(prefix="plp_rosplan_reference_")
         compiled, generated = os.path.join(cls.work, "compiled"), os.path.join(cls.work, "generated")
         plp("compile", REFERENCE, "-o", compiled)
         cls.generate_output = plp("generate", REFERENCE, "-o", generated, "--allow-missing-types")
@@ -74,33 +45,13 @@ class ReferenceDispatcherTests(unittest.TestCase):
         cls.launch.start()
         cls.kb = cls.launch.runner.launch_node(kb)[0]
         rospy.wait_for_service("/rosplan_knowledge_base/domain/operator_details", 30)
-        cls._wait_for_dispatchers(2)
-
-    @classmethod
-    def tearDownClass(cls):
-        if cls.launch is not None:
-            cls.launch.shutdown()
-        if cls.work:
-            shutil.rmtree(cls.work, ignore_errors=True)
+        cls.wait_for_dispatchers(cls.dispatch, 2, "/dispatchers_reference_client")
 
     @classmethod
     def _record(cls, message):
         with cls.lock:
             cls.feedback.append((message.action_id, message.status,
                                  {kv.key: kv.value for kv in message.information}))
-
-    @classmethod
-    def _wait_for_dispatchers(cls, count, timeout=60.0):
-        """The dispatchers listen to action_dispatch and this client's publisher reaches them."""
-        master = rosgraph.Master("/dispatchers_reference_client")
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            _, subscribers, _ = master.getSystemState()
-            listening = dict(subscribers).get("/rosplan_plan_dispatcher/action_dispatch", [])
-            if len(listening) >= count and cls.dispatch.get_num_connections() >= count:
-                return
-            time.sleep(0.5)
-        raise AssertionError("the generated reference dispatchers did not start")
 
     def _answer(self, action_id, timeout=15.0):
         deadline = time.monotonic() + timeout
