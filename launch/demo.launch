@@ -5,7 +5,9 @@
      asks the plan supervisor to reach the goal (replanning after failures), prints one line per
      action and a summary, and writes its files to out_dir. The launch ends when the demo is done. -->
 <launch>
-  <arg name="seed" default="1"/>
+  <!-- 39: the first grasp slips, the supervisor replans, the coffee is delivered (plps/README.md
+       lists the seeds and what they do; 0 runs without a failure). -->
+  <arg name="seed" default="39"/>
   <arg name="plp_dir" default="$(find plp_rosplan)/plps"/>
   <arg name="problem_path" default="$(find plp_rosplan)/plps/problem_goal.pddl"/>
   <arg name="out_dir" default="$(env HOME)/.ros/plp_rosplan_demo"/>

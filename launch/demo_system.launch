@@ -14,6 +14,11 @@
   <arg name="seed" default="1"/>
   <arg name="start_room" default="lab"/>
 
+  <!-- The cost search stops once no cheaper plan came for this long: the corridor route is found
+       at a deeper depth than the door route, so that a PLP made less reliable changes the plan
+       also on a busy machine. -->
+  <param name="/rosplan_planner_interface/planner_quiet_window" value="3"/>
+
   <include file="$(find plp_rosplan)/launch/interfaced_planning_system.launch">
     <arg name="domain_path" value="$(arg domain_path)"/>
     <arg name="problem_path" value="$(arg problem_path)"/>
@@ -23,6 +28,12 @@
     <arg name="supervise" value="true"/>
     <arg name="supervisor_autostart" value="false"/>
     <arg name="max_attempts" value="8"/>
+    <!-- a plan for this building is found in about 2 s; a problem without a plan must not cost
+         the demo a minute -->
+    <arg name="planner_timeout" value="10"/>
+    <!-- the planner reads the problem file the problem interface has written when its service
+         answers; the problem topic may still carry the previous problem when planning starts -->
+    <arg name="use_problem_topic" value="false"/>
   </include>
 
   <include file="$(arg dispatchers_launch)">

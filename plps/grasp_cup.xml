@@ -98,18 +98,11 @@
   <failure_modes>
     <!-- the grip slips on the way to the carry posture: the gripper reports empty, the cup is on the floor -->
     <failure_mode>
-      <AND>
-        <formula_condition key_description="arm_reports_failure">
-          <expression value="grasp_succeeded" />
-          <operator type="=" />
-          <expression value="FALSE" />
-        </formula_condition>
-        <formula_condition key_description="slipped">
-          <expression value="grasp_message" />
-          <operator type="=" />
-          <expression value="'cup slipped from the gripper while lifting'" />
-        </formula_condition>
-      </AND>
+      <formula_condition key_description="slipped">
+        <expression value="grasp_message" />
+        <operator type="=" />
+        <expression value="'cup slipped from the gripper while lifting'" />
+      </formula_condition>
       <probability value="0.13" />
     </failure_mode>
     <!-- the cup is not where it was observed: the gripper closes on air -->

@@ -20,8 +20,8 @@
   </parameters>
 
   <variables>
-    <var name="linear_speed" type="real" />
-    <var name="angular_speed" type="real" />
+    <var name="base_x" type="real" />
+    <var name="base_y" type="real" />
   </variables>
 
   <constants>
@@ -59,20 +59,15 @@
   </side_effects>
 
   <progress_measures>
-    <!-- the base turns or drives every second until it arrives -->
-    <progress_measure frequency="1">
-      <OR>
-        <formula_condition key_description="driving">
-          <expression value="linear_speed" />
-          <operator type="greater" />
-          <expression value="0.05" />
-        </formula_condition>
-        <formula_condition key_description="turning">
-          <expression value="angular_speed" />
-          <operator type="greater" />
-          <expression value="0.1" />
-        </formula_condition>
-      </OR>
+    <!-- the base moves every 2.5 s until it arrives: longer than the 1 s it waits in front of
+         a blocked opening before giving up, and than its turns in place, so that the module's own
+         report of a blocked or stuck base is what ends such a run -->
+    <progress_measure frequency="0.4">
+      <formula_condition key_description="moving">
+        <expression value="hypot(base_x - base_x@pre, base_y - base_y@pre)" />
+        <operator type="greater_equal" />
+        <expression value="0.1" />
+      </formula_condition>
     </progress_measure>
   </progress_measures>
 

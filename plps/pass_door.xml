@@ -18,8 +18,8 @@
   </parameters>
 
   <variables>
-    <var name="linear_speed" type="real" />
-    <var name="angular_speed" type="real" />
+    <var name="base_x" type="real" />
+    <var name="base_y" type="real" />
   </variables>
 
   <required_resources>
@@ -55,19 +55,14 @@
   </side_effects>
 
   <progress_measures>
-    <progress_measure frequency="1">
-      <OR>
-        <formula_condition key_description="driving">
-          <expression value="linear_speed" />
-          <operator type="greater" />
-          <expression value="0.05" />
-        </formula_condition>
-        <formula_condition key_description="turning">
-          <expression value="angular_speed" />
-          <operator type="greater" />
-          <expression value="0.1" />
-        </formula_condition>
-      </OR>
+    <!-- the base moves every 2.5 s until it is through: longer than its look at the door and
+         its turns in place -->
+    <progress_measure frequency="0.4">
+      <formula_condition key_description="moving">
+        <expression value="hypot(base_x - base_x@pre, base_y - base_y@pre)" />
+        <operator type="greater_equal" />
+        <expression value="0.1" />
+      </formula_condition>
     </progress_measure>
   </progress_measures>
 

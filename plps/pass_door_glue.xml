@@ -21,11 +21,11 @@
     </ROS_topic>
   </parameter_location>
 
-  <variable_binding variable="linear_speed">
-    <expression value="abs(odometry.twist.twist.linear.x)" />
+  <variable_binding variable="base_x">
+    <expression value="odometry.pose.pose.position.x" />
   </variable_binding>
-  <variable_binding variable="angular_speed">
-    <expression value="abs(odometry.twist.twist.angular.z)" />
+  <variable_binding variable="base_y">
+    <expression value="odometry.pose.pose.position.y" />
   </variable_binding>
 
   <stop>

@@ -3,7 +3,7 @@
 # PLP files in plps/ to a delivered cup. Exit status 0 only when the coffee was delivered.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
-seed="${SEED:-1}"
+seed="${SEED:-39}"
 out="${DEMO_OUT:-$root/out/demo}"
 # shellcheck disable=SC1091
 source "$root/env.sh"

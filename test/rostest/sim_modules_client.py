@@ -240,7 +240,9 @@ class SimModules(unittest.TestCase):
 
     def test_12_the_stabiliser_levels_the_carried_cup(self):
         rospy.set_param("/sim_cup_stabiliser/disturbance_probability", 0.0)
-        self.assertIsNone(self.tilt.wait(timeout=0.5), "the stabiliser published before being enabled")
+        rest = self.tilt.wait(timeout=1.0)
+        self.assertIsNotNone(rest, "the wrist sensor publishes the tilt also with the stabiliser off")
+        self.assertAlmostEqual(rest.data, 0.25)  # the rest posture: not level, far from spilling
         before = self.tilt.mark()
         self.assertTrue(self.stabilise(True).success)
         level = self.tilt.wait(lambda m: abs(m.data) < 0.1, timeout=3, after=before)
@@ -263,7 +265,9 @@ class SimModules(unittest.TestCase):
         self.assertAlmostEqual(position[2], 0.75)
         self.assertFalse(self.gripper.wait().data)
         self.assertTrue(self.stabilise(False).success)
-        self.assertIsNone(self.tilt.wait(timeout=0.5), "the stabiliser kept publishing after being stopped")
+        after_stop = self.tilt.mark()
+        rest = self.tilt.wait(lambda m: abs(m.data - 0.25) < 1e-9, timeout=1.0, after=after_stop)
+        self.assertIsNotNone(rest, "stopped, the stabiliser did not go back to the rest posture")
 
     def test_15_a_blocked_way_aborts_the_navigation_in_the_start_room(self):
         rospy.set_param("/sim_navigation/block_probability", 1.0)

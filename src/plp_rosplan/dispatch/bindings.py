@@ -39,6 +39,7 @@ from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.compiler.assumptions import AssumptionFileError
 from plp_rosplan.dispatch.configure import (Configuration, ConfigurationError, DispatcherSettings,
                                             beside, configure)
+from plp_rosplan.dispatch.goal_gate import GoalGate
 from plp_rosplan.dispatch.messages import BUILTIN_TYPES, ChannelTypes
 from plp_rosplan.dispatch.runtime import DispatcherRuntime
 from plp_rosplan.dispatch.termination import ModuleEnd
@@ -186,6 +187,7 @@ class RosModule:
         self.runtime: DispatcherRuntime | None = None
         self._publishers: dict[Channel, rospy.Publisher] = {}
         self._clients: dict[Channel, actionlib.SimpleActionClient] = {}
+        self._goals = GoalGate()
         for channel in sent:
             channel_types = types.get(channel)
             if channel_types is None:
@@ -213,6 +215,7 @@ class RosModule:
         self.events.put(lambda: self.runtime.on_module_end(channel, end, answer, ticket))
 
     def send_goal(self, channel: Channel, goal: Any, ticket: int) -> None:
+        self._goals.hand_over(channel, ticket)
         threading.Thread(target=self._send_goal, args=(channel, goal, ticket), daemon=True).start()
 
     def _send_goal(self, channel: Channel, goal: Any, ticket: int) -> None:
@@ -233,10 +236,11 @@ class RosModule:
         def feedback(message: Any) -> None:
             self.events.put(lambda: self.runtime.on_message(channel, MessagePart.FEEDBACK, message))
 
-        client.send_goal(goal, done_cb=done, feedback_cb=feedback)
+        self._goals.send(channel, ticket,
+                         lambda: client.send_goal(goal, done_cb=done, feedback_cb=feedback))
 
     def cancel_goal(self, channel: Channel) -> None:
-        self._clients[channel].cancel_goal()
+        self._goals.cancel(channel, self._clients[channel].cancel_goal)
 
 
 _STATE_NAMES = {getattr(GoalStatus, n): n for n in ("PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED",

@@ -15,16 +15,18 @@ Per dispatched action (``ActionDispatch`` named like the compiled action):
    an observation, only if a coming action of the running plan relies on the assumption).
 
 ``cancel_action`` with the running action's id stops the module and ends the run without feedback
-(the dispatcher that cancels knows), as ROSPlan's action interfaces do.  A repeat PLP reports
-success after its first run and then triggers its module again every period, storing each new
-output, until it is cancelled or dispatched anew.  One action runs at a time: a dispatch while one
-runs fails at once, naming the running one.  Every entry point holds one lock, so the ports may be
-called from any thread.
+(the dispatcher that cancels knows), as ROSPlan's action interfaces do.  A module that cannot be
+stopped (a service call runs to its end) may complete after its run was cancelled or failed: if its
+late answer says it succeeded, the action's at-end effects are written anyway, so that the next plan
+starts from what the module did.  A repeat PLP reports success after its first run and then
+triggers its module again every period, storing each new output, until it is cancelled or
+dispatched anew.  One action runs at a time: a dispatch while one runs fails at once, naming the
+running one.  Every entry point holds one lock, so the ports may be called from any thread.
 """
 from __future__ import annotations
 
 import threading
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any, Mapping, Protocol, Sequence
 
 from plp_rosplan.compiler.mapping import ActionMapping, FactPattern
@@ -116,6 +118,7 @@ class DispatcherRuntime:
         self.assumptions = assumptions
         self.values = ParameterValues(plp, glue.variable_bindings if glue else ())
         self._run: _Run | None = None
+        self._unanswered: dict[int, _Run] = {}  # ended runs whose module may still answer, by ticket
         self._lock = threading.RLock()
         self._reported: set[str] = set()
         self._plan: tuple[PlanAction, ...] | None = None  # the plan being dispatched, if known
@@ -158,6 +161,9 @@ class DispatcherRuntime:
         with self._lock:
             run = self._run
             if run is None or (ticket is not None and ticket != run.ticket):
+                ended = self._unanswered.pop(ticket, None) if ticket is not None else None
+                if ended is not None:
+                    self._answered_late(ended, channel, end, answer)
                 return
             run.module_busy = False
             if answer is not None:
@@ -250,6 +256,7 @@ class DispatcherRuntime:
         sources = ", ".join(f"{k} from {v}" for k, v in (resolution.sources or {}).items())
         self.log.info(f"{self.plp.name}: action {action.action_id} {action} started"
                       f"{' (' + sources + ')' if sources else ''}; timeout {monitor.budget}")
+        monitor.begin(self.clock.now())
         self._send(run, messages)
 
     def _fail_at_once(self, action: PlanAction, reason: str, mode: str) -> None:
@@ -274,7 +281,7 @@ class DispatcherRuntime:
         if run is None or run.action.action_id != cancel.action_id or \
                 run.action.plan_id != cancel.plan_id:
             return
-        self._stop(run)
+        self._end_unanswered(run)
         if not run.repeating:
             self._update_kb(undo(run.start_updates), f"undoing the at-start effects of {run.action}")
         self.log.info(f"{self.plp.name}: action {run.action.action_id} {run.action} cancelled")
@@ -285,7 +292,7 @@ class DispatcherRuntime:
             return
         action = run.action
         if not verdict.succeeded:
-            self._stop(run)
+            self._end_unanswered(run)
             self._update_kb(undo(run.start_updates), f"undoing the at-start effects of {action}")
             self._run = None
             self.log.warn(f"{self.plp.name}: action {action.action_id} {action} failed: "
@@ -309,6 +316,25 @@ class DispatcherRuntime:
                       f"{verdict.reason}")
         self.planner.feedback(action, FeedbackStatus.SUCCEEDED, (("reason", verdict.reason),))
         self._revise_after_observation(seen)
+
+    def _end_unanswered(self, run: _Run) -> None:
+        """Stops the module of a run that ends now; keeps listening for its call or goal."""
+        if run.module_busy:
+            self._unanswered[run.ticket] = run
+        self._stop(run)
+
+    def _answered_late(self, run: _Run, channel: Channel, end: ModuleEnd, answer: Any) -> None:
+        values = self.values.copy()  # the answer is of the ended run, not of the one going on
+        if answer is not None:
+            part = MessagePart.RESPONSE if channel.kind is ChannelKind.SERVICE else MessagePart.RESULT
+            values.read(self.wiring.readings_from(channel, part), answer)
+        verdict = replace(run.monitor, values=values).check(self._world(run), self.clock.now(), end)
+        if verdict is None or not verdict.succeeded:
+            return
+        self.log.warn(f"{self.plp.name}: the module of action {run.action.action_id} {run.action}, "
+                      f"which had ended, completed it after all ({verdict.reason}): writing its "
+                      "at-end effects, so that the next plan starts from what the module did")
+        self._update_kb(run.end_updates, f"at-end effects of {run.action}, completed late")
 
     def _store_outputs(self, run: _Run) -> None:
         for parameter in self.plp.output_parameters:

@@ -15,8 +15,11 @@ its goal in the same instant is reported failed, naming the mode.
 - detect: the failure termination conditions, then the result parameter received and true, or the
   detection goal holding.
 
-A module that itself says it is finished (an action result, a service response) ends the run: with
-failure if it says so, or if the PLP's success condition is decidably false; with success otherwise.
+A module that itself says it is finished (an action result, a service response) ends the run with
+failure if it says so, and with success when the PLP's success condition is not contradicted; when
+it is (an achieve PLP's success termination conditions, an observe or detect PLP's observation
+decidably false), the module answered before its work showed, and the run goes on until the
+condition holds, a failure condition does or the timeout passes.
 Timeouts come from a high quantile of the runtime distributions, progress measures from their own
 conditions checked ``frequency`` times per second against the values one period earlier.
 """
@@ -144,6 +147,17 @@ class RunMonitor:
                                                 f"({estimate.describe()}))")
         return monitor
 
+    def begin(self, now: float) -> None:
+        """Counts the run, its deadline, progress periods and time until true from ``now``, when
+        the module is triggered: working the budgets out may take long (the first quantile a
+        process computes loads scipy), and that time is not the module's."""
+        shift = now - self.started
+        self.started, self.deadline = now, self.deadline + shift
+        for state in self.progress:
+            state.due += shift
+        if self.establish_by is not None:
+            self.establish_by += shift
+
     # ------------------------------------------------------------ checks
 
     def check(self, world: World, now: float, module_end: ModuleEnd | None = None) -> Verdict | None:
@@ -158,9 +172,11 @@ class RunMonitor:
         if success.value is True:
             return Verdict(True, success.reason)
         if module_end is not None:
-            if success.value is False and isinstance(self.plp, (ObservePLP, DetectPLP)):
-                # A sensor may answer its request before its observation reaches us: the
-                # observation, not the answer, ends the run (or the timeout does).
+            if isinstance(self.plp, (AchievePLP, ObservePLP, DetectPLP)) and \
+                    (success.value is False or self._contradicted(env, world)):
+                # A module may answer before what it did shows in the values the PLP reads (a
+                # sensor's observation, the door a pushed button opens): those values, not the
+                # answer, end the run (or the timeout does).
                 self.answered = module_end.description
                 return None
             if success.value is False:
@@ -226,6 +242,12 @@ class RunMonitor:
         if isinstance(plp, DetectPLP):
             return self._detected(plp, env, world)
         return Truth(None, f"{type(plp).__name__} has no termination rule")
+
+    def _contradicted(self, env: Environment, world: World) -> bool:
+        """Whether an achieve PLP's success termination conditions are decidably false (its goal
+        may still be undecided: an own effect of the action says nothing of what the module did)."""
+        conditions = getattr(self.plp, "success_termination_conditions", ())
+        return bool(conditions) and decide_all(conditions, env, world).value is False
 
     def _observed(self, plp: ObservePLP) -> Truth:
         goal = plp.observation_goal

@@ -39,6 +39,14 @@ class ParameterValues:
                 continue  # left unbound: a constant naming an object stays that object's name
         return values
 
+    def copy(self) -> ParameterValues:
+        """Values to read a message into without touching these (indexed tables are copied when
+        written, so sharing them is safe)."""
+        twin = ParameterValues.__new__(ParameterValues)
+        twin.plp, twin.bindings, twin._constants = self.plp, self.bindings, self._constants
+        twin._values, twin._fresh = dict(self._values), set(self._fresh)
+        return twin
+
     # ------------------------------------------------------------ writing
 
     def start_run(self, execution: Mapping[Parameter, Any]) -> None:

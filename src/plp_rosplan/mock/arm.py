@@ -109,7 +109,7 @@ class Arm:
         return ArmResult(True, f"{released} placed on {resting_on}")
 
 
-SETTLING_TILT = 0.25  # rad the cup leans while the arm moves into its carry posture
+SETTLING_TILT = 0.25  # rad the cup leans in the arm's rest posture, before the levelling takes over
 TILT_PER_ACCELERATION = 0.015  # rad of residual tilt per m/s^2 of base acceleration
 DISTURBANCE_TILT = 0.45  # rad a disturbance (a bump, a jerk of the base) tilts the cup
 DISTURBANCE_LENGTH = 0.3  # s
@@ -119,12 +119,16 @@ DISTURBANCE_LENGTH = 0.3  # s
 class CupLeveller:
     """Keeps a carried cup level against the base's accelerations; settles within ``settle_range``
     seconds of starting and suffers, with ``disturbance_probability`` per carry, one disturbance it
-    cannot compensate."""
+    cannot compensate.  Off, it leaves the wrist in its rest posture (``SETTLING_TILT``).
+
+    Each carry's chance comes from ``rng``, the sensor noise from ``noise``: how many readings a
+    carry takes depends on timing, and must not change what the next carry draws."""
 
     rng: random.Random
     disturbance_probability: float = 0.03
     settle_range: tuple[float, float] = (0.2, 0.4)
     disturbance_window: tuple[float, float] = (1.0, 6.0)
+    noise: random.Random = field(default_factory=random.Random)
 
     def __post_init__(self) -> None:
         self.started: float | None = None
@@ -145,11 +149,11 @@ class CupLeveller:
         self.started = None
 
     def tilt(self, now: float, base_acceleration: float) -> float:
-        """The cup's tilt from vertical (rad) at ``now``."""
+        """The wrist's tilt from vertical (rad) at ``now``."""
         if self.started is None:
-            return 0.0
+            return SETTLING_TILT
         if self.disturbance_at is not None and self.disturbance_at <= now < self.disturbance_at + DISTURBANCE_LENGTH:
             return DISTURBANCE_TILT
         if now < self.level_at:
             return SETTLING_TILT * (self.level_at - now) / (self.level_at - self.started)
-        return TILT_PER_ACCELERATION * abs(base_acceleration) + abs(self.rng.gauss(0.0, 0.003))
+        return TILT_PER_ACCELERATION * abs(base_acceleration) + abs(self.noise.gauss(0.0, 0.003))

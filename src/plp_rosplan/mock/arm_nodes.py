@@ -11,10 +11,11 @@ Each reads /odom and /gripper/object_detected and acts through sim_world's gripp
 The probabilities are read at each request, so a test can change them while the node runs.
 
 Cup stabiliser: service /cup_stabiliser/enable (std_srvs/SetBool) starts (true) or stops (false)
-levelling the carried cup; while on, publishes /cup_stabiliser/tilt (std_msgs/Float64, radians from
-vertical) at 10 Hz: about 0.25 rad while the arm settles (0.2-0.4 s), then a few hundredths from the
-base's accelerations, except for one disturbance of 0.45 rad with ~disturbance_probability (default
-0.03) per carry.
+levelling the carried cup; its wrist sensor publishes /cup_stabiliser/tilt (std_msgs/Float64,
+radians from vertical) at 10 Hz, on or off: 0.25 rad off (the arm's rest posture); on, from 0.25 rad
+down to level while the arm settles (0.2-0.4 s), then a few hundredths from the base's
+accelerations, except for one disturbance of 0.45 rad with ~disturbance_probability (default 0.03)
+per carry.
 """
 from __future__ import annotations
 
@@ -126,7 +127,7 @@ def press_button_main() -> None:
 
 def cup_stabiliser_main() -> None:
     rospy.init_node("sim_cup_stabiliser")
-    leveller = CupLeveller(node_random("cup_stabiliser"))
+    leveller = CupLeveller(node_random("cup_stabiliser"), noise=node_random("cup_stabiliser/noise"))
     odom = Odom()
     tilt = rospy.Publisher("/cup_stabiliser/tilt", Float64, queue_size=10)
 
@@ -139,8 +140,7 @@ def cup_stabiliser_main() -> None:
         return SetBoolResponse(True, "stopped")
 
     def on_tick(_event) -> None:
-        if leveller.active:
-            tilt.publish(Float64(leveller.tilt(rospy.get_time(), odom.acceleration)))
+        tilt.publish(Float64(leveller.tilt(rospy.get_time(), odom.acceleration)))
 
     rospy.Service("/cup_stabiliser/enable", SetBool, on_enable)
     rospy.Timer(rospy.Duration(1.0 / TILT_RATE), on_tick)

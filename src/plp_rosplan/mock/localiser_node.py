@@ -17,7 +17,7 @@ from plp_rosplan.mock.sensing import Localiser
 
 class LocaliserNode:
     def __init__(self) -> None:
-        self.localiser = Localiser(node_random("localiser"))
+        self.localiser = Localiser(node_random("localiser"), noise=node_random("localiser/noise"))
         self.odom = Odom()
         self.estimate = rospy.Publisher("/amcl_pose", PoseWithCovarianceStamped, queue_size=10)
         rospy.Service("/global_localization", Empty, self.on_global_localization)

@@ -2,7 +2,7 @@
 from __future__ import annotations
 
 import random
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from plp_rosplan.mock.building import Building
 from plp_rosplan.mock.chance import happens
@@ -75,12 +75,16 @@ LOCALISED_NOISE = 0.02  # m: standard deviation of the position estimate
 class Localiser:
     """A particle-filter localiser: not localised at start; a global localisation request converges
     after ``convergence_range`` seconds, or with ``failure_probability`` only after ``slow_convergence``.
-    Until it has converged it has no estimate to give."""
+    Until it has converged it has no estimate to give.
+
+    The requests' chance comes from ``rng``, the estimates' noise from ``noise``: how many estimates
+    were published depends on timing, and must not change what the next request draws."""
 
     rng: random.Random
     failure_probability: float = 0.05
     convergence_range: tuple[float, float] = (0.5, 1.0)
     slow_convergence: float = 6.0
+    noise: random.Random = field(default_factory=random.Random)
 
     def __post_init__(self) -> None:
         self.converged_at: float | None = None
@@ -97,5 +101,5 @@ class Localiser:
         """The estimated pose and its position variance (m^2), or None while not localised."""
         if not self.localised(now):
             return None
-        return (Pose2D(truth.x + self.rng.gauss(0, LOCALISED_NOISE), truth.y + self.rng.gauss(0, LOCALISED_NOISE),
+        return (Pose2D(truth.x + self.noise.gauss(0, LOCALISED_NOISE), truth.y + self.noise.gauss(0, LOCALISED_NOISE),
                        truth.yaw), LOCALISED_NOISE ** 2)

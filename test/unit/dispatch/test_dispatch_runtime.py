@@ -6,7 +6,7 @@ from geometry_msgs.msg import Point, Pose, PoseStamped
 from move_base_msgs.msg import MoveBaseResult
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool, Float64
-from std_srvs.srv import SetBoolResponse
+from std_srvs.srv import SetBoolResponse, TriggerResponse
 
 from plp_rosplan.dispatch.termination import ModuleEnd, TimeoutPolicy
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE
@@ -225,6 +225,39 @@ def test_an_aborted_action_goal_fails_the_action(rig_factory, ):
     assert "ABORTED: no path" in rig.planner.last_information()["reason"]
 
 
+def push_answered(rig) -> None:
+    rig.runtime.on_module_end(rig.channel("/arm/push"), ModuleEnd(True, "service /arm/push answered"),
+                              TriggerResponse(True, "pushed"))
+
+
+def test_an_answer_before_the_effect_shows_waits_for_the_success_termination_condition(rig_factory):
+    # The goal door_open(door) is push_button's own effect, so only the door's angle can decide.
+    rig = rig_factory("push_button", folder="answer_first")
+    door = rig.channel("/door/angle")
+    rig.runtime.on_message(door, MessagePart.MESSAGE, Float64(0.0))
+    rig.dispatch(3, "push_button", door="door1")
+    push_answered(rig)
+    rig.advance(0.1)
+    assert rig.planner.statuses == [(3, ENABLED)]
+    rig.runtime.on_message(door, MessagePart.MESSAGE, Float64(1.5))
+    rig.advance(0.1)
+    assert rig.planner.statuses == [(3, ENABLED), (3, SUCCEEDED)]
+    assert "door_swung_open" in rig.planner.last_information()["reason"]
+
+
+def test_an_answer_whose_effect_never_shows_ends_at_the_timeout_saying_so(rig_factory):
+    rig = rig_factory("push_button", folder="answer_first")
+    rig.runtime.on_message(rig.channel("/door/angle"), MessagePart.MESSAGE, Float64(0.0))
+    rig.dispatch(3, "push_button", door="door1")
+    push_answered(rig)
+    rig.advance(4.0, ticks=40)
+    assert rig.planner.statuses == [(3, ENABLED), (3, FAILED)]
+    information = rig.planner.last_information()
+    assert information["failure_mode"] == "timeout"
+    assert "service /arm/push answered, but" in information["reason"]
+    assert ("door_open", ("door1",)) not in rig.kb.facts
+
+
 # ---------------------------------------------------------------- one at a time, cancel
 
 
@@ -249,6 +282,48 @@ def test_cancel_stops_the_module_undoes_start_effects_and_sends_no_feedback(rig_
     assert rig.runtime.running is None
     rig.dispatch(7, "walk_to", target="hall")  # free again
     assert rig.planner.statuses[-1] == (7, ENABLED)
+
+
+def grasp_answered_late(rig, ticket: int, success: bool) -> None:
+    rig.runtime.on_module_end(rig.channel("/toy/grasp"), ModuleEnd(True, "service /toy/grasp answered"),
+                              AddDiagnosticsResponse(success, ""), ticket)
+
+
+def test_a_module_that_completes_after_its_cancel_has_its_effects_written(rig_factory):
+    # A service call cannot be stopped: the grasp goes on after the plan dropped it, and the KB must
+    # know that the cup is held, or the next plan starts from a world that is not there.
+    rig = rig_factory("grasp_cup", facts={("near", ("cup1",))})
+    action = rig.dispatch(4, "grasp_cup", cup="cup1")
+    rig.runtime.on_dispatch(action.as_cancel())
+    assert ("holding", ("cup1",)) not in rig.kb.facts
+    [ticket] = rig.module.tickets
+    grasp_answered_late(rig, ticket, success=True)
+    assert ("holding", ("cup1",)) in rig.kb.facts
+    assert rig.planner.statuses == [(4, ENABLED)]  # the cancel had ended the action: no feedback
+    assert any("completed it after all" in line for line in rig.log.lines)
+
+
+def test_a_module_that_fails_after_its_cancel_changes_nothing(rig_factory):
+    rig = rig_factory("grasp_cup", facts={("near", ("cup1",))})
+    action = rig.dispatch(4, "grasp_cup", cup="cup1")
+    rig.runtime.on_dispatch(action.as_cancel())
+    facts = set(rig.kb.facts)
+    grasp_answered_late(rig, rig.module.tickets[0], success=False)
+    assert rig.kb.facts == facts
+    assert rig.planner.statuses == [(4, ENABLED)]
+
+
+def test_a_late_answer_does_not_end_the_run_going_on(rig_factory):
+    rig = rig_factory("grasp_cup", facts={("near", ("cup1",))})
+    rig.runtime.on_dispatch(rig.dispatch(4, "grasp_cup", cup="cup1").as_cancel())
+    rig.dispatch(5, "grasp_cup", cup="cup1")
+    first, second = rig.module.tickets
+    grasp_answered_late(rig, first, success=True)
+    rig.advance(0.1)
+    assert rig.planner.statuses == [(4, ENABLED), (5, ENABLED)]
+    grasp_answered_late(rig, second, success=False)
+    assert rig.planner.statuses[-1] == (5, FAILED)
+    assert rig.planner.last_information()["failure_mode"] == "cup_slipped"
 
 
 def test_cancel_of_another_action_id_is_ignored(rig_factory):
@@ -298,6 +373,28 @@ def test_a_progress_measure_that_stops_holding_fails_the_run(rig_factory):
     assert "getting_closer" in information["reason"]
     assert [m.data for _, m in rig.module.published] == ["kitchen", "stop"]
     assert ("idle_walk_to", ()) in rig.kb.facts  # at-start effect undone
+
+
+def test_time_spent_working_out_the_budgets_is_not_counted_against_the_module(rig_factory, monkeypatch):
+    # The first quantile a dispatcher computes loads scipy, which may take a second or more: the
+    # progress periods and the timeout start when the module is triggered, after that.
+    from plp_rosplan.dispatch import termination
+
+    rig = rig_factory("walk_to", facts={("idle_walk_to", ())})
+    computed = termination.timeout
+
+    def slow_timeout(*arguments):
+        rig.clock.t += 1.5
+        return computed(*arguments)
+
+    monkeypatch.setattr(termination, "timeout", slow_timeout)
+    rig.runtime.on_message(rig.channel("/walk/odometry"), MessagePart.MESSAGE, odometry(3.0))
+    rig.dispatch(1, "walk_to", target="kitchen")
+    rig.advance(0.1)  # the module was triggered 0.1 s ago: no progress period has passed
+    assert rig.planner.statuses == [(1, ENABLED)]
+    rig.advance(1.0)  # a whole period without getting closer
+    assert rig.planner.statuses == [(1, ENABLED), (1, FAILED)]
+    assert rig.planner.last_information()["failure_mode"] == "progress_measure"
 
 
 def test_a_failure_mode_from_a_sensor_topic(rig_factory):

@@ -83,7 +83,7 @@ def test_placing_can_fail_keeping_the_cup_in_hand(building, kitchen, arm):
 
 def test_the_leveller_settles_then_keeps_the_tilt_small():
     leveller = CupLeveller(random.Random(1), disturbance_probability=0.0)
-    assert leveller.tilt(0.0, 0.0) == 0.0
+    assert leveller.tilt(0.0, 0.0) == SETTLING_TILT  # off: the rest posture, not level, no spill
     leveller.start(0.0)
     assert leveller.tilt(0.0, 0.0) == pytest.approx(SETTLING_TILT)
     assert all(leveller.tilt(t / 10, 4.0) < 0.1 for t in range(10, 100))
@@ -95,3 +95,17 @@ def test_a_disturbance_tilts_the_cup_past_spilling_once():
     tilts = [leveller.tilt(t / 20, 0.0) for t in range(20, 160)]
     assert max(tilts) > 0.35
     assert 4 <= sum(t > 0.35 for t in tilts) <= 7
+
+
+def test_a_carry_draws_the_same_chance_however_many_readings_the_one_before_took():
+    def second_carry(readings: int) -> tuple[float, float | None]:
+        leveller = CupLeveller(random.Random(5), disturbance_probability=0.5, noise=random.Random(6))
+        leveller.start(0.0)
+        for t in range(readings):
+            leveller.tilt(1.0 + t / 10, 0.0)
+        leveller.stop()
+        assert leveller.tilt(99.0, 0.0) == SETTLING_TILT  # off again: no reading of the carry lingers
+        leveller.start(100.0)
+        return leveller.level_at, leveller.disturbance_at
+
+    assert second_carry(3) == second_carry(40)

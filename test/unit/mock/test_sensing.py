@@ -56,3 +56,15 @@ def test_a_failing_localisation_converges_only_after_the_slow_delay():
     localiser.relocalise(0.0)
     assert not localiser.localised(5.9)
     assert localiser.localised(6.0)
+
+
+def test_a_localisation_draws_the_same_chance_however_many_estimates_the_one_before_gave():
+    def second_convergence(estimates: int) -> float:
+        localiser = Localiser(random.Random(3), failure_probability=0.5, noise=random.Random(4))
+        localiser.relocalise(0.0)
+        for t in range(estimates):
+            localiser.estimate(Pose2D(7.5, 0.75, 1.0), 10.0 + t)
+        localiser.relocalise(100.0)
+        return localiser.converged_at
+
+    assert second_convergence(2) == second_convergence(30)

@@ -19,6 +19,7 @@ from rosplan_dispatch_msgs.srv import PlanningService, PlanningServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
+from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.common import fail_service, param, private_name
 from plp_rosplan.planning.planners import (DEFAULT_QUIET_WINDOW, EMBEDDED, Planners, PlanningRequest,
                                            PlanningResult, with_trailing_slash)
@@ -27,6 +28,7 @@ from plp_rosplan.planning.planners import (DEFAULT_QUIET_WINDOW, EMBEDDED, Plann
 DEFAULTS = {"domain_path": "common/domain.pddl", "problem_path": "common/problem.pddl", "data_path": "common/",
             "planner_command": EMBEDDED}
 DEFAULT_TIMEOUT = 60.0
+PROBLEM_WAIT = 5.0  # s a planning request waits for the first problem instance to arrive
 
 
 class PlannerInterface:
@@ -35,8 +37,7 @@ class PlannerInterface:
         if str(param("planner_command", EMBEDDED)).strip() in ("", EMBEDDED):
             self.planners.embedded.start()
         self._lock = threading.Lock()
-        self._problem_text = ""
-        self._problem_received = False
+        self._problem = Inbox()
         problem_topic = private_name(param("problem_topic", "problem_instance"))
         rospy.Subscriber(problem_topic, String, self._problem_callback, queue_size=1)
         self._problem_topic = problem_topic
@@ -52,8 +53,7 @@ class PlannerInterface:
         rospy.on_shutdown(self.planners.close)
 
     def _problem_callback(self, message: String) -> None:
-        self._problem_text = message.data
-        self._problem_received = True
+        self._problem.put(message.data)
 
     def _plan_with_params(self, _request) -> EmptyResponse:
         found = self.plan(**{key: str(param(key, default)) for key, default in DEFAULTS.items()},
@@ -79,13 +79,15 @@ class PlannerInterface:
              use_problem_topic: bool) -> bool:
         with self._lock:
             if use_problem_topic:
-                if not self._problem_received:
+                problem_text = self._problem.latest(PROBLEM_WAIT)
+                if problem_text is None:
                     return self._report_refusal(f"use_problem_topic is set but no problem was received on "
-                                                f"{self._problem_topic}: call the problem interface first")
+                                                f"{self._problem_topic} within {PROBLEM_WAIT:g} s: call the "
+                                                "problem interface first")
                 try:
                     os.makedirs(os.path.dirname(os.path.abspath(problem_path)), exist_ok=True)
                     with open(problem_path, "w") as problem_file:
-                        problem_file.write(self._problem_text)
+                        problem_file.write(problem_text)
                 except OSError as error:
                     return self._report_refusal(f"cannot write the received problem to '{problem_path}': {error}")
             request = PlanningRequest(domain_path, problem_path, with_trailing_slash(data_path), planner_command,
