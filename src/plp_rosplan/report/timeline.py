@@ -37,7 +37,7 @@ def draw_timeline(journal: Journal, path: Path, title: str = "Executed plan") ->
     axes.set_ylabel("action")
     axes.set_title(title)
     handles = [plt.Rectangle((0, 0), 1, 1, color=colour) for colour in COLOURS.values()]
-    axes.legend(handles, list(COLOURS), loc="lower right", fontsize=7)
+    axes.legend(handles, list(COLOURS), loc="upper right", fontsize=7)
     figure.tight_layout()
     path.parent.mkdir(parents=True, exist_ok=True)
     figure.savefig(path, dpi=110)
