@@ -11,10 +11,7 @@ from __future__ import annotations
 import argparse
 
 from plp_rosplan.compiler.options import CompileOptions, Mode
-from plp_rosplan.dispatch.timeouts import TimeoutPolicy
-
-# Generated dispatchers talk to real modules over ROS: allow for latency beyond the profile.
-GENERATED_TIMEOUT_MARGIN = 2.0
+from plp_rosplan.dispatch.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
 
 
 def run(arguments: argparse.Namespace) -> int:
@@ -66,7 +63,7 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
     parser.add_argument("--default-timeout", type=float, default=defaults.default,
                         metavar="SECONDS", help="timeout of a PLP without runtime distributions "
                                                 "(default: %(default)s)")
-    parser.add_argument("--timeout-margin", type=float, default=GENERATED_TIMEOUT_MARGIN,
+    parser.add_argument("--timeout-margin", type=float, default=ROS_LATENCY_MARGIN,
                         metavar="SECONDS", help="seconds added to the quantile for the ROS round "
                                                 "trips and scheduling delays a profile's runtimes "
                                                 "do not include (default: %(default)s)")

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+# Dispatchers and monitors watch real modules over ROS: the margin they add to a profile's runtimes.
+ROS_LATENCY_MARGIN = 2.0
+
 
 @dataclass(frozen=True)
 class TimeoutPolicy:

@@ -9,8 +9,8 @@ knowledge base: predicate conditions are undecided here).
 
 Parameters (private): ``~plp_dir`` (if no argument is given), ``~log`` (default
 ``$ROS_HOME/plp_monitor.jsonl``), ``~report_topic`` (``reports``, i.e. ``/plp_monitor/reports``),
-``~warn_quantiles`` ([0.9, 0.99]), ``~timeout_quantile`` (0.99), ``~default_timeout`` (120 s, for a
-PLP without runtimes), ``~rate`` (10 Hz: time checks), ``~action_dispatch_topic`` and
+``~warn_quantiles`` ([0.9, 0.99]), ``~timeout_quantile`` (0.99), ``~timeout_margin`` (2 s, as the
+generated dispatchers), ``~default_timeout`` (120 s, for a PLP without runtimes), ``~rate`` (10 Hz: time checks), ``~action_dispatch_topic`` and
 ``~action_feedback_topic`` (``/rosplan_plan_dispatcher/action_dispatch``, ``.../action_feedback``).
 """
 from __future__ import annotations
@@ -31,6 +31,7 @@ from plp_rosplan.compiler.compilation import compile_library
 from plp_rosplan.compiler.mapping import mappings
 from plp_rosplan.dispatch.messages import MessageTypeError, channel_types
 from plp_rosplan.dispatch.termination import TimeoutPolicy
+from plp_rosplan.dispatch.timeouts import ROS_LATENCY_MARGIN
 from plp_rosplan.monitor.log import ExecutionLog, ExecutionRecord
 from plp_rosplan.monitor.monitor import Monitor
 from plp_rosplan.monitor.report import Report, ReportEvent, report_fields
@@ -261,7 +262,8 @@ def settings_from_parameters() -> TrackerSettings:
         tuple(float(q) for q in param("warn_quantiles", [0.9, 0.99])),
         TimeoutPolicy(quantile=float(param("timeout_quantile", defaults.quantile)),
                       floor=defaults.floor,
-                      default=float(param("default_timeout", defaults.default))))
+                      default=float(param("default_timeout", defaults.default)),
+                      margin=float(param("timeout_margin", ROS_LATENCY_MARGIN))))
 
 
 def main(argv: list[str] | None = None) -> None:
