@@ -12,13 +12,13 @@ update_array(1000) under 50x, start-up under 2 s.
 """
 from __future__ import annotations
 
-import os
-import socket
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from processes import Processes
 
 FACTS = 10_000
 ROOT = Path(__file__).resolve().parents[1]
@@ -43,12 +43,6 @@ rospy.Service(kb + "state/propositions", srv.GetAttributeService,
               lambda req: srv.GetAttributeServiceResponse(facts if not req.predicate_name else facts[:1]))
 rospy.spin()
 """
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
 
 
 def write_problem(path: Path) -> None:
@@ -79,34 +73,9 @@ def against_floor(function, calls: int, floor, floor_calls: int, repeats: int = 
     return best, best_floor
 
 
-class Processes:
-    def __init__(self):
-        self.children: list[subprocess.Popen] = []
-
-    def start(self, args: list[str]) -> subprocess.Popen:
-        child = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        self.children.append(child)
-        return child
-
-    def stop(self, child: subprocess.Popen) -> None:
-        child.terminate()
-        try:
-            child.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            child.kill()
-            child.wait()
-        self.children.remove(child)
-
-    def stop_all(self) -> None:
-        for child in reversed(list(self.children)):
-            self.stop(child)
-
-
 def main() -> None:
-    port = free_port()
-    os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
     procs = Processes()
-    procs.start(["roscore", "-p", str(port)])
+    procs.start_master()
     try:
         run(procs)
     finally:

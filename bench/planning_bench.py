@@ -13,15 +13,14 @@ worker start-up once, then the time per request.  Prints numbers only; it never 
 """
 from __future__ import annotations
 
-import os
-import socket
 import statistics
-import subprocess
 import sys
 import tempfile
 import threading
 import time
 from pathlib import Path
+
+from processes import Processes
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = ROOT / "test" / "fixtures" / "pddl"
@@ -42,32 +41,6 @@ DOMAIN = """(define (domain bench) (:requirements :strips :typing :durative-acti
     :condition (at start (holds ?from))
     :effect (and (at start (not (holds ?from))) (at end (holds ?to)))))
 """
-
-
-def free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-class Processes:
-    def __init__(self):
-        self.children: list[subprocess.Popen] = []
-
-    def start(self, args: list[str]) -> subprocess.Popen:
-        child = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        self.children.append(child)
-        return child
-
-    def stop_all(self) -> None:
-        for child in reversed(self.children):
-            child.terminate()
-            try:
-                child.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                child.kill()
-                child.wait()
-        self.children.clear()
 
 
 def write_bench_files(work: Path) -> tuple[Path, Path, Path]:
@@ -182,10 +155,8 @@ def planner_times() -> tuple[float, float, list[float]]:
 
 
 def main() -> None:
-    port = free_port()
-    os.environ["ROS_MASTER_URI"] = f"http://127.0.0.1:{port}"
     procs = Processes()
-    procs.start(["roscore", "-p", str(port)])
+    procs.start_master()
     try:
         import rosgraph
         deadline = time.monotonic() + 30

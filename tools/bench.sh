@@ -7,7 +7,7 @@ source "$root/env.sh"
 cd "$root"
 shopt -s nullglob
 status=0
-for bench in bench/*.py; do
+for bench in bench/*_bench.py; do
   echo "== $bench"
   python "$bench" || status=1
 done
