@@ -9,6 +9,7 @@ Also the message-store codec: any genpy message to ``(type, md5sum, bytes)`` and
 """
 from __future__ import annotations
 
+from dataclasses import fields, replace
 from io import BytesIO
 from typing import Sequence
 
@@ -19,7 +20,8 @@ from rosplan_knowledge_msgs.msg import (DomainAssignment, DomainFormula, DomainI
                                         DomainOperator, ExprBase, ExprComposite, KnowledgeItem)
 
 from ..pddl.details import OperatorDetails
-from ..pddl.tokens import Assignment, ExprToken, FormulaRef, Inequality
+from ..pddl.model import Constant, Variable
+from ..pddl.tokens import FUNCTION, Assignment, ExprToken, FormulaRef, Inequality
 from .items import KnowledgeItem as Item
 
 _NS = 1_000_000_000
@@ -56,7 +58,12 @@ def assignment_from_msg(msg: DomainAssignment) -> Assignment:
 
 
 def operator_details_from_msg(msg: DomainOperator) -> OperatorDetails:
-    """The ROSPlan lists of a ``DomainOperator`` (the extra model parts do not travel over ROS)."""
+    """The ROSPlan lists of a ``DomainOperator`` (the extra model parts do not travel over ROS).
+
+    A DomainFormula does not say whether an argument key is a parameter or a constant; a key that
+    is not one of the operator's parameters is a constant.  Knowing it, grounding writes the constant
+    instead of ROSPlan's ``""`` wildcard into precondition queries and effects.
+    """
     lists = {}
     for name in DomainOperator.__slots__:
         if name in ("formula", "probabilistic_effects"):
@@ -68,7 +75,35 @@ def operator_details_from_msg(msg: DomainOperator) -> OperatorDetails:
             lists[name] = tuple(inequality_from_msg(i) for i in values)
         else:
             lists[name] = tuple(formula_from_msg(f) for f in values)
-    return OperatorDetails(formula=formula_from_msg(msg.formula), **lists)
+    return _with_constants(OperatorDetails(formula=formula_from_msg(msg.formula), **lists))
+
+
+def _with_constants(details: OperatorDetails) -> OperatorDetails:
+    parameters = {key for key, _ in details.formula.typed_parameters}
+
+    def with_terms(ref: FormulaRef) -> FormulaRef:
+        if ref.terms:
+            return ref
+        terms = tuple(Variable("?" + key) if key in parameters else Constant(key)
+                      for key, _ in ref.typed_parameters)
+        return replace(ref, terms=terms)
+
+    def tokens(items):
+        return tuple(replace(t, function=with_terms(t.function)) if t.expr_type == FUNCTION else t
+                     for t in items)
+
+    changes = {}
+    for field in fields(OperatorDetails):
+        value = getattr(details, field.name)
+        if field.name.endswith("assign_effects"):
+            changes[field.name] = tuple(replace(a, lhs=with_terms(a.lhs), rhs=tokens(a.rhs))
+                                        for a in value)
+        elif field.name.endswith(("_effects", "_condition")):
+            changes[field.name] = tuple(with_terms(ref) for ref in value)
+        elif field.name.endswith("_comparison"):
+            changes[field.name] = tuple(replace(i, lhs=tokens(i.lhs), rhs=tokens(i.rhs))
+                                        for i in value)
+    return replace(details, **changes)
 
 
 def inequality_from_msg(msg: DomainInequality) -> Inequality:

@@ -3,12 +3,11 @@ import pytest
 
 pytest.importorskip("rosplan_dispatch_msgs.msg")
 
-from plp_rosplan.kb.convert import details_to_msg  # noqa: E402
+from plp_rosplan.kb.convert import details_to_msg, operator_details_from_msg  # noqa: E402
 from plp_rosplan.pddl.details import grounded, operator_details  # noqa: E402
 from plp_rosplan.pddl.reader import read_domain, read_domain_file  # noqa: E402
 from plp_rosplan.planning.esterel import build_esterel_plan  # noqa: E402
-from plp_rosplan.planning.nodes.messages import (action_of, dispatch_msg, esterel_msg, esterel_of,  # noqa: E402
-                                                 operator_details_of)
+from plp_rosplan.planning.nodes.messages import action_of, dispatch_msg, esterel_msg, esterel_of  # noqa: E402
 from plp_rosplan.planning.plan import PlanAction  # noqa: E402
 from plp_rosplan.planning.plan_text import bind_plan, read_plan_lines  # noqa: E402
 
@@ -18,7 +17,7 @@ def test_constants_survive_the_domain_operator_message():
       (:predicates (at ?x - p) (link ?x ?y - p))
       (:action go :parameters (?to - p) :precondition (and (at home) (link home ?to))
         :effect (and (not (at home)) (at ?to))))""", "d.pddl")
-    details = operator_details_of(details_to_msg(operator_details(domain, "go")))
+    details = operator_details_from_msg(details_to_msg(operator_details(domain, "go")))
     ground = grounded(details, {"to": "wp1"})
     assert [r.typed_parameters for r in ground.at_start_simple_condition] == [
         (("home", "home"),), (("home", "home"), ("to", "wp1"))]

@@ -1,17 +1,10 @@
 """Conversions between the planning core types and the ROSPlan messages."""
 from __future__ import annotations
 
-from dataclasses import fields, replace
-
 from diagnostic_msgs.msg import KeyValue
-from rosplan_knowledge_msgs.msg import DomainOperator
 from rosplan_dispatch_msgs.msg import (ActionDispatch, CompletePlan, EsterelPlan as EsterelPlanMsg,
                                        EsterelPlanEdge, EsterelPlanNode)
 
-from plp_rosplan.kb.convert import operator_details_from_msg
-from plp_rosplan.pddl.details import OperatorDetails
-from plp_rosplan.pddl.model import Constant, Variable
-from plp_rosplan.pddl.tokens import FUNCTION, FormulaRef
 from plp_rosplan.planning.esterel import EsterelEdge, EsterelNode, EsterelPlan, NodeType
 from plp_rosplan.planning.plan import PlanAction
 
@@ -59,34 +52,3 @@ def esterel_of(msg: EsterelPlanMsg) -> EsterelPlan:
     edges = [EsterelEdge(e.edge_type, e.edge_id, e.edge_name, list(e.source_ids), list(e.sink_ids),
                          e.duration_lower_bound, e.duration_upper_bound, e.signal_type) for e in msg.edges]
     return EsterelPlan(nodes, edges)
-
-
-def operator_details_of(msg: DomainOperator) -> OperatorDetails:
-    """``kb.convert.operator_details_from_msg`` plus which atom arguments are constants.
-
-    A DomainFormula does not say whether a key is a parameter or a constant; a key that is not one of
-    the operator's parameters is a constant.  Knowing it, grounding writes the constant instead of
-    ROSPlan's ``""`` wildcard into precondition queries and effects.
-    """
-    details = operator_details_from_msg(msg)
-    parameters = {key for key, _ in details.formula.typed_parameters}
-
-    def with_terms(ref: FormulaRef) -> FormulaRef:
-        if ref.terms:
-            return ref
-        terms = tuple(Variable("?" + key) if key in parameters else Constant(key) for key, _ in ref.typed_parameters)
-        return replace(ref, terms=terms)
-
-    def tokens(items):
-        return tuple(replace(t, function=with_terms(t.function)) if t.expr_type == FUNCTION else t for t in items)
-
-    changes = {}
-    for field in fields(OperatorDetails):
-        value = getattr(details, field.name)
-        if field.name.endswith(("_effects", "_condition")) and not field.name.endswith("assign_effects"):
-            changes[field.name] = tuple(with_terms(ref) for ref in value)
-        elif field.name.endswith("_comparison"):
-            changes[field.name] = tuple(replace(i, lhs=tokens(i.lhs), rhs=tokens(i.rhs)) for i in value)
-        elif field.name.endswith("assign_effects"):
-            changes[field.name] = tuple(replace(a, lhs=with_terms(a.lhs), rhs=tokens(a.rhs)) for a in value)
-    return replace(details, **changes)

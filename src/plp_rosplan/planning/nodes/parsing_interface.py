@@ -22,7 +22,8 @@ from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.esterel import build_esterel_plan
 from plp_rosplan.planning.nodes.common import (DEFAULT_KNOWLEDGE_BASE, KnowledgeBaseClient, KnowledgeBaseError,
                                                param, private_name)
-from plp_rosplan.planning.nodes.messages import complete_plan_msg, esterel_msg, operator_details_of
+from plp_rosplan.kb.convert import operator_details_from_msg
+from plp_rosplan.planning.nodes.messages import complete_plan_msg, esterel_msg
 from plp_rosplan.planning.plan_text import PlanTextError, bind_plan, read_plan_lines
 
 SIMPLE, ESTEREL = "simple", "esterel"
@@ -76,7 +77,7 @@ class ParsingInterface:
             if name not in details:
                 try:
                     reply = self.kb.call("domain/operator_details", GetDomainOperatorDetailsService, name)
-                    details[name] = operator_details_of(reply.op)
+                    details[name] = operator_details_from_msg(reply.op)
                 except KnowledgeBaseError as error:
                     rospy.logwarn(f"operator '{name}': {error}")
                     details[name] = None

@@ -28,7 +28,8 @@ from plp_rosplan.planning.dot import DispatchView, plan_graph_dot
 from plp_rosplan.planning.esterel import EsterelPlan
 from plp_rosplan.planning.nodes.common import (DEFAULT_KNOWLEDGE_BASE, KnowledgeBaseClient, KnowledgeBaseError,
                                                fail_service, param, private_name)
-from plp_rosplan.planning.nodes.messages import action_of, dispatch_msg, esterel_of, operator_details_of
+from plp_rosplan.kb.convert import operator_details_from_msg
+from plp_rosplan.planning.nodes.messages import action_of, dispatch_msg, esterel_of
 from plp_rosplan.planning.plan import PlanAction
 
 SIMPLE, ESTEREL = "simple", "esterel"
@@ -115,7 +116,7 @@ class PlanDispatcher:
     # -------------------------------------------------------------- KB
     def _operator_details(self, name: str):
         try:
-            return operator_details_of(self.kb.call("domain/operator_details",
+            return operator_details_from_msg(self.kb.call("domain/operator_details",
                                                           GetDomainOperatorDetailsService, name).op)
         except KnowledgeBaseError as error:
             rospy.logwarn(f"operator '{name}': {error}")

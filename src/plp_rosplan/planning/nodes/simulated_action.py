@@ -25,7 +25,8 @@ from plp_rosplan.kb.convert import item_to_msg
 from plp_rosplan.planning.nodes.common import (DEFAULT_KNOWLEDGE_BASE, KnowledgeBaseClient, KnowledgeBaseError,
                                                param, private_name)
 from plp_rosplan.planning.effects import FactUpdate, undo
-from plp_rosplan.planning.nodes.messages import action_of, operator_details_of
+from plp_rosplan.kb.convert import operator_details_from_msg
+from plp_rosplan.planning.nodes.messages import action_of
 from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus
 from plp_rosplan.planning.simulated_action import SimulatedBehaviour
 
@@ -40,7 +41,7 @@ class SimulatedActionNode:
         self.kb = KnowledgeBaseClient(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE))
         self.kb.wait("domain/operator_details")
         reply = self.kb.call("domain/operator_details", GetDomainOperatorDetailsService, action_name)
-        details = operator_details_of(reply.op)
+        details = operator_details_from_msg(reply.op)
         labels: dict[str, list[str]] = {}
         sensed: set[str] = set()
         self.kb.wait("domain/predicate_details")
