@@ -43,7 +43,8 @@ from plp_rosplan.dispatch.wiring import Wiring
 from plp_rosplan.dispatch.world import KnowledgeBase, KnowledgeBaseError, KnowledgeWorld
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.effects import FactUpdate
-from plp_rosplan.planning.plan import CANCEL_ACTION, FeedbackStatus, PlanAction
+from plp_rosplan.planning.plan import (CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus,
+                                       PlanAction)
 from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
 from plp_rosplan.plp.model import PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP
 
@@ -314,7 +315,7 @@ class DispatcherRuntime:
             self._run = None
         self.log.info(f"{self.plp.name}: action {action.action_id} {action} succeeded: "
                       f"{verdict.reason}")
-        self.planner.feedback(action, FeedbackStatus.SUCCEEDED, (("reason", verdict.reason),))
+        self.planner.feedback(action, FeedbackStatus.SUCCEEDED, ((FAILURE_REASON, verdict.reason),))
         self._revise_after_observation(seen)
 
     def _end_unanswered(self, run: _Run) -> None:
@@ -450,4 +451,4 @@ class DispatcherRuntime:
 
 
 def _information(reason: str, mode: str) -> tuple[tuple[str, str], ...]:
-    return (("reason", reason), ("failure_mode", mode)) if mode else (("reason", reason),)
+    return ((FAILURE_REASON, reason), (FAILURE_MODE, mode)) if mode else ((FAILURE_REASON, reason),)

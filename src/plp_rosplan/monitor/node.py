@@ -32,6 +32,7 @@ from plp_rosplan.compiler.mapping import mappings
 from plp_rosplan.dispatch.messages import MessageTypeError, channel_types
 from plp_rosplan.dispatch.termination import TimeoutPolicy
 from plp_rosplan.dispatch.timeouts import ROS_LATENCY_MARGIN
+from plp_rosplan.planning.plan import FAILURE_MODE, FAILURE_REASON
 from plp_rosplan.monitor.log import ExecutionLog, ExecutionRecord
 from plp_rosplan.monitor.monitor import Monitor
 from plp_rosplan.monitor.report import Report, ReportEvent, report_fields
@@ -228,11 +229,11 @@ class MonitorNode:
                     name, dispatched_arguments(plp, pddl_parameters, dispatch), now, source))
         elif message.status == ActionFeedback.ACTION_SUCCEEDED_TO_GOAL_STATE:
             self._publish(self.monitor.end(name, Outcome.SUCCESS, now,
-                                           f"{source} succeeded: {info.get('reason', '')}"))
+                                           f"{source} succeeded: {info.get(FAILURE_REASON, '')}"))
         elif message.status == ActionFeedback.ACTION_FAILED:
             self._publish(self.monitor.end(name, Outcome.FAILURE, now,
-                                           f"{source} failed: {info.get('reason', '')}",
-                                           info.get("failure_mode")))
+                                           f"{source} failed: {info.get(FAILURE_REASON, '')}",
+                                           info.get(FAILURE_MODE)))
 
     # ------------------------------------------------------------ output
 
