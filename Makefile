@@ -4,7 +4,7 @@ SHELL := /bin/bash
 ROOT := $(abspath $(dir $(lastword $(MAKEFILE_LIST))))
 VENV := $(ROOT)/.venv
 
-.PHONY: build test unit rostest demo bench deps
+.PHONY: build test unit rostest lint demo bench deps
 
 deps:
 	@bash $(ROOT)/tools/install_deps.sh
@@ -15,8 +15,14 @@ build: deps
 unit: build
 	@bash $(ROOT)/tools/run_tests.sh unit
 
-rostest: build
+roslint: build
+	@bash $(ROOT)/tools/lint.sh
+
+test: build
 	@bash $(ROOT)/tools/run_tests.sh rostest
+
+lint: build
+	@bash $(ROOT)/tools/lint.sh
 
 test: build
 	@bash $(ROOT)/tools/run_tests.sh all

@@ -1,9 +1,10 @@
+from catkin_pkg.python_setup import generate_distutils_setup
 from setuptools import find_packages, setup
 
-from catkin_pkg.python_setup import generate_distutils_setup
-
-setup(**generate_distutils_setup(
-    packages=find_packages("src"),
-    package_dir={"": "src"},
-    package_data={"": ["*.xsd", "*.j2", "*.jinja2"]},
-))
+setup(
+    **generate_distutils_setup(
+        packages=find_packages("src"),
+        package_dir={"": "src"},
+        package_data={"": ["*.xsd", "*.j2", "*.jinja2"]},
+    )
+)

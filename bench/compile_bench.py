@@ -8,6 +8,7 @@ process: start-up, loading and checking, compiling, writing) for temporal NFO, c
 temporal PO output, without ``--check``.  Also times loading and compiling in this process, to show
 where the time goes.  Prints numbers and the ratio to the 2 s budget; it never passes or fails.
 """
+
 from __future__ import annotations
 
 import statistics
@@ -33,86 +34,108 @@ def _params(*names_types: tuple[str, str]) -> str:
 
 
 def _runtime(i: int) -> str:
-    return (f"<runtime_given_success><distribution><uniform><lower_bound value=\"{1 + i % 5}\"/>"
-            f"<upper_bound value=\"{3 + i % 5 + i % 3}\"/></uniform></distribution>"
-            f"</runtime_given_success>")
+    return (
+        f'<runtime_given_success><distribution><uniform><lower_bound value="{1 + i % 5}"/>'
+        f'<upper_bound value="{3 + i % 5 + i % 3}"/></uniform></distribution>'
+        f"</runtime_given_success>"
+    )
 
 
 def _achieve(i: int) -> str:
     here, there = f"at_{i % ROOMS}", f"at_{(i + 1) % ROOMS}"
     repeat = '<repeat period="2"/>' if i % 25 == 0 else ""
-    return (f'<plps:achieve_plp xmlns:plps="PLP-schemas" name="move_{i}" version="1">{repeat}'
-            f"<parameters><execution_parameters>{_params(('from', 'room'), ('to', 'room'))}"
-            f"</execution_parameters><input_parameters><param name=\"map_{i % 10}\"/>"
-            f"<param name=\"battery\"/></input_parameters><non_observable>"
-            f"<param name=\"clear_path\"/></non_observable></parameters>"
-            f"<required_resources><resource name=\"base\"><status type=\"exclusive\"/></resource>"
-            f"</required_resources>"
-            f"<preconditions><predicate_condition name=\"{here}\"><field value=\"from\"/>"
-            f"</predicate_condition><formula_condition key_description=\"charged\">"
-            f"<expression value=\"battery\"/><operator type=\"greater\"/><expression value=\"10\"/>"
-            f"</formula_condition></preconditions>"
-            f"<side_effects><not_effect><predicate_effect name=\"{here}\"><field value=\"from\"/>"
-            f"</predicate_effect></not_effect><assignment_effect key_description=\"drain\">"
-            f"<param name=\"battery\"/><expression value=\"battery - 1\"/></assignment_effect>"
-            f"</side_effects>"
-            f"<achievement_goal><predicate_condition name=\"{there}\"><field value=\"to\"/>"
-            f"</predicate_condition></achievement_goal>"
-            f"<success_probability><conditional_probability><formula_condition "
-            f"key_description=\"clear\"><expression value=\"clear_path\"/><operator type=\"=\"/>"
-            f"<expression value=\"TRUE\"/></formula_condition><probability value=\"0.9\"/>"
-            f"</conditional_probability><conditional_probability><formula_condition "
-            f"key_description=\"blocked\"><expression value=\"clear_path\"/><operator type=\"=\"/>"
-            f"<expression value=\"FALSE\"/></formula_condition><probability value=\"0.2\"/>"
-            f"</conditional_probability></success_probability>{_runtime(i)}"
-            f"</plps:achieve_plp>")
+    return (
+        f'<plps:achieve_plp xmlns:plps="PLP-schemas" name="move_{i}" version="1">{repeat}'
+        f"<parameters><execution_parameters>{_params(('from', 'room'), ('to', 'room'))}"
+        f'</execution_parameters><input_parameters><param name="map_{i % 10}"/>'
+        f'<param name="battery"/></input_parameters><non_observable>'
+        f'<param name="clear_path"/></non_observable></parameters>'
+        f'<required_resources><resource name="base"><status type="exclusive"/></resource>'
+        f"</required_resources>"
+        f'<preconditions><predicate_condition name="{here}"><field value="from"/>'
+        f'</predicate_condition><formula_condition key_description="charged">'
+        f'<expression value="battery"/><operator type="greater"/><expression value="10"/>'
+        f"</formula_condition></preconditions>"
+        f'<side_effects><not_effect><predicate_effect name="{here}"><field value="from"/>'
+        f'</predicate_effect></not_effect><assignment_effect key_description="drain">'
+        f'<param name="battery"/><expression value="battery - 1"/></assignment_effect>'
+        f"</side_effects>"
+        f'<achievement_goal><predicate_condition name="{there}"><field value="to"/>'
+        f"</predicate_condition></achievement_goal>"
+        f"<success_probability><conditional_probability><formula_condition "
+        f'key_description="clear"><expression value="clear_path"/><operator type="="/>'
+        f'<expression value="TRUE"/></formula_condition><probability value="0.9"/>'
+        f"</conditional_probability><conditional_probability><formula_condition "
+        f'key_description="blocked"><expression value="clear_path"/><operator type="="/>'
+        f'<expression value="FALSE"/></formula_condition><probability value="0.2"/>'
+        f"</conditional_probability></success_probability>{_runtime(i)}"
+        f"</plps:achieve_plp>"
+    )
 
 
 def _observe_parameter(i: int) -> str:
-    return (f'<plps:observe_plp xmlns:plps="PLP-schemas" name="map_room_{i}" version="1">'
-            f"<parameters><execution_parameters>{_params(('room', 'room'))}</execution_parameters>"
-            f"<output_parameters><param name=\"map_{i % 10}\"/></output_parameters></parameters>"
-            f"<preconditions><predicate_condition name=\"at_{i % ROOMS}\"><field value=\"room\"/>"
-            f"</predicate_condition></preconditions>"
-            f"<observation_goal_parameter><param name=\"map_{i % 10}\"/></observation_goal_parameter>"
-            f"<failure_to_observe_probability><probability value=\"0.05\"/>"
-            f"</failure_to_observe_probability>{_runtime(i)}</plps:observe_plp>")
+    return (
+        f'<plps:observe_plp xmlns:plps="PLP-schemas" name="map_room_{i}" version="1">'
+        f"<parameters><execution_parameters>{_params(('room', 'room'))}</execution_parameters>"
+        f'<output_parameters><param name="map_{i % 10}"/></output_parameters></parameters>'
+        f'<preconditions><predicate_condition name="at_{i % ROOMS}"><field value="room"/>'
+        f"</predicate_condition></preconditions>"
+        f'<observation_goal_parameter><param name="map_{i % 10}"/></observation_goal_parameter>'
+        f'<failure_to_observe_probability><probability value="0.05"/>'
+        f"</failure_to_observe_probability>{_runtime(i)}</plps:observe_plp>"
+    )
 
 
 def _observe_condition(i: int) -> str:
-    return (f'<plps:observe_plp xmlns:plps="PLP-schemas" name="look_{i}" version="1">'
-            f"<parameters><execution_parameters>{_params(('room', 'room'))}</execution_parameters>"
-            f"</parameters><required_resources><resource name=\"camera\"><status type=\"exclusive\"/>"
-            f"</resource></required_resources>"
-            f"<observation_goal_condition result_parameter_name=\"seen_{i % 10}\">"
-            f"<predicate_condition name=\"clear_{i % ROOMS}\"><field value=\"room\"/>"
-            f"</predicate_condition></observation_goal_condition>"
-            f"<failure_to_observe_probability><probability value=\"0.1\"/>"
-            f"</failure_to_observe_probability>{_runtime(i)}</plps:observe_plp>")
+    return (
+        f'<plps:observe_plp xmlns:plps="PLP-schemas" name="look_{i}" version="1">'
+        f"<parameters><execution_parameters>{_params(('room', 'room'))}</execution_parameters>"
+        f'</parameters><required_resources><resource name="camera"><status type="exclusive"/>'
+        f"</resource></required_resources>"
+        f'<observation_goal_condition result_parameter_name="seen_{i % 10}">'
+        f'<predicate_condition name="clear_{i % ROOMS}"><field value="room"/>'
+        f"</predicate_condition></observation_goal_condition>"
+        f'<failure_to_observe_probability><probability value="0.1"/>'
+        f"</failure_to_observe_probability>{_runtime(i)}</plps:observe_plp>"
+    )
 
 
 def _maintain(i: int) -> str:
     initially = "<initially_true/>" if i % 2 else "<initially_false/>"
-    return (f'<plps:maintain_plp xmlns:plps="PLP-schemas" name="keep_{i}" version="1">'
-            f"<parameters><execution_parameters>{_params(('room', 'room'))}</execution_parameters>"
-            f"</parameters><maintained_condition><predicate_condition name=\"lit_{i % ROOMS}\">"
-            f"<field value=\"room\"/></predicate_condition>{initially}</maintained_condition>"
-            f"<success_probability><probability value=\"0.97\"/></success_probability>{_runtime(i)}"
-            f"</plps:maintain_plp>")
+    return (
+        f'<plps:maintain_plp xmlns:plps="PLP-schemas" name="keep_{i}" version="1">'
+        f"<parameters><execution_parameters>{_params(('room', 'room'))}</execution_parameters>"
+        f'</parameters><maintained_condition><predicate_condition name="lit_{i % ROOMS}">'
+        f'<field value="room"/></predicate_condition>{initially}</maintained_condition>'
+        f'<success_probability><probability value="0.97"/></success_probability>{_runtime(i)}'
+        f"</plps:maintain_plp>"
+    )
 
 
 def _detect(i: int) -> str:
-    return (f'<plps:detect_plp xmlns:plps="PLP-schemas" name="spot_{i}" version="1">'
-            f"<parameters><execution_parameters>{_params(('room', 'room'))}</execution_parameters>"
-            f"</parameters><detection_goal result_parameter_name=\"person_{i % 10}\">"
-            f"<predicate_condition name=\"person_{i % ROOMS}\"><field value=\"room\"/>"
-            f"</predicate_condition></detection_goal>"
-            f"<success_prob_given_condition><probability value=\"0.8\"/>"
-            f"</success_prob_given_condition></plps:detect_plp>")
+    return (
+        f'<plps:detect_plp xmlns:plps="PLP-schemas" name="spot_{i}" version="1">'
+        f"<parameters><execution_parameters>{_params(('room', 'room'))}</execution_parameters>"
+        f'</parameters><detection_goal result_parameter_name="person_{i % 10}">'
+        f'<predicate_condition name="person_{i % ROOMS}"><field value="room"/>'
+        f"</predicate_condition></detection_goal>"
+        f'<success_prob_given_condition><probability value="0.8"/>'
+        f"</success_prob_given_condition></plps:detect_plp>"
+    )
 
 
-KINDS = (_achieve, _achieve, _achieve, _achieve, _achieve, _observe_parameter, _observe_parameter,
-         _observe_condition, _maintain, _detect)
+KINDS = (
+    _achieve,
+    _achieve,
+    _achieve,
+    _achieve,
+    _achieve,
+    _observe_parameter,
+    _observe_parameter,
+    _observe_condition,
+    _maintain,
+    _detect,
+)
 
 
 def write_library(folder: Path) -> None:
@@ -124,9 +147,12 @@ def time_command(library: Path, out: Path, *flags: str) -> float:
     times = []
     for _ in range(RUNS):
         started = time.perf_counter()
-        subprocess.run([sys.executable, "-m", "plp_rosplan.cli", "compile", str(library), "-o",
-                        str(out), *flags], check=True, stdout=subprocess.DEVNULL,
-                       env={"PYTHONPATH": str(ROOT / "src"), "PATH": "/usr/bin:/bin"})
+        subprocess.run(
+            [sys.executable, "-m", "plp_rosplan.cli", "compile", str(library), "-o", str(out), *flags],
+            check=True,
+            stdout=subprocess.DEVNULL,
+            env={"PYTHONPATH": str(ROOT / "src"), "PATH": "/usr/bin:/bin"},
+        )
         times.append(time.perf_counter() - started)
     return statistics.median(times)
 
@@ -145,14 +171,21 @@ def main() -> None:
         started = time.perf_counter()
         compilation = compile_library(loaded)
         compiling = time.perf_counter() - started
-        print(f"{len(loaded.plps)} PLPs, {len(compilation.domain.actions)} actions, "
-              f"{len(compilation.report.diagnostics)} findings")
+        print(
+            f"{len(loaded.plps)} PLPs, {len(compilation.domain.actions)} actions, "
+            f"{len(compilation.report.diagnostics)} findings"
+        )
         print(f"in process: loading and checking {loading:.2f} s, compiling {compiling:.2f} s")
-        for label, flags in (("temporal NFO", ()), ("classical NFO", ("--classical",)),
-                             ("temporal PO", ("--mode", "po"))):
+        for label, flags in (
+            ("temporal NFO", ()),
+            ("classical NFO", ("--classical",)),
+            ("temporal PO", ("--mode", "po")),
+        ):
             seconds = time_command(library, out, *flags)
-            print(f"plp compile, {label}: {seconds:.2f} s wall (median of {RUNS}), "
-                  f"{seconds / BUDGET:.2f} x the {BUDGET:g} s budget")
+            print(
+                f"plp compile, {label}: {seconds:.2f} s wall (median of {RUNS}), "
+                f"{seconds / BUDGET:.2f} x the {BUDGET:g} s budget"
+            )
 
 
 if __name__ == "__main__":

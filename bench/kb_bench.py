@@ -10,6 +10,7 @@ at once with prebuilt messages, stores nothing): the part of a ratio that is ros
 Prints numbers only; it never passes or fails.  Targets: update and query_state within 1.5x,
 update_array(1000) under 50x, start-up under 2 s.
 """
+
 from __future__ import annotations
 
 import subprocess
@@ -49,8 +50,10 @@ def write_problem(path: Path) -> None:
     """10,000 waypoints, 9,999 visited facts and one robot: 10,000 facts in :init."""
     waypoints = " ".join(f"wp{i}" for i in range(FACTS))
     init = "\n".join(f"    (visited wp{i})" for i in range(FACTS - 1))
-    path.write_text(f"(define (problem bench) (:domain turtlebot)\n(:objects {waypoints} - waypoint\n"
-                    f"  kenny - robot)\n(:init\n{init}\n    (docked kenny))\n(:goal (docked kenny)))\n")
+    path.write_text(
+        f"(define (problem bench) (:domain turtlebot)\n(:objects {waypoints} - waypoint\n"
+        f"  kenny - robot)\n(:init\n{init}\n    (docked kenny))\n(:goal (docked kenny)))\n"
+    )
 
 
 def batch_time(function, calls: int) -> float:
@@ -89,12 +92,21 @@ def start_kb(procs: Processes, problem: Path, persist: str = "") -> tuple[subpro
     """
     import roslib.packages
     import rospy
+
     from plp_rosplan.srv import MessageStoreDelete
+
     executable = roslib.packages.find_node("plp_rosplan", "knowledge_base")[0]
     last = rospy.ServiceProxy("/rosplan_knowledge_base/message_store/delete", MessageStoreDelete)
     started = time.perf_counter()
-    child = procs.start([executable, "__name:=rosplan_knowledge_base", f"_domain_path:={DOMAIN}",
-                         f"_problem_path:={problem}", f"_persist_path:={persist}"])
+    child = procs.start(
+        [
+            executable,
+            "__name:=rosplan_knowledge_base",
+            f"_domain_path:={DOMAIN}",
+            f"_problem_path:={problem}",
+            f"_persist_path:={persist}",
+        ]
+    )
     while True:
         try:
             last("")
@@ -107,6 +119,7 @@ def start_kb(procs: Processes, problem: Path, persist: str = "") -> tuple[subpro
 
 def wait_for_master() -> None:
     import rosgraph
+
     deadline = time.monotonic() + 30
     while not rosgraph.is_master_online():
         if time.monotonic() > deadline:
@@ -128,27 +141,33 @@ def run(procs: Processes) -> None:
     rospy.wait_for_service("/trivial_kb/state/propositions", timeout=30)
     # Two floors: a persistent connection (the fastest a rospy client can be) and rospy's default
     # proxy, which looks the service up and connects on every call (what most clients use).
-    bare = {persistent: rospy.ServiceProxy("/bare", Empty, persistent=persistent)
-            for persistent in (True, False)}
+    bare = {
+        persistent: rospy.ServiceProxy("/bare", Empty, persistent=persistent) for persistent in (True, False)
+    }
 
     work = Path(tempfile.mkdtemp(prefix="kb_bench_"))
     problem = work / "problem.pddl"
     write_problem(problem)
 
     def fact(name: str, *values: str) -> KnowledgeItem:
-        return KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name=name,
-                             values=[KeyValue("wp", v) for v in values])
+        return KnowledgeItem(
+            knowledge_type=KnowledgeItem.FACT, attribute_name=name, values=[KeyValue("wp", v) for v in values]
+        )
 
-    add, remove = (srv.KnowledgeUpdateServiceRequest.ADD_KNOWLEDGE,
-                   srv.KnowledgeUpdateServiceRequest.REMOVE_KNOWLEDGE)
+    add, remove = (
+        srv.KnowledgeUpdateServiceRequest.ADD_KNOWLEDGE,
+        srv.KnowledgeUpdateServiceRequest.REMOVE_KNOWLEDGE,
+    )
     one = fact("visited", "extra")
     probe = [fact("visited", f"wp{FACTS // 2}")]
     batch = [fact("visited", f"batch{i}") for i in range(1000)]
 
     def timings(kb: str, persistent: bool) -> dict[str, tuple[float, float]]:
         """(seconds per call, bare seconds per call measured alongside) of each operation."""
+
         def proxy(name, service_type):
             return rospy.ServiceProxy(kb + name, service_type, persistent=persistent)
+
         update = proxy("update", srv.KnowledgeUpdateService)
         array = proxy("update_array", srv.KnowledgeUpdateServiceArray)
         query = proxy("query_state", srv.KnowledgeQueryService)
@@ -159,34 +178,48 @@ def run(procs: Processes) -> None:
         floor_calls = 300 if persistent else 50
         return {
             "update (1 fact)": against_floor(
-                lambda: update(add if next(toggle) % 2 == 0 else remove, one), 300, floor, floor_calls),
+                lambda: update(add if next(toggle) % 2 == 0 else remove, one), 300, floor, floor_calls
+            ),
             "query_state (1 fact)": against_floor(lambda: query(probe), 300, floor, floor_calls),
             "update_array (1,000 facts)": against_floor(
-                lambda: array([add if next(flip) % 2 == 0 else remove] * 1000, batch), 10, floor, floor_calls),
+                lambda: array([add if next(flip) % 2 == 0 else remove] * 1000, batch), 10, floor, floor_calls
+            ),
             "state/propositions (all 10,000)": against_floor(lambda: props(""), 3, floor, floor_calls),
-            "state/propositions (1 of 10,000)": against_floor(lambda: props("docked"), 100, floor, floor_calls),
+            "state/propositions (1 of 10,000)": against_floor(
+                lambda: props("docked"), 100, floor, floor_calls
+            ),
         }
 
-    targets = {"update (1 fact)": "target < 1.5x", "query_state (1 fact)": "target < 1.5x",
-               "update_array (1,000 facts)": "target < 50x"}
+    targets = {
+        "update (1 fact)": "target < 1.5x",
+        "query_state (1 fact)": "target < 1.5x",
+        "update_array (1,000 facts)": "target < 50x",
+    }
     trivial = {persistent: timings("/trivial_kb/", persistent) for persistent in (True, False)}
 
     def measure(label: str) -> None:
         print(f"  {label}")
         for persistent in (True, False):
             kb = timings("/rosplan_knowledge_base/", persistent)
-            count = len(rospy.ServiceProxy("/rosplan_knowledge_base/state/propositions",
-                                           srv.GetAttributeService)("").attributes)
+            count = len(
+                rospy.ServiceProxy("/rosplan_knowledge_base/state/propositions", srv.GetAttributeService)(
+                    ""
+                ).attributes
+            )
             if count != FACTS:
                 sys.exit(f"kb_bench: the KB holds {count} facts, expected {FACTS}")
             floors = sorted(f for _, f in kb.values())
-            print(f"    {'persistent connection' if persistent else 'default rospy proxy'}: bare round trip "
-                  f"{floors[len(floors) // 2] * 1e6:.0f} us (median of the floors measured alongside)")
+            print(
+                f"    {'persistent connection' if persistent else 'default rospy proxy'}: bare round trip "
+                f"{floors[len(floors) // 2] * 1e6:.0f} us (median of the floors measured alongside)"
+            )
             print(f"      {'':34s} {'KB':>9s}    {'ratio':>8s}   (trivial server, same types)")
             for name, (seconds, floor) in kb.items():
                 reference, reference_floor = trivial[persistent][name]
-                print(f"      {name:34s} {seconds * 1e3:9.3f} ms {seconds / floor:8.2f}x   "
-                      f"({reference / reference_floor:8.2f}x)  {targets.get(name, '')}")
+                print(
+                    f"      {name:34s} {seconds * 1e3:9.3f} ms {seconds / floor:8.2f}x   "
+                    f"({reference / reference_floor:8.2f}x)  {targets.get(name, '')}"
+                )
 
     print(f"kb_bench: KB with {FACTS:,} facts, ratios to a bare std_srvs/Empty round trip of the same run")
     kb, startup = start_kb(procs, problem)

@@ -1,5 +1,6 @@
 """What the ROS benchmarks share: a ROS master of their own on a free port, and the child processes
 (nodes) they start, all stopped when the benchmark ends."""
+
 from __future__ import annotations
 
 import os

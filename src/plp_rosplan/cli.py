@@ -4,6 +4,7 @@ Each subcommand lives in its own package as a module with ``add_command(subcomma
 its parser and sets ``run`` (a function from the parsed arguments to an exit status).  To add one,
 append its module to :data:`COMMAND_MODULES`.
 """
+
 from __future__ import annotations
 
 import argparse

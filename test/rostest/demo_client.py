@@ -8,6 +8,7 @@ PNG picture.
 Private parameters: ~failed_action (the action that must fail and cause a replan, e.g. grasp_cup;
 empty: the run must have no failure and a single attempt), ~result_timeout (s to wait for the result).
 """
+
 import json
 import sys
 import time
@@ -15,8 +16,9 @@ import unittest
 from pathlib import Path
 
 import rospy
-import rostest
 from std_msgs.msg import String
+
+import rostest
 
 ENABLED, SUCCEEDED, FAILED = 1, 2, 10
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
@@ -82,8 +84,9 @@ class CoffeeDelivery(unittest.TestCase):
             for event in attempt:
                 if event["event"] == "feedback":
                     feedback.setdefault(event["action_id"], []).append(event["status"])
-            cancelled = {e["action_id"] for e in attempt
-                         if e["event"] == "dispatch" and e["name"] == "cancel_action"}
+            cancelled = {
+                e["action_id"] for e in attempt if e["event"] == "dispatch" and e["name"] == "cancel_action"
+            }
             for event in attempt:
                 if event["event"] != "dispatch" or event["name"] == "cancel_action":
                     continue
@@ -94,9 +97,13 @@ class CoffeeDelivery(unittest.TestCase):
                 ended = SUCCEEDED in statuses or FAILED in statuses
                 self.assertTrue(ended or event["action_id"] in cancelled, f"{action} never ended")
         last = cut[-1]
-        self.assertTrue(last and all(e["status"] == SUCCEEDED for e in last
-                                     if e["event"] == "feedback" and e["status"] != ENABLED),
-                        "the last attempt has an action that did not succeed")
+        self.assertTrue(
+            last
+            and all(
+                e["status"] == SUCCEEDED for e in last if e["event"] == "feedback" and e["status"] != ENABLED
+            ),
+            "the last attempt has an action that did not succeed",
+        )
         self.assertGreaterEqual(dispatched, 10)  # the shortest delivery: ten actions
         self.assertTrue(any(e["event"] == "kb_change" for e in self.events))
 
@@ -110,14 +117,25 @@ class CoffeeDelivery(unittest.TestCase):
         reasons = []  # why each failure of the action happened, as its dispatcher said
         for attempt in attempts(self.events):
             names = {e["action_id"]: e["name"] for e in attempt if e["event"] == "dispatch"}
-            reasons += [failure_reason(e) for e in attempt if e["event"] == "feedback"
-                        and e["status"] == FAILED and names.get(e["action_id"]) == self.failed_action]
+            reasons += [
+                failure_reason(e)
+                for e in attempt
+                if e["event"] == "feedback"
+                and e["status"] == FAILED
+                and names.get(e["action_id"]) == self.failed_action
+            ]
         self.assertTrue(reasons, f"no {self.failed_action} failed")
         self.assertTrue(replans, "no attempt replanned")
-        told = [r["reason"] for r in replans
-                if f"({self.failed_action} " in r["reason"] and any(why in r["reason"] for why in reasons)]
-        self.assertTrue(told, f"no replan names the failure of {self.failed_action} ({reasons}): "
-                              f"{[r['reason'] for r in replans]}")
+        told = [
+            r["reason"]
+            for r in replans
+            if f"({self.failed_action} " in r["reason"] and any(why in r["reason"] for why in reasons)
+        ]
+        self.assertTrue(
+            told,
+            f"no replan names the failure of {self.failed_action} ({reasons}): "
+            f"{[r['reason'] for r in replans]}",
+        )
 
     def test_4_the_timeline_is_a_png_picture(self) -> None:
         picture = self.out_dir / "timeline.png"

@@ -9,21 +9,22 @@ timeout), the grasp service slips once (the failure mode cup_slipped), so the su
 twice.  The pose the locate module publishes must reach the move_base goal through the message
 store.
 """
+
 import os
 import threading
 
 import roslaunch
 import rospy
-import rostest
+from diagnostic_msgs.msg import KeyValue
+from generated_system import GeneratedSystemTestCase, plp
 from move_base_msgs.msg import MoveBaseActionGoal
 from rosplan_dispatch_msgs.msg import ActionFeedback
 from rosplan_dispatch_msgs.srv import DispatchService
 from rosplan_knowledge_msgs.msg import KnowledgeItem
 from rosplan_knowledge_msgs.srv import KnowledgeQueryService
-from diagnostic_msgs.msg import KeyValue
 from std_msgs.msg import String
 
-from generated_system import GeneratedSystemTestCase, plp
+import rostest
 from plp_rosplan import srv as plp_srv
 from plp_rosplan.kb.convert import deserialize_message
 
@@ -42,8 +43,9 @@ class Recorder:
 
     def on_feedback(self, message):
         with self.lock:
-            self.feedback.append((message.action_id, message.status,
-                                  {kv.key: kv.value for kv in message.information}))
+            self.feedback.append(
+                (message.action_id, message.status, {kv.key: kv.value for kv in message.information})
+            )
 
     def on_goal(self, message):
         with self.lock:
@@ -60,19 +62,25 @@ class DispatcherIntegrationTests(GeneratedSystemTestCase):
         plp("compile", os.path.join(FIXTURES, "fetch"), "-o", compiled)
         plp("generate", os.path.join(FIXTURES, "fetch"), "-o", generated)
         cls.recorder = Recorder()
-        rospy.Subscriber("/rosplan_plan_dispatcher/action_feedback", ActionFeedback,
-                         cls.recorder.on_feedback, queue_size=100)
-        rospy.Subscriber("/toy/move_base/goal", MoveBaseActionGoal, cls.recorder.on_goal,
-                         queue_size=10)
-        planning = [PLANNING_LAUNCH,
-                    f"domain_path:={os.path.join(compiled, 'domain.pddl')}",
-                    f"problem_path:={os.path.join(FIXTURES, 'fetch_problem.pddl')}",
-                    f"autom_gen_problem_path:={os.path.join(cls.work, 'problem.pddl')}",
-                    f"data_path:={cls.work}/"]
+        rospy.Subscriber(
+            "/rosplan_plan_dispatcher/action_feedback",
+            ActionFeedback,
+            cls.recorder.on_feedback,
+            queue_size=100,
+        )
+        rospy.Subscriber("/toy/move_base/goal", MoveBaseActionGoal, cls.recorder.on_goal, queue_size=10)
+        planning = [
+            PLANNING_LAUNCH,
+            f"domain_path:={os.path.join(compiled, 'domain.pddl')}",
+            f"problem_path:={os.path.join(FIXTURES, 'fetch_problem.pddl')}",
+            f"autom_gen_problem_path:={os.path.join(cls.work, 'problem.pddl')}",
+            f"data_path:={cls.work}/",
+        ]
         dispatchers = os.path.join(generated, "dispatchers.launch")  # as generated, no argument
         roslaunch.configure_logging(rospy.get_param("/run_id"))
         cls.launch = roslaunch.parent.ROSLaunchParent(
-            rospy.get_param("/run_id"), [(planning[0], planning[1:]), dispatchers], is_core=False)
+            rospy.get_param("/run_id"), [(planning[0], planning[1:]), dispatchers], is_core=False
+        )
         cls.launch.start()
         cls.wait_for_dispatchers(None, 3, "/dispatchers_client")
         rospy.wait_for_service("/rosplan_plan_supervisor/supervise", 60)
@@ -87,8 +95,7 @@ class DispatcherIntegrationTests(GeneratedSystemTestCase):
             feedback = list(self.recorder.feedback)
             goals = list(self.recorder.goals)
         failures = [info for _, status, info in feedback if status == FAILED]
-        self.assertEqual([f.get("failure_mode") for f in failures], ["timeout", "cup_slipped"],
-                         feedback)
+        self.assertEqual([f.get("failure_mode") for f in failures], ["timeout", "cup_slipped"], feedback)
         self.assertIn("runtime_given_success", failures[0]["reason"])
         self.assertEqual(sum(1 for _, status, _ in feedback if status == SUCCEEDED), 3, feedback)
 
@@ -96,15 +103,17 @@ class DispatcherIntegrationTests(GeneratedSystemTestCase):
         self.assertEqual(len(goals), 1)
         self.assertEqual((goals[0].pose.position.x, goals[0].pose.position.y), CUP1)
         self.assertEqual(goals[0].header.frame_id, "cup1")
-        stored = rospy.ServiceProxy("/rosplan_knowledge_base/message_store/get",
-                                    plp_srv.MessageStoreGet)("output_cup_pose(cup1)", "")
+        stored = rospy.ServiceProxy("/rosplan_knowledge_base/message_store/get", plp_srv.MessageStoreGet)(
+            "output_cup_pose(cup1)", ""
+        )
         self.assertTrue(stored.found, stored.message)
         pose = deserialize_message(stored.type, stored.md5sum, stored.data)
         self.assertEqual((pose.position.x, pose.position.y), CUP1)
 
         query = rospy.ServiceProxy("/rosplan_knowledge_base/query_state", KnowledgeQueryService)
-        holding = KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name="holding",
-                                values=[KeyValue("cup", "cup1")])
+        holding = KnowledgeItem(
+            knowledge_type=KnowledgeItem.FACT, attribute_name="holding", values=[KeyValue("cup", "cup1")]
+        )
         self.assertTrue(query([holding]).all_true)
 
 

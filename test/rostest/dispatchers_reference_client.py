@@ -6,17 +6,18 @@ dynamixel_msgs/MotorStateList).  Generated with --allow-missing-types, the dispa
 a KB holding the compiled domain, and answer a dispatch of their action with ACTION_FAILED whose
 reason names the glue file and line of the missing type, instead of hanging or crashing.
 """
+
 import os
 import threading
 import time
 
 import roslaunch
 import rospy
-import rostest
 from diagnostic_msgs.msg import KeyValue
+from generated_system import GeneratedSystemTestCase, plp
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 
-from generated_system import GeneratedSystemTestCase, plp
+import rostest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 REFERENCE = os.path.join(HERE, "..", "fixtures", "dispatch", "reference")
@@ -34,14 +35,15 @@ class ReferenceDispatcherTests(GeneratedSystemTestCase):
         cls.generate_output = plp("generate", REFERENCE, "-o", generated, "--allow-missing-types")
         cls.feedback, cls.lock = [], threading.Lock()
         rospy.Subscriber("/rosplan_plan_dispatcher/action_feedback", ActionFeedback, cls._record)
-        cls.dispatch = rospy.Publisher("/rosplan_plan_dispatcher/action_dispatch", ActionDispatch,
-                                       queue_size=10, latch=False)
+        cls.dispatch = rospy.Publisher(
+            "/rosplan_plan_dispatcher/action_dispatch", ActionDispatch, queue_size=10, latch=False
+        )
         kb = roslaunch.core.Node("plp_rosplan", "knowledge_base", name="rosplan_knowledge_base")
         rospy.set_param("/rosplan_knowledge_base/domain_path", os.path.join(compiled, "domain.pddl"))
         roslaunch.configure_logging(rospy.get_param("/run_id"))
         cls.launch = roslaunch.parent.ROSLaunchParent(
-            rospy.get_param("/run_id"), [os.path.join(generated, "dispatchers.launch")],
-            is_core=False)
+            rospy.get_param("/run_id"), [os.path.join(generated, "dispatchers.launch")], is_core=False
+        )
         cls.launch.start()
         cls.kb = cls.launch.runner.launch_node(kb)[0]
         rospy.wait_for_service("/rosplan_knowledge_base/domain/operator_details", 30)
@@ -50,8 +52,9 @@ class ReferenceDispatcherTests(GeneratedSystemTestCase):
     @classmethod
     def _record(cls, message):
         with cls.lock:
-            cls.feedback.append((message.action_id, message.status,
-                                 {kv.key: kv.value for kv in message.information}))
+            cls.feedback.append(
+                (message.action_id, message.status, {kv.key: kv.value for kv in message.information})
+            )
 
     def _answer(self, action_id, timeout=15.0):
         deadline = time.monotonic() + timeout
@@ -68,13 +71,23 @@ class ReferenceDispatcherTests(GeneratedSystemTestCase):
         self.assertIn("generated anyway", self.generate_output)
 
     def test_a_dispatch_fails_naming_the_missing_type_and_its_glue_line(self):
-        cases = ((11, "observe_gateway", "observe_gateway_glue.xml:24"),
-                 (12, "walk_through_gateway", "walk_through_gateway_glue.xml:21"))
+        cases = (
+            (11, "observe_gateway", "observe_gateway_glue.xml:24"),
+            (12, "walk_through_gateway", "walk_through_gateway_glue.xml:21"),
+        )
         for action_id, name, where in cases:
-            self.dispatch.publish(ActionDispatch(
-                action_id=action_id, plan_id=0, name=name,
-                parameters=[KeyValue("areaa", "room_a"), KeyValue("areab", "room_b"),
-                            KeyValue("gateway", "door1")]))
+            self.dispatch.publish(
+                ActionDispatch(
+                    action_id=action_id,
+                    plan_id=0,
+                    name=name,
+                    parameters=[
+                        KeyValue("areaa", "room_a"),
+                        KeyValue("areab", "room_b"),
+                        KeyValue("gateway", "door1"),
+                    ],
+                )
+            )
             [(_, status, information)] = self._answer(action_id)
             self.assertEqual(status, FAILED)
             self.assertIn(where, information["reason"])

@@ -1,4 +1,5 @@
 """What the rostest clients that compile PLPs and launch generated dispatchers share."""
+
 import shutil
 import subprocess
 import sys
@@ -14,8 +15,9 @@ DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"
 
 def plp(*arguments):
     """Runs the plp command; returns its output, failing the test on a non-zero exit."""
-    completed = subprocess.run([sys.executable, "-m", "plp_rosplan.cli", *arguments],
-                               capture_output=True, text=True)
+    completed = subprocess.run(
+        [sys.executable, "-m", "plp_rosplan.cli", *arguments], capture_output=True, text=True
+    )
     if completed.returncode != 0:
         raise AssertionError(f"plp {' '.join(arguments)} failed:\n{completed.stdout}{completed.stderr}")
     return completed.stdout
@@ -63,10 +65,12 @@ class GeneratedSystemTestCase(unittest.TestCase):
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
             _, subscribers, _ = master.getSystemState()
-            listening = [n for n in dict(subscribers).get(DISPATCH_TOPIC, [])
-                         if n.startswith("/plp_") and n.endswith("_dispatcher")]
-            if len(listening) >= count and (publisher is None or
-                                            publisher.get_num_connections() >= count):
+            listening = [
+                n
+                for n in dict(subscribers).get(DISPATCH_TOPIC, [])
+                if n.startswith("/plp_") and n.endswith("_dispatcher")
+            ]
+            if len(listening) >= count and (publisher is None or publisher.get_num_connections() >= count):
                 return
             time.sleep(0.5)
         raise AssertionError(f"{count} generated dispatchers did not start within {timeout:g} s")

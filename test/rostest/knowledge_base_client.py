@@ -3,13 +3,15 @@
 
 The tests run in order and share the KB's state, as the original gtest suite does.
 """
+
 import unittest
 
 import rospy
-import rostest
 from rosplan_knowledge_msgs import srv
 from rosplan_knowledge_msgs.msg import KnowledgeItem
 from std_srvs.srv import Empty
+
+import rostest
 
 KB = "/rosplan_knowledge_base/"
 
@@ -33,13 +35,17 @@ class KnowledgeBaseTests(unittest.TestCase):
     def test_03_domain_predicates(self):
         items = call("domain/predicates", srv.GetDomainAttributeService).items
         self.assertEqual([p.name for p in items], ["at", "in", "link", "path"])
-        self.assertEqual([(kv.key, kv.value) for kv in items[0].typed_parameters],
-                         [("item", "locatable"), ("loc", "place")])
+        self.assertEqual(
+            [(kv.key, kv.value) for kv in items[0].typed_parameters],
+            [("item", "locatable"), ("loc", "place")],
+        )
 
     def test_04_domain_operators(self):
         operators = call("domain/operators", srv.GetDomainOperatorService).operators
-        self.assertEqual([o.name for o in operators],
-                         ["load-truck", "unload-truck", "board-truck", "get-out", "drive-truck", "walk"])
+        self.assertEqual(
+            [o.name for o in operators],
+            ["load-truck", "unload-truck", "board-truck", "get-out", "drive-truck", "walk"],
+        )
 
     def test_05_domain_types(self):
         reply = call("domain/types", srv.GetDomainTypeService)
@@ -82,21 +88,33 @@ class KnowledgeBaseTests(unittest.TestCase):
         self.assertEqual(call("state/goals", srv.GetAttributeService, "").attributes, [])
 
     def test_15_update_instance(self):
-        reply = call("update", srv.KnowledgeUpdateService, srv.KnowledgeUpdateServiceRequest.ADD_KNOWLEDGE,
-                     instance("driver", "martin"))
+        reply = call(
+            "update",
+            srv.KnowledgeUpdateService,
+            srv.KnowledgeUpdateServiceRequest.ADD_KNOWLEDGE,
+            instance("driver", "martin"),
+        )
         self.assertTrue(reply.success)
-        self.assertEqual(call("state/instances", srv.GetInstanceService, "driver", False, False).instances,
-                         ["martin"])
+        self.assertEqual(
+            call("state/instances", srv.GetInstanceService, "driver", False, False).instances, ["martin"]
+        )
 
     def test_16_update_array(self):
         add = srv.KnowledgeUpdateServiceArrayRequest.ADD_KNOWLEDGE
-        reply = call("update_array", srv.KnowledgeUpdateServiceArray, [add, add, add],
-                     [instance("driver", "Martin"), instance("place", "home"), instance("place", "london")])
+        reply = call(
+            "update_array",
+            srv.KnowledgeUpdateServiceArray,
+            [add, add, add],
+            [instance("driver", "Martin"), instance("place", "home"), instance("place", "london")],
+        )
         self.assertTrue(reply.success)
 
     def test_17_query_state(self):
-        reply = call("query_state", srv.KnowledgeQueryService,
-                     [instance("driver", "Martin"), instance("place", "home"), instance("driver", "Jonas")])
+        reply = call(
+            "query_state",
+            srv.KnowledgeQueryService,
+            [instance("driver", "Martin"), instance("place", "home"), instance("driver", "Jonas")],
+        )
         self.assertFalse(reply.all_true)
         self.assertEqual(list(reply.results), [True, True, False])
         self.assertEqual(reply.false_knowledge[0].instance_name, "Jonas")

@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """Durable state: kill -9 the KB right after acknowledged updates, restart it, nothing is lost.
 Also: a domain that does not parse ends the node with status 1 and a file:line: message."""
+
 import os
 import signal
 import subprocess
@@ -10,13 +11,12 @@ import unittest
 import roslib.packages
 import rospkg
 import rospy
-import rostest
 from diagnostic_msgs.msg import KeyValue
+from geometry_msgs.msg import Point, Pose, Quaternion
 from rosplan_knowledge_msgs import srv
 from rosplan_knowledge_msgs.msg import KnowledgeItem
 
-from geometry_msgs.msg import Point, Pose, Quaternion
-
+import rostest
 from plp_rosplan import srv as store_srv
 from plp_rosplan.kb.convert import deserialize_message, serialize_message
 
@@ -30,9 +30,18 @@ EXECUTABLE = roslib.packages.find_node("plp_rosplan", "knowledge_base")[0]
 def start_kb(domain, problem="", persist="", capture=False):
     """The KB as a child process; its output is kept only when asked (nobody drains it otherwise)."""
     output = subprocess.PIPE if capture else subprocess.DEVNULL
-    return subprocess.Popen([EXECUTABLE, "__name:=rosplan_knowledge_base", f"_domain_path:={domain}",
-                             f"_problem_path:={problem}", f"_persist_path:={persist}"],
-                            stdout=output, stderr=subprocess.STDOUT, text=True)
+    return subprocess.Popen(
+        [
+            EXECUTABLE,
+            "__name:=rosplan_knowledge_base",
+            f"_domain_path:={domain}",
+            f"_problem_path:={problem}",
+            f"_persist_path:={persist}",
+        ],
+        stdout=output,
+        stderr=subprocess.STDOUT,
+        text=True,
+    )
 
 
 def wait_until_up():
@@ -54,16 +63,23 @@ def wait_until_gone():
 
 
 def fact(name, *values, negative=False):
-    return KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name=name, is_negative=negative,
-                         values=[KeyValue(k, v) for k, v in values])
+    return KnowledgeItem(
+        knowledge_type=KnowledgeItem.FACT,
+        attribute_name=name,
+        is_negative=negative,
+        values=[KeyValue(k, v) for k, v in values],
+    )
 
 
 def snapshot():
     props = rospy.ServiceProxy(KB + "state/propositions", srv.GetAttributeService)("").attributes
     goals = rospy.ServiceProxy(KB + "state/goals", srv.GetAttributeService)("").attributes
     instances = rospy.ServiceProxy(KB + "state/instances", srv.GetInstanceService)("", False, False).instances
-    return ([(a.attribute_name, [kv.value for kv in a.values], a.is_negative, a.initial_time) for a in props],
-            [(g.attribute_name, [kv.value for kv in g.values]) for g in goals], list(instances))
+    return (
+        [(a.attribute_name, [kv.value for kv in a.values], a.is_negative, a.initial_time) for a in props],
+        [(g.attribute_name, [kv.value for kv in g.values]) for g in goals],
+        list(instances),
+    )
 
 
 class Persistence(unittest.TestCase):
@@ -105,8 +121,10 @@ class Persistence(unittest.TestCase):
     def test_unparsable_domain_exits_with_file_and_line(self):
         bad = os.path.join(tempfile.mkdtemp(), "bad.pddl")
         with open(bad, "w") as handle:
-            handle.write("(define (domain bad)\n  (:predicates (p ?x))\n  (:action a :parameters (?x)\n"
-                         "    :precondition (q ?x) :effect (p ?x)))\n")
+            handle.write(
+                "(define (domain bad)\n  (:predicates (p ?x))\n  (:action a :parameters (?x)\n"
+                "    :precondition (q ?x) :effect (p ?x)))\n"
+            )
         kb = start_kb(bad, capture=True)
         output, _ = kb.communicate(timeout=60)
         self.assertEqual(kb.returncode, 1)

@@ -1,15 +1,17 @@
 #!/usr/bin/env python3
 """Services of the KB on ROSPlan's turtlebot domain, and this package's message store."""
+
+import contextlib
 import queue
 import unittest
 
 import rospy
-import rostest
 from diagnostic_msgs.msg import KeyValue
 from geometry_msgs.msg import Point, Pose, Quaternion
 from rosplan_knowledge_msgs import srv
 from rosplan_knowledge_msgs.msg import KnowledgeItem, StatusUpdate
 
+import rostest
 from plp_rosplan import srv as store_srv
 from plp_rosplan.kb.convert import deserialize_message, serialize_message
 
@@ -28,8 +30,12 @@ def call(name, service_type, *args):
 
 
 def fact(name, *values, negative=False, stamp=None):
-    item = KnowledgeItem(knowledge_type=KnowledgeItem.FACT, attribute_name=name, is_negative=negative,
-                         values=[KeyValue(k, v) for k, v in values])
+    item = KnowledgeItem(
+        knowledge_type=KnowledgeItem.FACT,
+        attribute_name=name,
+        is_negative=negative,
+        values=[KeyValue(k, v) for k, v in values],
+    )
     if stamp is not None:
         item.initial_time = stamp
     return item
@@ -40,23 +46,39 @@ def pairs(formulas):
 
 
 def propositions(name=""):
-    return [(a.attribute_name, [kv.value for kv in a.values], a.is_negative)
-            for a in call("state/propositions", srv.GetAttributeService, name).attributes]
+    return [
+        (a.attribute_name, [kv.value for kv in a.values], a.is_negative)
+        for a in call("state/propositions", srv.GetAttributeService, name).attributes
+    ]
 
 
 class KnowledgeBaseServices(unittest.TestCase):
     def test_operator_details_of_goto_waypoint(self):
         op = call("domain/operator_details", srv.GetDomainOperatorDetailsService, "goto_waypoint").op
-        self.assertEqual(pairs([op.formula]), [("goto_waypoint", [("v", "robot"), ("from", "waypoint"),
-                                                                  ("to", "waypoint")])])
-        self.assertEqual(pairs(op.at_start_simple_condition),
-                         [("robot_at", [("v", "robot"), ("from", "waypoint")]), ("localised", [("v", "robot")])])
+        self.assertEqual(
+            pairs([op.formula]),
+            [("goto_waypoint", [("v", "robot"), ("from", "waypoint"), ("to", "waypoint")])],
+        )
+        self.assertEqual(
+            pairs(op.at_start_simple_condition),
+            [("robot_at", [("v", "robot"), ("from", "waypoint")]), ("localised", [("v", "robot")])],
+        )
         self.assertEqual(pairs(op.over_all_simple_condition), [("undocked", [("v", "robot")])])
-        self.assertEqual(pairs(op.at_start_del_effects), [("robot_at", [("v", "robot"), ("from", "waypoint")])])
-        self.assertEqual(pairs(op.at_end_add_effects), [("visited", [("to", "waypoint")]),
-                                                        ("robot_at", [("v", "robot"), ("to", "waypoint")])])
-        for empty in ("at_start_add_effects", "at_end_del_effects", "at_end_simple_condition",
-                      "at_start_neg_condition", "at_start_comparison", "at_start_assign_effects"):
+        self.assertEqual(
+            pairs(op.at_start_del_effects), [("robot_at", [("v", "robot"), ("from", "waypoint")])]
+        )
+        self.assertEqual(
+            pairs(op.at_end_add_effects),
+            [("visited", [("to", "waypoint")]), ("robot_at", [("v", "robot"), ("to", "waypoint")])],
+        )
+        for empty in (
+            "at_start_add_effects",
+            "at_end_del_effects",
+            "at_end_simple_condition",
+            "at_start_neg_condition",
+            "at_start_comparison",
+            "at_start_assign_effects",
+        ):
             self.assertEqual(getattr(op, empty), [], empty)
 
     def test_unknown_names_fail_the_call(self):
@@ -76,9 +98,15 @@ class KnowledgeBaseServices(unittest.TestCase):
         self.assertTrue(details("localised").is_sensed)
 
     def test_matching_is_case_insensitive_with_wildcards(self):
-        reply = call("query_state", srv.KnowledgeQueryService,
-                     [fact("ROBOT_AT", ("v", "Kenny"), ("wp", "WP0")), fact("robot_at", ("", ""), ("", "wp0")),
-                      fact("docked", ("v", "kenny"), negative=True)])
+        reply = call(
+            "query_state",
+            srv.KnowledgeQueryService,
+            [
+                fact("ROBOT_AT", ("v", "Kenny"), ("wp", "WP0")),
+                fact("robot_at", ("", ""), ("", "wp0")),
+                fact("docked", ("v", "kenny"), negative=True),
+            ],
+        )
         self.assertEqual(list(reply.results), [True, True, False])
         self.assertEqual(reply.false_knowledge[0].attribute_name, "docked")
 
@@ -87,10 +115,14 @@ class KnowledgeBaseServices(unittest.TestCase):
         update = proxy("update", srv.KnowledgeUpdateService)
         self.assertFalse(update(ADD, fact("robot_at", ("v", "kenny"))).success)  # wrong arity
         self.assertFalse(update(ADD, fact("robot_is", ("v", "kenny"), ("wp", "wp1"))).success)
-        bad_type = KnowledgeItem(knowledge_type=KnowledgeItem.INSTANCE, instance_type="robt", instance_name="r2")
+        bad_type = KnowledgeItem(
+            knowledge_type=KnowledgeItem.INSTANCE, instance_type="robt", instance_name="r2"
+        )
         self.assertFalse(update(ADD, bad_type).success)
         array = proxy("update_array", srv.KnowledgeUpdateServiceArray)
-        self.assertFalse(array([REMOVE, ADD], [fact("docked", ("v", "kenny")), fact("dockd", ("v", "kenny"))]).success)
+        self.assertFalse(
+            array([REMOVE, ADD], [fact("docked", ("v", "kenny")), fact("dockd", ("v", "kenny"))]).success
+        )
         self.assertEqual(propositions(), before)
 
     def test_update_array_publishes_the_caller(self):
@@ -101,10 +133,8 @@ class KnowledgeBaseServices(unittest.TestCase):
         message = None
         while message is None and rospy.Time.now() < deadline:  # until the subscription is connected
             self.assertTrue(array([ADD], [fact("visited", ("wp", "wp3"))]).success)
-            try:
+            with contextlib.suppress(queue.Empty):
                 message = updates.get(timeout=0.5)
-            except queue.Empty:
-                pass
         subscriber.unregister()
         self.assertIsNotNone(message)
         self.assertEqual(message.last_update_client, rospy.get_name())
@@ -112,8 +142,11 @@ class KnowledgeBaseServices(unittest.TestCase):
 
     def test_timed_knowledge_fires(self):
         stamp = rospy.Time.now() + rospy.Duration(0.5)
-        self.assertTrue(call("update", srv.KnowledgeUpdateService, ADD,
-                             fact("visited", ("wp", "wp4"), stamp=stamp)).success)
+        self.assertTrue(
+            call(
+                "update", srv.KnowledgeUpdateService, ADD, fact("visited", ("wp", "wp4"), stamp=stamp)
+            ).success
+        )
         pending = call("state/timed_knowledge", srv.GetAttributeService, "visited").attributes
         self.assertEqual([(a.attribute_name, a.initial_time) for a in pending], [("visited", stamp)])
         deadline = rospy.Time.now() + rospy.Duration(10)

@@ -7,6 +7,7 @@
 2. A dispatcher drives toy_press, which is started through a service (invisible in ROS 1): the
    monitor follows it through the dispatcher's action_dispatch and action_feedback messages.
 """
+
 import json
 import sys
 import time
@@ -14,11 +15,11 @@ import unittest
 from pathlib import Path
 
 import rospy
-import rostest
 from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 from std_msgs.msg import Float64, String
 
+import rostest
 from plp_rosplan.msg import PLPExecutionReport
 
 
@@ -36,27 +37,39 @@ SUBSCRIPTION = []
 
 
 def records(log, plp):
-    return [r for r in (json.loads(line) for line in log.read_text().splitlines() if line.strip())
-            if r["plp"] == plp] if log.is_file() else []
+    return (
+        [
+            r
+            for r in (json.loads(line) for line in log.read_text().splitlines() if line.strip())
+            if r["plp"] == plp
+        ]
+        if log.is_file()
+        else []
+    )
 
 
 class MonitorTest(unittest.TestCase):
     def test_1_a_script_driven_run(self):
-        self.assertTrue(wait_for(lambda: SUBSCRIPTION[0].get_num_connections() >= 1),
-                        "the monitor does not publish its reports")
+        self.assertTrue(
+            wait_for(lambda: SUBSCRIPTION[0].get_num_connections() >= 1),
+            "the monitor does not publish its reports",
+        )
         load = rospy.Publisher("/toy_fetch/load", Float64, queue_size=1, latch=True)
         command = rospy.Publisher("/toy_fetch/cmd", String, queue_size=1)
-        self.assertTrue(wait_for(lambda: command.get_num_connections() >= 2
-                                 and load.get_num_connections() >= 1),
-                        "the monitor and the toy module did not subscribe to the command")
+        self.assertTrue(
+            wait_for(lambda: command.get_num_connections() >= 2 and load.get_num_connections() >= 1),
+            "the monitor and the toy module did not subscribe to the command",
+        )
         self.assertTrue(wait_for(lambda: rospy.has_param("/plp_monitor/log")))
         log = Path(rospy.get_param("/plp_monitor/log"))
         load.publish(Float64(0.3))
         time.sleep(0.5)  # the latched load reaches the monitor before the command
         command.publish(String("cup"))
 
-        self.assertTrue(wait_for(lambda: any(r.event == r.ENDED for r in REPORTS)),
-                        f"no end report; got {[r.message for r in REPORTS]}")
+        self.assertTrue(
+            wait_for(lambda: any(r.event == r.ENDED for r in REPORTS)),
+            f"no end report; got {[r.message for r in REPORTS]}",
+        )
         mine = [r for r in REPORTS if r.plp_name == "toy_fetch"]
         events = [r.event for r in mine]
         self.assertEqual(events[0], PLPExecutionReport.TRIGGERED)
@@ -84,33 +97,42 @@ class MonitorTest(unittest.TestCase):
 
         self.assertTrue(wait_for(lambda: records(log, "toy_fetch")))
         [record] = records(log, "toy_fetch")
-        self.assertEqual((record["plp"], record["execution"], record["outcome"]),
-                         ("toy_fetch", ended.execution_id, "success"))
+        self.assertEqual(
+            (record["plp"], record["execution"], record["outcome"]),
+            ("toy_fetch", ended.execution_id, "success"),
+        )
         self.assertEqual(record["parameters"], {"target": "cup"})
         self.assertEqual([w["kind"] for w in record["warnings"]], ["late"])
         self.assertEqual(record["estimate"]["success"]["point"], 0.9)
         self.assertEqual(record["source"], "topic /toy_fetch/cmd")
 
-
     def test_2_a_run_seen_through_the_dispatcher(self):
-        dispatch = rospy.Publisher("/rosplan_plan_dispatcher/action_dispatch", ActionDispatch,
-                                   queue_size=10)
-        feedback = rospy.Publisher("/rosplan_plan_dispatcher/action_feedback", ActionFeedback,
-                                   queue_size=10)
-        self.assertTrue(wait_for(lambda: dispatch.get_num_connections() >= 1
-                                 and feedback.get_num_connections() >= 1))
+        dispatch = rospy.Publisher("/rosplan_plan_dispatcher/action_dispatch", ActionDispatch, queue_size=10)
+        feedback = rospy.Publisher("/rosplan_plan_dispatcher/action_feedback", ActionFeedback, queue_size=10)
+        self.assertTrue(
+            wait_for(lambda: dispatch.get_num_connections() >= 1 and feedback.get_num_connections() >= 1)
+        )
         log = Path(rospy.get_param("/plp_monitor/log"))
-        dispatch.publish(ActionDispatch(action_id=7, plan_id=1, name="toy_press",
-                                        parameters=[KeyValue("button", "b1")]))
+        dispatch.publish(
+            ActionDispatch(action_id=7, plan_id=1, name="toy_press", parameters=[KeyValue("button", "b1")])
+        )
         time.sleep(0.3)
-        feedback.publish(ActionFeedback(action_id=7, plan_id=1,
-                                        status=ActionFeedback.ACTION_ENABLED))
+        feedback.publish(ActionFeedback(action_id=7, plan_id=1, status=ActionFeedback.ACTION_ENABLED))
         self.assertTrue(wait_for(lambda: any(r.plp_name == "toy_press" for r in REPORTS)))
-        feedback.publish(ActionFeedback(action_id=7, plan_id=1, status=ActionFeedback.ACTION_FAILED,
-                                        information=[KeyValue("reason", "the button did not move"),
-                                                     KeyValue("failure_mode", "missed")]))
-        self.assertTrue(wait_for(lambda: any(r.plp_name == "toy_press" and r.event == r.ENDED
-                                             for r in REPORTS)))
+        feedback.publish(
+            ActionFeedback(
+                action_id=7,
+                plan_id=1,
+                status=ActionFeedback.ACTION_FAILED,
+                information=[
+                    KeyValue("reason", "the button did not move"),
+                    KeyValue("failure_mode", "missed"),
+                ],
+            )
+        )
+        self.assertTrue(
+            wait_for(lambda: any(r.plp_name == "toy_press" and r.event == r.ENDED for r in REPORTS))
+        )
         triggered, ended = [r for r in REPORTS if r.plp_name == "toy_press"]
         self.assertEqual((triggered.event, triggered.source), ("triggered", "dispatcher action 7"))
         self.assertEqual([(p.key, p.value) for p in triggered.parameters], [("button", "b1")])
@@ -119,12 +141,15 @@ class MonitorTest(unittest.TestCase):
         self.assertIn("the button did not move", ended.message)
         self.assertTrue(wait_for(lambda: records(log, "toy_press")))
         [record] = records(log, "toy_press")
-        self.assertEqual((record["outcome"], record["failure_mode"], record["source"]),
-                         ("failure", "missed", "dispatcher action 7"))
+        self.assertEqual(
+            (record["outcome"], record["failure_mode"], record["source"]),
+            ("failure", "missed", "dispatcher action 7"),
+        )
 
 
 if __name__ == "__main__":
     rospy.init_node("monitor_client")
-    SUBSCRIPTION.append(rospy.Subscriber("/plp_monitor/reports", PLPExecutionReport,
-                                         REPORTS.append, queue_size=100))
+    SUBSCRIPTION.append(
+        rospy.Subscriber("/plp_monitor/reports", PLPExecutionReport, REPORTS.append, queue_size=100)
+    )
     rostest.rosrun("plp_rosplan", "monitor", MonitorTest, sys.argv)

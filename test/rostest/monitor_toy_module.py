@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """A module written the way a student writes one, for the monitor's rostest: on a command on
 /toy_fetch/cmd it works ``~duration`` seconds, then publishes ``~result`` on /toy_fetch/result."""
+
 import threading
 
 import rospy
@@ -18,8 +19,9 @@ def main():
         rospy.loginfo(f"toy_fetch: fetched {command.data}: {result}")
         publisher.publish(String(result))
 
-    rospy.Subscriber("/toy_fetch/cmd", String,
-                     lambda command: threading.Thread(target=work, args=(command,)).start())
+    rospy.Subscriber(
+        "/toy_fetch/cmd", String, lambda command: threading.Thread(target=work, args=(command,)).start()
+    )
     rospy.spin()
 
 

@@ -1,5 +1,7 @@
 #!/usr/bin/env python3
 """ROSPlan's ParsingInterfaceTests against plp_rosplan's simple and Esterel parsers."""
+
+import itertools
 import os
 import struct
 import tempfile
@@ -7,11 +9,12 @@ import unittest
 
 import rospkg
 import rospy
-import rostest
 from rosplan_dispatch_msgs.msg import CompletePlan, EsterelPlan
 from rosplan_dispatch_msgs.srv import ParsingService
 from std_msgs.msg import String
 from std_srvs.srv import Empty
+
+import rostest
 
 AMAZON = os.path.join(rospkg.RosPack().get_path("plp_rosplan"), "test", "fixtures", "pddl", "amazon")
 SIMPLE, ESTEREL = "/rosplan_parsing_interface", "/rosplan_parsing_interface_esterel"
@@ -41,16 +44,21 @@ class ParsingInterfaceTests(unittest.TestCase):
     def test_3_to_5_simple_plan(self):
         self.assertTrue(self.parse_file(SIMPLE, os.path.join(AMAZON, "test_plan.pddl")))
         plan = rospy.wait_for_message(SIMPLE + "/complete_plan", CompletePlan, 10).plan
-        self.assertEqual([a.name for a in plan], ["load-truck", "walk", "board-truck", "drive-truck",
-                                                 "drive-truck", "unload-truck"])
+        self.assertEqual(
+            [a.name for a in plan],
+            ["load-truck", "walk", "board-truck", "drive-truck", "drive-truck", "unload-truck"],
+        )
         ids = [a.action_id for a in plan]
-        self.assertTrue(all(a != b for a, b in zip(ids, ids[1:])))
+        self.assertTrue(all(a != b for a, b in itertools.pairwise(ids)))
         self.assertEqual([len(a.parameters) for a in plan], [3, 3, 3, 4, 4, 3])
         self.assertEqual([a.duration for a in plan], [float32(0.001)] * 6)
-        self.assertEqual([a.dispatch_time for a in plan],
-                         [float32(t) for t in (0, 0, 0.001, 0.002, 0.003, 0.004)])
-        self.assertEqual([(p.key, p.value) for p in plan[3].parameters],
-                         [("truck", "truck"), ("loc-from", "amazon"), ("loc-to", "london"), ("driver", "driver")])
+        self.assertEqual(
+            [a.dispatch_time for a in plan], [float32(t) for t in (0, 0, 0.001, 0.002, 0.003, 0.004)]
+        )
+        self.assertEqual(
+            [(p.key, p.value) for p in plan[3].parameters],
+            [("truck", "truck"), ("loc-from", "amazon"), ("loc-to", "london"), ("driver", "driver")],
+        )
 
     def test_6_to_8_esterel_plan(self):
         self.assertTrue(self.parse_file(ESTEREL, os.path.join(AMAZON, "test_plan.pddl")))
@@ -58,12 +66,14 @@ class ParsingInterfaceTests(unittest.TestCase):
         self.assertEqual((len(plan.nodes), len(plan.edges)), (13, 21))
         node_ids = [n.node_id for n in plan.nodes]
         edge_ids = [e.edge_id for e in plan.edges]
-        self.assertTrue(all(a != b for a, b in zip(node_ids, node_ids[1:])))
-        self.assertTrue(all(a != b for a, b in zip(edge_ids, edge_ids[1:])))
+        self.assertTrue(all(a != b for a, b in itertools.pairwise(node_ids)))
+        self.assertTrue(all(a != b for a, b in itertools.pairwise(edge_ids)))
         self.assertEqual(plan.nodes[12].name, "unload-truck_end")
 
     def test_9_planner_output_topic_is_parsed_once(self):
-        publisher = rospy.Publisher("/rosplan_planner_interface/planner_output", String, queue_size=1, latch=True)
+        publisher = rospy.Publisher(
+            "/rosplan_planner_interface/planner_output", String, queue_size=1, latch=True
+        )
         publisher.publish(String("0.000: (walk driver home amazon)  [0.001]\n"))
         rospy.sleep(1.0)
         rospy.ServiceProxy(SIMPLE + "/parse_plan", Empty)()

@@ -1,19 +1,30 @@
 #!/usr/bin/env python3
 """ROSPlan's PlanDispatchTests: problem, plan, parse and dispatch turtlebot with simulated actions."""
+
 import unittest
 
 import actionlib
 import rospy
-import rostest
-from rosplan_dispatch_msgs.msg import (ActionDispatch, ActionFeedback, CompletePlan, EsterelPlan,
-                                       NonBlockingDispatchAction, NonBlockingDispatchGoal)
+from rosplan_dispatch_msgs.msg import (
+    ActionDispatch,
+    ActionFeedback,
+    CompletePlan,
+    EsterelPlan,
+    NonBlockingDispatchAction,
+    NonBlockingDispatchGoal,
+)
 from rosplan_dispatch_msgs.srv import DispatchService
 from std_msgs.msg import String
 from std_srvs.srv import Empty
 
+import rostest
+
 EMPTY_PLAN_DOT = 'digraph plan {\n0[ label="plan_start",style=filled,fillcolor=black,fontcolor=white];\n}\n'
-SERVICES = ["/rosplan_problem_interface/problem_generation_server", "/rosplan_planner_interface/planning_server",
-            "/rosplan_parsing_interface/parse_plan"]
+SERVICES = [
+    "/rosplan_problem_interface/problem_generation_server",
+    "/rosplan_planner_interface/planning_server",
+    "/rosplan_parsing_interface/parse_plan",
+]
 
 
 class PlanDispatchTests(unittest.TestCase):
@@ -21,7 +32,7 @@ class PlanDispatchTests(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("plan_dispatch_client")
         cls.esterel = rospy.get_param("~dispatcher", "esterel") == "esterel"
-        for name in SERVICES + ["/rosplan_plan_dispatcher/dispatch_plan"]:
+        for name in [*SERVICES, "/rosplan_plan_dispatcher/dispatch_plan"]:
             rospy.wait_for_service(name, 60)
 
     def prepare(self):
@@ -52,7 +63,9 @@ class PlanDispatchTests(unittest.TestCase):
 
     def test_3_one_latched_feedback_per_action_interface(self):
         received = []
-        subscriber = rospy.Subscriber("/rosplan_plan_dispatcher/action_feedback", ActionFeedback, received.append)
+        subscriber = rospy.Subscriber(
+            "/rosplan_plan_dispatcher/action_feedback", ActionFeedback, received.append
+        )
         rospy.sleep(2.0)
         subscriber.unregister()
         expected = 4 if self.esterel else 5  # the simple dispatcher latches its own "dispatched" feedback too
@@ -65,13 +78,15 @@ class PlanDispatchTests(unittest.TestCase):
         self.prepare()
         self.assertTrue(self.dispatch().success)
         rospy.sleep(1.0)  # the graph is published off the dispatch path
-        self.assertEqual(rospy.wait_for_message("/rosplan_plan_dispatcher/plan_graph", String, 10).data,
-                         EMPTY_PLAN_DOT)
+        self.assertEqual(
+            rospy.wait_for_message("/rosplan_plan_dispatcher/plan_graph", String, 10).data, EMPTY_PLAN_DOT
+        )
 
     def test_5_dispatch_action_server(self):
         self.prepare()
-        client = actionlib.SimpleActionClient("/rosplan_plan_dispatcher/dispatch_plan_action",
-                                              NonBlockingDispatchAction)
+        client = actionlib.SimpleActionClient(
+            "/rosplan_plan_dispatcher/dispatch_plan_action", NonBlockingDispatchAction
+        )
         self.assertTrue(client.wait_for_server(rospy.Duration(10)))
         client.send_goal_and_wait(NonBlockingDispatchGoal(), rospy.Duration(30))
         result = client.get_result()

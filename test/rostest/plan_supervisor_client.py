@@ -1,17 +1,18 @@
 #!/usr/bin/env python3
 """The supervisor replans after simulated failures (probability 0.3 per action) until the goals hold,
 reports every attempt and its result, and replans on request while a plan is being dispatched."""
+
 import json
 import threading
 import unittest
 
 import rospy
-import rostest
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 from rosplan_dispatch_msgs.srv import DispatchService
 from rosplan_knowledge_msgs.srv import GetAttributeService, KnowledgeUpdateServiceArray
 from std_msgs.msg import String
 
+import rostest
 from plp_rosplan.srv import RequestReplan
 
 FAILED = 10
@@ -45,11 +46,15 @@ class PlanSupervisorTests(unittest.TestCase):
         for name in ("supervise", "request_replan"):
             rospy.wait_for_service(f"{SUPERVISOR}/{name}", 60)
         cls.request_replan = rospy.ServiceProxy(f"{SUPERVISOR}/request_replan", RequestReplan)
-        cls.failures = Collector("/rosplan_plan_dispatcher/action_feedback", ActionFeedback,
-                                 lambda m: m.status == FAILED)
+        cls.failures = Collector(
+            "/rosplan_plan_dispatcher/action_feedback", ActionFeedback, lambda m: m.status == FAILED
+        )
         # goto_waypoint lasts 0.5 s (the other actions no time): a request then finds it running
-        cls.dispatches = Collector("/rosplan_plan_dispatcher/action_dispatch", ActionDispatch,
-                                   lambda m: m.name in ("goto_waypoint", "cancel_action"))
+        cls.dispatches = Collector(
+            "/rosplan_plan_dispatcher/action_dispatch",
+            ActionDispatch,
+            lambda m: m.name in ("goto_waypoint", "cancel_action"),
+        )
         cls.attempts = Collector(f"{SUPERVISOR}/attempts", String)
         rospy.sleep(1.0)
 
@@ -76,14 +81,21 @@ class PlanSupervisorTests(unittest.TestCase):
         self.assertEqual(len(result["failures"]), result["attempts"] - 1)
         # the simulated action's reason (ActionFeedback.information) reaches the supervisor's result
         for failure in result["failures"]:
-            self.assertRegex(failure, r"^dispatch failed: action \d+ \((undock|dock|localise|goto_waypoint) [^)]*\) "
-                                      r"failed: simulated failure \(success probability 0\.7\)$")
+            self.assertRegex(
+                failure,
+                r"^dispatch failed: action \d+ \((undock|dock|localise|goto_waypoint) [^)]*\) "
+                r"failed: simulated failure \(success probability 0\.7\)$",
+            )
         self.assertEqual(result["description"], f"goals achieved after {result['attempts']} attempt(s)")
         lines = [m.data for m in self.attempts.messages]
         self.assertEqual(len(lines), result["attempts"])
         self.assertEqual(lines[0], "attempt 1/40: planning from the current knowledge base")
-        self.assertTrue(lines[1].startswith("attempt 2/40: replanning because the previous attempt failed: "
-                                            "dispatch failed: action "), lines[1])
+        self.assertTrue(
+            lines[1].startswith(
+                "attempt 2/40: replanning because the previous attempt failed: dispatch failed: action "
+            ),
+            lines[1],
+        )
 
     def test_3_replan_request_during_dispatch(self):
         self.forget_visited_waypoints()
@@ -96,18 +108,24 @@ class PlanSupervisorTests(unittest.TestCase):
         self.assertTrue(request.accepted, request.message)
         self.assertIn("dispatch is cancelled", request.message)
         runner.join(WAIT * 2)
-        self.assertIn("cancel_action", [m.name for m in self.dispatches.messages],
-                      "the running action was not cancelled")
+        self.assertIn(
+            "cancel_action",
+            [m.name for m in self.dispatches.messages],
+            "the running action was not cancelled",
+        )
         reply, result = answers[0]
         self.assertTrue(reply.goal_achieved)
         self.assertIn(f"replan requested: {REASON}", result["failures"])
-        self.assertIn(f"replanning because a replan was requested: {REASON}",
-                      " | ".join(m.data for m in self.attempts.messages))
+        self.assertIn(
+            f"replanning because a replan was requested: {REASON}",
+            " | ".join(m.data for m in self.attempts.messages),
+        )
 
     def forget_visited_waypoints(self):
         """The goals hold after test 2: without the visited facts there is a plan to dispatch again."""
         visited = rospy.ServiceProxy("/rosplan_knowledge_base/state/propositions", GetAttributeService)(
-            "visited").attributes
+            "visited"
+        ).attributes
         self.assertGreater(len(visited), 0)
         update = rospy.ServiceProxy("/rosplan_knowledge_base/update_array", KnowledgeUpdateServiceArray)
         self.assertTrue(update([REMOVE_KNOWLEDGE] * len(visited), visited).success)

@@ -1,5 +1,6 @@
 #!/usr/bin/env python3
 """ROSPlan's PlannerInterfaceTests, with the embedded planner, plus the external-command path."""
+
 import os
 import tempfile
 import unittest
@@ -7,11 +8,12 @@ import unittest
 import actionlib
 import rospkg
 import rospy
-import rostest
 from rosplan_dispatch_msgs.msg import PlanAction, PlanGoal
 from rosplan_dispatch_msgs.srv import PlanningService
 from std_msgs.msg import String
 from std_srvs.srv import Empty
+
+import rostest
 
 NODE = "/rosplan_planner_interface"
 FIXTURES = os.path.join(rospkg.RosPack().get_path("plp_rosplan"), "test", "fixtures", "pddl")
@@ -27,8 +29,13 @@ class PlannerInterfaceTests(unittest.TestCase):
         cls.data_path = tempfile.mkdtemp()  # no trailing slash, as in ROSPlan's test
 
     def plan(self, problem, command="embedded"):
-        return self.plan_service(os.path.join(TEST_DOMAIN, "domain.pddl"), os.path.join(TEST_DOMAIN, problem),
-                                 self.data_path, command, False).plan_found
+        return self.plan_service(
+            os.path.join(TEST_DOMAIN, "domain.pddl"),
+            os.path.join(TEST_DOMAIN, problem),
+            self.data_path,
+            command,
+            False,
+        ).plan_found
 
     def test_1_plan_found(self):
         self.assertTrue(self.plan("test_problem.pddl"))
@@ -46,7 +53,9 @@ class PlannerInterfaceTests(unittest.TestCase):
 
     def test_4_invalid_syntax(self):
         self.assertFalse(self.plan("test_problem_invalid_syntax.pddl"))
-        self.assertIn("rejected its input", rospy.wait_for_message(NODE + "/planning_outcome", String, 10).data)
+        self.assertIn(
+            "rejected its input", rospy.wait_for_message(NODE + "/planning_outcome", String, 10).data
+        )
 
     def test_5_external_command_output_is_read_as_popf(self):
         raw_popf = os.path.join(FIXTURES, "amazon", "test_plan.pddl")
@@ -58,12 +67,16 @@ class PlannerInterfaceTests(unittest.TestCase):
     def test_6_planning_server_uses_the_problem_topic(self):
         with open(os.path.join(TEST_DOMAIN, "test_problem.pddl")) as problem:
             text = problem.read()
-        publisher = rospy.Publisher("/rosplan_problem_interface/problem_instance", String, queue_size=1, latch=True)
+        publisher = rospy.Publisher(
+            "/rosplan_problem_interface/problem_instance", String, queue_size=1, latch=True
+        )
         publisher.publish(String(text))
         rospy.sleep(1.0)
         rospy.ServiceProxy(NODE + "/planning_server", Empty)()
-        self.assertEqual(rospy.wait_for_message(NODE + "/planner_output", String, 10).data,
-                         "0.000: (movetob ball)  [0.001]\n")
+        self.assertEqual(
+            rospy.wait_for_message(NODE + "/planner_output", String, 10).data,
+            "0.000: (movetob ball)  [0.001]\n",
+        )
         with open("/tmp/plp_rosplan_planner_test/problem.pddl") as written:
             self.assertEqual(written.read(), text)
 
@@ -80,9 +93,13 @@ class PlannerInterfaceTests(unittest.TestCase):
     def test_8_start_planning_action(self):
         client = actionlib.SimpleActionClient(NODE + "/start_planning", PlanAction)
         self.assertTrue(client.wait_for_server(rospy.Duration(10)))
-        goal = PlanGoal(domain_path=os.path.join(TEST_DOMAIN, "domain.pddl"),
-                        problem_path=os.path.join(TEST_DOMAIN, "test_problem.pddl"), data_path=self.data_path,
-                        planner_command="", use_problem_topic=False)
+        goal = PlanGoal(
+            domain_path=os.path.join(TEST_DOMAIN, "domain.pddl"),
+            problem_path=os.path.join(TEST_DOMAIN, "test_problem.pddl"),
+            data_path=self.data_path,
+            planner_command="",
+            use_problem_topic=False,
+        )
         client.send_goal_and_wait(goal, rospy.Duration(30))
         self.assertEqual(client.get_state(), actionlib.GoalStatus.SUCCEEDED)
         goal.problem_path = os.path.join(TEST_DOMAIN, "test_problem_no_solution.pddl")
@@ -90,17 +107,26 @@ class PlannerInterfaceTests(unittest.TestCase):
         self.assertEqual(client.get_state(), actionlib.GoalStatus.ABORTED)
 
     def test_9_with_action_costs_the_cheaper_alternative_is_planned(self):
-        for hand, cart, chosen in ((105, 511, "(carry_by_hand box depot office)  [3.000]"),
-                                   (511, 105, "(carry_by_cart box depot office)  [5.000]")):
+        for hand, cart, chosen in (
+            (105, 511, "(carry_by_hand box depot office)  [3.000]"),
+            (511, 105, "(carry_by_cart box depot office)  [5.000]"),
+        ):
             folder = tempfile.mkdtemp()
             with open(os.path.join(folder, "domain.pddl"), "w") as domain:
                 domain.write(DELIVERY_DOMAIN % (hand, cart))
             with open(os.path.join(folder, "problem.pddl"), "w") as problem:
                 problem.write(DELIVERY_PROBLEM)
-            reply = self.plan_service(os.path.join(folder, "domain.pddl"), os.path.join(folder, "problem.pddl"),
-                                      folder, "embedded", False)
+            reply = self.plan_service(
+                os.path.join(folder, "domain.pddl"),
+                os.path.join(folder, "problem.pddl"),
+                folder,
+                "embedded",
+                False,
+            )
             self.assertTrue(reply.plan_found)
-            self.assertEqual(rospy.wait_for_message(NODE + "/planner_output", String, 10).data, f"0.000: {chosen}\n")
+            self.assertEqual(
+                rospy.wait_for_message(NODE + "/planner_output", String, 10).data, f"0.000: {chosen}\n"
+            )
             outcome = rospy.wait_for_message(NODE + "/planning_outcome", String, 10).data
             self.assertIn("plan found (1 actions; cost 105 (the first plan, after ", outcome)
             self.assertIn("no cheaper plan within 1.5 s", outcome)

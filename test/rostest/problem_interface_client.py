@@ -1,20 +1,24 @@
 #!/usr/bin/env python3
 """ROSPlan's ProblemInterfaceTests against plp_rosplan's problem interface."""
+
 import os
 import tempfile
 import unittest
 
 import rospy
-import rostest
 from rosplan_dispatch_msgs.srv import ProblemService
 from std_msgs.msg import String
 from std_srvs.srv import Empty
 
-AMAZON = ("(define (problem task)\n(:domain driverlog-simple)\n(:objects\n    home amazon london myhouse - place\n"
-          "    driver - driver\n    truck - truck\n    mydvd - item\n)\n(:init\n    (at driver home)\n"
-          "    (at truck amazon)\n    (at mydvd amazon)\n\n\n    (link amazon london)\n    (link london amazon)\n"
-          "    (link london myhouse)\n    (link myhouse london)\n\n    (path home amazon)\n    (path amazon home)\n"
-          "\n)\n(:goal (and\n    (at mydvd myhouse)\n))\n)\n")
+import rostest
+
+AMAZON = (
+    "(define (problem task)\n(:domain driverlog-simple)\n(:objects\n    home amazon london myhouse - place\n"
+    "    driver - driver\n    truck - truck\n    mydvd - item\n)\n(:init\n    (at driver home)\n"
+    "    (at truck amazon)\n    (at mydvd amazon)\n\n\n    (link amazon london)\n    (link london amazon)\n"
+    "    (link london myhouse)\n    (link myhouse london)\n\n    (path home amazon)\n    (path amazon home)\n"
+    "\n)\n(:goal (and\n    (at mydvd myhouse)\n))\n)\n"
+)
 SERVICE = "/rosplan_problem_interface/problem_generation_server_params"
 
 
@@ -39,8 +43,9 @@ class ProblemInterfaceTests(unittest.TestCase):
 
     def test_3_problem_is_published_latched(self):
         self.generate()
-        self.assertEqual(rospy.wait_for_message("/rosplan_problem_interface/problem_instance", String, 10).data,
-                         AMAZON)
+        self.assertEqual(
+            rospy.wait_for_message("/rosplan_problem_interface/problem_instance", String, 10).data, AMAZON
+        )
 
     def test_4_default_service_uses_the_problem_path_param(self):
         rospy.set_param("/rosplan_problem_interface/problem_path", self.path + ".default.pddl")

@@ -5,6 +5,7 @@ along the coffee delivery, with detours through each failure, and checks what th
 The steps share one world, so they run in order (test_01 ... test_16).  Chance is switched on and off
 per step through the modules' probability parameters, which they read at each request.
 """
+
 import math
 import sys
 import time
@@ -12,7 +13,6 @@ import unittest
 
 import actionlib
 import rospy
-import rostest
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
@@ -21,6 +21,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, Float64, String
 from std_srvs.srv import Empty, SetBool, Trigger
 
+import rostest
 from plp_rosplan.msg import ObjectStates
 from plp_rosplan.srv import GraspCup, PlaceCup, PressButton
 
@@ -70,6 +71,7 @@ def xyz(pose):
 
 class SimModules(unittest.TestCase):
     observed = {}  # poses a detector gave in one step, used by a later step
+
     @classmethod
     def setUpClass(cls):
         rospy.init_node("sim_modules_client")
@@ -85,8 +87,15 @@ class SimModules(unittest.TestCase):
         cls.button_pose = Latest("/button_detector/button_pose", PoseStamped)
         cls.pass_cmd = rospy.Publisher("/pass_door/cmd", String, queue_size=1)
         cls.watch = rospy.Publisher("/door_detector/watch", String, queue_size=1, latch=True)
-        for name in ("/global_localization", "/cup_detector/detect", "/button_detector/detect", "/arm/grasp_cup",
-                     "/arm/place_cup", "/arm/press_button", "/cup_stabiliser/enable"):
+        for name in (
+            "/global_localization",
+            "/cup_detector/detect",
+            "/button_detector/detect",
+            "/arm/grasp_cup",
+            "/arm/place_cup",
+            "/arm/press_button",
+            "/cup_stabiliser/enable",
+        ):
             rospy.wait_for_service(name, timeout=30)
         cls.move_base = actionlib.SimpleActionClient("/move_base", MoveBaseAction)
         assert cls.move_base.wait_for_server(rospy.Duration(30)), "no /move_base server"
@@ -120,7 +129,9 @@ class SimModules(unittest.TestCase):
         goal.target_pose.header.frame_id = frame
         goal.target_pose.pose.orientation.w = 1.0
         self.move_base.send_goal(goal)
-        self.assertTrue(self.move_base.wait_for_result(rospy.Duration(30)), f"navigation to {frame} never ended")
+        self.assertTrue(
+            self.move_base.wait_for_result(rospy.Duration(30)), f"navigation to {frame} never ended"
+        )
         return self.move_base.get_state(), self.move_base.get_goal_status_text()
 
     def observe(self, detect, poses):
@@ -158,7 +169,9 @@ class SimModules(unittest.TestCase):
         during = self.odom.since(before)
         travelled = [(m.pose.pose.position.x, m.pose.pose.position.y) for m in during]
         moving = [m for m in during if m.twist.twist.linear.x > 0.1]
-        midway = [p for p in travelled if distance(p, start) > 0.5 and distance(p, WAYPOINTS["corridor"]) > 0.5]
+        midway = [
+            p for p in travelled if distance(p, start) > 0.5 and distance(p, WAYPOINTS["corridor"]) > 0.5
+        ]
         self.assertGreater(len(moving), 10, "odometry showed no motion during the navigation")
         self.assertGreater(len(midway), 5, "odometry jumped instead of moving through the building")
         self.assertLess(distance(self.robot_xy(), WAYPOINTS["corridor"]), 0.15)
@@ -185,7 +198,9 @@ class SimModules(unittest.TestCase):
 
     def test_06_a_missed_push_leaves_the_door_closed(self):
         self.watch.publish(String("office_door"))
-        self.assertIsNotNone(self.door_open.wait(lambda m: not m.data), "the door detector saw the closed door open")
+        self.assertIsNotNone(
+            self.door_open.wait(lambda m: not m.data), "the door detector saw the closed door open"
+        )
         rospy.set_param("/sim_press_button/miss_probability", 1.0)
         answer = self.press(button_pose=self.observed["button"])
         self.assertTrue(answer.success, answer.message)
@@ -197,13 +212,16 @@ class SimModules(unittest.TestCase):
         before = self.doors.mark()
         answer = self.press(button_pose=self.observed["button"])
         self.assertTrue(answer.success, answer.message)
-        self.assertIsNotNone(self.doors.wait(lambda m: m.position[0] > 1.5, timeout=3, after=before),
-                             "the door did not open")
-        self.assertIsNotNone(self.door_open.wait(lambda m: m.data, timeout=3), "the door detector missed the open door")
+        self.assertIsNotNone(
+            self.doors.wait(lambda m: m.position[0] > 1.5, timeout=3, after=before), "the door did not open"
+        )
+        self.assertIsNotNone(
+            self.door_open.wait(lambda m: m.data, timeout=3), "the door detector missed the open door"
+        )
 
     def test_08_the_cup_detector_may_miss_the_cup(self):
         rospy.set_param("/sim_cup_detector/miss_probability", 1.0)
-        answer, pose = self.observe(self.detect_cup, self.cup_pose)
+        answer, _pose = self.observe(self.detect_cup, self.cup_pose)
         self.assertFalse(answer.success)
         self.assertEqual(answer.message, "no cup in view")
         self.assertIsNone(self.cup_pose.wait(timeout=0.5), "a pose was published for a cup not seen")
@@ -253,7 +271,9 @@ class SimModules(unittest.TestCase):
         self.assertEqual(self.pass_door("office_door"), "succeeded")
         (low_x, low_y), (high_x, high_y) = OFFICE
         x, y = self.robot_xy()
-        self.assertTrue(low_x <= x < high_x and low_y <= y < high_y, f"robot at ({x:.2f}, {y:.2f}), not in the office")
+        self.assertTrue(
+            low_x <= x < high_x and low_y <= y < high_y, f"robot at ({x:.2f}, {y:.2f}), not in the office"
+        )
         self.assertEqual(self.cup_state()[1], "gripper")
 
     def test_14_the_cup_is_placed_on_the_desk(self):
@@ -276,7 +296,9 @@ class SimModules(unittest.TestCase):
         self.assertEqual(text, "path blocked by an obstacle")
         (low_x, low_y), (high_x, high_y) = OFFICE
         x, y = self.robot_xy()
-        self.assertTrue(low_x <= x < high_x and low_y <= y < high_y, f"robot at ({x:.2f}, {y:.2f}), left the office")
+        self.assertTrue(
+            low_x <= x < high_x and low_y <= y < high_y, f"robot at ({x:.2f}, {y:.2f}), left the office"
+        )
 
     def test_16_a_goal_in_an_unknown_frame_is_refused(self):
         state, text = self.navigate("basement")

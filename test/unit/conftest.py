@@ -1,5 +1,6 @@
 """Unit tests run without a ROS master. With `source env.sh` the package comes from the catkin devel
 space (which also holds its generated messages); without it, straight from src/."""
+
 import importlib.util
 import os
 import sys

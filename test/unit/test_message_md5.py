@@ -1,5 +1,6 @@
 """Every ROSPlan message, service and action type we ship has ROSPlan HEAD's md5 sum, which is what
 lets existing ROSPlan nodes and clients connect to ours."""
+
 import importlib
 from pathlib import Path
 

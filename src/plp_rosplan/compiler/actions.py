@@ -32,24 +32,26 @@ started twice), takes and gives back ``(free_<r>)`` for each exclusive resource,
 ``(idle_<m>)`` of each module it is mutex with (``concurrent_modules`` mutex, either side, or
 ``complete_mutex``: with every other module).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.effects import goal_effects, translate_effects
-from plp_rosplan.compiler.estimates import (
-    action_cost, duration_estimate, success_probability, whole_seconds)
+from plp_rosplan.compiler.estimates import action_cost, duration_estimate, success_probability, whole_seconds
 from plp_rosplan.compiler.formulas import (
-    declared_atom, known_value_atom, translate_condition, translate_conditions)
+    declared_atom,
+    known_value_atom,
+    translate_condition,
+    translate_conditions,
+)
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.compiler.report import Report
 from plp_rosplan.compiler.scope import Declarations, Scope
-from plp_rosplan.compiler.vocabulary import (
-    Vocabulary, produced_value, sensed_condition)
+from plp_rosplan.compiler.vocabulary import Vocabulary, produced_value, sensed_condition
 from plp_rosplan.pddl.model import Atom, Effect, ForallEffect, Formula, Not, TypedName, When
-from plp_rosplan.plp.model import (
-    PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP, Parameter, ResourceUse)
+from plp_rosplan.plp.model import PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP, Parameter, ResourceUse
 
 
 @dataclass(frozen=True)
@@ -102,34 +104,50 @@ def _is_value(parameter: Parameter, plp: PLP, vocabulary: Vocabulary) -> bool:
     return bool(parameter.fields) or (observed is not None and observed.producers != (plp.name,))
 
 
-def _parameters(plp: PLP, vocabulary: Vocabulary, options: CompileOptions,
-                declarations: Declarations, report: Report) -> tuple[ActionParameter, ...]:
+def _parameters(
+    plp: PLP, vocabulary: Vocabulary, options: CompileOptions, declarations: Declarations, report: Report
+) -> tuple[ActionParameter, ...]:
     taken: dict[str, str] = {}
     parameters = []
     for parameter in plp.execution_parameters:
         if _is_value(parameter, plp, vocabulary):
             observed = vocabulary.observed.get(parameter.name)
-            source = (f"observed by {', '.join(observed.producers)}" if observed
-                      else "indexed, a value rather than an object")
-            report.warning(plp, parameter.line, f"execution parameter '{parameter.ref}' is {source}: "
-                                                "not an action parameter; the dispatcher fills it "
-                                                "from the message store or the glue")
+            source = (
+                f"observed by {', '.join(observed.producers)}"
+                if observed
+                else "indexed, a value rather than an object"
+            )
+            report.warning(
+                plp,
+                parameter.line,
+                f"execution parameter '{parameter.ref}' is {source}: "
+                "not an action parameter; the dispatcher fills it "
+                "from the message store or the glue",
+            )
             continue
         variable = naming.variable(parameter.name)
         if options.temporal and variable == naming.DURATION_VARIABLE:
             variable += "_"
-            report.warning(plp, parameter.line, "parameter 'duration' is '?duration_' in PDDL, "
-                                                "because '?duration' is the action's duration")
+            report.warning(
+                plp,
+                parameter.line,
+                "parameter 'duration' is '?duration_' in PDDL, because '?duration' is the action's duration",
+            )
         if variable in taken:
-            report.error(plp, parameter.line, f"parameters '{taken[variable]}' and '{parameter.name}'"
-                                              f" are both '{variable}' in PDDL (which ignores case); "
-                                              "rename one")
+            report.error(
+                plp,
+                parameter.line,
+                f"parameters '{taken[variable]}' and '{parameter.name}'"
+                f" are both '{variable}' in PDDL (which ignores case); "
+                "rename one",
+            )
             continue
         if naming.changed_beyond_case(parameter.name):
             report.warning(plp, parameter.line, f"parameter '{parameter.name}' is '{variable}' in PDDL")
         taken[variable] = parameter.name
-        parameters.append(ActionParameter(
-            parameter.name, TypedName(variable, declarations.object_type(parameter.type))))
+        parameters.append(
+            ActionParameter(parameter.name, TypedName(variable, declarations.object_type(parameter.type)))
+        )
     return tuple(parameters)
 
 
@@ -143,10 +161,13 @@ def _consumed(plp: PLP, scope: Scope) -> list[KnownValue]:
         if observed is None or (produced is not None and produced.name == parameter.name):
             continue
         if len(parameter.fields) != observed.arity:
-            scope.report.warning(plp, parameter.line,
-                                 f"'{parameter.ref}' has {len(parameter.fields)} index field(s) but "
-                                 f"{', '.join(observed.producers)} observe(s) it with "
-                                 f"{observed.arity}; knowing it is not required")
+            scope.report.warning(
+                plp,
+                parameter.line,
+                f"'{parameter.ref}' has {len(parameter.fields)} index field(s) but "
+                f"{', '.join(observed.producers)} observe(s) it with "
+                f"{observed.arity}; knowing it is not required",
+            )
             continue
         atom = known_value_atom(parameter.name, parameter.fields, scope, parameter.line)
         if atom is not None and all(k.atom != atom for k in needed):
@@ -193,8 +214,7 @@ def _kind_parts(plp: PLP, schema: ActionSchema, scope: Scope) -> None:
     elif isinstance(plp, MaintainPLP):
         condition = plp.maintained_condition
         if condition is None:
-            report.warning(plp, plp.line, "no maintained_condition: the action has only its side "
-                                          "effects")
+            report.warning(plp, plp.line, "no maintained_condition: the action has only its side effects")
             return
         formula = translate_condition(condition, scope)
         if formula is not None and plp.initially_true:
@@ -205,31 +225,42 @@ def _kind_parts(plp: PLP, schema: ActionSchema, scope: Scope) -> None:
             schema.released = [u for u in map(_undo, schema.start_effects) if u is not None]
     elif isinstance(plp, (ObservePLP, DetectPLP)):
         if produced_value(plp) is None:
-            report.warning(plp, plp.line, "nothing to observe is given: the action has only its side "
-                                          "effects")
+            report.warning(plp, plp.line, "nothing to observe is given: the action has only its side effects")
         condition = sensed_condition(plp)
         if condition is not None:
             schema.sensed = translate_condition(condition, scope)
 
 
-def _locks(plp: PLP, schema: ActionSchema, mutex_partners: tuple[str, ...], scope: Scope,
-           options: CompileOptions) -> None:
+def _locks(
+    plp: PLP, schema: ActionSchema, mutex_partners: tuple[str, ...], scope: Scope, options: CompileOptions
+) -> None:
     repeat = getattr(plp, "repeat", None)
     if repeat is not None:
-        scope.report.warning(plp, repeat.line, f"repeat module (period {repeat.period:g} s): "
-                                               "planned as one run; the dispatcher keeps it "
-                                               "running until the plan cancels it")
+        scope.report.warning(
+            plp,
+            repeat.line,
+            f"repeat module (period {repeat.period:g} s): "
+            "planned as one run; the dispatcher keeps it "
+            "running until the plan cancels it",
+        )
     if not options.temporal:
         return
     for resource in plp.required_resources:
         if resource.status is not ResourceUse.EXCLUSIVE:
-            scope.report.warning(plp, resource.line, f"resource '{resource.name}' is used by "
-                                                     "frequency, which the planner does not model")
+            scope.report.warning(
+                plp,
+                resource.line,
+                f"resource '{resource.name}' is used by frequency, which the planner does not model",
+            )
             continue
         if resource.quantity is not None:
-            scope.report.warning(plp, resource.line, f"the quantity of resource '{resource.name}' "
-                                                     "is not planned: it is held whole while the "
-                                                     "module runs")
+            scope.report.warning(
+                plp,
+                resource.line,
+                f"the quantity of resource '{resource.name}' "
+                "is not planned: it is held whole while the "
+                "module runs",
+            )
         predicate = naming.free_resource(resource.name)
         if predicate not in schema.resources:
             declared_atom(predicate, (), scope, resource.line)
@@ -251,15 +282,22 @@ def _estimates(plp: PLP, schema: ActionSchema, report: Report, options: CompileO
             report.warning(plp, duration.line, f"duration: {duration.note}")
 
 
-def build_schema(plp: PLP, vocabulary: Vocabulary, declarations: Declarations, report: Report,
-                 options: CompileOptions, mutex_partners: tuple[str, ...] = ()) -> ActionSchema:
+def build_schema(
+    plp: PLP,
+    vocabulary: Vocabulary,
+    declarations: Declarations,
+    report: Report,
+    options: CompileOptions,
+    mutex_partners: tuple[str, ...] = (),
+) -> ActionSchema:
     """The action schema of ``plp``; everything it cannot represent goes to ``report``."""
     name = naming.pddl_name(plp.name)
     if naming.changed_beyond_case(plp.name):
         report.warning(plp, plp.line, f"PLP '{plp.name}' is the action '{name}' in PDDL")
     parameters = _parameters(plp, vocabulary, options, declarations, report)
-    scope = Scope(plp, vocabulary, declarations, report,
-                  {p.plp_name: p.variable for p in parameters}, options.numeric)
+    scope = Scope(
+        plp, vocabulary, declarations, report, {p.plp_name: p.variable for p in parameters}, options.numeric
+    )
     schema = ActionSchema(plp, name, parameters)
     schema.requires = _consumed(plp, scope)
     schema.start_conditions = translate_conditions(plp.preconditions, scope)

@@ -28,6 +28,7 @@ the problem's ``:init``.  Strengths, as in the 2017 toolchain:
 * ``WEAK``: assumed, not known; a module senses it and some action changes it;
 * ``WEAKNC``: assumed, not known; a module senses it and no action changes it ("no change").
 """
+
 from __future__ import annotations
 
 import json
@@ -76,8 +77,7 @@ class AssumptionSet:
 
     def assumption(self, predicate: str, args: tuple[str, ...]) -> Assumption | None:
         """The assumption about one ground fact, if it was assumed."""
-        return next((a for a in self.assumptions if a.predicate == predicate and a.args == args),
-                    None)
+        return next((a for a in self.assumptions if a.predicate == predicate and a.args == args), None)
 
     def policy(self, predicate: str) -> PredicatePolicy | None:
         return next((p for p in self.predicates if p.predicate == predicate), None)
@@ -92,11 +92,21 @@ def write_assumptions(assumptions: AssumptionSet) -> str:
         "format": FORMAT,
         "domain": assumptions.domain,
         "problem": assumptions.problem,
-        "predicates": [{"predicate": p.predicate, "value": p.value, "strength": p.strength.value,
-                        "reason": p.reason, "changed_by": list(p.changed_by),
-                        "sensed_by": list(p.sensed_by)} for p in assumptions.predicates],
-        "assumptions": [{"predicate": a.predicate, "args": list(a.args), "value": a.value,
-                         "strength": a.strength.value} for a in assumptions.assumptions],
+        "predicates": [
+            {
+                "predicate": p.predicate,
+                "value": p.value,
+                "strength": p.strength.value,
+                "reason": p.reason,
+                "changed_by": list(p.changed_by),
+                "sensed_by": list(p.sensed_by),
+            }
+            for p in assumptions.predicates
+        ],
+        "assumptions": [
+            {"predicate": a.predicate, "args": list(a.args), "value": a.value, "strength": a.strength.value}
+            for a in assumptions.assumptions
+        ],
     }
     return json.dumps(document, indent=2, sort_keys=True) + "\n"
 
@@ -119,8 +129,9 @@ def _strength(entry: Any, where: str) -> Strength:
     try:
         return Strength(text)
     except ValueError:
-        raise AssumptionFileError(f"{where}: strength '{text}' is not one of "
-                                  f"{', '.join(s.value for s in Strength)}") from None
+        raise AssumptionFileError(
+            f"{where}: strength '{text}' is not one of {', '.join(s.value for s in Strength)}"
+        ) from None
 
 
 def parse_assumptions(text: str, source: str = "<assumptions>") -> AssumptionSet:
@@ -129,24 +140,37 @@ def parse_assumptions(text: str, source: str = "<assumptions>") -> AssumptionSet
     except json.JSONDecodeError as error:
         raise AssumptionFileError(f"{source}:{error.lineno}: not JSON: {error.msg}") from None
     if not isinstance(document, dict) or document.get("format") != FORMAT:
-        raise AssumptionFileError(f"{source}: not an assumptions file (expected \"format\": "
-                                  f"\"{FORMAT}\")")
+        raise AssumptionFileError(f'{source}: not an assumptions file (expected "format": "{FORMAT}")')
     predicates = []
     for index, entry in enumerate(_field(document, "predicates", list, source)):
         where = f"{source}: predicates[{index}]"
-        predicates.append(PredicatePolicy(
-            _field(entry, "predicate", str, where), _field(entry, "value", bool, where),
-            _strength(entry, where), _field(entry, "reason", str, where),
-            _field(entry, "changed_by", tuple, where), _field(entry, "sensed_by", tuple, where)))
+        predicates.append(
+            PredicatePolicy(
+                _field(entry, "predicate", str, where),
+                _field(entry, "value", bool, where),
+                _strength(entry, where),
+                _field(entry, "reason", str, where),
+                _field(entry, "changed_by", tuple, where),
+                _field(entry, "sensed_by", tuple, where),
+            )
+        )
     assumptions = []
     for index, entry in enumerate(_field(document, "assumptions", list, source)):
         where = f"{source}: assumptions[{index}]"
-        assumptions.append(Assumption(
-            _field(entry, "predicate", str, where), _field(entry, "args", tuple, where),
-            _field(entry, "value", bool, where), _strength(entry, where)))
-    return AssumptionSet(_field(document, "domain", str, source),
-                         _field(document, "problem", str, source), tuple(predicates),
-                         tuple(assumptions))
+        assumptions.append(
+            Assumption(
+                _field(entry, "predicate", str, where),
+                _field(entry, "args", tuple, where),
+                _field(entry, "value", bool, where),
+                _strength(entry, where),
+            )
+        )
+    return AssumptionSet(
+        _field(document, "domain", str, source),
+        _field(document, "problem", str, source),
+        tuple(predicates),
+        tuple(assumptions),
+    )
 
 
 def read_assumptions(path: str | Path) -> AssumptionSet:

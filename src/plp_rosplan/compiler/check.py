@@ -6,6 +6,7 @@ package must accept it too.  A rejection is a compiler bug: the compiler must on
 that these readers take.  unified-planning takes about 10 ms per durative action to read, so this
 is not on the default path.
 """
+
 from __future__ import annotations
 
 import warnings
@@ -38,8 +39,7 @@ def _unified_planning(domain: Path, problems: list[Path]) -> list[str]:
             try:
                 PDDLReader().parse_problem(str(domain), str(problem))
             except Exception as error:  # the reader raises many types; each is a rejection
-                found.append(f"unified-planning PDDL reader: {problem.name}: "
-                             f"{type(error).__name__}: {error}")
+                found.append(f"unified-planning PDDL reader: {problem.name}: {type(error).__name__}: {error}")
     return found
 
 

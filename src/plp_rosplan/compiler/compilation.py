@@ -3,11 +3,12 @@
 PLPs are compiled in name order and every declaration is sorted, so the same library always gives
 the same bytes, whatever the file names or the order the loader met them in.
 """
+
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import Mapping
 
 from plp_rosplan.compiler import emit, naming
 from plp_rosplan.compiler.actions import ActionSchema, build_schema
@@ -51,8 +52,11 @@ def _mutex_partners(plps: Mapping[str, PLP], report: Report) -> dict[str, tuple[
             if module.concurrency_type is not Concurrency.MUTEX:
                 continue
             if module.name not in plps:
-                report.warning(plp, module.line, f"mutex module '{module.name}' is not in the "
-                                                 "library; the exclusion is not planned")
+                report.warning(
+                    plp,
+                    module.line,
+                    f"mutex module '{module.name}' is not in the library; the exclusion is not planned",
+                )
                 continue
             partners[name].add(module.name)
             partners[module.name].add(name)
@@ -69,16 +73,24 @@ def _check_names(schemas: list[ActionSchema], declarations: Declarations, report
     for schema in schemas:
         first = seen.setdefault(schema.name, schema)
         if first is not schema:
-            report.error(schema.plp, schema.plp.line, f"PLPs '{first.plp.name}' and "
-                                                      f"'{schema.plp.name}' are both the action "
-                                                      f"'{schema.name}' in PDDL; rename one")
+            report.error(
+                schema.plp,
+                schema.plp.line,
+                f"PLPs '{first.plp.name}' and "
+                f"'{schema.plp.name}' are both the action "
+                f"'{schema.name}' in PDDL; rename one",
+            )
     for name in declarations.functions.names():
         plp, line = declarations.functions.first_use(name)
         if name in declarations.predicates:
             report.error(plp, line, f"'{name}' is used both as a fact and as a number; use two names")
         else:
-            report.warning(plp, line, f"numeric fluent '{name}' has no value in the template: give "
-                                      f"it one in the problem's :init, e.g. (= ({name} ...) 0)")
+            report.warning(
+                plp,
+                line,
+                f"numeric fluent '{name}' has no value in the template: give "
+                f"it one in the problem's :init, e.g. (= ({name} ...) 0)",
+            )
 
 
 def _predicates(declarations: Declarations, options: CompileOptions) -> list[Signature]:
@@ -91,22 +103,30 @@ def _predicates(declarations: Declarations, options: CompileOptions) -> list[Sig
     return declared
 
 
-def compile_library(library: Library | Mapping[str, PLP],
-                    options: CompileOptions = CompileOptions()) -> Compilation:
+def compile_library(
+    library: Library | Mapping[str, PLP], options: CompileOptions = CompileOptions()
+) -> Compilation:
     """The domain and template of ``library``; check ``compilation.ok`` before using them."""
     plps = dict(library.plps if isinstance(library, Library) else library)
     report = Report()
     vocabulary = build_vocabulary(plps)
     declarations = Declarations()
     partners = _mutex_partners(plps, report)
-    schemas = [build_schema(plps[name], vocabulary, declarations, report, options, partners[name])
-               for name in sorted(plps)]
+    schemas = [
+        build_schema(plps[name], vocabulary, declarations, report, options, partners[name])
+        for name in sorted(plps)
+    ]
     _check_names(schemas, declarations, report)
     emitted = [know_schema(s, report) for s in schemas] if options.po else schemas
-    actions = [emit.durative_action(s) if options.temporal else emit.classical_action(s)
-               for s in emitted]
-    domain = emit.domain(options.domain_name, actions, declarations.types, declarations.constants,
-                         _predicates(declarations, options), declarations.functions.declarations())
+    actions = [emit.durative_action(s) if options.temporal else emit.classical_action(s) for s in emitted]
+    domain = emit.domain(
+        options.domain_name,
+        actions,
+        declarations.types,
+        declarations.constants,
+        _predicates(declarations, options),
+        declarations.functions.declarations(),
+    )
     locks = [lock for s in schemas for lock in (s.lock, *s.resources) if lock]
     return Compilation(options, domain, emit.problem_template(domain, locks), tuple(schemas), report)
 
@@ -121,21 +141,29 @@ def complete_problem(template: Problem, problem: Problem) -> Problem:
         facts=[*problem.facts, *(f for f in template.facts if f.atom not in stated)],
         functions=[*problem.functions, *(f for f in template.functions if f.term not in valued)],
         goal=problem.goal if problem.goal is not None else template.goal,
-        metric=problem.metric or template.metric)
+        metric=problem.metric or template.metric,
+    )
 
 
-def write_outputs(compilation: Compilation, out_dir: str | Path, problem: Problem | None = None,
-                  assume: Mapping[str, bool] = {}) -> list[Path]:
+def write_outputs(
+    compilation: Compilation,
+    out_dir: str | Path,
+    problem: Problem | None = None,
+    assume: Mapping[str, bool] = {},
+) -> list[Path]:
     """Writes the domain and the template, and ``problem.pddl``: the user's ``problem`` completed
     (:func:`complete_problem`), at knowledge level in PO mode (where the template stands in for a
     missing problem) with ``assumptions.json``.  Returns the files written."""
     out = Path(out_dir)
-    texts = {DOMAIN_FILE: write_domain(compilation.domain),
-             TEMPLATE_FILE: write_problem(compilation.template)}
+    texts = {
+        DOMAIN_FILE: write_domain(compilation.domain),
+        TEMPLATE_FILE: write_problem(compilation.template),
+    }
     completed = complete_problem(compilation.template, problem) if problem is not None else None
     if compilation.options.po:
         knowledge_problem, assumptions = po_problem(
-            compilation.domain, list(compilation.schemas), completed or compilation.template, assume)
+            compilation.domain, list(compilation.schemas), completed or compilation.template, assume
+        )
         texts[PROBLEM_FILE] = write_problem(knowledge_problem)
         texts[ASSUMPTIONS_FILE] = write_assumptions(assumptions)
     elif completed is not None:

@@ -14,17 +14,35 @@ above, ``X = expression`` assigns, ``AND`` is every part, ``forall`` a forall ef
 ``exists``, orderings (``<``) and ranges say what holds without saying which value: no effect
 makes them true, so they are reported and the action gets no effect for them.
 """
+
 from __future__ import annotations
 
 from plp_rosplan.compiler.formulas import (
-    boolean_literal, known_value_atom, predicate_atom, translate_condition)
+    boolean_literal,
+    known_value_atom,
+    predicate_atom,
+    translate_condition,
+)
 from plp_rosplan.compiler.numeric import Unplanned, fluent_term, index_names, numeric_expression
 from plp_rosplan.compiler.scope import Scope
 from plp_rosplan.pddl.model import And, Assign, Effect, ForallEffect, Not, When
 from plp_rosplan.plp.conditions import (
-    AndCondition, AssignmentEffect, Condition, ConditionalEffect, Effect as PLPEffect,
-    ForallCondition, ForallEffect as PLPForallEffect, FormulaCondition, NotCondition, NotEffect,
-    ParameterRef, PredicateCondition, PredicateEffect, format_condition, format_effect)
+    AndCondition,
+    AssignmentEffect,
+    Condition,
+    ConditionalEffect,
+    ForallCondition,
+    FormulaCondition,
+    NotCondition,
+    NotEffect,
+    ParameterRef,
+    PredicateCondition,
+    PredicateEffect,
+    format_condition,
+    format_effect,
+)
+from plp_rosplan.plp.conditions import Effect as PLPEffect
+from plp_rosplan.plp.conditions import ForallEffect as PLPForallEffect
 from plp_rosplan.plp.expressions import Boolean, Comparison, Expr, Indexed, Name, Null, String
 
 
@@ -36,8 +54,9 @@ def _assignment(target: ParameterRef, value: Expr, scope: Scope, line: int) -> l
     """``target := value``; raises :class:`Unplanned`."""
     if isinstance(value, Null):
         if target.name not in scope.vocabulary.observed:
-            raise Unplanned(f"'{target.name}' is not a value any PLP observes, so forgetting it "
-                            "changes no fact")
+            raise Unplanned(
+                f"'{target.name}' is not a value any PLP observes, so forgetting it changes no fact"
+            )
         atom = known_value_atom(target.name, target.fields, scope, line)
         return [] if atom is None else [Not(atom)]
     if isinstance(value, Boolean):
@@ -45,8 +64,13 @@ def _assignment(target: ParameterRef, value: Expr, scope: Scope, line: int) -> l
         return [] if literal is None else [literal]
     if isinstance(value, String):
         raise Unplanned(f"'{target.name}' is given a word, and PDDL fluents hold numbers")
-    return [Assign("assign", fluent_term(target.name, target.fields, scope, line),
-                   numeric_expression(value, scope, line))]
+    return [
+        Assign(
+            "assign",
+            fluent_term(target.name, target.fields, scope, line),
+            numeric_expression(value, scope, line),
+        )
+    ]
 
 
 def translate_effect(effect: PLPEffect, scope: Scope) -> list[Effect]:
@@ -62,9 +86,11 @@ def translate_effect(effect: PLPEffect, scope: Scope) -> list[Effect]:
             try:
                 return _assignment(target, value, scope, line)
             except Unplanned as reason:
-                scope.report.warning(scope.plp, line, f"effect '{format_effect(effect)}' "
-                                                      f"({effect.key_description}) is not planned: "
-                                                      f"{reason}")
+                scope.report.warning(
+                    scope.plp,
+                    line,
+                    f"effect '{format_effect(effect)}' ({effect.key_description}) is not planned: {reason}",
+                )
                 return []
         case PLPForallEffect(variables=variables, body=body):
             inner_scope, typed = scope.binding(variables)
@@ -73,11 +99,18 @@ def translate_effect(effect: PLPEffect, scope: Scope) -> list[Effect]:
         case ConditionalEffect(condition=condition, effect=inner, line=line):
             formula = translate_condition(condition, scope)
             if formula is None:
-                scope.report.warning(scope.plp, line, f"effect '{format_effect(effect)}' is not "
-                                                      "planned because its condition is not")
+                scope.report.warning(
+                    scope.plp,
+                    line,
+                    f"effect '{format_effect(effect)}' is not planned because its condition is not",
+                )
                 return []
-            return [ForallEffect(e.variables, When(formula, e.effect)) if isinstance(e, ForallEffect)
-                    else When(formula, e) for e in translate_effect(inner, scope)]
+            return [
+                ForallEffect(e.variables, When(formula, e.effect))
+                if isinstance(e, ForallEffect)
+                else When(formula, e)
+                for e in translate_effect(inner, scope)
+            ]
     raise TypeError(f"not an effect: {effect!r}")
 
 
@@ -110,8 +143,9 @@ def goal_effects(condition: Condition, scope: Scope, positive: bool = True) -> l
             try:
                 return _goal_formula(condition, positive, scope)
             except Unplanned as reason:
-                scope.report.warning(scope.plp, line, f"'{format_condition(condition)}' cannot be "
-                                                      f"made an effect: {reason}")
+                scope.report.warning(
+                    scope.plp, line, f"'{format_condition(condition)}' cannot be made an effect: {reason}"
+                )
                 return []
         case AndCondition(operands=operands) if positive:
             return [e for operand in operands for e in goal_effects(operand, scope)]
@@ -119,8 +153,11 @@ def goal_effects(condition: Condition, scope: Scope, positive: bool = True) -> l
             inner_scope, typed = scope.binding(variables)
             inner = goal_effects(body, inner_scope)
             return [ForallEffect(typed, _one(inner))] if inner else []
-    scope.report.warning(scope.plp, condition.line,
-                         f"'{'' if positive else 'not '}{format_condition(condition)}' cannot be "
-                         "made an effect (it says that something holds without saying which "
-                         "alternative); the action gets no effect for it")
+    scope.report.warning(
+        scope.plp,
+        condition.line,
+        f"'{'' if positive else 'not '}{format_condition(condition)}' cannot be "
+        "made an effect (it says that something holds without saying which "
+        "alternative); the action gets no effect for it",
+    )
     return []

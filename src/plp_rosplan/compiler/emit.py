@@ -12,24 +12,56 @@ The problem template declares no objects, holds in ``:init`` every lock free and
 ``(= (total-cost) 0)``, has the empty goal ``(and)`` for the user to fill in, and the metric
 ``(:metric minimize (total-cost))``.
 """
+
 from __future__ import annotations
 
-from typing import Iterable, Iterator
+from collections.abc import Iterable, Iterator
 
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.actions import ActionSchema
 from plp_rosplan.compiler.formulas import conjunction
 from plp_rosplan.pddl.model import (
-    Action, And, Assign, Atom, Comparison, Domain, Effect, Exists, Forall, ForallEffect, Formula,
-    FunctionTerm, Imply, InitFact, InitFunction, Metric, Not, Number, Or, Problem, Signature, Special,
-    Timed, TypedName, When)
+    Action,
+    And,
+    Assign,
+    Atom,
+    Comparison,
+    Domain,
+    Effect,
+    Exists,
+    Forall,
+    ForallEffect,
+    Formula,
+    FunctionTerm,
+    Imply,
+    InitFact,
+    InitFunction,
+    Metric,
+    Not,
+    Number,
+    Or,
+    Problem,
+    Signature,
+    Special,
+    Timed,
+    TypedName,
+    When,
+)
 
 TOTAL_COST = FunctionTerm(naming.TOTAL_COST)
 
-_REQUIREMENT_ORDER = (":strips", ":typing", ":negative-preconditions", ":disjunctive-preconditions",
-                      ":existential-preconditions", ":universal-preconditions",
-                      ":conditional-effects", ":numeric-fluents", ":durative-actions",
-                      ":action-costs")
+_REQUIREMENT_ORDER = (
+    ":strips",
+    ":typing",
+    ":negative-preconditions",
+    ":disjunctive-preconditions",
+    ":existential-preconditions",
+    ":universal-preconditions",
+    ":conditional-effects",
+    ":numeric-fluents",
+    ":durative-actions",
+    ":action-costs",
+)
 
 
 def _timed(when: str, effect: Effect) -> Effect:
@@ -54,18 +86,26 @@ def durative_action(schema: ActionSchema) -> Action:
     invariants = [*schema.invariants, *([schema.maintained] if schema.maintained else [])]
     conditions += [Timed("all", c) for c in dict.fromkeys(invariants)]
     effects = [_timed("start", e) for e in [*(Not(a) for a in taken), *schema.start_effects]]
-    effects += [_timed("end", e) for e in [*taken, *schema.released, *schema.end_effects,
-                                            _cost(schema)]]
+    effects += [_timed("end", e) for e in [*taken, *schema.released, *schema.end_effects, _cost(schema)]]
     duration = Comparison("=", Special(naming.DURATION_VARIABLE), Number(float(schema.duration)))
-    return Action(schema.name, tuple(p.variable for p in schema.parameters),
-                  conjunction(conditions), And(tuple(dict.fromkeys(effects))), duration)
+    return Action(
+        schema.name,
+        tuple(p.variable for p in schema.parameters),
+        conjunction(conditions),
+        And(tuple(dict.fromkeys(effects))),
+        duration,
+    )
 
 
 def classical_action(schema: ActionSchema) -> Action:
     condition = conjunction([*schema.start_conditions, *schema.invariants])
     effects = [*schema.start_effects, *schema.end_effects, _cost(schema)]
-    return Action(schema.name, tuple(p.variable for p in schema.parameters), condition,
-                  And(tuple(dict.fromkeys(effects))))
+    return Action(
+        schema.name,
+        tuple(p.variable for p in schema.parameters),
+        condition,
+        And(tuple(dict.fromkeys(effects))),
+    )
 
 
 # ---------------------------------------------------------------- requirements
@@ -74,8 +114,7 @@ def classical_action(schema: ActionSchema) -> Action:
 def _condition_requirements(formula: Formula) -> Iterator[str]:
     match formula:
         case Not(operand=operand):
-            yield ":negative-preconditions" if isinstance(operand, Atom) else \
-                ":disjunctive-preconditions"
+            yield ":negative-preconditions" if isinstance(operand, Atom) else ":disjunctive-preconditions"
             yield from _condition_requirements(operand)
         case Or(operands=operands) | And(operands=operands):
             if isinstance(formula, Or):
@@ -87,8 +126,7 @@ def _condition_requirements(formula: Formula) -> Iterator[str]:
             yield from _condition_requirements(antecedent)
             yield from _condition_requirements(consequent)
         case Exists(body=body) | Forall(body=body):
-            yield ":existential-preconditions" if isinstance(formula, Exists) else \
-                ":universal-preconditions"
+            yield ":existential-preconditions" if isinstance(formula, Exists) else ":universal-preconditions"
             yield from _condition_requirements(body)
         case Comparison():
             yield ":numeric-fluents"
@@ -130,8 +168,14 @@ def requirements(actions: Iterable[Action], typed: bool) -> tuple[str, ...]:
 # ---------------------------------------------------------------- domain and template
 
 
-def domain(name: str, actions: list[Action], types: Iterable[str], constants: dict[str, str],
-           predicates: list[Signature], functions: list[Signature]) -> Domain:
+def domain(
+    name: str,
+    actions: list[Action],
+    types: Iterable[str],
+    constants: dict[str, str],
+    predicates: list[Signature],
+    functions: list[Signature],
+) -> Domain:
     type_names = sorted(types)
     return Domain(
         name=name,
@@ -140,7 +184,8 @@ def domain(name: str, actions: list[Action], types: Iterable[str], constants: di
         constants=[TypedName(c, constants[c]) for c in sorted(constants)],
         predicates=predicates,
         functions=[Signature(naming.TOTAL_COST), *functions],
-        actions=actions)
+        actions=actions,
+    )
 
 
 def problem_template(domain_model: Domain, locks: Iterable[str]) -> Problem:
@@ -150,4 +195,5 @@ def problem_template(domain_model: Domain, locks: Iterable[str]) -> Problem:
         facts=[InitFact(Atom(lock)) for lock in sorted(set(locks))],
         functions=[InitFunction(TOTAL_COST, 0.0)],
         goal=And(()),
-        metric=Metric("minimize", TOTAL_COST))
+        metric=Metric("minimize", TOTAL_COST),
+    )

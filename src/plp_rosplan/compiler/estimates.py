@@ -21,6 +21,7 @@ ones), so the cheapest plan is the most likely to succeed.  p is floored at
 :data:`MIN_PROBABILITY` so that an impossible action still has a finite cost.  Every default and
 every averaged table is reported.
 """
+
 from __future__ import annotations
 
 import math
@@ -30,8 +31,15 @@ from plp_rosplan.monitor.distributions import DistributionError, concrete, param
 from plp_rosplan.plp.evaluation import Environment, constant_number
 from plp_rosplan.plp.expressions import Expr, Unparsed, format_expression, names_used
 from plp_rosplan.plp.model import (
-    PLP, AchievePLP, DetectPLP, Distribution, MaintainPLP, ObservePLP, ProbabilityTable,
-    RuntimeTable)
+    PLP,
+    AchievePLP,
+    DetectPLP,
+    Distribution,
+    MaintainPLP,
+    ObservePLP,
+    ProbabilityTable,
+    RuntimeTable,
+)
 
 DEFAULT_DURATION = 10
 COST_PER_NAT = 1000
@@ -76,18 +84,23 @@ def distribution_mean(distribution: Distribution) -> float:
 def expected_runtime(table: RuntimeTable | None, what: str) -> Estimate:
     """The expected runtime of ``table`` in seconds (not rounded), or the default (noted)."""
     if table is None or (table.unconditional is None and not table.conditional):
-        return Estimate(DEFAULT_DURATION, f"no {what} is given; the default {DEFAULT_DURATION} s "
-                                          "is used")
+        return Estimate(DEFAULT_DURATION, f"no {what} is given; the default {DEFAULT_DURATION} s is used")
     try:
         if table.unconditional is not None:
             return Estimate(distribution_mean(table.unconditional), None, table.line)
         means = [distribution_mean(entry.distribution) for entry in table.conditional]
     except _NotConstant as reason:
-        return Estimate(DEFAULT_DURATION, f"{what} is not a constant ({reason}); the default "
-                                          f"{DEFAULT_DURATION} s is used", table.line)
+        return Estimate(
+            DEFAULT_DURATION,
+            f"{what} is not a constant ({reason}); the default {DEFAULT_DURATION} s is used",
+            table.line,
+        )
     mean = sum(means) / len(means)
-    return Estimate(mean, f"{what} depends on conditions: the mean of its {len(means)} entries "
-                          f"({mean:g} s) is used", table.line)
+    return Estimate(
+        mean,
+        f"{what} depends on conditions: the mean of its {len(means)} entries ({mean:g} s) is used",
+        table.line,
+    )
 
 
 class _Probabilities:
@@ -105,12 +118,18 @@ class _Probabilities:
                 return _number(table.unconditional.value)
             values = [_number(entry.probability.value) for entry in table.conditional]
         except _NotConstant as reason:
-            self.notes.append(Estimate(1.0, f"{what} is not a constant ({reason}); it is left out "
-                                            "of the cost", table.line))
+            self.notes.append(
+                Estimate(1.0, f"{what} is not a constant ({reason}); it is left out of the cost", table.line)
+            )
             return None
         mean = sum(values) / len(values)
-        self.notes.append(Estimate(mean, f"{what} depends on conditions: the mean of its "
-                                         f"{len(values)} entries ({mean:g}) is used", table.line))
+        self.notes.append(
+            Estimate(
+                mean,
+                f"{what} depends on conditions: the mean of its {len(values)} entries ({mean:g}) is used",
+                table.line,
+            )
+        )
         return mean
 
     def complement(self, table: ProbabilityTable | None, what: str) -> float | None:
@@ -131,14 +150,13 @@ def _success_factors(plp: PLP, read: _Probabilities) -> list[float | None]:
         modes = [m for m in modes if m is not None]
         return [1 - sum(modes)] if modes else []
     if isinstance(plp, ObservePLP):
-        observed = read.complement(plp.failure_to_observe_probability,
-                                   "failure_to_observe_probability")
-        correct = read.table(plp.correct_condition_observation_probability,
-                             "correct_condition_observation_probability")
+        observed = read.complement(plp.failure_to_observe_probability, "failure_to_observe_probability")
+        correct = read.table(
+            plp.correct_condition_observation_probability, "correct_condition_observation_probability"
+        )
         given = plp.correct_param_observation_probability
         if given is not None:
-            correct = read.table(given.probability_given_observed_value,
-                                 "probability_given_observed_value")
+            correct = read.table(given.probability_given_observed_value, "probability_given_observed_value")
             if correct is None:
                 correct = given.confidence_level
         return [observed, correct]
@@ -152,18 +170,17 @@ def success_probability(plp: PLP) -> tuple[float, list[Estimate]]:
     read = _Probabilities()
     factors = [f for f in _success_factors(plp, read) if f is not None]
     if not factors:
-        read.notes.append(Estimate(1.0, "no success probability is given; p = 1 (cost 0) is used",
-                                   plp.line))
+        read.notes.append(Estimate(1.0, "no success probability is given; p = 1 (cost 0) is used", plp.line))
     return min(1.0, max(0.0, math.prod(factors))), read.notes
 
 
 def duration_estimate(plp: PLP) -> Estimate:
-    if isinstance(plp, MaintainPLP) and plp.runtime_given_success is None \
-            and plp.time_until_true is not None:
+    if isinstance(plp, MaintainPLP) and plp.runtime_given_success is None and plp.time_until_true is not None:
         return expected_runtime(plp.time_until_true, "time_until_true")
     if isinstance(plp, DetectPLP):
-        return Estimate(DEFAULT_DURATION, f"detect PLPs give no runtime; the default "
-                                          f"{DEFAULT_DURATION} s is used")
+        return Estimate(
+            DEFAULT_DURATION, f"detect PLPs give no runtime; the default {DEFAULT_DURATION} s is used"
+        )
     return expected_runtime(getattr(plp, "runtime_given_success", None), "runtime_given_success")
 
 

@@ -15,29 +15,48 @@ A condition the planner cannot see is reported and left out: dropped from an ``A
 is optimistic, the dispatcher checks it), and it drops the ``OR``, ``not``, ``forall`` or
 ``exists`` around it.
 """
+
 from __future__ import annotations
 
 from plp_rosplan.compiler import naming
-from plp_rosplan.compiler.numeric import (
-    Unplanned, index_names, numeric_expression)
+from plp_rosplan.compiler.numeric import Unplanned, index_names, numeric_expression
 from plp_rosplan.compiler.scope import Scope
 from plp_rosplan.pddl.model import And, Atom, Comparison, Exists, Forall, Formula, Not, Or
 from plp_rosplan.plp.conditions import (
-    AndCondition, Condition, ExistsCondition, ForallCondition, FormulaCondition, NotCondition,
-    OrCondition, PredicateCondition, RangeCondition, format_condition)
-from plp_rosplan.plp.expressions import Boolean, Comparison as PLPComparison, Expr, Indexed, Name, Null
+    AndCondition,
+    Condition,
+    ExistsCondition,
+    ForallCondition,
+    FormulaCondition,
+    NotCondition,
+    OrCondition,
+    PredicateCondition,
+    RangeCondition,
+    format_condition,
+)
+from plp_rosplan.plp.expressions import Boolean, Expr, Indexed, Name, Null
+from plp_rosplan.plp.expressions import Comparison as PLPComparison
 from plp_rosplan.plp.model import ParameterGroup
 
-_OPERATORS = {PLPComparison.EQ: "=", PLPComparison.LT: "<", PLPComparison.LE: "<=",
-              PLPComparison.GT: ">", PLPComparison.GE: ">="}
+_OPERATORS = {
+    PLPComparison.EQ: "=",
+    PLPComparison.LT: "<",
+    PLPComparison.LE: "<=",
+    PLPComparison.GT: ">",
+    PLPComparison.GE: ">=",
+}
 
 
 def predicate_atom(name: str, args: tuple[str, ...], scope: Scope, line: int) -> Atom | None:
     """``name(args)`` as an atom of a declared predicate, or None (reported)."""
     predicate = naming.pddl_name(name)
     if naming.reserved_prefix(predicate) is not None or predicate in naming.PDDL_KEYWORDS:
-        scope.report.error(scope.plp, line, f"predicate name '{name}' is reserved (PDDL keyword or "
-                                            f"a prefix of the compiler's own predicates); rename it")
+        scope.report.error(
+            scope.plp,
+            line,
+            f"predicate name '{name}' is reserved (PDDL keyword or "
+            f"a prefix of the compiler's own predicates); rename it",
+        )
         return None
     if naming.changed_beyond_case(name):
         scope.report.warning(scope.plp, line, f"predicate '{name}' is written '{predicate}' in PDDL")
@@ -101,8 +120,9 @@ def _monitored_kind(name: str, scope: Scope) -> str | None:
     return None
 
 
-def boolean_literal(name: str, fields: tuple[str, ...], positive: bool, scope: Scope,
-                    line: int) -> Formula | None:
+def boolean_literal(
+    name: str, fields: tuple[str, ...], positive: bool, scope: Scope, line: int
+) -> Formula | None:
     atom = predicate_atom(name, fields, scope, line)
     if atom is None:
         return None
@@ -136,8 +156,12 @@ def _range(condition: RangeCondition, scope: Scope) -> Formula:
     value = numeric_expression(condition.value, scope, line)
     low = numeric_expression(bounds.minimum, scope, line)
     high = numeric_expression(bounds.maximum, scope, line)
-    return And((Comparison(">=" if bounds.min_inclusive else ">", value, low),
-                Comparison("<=" if bounds.max_inclusive else "<", value, high)))
+    return And(
+        (
+            Comparison(">=" if bounds.min_inclusive else ">", value, low),
+            Comparison("<=" if bounds.max_inclusive else "<", value, high),
+        )
+    )
 
 
 # ---------------------------------------------------------------- conditions
@@ -154,26 +178,34 @@ def translate_condition(condition: Condition, scope: Scope) -> Formula | None:
                     return _range(condition, scope)
                 return _formula(condition, scope)
             except Unplanned as reason:
-                scope.report.warning(scope.plp, condition.line,
-                                     f"condition '{format_condition(condition)}' "
-                                     f"({condition.key_description}) is monitored at run time, not "
-                                     f"planned: {reason}")
+                scope.report.warning(
+                    scope.plp,
+                    condition.line,
+                    f"condition '{format_condition(condition)}' "
+                    f"({condition.key_description}) is monitored at run time, not "
+                    f"planned: {reason}",
+                )
                 return None
         case NotCondition(operand=operand):
             inner = translate_condition(operand, scope)
             return None if inner is None else negate(inner)
         case AndCondition(operands=operands):
-            return conjunction([f for f in (translate_condition(o, scope) for o in operands)
-                                if f is not None])
+            return conjunction(
+                [f for f in (translate_condition(o, scope) for o in operands) if f is not None]
+            )
         case OrCondition(operands=operands, line=line):
             parts = [translate_condition(o, scope) for o in operands]
             if any(p is None for p in parts):
-                scope.report.warning(scope.plp, line, "this OR is not planned because one of its "
-                                                      "parts is not; the dispatcher checks it")
+                scope.report.warning(
+                    scope.plp,
+                    line,
+                    "this OR is not planned because one of its parts is not; the dispatcher checks it",
+                )
                 return None
             return Or(tuple(parts))
-        case ForallCondition(variables=variables, body=body) | \
-                ExistsCondition(variables=variables, body=body):
+        case (
+            ForallCondition(variables=variables, body=body) | ExistsCondition(variables=variables, body=body)
+        ):
             inner_scope, typed = scope.binding(variables)
             inner = translate_condition(body, inner_scope)
             if inner is None:

@@ -20,17 +20,30 @@ K(p) = ``know_p``, K(not p) = ``know_not_p``, K distributes over ``and``, ``or``
   (:mod:`.assumptions`), and sensing makes it known.  A conjunction of literals can only be planned
   for its positive outcome; anything else is reported and only its ``kv_`` fact is planned.
 """
+
 from __future__ import annotations
 
-from typing import Callable
+from collections.abc import Callable
 
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.actions import ActionSchema
 from plp_rosplan.compiler.formulas import negate
 from plp_rosplan.compiler.report import Report
 from plp_rosplan.pddl.model import (
-    And, Assign, Atom, Effect, Exists, Forall, ForallEffect, Formula, Imply, Not, Or,
-    Timed, When)
+    And,
+    Assign,
+    Atom,
+    Effect,
+    Exists,
+    Forall,
+    ForallEffect,
+    Formula,
+    Imply,
+    Not,
+    Or,
+    Timed,
+    When,
+)
 
 IsWorld = Callable[[str], bool]
 
@@ -112,29 +125,39 @@ def known_effect(effect: Effect, world: IsWorld = is_world_predicate) -> list[Ef
             known_condition = know(condition, world)
             if known_condition == condition:
                 return [When(condition, _one([*_effect_literals(inner), *supported]))]
-            return [effect, When(known_condition, _one(supported)),
-                    When(Not(know(negate(condition), world)), _one(cancelled))]
+            return [
+                effect,
+                When(known_condition, _one(supported)),
+                When(Not(know(negate(condition), world)), _one(cancelled)),
+            ]
         case Assign():
             return [effect]
     gained, lost = _literal_knowledge(effect, world)
     return [effect, *gained, *lost]
 
 
-def sensing_effects(sensed: Formula, schema: ActionSchema, report: Report,
-                    world: IsWorld = is_world_predicate) -> list[Effect]:
+def sensing_effects(
+    sensed: Formula, schema: ActionSchema, report: Report, world: IsWorld = is_world_predicate
+) -> list[Effect]:
     """What sensing ``sensed`` makes known, as conditional effects."""
     literals = list(sensed.operands) if isinstance(sensed, And) else [sensed]
     knowledge = [_literal_knowledge(literal, world) for literal in literals]
     if not all(gained for gained, _ in knowledge):
-        report.warning(schema.plp, schema.plp.line,
-                       "the sensed condition is not a literal or a conjunction of literals, so in "
-                       "PO mode only its kv_ fact is planned")
+        report.warning(
+            schema.plp,
+            schema.plp.line,
+            "the sensed condition is not a literal or a conjunction of literals, so in "
+            "PO mode only its kv_ fact is planned",
+        )
         return []
     positive = [e for gained, lost in knowledge for e in gained + lost]
     if len(literals) > 1:
-        report.warning(schema.plp, schema.plp.line,
-                       "the sensed condition is a conjunction: only the outcome 'it holds' gives "
-                       "knowledge of literals, so only that outcome is planned")
+        report.warning(
+            schema.plp,
+            schema.plp.line,
+            "the sensed condition is a conjunction: only the outcome 'it holds' gives "
+            "knowledge of literals, so only that outcome is planned",
+        )
         return [When(sensed, _one(positive))]
     gained, lost = _literal_knowledge(negate(sensed), world)
     return [When(sensed, _one(positive)), When(negate(sensed), _one(gained + lost))]
@@ -142,6 +165,7 @@ def sensing_effects(sensed: Formula, schema: ActionSchema, report: Report,
 
 def know_schema(schema: ActionSchema, report: Report) -> ActionSchema:
     """The PO version of ``schema`` (a new schema; the given one is not changed)."""
+
     def effects(items: list[Effect]) -> list[Effect]:
         return list(dict.fromkeys(e for item in items for e in known_effect(item)))
 

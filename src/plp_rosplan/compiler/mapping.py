@@ -18,10 +18,11 @@ A :class:`FactPattern` grounds with the ``action_dispatch`` parameters
 and carries ``keys``, the predicate's declared parameter names, which ROSPlan's KB uses as the
 keys of a fact's values.
 """
+
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Mapping
 
 from plp_rosplan.compiler.actions import ActionSchema, KnownValue
 from plp_rosplan.compiler.compilation import Compilation, compile_library
@@ -59,8 +60,10 @@ class FactPattern:
             try:
                 objects.append(arguments[arg[1:]])
             except KeyError:
-                raise ValueError(f"fact ({self.predicate} {' '.join(self.args)}) needs the action "
-                                 f"parameter '{arg[1:]}', which the dispatch does not give") from None
+                raise ValueError(
+                    f"fact ({self.predicate} {' '.join(self.args)}) needs the action "
+                    f"parameter '{arg[1:]}', which the dispatch does not give"
+                ) from None
         return self.predicate, tuple(objects)
 
     def ground_fields(self, values: Mapping[str, str]) -> tuple[str, tuple[str, ...]]:
@@ -98,8 +101,9 @@ class ActionMapping:
         return next((p for p in self.parameters if p.plp_name == plp_name), None)
 
 
-def _pattern(atom: Atom, domain: Domain, positive: bool = True,
-             known: KnownValue | None = None) -> FactPattern:
+def _pattern(
+    atom: Atom, domain: Domain, positive: bool = True, known: KnownValue | None = None
+) -> FactPattern:
     declaration = domain.predicate(atom.predicate)
     keys = tuple(p.name.lstrip("?") for p in declaration.params) if declaration else ()
     args = tuple(a.name for a in atom.args)
@@ -127,19 +131,21 @@ def mapping_of(schema: ActionSchema, domain: Domain) -> ActionMapping:
         kind=schema.plp.kind,
         action_name=schema.name,
         durative=any(a.durative for a in domain.actions if a.name == schema.name),
-        parameters=tuple(MappedParameter(p.name, p.plp_name, p.variable.type)
-                         for p in schema.parameters),
-        dispatcher_filled=tuple(p.name for p in schema.plp.execution_parameters
-                                if all(m.plp_name != p.name for m in schema.parameters)),
-        produces=(_pattern(schema.produces.atom, domain, known=schema.produces)
-                  if schema.produces else None),
+        parameters=tuple(MappedParameter(p.name, p.plp_name, p.variable.type) for p in schema.parameters),
+        dispatcher_filled=tuple(
+            p.name
+            for p in schema.plp.execution_parameters
+            if all(m.plp_name != p.name for m in schema.parameters)
+        ),
+        produces=(_pattern(schema.produces.atom, domain, known=schema.produces) if schema.produces else None),
         requires=tuple(_pattern(k.atom, domain, known=k) for k in schema.requires),
         sensed=_sensed_literals(schema, domain),
         resources=tuple(schema.resources),
         lock=schema.lock or None,
         duration=schema.duration,
         cost=schema.cost,
-        success_probability=schema.probability)
+        success_probability=schema.probability,
+    )
 
 
 def mappings(compilation: Compilation) -> dict[str, ActionMapping]:
@@ -147,8 +153,9 @@ def mappings(compilation: Compilation) -> dict[str, ActionMapping]:
     return {schema.plp.name: mapping_of(schema, compilation.domain) for schema in compilation.schemas}
 
 
-def action_mapping(plp: PLP | str, library: Library | Mapping[str, PLP],
-                   options: CompileOptions = CompileOptions()) -> ActionMapping:
+def action_mapping(
+    plp: PLP | str, library: Library | Mapping[str, PLP], options: CompileOptions = CompileOptions()
+) -> ActionMapping:
     """The mapping of ``plp`` (a PLP or its name) compiled within ``library`` with ``options``."""
     name = plp if isinstance(plp, str) else plp.name
     compilation = compile_library(library, options)

@@ -16,6 +16,7 @@ Made-up predicates and functions, each a fixed prefix before a PDDL name:
 
 PLP predicates may not start with these prefixes, and PLP names may not be PDDL keywords.
 """
+
 from __future__ import annotations
 
 import re
@@ -31,10 +32,30 @@ DURATION_VARIABLE = "?duration"
 RESERVED_PREFIXES = (KNOWN_VALUE_PREFIX, FREE_RESOURCE_PREFIX, IDLE_MODULE_PREFIX, KNOW_TRUE_PREFIX)
 
 # Words a PDDL reader takes for syntax when they stand where a predicate or function name goes.
-PDDL_KEYWORDS = frozenset({
-    "and", "or", "not", "imply", "forall", "exists", "when", "either", "assign", "increase",
-    "decrease", "scale-up", "scale-down", "define", "domain", "problem", "object", "number",
-    "total-time", TOTAL_COST})
+PDDL_KEYWORDS = frozenset(
+    {
+        "and",
+        "or",
+        "not",
+        "imply",
+        "forall",
+        "exists",
+        "when",
+        "either",
+        "assign",
+        "increase",
+        "decrease",
+        "scale-up",
+        "scale-down",
+        "define",
+        "domain",
+        "problem",
+        "object",
+        "number",
+        "total-time",
+        TOTAL_COST,
+    }
+)
 
 _IDENTIFIER = re.compile(r"[a-z][a-z0-9_-]*")
 _NOT_IDENTIFIER_CHARACTER = re.compile(r"[^a-z0-9_-]")

@@ -4,16 +4,26 @@ Numbers, ``PI``, numeric PLP constants, ``+ - * /`` and unary minus translate di
 ``energy`` or ``level(tank)`` becomes ``(energy)`` / ``(level ?tank)``.  Everything else (``|x|``,
 function calls, message fields, ``x@pre``, strings) has no PDDL form: :class:`Unplanned` says why.
 """
+
 from __future__ import annotations
 
 import math
 
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.scope import Scope
-from plp_rosplan.pddl.model import BinaryOp, FunctionTerm, NumericExpr, Number, UnaryMinus
+from plp_rosplan.pddl.model import BinaryOp, FunctionTerm, Number, NumericExpr, UnaryMinus
 from plp_rosplan.plp.evaluation import constant_number
 from plp_rosplan.plp.expressions import (
-    Arithmetic, Expr, Indexed, Name, Negate, Number as PLPNumber, Pi, Previous, format_expression)
+    Arithmetic,
+    Expr,
+    Indexed,
+    Name,
+    Negate,
+    Pi,
+    Previous,
+    format_expression,
+)
+from plp_rosplan.plp.expressions import Number as PLPNumber
 
 
 class Unplanned(Exception):
@@ -49,8 +59,9 @@ def numeric_expression(expr: Expr, scope: Scope, line: int) -> NumericExpr:
         case Negate(operand=operand):
             return UnaryMinus(numeric_expression(operand, scope, line))
         case Arithmetic(operator=operator, left=left, right=right):
-            return BinaryOp(operator.value, numeric_expression(left, scope, line),
-                            numeric_expression(right, scope, line))
+            return BinaryOp(
+                operator.value, numeric_expression(left, scope, line), numeric_expression(right, scope, line)
+            )
         case Name(name=name) if name in scope.vocabulary.fluents:
             return fluent_term(name, (), scope, line)
         case Name(name=name) if scope.plp.constant(name) is not None:
@@ -64,6 +75,7 @@ def numeric_expression(expr: Expr, scope: Scope, line: int) -> NumericExpr:
                 return fluent_term(name, index_names(name, expr.args), scope, line)
             raise Unplanned(f"'{name}' is not a numeric fluent (no PLP effect assigns it a number)")
         case Previous():
-            raise Unplanned(f"'{format_expression(expr)}' reads the value at module start, which "
-                            "PDDL cannot name")
+            raise Unplanned(
+                f"'{format_expression(expr)}' reads the value at module start, which PDDL cannot name"
+            )
     raise Unplanned(f"'{format_expression(expr)}' has no PDDL numeric form")

@@ -1,4 +1,5 @@
 """What kind of PDDL the compiler writes."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass

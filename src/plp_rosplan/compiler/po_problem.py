@@ -24,19 +24,37 @@ gets ``p`` and ``know_p`` for a fact known true, ``know_not_p`` for one known fa
 assumed fact ``p`` when assumed true plus ``know_p``/``know_not_p`` when STRONG.  The goal becomes
 a K-goal (:func:`.knowledge.lift_goal`).  The user's file is never overwritten.
 """
+
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator, Mapping
 from dataclasses import dataclass
 from itertools import product
-from typing import Iterable, Iterator, Mapping
 
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.actions import ActionSchema
 from plp_rosplan.compiler.assumptions import Assumption, AssumptionSet, PredicatePolicy, Strength
 from plp_rosplan.compiler.knowledge import is_world_predicate, lift_goal
 from plp_rosplan.pddl.model import (
-    And, Atom, Constant, Domain, Effect, Exists, Forall, ForallEffect, Formula, Imply, InitFact, Not,
-    Or, Problem, Signature, Timed, TypedName, When)
+    And,
+    Atom,
+    Constant,
+    Domain,
+    Effect,
+    Exists,
+    Forall,
+    ForallEffect,
+    Formula,
+    Imply,
+    InitFact,
+    Not,
+    Or,
+    Problem,
+    Signature,
+    Timed,
+    TypedName,
+    When,
+)
 
 MAX_GROUND_FACTS = 200_000
 
@@ -96,13 +114,15 @@ def _patterns(schemas: Iterable[ActionSchema]) -> tuple[PatternsByPredicate, Pat
             for atom, scope in _effect_atoms(effect, types):
                 if is_world_predicate(atom.predicate):
                     changes.setdefault(atom.predicate, []).append(
-                        Pattern(schema.name, atom, tuple(sorted(scope.items()))))
+                        Pattern(schema.name, atom, tuple(sorted(scope.items())))
+                    )
         sensed = schema.sensed
-        for literal in (sensed.operands if isinstance(sensed, And) else (sensed,) if sensed else ()):
+        for literal in sensed.operands if isinstance(sensed, And) else (sensed,) if sensed else ():
             atom = literal.operand if isinstance(literal, Not) else literal
             if isinstance(atom, Atom):
                 senses.setdefault(atom.predicate, []).append(
-                    Pattern(schema.name, atom, tuple(sorted(types.items()))))
+                    Pattern(schema.name, atom, tuple(sorted(types.items())))
+                )
     return changes, senses
 
 
@@ -139,8 +159,7 @@ def needed_signs(schemas: Iterable[ActionSchema], goal: Formula | None) -> dict[
     for schema in schemas:
         conditions = [*schema.start_conditions, *schema.invariants]
         conditions += [schema.maintained] if schema.maintained is not None else []
-        conditions += [c for e in (*schema.start_effects, *schema.end_effects)
-                       for c in _when_conditions(e)]
+        conditions += [c for e in (*schema.start_effects, *schema.end_effects) for c in _when_conditions(e)]
         for condition in conditions:
             _signs(condition, True, found)
     if goal is not None:
@@ -153,9 +172,12 @@ def needed_values(schemas: Iterable[ActionSchema], goal: Formula | None) -> dict
     return {name: signs != {False} for name, signs in needed_signs(schemas, goal).items()}
 
 
-def predicate_policies(world: list[Signature], schemas: list[ActionSchema],
-                       needed_value: Mapping[str, bool],
-                       overrides: Mapping[str, bool]) -> list[PredicatePolicy]:
+def predicate_policies(
+    world: list[Signature],
+    schemas: list[ActionSchema],
+    needed_value: Mapping[str, bool],
+    overrides: Mapping[str, bool],
+) -> list[PredicatePolicy]:
     changes, senses = _patterns(schemas)
     unknown = sorted(set(overrides) - {p.name for p in world})
     if unknown:
@@ -168,15 +190,20 @@ def predicate_policies(world: list[Signature], schemas: list[ActionSchema],
         strength = _strength(bool(sensed), bool(changed))
         needed = needed_value.get(name, True)
         value = assumed_value(strength, needed, overrides.get(name))
-        reason = ("set by --assume" if name in overrides
-                  else _REASONS[strength].format("true" if needed else "false"))
+        reason = (
+            "set by --assume"
+            if name in overrides
+            else _REASONS[strength].format("true" if needed else "false")
+        )
         policies.append(PredicatePolicy(name, value, strength, reason, changed, sensed))
     return policies
 
 
-_REASONS = {Strength.WEAKNC: "sensed and never changed: assumed as the actions need it ({})",
-            Strength.WEAK: "sensed and changed by actions: false until sensed or changed",
-            Strength.STRONG: "no module senses it: closed world, known false"}
+_REASONS = {
+    Strength.WEAKNC: "sensed and never changed: assumed as the actions need it ({})",
+    Strength.WEAK: "sensed and changed by actions: false until sensed or changed",
+    Strength.STRONG: "no module senses it: closed world, known false",
+}
 
 
 def _strength(sensed: bool, changed: bool) -> Strength:
@@ -198,15 +225,20 @@ def _objects_by_type(domain: Domain, problem: Problem) -> dict[str, str]:
 
 
 def _groundings(signature: Signature, object_types: Mapping[str, str]) -> Iterator[tuple[str, ...]]:
-    columns = [[o for o, t in object_types.items() if p.type == "object" or t == p.type]
-               for p in signature.params]
+    columns = [
+        [o for o, t in object_types.items() if p.type == "object" or t == p.type] for p in signature.params
+    ]
     return product(*columns)
 
 
-def _ground_assumptions(world: list[Signature], needed_value: Mapping[str, bool],
-                        schemas: list[ActionSchema], stated: set[tuple[str, tuple[str, ...]]],
-                        object_types: Mapping[str, str],
-                        overrides: Mapping[str, bool]) -> list[Assumption]:
+def _ground_assumptions(
+    world: list[Signature],
+    needed_value: Mapping[str, bool],
+    schemas: list[ActionSchema],
+    stated: set[tuple[str, tuple[str, ...]]],
+    object_types: Mapping[str, str],
+    overrides: Mapping[str, bool],
+) -> list[Assumption]:
     changes, senses = _patterns(schemas)
     total = 1
     assumed: list[Assumption] = []
@@ -214,25 +246,31 @@ def _ground_assumptions(world: list[Signature], needed_value: Mapping[str, bool]
         for args in _groundings(signature, object_types):
             total += 1
             if total > MAX_GROUND_FACTS:
-                raise ProblemError(f"more than {MAX_GROUND_FACTS} ground facts to assume; state "
-                                   "more facts or use fewer objects")
+                raise ProblemError(
+                    f"more than {MAX_GROUND_FACTS} ground facts to assume; state "
+                    "more facts or use fewer objects"
+                )
             if (signature.name, args) in stated:
                 continue
             strength = _strength(
                 any(p.matches(args, object_types) for p in senses.get(signature.name, ())),
-                any(p.matches(args, object_types) for p in changes.get(signature.name, ())))
-            value = assumed_value(strength, needed_value.get(signature.name, True),
-                                  overrides.get(signature.name))
+                any(p.matches(args, object_types) for p in changes.get(signature.name, ())),
+            )
+            value = assumed_value(
+                strength, needed_value.get(signature.name, True), overrides.get(signature.name)
+            )
             assumed.append(Assumption(signature.name, args, value, strength))
     return assumed
 
 
-def po_problem(domain: Domain, schemas: list[ActionSchema], problem: Problem,
-               overrides: Mapping[str, bool] = {}) -> tuple[Problem, AssumptionSet]:
+def po_problem(
+    domain: Domain, schemas: list[ActionSchema], problem: Problem, overrides: Mapping[str, bool] = {}
+) -> tuple[Problem, AssumptionSet]:
     """The knowledge-level problem for ``problem`` and what it assumes."""
     if problem.domain_name != domain.name:
-        raise ProblemError(f"{problem.source or 'the problem'} is for domain '{problem.domain_name}', "
-                           f"not '{domain.name}'")
+        raise ProblemError(
+            f"{problem.source or 'the problem'} is for domain '{problem.domain_name}', not '{domain.name}'"
+        )
     world = [p for p in domain.predicates if is_world_predicate(p.name)]
     needed_value = needed_values(schemas, problem.goal)
     policies = predicate_policies(world, schemas, needed_value, overrides)
@@ -257,9 +295,13 @@ def po_problem(domain: Domain, schemas: list[ActionSchema], problem: Problem,
             known = naming.know_true if assumption.value else naming.know_false
             facts.append(InitFact(Atom(known(assumption.predicate), atom.args)))
     knowledge_problem = Problem(
-        name=problem.name, domain_name=problem.domain_name,
-        objects=[TypedName(o.name, o.type) for o in problem.objects], facts=facts,
-        functions=list(problem.functions), timed=list(problem.timed),
-        goal=lift_goal(problem.goal) or And(()), metric=problem.metric)
-    return knowledge_problem, AssumptionSet(domain.name, problem.name, tuple(policies),
-                                            tuple(assumed))
+        name=problem.name,
+        domain_name=problem.domain_name,
+        objects=[TypedName(o.name, o.type) for o in problem.objects],
+        facts=facts,
+        functions=list(problem.functions),
+        timed=list(problem.timed),
+        goal=lift_goal(problem.goal) or And(()),
+        metric=problem.metric,
+    )
+    return knowledge_problem, AssumptionSet(domain.name, problem.name, tuple(policies), tuple(assumed))

@@ -4,6 +4,7 @@ documented approximation, located by PLP file and line; and errors that stop the
 Findings are :class:`~plp_rosplan.plp.diagnostics.Diagnostic` values, printed as
 ``file:line: warning|error: message`` like ``plp validate`` prints loader problems.
 """
+
 from __future__ import annotations
 
 from plp_rosplan.plp.diagnostics import Diagnostic, Severity

@@ -6,6 +6,7 @@ it has a word value, else by its name), or a name declared nowhere, which the di
 object of that name, so it becomes a PDDL constant too.  Input, output and non-observable
 parameters and variables have no PDDL object: a fact about them cannot be planned, and is reported.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
@@ -19,9 +20,11 @@ from plp_rosplan.plp.expressions import String
 from plp_rosplan.plp.model import PLP, ParameterGroup
 
 OBJECT = "object"
-_GROUP_DESCRIPTION = {ParameterGroup.INPUT: "an input parameter",
-                      ParameterGroup.OUTPUT: "an output parameter",
-                      ParameterGroup.NON_OBSERVABLE: "a non-observable parameter"}
+_GROUP_DESCRIPTION = {
+    ParameterGroup.INPUT: "an input parameter",
+    ParameterGroup.OUTPUT: "an output parameter",
+    ParameterGroup.NON_OBSERVABLE: "a non-observable parameter",
+}
 
 
 @dataclass
@@ -44,8 +47,9 @@ class Signatures:
         self.what = what
         self._uses: dict[str, _Use] = {}
 
-    def use(self, name: str, args: tuple[Term, ...], types: tuple[str, ...], plp: PLP, line: int,
-            report: Report) -> bool:
+    def use(
+        self, name: str, args: tuple[Term, ...], types: tuple[str, ...], plp: PLP, line: int, report: Report
+    ) -> bool:
         """Records one use; False (and an error) when the arity differs from an earlier use."""
         known = self._uses.get(name)
         if known is None:
@@ -53,8 +57,12 @@ class Signatures:
             self._uses[name] = _Use(len(args), [{t} for t in types], names, plp, line)
             return True
         if known.arity != len(args):
-            report.error(plp, line, f"{self.what} '{name}' takes {len(args)} argument(s) here but "
-                                    f"{known.arity} at {known.where}; use one arity everywhere")
+            report.error(
+                plp,
+                line,
+                f"{self.what} '{name}' takes {len(args)} argument(s) here but "
+                f"{known.arity} at {known.where}; use one arity everywhere",
+            )
             return False
         for position, type_name in enumerate(types):
             known.types[position].add(type_name)
@@ -117,8 +125,9 @@ class Scope:
 
     def binding(self, variables: tuple[QuantifiedVariable, ...]) -> tuple[Scope, tuple[TypedName, ...]]:
         """A scope with ``variables`` bound, and their PDDL declarations."""
-        typed = tuple(TypedName(naming.variable(v.name), self.declarations.object_type(v.type))
-                      for v in variables)
+        typed = tuple(
+            TypedName(naming.variable(v.name), self.declarations.object_type(v.type)) for v in variables
+        )
         bound = dict(self.bound)
         bound.update({v.name: t for v, t in zip(variables, typed)})
         return replace(self, bound=bound), typed
@@ -134,19 +143,30 @@ class Scope:
                 return self._constant(constant.name), OBJECT
             if isinstance(constant.value, String):
                 return self._constant(constant.value.value), OBJECT
-            self.report.warning(self.plp, line, f"constant '{name}' has a value that is not a word, "
-                                                "so it names no PDDL object; the fact is not planned")
+            self.report.warning(
+                self.plp,
+                line,
+                f"constant '{name}' has a value that is not a word, "
+                "so it names no PDDL object; the fact is not planned",
+            )
             return None
         declared = self.plp.parameter(name)
         if declared is not None or self.plp.variable(name) is not None:
             what = _GROUP_DESCRIPTION[declared.group] if declared is not None else "a variable"
-            self.report.warning(self.plp, line,
-                                f"'{name}' is {what}, not an execution parameter, so the planner "
-                                "cannot name it; the fact is monitored at run time, not planned")
+            self.report.warning(
+                self.plp,
+                line,
+                f"'{name}' is {what}, not an execution parameter, so the planner "
+                "cannot name it; the fact is monitored at run time, not planned",
+            )
             return None
-        self.report.warning(self.plp, line, f"'{name}' is declared nowhere in {self.plp.name}; it is "
-                                            f"read as the object '{naming.pddl_name(name)}' "
-                                            "(a PDDL constant)")
+        self.report.warning(
+            self.plp,
+            line,
+            f"'{name}' is declared nowhere in {self.plp.name}; it is "
+            f"read as the object '{naming.pddl_name(name)}' "
+            "(a PDDL constant)",
+        )
         return self._constant(name), OBJECT
 
     def _constant(self, name: str) -> Constant:
@@ -154,8 +174,7 @@ class Scope:
         self.declarations.constants.setdefault(pddl, OBJECT)
         return Constant(pddl)
 
-    def terms(self, names: tuple[str, ...],
-              line: int) -> tuple[tuple[Term, ...], tuple[str, ...]] | None:
+    def terms(self, names: tuple[str, ...], line: int) -> tuple[tuple[Term, ...], tuple[str, ...]] | None:
         resolved = [self.term(n, line) for n in names]
         if any(r is None for r in resolved):
             return None

@@ -9,17 +9,34 @@
 * **Planned booleans**: names some effect sets ``TRUE``/``FALSE``.  ``X = TRUE`` conditions on them
   are predicates even where ``X`` is a PLP variable.
 """
+
 from __future__ import annotations
 
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
-from typing import Iterator, Mapping
 
 from plp_rosplan.plp.conditions import (
-    AndCondition, AssignmentEffect, Condition, ConditionalEffect, Effect, ForallCondition,
-    ForallEffect, FormulaCondition, ParameterRef, condition_names)
+    AndCondition,
+    AssignmentEffect,
+    Condition,
+    ConditionalEffect,
+    Effect,
+    ForallCondition,
+    ForallEffect,
+    FormulaCondition,
+    ParameterRef,
+    condition_names,
+)
 from plp_rosplan.plp.expressions import Boolean, Comparison, Expr, Indexed, Name, Null, String
 from plp_rosplan.plp.model import (
-    PLP, AchievePLP, ConditionObservation, DetectPLP, MaintainPLP, ObservePLP, ParameterObservation)
+    PLP,
+    AchievePLP,
+    ConditionObservation,
+    DetectPLP,
+    MaintainPLP,
+    ObservePLP,
+    ParameterObservation,
+)
 
 
 @dataclass(frozen=True)
@@ -74,8 +91,7 @@ def produced_value(plp: PLP) -> ParameterRef | None:
         return ParameterRef(name, declared.fields, declared.line)
     condition = sensed_condition(plp)
     read = {use.name for use in condition_names(condition)} if condition is not None else set()
-    return ParameterRef(name, tuple(p.name for p in plp.execution_parameters if p.name in read),
-                        plp.line)
+    return ParameterRef(name, tuple(p.name for p in plp.execution_parameters if p.name in read), plp.line)
 
 
 def conditions_made_true(plp: PLP) -> tuple[Condition, ...]:
@@ -97,8 +113,7 @@ def _assignments(effect: Effect) -> Iterator[tuple[str, Expr]]:
 
 def _goal_assignments(condition: Condition) -> Iterator[tuple[str, Expr]]:
     match condition:
-        case FormulaCondition(left=Name(name=name) | Indexed(name=name), operator=Comparison.EQ,
-                              right=value):
+        case FormulaCondition(left=Name(name=name) | Indexed(name=name), operator=Comparison.EQ, right=value):
             yield name, value
         case AndCondition(operands=operands):
             for operand in operands:

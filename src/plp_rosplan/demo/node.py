@@ -6,6 +6,7 @@ dispatchers, monitor, simulated world and modules), asks the supervisor to reach
 line per finished action, and at the end a summary table and where its files are: the execution log
 (JSON lines), the timeline picture and the monitor's execution log.
 """
+
 from __future__ import annotations
 
 import json
@@ -35,12 +36,15 @@ class Recorder:
         self.started = started
         self.result: dict | None = None
         self._subscribers = [
-            rospy.Subscriber("/rosplan_plan_dispatcher/action_dispatch", ActionDispatch,
-                             self._on_dispatch, queue_size=100),
-            rospy.Subscriber("/rosplan_plan_dispatcher/action_feedback", ActionFeedback,
-                             self._on_feedback, queue_size=100),
-            rospy.Subscriber("/rosplan_knowledge_base/status/update", StatusUpdate,
-                             self._on_kb_change, queue_size=100),
+            rospy.Subscriber(
+                "/rosplan_plan_dispatcher/action_dispatch", ActionDispatch, self._on_dispatch, queue_size=100
+            ),
+            rospy.Subscriber(
+                "/rosplan_plan_dispatcher/action_feedback", ActionFeedback, self._on_feedback, queue_size=100
+            ),
+            rospy.Subscriber(
+                "/rosplan_knowledge_base/status/update", StatusUpdate, self._on_kb_change, queue_size=100
+            ),
             rospy.Subscriber(SUPERVISOR + "/attempts", String, self._on_attempt, queue_size=10),
             rospy.Subscriber(SUPERVISOR + "/result", String, self._on_result, queue_size=1),
         ]
@@ -49,14 +53,26 @@ class Recorder:
         return time.monotonic() - self.started
 
     def _on_dispatch(self, msg: ActionDispatch) -> None:
-        self.journal.record(self.now(), "dispatch", plan_id=msg.plan_id, action_id=msg.action_id,
-                            name=msg.name, arguments=[kv.value for kv in msg.parameters],
-                            duration=round(msg.duration, 3))
+        self.journal.record(
+            self.now(),
+            "dispatch",
+            plan_id=msg.plan_id,
+            action_id=msg.action_id,
+            name=msg.name,
+            arguments=[kv.value for kv in msg.parameters],
+            duration=round(msg.duration, 3),
+        )
 
     def _on_feedback(self, msg: ActionFeedback) -> None:
         reason = "; ".join(f"{kv.key}: {kv.value}" for kv in msg.information)
-        run = self.journal.record(self.now(), "feedback", plan_id=msg.plan_id,
-                                  action_id=msg.action_id, status=msg.status, reason=reason)
+        run = self.journal.record(
+            self.now(),
+            "feedback",
+            plan_id=msg.plan_id,
+            action_id=msg.action_id,
+            status=msg.status,
+            reason=reason,
+        )
         if run is not None:
             print(Journal.progress_line(run), flush=True)
 
@@ -75,14 +91,23 @@ class Recorder:
 
 
 def start_system(files: DemoFiles, seed: int) -> subprocess.Popen:
-    arguments = [f"domain_path:={files.domain}", f"problem_path:={files.initial_problem}",
-                 f"persist_path:={files.knowledge}", f"dispatchers_launch:={files.dispatchers_launch}",
-                 f"generated_problem_path:={files.generated_problem}",
-                 f"data_path:={files.domain.parent}/",
-                 f"monitor_log:={files.monitor_log}", f"seed:={seed}"]
+    arguments = [
+        f"domain_path:={files.domain}",
+        f"problem_path:={files.initial_problem}",
+        f"persist_path:={files.knowledge}",
+        f"dispatchers_launch:={files.dispatchers_launch}",
+        f"generated_problem_path:={files.generated_problem}",
+        f"data_path:={files.domain.parent}/",
+        f"monitor_log:={files.monitor_log}",
+        f"seed:={seed}",
+    ]
     log = open(files.out_dir / "system.log", "w")
-    return subprocess.Popen(["roslaunch", "plp_rosplan", "demo_system.launch", *arguments],
-                            stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+    return subprocess.Popen(
+        ["roslaunch", "plp_rosplan", "demo_system.launch", *arguments],
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
 
 
 def stop_system(process: subprocess.Popen) -> None:
@@ -117,16 +142,17 @@ def main() -> None:
     recorder = Recorder(journal, started)
     system = start_system(files, seed)
     rospy.on_shutdown(lambda: stop_system(system))
-    print(f"coffee delivery, seed {seed}: system starting (log {files.out_dir / 'system.log'})",
-          flush=True)
+    print(f"coffee delivery, seed {seed}: system starting (log {files.out_dir / 'system.log'})", flush=True)
     try:
         rospy.wait_for_service(SUPERVISOR + "/supervise", timeout=60)
         rospy.ServiceProxy(SUPERVISOR + "/supervise", DispatchService)()
         deadline = time.monotonic() + timeout
         while recorder.result is None and time.monotonic() < deadline and not rospy.is_shutdown():
             rospy.sleep(0.1)
-        outcome = recorder.result or {"goal_achieved": False,
-                                      "description": "the supervisor published no result in time"}
+        outcome = recorder.result or {
+            "goal_achieved": False,
+            "description": "the supervisor published no result in time",
+        }
     except (rospy.ROSException, rospy.ServiceException) as error:
         outcome = {"goal_achieved": False, "description": f"the system did not come up: {error}"}
     total = time.monotonic() - started
@@ -135,13 +161,19 @@ def main() -> None:
 
     delivered = bool(outcome.get("goal_achieved"))
     summary = journal.summary(goal_achieved=delivered, total_time=total)
-    summary += "\n" + ("coffee delivered" if delivered else f"coffee NOT delivered: "
-                       f"{outcome.get('description', 'unknown reason')}")
+    summary += "\n" + (
+        "coffee delivered"
+        if delivered
+        else f"coffee NOT delivered: {outcome.get('description', 'unknown reason')}"
+    )
     files.summary.write_text(summary + "\n")
     draw_timeline(journal, files.timeline, title=f"Coffee delivery (seed {seed})")
     print("\n" + summary, flush=True)
-    print(f"\nexecution log: {files.journal}\ntimeline:      {files.timeline}\n"
-          f"monitor log:   {files.monitor_log}\nsummary:       {files.summary}", flush=True)
+    print(
+        f"\nexecution log: {files.journal}\ntimeline:      {files.timeline}\n"
+        f"monitor log:   {files.monitor_log}\nsummary:       {files.summary}",
+        flush=True,
+    )
     result_publisher.publish(json.dumps({"delivered": delivered, **outcome}))
     if rospy.get_param("~stay_up", False):
         rospy.spin()

@@ -3,6 +3,7 @@
 Both go through the ``plp`` command line, the same contract a user has, so the demo shows the
 compiler's report and proves that the generated files run as written.
 """
+
 from __future__ import annotations
 
 import shutil
@@ -19,6 +20,7 @@ class StepError(RuntimeError):
 @dataclass(frozen=True)
 class DemoFiles:
     """Where one demo run keeps everything it makes."""
+
     out_dir: Path
 
     @property

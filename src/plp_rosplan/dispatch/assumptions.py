@@ -22,10 +22,11 @@ with the assumed value (the fact itself, or its ``know_`` / ``know_not_`` atom),
 replanned before that action fails; a refuted fact that no coming action needs changes only the
 KB.
 """
+
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Callable, Iterable, Mapping, Optional, Sequence
 
 from plp_rosplan.compiler.assumptions import Assumption, Strength
 from plp_rosplan.compiler.naming import know_false, know_true
@@ -55,8 +56,10 @@ class Revision:
 
     def describe(self) -> str:
         a = self.assumption
-        return (f"the {a.strength.value} assumption {_text(a)} = {str(a.value).lower()} is revised to "
-                f"{str(self.new_value).lower()}")
+        return (
+            f"the {a.strength.value} assumption {_text(a)} = {str(a.value).lower()} is revised to "
+            f"{str(self.new_value).lower()}"
+        )
 
     def updates(self, labels: Callable[[str], Sequence[str] | None]) -> list[FactUpdate]:
         a = self.assumption
@@ -81,12 +84,17 @@ class AssumptionBook:
             return None
         return Revision(assumption)
 
-    def refuted_by_failure(self, details: OperatorDetails,
-                           bindings: Mapping[str, str]) -> Revision | None:
-        positive = (*details.at_start_simple_condition, *details.over_all_simple_condition,
-                    *details.at_end_simple_condition)
-        negative = (*details.at_start_neg_condition, *details.over_all_neg_condition,
-                    *details.at_end_neg_condition)
+    def refuted_by_failure(self, details: OperatorDetails, bindings: Mapping[str, str]) -> Revision | None:
+        positive = (
+            *details.at_start_simple_condition,
+            *details.over_all_simple_condition,
+            *details.at_end_simple_condition,
+        )
+        negative = (
+            *details.at_start_neg_condition,
+            *details.over_all_neg_condition,
+            *details.at_end_neg_condition,
+        )
         relied_on: list[Assumption] = []
         for refs, value in ((positive, True), (negative, False)):
             for ref in refs:
@@ -103,17 +111,28 @@ class AssumptionBook:
 
 def _conditions(details: OperatorDetails, bindings: Mapping[str, str]) -> tuple[set[Atom], set[Atom]]:
     """The action's (positive, negative) condition atoms, grounded."""
+
     def ground(refs) -> set[Atom]:
         return {atom_key(r.name, (bindings.get(k, k) for k, _ in r.typed_parameters)) for r in refs}
-    positive = ground((*details.at_start_simple_condition, *details.over_all_simple_condition,
-                       *details.at_end_simple_condition))
-    negative = ground((*details.at_start_neg_condition, *details.over_all_neg_condition,
-                       *details.at_end_neg_condition))
+
+    positive = ground(
+        (
+            *details.at_start_simple_condition,
+            *details.over_all_simple_condition,
+            *details.at_end_simple_condition,
+        )
+    )
+    negative = ground(
+        (*details.at_start_neg_condition, *details.over_all_neg_condition, *details.at_end_neg_condition)
+    )
     return positive, negative
 
 
-def plan_relies_on(assumption: Assumption, actions: Iterable[PlanAction],
-                   operator: Callable[[str], Optional[OperatorDetails]]) -> PlanAction | None:
+def plan_relies_on(
+    assumption: Assumption,
+    actions: Iterable[PlanAction],
+    operator: Callable[[str], OperatorDetails | None],
+) -> PlanAction | None:
     """The first of ``actions`` with a condition on the assumed fact at its assumed value."""
     name, args = assumption.predicate, assumption.args
     if assumption.value:

@@ -14,13 +14,15 @@ Node parameters (private; the launch file of ``plp generate`` sets them):
 ``~service_wait`` (5 s to wait for a module's service or action server before failing),
 ``~timeout_quantile``, ``~timeout_floor``, ``~default_timeout`` (override the generated file).
 """
+
 from __future__ import annotations
 
 import queue
 import runpy
 import sys
 import threading
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 import actionlib
 import genpy
@@ -29,27 +31,40 @@ from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan, EsterelPlan
 from rosplan_knowledge_msgs.msg import KnowledgeItem as KnowledgeItemMsg
-from rosplan_knowledge_msgs.srv import (GetDomainOperatorDetailsService,
-                                        GetDomainPredicateDetailsService, GetInstanceService,
-                                        KnowledgeQueryService, KnowledgeUpdateServiceArray)
+from rosplan_knowledge_msgs.srv import (
+    GetDomainOperatorDetailsService,
+    GetDomainPredicateDetailsService,
+    GetInstanceService,
+    KnowledgeQueryService,
+    KnowledgeUpdateServiceArray,
+)
 from std_msgs.msg import Bool, Float64, Int64, String
 
 from plp_rosplan import srv as plp_srv
-from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.compiler.assumptions import AssumptionFileError
-from plp_rosplan.dispatch.configure import (Configuration, ConfigurationError, DispatcherSettings,
-                                            beside, configure)
+from plp_rosplan.compiler.options import CompileOptions, Mode
+from plp_rosplan.dispatch.configure import (
+    Configuration,
+    ConfigurationError,
+    DispatcherSettings,
+    beside,
+    configure,
+)
 from plp_rosplan.dispatch.goal_gate import GoalGate
 from plp_rosplan.dispatch.messages import BUILTIN_TYPES, ChannelTypes
 from plp_rosplan.dispatch.runtime import DispatcherRuntime
 from plp_rosplan.dispatch.termination import ModuleEnd
 from plp_rosplan.dispatch.timeouts import TimeoutPolicy
 from plp_rosplan.dispatch.world import KnowledgeBaseError
-from plp_rosplan.kb.convert import (deserialize_message, item_to_msg, operator_details_from_msg,
-                                    serialize_message)
+from plp_rosplan.kb.convert import (
+    deserialize_message,
+    item_to_msg,
+    operator_details_from_msg,
+    serialize_message,
+)
 from plp_rosplan.kb.items import fact
-from plp_rosplan.planning.nodes.common import KnowledgeBaseClient, param, private_name
 from plp_rosplan.planning.nodes import common as planning_common
+from plp_rosplan.planning.nodes.common import KnowledgeBaseClient, param, private_name
 from plp_rosplan.planning.nodes.messages import action_of, esterel_of
 from plp_rosplan.planning.plan import PlanAction
 from plp_rosplan.plp.diagnostics import PLPError
@@ -109,16 +124,19 @@ class RosKnowledgeBase:
     def labels(self, predicate: str) -> tuple[str, ...] | None:
         if predicate not in self._labels:
             try:
-                reply = self._call("domain/predicate_details", GetDomainPredicateDetailsService,
-                                   predicate)
+                reply = self._call("domain/predicate_details", GetDomainPredicateDetailsService, predicate)
             except KnowledgeBaseError:
                 return None  # the KB refuses unknown predicates (not cached: it may be restarting)
             self._labels[predicate] = tuple(kv.key for kv in reply.predicate.typed_parameters)
         return self._labels[predicate]
 
     def update(self, updates: Sequence[tuple[int, Any]]) -> str:
-        reply = self._call("update_array", KnowledgeUpdateServiceArray,
-                           [kind for kind, _ in updates], [item_to_msg(item) for _, item in updates])
+        reply = self._call(
+            "update_array",
+            KnowledgeUpdateServiceArray,
+            [kind for kind, _ in updates],
+            [item_to_msg(item) for _, item in updates],
+        )
         return "" if reply.success else "update_array answered success=false (the KB logs why)"
 
     def holds(self, predicate: str, args: Sequence[str]) -> bool:
@@ -150,8 +168,9 @@ class RosMessageStore:
             raise ValueError(f"a {type(value).__name__} is not a ROS message")
         type_name, md5sum, data = serialize_message(message)
         try:
-            reply = self.kb.client.call("message_store/put", plp_srv.MessageStorePut, name,
-                                        type_name, md5sum, data)
+            reply = self.kb.client.call(
+                "message_store/put", plp_srv.MessageStorePut, name, type_name, md5sum, data
+            )
         except planning_common.KnowledgeBaseError as error:
             raise RuntimeError(str(error)) from None
         if not reply.success:
@@ -160,8 +179,9 @@ class RosMessageStore:
     def get(self, name: str, ros_type: str | None) -> Any | None:
         plain = ros_type is None or ros_type in BUILTIN_TYPES
         try:
-            reply = self.kb.client.call("message_store/get", plp_srv.MessageStoreGet, name,
-                                        "" if plain else ros_type)
+            reply = self.kb.client.call(
+                "message_store/get", plp_srv.MessageStoreGet, name, "" if plain else ros_type
+            )
         except planning_common.KnowledgeBaseError as error:
             rospy.logwarn(f"message store: {error}")
             return None
@@ -180,8 +200,13 @@ class RosMessageStore:
 class RosModule:
     """The module's channels: publishers, service calls in threads, one action client per server."""
 
-    def __init__(self, sent: Sequence[Channel], types: dict[Channel, ChannelTypes], events: _Events,
-                 service_wait: float):
+    def __init__(
+        self,
+        sent: Sequence[Channel],
+        types: dict[Channel, ChannelTypes],
+        events: _Events,
+        service_wait: float,
+    ):
         """``sent``: the channels the dispatcher starts and stops the module on."""
         self.types, self.events, self.service_wait = types, events, service_wait
         self.runtime: DispatcherRuntime | None = None
@@ -193,11 +218,9 @@ class RosModule:
             if channel_types is None:
                 continue  # unavailable: the runtime fails the actions that need it
             if channel.kind is ChannelKind.TOPIC:
-                self._publishers[channel] = rospy.Publisher(channel.name, channel_types.handle,
-                                                            queue_size=10)
+                self._publishers[channel] = rospy.Publisher(channel.name, channel_types.handle, queue_size=10)
             elif channel.kind is ChannelKind.ACTION:
-                self._clients[channel] = actionlib.SimpleActionClient(channel.name,
-                                                                      channel_types.handle)
+                self._clients[channel] = actionlib.SimpleActionClient(channel.name, channel_types.handle)
 
     def publish(self, channel: Channel, message: Any) -> None:
         self._publishers[channel].publish(message)
@@ -221,31 +244,45 @@ class RosModule:
     def _send_goal(self, channel: Channel, goal: Any, ticket: int) -> None:
         client = self._clients[channel]
         if not client.wait_for_server(rospy.Duration(self.service_wait)):
-            end = ModuleEnd(False, f"action server {channel.name} is not available after "
-                                   f"{self.service_wait:g} s")
+            end = ModuleEnd(
+                False, f"action server {channel.name} is not available after {self.service_wait:g} s"
+            )
             self.events.put(lambda: self.runtime.on_module_end(channel, end, None, ticket))
             return
 
         def done(state: int, result: Any) -> None:
             text = client.get_goal_status_text()
             name = _STATE_NAMES.get(state, str(state))
-            end = ModuleEnd(state == GoalStatus.SUCCEEDED,
-                            f"action {channel.name} ended {name}{': ' + text if text else ''}")
+            end = ModuleEnd(
+                state == GoalStatus.SUCCEEDED,
+                f"action {channel.name} ended {name}{': ' + text if text else ''}",
+            )
             self.events.put(lambda: self.runtime.on_module_end(channel, end, result, ticket))
 
         def feedback(message: Any) -> None:
             self.events.put(lambda: self.runtime.on_message(channel, MessagePart.FEEDBACK, message))
 
-        self._goals.send(channel, ticket,
-                         lambda: client.send_goal(goal, done_cb=done, feedback_cb=feedback))
+        self._goals.send(channel, ticket, lambda: client.send_goal(goal, done_cb=done, feedback_cb=feedback))
 
     def cancel_goal(self, channel: Channel) -> None:
         self._goals.cancel(channel, self._clients[channel].cancel_goal)
 
 
-_STATE_NAMES = {getattr(GoalStatus, n): n for n in ("PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED",
-                                                     "ABORTED", "REJECTED", "PREEMPTING",
-                                                     "RECALLING", "RECALLED", "LOST")}
+_STATE_NAMES = {
+    getattr(GoalStatus, n): n
+    for n in (
+        "PENDING",
+        "ACTIVE",
+        "PREEMPTED",
+        "SUCCEEDED",
+        "ABORTED",
+        "REJECTED",
+        "PREEMPTING",
+        "RECALLING",
+        "RECALLED",
+        "LOST",
+    )
+}
 
 
 class RosPlanner:
@@ -257,8 +294,9 @@ class RosPlanner:
         self.replan_service = replan_service
 
     def feedback(self, action: PlanAction, status: int, information: Sequence[tuple[str, str]]) -> None:
-        self.publisher.publish(ActionFeedback(action.action_id, action.plan_id, status,
-                                              [KeyValue(k, v) for k, v in information]))
+        self.publisher.publish(
+            ActionFeedback(action.action_id, action.plan_id, status, [KeyValue(k, v) for k, v in information])
+        )
 
     def request_replan(self, reason: str) -> tuple[bool, str]:
         try:
@@ -302,22 +340,41 @@ class RosClock:
 def _start(config: Configuration) -> DispatcherRuntime:
     events = _Events()
     kb = RosKnowledgeBase(str(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE)))
-    sent = [t.channel for t in config.wiring.triggers] + \
-        ([config.wiring.stop.channel] if config.wiring.stop is not None else [])
+    sent = [t.channel for t in config.wiring.triggers] + (
+        [config.wiring.stop.channel] if config.wiring.stop is not None else []
+    )
     module = RosModule(sent, dict(config.types), events, float(param("service_wait", 5.0)))
-    planner = RosPlanner(private_name(str(param("action_feedback_topic", DEFAULT_FEEDBACK_TOPIC))),
-                         str(param("replan_service", DEFAULT_REPLAN_SERVICE)))
-    runtime = DispatcherRuntime(config.plp, config.glue, config.wiring, config.binding,
-                                config.types, config.unavailable, module, planner, kb,
-                                RosMessageStore(kb), RosClock(), RosLog(), config.options,
-                                config.assumptions)
+    planner = RosPlanner(
+        private_name(str(param("action_feedback_topic", DEFAULT_FEEDBACK_TOPIC))),
+        str(param("replan_service", DEFAULT_REPLAN_SERVICE)),
+    )
+    runtime = DispatcherRuntime(
+        config.plp,
+        config.glue,
+        config.wiring,
+        config.binding,
+        config.types,
+        config.unavailable,
+        module,
+        planner,
+        kb,
+        RosMessageStore(kb),
+        RosClock(),
+        RosLog(),
+        config.options,
+        config.assumptions,
+    )
     module.runtime = runtime
 
     def dispatched(message: ActionDispatch) -> None:
         events.put(lambda: runtime.on_dispatch(action_of(message)))
 
-    rospy.Subscriber(private_name(str(param("action_dispatch_topic", DEFAULT_DISPATCH_TOPIC))),
-                     ActionDispatch, dispatched, queue_size=1000)
+    rospy.Subscriber(
+        private_name(str(param("action_dispatch_topic", DEFAULT_DISPATCH_TOPIC))),
+        ActionDispatch,
+        dispatched,
+        queue_size=1000,
+    )
 
     def planned(message: rospy.AnyMsg) -> None:
         try:
@@ -327,8 +384,9 @@ def _start(config: Configuration) -> DispatcherRuntime:
             return
         events.put(lambda: runtime.on_plan(actions))
 
-    rospy.Subscriber(private_name(str(param("plan_topic", DEFAULT_PLAN_TOPIC))), rospy.AnyMsg,
-                     planned, queue_size=2)
+    rospy.Subscriber(
+        private_name(str(param("plan_topic", DEFAULT_PLAN_TOPIC))), rospy.AnyMsg, planned, queue_size=2
+    )
     for channel in config.wiring.subscriptions:
         if channel not in config.types:
             continue
@@ -342,26 +400,40 @@ def _start(config: Configuration) -> DispatcherRuntime:
     return runtime
 
 
-def main(generated_file: str, *, plp_dir: str, plp: str, action: str, mode: str = "nfo",
-         temporal: bool = True, numeric: bool = True,
-         domain_name: str = CompileOptions().domain_name, assumptions: str = "",
-         timeout_quantile: float = TimeoutPolicy().quantile,
-         timeout_floor: float = TimeoutPolicy().floor,
-         default_timeout: float = TimeoutPolicy().default,
-         timeout_margin: float = TimeoutPolicy().margin) -> None:
+def main(
+    generated_file: str,
+    *,
+    plp_dir: str,
+    plp: str,
+    action: str,
+    mode: str = "nfo",
+    temporal: bool = True,
+    numeric: bool = True,
+    domain_name: str = CompileOptions().domain_name,
+    assumptions: str = "",
+    timeout_quantile: float = TimeoutPolicy().quantile,
+    timeout_floor: float = TimeoutPolicy().floor,
+    default_timeout: float = TimeoutPolicy().default,
+    timeout_margin: float = TimeoutPolicy().margin,
+) -> None:
     """The main of a generated dispatcher: configure, connect, spin.  Paths are relative to the
     generated file; the node's private parameters override the timeout settings.  Exits with
     status 1 and the reason when the PLP library or the settings cannot be used."""
     rospy.init_node(f"plp_{plp}_dispatcher")
     node = rospy.get_name()
     settings = DispatcherSettings(
-        beside(generated_file, plp_dir), plp, action,
+        beside(generated_file, plp_dir),
+        plp,
+        action,
         CompileOptions(Mode(mode), temporal, numeric, domain_name),
         beside(generated_file, assumptions),
-        TimeoutPolicy(float(param("timeout_quantile", timeout_quantile)),
-                      float(param("timeout_floor", timeout_floor)),
-                      float(param("default_timeout", default_timeout)),
-                      float(param("timeout_margin", timeout_margin))))
+        TimeoutPolicy(
+            float(param("timeout_quantile", timeout_quantile)),
+            float(param("timeout_floor", timeout_floor)),
+            float(param("default_timeout", default_timeout)),
+            float(param("timeout_margin", timeout_margin)),
+        ),
+    )
     try:
         config = configure(settings)
     except (PLPError, ConfigurationError, AssumptionFileError, ValueError, OSError) as error:
@@ -370,8 +442,10 @@ def main(generated_file: str, *, plp_dir: str, plp: str, action: str, mode: str 
     for reason in config.unavailable.values():
         rospy.logerr(f"{node}: {reason}; actions that need it fail with this reason")
     _start(config)
-    rospy.loginfo(f"{node}: dispatching action '{config.binding.action}' to the module of "
-                  f"{config.plp.name} ({config.plp.kind.value} PLP)")
+    rospy.loginfo(
+        f"{node}: dispatching action '{config.binding.action}' to the module of "
+        f"{config.plp.name} ({config.plp.kind.value} PLP)"
+    )
     rospy.spin()
 
 

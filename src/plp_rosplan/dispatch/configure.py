@@ -9,11 +9,12 @@ be imported (its package is not built here) is not fatal: it is listed in ``unav
 glue file and line, the running dispatcher logs it, and an action that needs that channel fails with
 that reason instead of hanging.
 """
+
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Mapping
 
 from plp_rosplan.compiler.assumptions import read_assumptions
 from plp_rosplan.compiler.mapping import action_mapping
@@ -81,22 +82,32 @@ def configure(settings: DispatcherSettings, library: Library | None = None) -> C
     library = library or load_library(settings.plp_dir)
     plp = library.plps.get(settings.plp_name)
     if plp is None:
-        raise ConfigurationError(f"{settings.plp_dir} has no PLP named '{settings.plp_name}' "
-                                 "(was it renamed? run plp generate again)")
+        raise ConfigurationError(
+            f"{settings.plp_dir} has no PLP named '{settings.plp_name}' "
+            "(was it renamed? run plp generate again)"
+        )
     mapping = action_mapping(plp, library, settings.compile_options)
     if mapping.action_name != settings.action:
-        raise ConfigurationError(f"{plp.name} now compiles to action '{mapping.action_name}', not "
-                                 f"'{settings.action}': run plp generate again")
+        raise ConfigurationError(
+            f"{plp.name} now compiles to action '{mapping.action_name}', not "
+            f"'{settings.action}': run plp generate again"
+        )
     glue = library.glue_for(plp.name)
     types, missing = import_types(glue)
-    unavailable = {channel: channel_problem(glue, channel, reason)
-                   for channel, reason in missing.items()}
+    unavailable = {channel: channel_problem(glue, channel, reason) for channel, reason in missing.items()}
     assumptions = None
     if settings.compile_options.po and settings.assumptions_file:
         assumptions = AssumptionBook(read_assumptions(settings.assumptions_file).assumptions)
-    return Configuration(plp, glue, wire(plp, glue), ActionBinding.of(mapping),
-                         Options(settings.timeouts, settings.compile_options.po), assumptions,
-                         types, unavailable)
+    return Configuration(
+        plp,
+        glue,
+        wire(plp, glue),
+        ActionBinding.of(mapping),
+        Options(settings.timeouts, settings.compile_options.po),
+        assumptions,
+        types,
+        unavailable,
+    )
 
 
 def beside(generated_file: str, path: str) -> str:
@@ -104,5 +115,8 @@ def beside(generated_file: str, path: str) -> str:
     if not path:
         return path
     candidate = Path(path)
-    return str(candidate if candidate.is_absolute()
-               else (Path(generated_file).resolve().parent / candidate).resolve())
+    return str(
+        candidate
+        if candidate.is_absolute()
+        else (Path(generated_file).resolve().parent / candidate).resolve()
+    )

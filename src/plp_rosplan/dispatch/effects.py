@@ -7,9 +7,10 @@ exactly as ROSPlan's action interfaces write them (:mod:`plp_rosplan.planning.ef
 the simulated action).  An action that fails or is cancelled has its at-start updates undone, so
 that replanning starts from where the world was, but for the observed values it consumed.
 """
+
 from __future__ import annotations
 
-from typing import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 
 from plp_rosplan.compiler.naming import KNOWN_VALUE_PREFIX, know_false, know_true
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE, fact
@@ -48,28 +49,38 @@ class ActionEffects:
         """Every fact this action's effects write: the KB knows them from the dispatcher, so they
         are no evidence of what the module did."""
         d = self.details
-        refs = (*d.at_start_add_effects, *d.at_start_del_effects, *d.at_end_add_effects,
-                *d.at_end_del_effects)
-        return frozenset(atom_key(r.name, (bindings.get(k, k) for k, _ in r.typed_parameters))
-                         for r in refs)
+        refs = (
+            *d.at_start_add_effects,
+            *d.at_start_del_effects,
+            *d.at_end_add_effects,
+            *d.at_end_del_effects,
+        )
+        return frozenset(atom_key(r.name, (bindings.get(k, k) for k, _ in r.typed_parameters)) for r in refs)
 
 
 def undo(updates: Sequence[FactUpdate]) -> list[FactUpdate]:
     """The updates that take an aborted action's at-start ``updates`` back, except that a value
     the action forgot (a deleted ``kv_`` fact: a grasp consumes the observed cup pose) stays
     forgotten: after a failure the old observation is no evidence of where things are now."""
-    return undo_updates([u for u in updates if not (
-        u.kind == REMOVE_KNOWLEDGE and u.item.attribute_name.startswith(KNOWN_VALUE_PREFIX))])
+    return undo_updates(
+        [
+            u
+            for u in updates
+            if not (u.kind == REMOVE_KNOWLEDGE and u.item.attribute_name.startswith(KNOWN_VALUE_PREFIX))
+        ]
+    )
 
 
-def observed_updates(predicate: str, args: Sequence[str], labels: Sequence[str], value: bool,
-                     partially_observable: bool) -> list[FactUpdate]:
+def observed_updates(
+    predicate: str, args: Sequence[str], labels: Sequence[str], value: bool, partially_observable: bool
+) -> list[FactUpdate]:
     """The updates saying an observed fact is ``value``; in PO mode also that it is now known."""
     values = tuple(zip(labels, args))
     add_if_true = ADD_KNOWLEDGE if value else REMOVE_KNOWLEDGE
     updates = [FactUpdate(add_if_true, fact(predicate, *values))]
     if partially_observable:
-        updates += [FactUpdate(add_if_true, fact(know_true(predicate), *values)),
-                    FactUpdate(REMOVE_KNOWLEDGE if value else ADD_KNOWLEDGE,
-                               fact(know_false(predicate), *values))]
+        updates += [
+            FactUpdate(add_if_true, fact(know_true(predicate), *values)),
+            FactUpdate(REMOVE_KNOWLEDGE if value else ADD_KNOWLEDGE, fact(know_false(predicate), *values)),
+        ]
     return updates

@@ -7,10 +7,11 @@ afterwards, would run to its end unwatched: a robot driving away after its plan 
 gate holds such a goal back instead.  Sending and cancelling take one lock, so each cancel either
 withdraws the goal before it is sent or cancels it after.
 """
+
 from __future__ import annotations
 
 import threading
-from typing import Callable, Hashable
+from collections.abc import Callable, Hashable
 
 
 class GoalGate:

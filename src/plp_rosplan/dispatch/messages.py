@@ -6,18 +6,34 @@ reads the generated classes' own description of their fields (``__slots__`` and 
 that a field path is checked against the message definition, not guessed.  genpy classes are plain
 Python: nothing here needs a ROS master or rospy.
 """
+
 from __future__ import annotations
 
 import importlib
 import re
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Mapping
+from typing import Any
 
 from plp_rosplan.plp.expressions import FieldPath
 from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
 
-NUMERIC_TYPES = frozenset({"int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64",
-                           "float32", "float64", "byte", "char"})
+NUMERIC_TYPES = frozenset(
+    {
+        "int8",
+        "uint8",
+        "int16",
+        "uint16",
+        "int32",
+        "uint32",
+        "int64",
+        "uint64",
+        "float32",
+        "float64",
+        "byte",
+        "char",
+    }
+)
 BUILTIN_TYPES = NUMERIC_TYPES | {"bool", "string", "time", "duration"}
 _ARRAY = re.compile(r"^(?P<element>[^\[]+)\[(?P<size>\d*)\]$")
 
@@ -40,8 +56,9 @@ class ChannelTypes:
             return self.parts[part]
         except KeyError:
             have = ", ".join(p.value for p in self.parts)
-            raise MessageTypeError(f"{self.channel.kind.value} {self.channel.name} has no "
-                                   f"{part.value} (it has {have})") from None
+            raise MessageTypeError(
+                f"{self.channel.kind.value} {self.channel.name} has no {part.value} (it has {have})"
+            ) from None
 
     def new(self, part: MessagePart) -> Any:
         """An empty message of ``part`` (every field at its default)."""
@@ -52,8 +69,9 @@ def _import_class(module: str, name: str) -> type:
     try:
         imported = importlib.import_module(module)
     except Exception as error:  # a broken third-party package is reported, not raised through
-        raise MessageTypeError(f"cannot import {module}: {type(error).__name__}: {error}; is its "
-                               "package built and sourced?") from None
+        raise MessageTypeError(
+            f"cannot import {module}: {type(error).__name__}: {error}; is its package built and sourced?"
+        ) from None
     found = getattr(imported, name, None)
     if not isinstance(found, type):
         raise MessageTypeError(f"{module} has no type {name}")
@@ -64,29 +82,40 @@ def channel_types(glue: Glue, channel: Channel) -> ChannelTypes:
     """Imports the classes of ``channel``; :class:`MessageTypeError` says what is missing."""
     type_name = glue.resolve_type(channel)
     if type_name is None:
-        raise MessageTypeError(f"type '{channel.type_name}' of {channel.name} is not imported: add "
-                               f"<import from=\"package.msg\"><python_class>{channel.type_name}"
-                               "</python_class></import> or write it as package/Type")
+        raise MessageTypeError(
+            f"type '{channel.type_name}' of {channel.name} is not imported: add "
+            f'<import from="package.msg"><python_class>{channel.type_name}'
+            "</python_class></import> or write it as package/Type"
+        )
     if channel.kind is ChannelKind.TOPIC:
         cls = _import_class(type_name.module, type_name.name)
         if not hasattr(cls, "_slot_types"):
             raise MessageTypeError(f"{type_name} is not a ROS message class")
         return ChannelTypes(channel, cls, {MessagePart.MESSAGE: cls})
     if channel.kind is ChannelKind.SERVICE:
-        module = type_name.module.replace(".msg", ".srv") if type_name.module.endswith(".msg") \
+        module = (
+            type_name.module.replace(".msg", ".srv")
+            if type_name.module.endswith(".msg")
             else type_name.module
+        )
         cls = _import_class(module, type_name.name)
         if not hasattr(cls, "_request_class"):
             raise MessageTypeError(f"{module}.{type_name.name} is not a ROS service class")
-        return ChannelTypes(channel, cls, {MessagePart.REQUEST: cls._request_class,
-                                           MessagePart.RESPONSE: cls._response_class})
-    base = type_name.name[:-len("Action")] if type_name.name.endswith("Action") else type_name.name
+        return ChannelTypes(
+            channel, cls, {MessagePart.REQUEST: cls._request_class, MessagePart.RESPONSE: cls._response_class}
+        )
+    base = type_name.name[: -len("Action")] if type_name.name.endswith("Action") else type_name.name
     module = type_name.module.replace(".srv", ".msg")
     action = _import_class(module, f"{base}Action")
-    return ChannelTypes(channel, action, {MessagePart.GOAL: _import_class(module, f"{base}Goal"),
-                                          MessagePart.RESULT: _import_class(module, f"{base}Result"),
-                                          MessagePart.FEEDBACK: _import_class(module,
-                                                                              f"{base}Feedback")})
+    return ChannelTypes(
+        channel,
+        action,
+        {
+            MessagePart.GOAL: _import_class(module, f"{base}Goal"),
+            MessagePart.RESULT: _import_class(module, f"{base}Result"),
+            MessagePart.FEEDBACK: _import_class(module, f"{base}Feedback"),
+        },
+    )
 
 
 def message_class(ros_type: str) -> type:
@@ -108,8 +137,7 @@ def field_type(cls: type, path: FieldPath) -> str:
         if isinstance(step, int):
             array = _ARRAY.match(ros_type)
             if array is None:
-                raise MessageTypeError(f"'{where}' is a {ros_type}, not an array: [{step}] cannot "
-                                       "index it")
+                raise MessageTypeError(f"'{where}' is a {ros_type}, not an array: [{step}] cannot index it")
             ros_type, where = array.group("element"), f"{where}[{step}]"
         else:
             if ros_type in BUILTIN_TYPES or _ARRAY.match(ros_type):
@@ -118,8 +146,9 @@ def field_type(cls: type, path: FieldPath) -> str:
                 slots = _slot_types(message_class(ros_type))
             if step not in slots:
                 inside = f" (in '{where}')" if where else ""
-                raise MessageTypeError(f"{ros_type} has no field '{step}'{inside}; its fields: "
-                                       f"{', '.join(slots) or 'none'}")
+                raise MessageTypeError(
+                    f"{ros_type} has no field '{step}'{inside}; its fields: {', '.join(slots) or 'none'}"
+                )
             ros_type, where = slots[step], f"{where}.{step}" if where else step
         slots = None
     return ros_type
@@ -135,7 +164,7 @@ def convert_value(value: Any, ros_type: str) -> Any:
     if ros_type == "string":
         if isinstance(value, str):
             return value
-        if hasattr(value, "data") and isinstance(getattr(value, "data"), str):
+        if hasattr(value, "data") and isinstance(value.data, str):
             return value.data
         raise ValueError(f"a string field cannot hold {_describe(value)}")
     if ros_type == "bool":
@@ -160,8 +189,9 @@ def convert_value(value: Any, ros_type: str) -> Any:
         if isinstance(value, (list, tuple)):
             return list(value)
         raise ValueError(f"a {ros_type} field needs a list, not {_describe(value)}")
-    if getattr(value, "_type", None) == ros_type or (ros_type == "Header" and
-                                                     getattr(value, "_type", "") == "std_msgs/Header"):
+    if getattr(value, "_type", None) == ros_type or (
+        ros_type == "Header" and getattr(value, "_type", "") == "std_msgs/Header"
+    ):
         return value
     raise ValueError(f"a {ros_type} field cannot hold {_describe(value)}")
 

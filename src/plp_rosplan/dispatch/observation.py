@@ -6,10 +6,11 @@ is different: whether ``open(door1)`` is true or false is only known when the re
 dispatcher writes it then, with the literals the compiler says the action senses (a negated literal
 is observed false when the condition is observed true).  A detection is a condition observed true.
 """
+
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
-from typing import Mapping, Sequence
 
 from plp_rosplan.compiler.mapping import FactPattern
 from plp_rosplan.dispatch.termination import truthy
@@ -38,8 +39,9 @@ def condition_observed(plp: PLP, values: ParameterValues) -> bool | None:
     return True if isinstance(plp, DetectPLP) else None
 
 
-def observed_facts(plp: PLP, sensed: Sequence[FactPattern], values: ParameterValues,
-                   bindings: Mapping[str, str]) -> tuple[ObservedFact, ...]:
+def observed_facts(
+    plp: PLP, sensed: Sequence[FactPattern], values: ParameterValues, bindings: Mapping[str, str]
+) -> tuple[ObservedFact, ...]:
     """The sensed literals, grounded with the dispatched parameters, with the values observed."""
     truth = condition_observed(plp, values)
     if truth is None:

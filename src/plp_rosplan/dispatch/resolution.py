@@ -13,10 +13,12 @@ Anything else is a parameter with no way to be set, and the dispatch fails namin
 parameters that no topic carries are looked up in the store too (the observed ``gateway_location``
 an earlier module stored), and left unknown when absent.
 """
+
 from __future__ import annotations
 
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any, Callable, Mapping, Protocol, Sequence
+from typing import Any, Protocol
 
 from plp_rosplan.dispatch.messages import BUILTIN_TYPES
 from plp_rosplan.plp.model import PLP, Parameter
@@ -51,10 +53,15 @@ def _wants_text(ros_type: str | None) -> bool:
     return ros_type is None or ros_type in BUILTIN_TYPES
 
 
-def resolve(plp: PLP, pddl_keys: Mapping[str, str], dispatched: Mapping[str, str],
-            store: MessageStore, expected_type: Callable[[Parameter], str | None],
-            set_by_glue: Callable[[Parameter], bool],
-            stored_inputs: Sequence[Parameter] = ()) -> Resolution:
+def resolve(
+    plp: PLP,
+    pddl_keys: Mapping[str, str],
+    dispatched: Mapping[str, str],
+    store: MessageStore,
+    expected_type: Callable[[Parameter], str | None],
+    set_by_glue: Callable[[Parameter], bool],
+    stored_inputs: Sequence[Parameter] = (),
+) -> Resolution:
     """``pddl_keys`` maps PLP parameter names to PDDL action parameter names; ``dispatched`` the
     PDDL parameter names to objects; ``stored_inputs`` are input parameters to look up in the store."""
     values: dict[Parameter, Any] = {}
@@ -72,8 +79,11 @@ def resolve(plp: PLP, pddl_keys: Mapping[str, str], dispatched: Mapping[str, str
         index = _index(parameter, objects)
         named = [obj] if obj is not None else []
         # An indexed value is stored per index; the planner's object for it is only a stand-in.
-        candidates = output_keys(parameter, index) + named if parameter.fields \
+        candidates = (
+            output_keys(parameter, index) + named
+            if parameter.fields
             else named + output_keys(parameter, index)
+        )
         found = _first_stored(store, candidates, wanted)
         if found is not None:
             values[parameter], sources[parameter.name] = found[1], f"message store '{found[0]}'"
@@ -92,8 +102,7 @@ def _index(parameter: Parameter, objects: Mapping[str, str]) -> list[str]:
     return [objects.get(f, f) for f in parameter.fields]
 
 
-def _first_stored(store: MessageStore, names: Sequence[str],
-                  ros_type: str | None) -> tuple[str, Any] | None:
+def _first_stored(store: MessageStore, names: Sequence[str], ros_type: str | None) -> tuple[str, Any] | None:
     for name in names:
         value = store.get(name, ros_type)
         if value is not None:
@@ -101,13 +110,21 @@ def _first_stored(store: MessageStore, names: Sequence[str],
     return None
 
 
-def _unset(parameter: Parameter, key: str | None, obj: str | None, wanted: str | None,
-           looked: Sequence[str]) -> str:
+def _unset(
+    parameter: Parameter, key: str | None, obj: str | None, wanted: str | None, looked: Sequence[str]
+) -> str:
     where = ", ".join(f"'{n}'" for n in looked)
     if obj is not None:
-        return (f"execution parameter {parameter.ref} needs a {wanted} for object '{obj}', but the "
-                f"message store has none under {where}")
-    origin = f"action parameter {key} was not dispatched" if key is not None \
+        return (
+            f"execution parameter {parameter.ref} needs a {wanted} for object '{obj}', but the "
+            f"message store has none under {where}"
+        )
+    origin = (
+        f"action parameter {key} was not dispatched"
+        if key is not None
         else "it is not a parameter of the compiled action"
-    return (f"execution parameter {parameter.ref} has no value: {origin}, the message store has "
-            f"nothing under {where}, and the glue's trigger sets no constant for it")
+    )
+    return (
+        f"execution parameter {parameter.ref} has no value: {origin}, the message store has "
+        f"nothing under {where}, and the glue's trigger sets no constant for it"
+    )

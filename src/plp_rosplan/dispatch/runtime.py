@@ -23,11 +23,13 @@ triggers its module again every period, storing each new output, until it is can
 dispatched anew.  One action runs at a time: a dispatch while one runs fails at once, naming the
 running one.  Every entry point holds one lock, so the ports may be called from any thread.
 """
+
 from __future__ import annotations
 
 import threading
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
-from typing import Any, Mapping, Protocol, Sequence
+from typing import Any, Protocol
 
 from plp_rosplan.compiler.mapping import ActionMapping, FactPattern
 from plp_rosplan.dispatch.assumptions import AssumptionBook, plan_relies_on
@@ -43,8 +45,7 @@ from plp_rosplan.dispatch.wiring import Wiring
 from plp_rosplan.dispatch.world import KnowledgeBase, KnowledgeBaseError, KnowledgeWorld
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.effects import FactUpdate
-from plp_rosplan.planning.plan import (CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus,
-                                       PlanAction)
+from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus, PlanAction
 from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
 from plp_rosplan.plp.model import PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP
 
@@ -81,8 +82,7 @@ class ActionBinding:
 
     @classmethod
     def of(cls, mapping: ActionMapping) -> ActionBinding:
-        return cls(mapping.action_name, {p.plp_name: p.name for p in mapping.parameters},
-                   mapping.sensed)
+        return cls(mapping.action_name, {p.plp_name: p.name for p in mapping.parameters}, mapping.sensed)
 
 
 @dataclass(frozen=True)
@@ -107,11 +107,23 @@ class _Run:
 
 
 class DispatcherRuntime:
-    def __init__(self, plp: PLP, glue: Glue | None, wiring: Wiring, binding: ActionBinding,
-                 types: Mapping[Channel, ChannelTypes], unavailable: Mapping[Channel, str],
-                 module: ModulePort, planner: PlannerPort, kb: KnowledgeBase, store: MessageStore,
-                 clock: Clock, log: Log, options: Options = Options(),
-                 assumptions: AssumptionBook | None = None):
+    def __init__(
+        self,
+        plp: PLP,
+        glue: Glue | None,
+        wiring: Wiring,
+        binding: ActionBinding,
+        types: Mapping[Channel, ChannelTypes],
+        unavailable: Mapping[Channel, str],
+        module: ModulePort,
+        planner: PlannerPort,
+        kb: KnowledgeBase,
+        store: MessageStore,
+        clock: Clock,
+        log: Log,
+        options: Options = Options(),
+        assumptions: AssumptionBook | None = None,
+    ):
         self.plp, self.glue, self.wiring, self.binding = plp, glue, wiring, binding
         self.driver = ModuleDriver(wiring, types, unavailable, module)
         self.planner, self.kb, self.store = planner, kb, store
@@ -155,8 +167,9 @@ class DispatcherRuntime:
         with self._lock:
             self._read(self.wiring.readings_from(channel, part), message)
 
-    def on_module_end(self, channel: Channel, end: ModuleEnd, answer: Any = None,
-                      ticket: int | None = None) -> None:
+    def on_module_end(
+        self, channel: Channel, end: ModuleEnd, answer: Any = None, ticket: int | None = None
+    ) -> None:
         """A service response or action result (``answer``), or why the call failed; ``ticket``
         is the one the call or goal was sent with (None: the current one)."""
         with self._lock:
@@ -168,18 +181,22 @@ class DispatcherRuntime:
                 return
             run.module_busy = False
             if answer is not None:
-                part = MessagePart.RESPONSE if channel.kind is ChannelKind.SERVICE \
-                    else MessagePart.RESULT
+                part = MessagePart.RESPONSE if channel.kind is ChannelKind.SERVICE else MessagePart.RESULT
                 self._read(self.wiring.readings_from(channel, part), answer)
             if run.repeating:
                 if end.succeeded:
                     self._store_outputs(run)
                 else:
-                    self.log.warn(f"{self.plp.name}: repeated run of action {run.action.action_id} "
-                                  f"failed: {end.description}")
+                    self.log.warn(
+                        f"{self.plp.name}: repeated run of action {run.action.action_id} "
+                        f"failed: {end.description}"
+                    )
                 return
-            if end.succeeded and channel.kind is ChannelKind.SERVICE and \
-                    isinstance(self.plp, (MaintainPLP, DetectPLP)):
+            if (
+                end.succeeded
+                and channel.kind is ChannelKind.SERVICE
+                and isinstance(self.plp, (MaintainPLP, DetectPLP))
+            ):
                 return  # the service started a module that runs on: its answer ends nothing
             self._conclude(run, run.monitor.check(self._world(run), self.clock.now(), end))
 
@@ -206,8 +223,12 @@ class DispatcherRuntime:
     def _dispatch(self, action: PlanAction) -> None:
         if self._run is not None and not self._run.repeating:
             running = self._run.action
-            self._fail_at_once(action, f"{self.plp.name} is busy with action {running.action_id} "
-                                       f"{running}; one action runs at a time", "busy")
+            self._fail_at_once(
+                action,
+                f"{self.plp.name} is busy with action {running.action_id} "
+                f"{running}; one action runs at a time",
+                "busy",
+            )
             return
         if self._run is not None:
             self._stop(self._run)
@@ -218,24 +239,32 @@ class DispatcherRuntime:
             self._fail_at_once(action, f"cannot read the operator: {error}", "knowledge_base")
             return
         if details is None:
-            self._fail_at_once(action, f"the knowledge base has no operator '{action.name}'",
-                               "knowledge_base")
+            self._fail_at_once(
+                action, f"the knowledge base has no operator '{action.name}'", "knowledge_base"
+            )
             return
         effects = ActionEffects(details, self._labels)
         bindings = action.bindings
         missing = effects.missing(bindings)
         if missing:
-            self._fail_at_once(action, f"the dispatch lacks parameter(s) {', '.join(missing)} of "
-                                       f"{action.name}", "parameters")
+            self._fail_at_once(
+                action, f"the dispatch lacks parameter(s) {', '.join(missing)} of {action.name}", "parameters"
+            )
             return
         try:
             start_updates, end_updates = effects.at_start(bindings), effects.at_end(bindings)
         except ValueError as error:
             self._fail_at_once(action, f"cannot write the effects: {error}", "domain")
             return
-        resolution = resolve(self.plp, self.binding.pddl_keys, bindings, self.store,
-                             self.driver.expected_type, self.driver.set_by_glue,
-                             self._stored_inputs)
+        resolution = resolve(
+            self.plp,
+            self.binding.pddl_keys,
+            bindings,
+            self.store,
+            self.driver.expected_type,
+            self.driver.set_by_glue,
+            self._stored_inputs,
+        )
         problems = self.driver.unavailable_triggers() + list(resolution.problems)
         if problems:
             self._fail_at_once(action, "; ".join(problems), "parameters")
@@ -250,13 +279,14 @@ class DispatcherRuntime:
         self._update_kb(start_updates, f"at-start effects of {action}")
         written = effects.written_atoms(bindings)
         world = KnowledgeWorld(self.kb, written)
-        monitor = RunMonitor.start(self.plp, self.values, world, self.clock.now(),
-                                   self.options.timeouts)
+        monitor = RunMonitor.start(self.plp, self.values, world, self.clock.now(), self.options.timeouts)
         run = _Run(action, effects, start_updates, end_updates, written, monitor)
         self._run = run
         sources = ", ".join(f"{k} from {v}" for k, v in (resolution.sources or {}).items())
-        self.log.info(f"{self.plp.name}: action {action.action_id} {action} started"
-                      f"{' (' + sources + ')' if sources else ''}; timeout {monitor.budget}")
+        self.log.info(
+            f"{self.plp.name}: action {action.action_id} {action} started"
+            f"{' (' + sources + ')' if sources else ''}; timeout {monitor.budget}"
+        )
         monitor.begin(self.clock.now())
         self._send(run, messages)
 
@@ -279,8 +309,7 @@ class DispatcherRuntime:
 
     def _cancel(self, cancel: PlanAction) -> None:
         run = self._run
-        if run is None or run.action.action_id != cancel.action_id or \
-                run.action.plan_id != cancel.plan_id:
+        if run is None or run.action.action_id != cancel.action_id or run.action.plan_id != cancel.plan_id:
             return
         self._end_unanswered(run)
         if not run.repeating:
@@ -296,10 +325,8 @@ class DispatcherRuntime:
             self._end_unanswered(run)
             self._update_kb(undo(run.start_updates), f"undoing the at-start effects of {action}")
             self._run = None
-            self.log.warn(f"{self.plp.name}: action {action.action_id} {action} failed: "
-                          f"{verdict.reason}")
-            self.planner.feedback(action, FeedbackStatus.FAILED,
-                                  _information(verdict.reason, verdict.mode))
+            self.log.warn(f"{self.plp.name}: action {action.action_id} {action} failed: {verdict.reason}")
+            self.planner.feedback(action, FeedbackStatus.FAILED, _information(verdict.reason, verdict.mode))
             self._revise_after_failure(run, verdict)
             return
         self._store_outputs(run)
@@ -313,8 +340,7 @@ class DispatcherRuntime:
             run.next_repeat = self.clock.now() + self.plp.repeat.period
         else:
             self._run = None
-        self.log.info(f"{self.plp.name}: action {action.action_id} {action} succeeded: "
-                      f"{verdict.reason}")
+        self.log.info(f"{self.plp.name}: action {action.action_id} {action} succeeded: {verdict.reason}")
         self.planner.feedback(action, FeedbackStatus.SUCCEEDED, ((FAILURE_REASON, verdict.reason),))
         self._revise_after_observation(seen)
 
@@ -332,9 +358,11 @@ class DispatcherRuntime:
         verdict = replace(run.monitor, values=values).check(self._world(run), self.clock.now(), end)
         if verdict is None or not verdict.succeeded:
             return
-        self.log.warn(f"{self.plp.name}: the module of action {run.action.action_id} {run.action}, "
-                      f"which had ended, completed it after all ({verdict.reason}): writing its "
-                      "at-end effects, so that the next plan starts from what the module did")
+        self.log.warn(
+            f"{self.plp.name}: the module of action {run.action.action_id} {run.action}, "
+            f"which had ended, completed it after all ({verdict.reason}): writing its "
+            "at-end effects, so that the next plan starts from what the module did"
+        )
         self._update_kb(run.end_updates, f"at-end effects of {run.action}, completed late")
 
     def _store_outputs(self, run: _Run) -> None:
@@ -364,12 +392,16 @@ class DispatcherRuntime:
         for seen in facts:
             labels = self._labels(seen.predicate)
             if labels is None or len(labels) != len(seen.args):
-                self._report_once(f"the observed fact {seen.text()} is not a predicate of the "
-                                  "compiled domain; not written")
+                self._report_once(
+                    f"the observed fact {seen.text()} is not a predicate of the compiled domain; not written"
+                )
                 continue
-            self._update_kb(observed_updates(seen.predicate, seen.args, labels, seen.value,
-                                             self.options.partially_observable),
-                            f"observation {seen.text()}")
+            self._update_kb(
+                observed_updates(
+                    seen.predicate, seen.args, labels, seen.value, self.options.partially_observable
+                ),
+                f"observation {seen.text()}",
+            )
 
     # ------------------------------------------------------------ PO mode
 
@@ -379,16 +411,16 @@ class DispatcherRuntime:
         details: OperatorDetails = run.effects.details
         revision = self.assumptions.refuted_by_failure(details, run.action.bindings)
         if revision is not None:
-            self._apply_revision(revision.updates(self._labels),
-                                 f"action {run.action} failed ({verdict.reason}); "
-                                 f"{revision.describe()}")
+            self._apply_revision(
+                revision.updates(self._labels),
+                f"action {run.action} failed ({verdict.reason}); {revision.describe()}",
+            )
 
     def _revise_after_observation(self, facts: Sequence[ObservedFact]) -> None:
         if self.assumptions is None:
             return
         for seen in facts:
-            revision = self.assumptions.refuted_by_observation((seen.predicate, seen.args),
-                                                               seen.value)
+            revision = self.assumptions.refuted_by_observation((seen.predicate, seen.args), seen.value)
             if revision is None:
                 continue
             reason = f"observed {seen.text()}; {revision.describe()}"
@@ -398,18 +430,23 @@ class DispatcherRuntime:
             coming = [a for a in self._plan if (a.plan_id, a.action_id) not in self._dispatched]
             needing = plan_relies_on(revision.assumption, coming, self._operator)
             if needing is None:
-                self.log.info(f"{self.plp.name}: {reason}; no coming action of the plan relies on "
-                              "it, so the plan stays valid")
+                self.log.info(
+                    f"{self.plp.name}: {reason}; no coming action of the plan relies on "
+                    "it, so the plan stays valid"
+                )
             else:
-                self._apply_revision([], f"{reason}; action {needing.action_id} {needing} of the "
-                                         "running plan relies on it")
+                self._apply_revision(
+                    [], f"{reason}; action {needing.action_id} {needing} of the running plan relies on it"
+                )
 
     def _apply_revision(self, updates: list[FactUpdate], reason: str) -> None:
         if updates:
             self._update_kb(updates, "assumption revision")
         accepted, message = self.planner.request_replan(reason)
-        self.log.info(f"{self.plp.name}: replan requested ({reason}): "
-                      f"{'accepted' if accepted else 'refused'} {message}".rstrip())
+        self.log.info(
+            f"{self.plp.name}: replan requested ({reason}): "
+            f"{'accepted' if accepted else 'refused'} {message}".rstrip()
+        )
 
     # ------------------------------------------------------------ helpers
 

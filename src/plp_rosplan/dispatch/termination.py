@@ -23,22 +23,31 @@ condition holds, a failure condition does or the timeout passes.
 Timeouts come from a high quantile of the runtime distributions, progress measures from their own
 conditions checked ``frequency`` times per second against the values one period earlier.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import Any, Iterable
+from typing import Any
 
 from plp_rosplan.dispatch.timeouts import TimeoutPolicy
 from plp_rosplan.dispatch.values import ParameterValues
 from plp_rosplan.monitor.estimate import failure_mode_name, runtime
 from plp_rosplan.monitor.truth import Truth, decide, decide_all
-from plp_rosplan.plp.conditions import (Condition, FormulaCondition, RangeCondition, World,
-                                        format_condition)
+from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
-from plp_rosplan.plp.model import (PLP, AchievePLP, ConditionObservation, DetectPLP, MaintainPLP,
-                                   ObservePLP, ParameterObservation, ProgressMeasure,
-                                   TimeException)
+from plp_rosplan.plp.model import (
+    PLP,
+    AchievePLP,
+    ConditionObservation,
+    DetectPLP,
+    MaintainPLP,
+    ObservePLP,
+    ParameterObservation,
+    ProgressMeasure,
+    TimeException,
+)
 
 
 @dataclass(frozen=True)
@@ -83,8 +92,12 @@ def timeout(plp: PLP, env: Environment, world: World, policy: TimeoutPolicy) -> 
             continue
         value = estimate.distribution.quantile(policy.quantile)
         if math.isfinite(value):
-            found.append((value, f"the {policy.quantile:g} quantile of {name} "
-                                 f"({estimate.describe()}) is {value:.3g} s"))
+            found.append(
+                (
+                    value,
+                    f"the {policy.quantile:g} quantile of {name} ({estimate.describe()}) is {value:.3g} s",
+                )
+            )
     if not found:
         why = "; ".join(notes) if notes else "the PLP gives no runtime distribution"
         return policy.default, f"{why}, so the default timeout of {policy.default:g} s applies"
@@ -120,21 +133,24 @@ class RunMonitor:
     answered: str = ""  # observe/detect: the module answered before its observation arrived
 
     @classmethod
-    def start(cls, plp: PLP, values: ParameterValues, world: World, now: float,
-              policy: TimeoutPolicy) -> RunMonitor:
+    def start(
+        cls, plp: PLP, values: ParameterValues, world: World, now: float, policy: TimeoutPolicy
+    ) -> RunMonitor:
         start_env = values.environment()
         seconds, why = timeout(plp, start_env, world, policy)
         if isinstance(plp, MaintainPLP):
-            times = [_seconds(t, start_env) for t in
-                     (plp.success_termination_condition, *plp.failure_termination_conditions)
-                     if isinstance(t, TimeException)]
+            times = [
+                _seconds(t, start_env)
+                for t in (plp.success_termination_condition, *plp.failure_termination_conditions)
+                if isinstance(t, TimeException)
+            ]
             longest = max((t for t in times if t is not None), default=None)
             if longest is not None and longest + policy.floor > seconds:
                 seconds, why = longest + policy.floor, f"a time exception ends the run at {longest:g} s"
-        progress = [_Progress(m, now + 1.0 / m.frequency, start_env) for m in plp.progress_measures
-                    if m.frequency > 0]
-        monitor = cls(plp, values, start_env, now, now + seconds, f"{seconds:.3g} s ({why})",
-                      progress)
+        progress = [
+            _Progress(m, now + 1.0 / m.frequency, start_env) for m in plp.progress_measures if m.frequency > 0
+        ]
+        monitor = cls(plp, values, start_env, now, now + seconds, f"{seconds:.3g} s ({why})", progress)
         monitor.established = isinstance(plp, MaintainPLP) and plp.initially_true is not False
         if isinstance(plp, MaintainPLP) and not monitor.established:
             estimate = runtime(plp.time_until_true, start_env, world)
@@ -142,9 +158,11 @@ class RunMonitor:
                 value = estimate.distribution.quantile(policy.quantile)
                 if math.isfinite(value):
                     monitor.establish_by = now + max(policy.floor, value)
-                    monitor.establish_budget = (f"{max(policy.floor, value):.3g} s (the "
-                                                f"{policy.quantile:g} quantile of time_until_true "
-                                                f"({estimate.describe()}))")
+                    monitor.establish_budget = (
+                        f"{max(policy.floor, value):.3g} s (the "
+                        f"{policy.quantile:g} quantile of time_until_true "
+                        f"({estimate.describe()}))"
+                    )
         return monitor
 
     def begin(self, now: float) -> None:
@@ -172,8 +190,9 @@ class RunMonitor:
         if success.value is True:
             return Verdict(True, success.reason)
         if module_end is not None:
-            if isinstance(self.plp, (AchievePLP, ObservePLP, DetectPLP)) and \
-                    (success.value is False or self._contradicted(env, world)):
+            if isinstance(self.plp, (AchievePLP, ObservePLP, DetectPLP)) and (
+                success.value is False or self._contradicted(env, world)
+            ):
                 # A module may answer before what it did shows in the values the PLP reads (a
                 # sensor's observation, the door a pushed button opens): those values, not the
                 # answer, end the run (or the timeout does).
@@ -184,8 +203,7 @@ class RunMonitor:
             return Verdict(True, f"{module_end.description} ({success.reason})")
         if now >= self.deadline:
             waited = f" ({self.answered}, but {success.reason})" if self.answered else ""
-            return Verdict(False, f"timeout: no termination within {self.budget}{waited}",
-                           "timeout")
+            return Verdict(False, f"timeout: no termination within {self.budget}{waited}", "timeout")
         return self._progress(world, now)
 
     def _failure(self, env: Environment, world: World, now: float) -> Verdict | None:
@@ -193,47 +211,65 @@ class RunMonitor:
         for index, mode in enumerate(getattr(plp, "failure_modes", ())):
             if mode.condition is not None and decide(mode.condition, env, world).value is True:
                 name = failure_mode_name(mode, index)
-                return Verdict(False, f"failure mode '{name}': {format_condition(mode.condition)}",
-                               name)
+                return Verdict(False, f"failure mode '{name}': {format_condition(mode.condition)}", name)
         if isinstance(plp, MaintainPLP):
             for termination in plp.failure_termination_conditions:
                 if self._terminates(termination, env, world, now):
-                    return Verdict(False, f"failure termination condition "
-                                          f"{_describe_termination(termination)}",
-                                   "failure_termination_condition")
+                    return Verdict(
+                        False,
+                        f"failure termination condition {_describe_termination(termination)}",
+                        "failure_termination_condition",
+                    )
             if plp.maintained_condition is not None:
                 held = decide(plp.maintained_condition, env, world).value
                 if held is True:
                     self.established = True
                 elif held is False and self.established:
-                    return Verdict(False, "the maintained condition no longer holds: "
-                                          f"{_named(plp.maintained_condition)}",
-                                   "maintained_condition")
+                    return Verdict(
+                        False,
+                        f"the maintained condition no longer holds: {_named(plp.maintained_condition)}",
+                        "maintained_condition",
+                    )
             if not self.established and self.establish_by is not None and now >= self.establish_by:
-                return Verdict(False, "the maintained condition "
-                                      f"{_named(plp.maintained_condition)} did not become true "
-                                      f"within {self.establish_budget}", "maintained_condition")
+                return Verdict(
+                    False,
+                    "the maintained condition "
+                    f"{_named(plp.maintained_condition)} did not become true "
+                    f"within {self.establish_budget}",
+                    "maintained_condition",
+                )
             return None
         conditions = getattr(plp, "failure_termination_conditions", ())
         if conditions and decide_all(conditions, env, world).value is True:
-            return Verdict(False, f"failure termination condition {_all_named(conditions)} holds",
-                           "failure_termination_condition")
+            return Verdict(
+                False,
+                f"failure termination condition {_all_named(conditions)} holds",
+                "failure_termination_condition",
+            )
         return None
 
     def _success(self, env: Environment, world: World, now: float) -> Truth:
         plp = self.plp
         if isinstance(plp, AchievePLP):
-            return _first_true([
-                (plp.achievement_goal, "the achievement goal"),
-                (plp.success_termination_conditions, "the success termination condition")],
-                env, world)
+            return _first_true(
+                [
+                    (plp.achievement_goal, "the achievement goal"),
+                    (plp.success_termination_conditions, "the success termination condition"),
+                ],
+                env,
+                world,
+            )
         if isinstance(plp, MaintainPLP):
             goal = plp.success_termination_condition
             if isinstance(goal, TimeException):
                 limit = _seconds(goal, self.start_env)
                 done = limit is not None and now - self.started >= limit
-                return Truth(done, f"the time exception of {limit:g} s passed" if done
-                             else "the time exception has not passed")
+                return Truth(
+                    done,
+                    f"the time exception of {limit:g} s passed"
+                    if done
+                    else "the time exception has not passed",
+                )
             if goal is None:
                 return Truth(None, "the PLP gives no success termination condition")
             return _first_true([(goal, "the success termination condition")], env, world)
@@ -259,8 +295,11 @@ class RunMonitor:
         if isinstance(goal, ConditionObservation):
             parameter = plp.parameter(goal.result_parameter_name)
             if parameter is not None and self.values.has_fresh(parameter):
-                return Truth(True, f"{format_condition(goal.condition)} was observed "
-                                   f"({goal.result_parameter_name} received)")
+                return Truth(
+                    True,
+                    f"{format_condition(goal.condition)} was observed "
+                    f"({goal.result_parameter_name} received)",
+                )
             return Truth(False, f"{goal.result_parameter_name} was not received")
         return Truth(None, "the PLP gives no observation goal")
 
@@ -276,8 +315,9 @@ class RunMonitor:
         truth = decide(plp.detection_goal, env, world)
         if truth.value is True:
             return Truth(True, f"the detection goal holds: {_named(plp.detection_goal)}")
-        return Truth(truth.value, truth.reason or f"the detection goal "
-                                                  f"{_named(plp.detection_goal)} does not hold")
+        return Truth(
+            truth.value, truth.reason or f"the detection goal {_named(plp.detection_goal)} does not hold"
+        )
 
     def _terminates(self, termination: Any, env: Environment, world: World, now: float) -> bool:
         if isinstance(termination, TimeException):
@@ -294,9 +334,12 @@ class RunMonitor:
             period = 1.0 / state.measure.frequency
             state.due, state.previous = now + period, current
             if truth.value is False:
-                return Verdict(False, f"progress measure at line {state.measure.line} did not hold "
-                                      f"over {period:g} s: {_named(state.measure.condition)}",
-                               "progress_measure")
+                return Verdict(
+                    False,
+                    f"progress measure at line {state.measure.line} did not hold "
+                    f"over {period:g} s: {_named(state.measure.condition)}",
+                    "progress_measure",
+                )
         return None
 
 
@@ -306,14 +349,20 @@ def _first_true(candidates: list[tuple[Any, str]], env: Environment, world: Worl
     for condition, what in candidates:
         if not condition:
             continue
-        truth = decide_all(condition, env, world) if isinstance(condition, tuple) \
+        truth = (
+            decide_all(condition, env, world)
+            if isinstance(condition, tuple)
             else decide(condition, env, world)
+        )
         text = _all_named(condition) if isinstance(condition, tuple) else _named(condition)
         if truth.value is True:
             return Truth(True, f"{what} holds: {text}")
         undecided = undecided or truth.value is None
-        reasons.append(f"{what} {text} is undecided ({truth.reason})" if truth.value is None
-                       else f"{what} {text} does not hold")
+        reasons.append(
+            f"{what} {text} is undecided ({truth.reason})"
+            if truth.value is None
+            else f"{what} {text} does not hold"
+        )
     if not reasons:
         return Truth(None, "the PLP gives no success condition")
     return Truth(None if undecided else False, "; ".join(reasons))

@@ -1,5 +1,6 @@
 """How long a run may take before the dispatcher ends it as failed (the policy only; the quantile
 itself is computed by :func:`plp_rosplan.dispatch.termination.timeout`)."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass

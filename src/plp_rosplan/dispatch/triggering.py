@@ -6,9 +6,11 @@ its field's ROS type (a PDDL object name is text; ``"3"`` fills a float64 field 
 sends the glue's ``<stop>`` (a message or a service call with constant fields); without one, an
 action trigger is stopped by cancelling its goal.
 """
+
 from __future__ import annotations
 
-from typing import Any, Mapping, Protocol
+from collections.abc import Mapping
+from typing import Any, Protocol
 
 from plp_rosplan.dispatch.messages import ChannelTypes, MessageTypeError, convert_value, field_type
 from plp_rosplan.dispatch.values import ParameterValues
@@ -37,8 +39,13 @@ class TriggerError(ValueError):
 
 
 class ModuleDriver:
-    def __init__(self, wiring: Wiring, types: Mapping[Channel, ChannelTypes],
-                 unavailable: Mapping[Channel, str], port: ModulePort):
+    def __init__(
+        self,
+        wiring: Wiring,
+        types: Mapping[Channel, ChannelTypes],
+        unavailable: Mapping[Channel, str],
+        port: ModulePort,
+    ):
         self.wiring, self.types, self.unavailable, self.port = wiring, types, unavailable, port
         self._tickets = 0
         self._constant_paths = {c.path for t in wiring.triggers for c in t.constants}
@@ -62,12 +69,13 @@ class ModuleDriver:
 
     def set_by_glue(self, parameter: Parameter) -> bool:
         """Whether a constant of the glue's trigger fills ``parameter``'s field."""
-        return any(r.location.field is not None and r.location.field.path in self._constant_paths
-                   for r in self.wiring.routes_of(parameter))
+        return any(
+            r.location.field is not None and r.location.field.path in self._constant_paths
+            for r in self.wiring.routes_of(parameter)
+        )
 
     def unavailable_triggers(self) -> list[str]:
-        return [self.unavailable[t.channel] for t in self.wiring.triggers
-                if t.channel in self.unavailable]
+        return [self.unavailable[t.channel] for t in self.wiring.triggers if t.channel in self.unavailable]
 
     # ------------------------------------------------------------ starting
 
@@ -79,8 +87,7 @@ class ModuleDriver:
             try:
                 built.append((trigger, self._build(trigger, env, values)))
             except (ValueError, MessageTypeError, EvaluationError) as error:
-                problems.append(f"cannot fill the {trigger.part.value} of {trigger.channel.name}: "
-                                f"{error}")
+                problems.append(f"cannot fill the {trigger.part.value} of {trigger.channel.name}: {error}")
         if problems:
             raise TriggerError("; ".join(problems))
         return built
@@ -90,8 +97,11 @@ class ModuleDriver:
         message = types.new(trigger.part)
         cls = types.part_class(trigger.part)
         for constant in trigger.constants:
-            write_path(message, constant.path,
-                       convert_value(evaluate(constant.value, env), field_type(cls, constant.path)))
+            write_path(
+                message,
+                constant.path,
+                convert_value(evaluate(constant.value, env), field_type(cls, constant.path)),
+            )
         for route in trigger.writings if values is not None else ():
             try:
                 value = values.value(route.parameter)
@@ -101,11 +111,13 @@ class ModuleDriver:
                 message = convert_value(value, getattr(cls, "_type", ""))
                 continue
             try:
-                write_path(message, route.location.field.path,
-                           convert_value(value, field_type(cls, route.location.field.path)))
+                write_path(
+                    message,
+                    route.location.field.path,
+                    convert_value(value, field_type(cls, route.location.field.path)),
+                )
             except ValueError as error:
-                raise ValueError(f"{route.parameter.ref} into {route.location.field.path}: "
-                                 f"{error}") from None
+                raise ValueError(f"{route.parameter.ref} into {route.location.field.path}: {error}") from None
         return message
 
     def send(self, messages: list[tuple[Trigger, Any]]) -> int | None:
@@ -143,7 +155,6 @@ class ModuleDriver:
                 self._tickets += 1  # nobody waits for the stop call's answer
                 self.port.call(call.channel, message, self._tickets)
         elif self.wiring.cancels_action and goal_active:
-            channel = call.channel if call is not None else \
-                self.wiring.trigger_on(ChannelKind.ACTION).channel
+            channel = call.channel if call is not None else self.wiring.trigger_on(ChannelKind.ACTION).channel
             self.port.cancel_goal(channel)
         return ""

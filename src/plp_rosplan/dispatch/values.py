@@ -7,15 +7,16 @@ parameters named by its fields (``gateway`` = ``door1``), as :class:`Environment
 are computed from the glue's ``variable_binding`` expressions each time an environment is built; a
 binding that cannot be evaluated yet (a topic has not published) leaves its variable unbound.
 """
+
 from __future__ import annotations
 
-from typing import Any, Iterable, Mapping
+from collections.abc import Iterable, Mapping
+from typing import Any
 
-from plp_rosplan.plp.evaluation import (Environment, EvaluationError, UnboundName, evaluate,
-                                        read_path)
+from plp_rosplan.dispatch.wiring import Route
+from plp_rosplan.plp.evaluation import Environment, EvaluationError, UnboundName, evaluate, read_path
 from plp_rosplan.plp.glue import VariableBinding
 from plp_rosplan.plp.model import PLP, Parameter
-from plp_rosplan.dispatch.wiring import Route
 
 
 class ParameterValues:
@@ -71,8 +72,7 @@ class ParameterValues:
             if name in known:
                 index.append(_as_key(known[name]))
             elif self.plp.parameter(name) is not None:
-                raise UnboundName(name, f"'{parameter.ref}' is indexed by '{name}', which has no "
-                                        "value yet")
+                raise UnboundName(name, f"'{parameter.ref}' is indexed by '{name}', which has no value yet")
             else:
                 index.append(name)  # an object named in the PLP itself
         return index[0] if len(index) == 1 else tuple(index)
@@ -91,8 +91,9 @@ class ParameterValues:
         problems = []
         for route in routes:
             try:
-                value = message if route.location.field is None \
-                    else read_path(message, route.location.field.path)
+                value = (
+                    message if route.location.field is None else read_path(message, route.location.field.path)
+                )
                 self.set(route.parameter, value)
             except UnboundName:
                 continue  # indexed by a parameter that has no value outside a run: nothing to keep
@@ -129,8 +130,7 @@ class ParameterValues:
             progress = []
             for binding in pending:
                 try:
-                    values[binding.variable] = evaluate(binding.expression,
-                                                        Environment(values, at_start))
+                    values[binding.variable] = evaluate(binding.expression, Environment(values, at_start))
                     progress.append(binding)
                 except EvaluationError:
                     continue

@@ -10,16 +10,27 @@
 
 The same wiring feeds the generator's checks and the running dispatcher, so both see one meaning.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
 
-from plp_rosplan.plp.glue import (Channel, ChannelCall, ChannelKind, FieldValue, Glue, MessagePart,
-                                  ParameterLocation)
+from plp_rosplan.plp.glue import (
+    Channel,
+    ChannelCall,
+    ChannelKind,
+    FieldValue,
+    Glue,
+    MessagePart,
+    ParameterLocation,
+)
 from plp_rosplan.plp.model import PLP, Parameter, ParameterGroup
 
-_SENT = {ChannelKind.TOPIC: MessagePart.MESSAGE, ChannelKind.SERVICE: MessagePart.REQUEST,
-         ChannelKind.ACTION: MessagePart.GOAL}
+_SENT = {
+    ChannelKind.TOPIC: MessagePart.MESSAGE,
+    ChannelKind.SERVICE: MessagePart.REQUEST,
+    ChannelKind.ACTION: MessagePart.GOAL,
+}
 
 
 @dataclass(frozen=True)
@@ -58,8 +69,7 @@ class Wiring:
     @property
     def subscriptions(self) -> tuple[Channel, ...]:
         """Topics to subscribe to, each once."""
-        return tuple(dict.fromkeys(r.channel for r in self.readings
-                                   if r.channel.kind is ChannelKind.TOPIC))
+        return tuple(dict.fromkeys(r.channel for r in self.readings if r.channel.kind is ChannelKind.TOPIC))
 
     def readings_from(self, channel: Channel, part: MessagePart) -> tuple[Route, ...]:
         return tuple(r for r in self.readings if r.channel == channel and r.part is part)
@@ -83,9 +93,11 @@ def wire(plp: PLP, glue: Glue | None) -> Wiring:
     if glue is None:
         return Wiring()
     trigger_channels = glue.trigger_channels(plp)
-    routes = [Route(p, loc, loc.part(p.group)) for p in plp.parameters
-              if p.group is not ParameterGroup.NON_OBSERVABLE
-              and (loc := glue.location(p.ref)) is not None]
+    routes = [
+        Route(p, loc, loc.part(p.group))
+        for p in plp.parameters
+        if p.group is not ParameterGroup.NON_OBSERVABLE and (loc := glue.location(p.ref)) is not None
+    ]
     triggers = []
     for channel in trigger_channels:
         constants = glue.trigger.field_values if glue.trigger is not None else ()
@@ -97,8 +109,7 @@ def wire(plp: PLP, glue: Glue | None) -> Wiring:
         if route.parameter.group is ParameterGroup.EXECUTION:
             if not (sent and route.channel in trigger_channels):
                 unrouted.append(route)
-        elif route.channel.kind is ChannelKind.TOPIC or \
-                (route.channel in trigger_channels and not sent):
+        elif route.channel.kind is ChannelKind.TOPIC or (route.channel in trigger_channels and not sent):
             readings.append(route)
         else:
             unrouted.append(route)

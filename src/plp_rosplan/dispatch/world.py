@@ -6,9 +6,11 @@ about what the module did.  A walk's goal ``at(areaB)`` is therefore decided by 
 or by a sensor that updates the KB, never by the dispatcher's own bookkeeping.  Each world answers a
 fact once (one evaluation pass), so a condition read several times costs one KB query.
 """
+
 from __future__ import annotations
 
-from typing import Any, Iterable, Protocol, Sequence
+from collections.abc import Iterable, Sequence
+from typing import Any, Protocol
 
 from plp_rosplan.compiler.naming import pddl_name
 from plp_rosplan.dispatch.effects import Atom, atom_key
@@ -51,26 +53,29 @@ class KnowledgeWorld:
         objects = []
         for arg in args:
             if not isinstance(arg, str):
-                raise EvaluationError(f"{predicate}(...) has an argument that is not an object "
-                                      f"name ({type(arg).__name__})")
+                raise EvaluationError(
+                    f"{predicate}(...) has an argument that is not an object name ({type(arg).__name__})"
+                )
             objects.append(arg)
         name = pddl_name(predicate)
         key = atom_key(name, objects)
         if key in self.written:
-            raise EvaluationError(f"({name} {' '.join(objects)}) is an effect of the running action: "
-                                  "the knowledge base knows it from the dispatcher, not from the "
-                                  "module")
+            raise EvaluationError(
+                f"({name} {' '.join(objects)}) is an effect of the running action: "
+                "the knowledge base knows it from the dispatcher, not from the "
+                "module"
+            )
         if key not in self._facts:
             try:
                 self._facts[key] = self.kb.holds(name, objects)
             except KnowledgeBaseError as error:
-                raise EvaluationError(f"cannot ask the knowledge base about ({name} "
-                                      f"{' '.join(objects)}): {error}") from None
+                raise EvaluationError(
+                    f"cannot ask the knowledge base about ({name} {' '.join(objects)}): {error}"
+                ) from None
         return self._facts[key]
 
     def objects(self, variable: QuantifiedVariable) -> Iterable[Any]:
         try:
             return tuple(self.kb.instances(variable.type or ""))
         except KnowledgeBaseError as error:
-            raise EvaluationError(f"cannot list the objects '{variable.name}' ranges over: "
-                                  f"{error}") from None
+            raise EvaluationError(f"cannot list the objects '{variable.name}' ranges over: {error}") from None

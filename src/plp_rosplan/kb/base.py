@@ -6,10 +6,11 @@ when they refuse, and they say why), apply, then commit to the store when ``pers
 the change is on disk before the caller answers.  If the disk write fails, the in-memory state is
 reloaded from the database, i.e. put back to the last committed state, and the call is refused.
 """
+
 from __future__ import annotations
 
 import hashlib
-from typing import Optional, Sequence
+from collections.abc import Sequence
 
 from ..pddl.details import OperatorDetails, action_ref, operator_details, signature_ref
 from ..pddl.model import Domain, Problem
@@ -22,14 +23,13 @@ from .validate import Validator
 
 
 class KnowledgeBase:
-    def __init__(self, domain: Domain, persist_path: str = "", durable: bool = False,
-                 domain_text: str = ""):
+    def __init__(self, domain: Domain, persist_path: str = "", durable: bool = False, domain_text: str = ""):
         self.domain = domain
         self.validator = Validator(domain)
         self.persist_path = persist_path
         self.state = KnowledgeState(domain)
-        self.store: Optional[StateStore] = None
-        self._details: dict[str, Optional[OperatorDetails]] = {}
+        self.store: StateStore | None = None
+        self._details: dict[str, OperatorDetails | None] = {}
         self._domain_digest = hashlib.sha256(domain_text.encode()).hexdigest() if domain_text else ""
         db = open_database(persist_path or ":memory:", durable)
         self.messages = MessageStore(db, persist_path)
@@ -41,13 +41,12 @@ class KnowledgeBase:
                 self.store.load(self.state)
                 self.resumed = True
                 saved = self.store.meta("domain_sha256")
-                self.domain_changed = bool(saved and self._domain_digest and
-                                           saved != self._domain_digest)
+                self.domain_changed = bool(saved and self._domain_digest and saved != self._domain_digest)
             self.state.journal = self.store
 
     # ------------------------------------------------------------ loading
 
-    def load_problem(self, problem: Optional[Problem], now: int) -> list[str]:
+    def load_problem(self, problem: Problem | None, now: int) -> list[str]:
         """Fill an empty KB from a problem (None: just mark a persistent KB as started)."""
         warnings: list[str] = []
         if problem is not None:
@@ -60,13 +59,14 @@ class KnowledgeBase:
             if items.metric is not None:
                 self.state.apply(ADD_METRIC, items.metric, now)
         if self.store is not None:
-            self.store.commit({"initialised": "1", "domain": self.domain.name,
-                               "domain_sha256": self._domain_digest})
+            self.store.commit(
+                {"initialised": "1", "domain": self.domain.name, "domain_sha256": self._domain_digest}
+            )
         return warnings
 
     # ------------------------------------------------------------ updates
 
-    def update(self, update_type: int, item: KnowledgeItem, now: int) -> Optional[str]:
+    def update(self, update_type: int, item: KnowledgeItem, now: int) -> str | None:
         """Apply one update; returns None, or why it was refused (and nothing changed)."""
         reason = self.validator.check_update(update_type, item)
         if reason is not None:
@@ -74,7 +74,7 @@ class KnowledgeBase:
         self.state.apply(update_type, item, now)
         return self._commit()
 
-    def update_array(self, updates: Sequence[tuple[int, KnowledgeItem]], now: int) -> Optional[str]:
+    def update_array(self, updates: Sequence[tuple[int, KnowledgeItem]], now: int) -> str | None:
         """All or nothing: one invalid pair refuses the whole array; one commit for all of it."""
         check = self.validator.check_update
         for i, (update_type, item) in enumerate(updates):
@@ -86,7 +86,7 @@ class KnowledgeBase:
             apply(update_type, item, now)
         return self._commit()
 
-    def update_oneof(self, items: Sequence[KnowledgeItem]) -> tuple[Optional[str], int]:
+    def update_oneof(self, items: Sequence[KnowledgeItem]) -> tuple[str | None, int]:
         """Store a one-of constraint; returns (refusal reason, how many of its items hold now)."""
         for i, item in enumerate(items):
             reason = self.validator.check_update(ADD_KNOWLEDGE, item)
@@ -95,16 +95,16 @@ class KnowledgeBase:
         holding = self.state.add_oneof(list(items))
         return self._commit(), holding
 
-    def clear(self) -> Optional[str]:
+    def clear(self) -> str | None:
         self.state.clear()
         return self._commit()
 
-    def fire_due(self, now: int) -> tuple[int, Optional[str]]:
+    def fire_due(self, now: int) -> tuple[int, str | None]:
         """Fire due timed knowledge; returns (how many fired, persistence error)."""
         fired = self.state.fire_due(now)
         return fired, (self._commit() if fired else None)
 
-    def set_sensed(self, name: str, value: bool) -> Optional[str]:
+    def set_sensed(self, name: str, value: bool) -> str | None:
         self.state.set_sensed(name, value)
         return self._commit()
 
@@ -131,12 +131,12 @@ class KnowledgeBase:
     def operators(self) -> list[FormulaRef]:
         return [action_ref(a) for a in self.domain.actions]
 
-    def operator_details(self, name: str) -> Optional[OperatorDetails]:
+    def operator_details(self, name: str) -> OperatorDetails | None:
         if name not in self._details:
             self._details[name] = operator_details(self.domain, name)
         return self._details[name]
 
-    def predicate_details(self, name: str) -> Optional[tuple[FormulaRef, bool]]:
+    def predicate_details(self, name: str) -> tuple[FormulaRef, bool] | None:
         """The predicate named exactly ``name`` and whether it is sensed (None if unknown)."""
         sig = self.domain.predicate(name)
         if sig is None:
@@ -149,7 +149,7 @@ class KnowledgeBase:
 
     # ------------------------------------------------------------ persistence
 
-    def _commit(self) -> Optional[str]:
+    def _commit(self) -> str | None:
         if self.store is None or not self.store.dirty:
             return None
         try:

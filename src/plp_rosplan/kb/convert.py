@@ -7,17 +7,25 @@ parts are only read (by genpy's serializer) and never handed to user code for mu
 
 Also the message-store codec: any genpy message to ``(type, md5sum, bytes)`` and back.
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import fields, replace
 from io import BytesIO
-from typing import Sequence
 
 import genpy
 import roslib.message
 from diagnostic_msgs.msg import KeyValue
-from rosplan_knowledge_msgs.msg import (DomainAssignment, DomainFormula, DomainInequality,
-                                        DomainOperator, ExprBase, ExprComposite, KnowledgeItem)
+from rosplan_knowledge_msgs.msg import (
+    DomainAssignment,
+    DomainFormula,
+    DomainInequality,
+    DomainOperator,
+    ExprBase,
+    ExprComposite,
+    KnowledgeItem,
+)
 
 from ..pddl.details import OperatorDetails
 from ..pddl.model import Constant, Variable
@@ -36,11 +44,20 @@ _DEFAULT_INEQUALITY = Inequality()
 def item_from_msg(msg: KnowledgeItem) -> Item:
     stamp = msg.initial_time
     tokens = msg.expr.tokens
-    return Item(msg.knowledge_type, stamp.secs * _NS + stamp.nsecs, msg.is_negative,
-                msg.instance_type, msg.instance_name, msg.attribute_name,
-                tuple([(kv.key, kv.value) for kv in msg.values]), msg.function_value, msg.assign_op,
-                msg.optimization, tokens_from_msg(tokens) if tokens else (),
-                inequality_from_msg(msg.ineq))
+    return Item(
+        msg.knowledge_type,
+        stamp.secs * _NS + stamp.nsecs,
+        msg.is_negative,
+        msg.instance_type,
+        msg.instance_name,
+        msg.attribute_name,
+        tuple([(kv.key, kv.value) for kv in msg.values]),
+        msg.function_value,
+        msg.assign_op,
+        msg.optimization,
+        tokens_from_msg(tokens) if tokens else (),
+        inequality_from_msg(msg.ineq),
+    )
 
 
 def formula_from_msg(msg: DomainFormula) -> FormulaRef:
@@ -48,13 +65,15 @@ def formula_from_msg(msg: DomainFormula) -> FormulaRef:
 
 
 def tokens_from_msg(tokens: Sequence[ExprBase]) -> tuple[ExprToken, ...]:
-    return tuple(ExprToken(t.expr_type, t.constant, formula_from_msg(t.function), t.op, t.special_type)
-                 for t in tokens)
+    return tuple(
+        ExprToken(t.expr_type, t.constant, formula_from_msg(t.function), t.op, t.special_type) for t in tokens
+    )
 
 
 def assignment_from_msg(msg: DomainAssignment) -> Assignment:
-    return Assignment(msg.assign_type, formula_from_msg(msg.LHS), tokens_from_msg(msg.RHS.tokens),
-                      msg.grounded)
+    return Assignment(
+        msg.assign_type, formula_from_msg(msg.LHS), tokens_from_msg(msg.RHS.tokens), msg.grounded
+    )
 
 
 def operator_details_from_msg(msg: DomainOperator) -> OperatorDetails:
@@ -84,33 +103,34 @@ def _with_constants(details: OperatorDetails) -> OperatorDetails:
     def with_terms(ref: FormulaRef) -> FormulaRef:
         if ref.terms:
             return ref
-        terms = tuple(Variable("?" + key) if key in parameters else Constant(key)
-                      for key, _ in ref.typed_parameters)
+        terms = tuple(
+            Variable("?" + key) if key in parameters else Constant(key) for key, _ in ref.typed_parameters
+        )
         return replace(ref, terms=terms)
 
     def tokens(items):
-        return tuple(replace(t, function=with_terms(t.function)) if t.expr_type == FUNCTION else t
-                     for t in items)
+        return tuple(
+            replace(t, function=with_terms(t.function)) if t.expr_type == FUNCTION else t for t in items
+        )
 
     changes = {}
     for field in fields(OperatorDetails):
         value = getattr(details, field.name)
         if field.name.endswith("assign_effects"):
-            changes[field.name] = tuple(replace(a, lhs=with_terms(a.lhs), rhs=tokens(a.rhs))
-                                        for a in value)
+            changes[field.name] = tuple(replace(a, lhs=with_terms(a.lhs), rhs=tokens(a.rhs)) for a in value)
         elif field.name.endswith(("_effects", "_condition")):
             changes[field.name] = tuple(with_terms(ref) for ref in value)
         elif field.name.endswith("_comparison"):
-            changes[field.name] = tuple(replace(i, lhs=tokens(i.lhs), rhs=tokens(i.rhs))
-                                        for i in value)
+            changes[field.name] = tuple(replace(i, lhs=tokens(i.lhs), rhs=tokens(i.rhs)) for i in value)
     return replace(details, **changes)
 
 
 def inequality_from_msg(msg: DomainInequality) -> Inequality:
     if not (msg.LHS.tokens or msg.RHS.tokens or msg.comparison_type or msg.grounded):
         return _DEFAULT_INEQUALITY  # the common case: a FACT, whose ineq is all defaults
-    return Inequality(msg.comparison_type, tokens_from_msg(msg.LHS.tokens),
-                      tokens_from_msg(msg.RHS.tokens), msg.grounded)
+    return Inequality(
+        msg.comparison_type, tokens_from_msg(msg.LHS.tokens), tokens_from_msg(msg.RHS.tokens), msg.grounded
+    )
 
 
 # ---------------------------------------------------------------- outgoing
@@ -146,18 +166,27 @@ def formula_to_msg(ref: FormulaRef) -> DomainFormula:
 
 
 def tokens_to_msg(tokens: Sequence[ExprToken]) -> list[ExprBase]:
-    return [ExprBase(t.expr_type, t.constant, formula_to_msg(t.function), t.op, t.special_type)
-            for t in tokens]
+    return [
+        ExprBase(t.expr_type, t.constant, formula_to_msg(t.function), t.op, t.special_type) for t in tokens
+    ]
 
 
 def inequality_to_msg(ineq: Inequality) -> DomainInequality:
-    return DomainInequality(ineq.comparison_type, ExprComposite(tokens_to_msg(ineq.lhs)),
-                            ExprComposite(tokens_to_msg(ineq.rhs)), ineq.grounded)
+    return DomainInequality(
+        ineq.comparison_type,
+        ExprComposite(tokens_to_msg(ineq.lhs)),
+        ExprComposite(tokens_to_msg(ineq.rhs)),
+        ineq.grounded,
+    )
 
 
 def assignment_to_msg(assignment: Assignment) -> DomainAssignment:
-    return DomainAssignment(assignment.assign_type, formula_to_msg(assignment.lhs),
-                            ExprComposite(tokens_to_msg(assignment.rhs)), assignment.grounded)
+    return DomainAssignment(
+        assignment.assign_type,
+        formula_to_msg(assignment.lhs),
+        ExprComposite(tokens_to_msg(assignment.rhs)),
+        assignment.grounded,
+    )
 
 
 def details_to_msg(details: OperatorDetails) -> DomainOperator:
@@ -192,8 +221,10 @@ def deserialize_message(type_name: str, md5sum: str, data: bytes) -> genpy.Messa
     if cls is None:
         raise ValueError(f"unknown message type '{type_name}': is its package built and sourced?")
     if cls._md5sum != md5sum:
-        raise ValueError(f"'{type_name}' was stored with md5 {md5sum}, but the local definition has "
-                         f"{cls._md5sum}: the message definition changed")
+        raise ValueError(
+            f"'{type_name}' was stored with md5 {md5sum}, but the local definition has "
+            f"{cls._md5sum}: the message definition changed"
+        )
     msg = cls()
     try:
         msg.deserialize(bytes(data))

@@ -10,12 +10,28 @@
 
 Values are keyed by the predicate's (or function's) declared parameter names without ``?``.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from ..pddl.model import (And, Atom, Comparison, Domain, Exists, Forall, Formula, FunctionTerm, Imply,
-                          InitFact, InitFunction, Not, Or, Problem, Timed)
+from ..pddl.model import (
+    And,
+    Atom,
+    Comparison,
+    Domain,
+    Exists,
+    Forall,
+    Formula,
+    FunctionTerm,
+    Imply,
+    InitFact,
+    InitFunction,
+    Not,
+    Or,
+    Problem,
+    Timed,
+)
 from ..pddl.tokens import FormulaRef, comparison_inequality, expression_tokens
 from .items import EXPRESSION, FACT, FUNCTION, INEQUALITY, INSTANCE, KnowledgeItem
 
@@ -34,8 +50,9 @@ class ProblemItems:
 def problem_items(domain: Domain, problem: Problem, now: int) -> ProblemItems:
     labels = _Labels(domain)
     out = ProblemItems()
-    out.instances = [KnowledgeItem(INSTANCE, now, instance_type=o.type, instance_name=o.name)
-                     for o in problem.objects]
+    out.instances = [
+        KnowledgeItem(INSTANCE, now, instance_type=o.type, instance_name=o.name) for o in problem.objects
+    ]
     for fact in problem.facts:
         out.knowledge.append(labels.fact_item(fact, now))
     for value in problem.functions:
@@ -43,14 +60,18 @@ def problem_items(domain: Domain, problem: Problem, now: int) -> ProblemItems:
     for timed in problem.timed:
         stamp = now + round(timed.time * _NS)
         item = timed.item
-        out.knowledge.append(labels.fact_item(item, stamp) if isinstance(item, InitFact)
-                             else labels.function_item(item, stamp))
+        out.knowledge.append(
+            labels.fact_item(item, stamp) if isinstance(item, InitFact) else labels.function_item(item, stamp)
+        )
     if problem.goal is not None:
         labels.goals(problem.goal, False, out)
     if problem.metric is not None:
-        out.metric = KnowledgeItem(EXPRESSION, now, optimization=problem.metric.optimization,
-                                   expr=expression_tokens(problem.metric.expr, labels.function_ref,
-                                                          uminus_as_sub_zero=True))
+        out.metric = KnowledgeItem(
+            EXPRESSION,
+            now,
+            optimization=problem.metric.optimization,
+            expr=expression_tokens(problem.metric.expr, labels.function_ref, uminus_as_sub_zero=True),
+        )
     return out
 
 
@@ -64,13 +85,22 @@ class _Labels:
         return tuple((labels[i] if i < len(labels) else "", arg.name) for i, arg in enumerate(args))
 
     def fact_item(self, fact: InitFact, stamp: int) -> KnowledgeItem:
-        return KnowledgeItem(FACT, stamp, fact.negative, attribute_name=fact.atom.predicate,
-                             values=self.values(self.predicates, fact.atom.predicate, fact.atom.args))
+        return KnowledgeItem(
+            FACT,
+            stamp,
+            fact.negative,
+            attribute_name=fact.atom.predicate,
+            values=self.values(self.predicates, fact.atom.predicate, fact.atom.args),
+        )
 
     def function_item(self, value: InitFunction, stamp: int) -> KnowledgeItem:
-        return KnowledgeItem(FUNCTION, stamp, attribute_name=value.term.name,
-                             values=self.values(self.functions, value.term.name, value.term.args),
-                             function_value=value.value)
+        return KnowledgeItem(
+            FUNCTION,
+            stamp,
+            attribute_name=value.term.name,
+            values=self.values(self.functions, value.term.name, value.term.args),
+            function_value=value.value,
+        )
 
     def function_ref(self, term: FunctionTerm) -> FormulaRef:
         return FormulaRef(term.name, self.values(self.functions, term.name, term.args))
@@ -85,17 +115,37 @@ class _Labels:
             if f.predicate == "=":
                 out.warnings.append(f"goal line {f.line}: object equality is not a KB goal; ignored")
                 return
-            out.goals.append(KnowledgeItem(FACT, 0, negated, attribute_name=f.predicate,
-                                           values=self.values(self.predicates, f.predicate, f.args)))
+            out.goals.append(
+                KnowledgeItem(
+                    FACT,
+                    0,
+                    negated,
+                    attribute_name=f.predicate,
+                    values=self.values(self.predicates, f.predicate, f.args),
+                )
+            )
         elif isinstance(f, Comparison):
-            out.goals.append(KnowledgeItem(INEQUALITY, 0, negated, ineq=comparison_inequality(
-                f, self.function_ref, uminus_as_sub_zero=True)))
+            out.goals.append(
+                KnowledgeItem(
+                    INEQUALITY,
+                    0,
+                    negated,
+                    ineq=comparison_inequality(f, self.function_ref, uminus_as_sub_zero=True),
+                )
+            )
         elif isinstance(f, (Or, Imply, Forall, Exists)):
             kind = type(f).__name__.lower()
-            out.warnings.append(f"goal contains '{kind}': its parts are stored as separate goals, "
-                                "as ROSPlan does, which asks for all of them")
-            parts = (f.operands if isinstance(f, Or) else (f.antecedent, f.consequent)
-                     if isinstance(f, Imply) else (f.body,))
+            out.warnings.append(
+                f"goal contains '{kind}': its parts are stored as separate goals, "
+                "as ROSPlan does, which asks for all of them"
+            )
+            parts = (
+                f.operands
+                if isinstance(f, Or)
+                else (f.antecedent, f.consequent)
+                if isinstance(f, Imply)
+                else (f.body,)
+            )
             for part in parts:
                 self.goals(part, negated, out)
         elif isinstance(f, Timed):

@@ -12,9 +12,8 @@ For speed the state indexes facts and functions by ``ground_key``: for a query w
 empty value, ``matches`` is true exactly when the keys are equal (and, for functions, the polarity), so
 a dictionary lookup replaces the scan.
 """
-from __future__ import annotations
 
-from typing import Optional
+from __future__ import annotations
 
 from .items import EXPRESSION, FACT, FUNCTION, INEQUALITY, INSTANCE, KnowledgeItem
 
@@ -25,19 +24,20 @@ def matches(query: KnowledgeItem, stored: KnowledgeItem) -> bool:
     kind = query.knowledge_type
     if kind != stored.knowledge_type:
         return False
-    if kind == FACT or kind == FUNCTION:
+    if kind in (FACT, FUNCTION):
         if not query.attribute_name:
             return True
-        if query.is_negative != stored.is_negative or len(query.values) != len(stored.values) or \
-                query.attribute_name.lower() != stored.attribute_name.lower():
+        if (
+            query.is_negative != stored.is_negative
+            or len(query.values) != len(stored.values)
+            or query.attribute_name.lower() != stored.attribute_name.lower()
+        ):
             return False
-        for (_, a), (_, b) in zip(query.values, stored.values):
-            if a and a.lower() != b.lower():
-                return False
-        return True
+        return all(not (a and a.lower() != b.lower()) for (_, a), (_, b) in zip(query.values, stored.values))
     if kind == INSTANCE:
         return query.instance_type == stored.instance_type and (
-            not query.instance_name or query.instance_name.lower() == stored.instance_name.lower())
+            not query.instance_name or query.instance_name.lower() == stored.instance_name.lower()
+        )
     if kind == EXPRESSION:
         return query.optimization == stored.optimization and query.expr == stored.expr
     if kind == INEQUALITY:
@@ -57,7 +57,7 @@ def item_key(item: KnowledgeItem) -> Key:
     return item.attribute_name.lower(), tuple(value.lower() for _, value in item.values)
 
 
-def ground_key(item: KnowledgeItem) -> Optional[Key]:
+def ground_key(item: KnowledgeItem) -> Key | None:
     """The index key of a query without wildcards, or None when it has an empty name or value."""
     if not item.attribute_name:
         return None

@@ -6,12 +6,13 @@ core (rospy runs each service connection in its own thread).  Refused updates an
 failed call, the node goes on.  A domain that cannot be read ends the node with exit status 1 after
 logging ``file:line: reason``.
 """
+
 from __future__ import annotations
 
 import sys
 import threading
 import time
-from typing import Callable
+from collections.abc import Callable
 
 import rospy
 from rosplan_knowledge_msgs import srv as ks
@@ -25,8 +26,16 @@ from ..pddl.reader import read_domain, read_problem_file
 from .base import KnowledgeBase
 from .convert import details_to_msg, formula_to_msg, item_to_msg
 from .store import StoreError
-from .wire import (UPDATE_ARRAY_RESPONSES, UPDATE_RESPONSES, ItemsRequest, ItemsResponse, QueryRequest,
-                   QueryResponse, UpdateRequest, fast_service)
+from .wire import (
+    UPDATE_ARRAY_RESPONSES,
+    UPDATE_RESPONSES,
+    ItemsRequest,
+    ItemsResponse,
+    QueryRequest,
+    QueryResponse,
+    UpdateRequest,
+    fast_service,
+)
 
 # The busy services decode requests and encode item lists with the wire codec (same types and md5s).
 _UPDATE = fast_service(ks.KnowledgeUpdateService, UpdateRequest)
@@ -39,26 +48,39 @@ class KnowledgeBaseNode:
         self.kb = kb
         self.lock = threading.Lock()
         self.status = rospy.Publisher("~status/update", StatusUpdate, queue_size=100)
-        self.services = [rospy.Service("~" + name, srv_type, self._guard(name, handler))
-                         for name, srv_type, handler in self._table()]
+        self.services = [
+            rospy.Service("~" + name, srv_type, self._guard(name, handler))
+            for name, srv_type, handler in self._table()
+        ]
         self.timer = rospy.Timer(rospy.Duration(1.0 / kb_rate), self._fire_due)
         # ROS time in ns; on the wall clock (no /use_sim_time) without building rospy.Time objects.
-        self._now = time.time_ns if rospy.rostime.is_wallclock() else \
-            (lambda: rospy.get_rostime().to_nsec())
+        self._now = time.time_ns if rospy.rostime.is_wallclock() else (lambda: rospy.get_rostime().to_nsec())
 
     def _table(self) -> list[tuple[str, type, Callable]]:
         return [
             ("domain/name", ks.GetDomainNameService, self.domain_name),
             ("domain/types", ks.GetDomainTypeService, self.domain_types),
-            ("domain/predicates", ks.GetDomainAttributeService,
-             lambda _: ks.GetDomainAttributeServiceResponse(
-                 [formula_to_msg(p) for p in self.kb.predicates()])),
-            ("domain/functions", ks.GetDomainAttributeService,
-             lambda _: ks.GetDomainAttributeServiceResponse(
-                 [formula_to_msg(f) for f in self.kb.functions()])),
-            ("domain/operators", ks.GetDomainOperatorService,
-             lambda _: ks.GetDomainOperatorServiceResponse(
-                 [formula_to_msg(o) for o in self.kb.operators()])),
+            (
+                "domain/predicates",
+                ks.GetDomainAttributeService,
+                lambda _: ks.GetDomainAttributeServiceResponse(
+                    [formula_to_msg(p) for p in self.kb.predicates()]
+                ),
+            ),
+            (
+                "domain/functions",
+                ks.GetDomainAttributeService,
+                lambda _: ks.GetDomainAttributeServiceResponse(
+                    [formula_to_msg(f) for f in self.kb.functions()]
+                ),
+            ),
+            (
+                "domain/operators",
+                ks.GetDomainOperatorService,
+                lambda _: ks.GetDomainOperatorServiceResponse(
+                    [formula_to_msg(o) for o in self.kb.operators()]
+                ),
+            ),
             ("domain/operator_details", ks.GetDomainOperatorDetailsService, self.operator_details),
             ("domain/predicate_details", ks.GetDomainPredicateDetailsService, self.predicate_details),
             ("query_state", _QUERY, self.query_state),
@@ -67,15 +89,27 @@ class KnowledgeBaseNode:
             ("update_constraints_oneof", _UPDATE_ARRAY, self.update_oneof),
             ("clear", Empty, self.clear),
             ("state/instances", ks.GetInstanceService, self.instances),
-            ("state/propositions", ks.GetAttributeService,
-             lambda req: ItemsResponse(self.kb.state.propositions(req.predicate_name))),
-            ("state/functions", ks.GetAttributeService,
-             lambda req: ItemsResponse(self.kb.state.function_items(req.predicate_name))),
-            ("state/timed_knowledge", ks.GetAttributeService,
-             lambda req: ItemsResponse(self.kb.state.timed_knowledge(req.predicate_name))),
+            (
+                "state/propositions",
+                ks.GetAttributeService,
+                lambda req: ItemsResponse(self.kb.state.propositions(req.predicate_name)),
+            ),
+            (
+                "state/functions",
+                ks.GetAttributeService,
+                lambda req: ItemsResponse(self.kb.state.function_items(req.predicate_name)),
+            ),
+            (
+                "state/timed_knowledge",
+                ks.GetAttributeService,
+                lambda req: ItemsResponse(self.kb.state.timed_knowledge(req.predicate_name)),
+            ),
             ("state/goals", ks.GetAttributeService, lambda _: ItemsResponse(self.kb.state.goal_items())),
-            ("state/metric", ks.GetMetricService,
-             lambda _: ks.GetMetricServiceResponse(item_to_msg(self.kb.state.metric))),
+            (
+                "state/metric",
+                ks.GetMetricService,
+                lambda _: ks.GetMetricServiceResponse(item_to_msg(self.kb.state.metric)),
+            ),
             ("update_sensed_predicates", ks.SetNamedBool, self.set_sensed),
             ("message_store/put", ps.MessageStorePut, self.store_put),
             ("message_store/get", ps.MessageStoreGet, self.store_get),
@@ -94,6 +128,7 @@ class KnowledgeBaseNode:
             except Exception as exc:  # the KB must outlive any single bad call
                 rospy.logerr("knowledge base: %s failed: %s: %s", name, type(exc).__name__, exc)
                 return None
+
         return guarded
 
     # ------------------------------------------------------------ domain
@@ -144,8 +179,11 @@ class KnowledgeBaseNode:
         if reason is not None:
             rospy.logwarn("knowledge base: update_constraints_oneof refused: %s", reason)
         elif holding > 1:
-            rospy.logerr("knowledge base: one-of constraint stored while %d of its %d items are true",
-                         holding, len(req.items))
+            rospy.logerr(
+                "knowledge base: one-of constraint stored while %d of its %d items are true",
+                holding,
+                len(req.items),
+            )
         return UPDATE_ARRAY_RESPONSES[reason is None]
 
     def query_state(self, req):
@@ -165,8 +203,9 @@ class KnowledgeBaseNode:
         return ks.SetNamedBoolResponse(error is None)
 
     def instances(self, req):
-        return ks.GetInstanceServiceResponse(self.kb.state.instance_names(
-            req.type_name, req.include_constants, req.include_subtypes))
+        return ks.GetInstanceServiceResponse(
+            self.kb.state.instance_names(req.type_name, req.include_constants, req.include_subtypes)
+        )
 
     def _fire_due(self, _event) -> None:
         due = self.kb.state.next_due  # read without the lock: a stale value only delays a tick
@@ -197,8 +236,9 @@ class KnowledgeBaseNode:
         if stored is None:
             return ps.MessageStoreGetResponse(False, "", "", b"", f"nothing stored under '{req.name}'")
         if req.type and req.type != stored.type:
-            return ps.MessageStoreGetResponse(False, stored.type, stored.md5sum, b"",
-                                              f"'{req.name}' is a {stored.type}, not a {req.type}")
+            return ps.MessageStoreGetResponse(
+                False, stored.type, stored.md5sum, b"", f"'{req.name}' is a {stored.type}, not a {req.type}"
+            )
         return ps.MessageStoreGetResponse(True, stored.type, stored.md5sum, stored.data, "")
 
     def store_list(self, req):
@@ -221,8 +261,12 @@ def open_knowledge_base() -> tuple[KnowledgeBase, float]:
     if kb_rate <= 0:
         raise ValueError(f"~kb_rate must be positive, got {kb_rate}")
     if not domain_path.endswith(".pddl"):
-        raise PDDLError(domain_path, 0, "only PDDL domains (.pddl) are supported "
-                                        "(ROSPlan's PPDDL, RDDL and HDDL knowledge bases are not)")
+        raise PDDLError(
+            domain_path,
+            0,
+            "only PDDL domains (.pddl) are supported "
+            "(ROSPlan's PPDDL, RDDL and HDDL knowledge bases are not)",
+        )
     try:
         with open(domain_path, encoding="utf-8") as handle:
             text = handle.read()
@@ -233,8 +277,9 @@ def open_knowledge_base() -> tuple[KnowledgeBase, float]:
     if kb.resumed:
         rospy.loginfo("knowledge base: resumed from %s: %s", persist_path, kb.state.counts())
         if kb.domain_changed:
-            rospy.logwarn("knowledge base: %s was saved with a different domain file than %s",
-                          persist_path, domain_path)
+            rospy.logwarn(
+                "knowledge base: %s was saved with a different domain file than %s", persist_path, domain_path
+            )
         return kb, kb_rate
     problem = None
     if problem_path:
@@ -256,6 +301,10 @@ def main() -> None:
         rospy.logfatal("knowledge base: %s", exc)
         sys.exit(1)
     KnowledgeBaseNode(kb, kb_rate)
-    rospy.loginfo("knowledge base: domain '%s' ready in %.2f s: %s", kb.domain.name,
-                  time.monotonic() - started, kb.state.counts())
+    rospy.loginfo(
+        "knowledge base: domain '%s' ready in %.2f s: %s",
+        kb.domain.name,
+        time.monotonic() - started,
+        kb.state.counts(),
+    )
     rospy.spin()

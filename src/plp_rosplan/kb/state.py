@@ -12,15 +12,31 @@ collection; record ids grow monotonically, so ordering by id restores insertion 
 
 Times are integer nanoseconds.  Validation is not done here (see ``validate``).
 """
+
 from __future__ import annotations
 
-from typing import Optional, Protocol
+from typing import Protocol
 
 from ..pddl.model import Domain
 from ..pddl.tokens import ExpressionError, FormulaRef, compare, evaluate
-from .items import (ADD_GOAL, ADD_KNOWLEDGE, ADD_METRIC, AP_ASSIGN, AP_DECREASE, AP_INCREASE,
-                    AP_SCALE_DOWN, AP_SCALE_UP, FACT, FUNCTION, INEQUALITY, INSTANCE,
-                    REMOVE_GOAL, REMOVE_KNOWLEDGE, REMOVE_METRIC, KnowledgeItem)
+from .items import (
+    ADD_GOAL,
+    ADD_KNOWLEDGE,
+    ADD_METRIC,
+    AP_ASSIGN,
+    AP_DECREASE,
+    AP_INCREASE,
+    AP_SCALE_DOWN,
+    AP_SCALE_UP,
+    FACT,
+    FUNCTION,
+    INEQUALITY,
+    INSTANCE,
+    REMOVE_GOAL,
+    REMOVE_KNOWLEDGE,
+    REMOVE_METRIC,
+    KnowledgeItem,
+)
 from .matching import contains_instance, ground_key, item_key, matches
 
 METRIC_RID = 0
@@ -35,7 +51,7 @@ class Journal(Protocol):
 
 
 class _Entry:
-    __slots__ = ("rid", "item")
+    __slots__ = ("item", "rid")
 
     def __init__(self, rid: int, item: KnowledgeItem):
         self.rid = rid
@@ -43,11 +59,11 @@ class _Entry:
 
 
 class KnowledgeState:
-    def __init__(self, domain: Optional[Domain] = None):
+    def __init__(self, domain: Domain | None = None):
         self.domain = domain
-        self.journal: Optional[Journal] = None
+        self.journal: Journal | None = None
         self.constants: dict[str, list[str]] = {}
-        for const in (domain.constants if domain else ()):
+        for const in domain.constants if domain else ():
             self.constants.setdefault(const.type, []).append(const.name)
         self.instances: dict[str, dict[str, int]] = {}  # type -> name -> rid, insertion order
         self.facts: dict[tuple, _Entry] = {}
@@ -59,7 +75,7 @@ class KnowledgeState:
         self.metric = KnowledgeItem()
         self.oneof: dict[int, list[KnowledgeItem]] = {}
         self.sensed: dict[str, tuple[int, bool]] = {}
-        self.next_due: Optional[int] = None  # earliest pending timed item, read without a lock
+        self.next_due: int | None = None  # earliest pending timed item, read without a lock
         self._next_rid = 1
 
     # ------------------------------------------------------------ bookkeeping
@@ -148,9 +164,8 @@ class KnowledgeState:
         entry = self._first_function(item)
         if entry is None:
             if item.assign_op == AP_ASSIGN:
-                key = item_key(item) + (item.is_negative,)
-                self._store(self.functions, self.function_index, key, _Entry(self._rid(), item),
-                            "function")
+                key = (*item_key(item), item.is_negative)
+                self._store(self.functions, self.function_index, key, _Entry(self._rid(), item), "function")
             return
         stored = entry.item
         op = item.assign_op
@@ -183,11 +198,11 @@ class KnowledgeState:
                     return
         kind = item.knowledge_type
         if kind == FACT:
-            self._remove_matching(self.facts, self.fact_index, self._fact_candidates(item), item,
-                                  "fact")
+            self._remove_matching(self.facts, self.fact_index, self._fact_candidates(item), item, "fact")
         elif kind == FUNCTION:
-            self._remove_matching(self.functions, self.function_index,
-                                  self._function_candidates(item), item, "function")
+            self._remove_matching(
+                self.functions, self.function_index, self._function_candidates(item), item, "function"
+            )
         elif kind == INSTANCE:
             self._remove_instance(item)
 
@@ -198,15 +213,21 @@ class KnowledgeState:
         removed = [n for n in names if not item.instance_name or n == item.instance_name]
         for name in removed:
             self._delete("instance", names.pop(name))
-        for table, index, collection in ((self.facts, self.fact_index, "fact"),
-                                         (self.functions, self.function_index, "function")):
-            doomed = [key for key, entry in table.items()
-                      if any(contains_instance(entry.item, name) for name in removed)]
+        for table, index, collection in (
+            (self.facts, self.fact_index, "fact"),
+            (self.functions, self.function_index, "function"),
+        ):
+            doomed = [
+                key
+                for key, entry in table.items()
+                if any(contains_instance(entry.item, name) for name in removed)
+            ]
             for key in doomed:
                 self._unstore(table, index, key, collection)
 
-    def _remove_matching(self, table: dict, index: dict, candidates, item: KnowledgeItem,
-                         collection: str) -> None:
+    def _remove_matching(
+        self, table: dict, index: dict, candidates, item: KnowledgeItem, collection: str
+    ) -> None:
         doomed = [key for key, entry in candidates if matches(item, entry.item)]
         for key in doomed:
             self._unstore(table, index, key, collection)
@@ -288,8 +309,9 @@ class KnowledgeState:
         if kind == FUNCTION:
             return self._first_function(item) is not None
         if kind == INSTANCE:
-            return item.instance_name in self.instances.get(item.instance_type, ()) or \
-                item.instance_name in self.constants.get(item.instance_type, ())
+            return item.instance_name in self.instances.get(
+                item.instance_type, ()
+            ) or item.instance_name in self.constants.get(item.instance_type, ())
         if kind == INEQUALITY:
             # is_negative is ignored, as in ROSPlan.  Evaluation is correct prefix order (ROSPlan
             # computes (- a b) as b - a); a malformed or undefined expression does not hold.
@@ -310,35 +332,42 @@ class KnowledgeState:
             return 0.0
         if all(values):
             key = (name.lower(), tuple(values))
-            found = [e for e in (bucket.get(key + (False,)), bucket.get(key + (True,)))
-                     if e is not None and e.item.attribute_name == name]
+            found = [
+                e
+                for e in (bucket.get((*key, False)), bucket.get((*key, True)))
+                if e is not None and e.item.attribute_name == name
+            ]
             return min(found, key=lambda e: e.rid).item.function_value if found else 0.0
         for entry in bucket.values():
             stored = entry.item
-            if stored.attribute_name == name and len(stored.values) == len(values) and all(
-                    not v or v == s.lower() for v, (_, s) in zip(values, stored.values)):
+            if (
+                stored.attribute_name == name
+                and len(stored.values) == len(values)
+                and all(not v or v == s.lower() for v, (_, s) in zip(values, stored.values))
+            ):
                 return stored.function_value
         return 0.0
 
-    def _first_fact(self, item: KnowledgeItem, negative: bool) -> Optional[_Entry]:
+    def _first_fact(self, item: KnowledgeItem, negative: bool) -> _Entry | None:
         key = ground_key(item)
         if key is not None:
             entry = self.facts.get(key)
             return entry if entry is not None and entry.item.is_negative == negative else None
         if item.is_negative != negative:
-            probe = KnowledgeItem(FACT, item.initial_time, negative, attribute_name=item.attribute_name,
-                                  values=item.values)
+            probe = KnowledgeItem(
+                FACT, item.initial_time, negative, attribute_name=item.attribute_name, values=item.values
+            )
         else:
             probe = item
-        return next((entry for _, entry in self._fact_candidates(probe)
-                     if matches(probe, entry.item)), None)
+        return next((entry for _, entry in self._fact_candidates(probe) if matches(probe, entry.item)), None)
 
-    def _first_function(self, item: KnowledgeItem) -> Optional[_Entry]:
+    def _first_function(self, item: KnowledgeItem) -> _Entry | None:
         key = ground_key(item)
         if key is not None:
-            return self.functions.get(key + (item.is_negative,))
-        return next((entry for _, entry in self._function_candidates(item)
-                     if matches(item, entry.item)), None)
+            return self.functions.get((*key, item.is_negative))
+        return next(
+            (entry for _, entry in self._function_candidates(item) if matches(item, entry.item)), None
+        )
 
     def _fact_candidates(self, item: KnowledgeItem):
         key = ground_key(item)
@@ -352,7 +381,7 @@ class KnowledgeState:
     def _function_candidates(self, item: KnowledgeItem):
         key = ground_key(item)
         if key is not None:
-            full = key + (item.is_negative,)
+            full = (*key, item.is_negative)
             entry = self.functions.get(full)
             return [(full, entry)] if entry is not None else []
         if not item.attribute_name:
@@ -372,8 +401,9 @@ class KnowledgeState:
     def _listing(table: dict, index: dict, name: str) -> list[KnowledgeItem]:
         if not name:
             return [entry.item for entry in table.values()]
-        return [entry.item for entry in index.get(name.lower(), {}).values()
-                if entry.item.attribute_name == name]
+        return [
+            entry.item for entry in index.get(name.lower(), {}).values() if entry.item.attribute_name == name
+        ]
 
     def timed_knowledge(self, name: str) -> list[KnowledgeItem]:
         return [item for item in self.timed.values() if not name or item.attribute_name == name]
@@ -381,8 +411,7 @@ class KnowledgeState:
     def goal_items(self) -> list[KnowledgeItem]:
         return list(self.goals.values())
 
-    def instance_names(self, type_name: str, include_constants: bool, include_subtypes: bool
-                       ) -> list[str]:
+    def instance_names(self, type_name: str, include_constants: bool, include_subtypes: bool) -> list[str]:
         """``state/instances`` (reference 6.5); subtypes are all descendants, each once."""
         if not type_name:
             names = [n for t in sorted(self.instances) for n in self.instances[t]]
@@ -422,7 +451,7 @@ class KnowledgeState:
         elif collection == "fact":
             self._restore_entry(self.facts, self.fact_index, item_key(payload), rid, payload)
         elif collection == "function":
-            key = item_key(payload) + (payload.is_negative,)
+            key = (*item_key(payload), payload.is_negative)
             self._restore_entry(self.functions, self.function_index, key, rid, payload)
         elif collection == "goal":
             self.goals[rid] = payload
@@ -447,6 +476,10 @@ class KnowledgeState:
         index.setdefault(key[0], {})[key] = entry
 
     def counts(self) -> dict[str, int]:
-        return {"instances": sum(len(v) for v in self.instances.values()), "facts": len(self.facts),
-                "functions": len(self.functions), "goals": len(self.goals), "timed": len(self.timed)}
-
+        return {
+            "instances": sum(len(v) for v in self.instances.values()),
+            "facts": len(self.facts),
+            "functions": len(self.functions),
+            "goals": len(self.goals),
+            "timed": len(self.timed),
+        }

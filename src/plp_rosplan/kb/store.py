@@ -16,13 +16,13 @@ update, which on ordinary disks costs milliseconds, far more than the whole serv
 
 Payloads are JSON: readable with the ``sqlite3`` shell, and independent of Python's pickle format.
 """
+
 from __future__ import annotations
 
 import json
 import sqlite3
 import time
 from dataclasses import dataclass
-from typing import Optional
 
 from ..pddl.tokens import ExprToken, FormulaRef, Inequality
 from .items import KnowledgeItem
@@ -83,12 +83,15 @@ class StateStore:
     def dirty(self) -> bool:
         return bool(self._pending or self._cleared)
 
-    def commit(self, meta: Optional[dict[str, str]] = None) -> None:
+    def commit(self, meta: dict[str, str] | None = None) -> None:
         """Write every pending change in one transaction; on failure nothing is written."""
         if not self.dirty and not meta:
             return
-        puts = [(c, rid, json.dumps(_encode(c, p), separators=(",", ":")))
-                for (c, rid), p in self._pending.items() if p is not None]
+        puts = [
+            (c, rid, json.dumps(_encode(c, p), separators=(",", ":")))
+            for (c, rid), p in self._pending.items()
+            if p is not None
+        ]
         deletes = [(c, rid) for (c, rid), p in self._pending.items() if p is None]
         cleared, self._cleared, self._pending = self._cleared, [], {}
         db = self.db
@@ -118,15 +121,16 @@ class StateStore:
     def discard(self) -> None:
         self._pending, self._cleared = {}, []
 
-    def meta(self, key: str) -> Optional[str]:
+    def meta(self, key: str) -> str | None:
         row = self.db.execute("SELECT value FROM meta WHERE key = ?", (key,)).fetchone()
         return row[0] if row else None
 
     def load(self, state: KnowledgeState) -> int:
         """Restore every record into ``state`` in insertion order; returns the number of records."""
         try:
-            rows = self.db.execute("SELECT collection, rid, payload FROM state "
-                                   "ORDER BY collection, rid").fetchall()
+            rows = self.db.execute(
+                "SELECT collection, rid, payload FROM state ORDER BY collection, rid"
+            ).fetchall()
         except sqlite3.Error as exc:
             raise StoreError(f"{self.path}: cannot read the KB state: {exc}") from exc
         for collection, rid, payload in rows:
@@ -151,29 +155,64 @@ def _decode(collection: str, data) -> object:
 
 
 def item_to_json(item: KnowledgeItem) -> list:
-    return [item.knowledge_type, item.initial_time, item.is_negative, item.instance_type,
-            item.instance_name, item.attribute_name, [list(v) for v in item.values],
-            item.function_value, item.assign_op, item.optimization, _tokens_to_json(item.expr),
-            [item.ineq.comparison_type, _tokens_to_json(item.ineq.lhs),
-             _tokens_to_json(item.ineq.rhs), item.ineq.grounded]]
+    return [
+        item.knowledge_type,
+        item.initial_time,
+        item.is_negative,
+        item.instance_type,
+        item.instance_name,
+        item.attribute_name,
+        [list(v) for v in item.values],
+        item.function_value,
+        item.assign_op,
+        item.optimization,
+        _tokens_to_json(item.expr),
+        [
+            item.ineq.comparison_type,
+            _tokens_to_json(item.ineq.lhs),
+            _tokens_to_json(item.ineq.rhs),
+            item.ineq.grounded,
+        ],
+    ]
 
 
 def item_from_json(data: list) -> KnowledgeItem:
     (kind, stamp, negative, itype, iname, attr, values, fvalue, op, optimization, expr, ineq) = data
-    return KnowledgeItem(kind, stamp, negative, itype, iname, attr, tuple(tuple(v) for v in values),
-                         fvalue, op, optimization, _tokens_from_json(expr),
-                         Inequality(ineq[0], _tokens_from_json(ineq[1]), _tokens_from_json(ineq[2]),
-                                    ineq[3]))
+    return KnowledgeItem(
+        kind,
+        stamp,
+        negative,
+        itype,
+        iname,
+        attr,
+        tuple(tuple(v) for v in values),
+        fvalue,
+        op,
+        optimization,
+        _tokens_from_json(expr),
+        Inequality(ineq[0], _tokens_from_json(ineq[1]), _tokens_from_json(ineq[2]), ineq[3]),
+    )
 
 
 def _tokens_to_json(tokens) -> list:
-    return [[t.expr_type, t.constant, t.function.name, [list(p) for p in t.function.typed_parameters],
-             t.op, t.special_type] for t in tokens]
+    return [
+        [
+            t.expr_type,
+            t.constant,
+            t.function.name,
+            [list(p) for p in t.function.typed_parameters],
+            t.op,
+            t.special_type,
+        ]
+        for t in tokens
+    ]
 
 
 def _tokens_from_json(data: list) -> tuple[ExprToken, ...]:
-    return tuple(ExprToken(kind, constant, FormulaRef(name, tuple(tuple(p) for p in params)), op, special)
-                 for kind, constant, name, params, op, special in data)
+    return tuple(
+        ExprToken(kind, constant, FormulaRef(name, tuple(tuple(p) for p in params)), op, special)
+        for kind, constant, name, params, op, special in data
+    )
 
 
 # ---------------------------------------------------------------- message store
@@ -202,20 +241,25 @@ class MessageStore:
     def put(self, name: str, type_name: str, md5sum: str, data: bytes) -> None:
         try:
             seq = self.db.execute("SELECT COALESCE(MAX(seq), 0) + 1 FROM messages").fetchone()[0]
-            self.db.execute("INSERT OR REPLACE INTO messages VALUES (?, ?, ?, ?, ?, ?)",
-                            (name, type_name, md5sum, bytes(data), time.time(), seq))
+            self.db.execute(
+                "INSERT OR REPLACE INTO messages VALUES (?, ?, ?, ?, ?, ?)",
+                (name, type_name, md5sum, bytes(data), time.time(), seq),
+            )
         except sqlite3.Error as exc:
             raise StoreError(f"{self.path or 'message store'}: could not store '{name}': {exc}") from exc
 
-    def get(self, name: str) -> Optional[StoredMessage]:
-        row = self.db.execute("SELECT name, type, md5sum, data, stamp FROM messages WHERE name = ?",
-                              (name,)).fetchone()
+    def get(self, name: str) -> StoredMessage | None:
+        row = self.db.execute(
+            "SELECT name, type, md5sum, data, stamp FROM messages WHERE name = ?", (name,)
+        ).fetchone()
         return None if row is None else StoredMessage(row[0], row[1], row[2], bytes(row[3]), row[4])
 
     def list(self, type_name: str = "") -> list[StoredMessage]:
         """All messages (of one type if given) in put order, without their data."""
-        rows = self.db.execute("SELECT name, type, md5sum, stamp FROM messages "
-                               "WHERE ? = '' OR type = ? ORDER BY seq", (type_name, type_name))
+        rows = self.db.execute(
+            "SELECT name, type, md5sum, stamp FROM messages WHERE ? = '' OR type = ? ORDER BY seq",
+            (type_name, type_name),
+        )
         return [StoredMessage(n, t, m, b"", s) for n, t, m, s in rows]
 
     def delete(self, name: str) -> bool:

@@ -15,15 +15,21 @@ attribute_name, KeyValue[] values, float64 function_value, uint8 assign_op, stri
 ExprComposite expr, DomainInequality ineq (uint8, ExprComposite, ExprComposite, bool).  A string or
 array is a uint32 length followed by its content; strings are UTF-8.
 """
+
 from __future__ import annotations
 
 import struct
-from typing import Iterable, Sequence
+from collections.abc import Iterable, Sequence
 
-from rosplan_knowledge_msgs.srv import (GetAttributeServiceResponse, KnowledgeQueryServiceRequest,
-                                        KnowledgeQueryServiceResponse, KnowledgeUpdateServiceArrayRequest,
-                                        KnowledgeUpdateServiceArrayResponse, KnowledgeUpdateServiceRequest,
-                                        KnowledgeUpdateServiceResponse)
+from rosplan_knowledge_msgs.srv import (
+    GetAttributeServiceResponse,
+    KnowledgeQueryServiceRequest,
+    KnowledgeQueryServiceResponse,
+    KnowledgeUpdateServiceArrayRequest,
+    KnowledgeUpdateServiceArrayResponse,
+    KnowledgeUpdateServiceRequest,
+    KnowledgeUpdateServiceResponse,
+)
 
 from ..pddl.tokens import ExprToken, FormulaRef, Inequality
 from .items import KnowledgeItem
@@ -83,25 +89,26 @@ def _tokens(data: bytes, pos: int) -> tuple[tuple[ExprToken, ...], int]:
     return tuple(out), pos
 
 
-def decode_item(data: bytes, pos: int, _u32=_U32.unpack_from, _head=_HEAD_LEN.unpack_from,
-                _value_op=_VALUE_OP.unpack_from) -> tuple[KnowledgeItem, int]:
+def decode_item(
+    data: bytes, pos: int, _u32=_U32.unpack_from, _head=_HEAD_LEN.unpack_from, _value_op=_VALUE_OP.unpack_from
+) -> tuple[KnowledgeItem, int]:
     # Strings are read inline: this runs once per item of every busy request.  A length that runs
     # past the end leaves pos beyond the data, and the next fixed-size read raises.
     kind, secs, nsecs, negative, size = _head(data, pos)
     pos += 14
-    if size == 0 and data[pos:pos + 4] == _EMPTY:  # no instance_type / instance_name: a FACT or FUNCTION
+    if size == 0 and data[pos : pos + 4] == _EMPTY:  # no instance_type / instance_name: a FACT or FUNCTION
         itype = iname = ""
         pos += 4
     else:
-        itype = data[pos:pos + size].decode("utf-8", "replace")
+        itype = data[pos : pos + size].decode("utf-8", "replace")
         pos += size
         (size,) = _u32(data, pos)
         pos += 4
-        iname = data[pos:pos + size].decode("utf-8", "replace")
+        iname = data[pos : pos + size].decode("utf-8", "replace")
         pos += size
     (size,) = _u32(data, pos)
     pos += 4
-    attribute = data[pos:pos + size].decode("utf-8", "replace")
+    attribute = data[pos : pos + size].decode("utf-8", "replace")
     pos += size
     (count,) = _u32(data, pos)
     pos += 4
@@ -109,15 +116,15 @@ def decode_item(data: bytes, pos: int, _u32=_U32.unpack_from, _head=_HEAD_LEN.un
     for _ in range(count):
         (size,) = _u32(data, pos)
         pos += 4
-        key = data[pos:pos + size].decode("utf-8", "replace") if size else ""
+        key = data[pos : pos + size].decode("utf-8", "replace") if size else ""
         pos += size
         (size,) = _u32(data, pos)
         pos += 4
-        values.append((key, data[pos:pos + size].decode("utf-8", "replace") if size else ""))
+        values.append((key, data[pos : pos + size].decode("utf-8", "replace") if size else ""))
         pos += size
     value, op = _value_op(data, pos)
     pos += 9
-    if data[pos:pos + _PLAIN] == _PLAIN_TAIL:
+    if data[pos : pos + _PLAIN] == _PLAIN_TAIL:
         optimization, expr, ineq = "", (), _DEFAULT_INEQUALITY
         pos += _PLAIN
     else:
@@ -128,10 +135,25 @@ def decode_item(data: bytes, pos: int, _u32=_U32.unpack_from, _head=_HEAD_LEN.un
         rhs, pos = _tokens(data, pos)
         grounded = bool(data[pos])
         pos += 1
-        ineq = Inequality(comparison, lhs, rhs, grounded) if (comparison or lhs or rhs or grounded) \
+        ineq = (
+            Inequality(comparison, lhs, rhs, grounded)
+            if (comparison or lhs or rhs or grounded)
             else _DEFAULT_INEQUALITY
-    return KnowledgeItem(kind, secs * _NS + nsecs, bool(negative), itype, iname, attribute,
-                         tuple(values), value, op, optimization, expr, ineq), pos
+        )
+    return KnowledgeItem(
+        kind,
+        secs * _NS + nsecs,
+        bool(negative),
+        itype,
+        iname,
+        attribute,
+        tuple(values),
+        value,
+        op,
+        optimization,
+        expr,
+        ineq,
+    ), pos
 
 
 def decode_items(data: bytes, pos: int) -> tuple[list[KnowledgeItem], list[tuple[int, int]], int]:
@@ -149,13 +171,16 @@ def decode_items(data: bytes, pos: int) -> tuple[list[KnowledgeItem], list[tuple
 
 def _decoding(what: str):
     """Turn the struct/index errors of truncated or garbled bytes into one WireError."""
+
     def wrap(function):
         def decode(self, data):
             try:
                 return function(self, data)
             except (struct.error, IndexError, WireError) as exc:
                 raise WireError(f"malformed {what} request: {exc}") from exc
+
         return decode
+
     return wrap
 
 
@@ -219,6 +244,7 @@ def encode_items(items: Sequence[KnowledgeItem]) -> bytes:
 
 class UpdateRequest(KnowledgeUpdateServiceRequest):
     """``KnowledgeUpdateService`` request decoded to ``update_type`` and a core ``item``."""
+
     __slots__ = ("item",)
 
     def __init__(self):  # rospy makes one per request; the generated one builds unused defaults
@@ -233,6 +259,7 @@ class UpdateRequest(KnowledgeUpdateServiceRequest):
 
 class ItemsRequest(KnowledgeUpdateServiceArrayRequest):
     """``KnowledgeUpdateServiceArray`` request: ``update_type`` (bytes) and core ``items``."""
+
     __slots__ = ("items",)
 
     def __init__(self):
@@ -241,13 +268,14 @@ class ItemsRequest(KnowledgeUpdateServiceArrayRequest):
     @_decoding("KnowledgeUpdateServiceArray")
     def deserialize(self, data: bytes):
         (count,) = _U32.unpack_from(data, 0)
-        self.update_type = data[4:4 + count]
+        self.update_type = data[4 : 4 + count]
         self.items, _, _ = decode_items(data, 4 + count)
         return self
 
 
 class QueryRequest(KnowledgeQueryServiceRequest):
     """``KnowledgeQueryService`` request: core ``items``, plus the raw bytes to echo false ones."""
+
     __slots__ = ("items", "raw", "spans")
 
     def __init__(self):
@@ -262,12 +290,20 @@ class QueryRequest(KnowledgeQueryServiceRequest):
 
 class QueryResponse(KnowledgeQueryServiceResponse):
     """Answer of ``query_state``; false items are copied byte for byte from the request."""
+
     __slots__ = ("_raw",)
 
     def __init__(self, request: QueryRequest, results: Sequence[bool]):
         false = [request.raw[start:end] for (start, end), ok in zip(request.spans, results) if not ok]
-        self._raw = b"".join([b"\x00" if false else b"\x01", _U32.pack(len(results)),
-                              bytes(bytearray(results)), _U32.pack(len(false)), *false])
+        self._raw = b"".join(
+            [
+                b"\x00" if false else b"\x01",
+                _U32.pack(len(results)),
+                bytes(bytearray(results)),
+                _U32.pack(len(false)),
+                *false,
+            ]
+        )
 
     def serialize(self, buff) -> None:
         buff.write(self._raw)
@@ -275,6 +311,7 @@ class QueryResponse(KnowledgeQueryServiceResponse):
 
 class ItemsResponse(GetAttributeServiceResponse):
     """``GetAttributeService`` answer written straight from core items."""
+
     __slots__ = ("_raw",)
 
     def __init__(self, items: Iterable[KnowledgeItem]):
@@ -286,9 +323,15 @@ class ItemsResponse(GetAttributeServiceResponse):
 
 def _success_responses(response_class) -> dict[bool, object]:
     """Immutable ``bool success`` answers, made once: the busiest reply needs no construction."""
-    raw_class = type("Raw" + response_class.__name__, (response_class,), {
-        "__slots__": ("_raw",), "__init__": lambda self, raw: setattr(self, "_raw", raw),
-        "serialize": lambda self, buff: buff.write(self._raw)})
+    raw_class = type(
+        "Raw" + response_class.__name__,
+        (response_class,),
+        {
+            "__slots__": ("_raw",),
+            "__init__": lambda self, raw: setattr(self, "_raw", raw),
+            "serialize": lambda self, buff: buff.write(self._raw),
+        },
+    )
     return {True: raw_class(b"\x01"), False: raw_class(b"\x00")}
 
 
@@ -298,6 +341,13 @@ UPDATE_ARRAY_RESPONSES = _success_responses(KnowledgeUpdateServiceArrayResponse)
 
 def fast_service(service_class, request_class):
     """A service class for ``rospy.Service`` that decodes requests with ``request_class``."""
-    return type(service_class.__name__, (), {
-        "_type": service_class._type, "_md5sum": service_class._md5sum,
-        "_request_class": request_class, "_response_class": service_class._response_class})
+    return type(
+        service_class.__name__,
+        (),
+        {
+            "_type": service_class._type,
+            "_md5sum": service_class._md5sum,
+            "_request_class": request_class,
+            "_response_class": service_class._response_class,
+        },
+    )

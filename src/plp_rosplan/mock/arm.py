@@ -7,6 +7,7 @@ physically happens: a gripper closed away from the cup holds nothing, a cup let 
 on the floor.  Chance is the module's: the grip slips while lifting, the push lands beside the button,
 the motion planner fails.
 """
+
 from __future__ import annotations
 
 import random
@@ -45,8 +46,10 @@ class Arm:
     limits: RobotLimits = field(default_factory=RobotLimits)
 
     def _reachable(self, base: Pose2D, target: Point) -> bool:
-        return (base.point.planar_distance(target) <= self.limits.arm_reach
-                and self.limits.arm_min_height <= target.z <= self.limits.arm_max_height)
+        return (
+            base.point.planar_distance(target) <= self.limits.arm_reach
+            and self.limits.arm_min_height <= target.z <= self.limits.arm_max_height
+        )
 
     def _move(self, low: float, high: float) -> None:
         self.hardware.wait(self.rng.uniform(low, high))
@@ -79,13 +82,18 @@ class Arm:
         if not self._reachable(base, target):
             return ArmResult(False, "button out of reach")
         self._move(0.5, 0.8)
-        at = Point(target.x, target.y + MISSED_PUSH_OFFSET, target.z) if happens(self.rng, miss_probability) else target
+        at = (
+            Point(target.x, target.y + MISSED_PUSH_OFFSET, target.z)
+            if happens(self.rng, miss_probability)
+            else target
+        )
         self.hardware.push(at)
         self.hardware.wait(0.3)
         return ArmResult(True, "button pushed")
 
-    def place(self, base: Pose2D, holding: bool, building: Building, surface: str,
-              failure_probability: float) -> ArmResult:
+    def place(
+        self, base: Pose2D, holding: bool, building: Building, surface: str, failure_probability: float
+    ) -> ArmResult:
         """Put the held cup on ``surface`` at its point nearest the robot; with
         ``failure_probability`` the arm's motion planner finds no way and the cup stays in hand."""
         if not holding:
@@ -142,8 +150,11 @@ class CupLeveller:
     def start(self, now: float) -> None:
         self.started = now
         self.level_at = now + self.rng.uniform(*self.settle_range)
-        self.disturbance_at = (now + self.rng.uniform(*self.disturbance_window)
-                               if happens(self.rng, self.disturbance_probability) else None)
+        self.disturbance_at = (
+            now + self.rng.uniform(*self.disturbance_window)
+            if happens(self.rng, self.disturbance_probability)
+            else None
+        )
 
     def stop(self) -> None:
         self.started = None
@@ -152,7 +163,10 @@ class CupLeveller:
         """The wrist's tilt from vertical (rad) at ``now``."""
         if self.started is None:
             return SETTLING_TILT
-        if self.disturbance_at is not None and self.disturbance_at <= now < self.disturbance_at + DISTURBANCE_LENGTH:
+        if (
+            self.disturbance_at is not None
+            and self.disturbance_at <= now < self.disturbance_at + DISTURBANCE_LENGTH
+        ):
             return DISTURBANCE_TILT
         if now < self.level_at:
             return SETTLING_TILT * (self.level_at - now) / (self.level_at - self.started)

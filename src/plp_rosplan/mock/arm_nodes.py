@@ -17,6 +17,7 @@ down to level while the arm settles (0.2-0.4 s), then a few hundredths from the 
 accelerations, except for one disturbance of 0.45 rad with ~disturbance_probability (default 0.03)
 per carry.
 """
+
 from __future__ import annotations
 
 import threading
@@ -27,10 +28,26 @@ from std_srvs.srv import SetBool, SetBoolResponse
 
 from plp_rosplan.mock.arm import Arm, ArmResult, CupLeveller
 from plp_rosplan.mock.geometry import Point
-from plp_rosplan.mock.ros_io import (GripperSensor, Odom, building_parameter, node_random, probability_parameter,
-                                     to_point, to_point_msg)
-from plp_rosplan.srv import (CloseGripper, GraspCup, GraspCupResponse, OpenGripper, PlaceCup, PlaceCupResponse,
-                             PressButton, PressButtonResponse, PushAt)
+from plp_rosplan.mock.ros_io import (
+    GripperSensor,
+    Odom,
+    building_parameter,
+    node_random,
+    probability_parameter,
+    to_point,
+    to_point_msg,
+)
+from plp_rosplan.srv import (
+    CloseGripper,
+    GraspCup,
+    GraspCupResponse,
+    OpenGripper,
+    PlaceCup,
+    PlaceCupResponse,
+    PressButton,
+    PressButtonResponse,
+    PushAt,
+)
 
 TILT_RATE = 10.0  # Hz
 
@@ -104,7 +121,9 @@ def place_main() -> None:
 
     def on_place(request) -> PlaceCupResponse:
         failure = probability_parameter("~failure_probability", 0.03)
-        result = node.perform(lambda base, holding: node.arm.place(base, holding, building, request.surface, failure))
+        result = node.perform(
+            lambda base, holding: node.arm.place(base, holding, building, request.surface, failure)
+        )
         return PlaceCupResponse(result.success, result.message)
 
     rospy.Service("/arm/place_cup", PlaceCup, on_place)

@@ -4,12 +4,14 @@ Rooms are axis-aligned rectangles that meet along walls; an *opening* is a gap i
 either a passage (always open) or a door (open or closed, see :mod:`plp_rosplan.mock.world`).  The
 map is read from a plain dict (``plps/building.yaml`` loaded as the ROS parameter ``/building``).
 """
+
 from __future__ import annotations
 
 import heapq
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from plp_rosplan.mock.geometry import Point, Pose2D, segment_intersection
 
@@ -81,8 +83,11 @@ class Surface:
     height: float
 
     def supports(self, point: Point, tolerance: float = 0.05) -> bool:
-        return (self.min_x <= point.x <= self.max_x and self.min_y <= point.y <= self.max_y
-                and abs(point.z - self.height) <= tolerance)
+        return (
+            self.min_x <= point.x <= self.max_x
+            and self.min_y <= point.y <= self.max_y
+            and abs(point.z - self.height) <= tolerance
+        )
 
     def nearest_point(self, to: Point, margin: float) -> Point:
         """The point of the surface (``margin`` inside its edges) closest to ``to``, on its top."""
@@ -131,8 +136,11 @@ class Building:
             return None
         origin = room.waypoint
         cos, sin = math.cos(origin.yaw), math.sin(origin.yaw)
-        return Pose2D(origin.x + cos * local.x - sin * local.y, origin.y + sin * local.x + cos * local.y,
-                      origin.yaw + local.yaw)
+        return Pose2D(
+            origin.x + cos * local.x - sin * local.y,
+            origin.y + sin * local.x + cos * local.y,
+            origin.yaw + local.yaw,
+        )
 
     def doors(self) -> list[Opening]:
         return [opening for opening in self.openings.values() if opening.is_door]
@@ -157,8 +165,10 @@ class Building:
             hit = segment_intersection(start, end, opening.start, opening.end)
             if hit is None:
                 continue
-            if (hit.planar_distance(opening.start) >= clearance
-                    and hit.planar_distance(opening.end) >= clearance):
+            if (
+                hit.planar_distance(opening.start) >= clearance
+                and hit.planar_distance(opening.end) >= clearance
+            ):
                 return opening
         return None
 
@@ -187,8 +197,9 @@ class Building:
                 exit_point = self.side_point(opening, beyond)
                 step = here.planar_distance(approach) + approach.planar_distance(exit_point)
                 tie += 1
-                heapq.heappush(frontier, (cost + step, tie, beyond, exit_point,
-                                          (*path, approach, exit_point)))
+                heapq.heappush(
+                    frontier, (cost + step, tie, beyond, exit_point, (*path, approach, exit_point))
+                )
         return None
 
 
@@ -204,12 +215,18 @@ def load_building(data: Mapping[str, Any], source: str = "building map") -> Buil
     for kind in ("passages", "doors"):
         for name, entry in reader.section(data, kind, required=False).items():
             openings[name] = reader.opening(name, entry, kind == "doors", rooms)
-    buttons = {name: reader.button(name, entry, rooms, openings)
-               for name, entry in reader.section(data, "buttons", required=False).items()}
-    surfaces = {name: reader.surface(name, entry, rooms)
-                for name, entry in reader.section(data, "surfaces", required=False).items()}
-    objects = {name: reader.placement(name, entry, surfaces)
-               for name, entry in reader.section(data, "objects", required=False).items()}
+    buttons = {
+        name: reader.button(name, entry, rooms, openings)
+        for name, entry in reader.section(data, "buttons", required=False).items()
+    }
+    surfaces = {
+        name: reader.surface(name, entry, rooms)
+        for name, entry in reader.section(data, "surfaces", required=False).items()
+    }
+    objects = {
+        name: reader.placement(name, entry, surfaces)
+        for name, entry in reader.section(data, "objects", required=False).items()
+    }
     if problems:
         raise BuildingError(f"{source}: " + "; ".join(problems))
     return Building(str(data.get("frame", "map")), rooms, openings, buttons, surfaces, objects)
@@ -234,8 +251,11 @@ class _Reader:
         return value
 
     def numbers(self, where: str, value: Any, count: int) -> tuple[float, ...]:
-        if (isinstance(value, (list, tuple)) and len(value) == count
-                and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)):
+        if (
+            isinstance(value, (list, tuple))
+            and len(value) == count
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in value)
+        ):
             return tuple(float(v) for v in value)
         self.problems.append(f"{where} must be a list of {count} numbers, got {value!r}")
         return (0.0,) * count
@@ -256,7 +276,9 @@ class _Reader:
             self.problems.append(f"rooms.{name}.waypoint ({x}, {y}) is outside the room")
         return room
 
-    def opening(self, name: str, entry: Mapping[str, Any], is_door: bool, rooms: Mapping[str, Room]) -> Opening:
+    def opening(
+        self, name: str, entry: Mapping[str, Any], is_door: bool, rooms: Mapping[str, Room]
+    ) -> Opening:
         kind = "doors" if is_door else "passages"
         pair = entry.get("rooms")
         if not (isinstance(pair, (list, tuple)) and len(pair) == 2):
@@ -268,15 +290,25 @@ class _Reader:
         if start.x != end.x and start.y != end.y:
             self.problems.append(f"{kind}.{name}: from and to must lie on one axis-aligned wall")
         close_after = entry.get("close_after")
-        return Opening(name, (joined[0], joined[1]), start, end, is_door,
-                       float(entry.get("opening_time", 1.0)), bool(entry.get("open", False)),
-                       None if close_after is None else float(close_after))
+        return Opening(
+            name,
+            (joined[0], joined[1]),
+            start,
+            end,
+            is_door,
+            float(entry.get("opening_time", 1.0)),
+            bool(entry.get("open", False)),
+            None if close_after is None else float(close_after),
+        )
 
-    def button(self, name: str, entry: Mapping[str, Any], rooms: Mapping[str, Room],
-               openings: Mapping[str, Opening]) -> Button:
+    def button(
+        self, name: str, entry: Mapping[str, Any], rooms: Mapping[str, Room], openings: Mapping[str, Opening]
+    ) -> Button:
         door = self.known(f"buttons.{name}.door", entry.get("door"), openings, "door")
         room = self.known(f"buttons.{name}.room", entry.get("room"), rooms, "room")
-        return Button(name, door, room, Point(*self.numbers(f"buttons.{name}.position", entry.get("position"), 3)))
+        return Button(
+            name, door, room, Point(*self.numbers(f"buttons.{name}.position", entry.get("position"), 3))
+        )
 
     def surface(self, name: str, entry: Mapping[str, Any], rooms: Mapping[str, Room]) -> Surface:
         room = self.known(f"surfaces.{name}.room", entry.get("room"), rooms, "room")

@@ -1,5 +1,6 @@
 """Seeded chance for the simulated modules: each module draws from its own stream, so one seed
 replays a whole run and adding a draw in one module does not change what another one does."""
+
 from __future__ import annotations
 
 import random

@@ -13,6 +13,7 @@ while watching, publishes /door_detector/door_open (std_msgs/Bool) at 5 Hz when 
 (robot in a room it joins), each reading of an open door coming out False with
 ~false_negative (default 0.02).
 """
+
 from __future__ import annotations
 
 import threading
@@ -23,8 +24,15 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, String
 from std_srvs.srv import Trigger, TriggerResponse
 
-from plp_rosplan.mock.ros_io import (Odom, building_parameter, node_random, pose_msg, probability_parameter, stamped,
-                                     to_point)
+from plp_rosplan.mock.ros_io import (
+    Odom,
+    building_parameter,
+    node_random,
+    pose_msg,
+    probability_parameter,
+    stamped,
+    to_point,
+)
 from plp_rosplan.mock.sensing import Candidate, DoorDetector, ObjectDetector
 from plp_rosplan.msg import ObjectStates
 
@@ -57,8 +65,14 @@ class ObjectDetectorNode:
             rospy.loginfo("sim_%s_detector: nothing seen", self.kind)
             return TriggerResponse(False, f"no {self.kind} in view")
         self.result.publish(stamped(pose_msg(seen.position), self.building.frame))
-        rospy.loginfo("sim_%s_detector: %s at (%.3f, %.3f, %.3f)", self.kind, seen.name,
-                      seen.position.x, seen.position.y, seen.position.z)
+        rospy.loginfo(
+            "sim_%s_detector: %s at (%.3f, %.3f, %.3f)",
+            self.kind,
+            seen.name,
+            seen.position.x,
+            seen.position.y,
+            seen.position.z,
+        )
         return TriggerResponse(True, f"found {seen.name}")
 
 
@@ -70,8 +84,10 @@ class ObjectStatesCache:
         rospy.Subscriber("/sim_world/objects", ObjectStates, self.on_objects, queue_size=1)
 
     def on_objects(self, message: ObjectStates) -> None:
-        self.latest = [Candidate(name, to_point(pose.position), support)
-                       for name, pose, support in zip(message.name, message.pose, message.support)]
+        self.latest = [
+            Candidate(name, to_point(pose.position), support)
+            for name, pose, support in zip(message.name, message.pose, message.support)
+        ]
 
     def __call__(self) -> list[Candidate]:
         return self.latest
@@ -80,7 +96,9 @@ class ObjectStatesCache:
 class DoorDetectorNode:
     def __init__(self) -> None:
         self.building = building_parameter()
-        self.detector = DoorDetector(node_random("door_detector"), probability_parameter("~false_negative", 0.02))
+        self.detector = DoorDetector(
+            node_random("door_detector"), probability_parameter("~false_negative", 0.02)
+        )
         self.odom = Odom()
         self.watched = ""
         self.door_angles: dict[str, float] = {}

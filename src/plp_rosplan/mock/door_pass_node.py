@@ -6,6 +6,7 @@ topic /pass_door/result (std_msgs/String), one per command: "succeeded", or the 
 "collision with the door frame" (chance ~collision_probability, default 0.03: the base stops in
 front of the door), "robot stuck: ..." (e.g. the door closed while passing), "stopped", "busy".
 """
+
 from __future__ import annotations
 
 import threading
@@ -64,8 +65,15 @@ class DoorPassNode:
             return "no odometry on /odom"
         rospy.sleep(0.3)  # the laser looks at the door before the base moves
         passable = self.door_angles.get(door, 0.0) >= PASSABLE_ANGLE
-        run = door_pass_run(self.building, start, door, passable, self.limits, self.rng,
-                            probability_parameter("~collision_probability", 0.03))
+        run = door_pass_run(
+            self.building,
+            start,
+            door,
+            passable,
+            self.limits,
+            self.rng,
+            probability_parameter("~collision_probability", 0.03),
+        )
         if isinstance(run, str):
             return run
         rate = rospy.Rate(CONTROL_RATE)

@@ -4,6 +4,7 @@ Both build a :class:`DriveRun` and feed it the odometry pose at their control ra
 with the velocity command and, once over, the outcome.  Chance is drawn when the run is made: a
 person blocking the way, the base grazing a door frame.
 """
+
 from __future__ import annotations
 
 import random
@@ -43,9 +44,15 @@ class DriveRun:
     """Drives along ``path``; stops for good at ``stop_before`` (the index of the waypoint where an
     obstacle waits) and fails there with ``stop_reason`` after ``patience`` seconds."""
 
-    def __init__(self, path: list[Point], limits: RobotLimits, stop_before: int | None = None,
-                 stop_reason: str = "", patience: float = 0.0):
-        self.follower = PathFollower(path if stop_before is None else path[:stop_before + 1], limits)
+    def __init__(
+        self,
+        path: list[Point],
+        limits: RobotLimits,
+        stop_before: int | None = None,
+        stop_reason: str = "",
+        patience: float = 0.0,
+    ):
+        self.follower = PathFollower(path if stop_before is None else path[: stop_before + 1], limits)
         self.stopping = stop_before is not None
         self.stop_reason = stop_reason
         self.patience = patience
@@ -70,8 +77,14 @@ class DriveRun:
         return Step(linear, angular)
 
 
-def navigation_run(building: Building, start: Pose2D, goal: Point, limits: RobotLimits,
-                   rng: random.Random, block_probability: float) -> DriveRun | str:
+def navigation_run(
+    building: Building,
+    start: Pose2D,
+    goal: Point,
+    limits: RobotLimits,
+    rng: random.Random,
+    block_probability: float,
+) -> DriveRun | str:
     """A run to ``goal`` through passages, or the reason there is none.
 
     With ``block_probability`` someone stands in the first opening on the way: the base waits in
@@ -82,13 +95,21 @@ def navigation_run(building: Building, start: Pose2D, goal: Point, limits: Robot
         return "no path to the goal through open passages"
     crosses_opening = len(path) > 1
     if crosses_opening and happens(rng, block_probability):
-        return DriveRun(path, limits, stop_before=0, stop_reason="path blocked by an obstacle",
-                        patience=BLOCKED_PATIENCE)
+        return DriveRun(
+            path, limits, stop_before=0, stop_reason="path blocked by an obstacle", patience=BLOCKED_PATIENCE
+        )
     return DriveRun(path, limits)
 
 
-def door_pass_run(building: Building, start: Pose2D, door: str, door_passable: bool,
-                  limits: RobotLimits, rng: random.Random, collision_probability: float) -> DriveRun | str:
+def door_pass_run(
+    building: Building,
+    start: Pose2D,
+    door: str,
+    door_passable: bool,
+    limits: RobotLimits,
+    rng: random.Random,
+    collision_probability: float,
+) -> DriveRun | str:
     """A run through ``door`` to the room on its other side, or the reason it cannot start
     ("unknown door ...", "not at the door", "door closed").
 
@@ -103,8 +124,11 @@ def door_pass_run(building: Building, start: Pose2D, door: str, door_passable: b
     if not door_passable:
         return "door closed"
     beyond = opening.other_room(room)
-    path = [building.side_point(opening, room), building.side_point(opening, beyond),
-            building.side_point(opening, beyond, DOOR_EXIT)]
+    path = [
+        building.side_point(opening, room),
+        building.side_point(opening, beyond),
+        building.side_point(opening, beyond, DOOR_EXIT),
+    ]
     if happens(rng, collision_probability):
         return DriveRun(path, limits, stop_before=0, stop_reason="collision with the door frame")
     return DriveRun(path, limits)

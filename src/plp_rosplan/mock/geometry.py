@@ -1,4 +1,5 @@
 """Plane geometry for the simulated building: poses, points, segment crossings."""
+
 from __future__ import annotations
 
 import math
@@ -13,10 +14,10 @@ class Point:
     y: float
     z: float = 0.0
 
-    def planar_distance(self, other: "Point") -> float:
+    def planar_distance(self, other: Point) -> float:
         return math.hypot(self.x - other.x, self.y - other.y)
 
-    def distance(self, other: "Point") -> float:
+    def distance(self, other: Point) -> float:
         return math.sqrt((self.x - other.x) ** 2 + (self.y - other.y) ** 2 + (self.z - other.z) ** 2)
 
 

@@ -5,6 +5,7 @@ Publishes /amcl_pose (geometry_msgs/PoseWithCovarianceStamped, position variance
 Service /global_localization (std_srvs/Empty) starts a global localisation: the estimate is lost
 until it converges, in 0.5-1.0 s or, with ~failure_probability (default 0.05), only after 6 s.
 """
+
 from __future__ import annotations
 
 import rospy

@@ -1,4 +1,5 @@
 """Following a path with a differential-drive base: turn towards the next waypoint, then drive."""
+
 from __future__ import annotations
 
 import math
@@ -43,7 +44,7 @@ class PathFollower:
 
     def remaining_distance(self, pose: Pose2D) -> float:
         distance = pose.point.planar_distance(self.target)
-        for before, after in zip(self.path[self.index:], self.path[self.index + 1:]):
+        for before, after in zip(self.path[self.index :], self.path[self.index + 1 :]):
             distance += before.planar_distance(after)
         return distance
 
@@ -58,7 +59,9 @@ class PathFollower:
         if abs(error) > DRIVE_HEADING_ERROR:
             return 0.0, angular
         linear = self.limits.max_linear_speed * (1.0 - abs(error) / DRIVE_HEADING_ERROR * 0.5)
-        return min(linear, self._corner_speed(pose) + BRAKE_GAIN * pose.point.planar_distance(self.target)), angular
+        return min(
+            linear, self._corner_speed(pose) + BRAKE_GAIN * pose.point.planar_distance(self.target)
+        ), angular
 
     def _corner_speed(self, pose: Pose2D) -> float:
         """The speed at which the base may pass its target: zero at the goal, lower the sharper the

@@ -8,6 +8,7 @@ Aborts, with the reason as status text, when there is no path, when the way is b
 ~block_probability, default 0.08: the base waits in front of the first opening, then gives up in
 the room it started from) or when the base is stuck.
 """
+
 from __future__ import annotations
 
 import actionlib
@@ -16,8 +17,15 @@ from geometry_msgs.msg import Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 
 from plp_rosplan.mock.driving import Outcome, navigation_run
-from plp_rosplan.mock.ros_io import (Odom, building_parameter, node_random, pose_msg, probability_parameter, stamped,
-                                     to_pose2d)
+from plp_rosplan.mock.ros_io import (
+    Odom,
+    building_parameter,
+    node_random,
+    pose_msg,
+    probability_parameter,
+    stamped,
+    to_pose2d,
+)
 from plp_rosplan.mock.world import RobotLimits
 
 CONTROL_RATE = 20.0  # Hz
@@ -30,7 +38,9 @@ class NavigationNode:
         self.rng = node_random("navigation")
         self.odom = Odom()
         self.cmd_vel = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
-        self.server = actionlib.SimpleActionServer("/move_base", MoveBaseAction, self.execute, auto_start=False)
+        self.server = actionlib.SimpleActionServer(
+            "/move_base", MoveBaseAction, self.execute, auto_start=False
+        )
         self.server.start()
 
     def abort(self, reason: str) -> None:
@@ -46,12 +56,22 @@ class NavigationNode:
         start = self.odom.wait_for_pose()
         if start is None:
             return self.abort("no odometry on /odom")
-        run = navigation_run(self.building, start, target.point, self.limits, self.rng,
-                             probability_parameter("~block_probability", 0.08))
+        run = navigation_run(
+            self.building,
+            start,
+            target.point,
+            self.limits,
+            self.rng,
+            probability_parameter("~block_probability", 0.08),
+        )
         if isinstance(run, str):
             return self.abort(run)
-        rospy.loginfo("sim_navigation: going to (%.2f, %.2f) in %s", target.x, target.y,
-                      self.building.room_at(target.point))
+        rospy.loginfo(
+            "sim_navigation: going to (%.2f, %.2f) in %s",
+            target.x,
+            target.y,
+            self.building.room_at(target.point),
+        )
         rate = rospy.Rate(CONTROL_RATE)
         while not rospy.is_shutdown():
             if self.server.is_preempt_requested():
@@ -63,7 +83,9 @@ class NavigationNode:
             command = Twist()
             command.linear.x, command.angular.z = step.linear, step.angular
             self.cmd_vel.publish(command)
-            self.server.publish_feedback(MoveBaseFeedback(base_position=stamped(pose_msg(pose.point, pose.yaw), "map")))
+            self.server.publish_feedback(
+                MoveBaseFeedback(base_position=stamped(pose_msg(pose.point, pose.yaw), "map"))
+            )
             if step.outcome is Outcome.SUCCEEDED:
                 self.server.set_succeeded(MoveBaseResult(), "goal reached")
                 return None

@@ -1,11 +1,13 @@
 """The rospy side shared by the simulated module nodes: parameters, odometry, message conversions."""
+
 from __future__ import annotations
 
 import math
 import threading
 
 import rospy
-from geometry_msgs.msg import Point as PointMsg, Pose, PoseStamped, Quaternion
+from geometry_msgs.msg import Point as PointMsg
+from geometry_msgs.msg import Pose, PoseStamped, Quaternion
 from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool
 
@@ -18,8 +20,9 @@ def building_parameter() -> Building:
     """The map in the ROS parameter /building (sim_world.launch loads plps/building.yaml there)."""
     data = rospy.get_param("/building", None)
     if data is None:
-        raise BuildingError("the ROS parameter /building is not set: load plps/building.yaml into it "
-                            "(sim_world.launch does)")
+        raise BuildingError(
+            "the ROS parameter /building is not set: load plps/building.yaml into it (sim_world.launch does)"
+        )
     return load_building(data, source="ROS parameter /building")
 
 
@@ -37,7 +40,9 @@ def probability_parameter(name: str, default: float) -> float:
     except (TypeError, ValueError):
         probability = -1.0
     if not 0.0 <= probability <= 1.0:
-        rospy.logerr("%s must be a probability in [0, 1], got %r; using %g", rospy.resolve_name(name), value, default)
+        rospy.logerr(
+            "%s must be a probability in [0, 1], got %r; using %g", rospy.resolve_name(name), value, default
+        )
         return default
     return probability
 

@@ -1,4 +1,5 @@
 """What the sensing modules see: object detectors (cup, button), a door detector, a localiser."""
+
 from __future__ import annotations
 
 import random
@@ -36,15 +37,21 @@ class ObjectDetector:
     def look(self, building: Building, robot: Pose2D, candidates: list[Candidate]) -> Candidate | None:
         """The nearest candidate in view with its observed position, or None if none is seen."""
         room = building.room_at(robot.point)
-        in_view = [c for c in candidates
-                   if c.support != GRIPPER and building.room_at(c.position) == room
-                   and robot.point.planar_distance(c.position) <= self.max_range]
+        in_view = [
+            c
+            for c in candidates
+            if c.support != GRIPPER
+            and building.room_at(c.position) == room
+            and robot.point.planar_distance(c.position) <= self.max_range
+        ]
         if not in_view or happens(self.rng, self.miss_probability):
             return None
         seen = min(in_view, key=lambda c: robot.point.planar_distance(c.position))
-        observed = Point(seen.position.x + self.rng.gauss(0.0, self.noise),
-                         seen.position.y + self.rng.gauss(0.0, self.noise),
-                         seen.position.z + self.rng.gauss(0.0, self.noise))
+        observed = Point(
+            seen.position.x + self.rng.gauss(0.0, self.noise),
+            seen.position.y + self.rng.gauss(0.0, self.noise),
+            seen.position.z + self.rng.gauss(0.0, self.noise),
+        )
         return Candidate(seen.name, observed, seen.support)
 
 
@@ -90,8 +97,11 @@ class Localiser:
         self.converged_at: float | None = None
 
     def relocalise(self, now: float) -> None:
-        delay = (self.slow_convergence if happens(self.rng, self.failure_probability)
-                 else self.rng.uniform(*self.convergence_range))
+        delay = (
+            self.slow_convergence
+            if happens(self.rng, self.failure_probability)
+            else self.rng.uniform(*self.convergence_range)
+        )
         self.converged_at = now + delay
 
     def localised(self, now: float) -> bool:
@@ -101,5 +111,11 @@ class Localiser:
         """The estimated pose and its position variance (m^2), or None while not localised."""
         if not self.localised(now):
             return None
-        return (Pose2D(truth.x + self.noise.gauss(0, LOCALISED_NOISE), truth.y + self.noise.gauss(0, LOCALISED_NOISE),
-                       truth.yaw), LOCALISED_NOISE ** 2)
+        return (
+            Pose2D(
+                truth.x + self.noise.gauss(0, LOCALISED_NOISE),
+                truth.y + self.noise.gauss(0, LOCALISED_NOISE),
+                truth.yaw,
+            ),
+            LOCALISED_NOISE**2,
+        )

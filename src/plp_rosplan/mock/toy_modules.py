@@ -9,6 +9,7 @@
 - ``sim_toy_grasp``: a ``diagnostic_msgs/AddDiagnostics`` service (``/toy/grasp``): the request
   names the cup, the response says whether it is held; the first ``~fail_first`` calls slip.
 """
+
 from __future__ import annotations
 
 import threading
@@ -52,8 +53,9 @@ class ToyLocate:
 class ToyMoveBase:
     def __init__(self) -> None:
         self.delay = float(rospy.get_param("~delay", 0.3))
-        self.server = actionlib.SimpleActionServer("/toy/move_base", MoveBaseAction, self._execute,
-                                                   auto_start=False)
+        self.server = actionlib.SimpleActionServer(
+            "/toy/move_base", MoveBaseAction, self._execute, auto_start=False
+        )
         self.server.start()
 
     def _execute(self, goal) -> None:
@@ -67,9 +69,10 @@ class ToyMoveBase:
                 self.server.set_preempted()
                 return
             rospy.sleep(0.05)
-        self.server.set_succeeded(MoveBaseResult(),
-                                  f"reached ({position.x:g}, {position.y:g}) in "
-                                  f"{goal.target_pose.header.frame_id}")
+        self.server.set_succeeded(
+            MoveBaseResult(),
+            f"reached ({position.x:g}, {position.y:g}) in {goal.target_pose.header.frame_id}",
+        )
 
 
 class ToyGrasp:

@@ -5,6 +5,7 @@ world only applies physics to what they do.  A cup that is released in mid-air f
 a robot cannot drive through a wall or a closed door; a pushed button opens its door over
 ``opening_time`` seconds.  Time advances only through :meth:`World.step`.
 """
+
 from __future__ import annotations
 
 import math
@@ -64,7 +65,11 @@ class World:
     start_room: str | None = None
 
     def __post_init__(self) -> None:
-        room = self.building.rooms[self.start_room] if self.start_room else next(iter(self.building.rooms.values()))
+        room = (
+            self.building.rooms[self.start_room]
+            if self.start_room
+            else next(iter(self.building.rooms.values()))
+        )
         self.time = 0.0
         self.pose = room.waypoint
         self.linear_speed = 0.0
@@ -73,13 +78,16 @@ class World:
         self._command = (0.0, 0.0)
         self._command_time = -math.inf
         self.held: str | None = None
-        self.doors = {door.name: DoorState(door, OPEN_ANGLE if door.initially_open else 0.0)
-                      for door in self.building.doors()}
+        self.doors = {
+            door.name: DoorState(door, OPEN_ANGLE if door.initially_open else 0.0)
+            for door in self.building.doors()
+        }
         self.objects = {}
         for placement in self.building.objects.values():
             surface = self.building.surfaces[placement.surface]
             self.objects[placement.name] = ObjectState(
-                placement.name, Point(placement.x, placement.y, surface.height), surface.name)
+                placement.name, Point(placement.x, placement.y, surface.height), surface.name
+            )
 
     # ----------------------------------------------------------------- queries
 
@@ -91,8 +99,10 @@ class World:
         return self.doors[name].passable
 
     def within_reach(self, point: Point) -> bool:
-        return (self.pose.point.planar_distance(point) <= self.limits.arm_reach
-                and self.limits.arm_min_height <= point.z <= self.limits.arm_max_height)
+        return (
+            self.pose.point.planar_distance(point) <= self.limits.arm_reach
+            and self.limits.arm_min_height <= point.z <= self.limits.arm_max_height
+        )
 
     def carry_position(self) -> Point:
         return self.pose.ahead(self.limits.carry_offset, self.limits.carry_height)
@@ -125,8 +135,11 @@ class World:
         self.linear_speed = _towards(self.linear_speed, linear, self.limits.linear_acceleration * dt)
         self.angular_speed = _towards(self.angular_speed, angular, self.limits.angular_acceleration * dt)
         yaw = wrap_angle(self.pose.yaw + self.angular_speed * dt)
-        moved = Pose2D(self.pose.x + self.linear_speed * dt * math.cos(yaw),
-                       self.pose.y + self.linear_speed * dt * math.sin(yaw), yaw)
+        moved = Pose2D(
+            self.pose.x + self.linear_speed * dt * math.cos(yaw),
+            self.pose.y + self.linear_speed * dt * math.sin(yaw),
+            yaw,
+        )
         if self._may_move(self.pose.point, moved.point):
             self.pose = moved
         else:
@@ -155,7 +168,11 @@ class World:
                 door.opening_direction = 0
                 door.open_since = self.time if door.angle == OPEN_ANGLE else None
         close_after = door.opening.close_after
-        if door.open_since is not None and close_after is not None and self.time - door.open_since >= close_after:
+        if (
+            door.open_since is not None
+            and close_after is not None
+            and self.time - door.open_since >= close_after
+        ):
             door.opening_direction, door.open_since = -1, None
 
     # --------------------------------------------------------------- the arm

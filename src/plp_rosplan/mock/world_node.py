@@ -6,6 +6,7 @@ hinge per door, radians, pi/2 = open), /gripper/object_detected (std_msgs/Bool) 
 physics services /sim_world/close_gripper, /sim_world/open_gripper and /sim_world/push_at.
 Parameters: /building (the map), ~start_room (default lab), ~rate (Hz, default 20).
 """
+
 from __future__ import annotations
 
 import threading
@@ -19,8 +20,14 @@ from std_msgs.msg import Bool
 from plp_rosplan.mock.ros_io import building_parameter, pose_msg, to_point
 from plp_rosplan.mock.world import World
 from plp_rosplan.msg import ObjectStates
-from plp_rosplan.srv import (CloseGripper, CloseGripperResponse, OpenGripper, OpenGripperResponse,
-                             PushAt, PushAtResponse)
+from plp_rosplan.srv import (
+    CloseGripper,
+    CloseGripperResponse,
+    OpenGripper,
+    OpenGripperResponse,
+    PushAt,
+    PushAtResponse,
+)
 
 
 class WorldNode:
@@ -28,8 +35,9 @@ class WorldNode:
         building = building_parameter()
         start_room = rospy.get_param("~start_room", "lab")
         if start_room not in building.rooms:
-            raise ValueError(f"~start_room {start_room!r} is not a room of the map "
-                             f"(rooms: {', '.join(building.rooms)})")
+            raise ValueError(
+                f"~start_room {start_room!r} is not a room of the map (rooms: {', '.join(building.rooms)})"
+            )
         self.world = World(building, start_room=start_room)
         self.lock = threading.Lock()
         self.odom = rospy.Publisher("/odom", Odometry, queue_size=10)
@@ -43,15 +51,21 @@ class WorldNode:
         self.period = 1.0 / float(rospy.get_param("~rate", 20.0))
         self.last_step = rospy.get_time()
         rospy.Timer(rospy.Duration(self.period), self.on_tick)
-        rospy.loginfo("sim_world: robot in %s, doors %s", start_room,
-                      {name: ("open" if d.passable else "closed") for name, d in self.world.doors.items()})
+        rospy.loginfo(
+            "sim_world: robot in %s, doors %s",
+            start_room,
+            {name: ("open" if d.passable else "closed") for name, d in self.world.doors.items()},
+        )
 
     def on_cmd_vel(self, message: Twist) -> None:
         with self.lock:
             obeyed = self.world.command_velocity(message.linear.x, message.angular.z)
         if not obeyed:
-            rospy.logwarn("sim_world: /cmd_vel (%s, %s) is not finite: stopping the base",
-                          message.linear.x, message.angular.z)
+            rospy.logwarn(
+                "sim_world: /cmd_vel (%s, %s) is not finite: stopping the base",
+                message.linear.x,
+                message.angular.z,
+            )
 
     def on_close_gripper(self, request) -> CloseGripperResponse:
         with self.lock:
@@ -94,9 +108,13 @@ class WorldNode:
         self.doors.publish(doors)
         self.gripper.publish(Bool(world.held is not None))
         states = world.object_states()
-        self.objects.publish(ObjectStates(name=[s.name for s in states],
-                                          pose=[pose_msg(s.position) for s in states],
-                                          support=[s.support for s in states]))
+        self.objects.publish(
+            ObjectStates(
+                name=[s.name for s in states],
+                pose=[pose_msg(s.position) for s in states],
+                support=[s.support for s in states],
+            )
+        )
 
 
 def main() -> None:

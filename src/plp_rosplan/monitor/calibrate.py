@@ -13,11 +13,12 @@
   its p-value is below ``alpha``.
 - Fewer than ``min_runs`` runs: shown, never flagged.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
-from typing import Iterable, Sequence
 
 import numpy as np
 from scipy import stats
@@ -110,8 +111,9 @@ class ModuleCalibration:
         return next((c for c in (*self.probabilities, *self.runtimes) if c.name == name), None)
 
 
-def check_probability(name: str, hits: Sequence[bool], declared: Sequence[ProbabilityEstimate],
-                      settings: Settings) -> ProbabilityCheck:
+def check_probability(
+    name: str, hits: Sequence[bool], declared: Sequence[ProbabilityEstimate], settings: Settings
+) -> ProbabilityCheck:
     """``hits`` (one per ended run) against the per-run declarations (those the PLP gave)."""
     count, trials = sum(hits), len(hits)
     low, high = wilson_interval(count, trials, settings.confidence)
@@ -122,65 +124,99 @@ def check_probability(name: str, hits: Sequence[bool], declared: Sequence[Probab
     else:
         d_low = d_high = d_point = float("nan")
     flagged = bool(declared) and trials >= settings.min_runs and (d_high < low or d_low > high)
-    return ProbabilityCheck(name, count, trials, (low, high), d_low, d_high, d_point, flagged,
-                            len(declared))
+    return ProbabilityCheck(name, count, trials, (low, high), d_low, d_high, d_point, flagged, len(declared))
 
 
-def check_runtime(name: str, runs: Sequence[tuple[float, RuntimeEstimate | None]],
-                  settings: Settings) -> RuntimeCheck:
+def check_runtime(
+    name: str, runs: Sequence[tuple[float, RuntimeEstimate | None]], settings: Settings
+) -> RuntimeCheck:
     """Runtimes with the runtime estimate each run was given."""
     runtimes = tuple(t for t, _ in runs)
     declared = [(t, e.distribution) for t, e in runs if e is not None and e.distribution is not None]
     if not declared:
-        return RuntimeCheck(name, runtimes, float("nan"), "not declared", None, None, False,
-                            "the PLP gives no distribution that could be computed")
+        return RuntimeCheck(
+            name,
+            runtimes,
+            float("nan"),
+            "not declared",
+            None,
+            None,
+            False,
+            "the PLP gives no distribution that could be computed",
+        )
     descriptions = sorted({d.describe() for _, d in declared})
     shown = descriptions[0] if len(descriptions) == 1 else f"{len(descriptions)} distributions"
     mean = float(np.mean([d.mean() for _, d in declared]))
-    note = f"{len(runs) - len(declared)} run(s) had no computable distribution" \
-        if len(declared) < len(runs) else ""
+    note = (
+        f"{len(runs) - len(declared)} run(s) had no computable distribution"
+        if len(declared) < len(runs)
+        else ""
+    )
     if len(declared) < settings.min_runs:
-        return RuntimeCheck(name, runtimes, mean, shown, None, None, False,
-                            note or f"fewer than {settings.min_runs} runs")
+        return RuntimeCheck(
+            name, runtimes, mean, shown, None, None, False, note or f"fewer than {settings.min_runs} runs"
+        )
     transformed = np.array([d.cdf(t) for t, d in declared])
     result = stats.kstest(transformed, "uniform")
-    return RuntimeCheck(name, runtimes, mean, shown, float(result.statistic),
-                        float(result.pvalue), bool(result.pvalue < settings.alpha), note)
+    return RuntimeCheck(
+        name,
+        runtimes,
+        mean,
+        shown,
+        float(result.statistic),
+        float(result.pvalue),
+        bool(result.pvalue < settings.alpha),
+        note,
+    )
 
 
-def calibrate_module(plp: str, records: Iterable[ExecutionRecord], failure_modes: Sequence[str],
-                     settings: Settings = Settings(), digest: str = "") -> ModuleCalibration:
+def calibrate_module(
+    plp: str,
+    records: Iterable[ExecutionRecord],
+    failure_modes: Sequence[str],
+    settings: Settings = Settings(),
+    digest: str = "",
+) -> ModuleCalibration:
     """The checks of one module; ``failure_modes`` are the PLP's mode names, ``digest`` the sha256
     of its file now (to warn when the log was made with another version)."""
     records = tuple(records)
     ended = [r for r in records if r.outcome in ENDED]
     notes = []
     if digest and any(r.plp_sha256 and r.plp_sha256 != digest for r in records):
-        notes.append("the PLP file changed since some runs were logged: declared numbers are those "
-                     "the monitor used then")
+        notes.append(
+            "the PLP file changed since some runs were logged: declared numbers are those "
+            "the monitor used then"
+        )
     checks = []
     success = [r.estimate.success for r in ended if r.estimate.success is not None]
     if success:
-        checks.append(check_probability("success probability",
-                                        [r.outcome is Outcome.SUCCESS for r in ended], success,
-                                        settings))
-    names = list(dict.fromkeys([*failure_modes, *(n for r in ended
-                                                  for n in r.estimate.failure_modes)]))
+        checks.append(
+            check_probability(
+                "success probability", [r.outcome is Outcome.SUCCESS for r in ended], success, settings
+            )
+        )
+    names = list(dict.fromkeys([*failure_modes, *(n for r in ended for n in r.estimate.failure_modes)]))
     for name in names:
         declared = [r.estimate.failure_modes[name] for r in ended if name in r.estimate.failure_modes]
-        checks.append(check_probability(f"failure mode {name}",
-                                        [r.failure_mode == name for r in ended], declared, settings))
+        checks.append(
+            check_probability(
+                f"failure mode {name}", [r.failure_mode == name for r in ended], declared, settings
+            )
+        )
     runtimes = [
-        check_runtime("runtime given success",
-                      [(r.runtime, r.estimate.runtime_given_success) for r in ended
-                       if r.outcome is Outcome.SUCCESS], settings),
-        check_runtime("runtime given failure",
-                      [(r.runtime, r.estimate.runtime_given_failure) for r in ended
-                       if r.outcome is Outcome.FAILURE], settings)]
-    unrecognised = sum(1 for r in ended if r.outcome is not Outcome.SUCCESS and
-                       r.failure_mode not in names)
-    return ModuleCalibration(plp, records, tuple(checks), tuple(runtimes), unrecognised,
-                             tuple(notes))
+        check_runtime(
+            "runtime given success",
+            [(r.runtime, r.estimate.runtime_given_success) for r in ended if r.outcome is Outcome.SUCCESS],
+            settings,
+        ),
+        check_runtime(
+            "runtime given failure",
+            [(r.runtime, r.estimate.runtime_given_failure) for r in ended if r.outcome is Outcome.FAILURE],
+            settings,
+        ),
+    ]
+    unrecognised = sum(1 for r in ended if r.outcome is not Outcome.SUCCESS and r.failure_mode not in names)
+    return ModuleCalibration(plp, records, tuple(checks), tuple(runtimes), unrecognised, tuple(notes))
 
 
 # ---------------------------------------------------------------- printing
@@ -195,8 +231,9 @@ def _declared(check: ProbabilityCheck) -> str:
         return "not declared"
     if abs(check.declared_high - check.declared_low) < 1e-12:
         return _number(check.declared_point)
-    return f"{_number(check.declared_point)} in [{_number(check.declared_low)}, " \
-           f"{_number(check.declared_high)}]"
+    return (
+        f"{_number(check.declared_point)} in [{_number(check.declared_low)}, {_number(check.declared_high)}]"
+    )
 
 
 def _verdict(flagged: bool, enough: bool) -> str:
@@ -208,27 +245,36 @@ def format_table(calibration: ModuleCalibration, source: str, settings: Settings
     ended = calibration.ended
     rows = [("quantity", "declared", "observed", "verdict")]
     for check in calibration.probabilities:
-        observed = (f"{_number(check.rate)} [{_number(check.interval[0])}, "
-                    f"{_number(check.interval[1])}] ({check.count}/{check.trials})")
-        rows.append((check.name, _declared(check), observed,
-                     _verdict(check.flagged, check.trials >= settings.min_runs)))
+        observed = (
+            f"{_number(check.rate)} [{_number(check.interval[0])}, "
+            f"{_number(check.interval[1])}] ({check.count}/{check.trials})"
+        )
+        rows.append(
+            (
+                check.name,
+                _declared(check),
+                observed,
+                _verdict(check.flagged, check.trials >= settings.min_runs),
+            )
+        )
     for check in calibration.runtimes:
-        declared = f"mean {_number(check.declared_mean, 2)} {check.declared}" \
-            if check.declared != "not declared" else "not declared"
+        declared = (
+            f"mean {_number(check.declared_mean, 2)} {check.declared}"
+            if check.declared != "not declared"
+            else "not declared"
+        )
         observed = f"mean {_number(check.observed_mean, 2)} (n={len(check.runtimes)})"
         if check.p_value is not None:
             observed += f" KS D={check.statistic:.2f} p={check.p_value:.2g}"
-        rows.append((check.name, declared, observed,
-                     _verdict(check.flagged, check.p_value is not None)))
+        rows.append((check.name, declared, observed, _verdict(check.flagged, check.p_value is not None)))
     widths = [max(len(row[i]) for row in rows) for i in range(4)]
-    lines = [f"{calibration.plp}: {len(ended)} ended run(s), {calibration.preempted} preempted "
-             f"({source})"]
-    lines += ["  " + "  ".join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip()
-              for row in rows]
+    lines = [f"{calibration.plp}: {len(ended)} ended run(s), {calibration.preempted} preempted ({source})"]
+    lines += [
+        "  " + "  ".join(cell.ljust(width) for cell, width in zip(row, widths)).rstrip() for row in rows
+    ]
     failures = sum(1 for r in ended if r.outcome is not Outcome.SUCCESS)
     if failures:
-        lines.append(f"  failures with no recognised mode: {calibration.unrecognised_failures} of "
-                     f"{failures}")
+        lines.append(f"  failures with no recognised mode: {calibration.unrecognised_failures} of {failures}")
     lines += [f"  note: {note}" for note in calibration.notes]
     lines += [f"  note: {c.name}: {c.note}" for c in calibration.runtimes if c.note]
     return "\n".join(lines)

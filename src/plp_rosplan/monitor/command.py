@@ -5,6 +5,7 @@ modules whose numbers are off.  ``--plot`` writes the picture, ``-o`` a calibrat
 ``PLP_DIR`` (see :mod:`plp_rosplan.monitor.rewrite`).  Exit status: 0, or 1 if a rewritten file
 does not load, or 2 if the log, the PLPs or the output folder cannot be used.
 """
+
 from __future__ import annotations
 
 import argparse
@@ -23,8 +24,9 @@ if TYPE_CHECKING:
 # which the other plp subcommands, built into the same parser, must not pay for.
 
 
-def calibrate_library(library: Library, records: list[ExecutionRecord],
-                      settings: Settings) -> tuple[list[ModuleCalibration], list[str]]:
+def calibrate_library(
+    library: Library, records: list[ExecutionRecord], settings: Settings
+) -> tuple[list[ModuleCalibration], list[str]]:
     """The calibration of every PLP that has runs in ``records``, and notes about the others."""
     from plp_rosplan.monitor.calibrate import calibrate_module
     from plp_rosplan.monitor.estimate import failure_mode_names
@@ -33,14 +35,18 @@ def calibrate_library(library: Library, records: list[ExecutionRecord],
     by_plp: dict[str, list[ExecutionRecord]] = defaultdict(list)
     for record in records:
         by_plp[record.plp].append(record)
-    calibrations = [calibrate_module(name, by_plp[name], failure_mode_names(plp), settings,
-                                     file_digest(plp))
-                    for name, plp in sorted(library.plps.items()) if by_plp.get(name)]
+    calibrations = [
+        calibrate_module(name, by_plp[name], failure_mode_names(plp), settings, file_digest(plp))
+        for name, plp in sorted(library.plps.items())
+        if by_plp.get(name)
+    ]
     notes = []
     unknown = sorted(set(by_plp) - set(library.plps))
     if unknown:
-        notes.append("runs of PLPs not in the folder (ignored): " +
-                     ", ".join(f"{n} ({len(by_plp[n])})" for n in unknown))
+        notes.append(
+            "runs of PLPs not in the folder (ignored): "
+            + ", ".join(f"{n} ({len(by_plp[n])})" for n in unknown)
+        )
     idle = sorted(set(library.plps) - set(by_plp))
     if idle:
         notes.append("no runs logged for: " + ", ".join(idle))
@@ -72,17 +78,22 @@ def run(arguments: argparse.Namespace) -> int:
     for note in notes:
         print(note)
     flagged = [c for c in calibrations if c.flags]
-    print("flagged: " + "; ".join(f"{c.plp} ({', '.join(c.flags)})" for c in flagged)
-          if flagged else f"no PLP flagged ({len(calibrations)} checked, confidence "
-                          f"{settings.confidence:g}, alpha {settings.alpha:g})")
+    print(
+        "flagged: " + "; ".join(f"{c.plp} ({', '.join(c.flags)})" for c in flagged)
+        if flagged
+        else f"no PLP flagged ({len(calibrations)} checked, confidence "
+        f"{settings.confidence:g}, alpha {settings.alpha:g})"
+    )
     if arguments.plot:
         from plp_rosplan.monitor.plot import plot_calibrations  # matplotlib only when asked for
+
         print(f"plot: {plot_calibrations(calibrations, arguments.plot)}")
     if arguments.output is None:
         return 0
     try:
-        result = rewrite_library(library, calibrations, plp_dir, Path(arguments.output), settings,
-                                 Path(arguments.log).name)
+        result = rewrite_library(
+            library, calibrations, plp_dir, Path(arguments.output), settings, Path(arguments.log).name
+        )
     except RewriteError as error:
         print(f"error: {error}")
         return 2
@@ -90,8 +101,7 @@ def run(arguments: argparse.Namespace) -> int:
         print(line)
     for problem in result.problems:
         print(f"error: {problem}")
-    print(f"calibrated PLPs: {arguments.output} ({len(result.written)} file(s) changed, the rest "
-          "copied)")
+    print(f"calibrated PLPs: {arguments.output} ({len(result.written)} file(s) changed, the rest copied)")
     return 1 if result.problems else 0
 
 
@@ -111,20 +121,32 @@ def _count(text: str) -> int:
 
 def add_command(subcommands: argparse._SubParsersAction) -> None:
     parser = subcommands.add_parser(
-        "calibrate", help="compare an execution log with the PLPs",
+        "calibrate",
+        help="compare an execution log with the PLPs",
         description="Compare what the PLP monitor logged with each PLP: success rate and failure "
-                    "modes (Wilson interval) and runtimes (Kolmogorov-Smirnov), flag the PLPs "
-                    "whose numbers are off, optionally plot and write calibrated PLPs to a new "
-                    "folder.")
+        "modes (Wilson interval) and runtimes (Kolmogorov-Smirnov), flag the PLPs "
+        "whose numbers are off, optionally plot and write calibrated PLPs to a new "
+        "folder.",
+    )
     parser.add_argument("log", metavar="LOG", help="the monitor's execution log (JSON lines)")
     parser.add_argument("plp_dir", metavar="PLP_DIR", help="the folder of PLP and glue files")
-    parser.add_argument("-o", "--output", metavar="NEW_DIR",
-                        help="write a calibrated copy of PLP_DIR here (a new or empty folder)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        metavar="NEW_DIR",
+        help="write a calibrated copy of PLP_DIR here (a new or empty folder)",
+    )
     parser.add_argument("--plot", metavar="FILE.png", help="write the calibration picture")
-    parser.add_argument("--confidence", type=_fraction, default=0.95,
-                        help="confidence of the Wilson intervals (default 0.95)")
-    parser.add_argument("--alpha", type=_fraction, default=0.05,
-                        help="significance of the runtime test (default 0.05)")
-    parser.add_argument("--min-runs", type=_count, default=5,
-                        help="fewer runs than this are shown but never flagged (default 5)")
+    parser.add_argument(
+        "--confidence", type=_fraction, default=0.95, help="confidence of the Wilson intervals (default 0.95)"
+    )
+    parser.add_argument(
+        "--alpha", type=_fraction, default=0.05, help="significance of the runtime test (default 0.05)"
+    )
+    parser.add_argument(
+        "--min-runs",
+        type=_count,
+        default=5,
+        help="fewer runs than this are shown but never flagged (default 5)",
+    )
     parser.set_defaults(run=run)

@@ -11,11 +11,13 @@ the runtime is the equal-weight :class:`Mixture` of those rows' distributions.
 numpy and scipy are imported by the methods that need them: the compiler only takes means, which
 are closed-form, and must not pay a second for loading scipy.
 """
+
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
 from plp_rosplan.plp.expressions import Expr
@@ -25,8 +27,12 @@ if TYPE_CHECKING:
     import numpy as np
 
 KINDS = ("uniform", "normal", "gamma", "exponential")
-PARAMETER_NAMES = {"uniform": ("lower_bound", "upper_bound"), "normal": ("mean", "variance"),
-                   "gamma": ("shape", "scale"), "exponential": ("rate",)}
+PARAMETER_NAMES = {
+    "uniform": ("lower_bound", "upper_bound"),
+    "normal": ("mean", "variance"),
+    "gamma": ("shape", "scale"),
+    "exponential": ("rate",),
+}
 XML_ELEMENTS = {"uniform": "uniform", "normal": "normal", "gamma": "gamma", "exponential": "exp"}
 """The element of each kind inside a PLP ``<distribution>``."""
 
@@ -44,12 +50,13 @@ class RuntimeDistribution:
 
     def __post_init__(self) -> None:
         if self.kind not in KINDS:
-            raise DistributionError(f"unknown distribution kind '{self.kind}'; use one of "
-                                    f"{', '.join(KINDS)}")
+            raise DistributionError(f"unknown distribution kind '{self.kind}'; use one of {', '.join(KINDS)}")
         names = PARAMETER_NAMES[self.kind]
         if len(self.parameters) != len(names):
-            raise DistributionError(f"{self.kind} takes {len(names)} parameter(s) "
-                                    f"({', '.join(names)}), got {len(self.parameters)}")
+            raise DistributionError(
+                f"{self.kind} takes {len(names)} parameter(s) "
+                f"({', '.join(names)}), got {len(self.parameters)}"
+            )
         if not all(math.isfinite(p) for p in self.parameters):
             raise DistributionError(f"{self.describe()}: parameters must be finite numbers")
         problem = self._invalid()
@@ -124,8 +131,9 @@ class RuntimeDistribution:
         except (KeyError, TypeError, ValueError) as error:
             if isinstance(error, DistributionError):
                 raise
-            raise DistributionError(f"not a distribution record: {dict(data)!r} "
-                                    f"(needs 'kind' and a list 'parameters')") from None
+            raise DistributionError(
+                f"not a distribution record: {dict(data)!r} (needs 'kind' and a list 'parameters')"
+            ) from None
 
 
 @dataclass(frozen=True)
@@ -204,8 +212,9 @@ def parameter_expressions(distribution: Distribution) -> tuple[str, tuple[Expr, 
             return "exponential", (rate,)
         case OtherDistribution(description=description):
             where = f"line {distribution.line}: " if distribution.line else ""
-            raise DistributionError(f"{where}other_dist ({description or 'no description'}) has "
-                                    f"no numbers to compute with")
+            raise DistributionError(
+                f"{where}other_dist ({description or 'no description'}) has no numbers to compute with"
+            )
     raise TypeError(f"not a distribution: {distribution!r}")
 
 

@@ -13,19 +13,27 @@ each row's condition is decided with :func:`plp_rosplan.monitor.truth.decide`.
 Observe PLPs give a failure-to-observe probability, so success is its complement; an Achieve or
 Maintain PLP with only a general failure probability likewise.  Detect PLPs have no runtimes.
 """
+
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Mapping, Sequence
+from typing import Any
 
 from plp_rosplan.monitor.distributions import DistributionError, Mixture, concrete
 from plp_rosplan.monitor.truth import Truth, decide
-from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, \
-    format_condition
+from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
 from plp_rosplan.plp.model import (
-    PLP, AchievePLP, DetectPLP, FailureMode, MaintainPLP, ObservePLP, ProbabilityTable,
-    RuntimeTable)
+    PLP,
+    AchievePLP,
+    DetectPLP,
+    FailureMode,
+    MaintainPLP,
+    ObservePLP,
+    ProbabilityTable,
+    RuntimeTable,
+)
 
 QUANTILE_LEVELS = (0.5, 0.9, 0.95, 0.99)
 
@@ -46,19 +54,32 @@ class ProbabilityEstimate:
     notes: tuple[str, ...] = ()
 
     def complement(self) -> ProbabilityEstimate:
-        return ProbabilityEstimate(1.0 - self.high, 1.0 - self.low, 1.0 - self.point, self.exact,
-                                   self.rows, self.unknown, self.notes)
+        return ProbabilityEstimate(
+            1.0 - self.high, 1.0 - self.low, 1.0 - self.point, self.exact, self.rows, self.unknown, self.notes
+        )
 
     def to_json(self) -> dict[str, Any]:
-        return {"low": self.low, "high": self.high, "point": self.point, "exact": self.exact,
-                "rows": list(self.rows), "unknown": list(self.unknown), "notes": list(self.notes)}
+        return {
+            "low": self.low,
+            "high": self.high,
+            "point": self.point,
+            "exact": self.exact,
+            "rows": list(self.rows),
+            "unknown": list(self.unknown),
+            "notes": list(self.notes),
+        }
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> ProbabilityEstimate:
-        return cls(float(data["low"]), float(data["high"]), float(data["point"]),
-                   bool(data["exact"]), tuple(int(r) for r in data.get("rows", ())),
-                   tuple(str(u) for u in data.get("unknown", ())),
-                   tuple(str(n) for n in data.get("notes", ())))
+        return cls(
+            float(data["low"]),
+            float(data["high"]),
+            float(data["point"]),
+            bool(data["exact"]),
+            tuple(int(r) for r in data.get("rows", ())),
+            tuple(str(u) for u in data.get("unknown", ())),
+            tuple(str(n) for n in data.get("notes", ())),
+        )
 
 
 @dataclass(frozen=True)
@@ -82,16 +103,22 @@ class RuntimeEstimate:
         return self.distribution.describe() if self.distribution else "unknown"
 
     def to_json(self) -> dict[str, Any]:
-        return {"distribution": self.distribution.to_json() if self.distribution else None,
-                "rows": list(self.rows), "unknown": list(self.unknown), "notes": list(self.notes)}
+        return {
+            "distribution": self.distribution.to_json() if self.distribution else None,
+            "rows": list(self.rows),
+            "unknown": list(self.unknown),
+            "notes": list(self.notes),
+        }
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> RuntimeEstimate:
         raw = data.get("distribution")
-        return cls(Mixture.from_json(raw) if raw is not None else None,
-                   tuple(int(r) for r in data.get("rows", ())),
-                   tuple(str(u) for u in data.get("unknown", ())),
-                   tuple(str(n) for n in data.get("notes", ())))
+        return cls(
+            Mixture.from_json(raw) if raw is not None else None,
+            tuple(int(r) for r in data.get("rows", ())),
+            tuple(str(u) for u in data.get("unknown", ())),
+            tuple(str(n) for n in data.get("notes", ())),
+        )
 
 
 @dataclass(frozen=True)
@@ -109,23 +136,28 @@ class RunEstimate:
     def to_json(self) -> dict[str, Any]:
         def opt(item: Any) -> Any:
             return item.to_json() if item is not None else None
-        return {"success": opt(self.success),
-                "failure_modes": {n: p.to_json() for n, p in self.failure_modes.items()},
-                "correct_observation": opt(self.correct_observation),
-                "runtime_given_success": opt(self.runtime_given_success),
-                "runtime_given_failure": opt(self.runtime_given_failure)}
+
+        return {
+            "success": opt(self.success),
+            "failure_modes": {n: p.to_json() for n, p in self.failure_modes.items()},
+            "correct_observation": opt(self.correct_observation),
+            "runtime_given_success": opt(self.runtime_given_success),
+            "runtime_given_failure": opt(self.runtime_given_failure),
+        }
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> RunEstimate:
         def opt(kind: Any, key: str) -> Any:
             raw = data.get(key)
             return kind.from_json(raw) if raw is not None else None
-        return cls(opt(ProbabilityEstimate, "success"),
-                   {str(n): ProbabilityEstimate.from_json(p)
-                    for n, p in (data.get("failure_modes") or {}).items()},
-                   opt(ProbabilityEstimate, "correct_observation"),
-                   opt(RuntimeEstimate, "runtime_given_success"),
-                   opt(RuntimeEstimate, "runtime_given_failure"))
+
+        return cls(
+            opt(ProbabilityEstimate, "success"),
+            {str(n): ProbabilityEstimate.from_json(p) for n, p in (data.get("failure_modes") or {}).items()},
+            opt(ProbabilityEstimate, "correct_observation"),
+            opt(RuntimeEstimate, "runtime_given_success"),
+            opt(RuntimeEstimate, "runtime_given_failure"),
+        )
 
 
 def failure_mode_name(mode: FailureMode, index: int) -> str:
@@ -144,8 +176,9 @@ def failure_mode_names(plp: PLP) -> tuple[str, ...]:
     return tuple(failure_mode_name(m, i) for i, m in enumerate(getattr(plp, "failure_modes", ())))
 
 
-def _applying_rows(conditions: Sequence[Condition], env: Environment,
-                   world: World) -> tuple[tuple[int, ...], bool, tuple[str, ...], tuple[str, ...]]:
+def _applying_rows(
+    conditions: Sequence[Condition], env: Environment, world: World
+) -> tuple[tuple[int, ...], bool, tuple[str, ...], tuple[str, ...]]:
     """(rows that may apply, whether they were decided, unknown conditions, notes)."""
     truths: list[Truth] = [decide(c, env, world) for c in conditions]
     holding = tuple(i for i, t in enumerate(truths) if t.value is True)
@@ -155,8 +188,12 @@ def _applying_rows(conditions: Sequence[Condition], env: Environment,
         return holding, True, unknown, ()
     if undecided:
         return undecided, False, unknown, ()
-    return tuple(range(len(conditions))), False, unknown, (
-        "no row's condition holds: the table says nothing about this situation; all rows kept",)
+    return (
+        tuple(range(len(conditions))),
+        False,
+        unknown,
+        ("no row's condition holds: the table says nothing about this situation; all rows kept",),
+    )
 
 
 def _probability_value(expr: Any, env: Environment, where: str) -> float:
@@ -169,20 +206,17 @@ def _probability_value(expr: Any, env: Environment, where: str) -> float:
     return float(value)
 
 
-def probability(table: ProbabilityTable | None, env: Environment,
-                world: World) -> ProbabilityEstimate | None:
+def probability(table: ProbabilityTable | None, env: Environment, world: World) -> ProbabilityEstimate | None:
     """The probability a table gives now; None when the PLP gives no probability at all."""
     if table is None or (table.unconditional is None and not table.conditional):
         return None
     if table.unconditional is not None:
         try:
-            value = _probability_value(table.unconditional.value, env,
-                                       f"line {table.unconditional.line}")
+            value = _probability_value(table.unconditional.value, env, f"line {table.unconditional.line}")
         except EvaluationError as error:
             return ProbabilityEstimate(0.0, 1.0, 0.5, False, notes=(str(error),))
         return ProbabilityEstimate(value, value, value, True)
-    rows, decided, unknown, notes = _applying_rows(
-        [r.condition for r in table.conditional], env, world)
+    rows, decided, unknown, notes = _applying_rows([r.condition for r in table.conditional], env, world)
     values, problems = [], []
     for i in rows:
         row = table.conditional[i]
@@ -193,8 +227,9 @@ def probability(table: ProbabilityTable | None, env: Environment,
     if problems:
         return ProbabilityEstimate(0.0, 1.0, 0.5, False, rows, unknown, notes + tuple(problems))
     low, high = min(values), max(values)
-    return ProbabilityEstimate(low, high, sum(values) / len(values), decided and low == high,
-                               rows, unknown, notes)
+    return ProbabilityEstimate(
+        low, high, sum(values) / len(values), decided and low == high, rows, unknown, notes
+    )
 
 
 def runtime(table: RuntimeTable | None, env: Environment, world: World) -> RuntimeEstimate | None:
@@ -204,36 +239,45 @@ def runtime(table: RuntimeTable | None, env: Environment, world: World) -> Runti
     if table.unconditional is not None:
         candidates, rows, unknown, notes = [table.unconditional], (), (), ()
     else:
-        rows, _, unknown, notes = _applying_rows(
-            [r.condition for r in table.conditional], env, world)
+        rows, _, unknown, notes = _applying_rows([r.condition for r in table.conditional], env, world)
         candidates = [table.conditional[i].distribution for i in rows]
     try:
-        return RuntimeEstimate(Mixture(tuple(concrete(d, env) for d in candidates)), rows,
-                               unknown, notes)
+        return RuntimeEstimate(Mixture(tuple(concrete(d, env) for d in candidates)), rows, unknown, notes)
     except DistributionError as error:
-        return RuntimeEstimate(None, rows, unknown, notes + (str(error),))
+        return RuntimeEstimate(None, rows, unknown, (*notes, str(error)))
 
 
 def estimate_run(plp: PLP, env: Environment, world: World) -> RunEstimate:
     """Everything the PLP says about a run that starts in ``env``."""
     if isinstance(plp, (AchievePLP, MaintainPLP)):
-        modes = {failure_mode_name(m, i): p for i, m in enumerate(plp.failure_modes)
-                 if (p := probability(m.probability, env, world)) is not None}
+        modes = {
+            failure_mode_name(m, i): p
+            for i, m in enumerate(plp.failure_modes)
+            if (p := probability(m.probability, env, world)) is not None
+        }
         success = probability(plp.success_probability, env, world)
         if success is None:
             general = probability(plp.general_failure_probability, env, world)
             success = general.complement() if general is not None else None
-        return RunEstimate(success, modes, None, runtime(plp.runtime_given_success, env, world),
-                           runtime(plp.runtime_given_failure, env, world))
+        return RunEstimate(
+            success,
+            modes,
+            None,
+            runtime(plp.runtime_given_success, env, world),
+            runtime(plp.runtime_given_failure, env, world),
+        )
     if isinstance(plp, ObservePLP):
         failure = probability(plp.failure_to_observe_probability, env, world)
         correct_table = plp.correct_condition_observation_probability
         if correct_table is None and plp.correct_param_observation_probability is not None:
             correct_table = plp.correct_param_observation_probability.probability_given_observed_value
-        return RunEstimate(failure.complement() if failure is not None else None, {},
-                           probability(correct_table, env, world),
-                           runtime(plp.runtime_given_success, env, world),
-                           runtime(plp.runtime_given_failure, env, world))
+        return RunEstimate(
+            failure.complement() if failure is not None else None,
+            {},
+            probability(correct_table, env, world),
+            runtime(plp.runtime_given_success, env, world),
+            runtime(plp.runtime_given_failure, env, world),
+        )
     if isinstance(plp, DetectPLP):
         return RunEstimate(probability(plp.success_prob_given_condition, env, world))
     raise TypeError(f"not a PLP: {plp!r}")
@@ -242,9 +286,13 @@ def estimate_run(plp: PLP, env: Environment, world: World) -> RunEstimate:
 def unknown_conditions(estimate: RunEstimate) -> tuple[str, ...]:
     """Every condition an estimate could not decide, once each, in a stable order."""
     seen: dict[str, None] = {}
-    parts: Iterable[Any] = (estimate.success, *estimate.failure_modes.values(),
-                            estimate.correct_observation, estimate.runtime_given_success,
-                            estimate.runtime_given_failure)
+    parts: Iterable[Any] = (
+        estimate.success,
+        *estimate.failure_modes.values(),
+        estimate.correct_observation,
+        estimate.runtime_given_success,
+        estimate.runtime_given_failure,
+    )
     for part in parts:
         for item in getattr(part, "unknown", ()):
             seen.setdefault(item, None)

@@ -12,13 +12,15 @@ A line (keys in this order; ``format`` names the version of this layout)::
 Lines are appended and flushed one at a time, so a monitor that is killed loses only the executions
 still running.  ``triggered_at`` is in seconds of the ROS clock; ``runtime`` in seconds.
 """
+
 from __future__ import annotations
 
 import json
 import math
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterator, Mapping
+from typing import Any
 
 from plp_rosplan.monitor.distributions import DistributionError
 from plp_rosplan.monitor.estimate import RunEstimate
@@ -56,15 +58,25 @@ class ExecutionRecord:
     plp_sha256: str = ""
 
     def to_json(self) -> dict[str, Any]:
-        return {"format": FORMAT, "plp": self.plp, "execution": self.execution,
-                "plp_file": self.plp_file, "plp_sha256": self.plp_sha256, "source": self.source,
-                "triggered_at": self.triggered_at, "parameters": dict(self.parameters),
-                "estimate": self.estimate.to_json(),
-                "warnings": [{"kind": w.kind.value, "elapsed": round(w.elapsed, 3),
-                              "message": w.message}
-                             for w in self.warnings],
-                "outcome": self.outcome.value, "runtime": round(self.runtime, 3),
-                "failure_mode": self.failure_mode, "reason": self.reason}
+        return {
+            "format": FORMAT,
+            "plp": self.plp,
+            "execution": self.execution,
+            "plp_file": self.plp_file,
+            "plp_sha256": self.plp_sha256,
+            "source": self.source,
+            "triggered_at": self.triggered_at,
+            "parameters": dict(self.parameters),
+            "estimate": self.estimate.to_json(),
+            "warnings": [
+                {"kind": w.kind.value, "elapsed": round(w.elapsed, 3), "message": w.message}
+                for w in self.warnings
+            ],
+            "outcome": self.outcome.value,
+            "runtime": round(self.runtime, 3),
+            "failure_mode": self.failure_mode,
+            "reason": self.reason,
+        }
 
     @classmethod
     def from_json(cls, data: Mapping[str, Any]) -> ExecutionRecord:
@@ -77,15 +89,23 @@ class ExecutionRecord:
         if not math.isfinite(runtime) or runtime < 0:
             raise ValueError(f"runtime {runtime} is not a duration")
         return cls(
-            plp=str(data["plp"]), execution=str(data["execution"]),
-            triggered_at=float(data["triggered_at"]), outcome=Outcome(data["outcome"]),
-            runtime=runtime, estimate=RunEstimate.from_json(data["estimate"]),
+            plp=str(data["plp"]),
+            execution=str(data["execution"]),
+            triggered_at=float(data["triggered_at"]),
+            outcome=Outcome(data["outcome"]),
+            runtime=runtime,
+            estimate=RunEstimate.from_json(data["estimate"]),
             parameters={str(k): str(v) for k, v in (data.get("parameters") or {}).items()},
-            warnings=tuple(LoggedWarning(WarningKind(w["kind"]), float(w["elapsed"]),
-                                         str(w["message"])) for w in data.get("warnings", ())),
-            failure_mode=data.get("failure_mode"), reason=str(data.get("reason", "")),
-            source=str(data.get("source", "")), plp_file=str(data.get("plp_file", "")),
-            plp_sha256=str(data.get("plp_sha256", "")))
+            warnings=tuple(
+                LoggedWarning(WarningKind(w["kind"]), float(w["elapsed"]), str(w["message"]))
+                for w in data.get("warnings", ())
+            ),
+            failure_mode=data.get("failure_mode"),
+            reason=str(data.get("reason", "")),
+            source=str(data.get("source", "")),
+            plp_file=str(data.get("plp_file", "")),
+            plp_sha256=str(data.get("plp_sha256", "")),
+        )
 
 
 class ExecutionLog:
@@ -116,9 +136,9 @@ def read_log(path: str | Path) -> Iterator[ExecutionRecord]:
             try:
                 yield ExecutionRecord.from_json(json.loads(line))
             except json.JSONDecodeError as error:
-                raise LogError(f"{path}:{number}: not JSON: {error.msg} (column {error.colno})") \
-                    from None
+                raise LogError(f"{path}:{number}: not JSON: {error.msg} (column {error.colno})") from None
             except (KeyError, TypeError, ValueError, AttributeError, DistributionError) as error:
                 what = f"missing key {error}" if isinstance(error, KeyError) else str(error)
-                raise LogError(f"{path}:{number}: not an execution record of the PLP monitor: "
-                               f"{what}") from None
+                raise LogError(
+                    f"{path}:{number}: not an execution record of the PLP monitor: {what}"
+                ) from None

@@ -9,18 +9,19 @@ one of its exclusive resources, gets a warning naming that module.  Each module'
 (:class:`~plp_rosplan.dispatch.values.ParameterValues`) live across its runs, so the estimate at a
 trigger sees the latest inputs.
 """
+
 from __future__ import annotations
 
 import hashlib
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any
 
 from plp_rosplan.dispatch.values import ParameterValues
 from plp_rosplan.dispatch.wiring import Route
 from plp_rosplan.monitor.log import ExecutionRecord, LoggedWarning
 from plp_rosplan.monitor.report import Report, ReportEvent, show
-from plp_rosplan.monitor.tracker import (
-    Alert, Ending, ExecutionTracker, Outcome, TrackerSettings, WarningKind)
+from plp_rosplan.monitor.tracker import Alert, Ending, ExecutionTracker, Outcome, TrackerSettings, WarningKind
 from plp_rosplan.plp.conditions import World
 from plp_rosplan.plp.loader import Library
 from plp_rosplan.plp.model import PLP, Concurrency, Parameter, ResourceUse
@@ -46,31 +47,42 @@ def file_digest(plp: PLP) -> str:
 
 def mutex(a: PLP, b: PLP) -> bool:
     """Whether the two modules must not run at the same time, as either PLP declares it."""
+
     def excludes(first: PLP, second: PLP) -> bool:
         return first.complete_mutex or any(
             m.name == second.name and m.concurrency_type is Concurrency.MUTEX
-            for m in first.concurrent_modules)
+            for m in first.concurrent_modules
+        )
+
     return excludes(a, b) or excludes(b, a)
 
 
 def shared_exclusive_resources(a: PLP, b: PLP) -> list[str]:
     """Resources both modules require, exclusively for at least one of them."""
     uses_b = {r.name: r.status for r in b.required_resources}
-    return [r.name for r in a.required_resources if r.name in uses_b
-            and ResourceUse.EXCLUSIVE in (r.status, uses_b[r.name])]
+    return [
+        r.name
+        for r in a.required_resources
+        if r.name in uses_b and ResourceUse.EXCLUSIVE in (r.status, uses_b[r.name])
+    ]
 
 
 class Monitor:
     """Follows the executions of every PLP in ``library``; ``record`` receives each ended one."""
 
-    def __init__(self, library: Library, world: World,
-                 record: Callable[[ExecutionRecord], None],
-                 settings: TrackerSettings = TrackerSettings()):
+    def __init__(
+        self,
+        library: Library,
+        world: World,
+        record: Callable[[ExecutionRecord], None],
+        settings: TrackerSettings = TrackerSettings(),
+    ):
         self.library, self.world, self.record, self.settings = library, world, record, settings
         self.running: dict[str, _Execution] = {}
-        self.values = {n: ParameterValues(p, g.variable_bindings if (g := library.glue_for(n))
-                                          else ())
-                       for n, p in library.plps.items()}
+        self.values = {
+            n: ParameterValues(p, g.variable_bindings if (g := library.glue_for(n)) else ())
+            for n, p in library.plps.items()
+        }
         self.counts: dict[str, int] = {n: 0 for n in library.plps}
         self.digests = {n: file_digest(p) for n, p in library.plps.items()}
 
@@ -79,8 +91,7 @@ class Monitor:
 
     # ------------------------------------------------------------ events
 
-    def trigger(self, name: str, arguments: Mapping[Parameter, Any], now: float,
-                source: str) -> list[Report]:
+    def trigger(self, name: str, arguments: Mapping[Parameter, Any], now: float, source: str) -> list[Report]:
         """Module ``name`` was started with these execution parameter values."""
         reports = []
         if name in self.running:
@@ -91,8 +102,11 @@ class Monitor:
         self.counts[name] += 1
         shown = {str(p.ref): show(v) for p, v in arguments.items()}
         execution = _Execution(f"{name}#{self.counts[name]}", source, shown, tracker)
-        reports.append(self._report(ReportEvent.TRIGGERED, name, execution, now,
-                                    estimate=tracker.estimate, budget=tracker.budget))
+        reports.append(
+            self._report(
+                ReportEvent.TRIGGERED, name, execution, now, estimate=tracker.estimate, budget=tracker.budget
+            )
+        )
         for alert in self._conflicts(plp):
             reports.append(self._warn(name, execution, alert, now))
         self.running[name] = execution
@@ -103,8 +117,9 @@ class Monitor:
         self.values[name].set(parameter, value)
         return self._changed(name, now)
 
-    def read(self, name: str, routes: Sequence[Route], message: Any,
-             now: float) -> tuple[list[Report], list[str]]:
+    def read(
+        self, name: str, routes: Sequence[Route], message: Any, now: float
+    ) -> tuple[list[Report], list[str]]:
         """A message carrying parameters of module ``name``; also returns what could not be read."""
         problems = self.values[name].read(routes, message)
         return self._changed(name, now), problems
@@ -114,17 +129,18 @@ class Monitor:
         execution = self.running.get(name)
         if execution is None:
             return []
-        return self._handle(name, execution,
-                            execution.tracker.module_end(succeeded, description, now), now)
+        return self._handle(name, execution, execution.tracker.module_end(succeeded, description, now), now)
 
-    def end(self, name: str, outcome: Outcome, now: float, reason: str,
-            failure_mode: str | None = None) -> list[Report]:
+    def end(
+        self, name: str, outcome: Outcome, now: float, reason: str, failure_mode: str | None = None
+    ) -> list[Report]:
         """Module ``name`` ended as seen elsewhere (a dispatcher's feedback, a stop, a cancel)."""
         execution = self.running.get(name)
         if execution is None:
             return []
-        return self._handle(name, execution,
-                            [execution.tracker.finish(outcome, now, reason, failure_mode)], now)
+        return self._handle(
+            name, execution, [execution.tracker.finish(outcome, now, reason, failure_mode)], now
+        )
 
     def tick(self, now: float) -> list[Report]:
         reports = []
@@ -152,17 +168,26 @@ class Monitor:
         for other_name, other in self.running.items():
             other_plp = self.plp(other_name)
             if mutex(plp, other_plp):
-                alerts.append(Alert(WarningKind.MUTEX,
-                                    f"{plp.name} started while {other.id}, which it is mutex "
-                                    f"with, is running", 0.0))
+                alerts.append(
+                    Alert(
+                        WarningKind.MUTEX,
+                        f"{plp.name} started while {other.id}, which it is mutex with, is running",
+                        0.0,
+                    )
+                )
             for resource in shared_exclusive_resources(plp, other_plp):
-                alerts.append(Alert(WarningKind.RESOURCE,
-                                    f"{plp.name} started while {other.id} holds the exclusive "
-                                    f"resource {resource}", 0.0))
+                alerts.append(
+                    Alert(
+                        WarningKind.RESOURCE,
+                        f"{plp.name} started while {other.id} holds the exclusive resource {resource}",
+                        0.0,
+                    )
+                )
         return alerts
 
-    def _handle(self, name: str, execution: _Execution, events: list[Alert | Ending],
-                now: float) -> list[Report]:
+    def _handle(
+        self, name: str, execution: _Execution, events: list[Alert | Ending], now: float
+    ) -> list[Report]:
         reports = []
         for event in events:
             if isinstance(event, Alert):
@@ -179,15 +204,22 @@ class Monitor:
 
     @staticmethod
     def _report(event: str, name: str, execution: _Execution, now: float, **details: Any) -> Report:
-        return Report(event, name, execution.id, now, execution.source, execution.parameters,
-                      **details)
+        return Report(event, name, execution.id, now, execution.source, execution.parameters, **details)
 
     def _record(self, name: str, execution: _Execution, ending: Ending) -> ExecutionRecord:
         plp, tracker = self.plp(name), execution.tracker
         return ExecutionRecord(
-            plp=name, execution=execution.id, triggered_at=tracker.started_at,
-            outcome=ending.outcome, runtime=ending.runtime, estimate=tracker.estimate,
+            plp=name,
+            execution=execution.id,
+            triggered_at=tracker.started_at,
+            outcome=ending.outcome,
+            runtime=ending.runtime,
+            estimate=tracker.estimate,
             parameters=execution.parameters,
             warnings=tuple(LoggedWarning(a.kind, a.elapsed, a.message) for a in execution.warnings),
-            failure_mode=ending.failure_mode, reason=ending.reason, source=execution.source,
-            plp_file=str(plp.source or ""), plp_sha256=self.digests[name])
+            failure_mode=ending.failure_mode,
+            reason=ending.reason,
+            source=execution.source,
+            plp_file=str(plp.source or ""),
+            plp_sha256=self.digests[name],
+        )

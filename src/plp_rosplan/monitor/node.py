@@ -13,13 +13,15 @@ Parameters (private): ``~plp_dir`` (if no argument is given), ``~log`` (default
 generated dispatchers), ``~default_timeout`` (120 s, for a PLP without runtimes), ``~rate`` (10 Hz: time checks), ``~action_dispatch_topic`` and
 ``~action_feedback_topic`` (``/rosplan_plan_dispatcher/action_dispatch``, ``.../action_feedback``).
 """
+
 from __future__ import annotations
 
 import os
 import sys
 import threading
 from collections import OrderedDict
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import rospkg
 import rospy
@@ -32,7 +34,6 @@ from plp_rosplan.compiler.mapping import mappings
 from plp_rosplan.dispatch.messages import MessageTypeError, channel_types
 from plp_rosplan.dispatch.termination import TimeoutPolicy
 from plp_rosplan.dispatch.timeouts import ROS_LATENCY_MARGIN
-from plp_rosplan.planning.plan import FAILURE_MODE, FAILURE_REASON
 from plp_rosplan.monitor.log import ExecutionLog, ExecutionRecord
 from plp_rosplan.monitor.monitor import Monitor
 from plp_rosplan.monitor.report import Report, ReportEvent, report_fields
@@ -41,6 +42,7 @@ from plp_rosplan.monitor.truth import NoFacts
 from plp_rosplan.monitor.watch import Watch, arguments, dispatched_arguments, is_stop, watch
 from plp_rosplan.msg import PLPExecutionReport
 from plp_rosplan.planning.nodes.common import param, private_name
+from plp_rosplan.planning.plan import FAILURE_MODE, FAILURE_REASON
 from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.glue import Channel, MessagePart
 from plp_rosplan.plp.loader import Library, load_library
@@ -54,10 +56,10 @@ class MonitorNode:
         self.lock = threading.RLock()
         self.log = log
         self.monitor = Monitor(library, NoFacts(), self._record, settings)
-        self.publisher = rospy.Publisher(private_name(param("report_topic", "reports")),
-                                         PLPExecutionReport, queue_size=100)
-        self.watches = {name: watch(plp, library.glue_for(name))
-                        for name, plp in library.plps.items()}
+        self.publisher = rospy.Publisher(
+            private_name(param("report_topic", "reports")), PLPExecutionReport, queue_size=100
+        )
+        self.watches = {name: watch(plp, library.glue_for(name)) for name, plp in library.plps.items()}
         self.pending: dict[str, dict] = {}
         self.goal_ids: dict[str, str] = {}
         self.dispatched: OrderedDict[int, tuple[str, dict[str, str]]] = OrderedDict()
@@ -69,9 +71,10 @@ class MonitorNode:
         feedback = param("action_feedback_topic", "/rosplan_plan_dispatcher/action_feedback")
         self._listen(dispatch, ActionDispatch, "action dispatch", self._on_dispatch)
         self._listen(feedback, ActionFeedback, "action feedback", self._on_feedback)
-        self.timer = rospy.Timer(rospy.Duration(1.0 / float(param("rate", 10.0))),
-                                 self._guarded("clock", lambda _event: self._publish(
-                                     self.monitor.tick(rospy.get_time()))))
+        self.timer = rospy.Timer(
+            rospy.Duration(1.0 / float(param("rate", 10.0))),
+            self._guarded("clock", lambda _event: self._publish(self.monitor.tick(rospy.get_time()))),
+        )
         rospy.on_shutdown(self._on_shutdown)
 
     # ------------------------------------------------------------ wiring
@@ -82,11 +85,13 @@ class MonitorNode:
         try:
             compiled = mappings(compile_library(library))
         except Exception as error:  # the monitor still watches the modules' own channels
-            rospy.logwarn(f"plp_monitor: the PLPs do not compile ({error}); dispatcher notices "
-                          "are not followed")
+            rospy.logwarn(
+                f"plp_monitor: the PLPs do not compile ({error}); dispatcher notices are not followed"
+            )
             return {}
-        return {m.action_name: (m.plp_name, {p.name: p.plp_name for p in m.parameters})
-                for m in compiled.values()}
+        return {
+            m.action_name: (m.plp_name, {p.name: p.plp_name for p in m.parameters}) for m in compiled.values()
+        }
 
     def _guarded(self, what: str, handle: Callable[[Any], None]) -> Callable[[Any], None]:
         def callback(message: Any) -> None:
@@ -95,13 +100,13 @@ class MonitorNode:
                     handle(message)
                 except Exception as error:  # one bad message must not stop the monitor
                     rospy.logerr(f"plp_monitor: {what}: {type(error).__name__}: {error}")
+
         return callback
 
-    def _listen(self, topic: str, message_type: type, what: str,
-                handle: Callable[[Any], None]) -> None:
-        self.subscribers.append(rospy.Subscriber(topic, message_type,
-                                                 self._guarded(f"{what} on {topic}", handle),
-                                                 queue_size=100))
+    def _listen(self, topic: str, message_type: type, what: str, handle: Callable[[Any], None]) -> None:
+        self.subscribers.append(
+            rospy.Subscriber(topic, message_type, self._guarded(f"{what} on {topic}", handle), queue_size=100)
+        )
 
     def _types(self, name: str, channel: Channel):
         try:
@@ -115,42 +120,66 @@ class MonitorNode:
         for trigger in watched.topic_triggers:
             types = self._types(name, trigger.channel)
             if types is not None:
-                self._listen(trigger.channel.name, types.handle, f"{name} trigger",
-                             lambda m, t=trigger: self._on_trigger(name, t, m,
-                                                                   f"topic {t.channel.name}"))
+                self._listen(
+                    trigger.channel.name,
+                    types.handle,
+                    f"{name} trigger",
+                    lambda m, t=trigger: self._on_trigger(name, t, m, f"topic {t.channel.name}"),
+                )
         for trigger in watched.action_triggers:
             types = self._types(name, trigger.channel)
             if types is not None:
                 self._subscribe_action(name, trigger, types.handle())
         if watched.seen_only_through_dispatcher:
-            rospy.loginfo(f"plp_monitor: {name} is started by the service "
-                          f"{watched.service_triggers[0].channel.name}; ROS 1 shows no service call "
-                          "to a third node, so its runs are seen only when a dispatcher drives it")
+            rospy.loginfo(
+                f"plp_monitor: {name} is started by the service "
+                f"{watched.service_triggers[0].channel.name}; ROS 1 shows no service call "
+                "to a third node, so its runs are seen only when a dispatcher drives it"
+            )
         for channel in wiring.subscriptions:
             types = self._types(name, channel)
             if types is not None:
                 routes = wiring.readings_from(channel, MessagePart.MESSAGE)
-                self._listen(channel.name, types.handle, f"{name} input",
-                             lambda m, r=routes: self._on_reading(name, r, m))
+                self._listen(
+                    channel.name,
+                    types.handle,
+                    f"{name} input",
+                    lambda m, r=routes: self._on_reading(name, r, m),
+                )
         stop = watched.stop
         if stop is not None and stop.channel not in [t.channel for t in watched.topic_triggers]:
             types = self._types(name, stop.channel)
             if types is not None:
-                self._listen(stop.channel.name, types.handle, f"{name} stop",
-                             lambda m: self._on_stop(name, stop.channel, m))
+                self._listen(
+                    stop.channel.name,
+                    types.handle,
+                    f"{name} stop",
+                    lambda m: self._on_stop(name, stop.channel, m),
+                )
 
     def _subscribe_action(self, name: str, trigger, action: Any) -> None:
         channel, wiring = trigger.channel, self.watches[name].wiring
         base = channel.name.rstrip("/")
-        self._listen(f"{base}/goal", type(action.action_goal), f"{name} goal",
-                     lambda m: self._on_goal(name, trigger, m))
-        self._listen(f"{base}/result", type(action.action_result), f"{name} result",
-                     lambda m: self._on_result(name, channel, m))
+        self._listen(
+            f"{base}/goal",
+            type(action.action_goal),
+            f"{name} goal",
+            lambda m: self._on_goal(name, trigger, m),
+        )
+        self._listen(
+            f"{base}/result",
+            type(action.action_result),
+            f"{name} result",
+            lambda m: self._on_result(name, channel, m),
+        )
         feedback = wiring.readings_from(channel, MessagePart.FEEDBACK)
-        self._listen(f"{base}/feedback", type(action.action_feedback), f"{name} feedback",
-                     lambda m: self._on_reading(name, feedback, m.feedback))
-        self._listen(f"{base}/cancel", GoalID, f"{name} cancel",
-                     lambda m: self._on_cancel(name, m))
+        self._listen(
+            f"{base}/feedback",
+            type(action.action_feedback),
+            f"{name} feedback",
+            lambda m: self._on_reading(name, feedback, m.feedback),
+        )
+        self._listen(f"{base}/cancel", GoalID, f"{name} cancel", lambda m: self._on_cancel(name, m))
 
     # ------------------------------------------------------------ module channels
 
@@ -158,8 +187,9 @@ class MonitorNode:
         """Ends the run if ``message`` is the module's stop message; says whether it was."""
         if not is_stop(self.watches[name].stop, channel, message):
             return False
-        self._publish(self.monitor.end(name, Outcome.PREEMPTED, rospy.get_time(),
-                                       f"stopped through {channel.name}"))
+        self._publish(
+            self.monitor.end(name, Outcome.PREEMPTED, rospy.get_time(), f"stopped through {channel.name}")
+        )
         return True
 
     def _on_trigger(self, name: str, trigger, message: Any, source: str) -> None:
@@ -186,18 +216,26 @@ class MonitorNode:
         self._on_reading(name, routes, message.result)
         status, text = message.status.status, message.status.text
         if status in _PREEMPTED_STATES:
-            self._publish(self.monitor.end(name, Outcome.PREEMPTED, now,
-                                           f"action goal preempted {text}".strip()))
+            self._publish(
+                self.monitor.end(name, Outcome.PREEMPTED, now, f"action goal preempted {text}".strip())
+            )
         else:
             succeeded = status == GoalStatus.SUCCEEDED
-            self._publish(self.monitor.module_end(
-                name, succeeded, f"the action {'succeeded' if succeeded else 'failed'} "
-                                 f"(status {status}{': ' + text if text else ''})", now))
+            self._publish(
+                self.monitor.module_end(
+                    name,
+                    succeeded,
+                    f"the action {'succeeded' if succeeded else 'failed'} "
+                    f"(status {status}{': ' + text if text else ''})",
+                    now,
+                )
+            )
 
     def _on_cancel(self, name: str, message: GoalID) -> None:
         if message.id in ("", self.goal_ids.get(name)):
-            self._publish(self.monitor.end(name, Outcome.PREEMPTED, rospy.get_time(),
-                                           "the action goal was cancelled"))
+            self._publish(
+                self.monitor.end(name, Outcome.PREEMPTED, rospy.get_time(), "the action goal was cancelled")
+            )
 
     def _on_reading(self, name: str, routes, message: Any) -> None:
         reports, problems = self.monitor.read(name, routes, message, rospy.get_time())
@@ -209,8 +247,10 @@ class MonitorNode:
 
     def _on_dispatch(self, message: ActionDispatch) -> None:
         if message.name in self.actions:
-            self.dispatched[message.action_id] = (message.name,
-                                                  {kv.key: kv.value for kv in message.parameters})
+            self.dispatched[message.action_id] = (
+                message.name,
+                {kv.key: kv.value for kv in message.parameters},
+            )
             while len(self.dispatched) > _DISPATCHES_KEPT:
                 self.dispatched.popitem(last=False)
 
@@ -225,15 +265,27 @@ class MonitorNode:
         if message.status == ActionFeedback.ACTION_ENABLED:
             if self.watches[name].seen_only_through_dispatcher:
                 plp = self.monitor.plp(name)
-                self._publish(self.monitor.trigger(
-                    name, dispatched_arguments(plp, pddl_parameters, dispatch), now, source))
+                self._publish(
+                    self.monitor.trigger(
+                        name, dispatched_arguments(plp, pddl_parameters, dispatch), now, source
+                    )
+                )
         elif message.status == ActionFeedback.ACTION_SUCCEEDED_TO_GOAL_STATE:
-            self._publish(self.monitor.end(name, Outcome.SUCCESS, now,
-                                           f"{source} succeeded: {info.get(FAILURE_REASON, '')}"))
+            self._publish(
+                self.monitor.end(
+                    name, Outcome.SUCCESS, now, f"{source} succeeded: {info.get(FAILURE_REASON, '')}"
+                )
+            )
         elif message.status == ActionFeedback.ACTION_FAILED:
-            self._publish(self.monitor.end(name, Outcome.FAILURE, now,
-                                           f"{source} failed: {info.get(FAILURE_REASON, '')}",
-                                           info.get(FAILURE_MODE)))
+            self._publish(
+                self.monitor.end(
+                    name,
+                    Outcome.FAILURE,
+                    now,
+                    f"{source} failed: {info.get(FAILURE_REASON, '')}",
+                    info.get(FAILURE_MODE),
+                )
+            )
 
     # ------------------------------------------------------------ output
 
@@ -249,7 +301,8 @@ class MonitorNode:
             fields["parameters"] = [KeyValue(k, v) for k, v in fields["parameters"]]
             message = PLPExecutionReport(stamp=rospy.Time.from_sec(report.time), **fields)
             (rospy.logwarn if report.event == ReportEvent.WARNING else rospy.loginfo)(
-                f"plp_monitor: {fields['message']}")
+                f"plp_monitor: {fields['message']}"
+            )
             self.publisher.publish(message)
 
     def _on_shutdown(self) -> None:
@@ -261,10 +314,13 @@ def settings_from_parameters() -> TrackerSettings:
     defaults = TimeoutPolicy()
     return TrackerSettings(
         tuple(float(q) for q in param("warn_quantiles", [0.9, 0.99])),
-        TimeoutPolicy(quantile=float(param("timeout_quantile", defaults.quantile)),
-                      floor=defaults.floor,
-                      default=float(param("default_timeout", defaults.default)),
-                      margin=float(param("timeout_margin", ROS_LATENCY_MARGIN))))
+        TimeoutPolicy(
+            quantile=float(param("timeout_quantile", defaults.quantile)),
+            floor=defaults.floor,
+            default=float(param("default_timeout", defaults.default)),
+            margin=float(param("timeout_margin", ROS_LATENCY_MARGIN)),
+        ),
+    )
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -272,8 +328,7 @@ def main(argv: list[str] | None = None) -> None:
     given = rospy.myargv(argv if argv is not None else sys.argv)[1:]
     plp_dir = given[0] if given else str(param("plp_dir", ""))
     if not plp_dir:
-        rospy.logfatal("plp_monitor: no PLP folder: rosrun plp_rosplan plp_monitor PLP_DIR "
-                       "(or set ~plp_dir)")
+        rospy.logfatal("plp_monitor: no PLP folder: rosrun plp_rosplan plp_monitor PLP_DIR (or set ~plp_dir)")
         sys.exit(2)
     try:
         library = load_library(plp_dir)

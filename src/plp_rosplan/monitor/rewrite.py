@@ -15,27 +15,34 @@ What changes, for a PLP whose calibration flags something (the others are copied
 Elements are found by tag and source line (the model keeps both); only their ``value`` attributes
 change in the text, and a comment line before each says what it was, so a diff shows just that.  Each rewritten file is checked again with the PLP loader.
 """
+
 from __future__ import annotations
 
 import math
 import re
 import shutil
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Callable, Sequence
 
 from lxml import etree
 
 from plp_rosplan.monitor.calibrate import ENDED, ModuleCalibration, RuntimeCheck, Settings
-from plp_rosplan.monitor.distributions import XML_ELEMENTS, DistributionError, fit, \
-    parameter_expressions
+from plp_rosplan.monitor.distributions import XML_ELEMENTS, DistributionError, fit, parameter_expressions
 from plp_rosplan.monitor.estimate import ProbabilityEstimate, failure_mode_name
 from plp_rosplan.monitor.log import ExecutionRecord
 from plp_rosplan.monitor.tracker import Outcome
 from plp_rosplan.plp.evaluation import constant_number
 from plp_rosplan.plp.loader import Library, check_plp
-from plp_rosplan.plp.model import PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP, \
-    ProbabilityTable, RuntimeTable
+from plp_rosplan.plp.model import (
+    PLP,
+    AchievePLP,
+    DetectPLP,
+    MaintainPLP,
+    ObservePLP,
+    ProbabilityTable,
+    RuntimeTable,
+)
 
 
 class RewriteError(ValueError):
@@ -91,35 +98,58 @@ def _outcome_tables(plp: PLP) -> list[tuple[str, ProbabilityTable | None, Hit, D
     if isinstance(plp, (AchievePLP, MaintainPLP)):
         tables = [("success probability", plp.success_probability, succeeded, success, False)]
         general_complements_success = plp.success_probability is None
-        tables.append(("general failure probability", plp.general_failure_probability, succeeded,
-                       success if general_complements_success else _no_estimate, True))
+        tables.append(
+            (
+                "general failure probability",
+                plp.general_failure_probability,
+                succeeded,
+                success if general_complements_success else _no_estimate,
+                True,
+            )
+        )
         for index, mode in enumerate(plp.failure_modes):
             name = failure_mode_name(mode, index)
-            tables.append((f"failure mode {name}", mode.probability,
-                           lambda r, n=name: r.failure_mode == n,
-                           lambda r, n=name: r.estimate.failure_modes.get(n), False))
+            tables.append(
+                (
+                    f"failure mode {name}",
+                    mode.probability,
+                    lambda r, n=name: r.failure_mode == n,
+                    lambda r, n=name: r.estimate.failure_modes.get(n),
+                    False,
+                )
+            )
         return tables
     if isinstance(plp, ObservePLP):
-        return [("failure to observe probability", plp.failure_to_observe_probability, succeeded,
-                 success, True)]
+        return [
+            ("failure to observe probability", plp.failure_to_observe_probability, succeeded, success, True)
+        ]
     if isinstance(plp, DetectPLP):
-        return [("success probability", plp.success_prob_given_condition, succeeded, success,
-                 False)]
+        return [("success probability", plp.success_prob_given_condition, succeeded, success, False)]
     return []
 
 
-def _table_edits(label: str, table: ProbabilityTable | None, runs: Sequence[ExecutionRecord],
-                 hit: Hit, declared: Declared, complement: bool, settings: Settings,
-                 log_name: str) -> tuple[list[Edit], list[str]]:
+def _table_edits(
+    label: str,
+    table: ProbabilityTable | None,
+    runs: Sequence[ExecutionRecord],
+    hit: Hit,
+    declared: Declared,
+    complement: bool,
+    settings: Settings,
+    log_name: str,
+) -> tuple[list[Edit], list[str]]:
     if table is None:
         return [], []
 
     def edit(line: int, group: Sequence[ExecutionRecord], old: str, where: str) -> Edit:
         rate = sum(1 for r in group if hit(r)) / len(group)
         value = 1.0 - rate if complement else rate
-        return Edit(line, "probability", (_format_probability(value),),
-                    f"plp calibrate: {label}{where} was {old}; {len(group)} ended runs in "
-                    f"{log_name}")
+        return Edit(
+            line,
+            "probability",
+            (_format_probability(value),),
+            f"plp calibrate: {label}{where} was {old}; {len(group)} ended runs in {log_name}",
+        )
 
     if table.unconditional is not None:
         if len(runs) < settings.min_runs:
@@ -127,14 +157,14 @@ def _table_edits(label: str, table: ProbabilityTable | None, runs: Sequence[Exec
         return [edit(table.unconditional.line, runs, _old(table.unconditional.value), "")], []
     edits, notes = [], []
     for index, row in enumerate(table.conditional):
-        group = [r for r in runs if (e := declared(r)) is not None and e.exact
-                 and e.rows == (index,)]
+        group = [r for r in runs if (e := declared(r)) is not None and e.exact and e.rows == (index,)]
         if len(group) < settings.min_runs:
-            notes.append(f"{label}, row {index + 1} (line {row.line}): {len(group)} runs decided "
-                         f"under it, fewer than {settings.min_runs}: unchanged")
+            notes.append(
+                f"{label}, row {index + 1} (line {row.line}): {len(group)} runs decided "
+                f"under it, fewer than {settings.min_runs}: unchanged"
+            )
             continue
-        edits.append(edit(row.probability.line, group, _old(row.probability.value),
-                          f" (row {index + 1})"))
+        edits.append(edit(row.probability.line, group, _old(row.probability.value), f" (row {index + 1})"))
     return edits, notes
 
 
@@ -143,8 +173,9 @@ def _old(expr: object) -> str:
     return _format(value) if value is not None else "an expression"
 
 
-def _runtime_edit(label: str, table: RuntimeTable | None, check: RuntimeCheck,
-                  log_name: str) -> tuple[list[Edit], list[str]]:
+def _runtime_edit(
+    label: str, table: RuntimeTable | None, check: RuntimeCheck, log_name: str
+) -> tuple[list[Edit], list[str]]:
     if table is None or table.unconditional is None:
         return [], [f"{label}: conditional runtime tables are not rewritten"]
     distribution = table.unconditional
@@ -160,27 +191,36 @@ def _runtime_edit(label: str, table: RuntimeTable | None, check: RuntimeCheck,
     except DistributionError as error:
         return [], [f"{label}: {error}; not rewritten"]
     old = ", ".join(_format(c) for c in constants)
-    return [Edit(distribution.line, XML_ELEMENTS[kind], tuple(_format(p) for p in fitted.parameters),
-                 f"plp calibrate: {label} was {kind}({old}), refitted to "
-                 f"{len(check.runtimes)} runtimes in {log_name}")], []
+    return [
+        Edit(
+            distribution.line,
+            XML_ELEMENTS[kind],
+            tuple(_format(p) for p in fitted.parameters),
+            f"plp calibrate: {label} was {kind}({old}), refitted to "
+            f"{len(check.runtimes)} runtimes in {log_name}",
+        )
+    ], []
 
 
-def plan_edits(plp: PLP, calibration: ModuleCalibration, settings: Settings,
-               log_name: str) -> tuple[list[Edit], list[str]]:
+def plan_edits(
+    plp: PLP, calibration: ModuleCalibration, settings: Settings, log_name: str
+) -> tuple[list[Edit], list[str]]:
     """What to change in ``plp``'s file, and notes on what could not be changed."""
     edits: list[Edit] = []
     notes: list[str] = []
     runs = [r for r in calibration.records if r.outcome in ENDED]
     if any(c.flagged for c in calibration.probabilities):
         for label, table, hit, declared, complement in _outcome_tables(plp):
-            more, why = _table_edits(label, table, runs, hit, declared, complement, settings,
-                                     log_name)
+            more, why = _table_edits(label, table, runs, hit, declared, complement, settings, log_name)
             edits += more
             notes += why
     for check in calibration.runtimes:
         if check.flagged:
-            table = plp.runtime_given_success if check.name == "runtime given success" \
+            table = (
+                plp.runtime_given_success
+                if check.name == "runtime given success"
                 else plp.runtime_given_failure
+            )
             more, why = _runtime_edit(check.name, table, check, log_name)
             edits += more
             notes += why
@@ -198,9 +238,10 @@ def _set_value(line: str, tag: str, value: str) -> str | None:
         return None
     end = line.find(">", starts[0])
     end = len(line) if end < 0 else end
-    element, count = _VALUE.subn(lambda m: f'value={m.group(1)}{value}{m.group(1)}',
-                                 line[starts[0]:end], count=1)
-    return line[:starts[0]] + element + line[end:] if count else None
+    element, count = _VALUE.subn(
+        lambda m: f"value={m.group(1)}{value}{m.group(1)}", line[starts[0] : end], count=1
+    )
+    return line[: starts[0]] + element + line[end:] if count else None
 
 
 _VALUE = re.compile(r"""value\s*=\s*(["'])[^"']*\1""")
@@ -215,8 +256,13 @@ def apply_edits(path: Path, edits: Sequence[Edit]) -> list[str]:
     missing = []
     for edit in edits:
         found = [e for e in tree.iter(edit.tag) if e.sourceline == edit.line]
-        targets = [found[0]] if edit.tag == "probability" and len(found) == 1 else \
-            [c for c in found[0] if isinstance(c.tag, str)] if len(found) == 1 else []
+        targets = (
+            [found[0]]
+            if edit.tag == "probability" and len(found) == 1
+            else [c for c in found[0] if isinstance(c.tag, str)]
+            if len(found) == 1
+            else []
+        )
         changed = list(lines)
         for target, value in zip(targets, edit.values):
             new = _set_value(changed[target.sourceline - 1], target.tag, value)
@@ -232,8 +278,9 @@ def apply_edits(path: Path, edits: Sequence[Edit]) -> list[str]:
     for line in sorted(comments, reverse=True):
         indent = re.match(r"\s*", lines[line - 1].lstrip("\ufeff")).group(0)
         ending = "\r\n" if lines[line - 1].endswith("\r\n") else "\n"
-        lines[line - 1:line - 1] = [f"{indent}<!-- {c.replace('--', '- -')} -->{ending}"
-                                    for c in comments[line]]
+        lines[line - 1 : line - 1] = [
+            f"{indent}<!-- {c.replace('--', '- -')} -->{ending}" for c in comments[line]
+        ]
     path.write_text("".join(lines), encoding="utf-8")
     return missing
 
@@ -241,20 +288,30 @@ def apply_edits(path: Path, edits: Sequence[Edit]) -> list[str]:
 def prepare_output(source_dir: Path, output_dir: Path) -> None:
     source, output = source_dir.resolve(), output_dir.resolve()
     if output == source:
-        raise RewriteError(f"{output_dir}: the output folder is the input folder; calibrated PLPs "
-                           "go to a new folder (-o NEW_DIR)")
+        raise RewriteError(
+            f"{output_dir}: the output folder is the input folder; calibrated PLPs "
+            "go to a new folder (-o NEW_DIR)"
+        )
     if source in output.parents:
-        raise RewriteError(f"{output_dir} is inside {source_dir}: the copies would be loaded with "
-                           "the originals; choose a folder outside it")
+        raise RewriteError(
+            f"{output_dir} is inside {source_dir}: the copies would be loaded with "
+            "the originals; choose a folder outside it"
+        )
     if output.exists() and (not output.is_dir() or any(output.iterdir())):
-        raise RewriteError(f"{output_dir} exists and is not an empty folder; choose a new one "
-                           "(nothing is ever overwritten)")
+        raise RewriteError(
+            f"{output_dir} exists and is not an empty folder; choose a new one (nothing is ever overwritten)"
+        )
     shutil.copytree(source, output, dirs_exist_ok=True)
 
 
-def rewrite_library(library: Library, calibrations: Sequence[ModuleCalibration],
-                    source_dir: Path, output_dir: Path, settings: Settings,
-                    log_name: str) -> RewriteResult:
+def rewrite_library(
+    library: Library,
+    calibrations: Sequence[ModuleCalibration],
+    source_dir: Path,
+    output_dir: Path,
+    settings: Settings,
+    log_name: str,
+) -> RewriteResult:
     """Copies ``source_dir`` to ``output_dir`` and writes the calibrated PLPs there."""
     prepare_output(source_dir, output_dir)
     written, changes, notes, problems = [], [], [], []

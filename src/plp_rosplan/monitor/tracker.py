@@ -15,6 +15,7 @@ module (so the latest sensor inputs are known at the trigger); set them, then ca
 :meth:`ExecutionTracker.changed`.  A failure names a failure mode only if it is one of the PLP's (the
 mode whose condition ended the run, or else the first whose condition holds at the end).
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
@@ -22,11 +23,9 @@ from enum import Enum
 
 from plp_rosplan.dispatch.termination import ModuleEnd, RunMonitor, TimeoutPolicy, Verdict
 from plp_rosplan.dispatch.values import ParameterValues
-from plp_rosplan.monitor.estimate import RunEstimate, estimate_run, failure_mode_name, \
-    failure_mode_names
+from plp_rosplan.monitor.estimate import RunEstimate, estimate_run, failure_mode_name, failure_mode_names
 from plp_rosplan.monitor.truth import decide
-from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, \
-    format_condition
+from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
 from plp_rosplan.plp.model import PLP
 
 
@@ -48,8 +47,7 @@ class WarningKind(str, Enum):
 
 
 # The dispatcher's verdict modes that are warnings the issue asks for, besides being failures.
-_WARNED_MODES = {"progress_measure": WarningKind.PROGRESS,
-                 "maintained_condition": WarningKind.MAINTAINED}
+_WARNED_MODES = {"progress_measure": WarningKind.PROGRESS, "maintained_condition": WarningKind.MAINTAINED}
 
 
 @dataclass(frozen=True)
@@ -93,16 +91,25 @@ class ExecutionTracker:
     """One execution of ``plp``, triggered at ``started_at`` (seconds) with ``values`` already
     holding this run's execution parameters (:meth:`ParameterValues.start_run`)."""
 
-    def __init__(self, plp: PLP, values: ParameterValues, world: World, started_at: float,
-                 settings: TrackerSettings = TrackerSettings()):
+    def __init__(
+        self,
+        plp: PLP,
+        values: ParameterValues,
+        world: World,
+        started_at: float,
+        settings: TrackerSettings = TrackerSettings(),
+    ):
         self.plp, self.values, self.world, self.started_at = plp, values, world, started_at
         self.run = RunMonitor.start(plp, values, world, started_at, settings.timeouts)
         self.estimate: RunEstimate = estimate_run(plp, self.run.start_env, world)
         self.ended: Ending | None = None
         runtime = self.estimate.runtime_given_success
         levels = sorted(settings.warn_quantiles)
-        self._late = list(zip(levels, runtime.quantiles(levels))) \
-            if runtime is not None and runtime.distribution is not None else []
+        self._late = (
+            list(zip(levels, runtime.quantiles(levels)))
+            if runtime is not None and runtime.distribution is not None
+            else []
+        )
         self._concurrency = [_Watch(c) for c in plp.concurrency_conditions]
 
     def elapsed(self, now: float) -> float:
@@ -123,9 +130,14 @@ class ExecutionTracker:
         for watch in self._concurrency:
             value = decide(watch.condition, env, self.world).value
             if value is False and not watch.failing:
-                events.append(Alert(WarningKind.CONCURRENCY,
-                                    f"concurrency condition {condition_label(watch.condition)} of "
-                                    f"{self.plp.name} is violated", self.elapsed(now)))
+                events.append(
+                    Alert(
+                        WarningKind.CONCURRENCY,
+                        f"concurrency condition {condition_label(watch.condition)} of "
+                        f"{self.plp.name} is violated",
+                        self.elapsed(now),
+                    )
+                )
             if value is not None:
                 watch.failing = value is False
         return events + self._conclude(self.run.check(self.world, now), now)
@@ -137,25 +149,29 @@ class ExecutionTracker:
         elapsed, events = self.elapsed(now), []
         while self._late and elapsed >= self._late[0][1]:
             level, at = self._late.pop(0)
-            events.append(Alert(WarningKind.LATE,
-                                f"{self.plp.name} has run {elapsed:.2f} s, past the {level:.0%} "
-                                f"quantile ({at:.2f} s) of its runtime given success "
-                                f"({self.estimate.runtime_given_success.describe()})", elapsed))
+            events.append(
+                Alert(
+                    WarningKind.LATE,
+                    f"{self.plp.name} has run {elapsed:.2f} s, past the {level:.0%} "
+                    f"quantile ({at:.2f} s) of its runtime given success "
+                    f"({self.estimate.runtime_given_success.describe()})",
+                    elapsed,
+                )
+            )
         return events + self._conclude(self.run.check(self.world, now), now)
 
     def module_end(self, succeeded: bool, description: str, now: float) -> list[Alert | Ending]:
         """The module itself said it finished (an action result)."""
         if self.ended is not None:
             return []
-        return self._conclude(self.run.check(self.world, now, ModuleEnd(succeeded, description)),
-                              now)
+        return self._conclude(self.run.check(self.world, now, ModuleEnd(succeeded, description)), now)
 
-    def finish(self, outcome: Outcome, now: float, reason: str,
-               failure_mode: str | None = None) -> Ending:
+    def finish(self, outcome: Outcome, now: float, reason: str, failure_mode: str | None = None) -> Ending:
         """Ends the execution as seen elsewhere (a dispatcher's feedback, a new trigger, a stop)."""
         if self.ended is None:
-            if outcome in (Outcome.FAILURE, Outcome.TIMEOUT) and \
-                    failure_mode not in failure_mode_names(self.plp):
+            if outcome in (Outcome.FAILURE, Outcome.TIMEOUT) and failure_mode not in failure_mode_names(
+                self.plp
+            ):
                 failure_mode = self.recognise_failure_mode()
             self.ended = Ending(outcome, self.elapsed(now), failure_mode, reason)
         return self.ended
@@ -177,6 +193,7 @@ class ExecutionTracker:
             return [self.finish(Outcome.TIMEOUT, now, verdict.reason)]
         events: list[Alert | Ending] = []
         if verdict.mode in _WARNED_MODES:
-            events.append(Alert(_WARNED_MODES[verdict.mode], f"{self.plp.name}: {verdict.reason}",
-                                self.elapsed(now)))
-        return events + [self.finish(Outcome.FAILURE, now, verdict.reason, verdict.mode)]
+            events.append(
+                Alert(_WARNED_MODES[verdict.mode], f"{self.plp.name}: {verdict.reason}", self.elapsed(now))
+            )
+        return [*events, self.finish(Outcome.FAILURE, now, verdict.reason, verdict.mode)]

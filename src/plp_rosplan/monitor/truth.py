@@ -5,10 +5,12 @@ published yet, or a predicate needs a knowledge base the monitor does not have. 
 evaluator raises :class:`EvaluationError` then; here that becomes ``None`` with the reason kept, so
 estimates can say which conditions were unknown instead of guessing.
 """
+
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any
 
 from plp_rosplan.plp.conditions import Condition, QuantifiedVariable, World, evaluate_condition
 from plp_rosplan.plp.evaluation import Environment, EvaluationError
@@ -46,9 +48,11 @@ class NoFacts:
 
     def holds(self, predicate: str, args: tuple[Any, ...]) -> bool:
         shown = ", ".join(str(a) for a in args)
-        raise EvaluationError(f"the fact {predicate}({shown}) is not known to the monitor "
-                              f"(no knowledge base)")
+        raise EvaluationError(
+            f"the fact {predicate}({shown}) is not known to the monitor (no knowledge base)"
+        )
 
     def objects(self, variable: QuantifiedVariable) -> Iterable[Any]:
-        raise EvaluationError(f"the objects '{variable.name}' ranges over are not known to the "
-                              f"monitor (no knowledge base)")
+        raise EvaluationError(
+            f"the objects '{variable.name}' ranges over are not known to the monitor (no knowledge base)"
+        )

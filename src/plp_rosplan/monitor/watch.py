@@ -9,10 +9,12 @@ started through a service is seen only when a dispatcher drives it, from the dis
 ``ACTION_ENABLED`` feedback (its parameters are then those of the ``action_dispatch`` message);
 a script that calls the service directly goes unseen.  Likewise values in a service response.
 """
+
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
-from typing import Any, Mapping
+from typing import Any
 
 from plp_rosplan.dispatch.wiring import Route, Trigger, Wiring, wire
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, read_path
@@ -39,18 +41,23 @@ class Watch:
 
     @property
     def triggered_parameters(self) -> frozenset[Parameter]:
-        return frozenset(r.parameter for t in (*self.topic_triggers, *self.action_triggers)
-                         for r in t.writings)
+        return frozenset(
+            r.parameter for t in (*self.topic_triggers, *self.action_triggers) for r in t.writings
+        )
 
 
 def watch(plp: PLP, glue: Glue | None) -> Watch:
     wiring = wire(plp, glue)
-    by_kind = {kind: tuple(t for t in wiring.triggers if t.channel.kind is kind)
-               for kind in ChannelKind}
-    stop = wiring.stop if wiring.stop is not None and \
-        wiring.stop.channel.kind is ChannelKind.TOPIC else None
-    return Watch(plp, wiring, by_kind[ChannelKind.TOPIC], by_kind[ChannelKind.ACTION],
-                 by_kind[ChannelKind.SERVICE], stop)
+    by_kind = {kind: tuple(t for t in wiring.triggers if t.channel.kind is kind) for kind in ChannelKind}
+    stop = wiring.stop if wiring.stop is not None and wiring.stop.channel.kind is ChannelKind.TOPIC else None
+    return Watch(
+        plp,
+        wiring,
+        by_kind[ChannelKind.TOPIC],
+        by_kind[ChannelKind.ACTION],
+        by_kind[ChannelKind.SERVICE],
+        stop,
+    )
 
 
 def is_stop(stop: ChannelCall | None, channel: Channel, message: Any) -> bool:
@@ -79,8 +86,9 @@ def arguments(routes: tuple[Route, ...], message: Any) -> tuple[dict[Parameter, 
     return values, problems
 
 
-def dispatched_arguments(plp: PLP, pddl_parameters: Mapping[str, str],
-                         dispatch: Mapping[str, str]) -> dict[Parameter, Any]:
+def dispatched_arguments(
+    plp: PLP, pddl_parameters: Mapping[str, str], dispatch: Mapping[str, str]
+) -> dict[Parameter, Any]:
     """Execution parameters from an ``action_dispatch`` message's parameters (PDDL name ->
     object), through the compiler's mapping of PDDL parameter names to PLP parameter names."""
     values = {}

@@ -11,19 +11,53 @@ conditions, conditional or universal effects, or continuous effects; ROSPlan dro
 kept here in ``unlisted_conditions`` / ``unlisted_effects``, and the whole condition and effect in
 ``condition`` / ``effect``, for a dispatcher that wants to check them.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, is_dataclass, replace
-from typing import Optional
 
-from .model import (Action, And, Assign, Atom, Comparison, Constant, Domain, Effect, Exists, Forall,
-                    ForallEffect, Formula, FunctionTerm, Not, Signature, Term, Timed, TypedName,
-                    Variable, When)
-from .tokens import (ASSIGN_CODES, Assignment, FormulaRef, Inequality, comparison_inequality,
-                     expression_tokens, substitute_ref, substitute_tokens)
+from .model import (
+    Action,
+    And,
+    Assign,
+    Atom,
+    Comparison,
+    Constant,
+    Domain,
+    Effect,
+    Exists,
+    Forall,
+    ForallEffect,
+    Formula,
+    FunctionTerm,
+    Not,
+    Signature,
+    Term,
+    Timed,
+    TypedName,
+    Variable,
+    When,
+)
+from .tokens import (
+    ASSIGN_CODES,
+    Assignment,
+    FormulaRef,
+    Inequality,
+    comparison_inequality,
+    expression_tokens,
+    substitute_ref,
+    substitute_tokens,
+)
 
-__all__ = ["FormulaRef", "OperatorDetails", "operator_details", "grounded", "signature_ref",
-           "action_ref", "substitute"]
+__all__ = [
+    "FormulaRef",
+    "OperatorDetails",
+    "action_ref",
+    "grounded",
+    "operator_details",
+    "signature_ref",
+    "substitute",
+]
 
 _TAGS = {"start": "at_start", "all": "over_all", "end": "at_end"}
 Refs = tuple[FormulaRef, ...]
@@ -32,6 +66,7 @@ Refs = tuple[FormulaRef, ...]
 @dataclass(frozen=True)
 class OperatorDetails:
     """A ``DomainOperator`` (without ``probabilistic_effects``, which only PPDDL/RDDL KBs fill)."""
+
     formula: FormulaRef
     at_start_add_effects: Refs = ()
     at_start_del_effects: Refs = ()
@@ -50,8 +85,8 @@ class OperatorDetails:
     over_all_comparison: tuple[Inequality, ...] = ()
     # Beyond ROSPlan's lists:
     durative: bool = False
-    condition: Optional[Formula] = None
-    effect: Optional[Effect] = None
+    condition: Formula | None = None
+    effect: Effect | None = None
     unlisted_conditions: tuple[Formula, ...] = ()
     unlisted_effects: tuple[Effect, ...] = ()
 
@@ -65,7 +100,7 @@ def action_ref(action: Action) -> FormulaRef:
     return FormulaRef(action.name, tuple((p.name.lstrip("?"), p.type) for p in action.params))
 
 
-def operator_details(domain: Domain, name: str) -> Optional[OperatorDetails]:
+def operator_details(domain: Domain, name: str) -> OperatorDetails | None:
     """Details of the action named exactly ``name`` (ROSPlan's lookup is case-sensitive)."""
     action = domain.action(name)
     return None if action is None else _Splitter(domain, action).details()
@@ -76,8 +111,9 @@ class _Splitter:
         self.action = action
         self.constant_types = {c.name: c.type for c in domain.constants}
         self.scope = {p.name: p.type for p in action.params}
-        self.lists: dict[str, list] = {f.name: [] for f in fields(OperatorDetails)
-                                       if f.name.startswith(("at_", "over_"))}
+        self.lists: dict[str, list] = {
+            f.name: [] for f in fields(OperatorDetails) if f.name.startswith(("at_", "over_"))
+        }
         self.unlisted_conditions: list[Formula] = []
         self.unlisted_effects: list[Effect] = []
 
@@ -87,11 +123,15 @@ class _Splitter:
             self.condition(self.action.condition, default_tag, False)
         if self.action.effect is not None:
             self.effect_part(self.action.effect, default_tag)
-        return OperatorDetails(formula=action_ref(self.action), durative=self.action.durative,
-                               condition=self.action.condition, effect=self.action.effect,
-                               unlisted_conditions=tuple(self.unlisted_conditions),
-                               unlisted_effects=tuple(self.unlisted_effects),
-                               **{k: tuple(v) for k, v in self.lists.items()})
+        return OperatorDetails(
+            formula=action_ref(self.action),
+            durative=self.action.durative,
+            condition=self.action.condition,
+            effect=self.action.effect,
+            unlisted_conditions=tuple(self.unlisted_conditions),
+            unlisted_effects=tuple(self.unlisted_effects),
+            **{k: tuple(v) for k, v in self.lists.items()},
+        )
 
     def ref(self, name: str, args: tuple[Term, ...]) -> FormulaRef:
         params = []
@@ -105,7 +145,7 @@ class _Splitter:
     def function_ref(self, term: FunctionTerm) -> FormulaRef:
         return self.ref(term.name, term.args)
 
-    def condition(self, f: Formula, tag: Optional[str], negated: bool) -> None:
+    def condition(self, f: Formula, tag: str | None, negated: bool) -> None:
         if isinstance(f, Timed):
             self.condition(f.formula, f.when, negated)
         elif isinstance(f, And) and not negated:
@@ -117,14 +157,14 @@ class _Splitter:
             kind = "neg" if negated else "simple"
             self.lists[f"{_TAGS[tag]}_{kind}_condition"].append(self.ref(f.predicate, f.args))
         elif isinstance(f, Comparison) and not negated and tag is not None:
-            self.lists[f"{_TAGS[tag]}_comparison"].append(
-                comparison_inequality(f, self.function_ref))
+            self.lists[f"{_TAGS[tag]}_comparison"].append(comparison_inequality(f, self.function_ref))
         else:
             unlisted = Not(f) if negated else f
-            self.unlisted_conditions.append(Timed(tag, unlisted) if tag and self.action.durative
-                                            else unlisted)
+            self.unlisted_conditions.append(
+                Timed(tag, unlisted) if tag and self.action.durative else unlisted
+            )
 
-    def effect_part(self, e: Effect, tag: Optional[str]) -> None:
+    def effect_part(self, e: Effect, tag: str | None) -> None:
         if isinstance(e, Timed):
             self.effect_part(e.formula, e.when)
         elif isinstance(e, And):
@@ -137,12 +177,15 @@ class _Splitter:
         elif isinstance(e, Atom):
             self.lists[f"{_TAGS[tag]}_add_effects"].append(self.ref(e.predicate, e.args))
         elif isinstance(e, Not):
-            self.lists[f"{_TAGS[tag]}_del_effects"].append(self.ref(e.operand.predicate,
-                                                                    e.operand.args))
+            self.lists[f"{_TAGS[tag]}_del_effects"].append(self.ref(e.operand.predicate, e.operand.args))
         elif isinstance(e, Assign):
-            self.lists[f"{_TAGS[tag]}_assign_effects"].append(Assignment(
-                ASSIGN_CODES[e.op], self.function_ref(e.target),
-                expression_tokens(e.value, self.function_ref)))
+            self.lists[f"{_TAGS[tag]}_assign_effects"].append(
+                Assignment(
+                    ASSIGN_CODES[e.op],
+                    self.function_ref(e.target),
+                    expression_tokens(e.value, self.function_ref),
+                )
+            )
 
 
 # ---------------------------------------------------------------- grounding
@@ -161,8 +204,9 @@ def grounded(details: OperatorDetails, bindings: dict[str, str]) -> OperatorDeta
     for f in fields(OperatorDetails):
         value = getattr(details, f.name)
         if f.name == "formula":
-            changes[f.name] = FormulaRef(value.name, tuple((key, bindings.get(key, ""))
-                                                           for key, _ in value.typed_parameters))
+            changes[f.name] = FormulaRef(
+                value.name, tuple((key, bindings.get(key, "")) for key, _ in value.typed_parameters)
+            )
         elif f.name in ("condition", "effect"):
             changes[f.name] = substitute(value, bindings)
         elif f.name.startswith("unlisted"):
@@ -176,10 +220,18 @@ def _ground_item(item, bindings: dict[str, str], parameters: frozenset[str]):
     if isinstance(item, FormulaRef):
         return substitute_ref(item, bindings, parameters)
     if isinstance(item, Inequality):
-        return Inequality(item.comparison_type, substitute_tokens(item.lhs, bindings, parameters),
-                          substitute_tokens(item.rhs, bindings, parameters), grounded=True)
-    return Assignment(item.assign_type, substitute_ref(item.lhs, bindings, parameters),
-                      substitute_tokens(item.rhs, bindings, parameters), grounded=True)
+        return Inequality(
+            item.comparison_type,
+            substitute_tokens(item.lhs, bindings, parameters),
+            substitute_tokens(item.rhs, bindings, parameters),
+            grounded=True,
+        )
+    return Assignment(
+        item.assign_type,
+        substitute_ref(item.lhs, bindings, parameters),
+        substitute_tokens(item.rhs, bindings, parameters),
+        grounded=True,
+    )
 
 
 def substitute(node, bindings: dict[str, str]):
@@ -196,5 +248,7 @@ def substitute(node, bindings: dict[str, str]):
         bindings = {k: v for k, v in bindings.items() if k not in shadowed}
     if isinstance(node, TypedName) or not is_dataclass(node):
         return node
-    return replace(node, **{f.name: substitute(getattr(node, f.name), bindings)
-                            for f in fields(node) if f.name != "line"})
+    return replace(
+        node,
+        **{f.name: substitute(getattr(node, f.name), bindings) for f in fields(node) if f.name != "line"},
+    )

@@ -4,11 +4,11 @@ Tokens are produced one line at a time by a single regular expression over the l
 (VAL, and therefore ROSPlan, lower-cases every identifier), which is what keeps reading a
 10,000-fact problem far below a second.
 """
+
 from __future__ import annotations
 
 import re
 from itertools import repeat
-from typing import Optional
 
 from .model import PDDLError
 
@@ -40,13 +40,13 @@ class TokenStream:
         self.pos = 0
         self.source = source
 
-    def line(self, pos: Optional[int] = None) -> int:
+    def line(self, pos: int | None = None) -> int:
         pos = self.pos if pos is None else pos
         if not self.lines:
             return 1
         return self.lines[min(pos, len(self.lines) - 1)]
 
-    def error(self, message: str, pos: Optional[int] = None) -> PDDLError:
+    def error(self, message: str, pos: int | None = None) -> PDDLError:
         return PDDLError(self.source, self.line(pos), message)
 
     def peek(self, ahead: int = 0) -> str:

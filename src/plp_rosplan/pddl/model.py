@@ -5,10 +5,11 @@ identifier).  Variables keep their leading ``?``.  Every node is a frozen datacl
 be compared, hashed and shared.  ``line`` fields hold the 1-based source line (0 when built in code) and
 take no part in equality.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Optional, Union
+from typing import Union
 
 # ---------------------------------------------------------------- terms and numeric expressions
 
@@ -21,6 +22,7 @@ class Variable:
 @dataclass(frozen=True)
 class Constant:
     """An object or domain constant used as an argument."""
+
     name: str
 
 
@@ -35,6 +37,7 @@ class Number:
 @dataclass(frozen=True)
 class FunctionTerm:
     """A numeric fluent applied to arguments, e.g. ``(energy ?r)``."""
+
     name: str
     args: tuple[Term, ...] = ()
 
@@ -42,18 +45,19 @@ class FunctionTerm:
 @dataclass(frozen=True)
 class BinaryOp:
     op: str  # "+", "-", "*", "/"
-    lhs: "NumericExpr"
-    rhs: "NumericExpr"
+    lhs: NumericExpr
+    rhs: NumericExpr
 
 
 @dataclass(frozen=True)
 class UnaryMinus:
-    operand: "NumericExpr"
+    operand: NumericExpr
 
 
 @dataclass(frozen=True)
 class Special:
     """``?duration``, ``#t`` or ``total-time``."""
+
     name: str
 
 
@@ -71,35 +75,35 @@ class Atom:
 
 @dataclass(frozen=True)
 class Not:
-    operand: "Formula"
+    operand: Formula
 
 
 @dataclass(frozen=True)
 class And:
-    operands: tuple["Formula", ...]
+    operands: tuple[Formula, ...]
 
 
 @dataclass(frozen=True)
 class Or:
-    operands: tuple["Formula", ...]
+    operands: tuple[Formula, ...]
 
 
 @dataclass(frozen=True)
 class Imply:
-    antecedent: "Formula"
-    consequent: "Formula"
+    antecedent: Formula
+    consequent: Formula
 
 
 @dataclass(frozen=True)
 class Forall:
-    variables: tuple["TypedName", ...]
-    body: "Formula"
+    variables: tuple[TypedName, ...]
+    body: Formula
 
 
 @dataclass(frozen=True)
 class Exists:
-    variables: tuple["TypedName", ...]
-    body: "Formula"
+    variables: tuple[TypedName, ...]
+    body: Formula
 
 
 @dataclass(frozen=True)
@@ -112,8 +116,9 @@ class Comparison:
 @dataclass(frozen=True)
 class Timed:
     """A temporal annotation inside a durative action: ``at start``, ``over all`` or ``at end``."""
+
     when: str  # "start", "all", "end"
-    formula: "Formula"
+    formula: Formula
 
 
 Formula = Union[Atom, Not, And, Or, Imply, Forall, Exists, Comparison, Timed]
@@ -124,6 +129,7 @@ Formula = Union[Atom, Not, And, Or, Imply, Forall, Exists, Comparison, Timed]
 @dataclass(frozen=True)
 class Assign:
     """Numeric effect. ``op`` is one of assign, increase, decrease, scale-up, scale-down."""
+
     op: str
     target: FunctionTerm
     value: NumericExpr
@@ -132,13 +138,13 @@ class Assign:
 @dataclass(frozen=True)
 class When:
     condition: Formula
-    effect: "Effect"
+    effect: Effect
 
 
 @dataclass(frozen=True)
 class ForallEffect:
-    variables: tuple["TypedName", ...]
-    effect: "Effect"
+    variables: tuple[TypedName, ...]
+    effect: Effect
 
 
 # An effect is a conjunction (And) of: Atom (add), Not(Atom) (delete), Assign, When, ForallEffect,
@@ -151,6 +157,7 @@ Effect = Union[Atom, Not, And, Assign, When, ForallEffect, Timed]
 @dataclass(frozen=True)
 class TypedName:
     """A typed variable, parameter or object: ``?v - robot`` or ``kenny - robot``."""
+
     name: str
     type: str = "object"
 
@@ -158,6 +165,7 @@ class TypedName:
 @dataclass(frozen=True)
 class Signature:
     """A predicate or function declaration."""
+
     name: str
     params: tuple[TypedName, ...] = ()
     line: int = field(default=0, compare=False)
@@ -170,11 +178,12 @@ class Action:
     For durative actions ``condition`` and ``effect`` hold ``Timed`` parts; ``duration`` is the
     duration constraint as written (usually ``Comparison("=", Special("?duration"), ...)``).
     """
+
     name: str
     params: tuple[TypedName, ...]
-    condition: Optional[Formula]
-    effect: Optional[Effect]
-    duration: Optional[Formula] = None
+    condition: Formula | None
+    effect: Effect | None
+    duration: Formula | None = None
     line: int = field(default=0, compare=False)
 
     @property
@@ -196,19 +205,20 @@ class Domain:
     # reports an empty super type for them (and "object" only for types written "- object").
     untyped_types: tuple[str, ...] = ()
 
-    def predicate(self, name: str) -> Optional[Signature]:
+    def predicate(self, name: str) -> Signature | None:
         return next((p for p in self.predicates if p.name == name), None)
 
-    def function(self, name: str) -> Optional[Signature]:
+    def function(self, name: str) -> Signature | None:
         return next((f for f in self.functions if f.name == name), None)
 
-    def action(self, name: str) -> Optional[Action]:
+    def action(self, name: str) -> Action | None:
         return next((a for a in self.actions if a.name == name), None)
 
 
 @dataclass(frozen=True)
 class InitFact:
     """A ground literal of ``:init``; ``negative`` for ``(not p)``."""
+
     atom: Atom
     negative: bool = False
 
@@ -222,8 +232,9 @@ class InitFunction:
 @dataclass(frozen=True)
 class TimedLiteral:
     """``(at T lit)`` in ``:init``: a fact or a function value that becomes true at time T."""
+
     time: float
-    item: Union[InitFact, InitFunction]
+    item: InitFact | InitFunction
 
 
 @dataclass(frozen=True)
@@ -240,14 +251,15 @@ class Problem:
     facts: list[InitFact] = field(default_factory=list)
     functions: list[InitFunction] = field(default_factory=list)
     timed: list[TimedLiteral] = field(default_factory=list)
-    goal: Optional[Formula] = None
-    metric: Optional[Metric] = None
+    goal: Formula | None = None
+    metric: Metric | None = None
     source: str = ""
 
 
 @dataclass
 class PDDLError(Exception):
     """A syntax or semantic error in a PDDL text, reported as ``file:line: message``."""
+
     source: str
     line: int
     message: str

@@ -8,22 +8,56 @@ token array.  Every identifier is lower-cased, as VAL (and therefore ROSPlan) do
 ``read_domain`` checks what a domain can check by itself (declared predicates, functions, constants
 and variables, arities); ``read_problem`` does the same against the domain when one is given.
 """
+
 from __future__ import annotations
 
-from typing import Optional
-
-from .model import (Action, And, Assign, Atom, BinaryOp, Comparison, Constant, Domain, Effect, Exists,
-                    Forall, ForallEffect, Formula, FunctionTerm, Imply, InitFact, InitFunction, Metric,
-                    Not, NumericExpr, Number, Or, PDDLError, Problem, Signature, Special, Term, Timed,
-                    TimedLiteral, TypedName, UnaryMinus, Variable, When)
 from .lexer import TokenStream
+from .model import (
+    Action,
+    And,
+    Assign,
+    Atom,
+    BinaryOp,
+    Comparison,
+    Constant,
+    Domain,
+    Effect,
+    Exists,
+    Forall,
+    ForallEffect,
+    Formula,
+    FunctionTerm,
+    Imply,
+    InitFact,
+    InitFunction,
+    Metric,
+    Not,
+    Number,
+    NumericExpr,
+    Or,
+    PDDLError,
+    Problem,
+    Signature,
+    Special,
+    Term,
+    Timed,
+    TimedLiteral,
+    TypedName,
+    UnaryMinus,
+    Variable,
+    When,
+)
 
 _COMPARISONS = (">", "<", ">=", "<=", "=")
 _ASSIGN_OPS = ("assign", "increase", "decrease", "scale-up", "scale-down")
 _DOMAIN_SECTIONS = (":requirements", ":types", ":constants", ":predicates", ":functions")
 _ACTION_SECTIONS = (":action", ":durative-action")
-_UNSUPPORTED = {":derived": "derived predicates", ":constraints": "constraints",
-                ":process": "processes", ":event": "events"}
+_UNSUPPORTED = {
+    ":derived": "derived predicates",
+    ":constraints": "constraints",
+    ":process": "processes",
+    ":event": "events",
+}
 
 Scope = dict[str, str]  # variable (with "?") -> type
 
@@ -32,7 +66,7 @@ def read_domain(text: str, source: str = "") -> Domain:
     return _Reader(text, source).domain()
 
 
-def read_problem(text: str, source: str = "", domain: Optional[Domain] = None) -> Problem:
+def read_problem(text: str, source: str = "", domain: Domain | None = None) -> Problem:
     return _Reader(text, source, domain).problem()
 
 
@@ -40,7 +74,7 @@ def read_domain_file(path: str) -> Domain:
     return read_domain(_read_file(path), path)
 
 
-def read_problem_file(path: str, domain: Optional[Domain] = None) -> Problem:
+def read_problem_file(path: str, domain: Domain | None = None) -> Problem:
     return read_problem(_read_file(path), path, domain)
 
 
@@ -63,7 +97,7 @@ def _is_number(token: str) -> bool:
 
 
 class _Reader(TokenStream):
-    def __init__(self, text: str, source: str, domain: Optional[Domain] = None):
+    def __init__(self, text: str, source: str, domain: Domain | None = None):
         super().__init__(text, source)
         self.dom = domain
         self.predicates: dict[str, Signature] = {}
@@ -72,7 +106,7 @@ class _Reader(TokenStream):
         self.durative = False
         self.need_tag = False  # inside a durative :condition/:effect, literals must be time-tagged
         self.tagged = 0  # depth of enclosing (at start/at end/over all)
-        self.known_types: Optional[set[str]] = None  # None: types are not checked
+        self.known_types: set[str] | None = None  # None: types are not checked
         if domain is not None:
             self.known_types = {t.name for t in domain.types} | {"object"}
             self.predicates = {p.name: p for p in domain.predicates}
@@ -104,8 +138,9 @@ class _Reader(TokenStream):
             if keyword in _UNSUPPORTED:
                 raise self.error(f"{_UNSUPPORTED[keyword]} ({keyword}) are not supported", start + 1)
             if keyword not in allowed:
-                raise self.error(f"unknown section '{keyword}' (expected one of {', '.join(allowed)})",
-                                 start + 1)
+                raise self.error(
+                    f"unknown section '{keyword}' (expected one of {', '.join(allowed)})", start + 1
+                )
             if keyword in seen and keyword not in _ACTION_SECTIONS:
                 raise self.error(f"section '{keyword}' appears twice", start + 1)
             seen.add(keyword)
@@ -122,8 +157,9 @@ class _Reader(TokenStream):
         dom = Domain(name=name, source=self.source)
         self.known_types = {"object"}  # until (and unless) a :types section declares more
         # Declarations first, whatever their position, so actions can be checked against them.
-        for keyword, start in sorted((s for s in sections if s[0] in _DOMAIN_SECTIONS),
-                                     key=lambda s: _DOMAIN_SECTIONS.index(s[0])):
+        for keyword, start in sorted(
+            (s for s in sections if s[0] in _DOMAIN_SECTIONS), key=lambda s: _DOMAIN_SECTIONS.index(s[0])
+        ):
             self.pos = start + 2
             if keyword == ":requirements":
                 dom.requirements = self.requirements()
@@ -154,8 +190,11 @@ class _Reader(TokenStream):
             if keyword == ":domain":
                 prob.domain_name = self.name("the domain name")
                 if self.dom is not None and prob.domain_name != self.dom.name:
-                    raise self.error(f"the problem is for domain '{prob.domain_name}' but the domain "
-                                     f"read is '{self.dom.name}'", start + 2)
+                    raise self.error(
+                        f"the problem is for domain '{prob.domain_name}' but the domain "
+                        f"read is '{self.dom.name}'",
+                        start + 2,
+                    )
             elif keyword == ":requirements":
                 self.requirements()
             elif keyword == ":objects":
@@ -218,8 +257,10 @@ class _Reader(TokenStream):
                 continue
             name = self.name(f"a {what} name or ')'")
             if variables != name.startswith("?"):
-                raise self.error(f"expected a {what} {'variable (?name)' if variables else 'name'}, "
-                                 f"found '{name}'", self.pos - 1)
+                raise self.error(
+                    f"expected a {what} {'variable (?name)' if variables else 'name'}, found '{name}'",
+                    self.pos - 1,
+                )
             pending.append(name)
         out.extend(TypedName(n, "" if keep_bare else "object") for n in pending)
         return out
@@ -246,8 +287,10 @@ class _Reader(TokenStream):
                 self.pos += 1
                 result = self.type_name()
                 if result != "number":
-                    raise self.error(f"function '{name}' returns '{result}'; only numeric functions "
-                                     "are supported", self.pos - 1)
+                    raise self.error(
+                        f"function '{name}' returns '{result}'; only numeric functions are supported",
+                        self.pos - 1,
+                    )
         return out
 
     def action(self, durative: bool, dom: Domain) -> Action:
@@ -255,8 +298,11 @@ class _Reader(TokenStream):
         name = self.name("the action name")
         if dom.action(name) is not None:
             raise self.error(f"action '{name}' is declared twice", self.pos - 1)
-        keys = {":parameters", ":precondition", ":effect"} if not durative else \
-            {":parameters", ":duration", ":condition", ":effect"}
+        keys = (
+            {":parameters", ":precondition", ":effect"}
+            if not durative
+            else {":parameters", ":duration", ":condition", ":effect"}
+        )
         params: tuple[TypedName, ...] = ()
         parts: dict[str, object] = {}
         scope: Scope = {}
@@ -264,8 +310,10 @@ class _Reader(TokenStream):
         while self.peek() != ")":
             key = self.name("an action keyword")
             if key not in keys:
-                raise self.error(f"unknown keyword '{key}' in action '{name}' (expected "
-                                 f"{', '.join(sorted(keys))})", self.pos - 1)
+                raise self.error(
+                    f"unknown keyword '{key}' in action '{name}' (expected {', '.join(sorted(keys))})",
+                    self.pos - 1,
+                )
             if key in parts:
                 raise self.error(f"'{key}' appears twice in action '{name}'", self.pos - 1)
             if key == ":parameters":
@@ -284,8 +332,14 @@ class _Reader(TokenStream):
                 self.need_tag = durative
                 parts[key] = self.effect(scope, top=True)
         self.durative = self.need_tag = False
-        return Action(name, params, parts.get(":condition" if durative else ":precondition"),
-                      parts.get(":effect"), parts.get(":duration", And(()) if durative else None), line)
+        return Action(
+            name,
+            params,
+            parts.get(":condition" if durative else ":precondition"),
+            parts.get(":effect"),
+            parts.get(":duration", And(()) if durative else None),
+            line,
+        )
 
     # ------------------------------------------------------------ terms and expressions
 
@@ -294,16 +348,13 @@ class _Reader(TokenStream):
         tok = self.name("an argument")
         if tok.startswith("?"):
             if tok not in scope:
-                raise self.error(f"variable '{tok}' is not a parameter or quantified variable here",
-                                 pos)
+                raise self.error(f"variable '{tok}' is not a parameter or quantified variable here", pos)
             return Variable(tok)
         if (self.dom is not None or self.predicates) and tok not in self.constants:
-            raise self.error(f"'{tok}' is not a declared {'object or ' if self.dom else ''}constant",
-                             pos)
+            raise self.error(f"'{tok}' is not a declared {'object or ' if self.dom else ''}constant", pos)
         return Constant(tok)
 
-    def args(self, scope: Scope, sig: Optional[Signature], what: str, name: str, pos: int
-             ) -> tuple[Term, ...]:
+    def args(self, scope: Scope, sig: Signature | None, what: str, name: str, pos: int) -> tuple[Term, ...]:
         args = []
         while self.peek() != ")":
             if self.peek() == "(":
@@ -311,8 +362,7 @@ class _Reader(TokenStream):
             args.append(self.term(scope))
         self.pos += 1
         if sig is not None and len(sig.params) != len(args):
-            raise self.error(f"{what} '{name}' takes {len(sig.params)} argument(s), "
-                             f"{len(args)} given", pos)
+            raise self.error(f"{what} '{name}' takes {len(sig.params)} argument(s), {len(args)} given", pos)
         return tuple(args)
 
     def function_term(self, scope: Scope) -> FunctionTerm:
@@ -338,8 +388,11 @@ class _Reader(TokenStream):
                 if head == "-" and len(operands) == 1:
                     return UnaryMinus(operands[0])
                 if len(operands) < 2 or (head in "-/" and len(operands) > 2):
-                    raise self.error(f"'{head}' takes {'2' if head in '-/' else '2 or more'} operands, "
-                                     f"{len(operands)} given", pos)
+                    raise self.error(
+                        f"'{head}' takes {'2' if head in '-/' else '2 or more'} operands, "
+                        f"{len(operands)} given",
+                        pos,
+                    )
                 expr = operands[0]
                 for operand in operands[1:]:
                     expr = BinaryOp(head, expr, operand)
@@ -360,8 +413,9 @@ class _Reader(TokenStream):
         try:
             return Number(float(tok))
         except ValueError:
-            raise self.error(f"expected a number, a function term '(f ...)', ?duration or #t, found "
-                             f"'{tok}'", pos) from None
+            raise self.error(
+                f"expected a number, a function term '(f ...)', ?duration or #t, found '{tok}'", pos
+            ) from None
 
     def atom(self, scope: Scope) -> Atom:
         """Reads ``(p a b)`` after the '('."""
@@ -378,7 +432,7 @@ class _Reader(TokenStream):
         self.close("the quantified variables")
         return variables, {**scope, **{v.name: v.type for v in variables}}
 
-    def timed_tag(self) -> Optional[str]:
+    def timed_tag(self) -> str | None:
         """``start``/``end``/``all`` if the '(' just read opens ``(at start X)`` / ``(over all X)``."""
         head, nxt, third = self.peek(), self.peek(1), self.peek(2)
         if third != "(":
@@ -391,7 +445,7 @@ class _Reader(TokenStream):
 
     # ------------------------------------------------------------ conditions and effects
 
-    def formula(self, scope: Scope, top: bool = False) -> Optional[Formula]:
+    def formula(self, scope: Scope, top: bool = False) -> Formula | None:
         start = self.pos
         self.expect("(", "to open a condition")
         head = self.peek()
@@ -403,8 +457,10 @@ class _Reader(TokenStream):
         tag = self.timed_tag()
         if tag is not None:
             if not self.durative:
-                raise self.error(f"'{'over all' if tag == 'all' else 'at ' + tag}' is only allowed in "
-                                 "durative actions", start)
+                raise self.error(
+                    f"'{'over all' if tag == 'all' else 'at ' + tag}' is only allowed in durative actions",
+                    start,
+                )
             self.pos += 2
             self.tagged += 1
             body = self.formula(scope)
@@ -450,18 +506,24 @@ class _Reader(TokenStream):
 
     def require_tag(self, start: int, what: str) -> None:
         if self.need_tag and not self.tagged:
-            raise self.error(f"a {what} of a durative action must be inside (at start ...), "
-                             f"{'(over all ...) or ' if what == 'condition' else ''}(at end ...)",
-                             start)
+            raise self.error(
+                f"a {what} of a durative action must be inside (at start ...), "
+                f"{'(over all ...) or ' if what == 'condition' else ''}(at end ...)",
+                start,
+            )
 
     def is_object_equality(self) -> bool:
         """``(= ?a ?b)`` compares objects; ``(= ?duration 1)`` and ``(= (f) 2)`` compare numbers."""
         first, second = self.peek(), self.peek(1)
         numeric = ("(", "?duration", "#t", "total-time")
-        return (first not in numeric and second not in numeric and not _is_number(first)
-                and not _is_number(second))
+        return (
+            first not in numeric
+            and second not in numeric
+            and not _is_number(first)
+            and not _is_number(second)
+        )
 
-    def effect(self, scope: Scope, top: bool = False) -> Optional[Effect]:
+    def effect(self, scope: Scope, top: bool = False) -> Effect | None:
         start = self.pos
         self.expect("(", "to open an effect")
         head = self.peek()
@@ -543,15 +605,15 @@ class _Reader(TokenStream):
                 while toks[end] != ")":
                     tok = toks[end]
                     if tok in ("(", ""):
-                        raise self.error(f"argument of predicate '{head}' must be an object name",
-                                         end)
+                        raise self.error(f"argument of predicate '{head}' must be an object name", end)
                     if checked and tok not in objects:
                         raise self.error(f"'{tok}' is not a declared object or constant", end)
                     end += 1
-                names = toks[pos + 2:end]
+                names = toks[pos + 2 : end]
                 if sig is not None and len(names) != len(sig.params):
-                    raise self.error(f"predicate '{head}' takes {len(sig.params)} argument(s), "
-                                     f"{len(names)} given", pos + 1)
+                    raise self.error(
+                        f"predicate '{head}' takes {len(sig.params)} argument(s), {len(names)} given", pos + 1
+                    )
                 args = []
                 for name in names:
                     const = interned.get(name)
@@ -579,8 +641,9 @@ class _Reader(TokenStream):
     def init_element(self, start: int):
         head = self.peek(1)
         if head in ("forall", "when", "and", "or", "imply", "exists"):
-            raise self.error(f"'{head}' is not allowed in :init (only ground literals and "
-                             "(= (f ...) value))", start)
+            raise self.error(
+                f"'{head}' is not allowed in :init (only ground literals and (= (f ...) value))", start
+            )
         if head == "=":
             self.pos += 2
             self.expect("(", "to open the function term of '(= ...)' in :init")

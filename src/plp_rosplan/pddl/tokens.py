@@ -10,13 +10,23 @@ node converts it to messages one to one.  Expressions are token lists in prefix 
 C++ evaluator is only right for a single token or one binary operation (it computes ``(- a b)`` as
 ``b - a``), a deliberate, documented difference.
 """
+
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Sequence
 
-from .model import (BinaryOp, Comparison, Constant, FunctionTerm, NumericExpr, Number, Special, Term,
-                    UnaryMinus)
+from .model import (
+    BinaryOp,
+    Comparison,
+    Constant,
+    FunctionTerm,
+    Number,
+    NumericExpr,
+    Special,
+    Term,
+    UnaryMinus,
+)
 
 # ExprBase.expr_type
 CONSTANT, FUNCTION, OPERATOR, SPECIAL = 0, 1, 2, 3
@@ -35,8 +45,13 @@ SPECIAL_CODES = {"#t": HASHT, "total-time": TOTAL_TIME, "?duration": DURATION}
 SPECIAL_NAMES = {code: name for name, code in SPECIAL_CODES.items()}
 COMPARISON_CODES = {">": GREATER, ">=": GREATEREQ, "<": LESS, "<=": LESSEQ, "=": EQUALS}
 COMPARISON_SYMBOLS = {code: sym for sym, code in COMPARISON_CODES.items()}
-ASSIGN_CODES = {"assign": ASSIGN, "increase": INCREASE, "decrease": DECREASE, "scale-up": SCALE_UP,
-                "scale-down": SCALE_DOWN}
+ASSIGN_CODES = {
+    "assign": ASSIGN,
+    "increase": INCREASE,
+    "decrease": DECREASE,
+    "scale-up": SCALE_UP,
+    "scale-down": SCALE_DOWN,
+}
 ASSIGN_NAMES = {code: name for name, code in ASSIGN_CODES.items()}
 
 
@@ -50,6 +65,7 @@ class FormulaRef:
     constant) so that grounding never confuses a constant with a parameter of the same name; it takes
     no part in equality.
     """
+
     name: str
     typed_parameters: tuple[tuple[str, str], ...] = ()
     terms: tuple[Term, ...] = field(default=(), compare=False, repr=False)
@@ -58,6 +74,7 @@ class FormulaRef:
 @dataclass(frozen=True)
 class ExprToken:
     """One ``ExprBase``."""
+
     expr_type: int
     constant: float = 0.0
     function: FormulaRef = FormulaRef("")
@@ -71,6 +88,7 @@ Tokens = tuple[ExprToken, ...]
 @dataclass(frozen=True)
 class Inequality:
     """A ``DomainInequality``: ``lhs <comparison_type> rhs``."""
+
     comparison_type: int = 0
     lhs: Tokens = ()
     rhs: Tokens = ()
@@ -80,6 +98,7 @@ class Inequality:
 @dataclass(frozen=True)
 class Assignment:
     """A ``DomainAssignment``: numeric effect ``assign_type lhs rhs``."""
+
     assign_type: int
     lhs: FormulaRef
     rhs: Tokens
@@ -93,8 +112,9 @@ class ExpressionError(ValueError):
 # ---------------------------------------------------------------- model -> tokens
 
 
-def expression_tokens(expr: NumericExpr, function_ref: Callable[[FunctionTerm], FormulaRef],
-                      uminus_as_sub_zero: bool = False) -> Tokens:
+def expression_tokens(
+    expr: NumericExpr, function_ref: Callable[[FunctionTerm], FormulaRef], uminus_as_sub_zero: bool = False
+) -> Tokens:
     """Prefix tokens of a model expression.
 
     ``function_ref`` turns a function term into the ``FormulaRef`` of its token (operator details
@@ -129,11 +149,16 @@ def expression_tokens(expr: NumericExpr, function_ref: Callable[[FunctionTerm], 
     return tuple(out)
 
 
-def comparison_inequality(comparison: Comparison, function_ref: Callable[[FunctionTerm], FormulaRef],
-                          uminus_as_sub_zero: bool = False) -> Inequality:
-    return Inequality(COMPARISON_CODES[comparison.op],
-                      expression_tokens(comparison.lhs, function_ref, uminus_as_sub_zero),
-                      expression_tokens(comparison.rhs, function_ref, uminus_as_sub_zero))
+def comparison_inequality(
+    comparison: Comparison,
+    function_ref: Callable[[FunctionTerm], FormulaRef],
+    uminus_as_sub_zero: bool = False,
+) -> Inequality:
+    return Inequality(
+        COMPARISON_CODES[comparison.op],
+        expression_tokens(comparison.lhs, function_ref, uminus_as_sub_zero),
+        expression_tokens(comparison.rhs, function_ref, uminus_as_sub_zero),
+    )
 
 
 # ---------------------------------------------------------------- tokens -> model
@@ -150,8 +175,9 @@ def token_expression(tokens: Sequence[ExprToken]) -> NumericExpr:
         raise ExpressionError("empty expression")
     expr, end = _parse(tokens, 0)
     if end != len(tokens):
-        raise ExpressionError(f"{len(tokens) - end} token(s) left over after a complete expression "
-                              f"(token {end})")
+        raise ExpressionError(
+            f"{len(tokens) - end} token(s) left over after a complete expression (token {end})"
+        )
     return expr
 
 
@@ -194,8 +220,9 @@ def evaluate(tokens: Sequence[ExprToken], function_value: Callable[[FormulaRef],
     return value
 
 
-def _evaluate(tokens: Sequence[ExprToken], i: int,
-              function_value: Callable[[FormulaRef], float]) -> tuple[float, int]:
+def _evaluate(
+    tokens: Sequence[ExprToken], i: int, function_value: Callable[[FormulaRef], float]
+) -> tuple[float, int]:
     if i >= len(tokens):
         raise ExpressionError("expression ends early; an operand is missing")
     tok = tokens[i]
@@ -240,8 +267,9 @@ def compare(comparison_type: int, lhs: float, rhs: float) -> bool:
     raise ExpressionError(f"unknown comparison_type {comparison_type}")
 
 
-def substitute_ref(ref: FormulaRef, bindings: dict[str, str],
-                   parameters: frozenset[str] = frozenset()) -> FormulaRef:
+def substitute_ref(
+    ref: FormulaRef, bindings: dict[str, str], parameters: frozenset[str] = frozenset()
+) -> FormulaRef:
     """Ground an operator-side reference: each argument's value becomes its object name.
 
     A variable takes ``bindings[key]`` (``""`` when unbound, as in ROSPlan); a constant stays its own
@@ -253,12 +281,19 @@ def substitute_ref(ref: FormulaRef, bindings: dict[str, str],
         constants = [isinstance(t, Constant) for t in ref.terms]
     else:
         constants = [key not in parameters for key, _ in ref.typed_parameters]
-    params = tuple((key, key if constant else bindings.get(key, ""))
-                   for (key, _), constant in zip(ref.typed_parameters, constants))
+    params = tuple(
+        (key, key if constant else bindings.get(key, ""))
+        for (key, _), constant in zip(ref.typed_parameters, constants)
+    )
     return FormulaRef(ref.name, params, ref.terms)
 
 
-def substitute_tokens(tokens: Tokens, bindings: dict[str, str],
-                      parameters: frozenset[str] = frozenset()) -> Tokens:
-    return tuple(ExprToken(FUNCTION, function=substitute_ref(t.function, bindings, parameters))
-                 if t.expr_type == FUNCTION else t for t in tokens)
+def substitute_tokens(
+    tokens: Tokens, bindings: dict[str, str], parameters: frozenset[str] = frozenset()
+) -> Tokens:
+    return tuple(
+        ExprToken(FUNCTION, function=substitute_ref(t.function, bindings, parameters))
+        if t.expr_type == FUNCTION
+        else t
+        for t in tokens
+    )

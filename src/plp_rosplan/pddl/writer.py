@@ -5,13 +5,41 @@ gives an equal model.  Numbers print as integers when integral and with full pre
 the round trip is exact.  Conjunctions at the top of a condition or effect get one conjunct per line;
 everything below is written inline.
 """
+
 from __future__ import annotations
 
-from typing import Iterable, Optional, Sequence
+from collections.abc import Iterable, Sequence
 
-from .model import (Action, And, Assign, Atom, BinaryOp, Comparison, Domain, Effect, Exists, Forall,
-                    ForallEffect, Formula, FunctionTerm, Imply, InitFact, InitFunction, Not, NumericExpr,
-                    Number, Or, Problem, Special, Term, Timed, TimedLiteral, TypedName, UnaryMinus, When)
+from .model import (
+    Action,
+    And,
+    Assign,
+    Atom,
+    BinaryOp,
+    Comparison,
+    Domain,
+    Effect,
+    Exists,
+    Forall,
+    ForallEffect,
+    Formula,
+    FunctionTerm,
+    Imply,
+    InitFact,
+    InitFunction,
+    Not,
+    Number,
+    NumericExpr,
+    Or,
+    Problem,
+    Special,
+    Term,
+    Timed,
+    TimedLiteral,
+    TypedName,
+    UnaryMinus,
+    When,
+)
 
 _INDENT = "  "
 _TIME_TAGS = {"start": "at start", "end": "at end", "all": "over all"}
@@ -91,7 +119,7 @@ def typed_names(names: Sequence[TypedName]) -> str:
     return " ".join(_group_lines(names))
 
 
-def formula(f: Optional[Formula]) -> str:
+def formula(f: Formula | None) -> str:
     if f is None:
         return "()"
     if isinstance(f, Atom):
@@ -114,7 +142,7 @@ def formula(f: Optional[Formula]) -> str:
     raise TypeError(f"not a condition: {f!r}")
 
 
-def effect(e: Optional[Effect]) -> str:
+def effect(e: Effect | None) -> str:
     if e is None:
         return "()"
     if isinstance(e, Atom):
@@ -183,9 +211,12 @@ def _group_lines(names: Sequence[TypedName]) -> list[str]:
             runs[-1][1].append(n.name)
         else:
             runs.append((n.type, [n.name]))
-    return [" ".join(members) if (type_name == "object" and k == len(runs) - 1)
-            else f"{' '.join(members)} - {type_name}"
-            for k, (type_name, members) in enumerate(runs)]
+    return [
+        " ".join(members)
+        if (type_name == "object" and k == len(runs) - 1)
+        else f"{' '.join(members)} - {type_name}"
+        for k, (type_name, members) in enumerate(runs)
+    ]
 
 
 def _types_lines(domain: Domain) -> list[str]:
@@ -203,16 +234,18 @@ def _types_lines(domain: Domain) -> list[str]:
 
 def _goal_lines(goal: Formula) -> list[str]:
     if isinstance(goal, And) and goal.operands:
-        return [f"{_INDENT}(:goal (and", *(f"{_INDENT * 2}{formula(x)}" for x in goal.operands),
-                f"{_INDENT}))"]
+        return [
+            f"{_INDENT}(:goal (and",
+            *(f"{_INDENT * 2}{formula(x)}" for x in goal.operands),
+            f"{_INDENT}))",
+        ]
     return [f"{_INDENT}(:goal {formula(goal)})"]
 
 
 def _action_part(keyword: str, body, inline) -> list[str]:
     pad = _INDENT * 2
     if isinstance(body, And) and body.operands:
-        return [f"{pad}{keyword} (and", *(f"{pad}{_INDENT}{inline(x)}" for x in body.operands),
-                f"{pad})"]
+        return [f"{pad}{keyword} (and", *(f"{pad}{_INDENT}{inline(x)}" for x in body.operands), f"{pad})"]
     return [f"{pad}{keyword} {inline(body)}"]
 
 

@@ -22,12 +22,13 @@ aries 0.5 panics now and then when minimising (``stn/theory.rs``, measured on a 
 domain at depth 1, three runs in five); the next depth then usually succeeds, so a failed depth is
 skipped, and the search gives up after ``_MOST_FAILURES`` of them.
 """
+
 from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import IO, Optional
+from typing import IO
 
 import grpc
 from unified_planning.engines import PlanGenerationResultStatus as Status
@@ -56,12 +57,12 @@ class _CheapestAtDepthAries(Aries):
 class CostSearch:
     quiet_window: float
     plan: object = None  # the cheapest plan found, of the problem searched
-    cost: Optional[Fraction] = None  # None: no plan, or a metric a plan alone does not determine
-    first_cost: Optional[Fraction] = None
+    cost: Fraction | None = None  # None: no plan, or a metric a plan alone does not determine
+    first_cost: Fraction | None = None
     first_plan_after: float = 0.0  # seconds from the start of the search
     improvements: int = 0  # plans cheaper than the best before them
     depth: int = -1  # the deepest depth searched to its end
-    status: Optional[Status] = None  # aries' last answer
+    status: Status | None = None  # aries' last answer
     stopped_by_window: bool = False
     failures: list[str] = field(default_factory=list)  # depths at which the aries server died
 
@@ -69,7 +70,7 @@ class CostSearch:
     def gave_up(self) -> bool:
         return len(self.failures) >= _MOST_FAILURES
 
-    def offer(self, plan, cost: Optional[Fraction], seconds: float) -> bool:
+    def offer(self, plan, cost: Fraction | None, seconds: float) -> bool:
         """Keeps ``plan`` if it is the first or cheaper than the best; True if it was kept."""
         if self.plan is None:
             self.plan, self.cost, self.first_cost, self.first_plan_after = plan, cost, cost, seconds
@@ -87,8 +88,11 @@ class CostSearch:
     @property
     def ran_out_of_time(self) -> bool:
         """No plan, and the deadline, not aries, ended the search."""
-        return self.plan is None and not self.gave_up and \
-            (self.status is None or self.status is Status.TIMEOUT or self.status in _DEEPER)
+        return (
+            self.plan is None
+            and not self.gave_up
+            and (self.status is None or self.status is Status.TIMEOUT or self.status in _DEEPER)
+        )
 
     def describe(self) -> str:
         """``cost 20 after 1 improvement on the first plan (cost 100, after 0.12 s); no cheaper plan
@@ -98,8 +102,10 @@ class CostSearch:
             return depths
         if self.improvements:
             s = "s" if self.improvements > 1 else ""
-            found = (f"cost {_number(self.cost)} after {self.improvements} improvement{s} on the first plan "
-                     f"(cost {_number(self.first_cost)}, after {self.first_plan_after:.2f} s)")
+            found = (
+                f"cost {_number(self.cost)} after {self.improvements} improvement{s} on the first plan "
+                f"(cost {_number(self.first_cost)}, after {self.first_plan_after:.2f} s)"
+            )
         else:
             found = f"cost {_number(self.cost)} (the first plan, after {self.first_plan_after:.2f} s)"
         if self.gave_up:
@@ -128,7 +134,8 @@ def cheapest_plan(problem, quiet_window: float, deadline: float, output: IO[str]
             return search
         try:
             result = _CheapestAtDepthAries(min_depth=depth, max_depth=depth).solve(
-                problem, timeout=stop_at - now, output_stream=output)
+                problem, timeout=stop_at - now, output_stream=output
+            )
         except grpc.RpcError as error:  # the aries server died (a panic) and took the call with it
             search.failures.append(f"depth {depth}: {error.details() or error.code().name}")
             if search.gave_up:
@@ -136,8 +143,9 @@ def cheapest_plan(problem, quiet_window: float, deadline: float, output: IO[str]
             depth += 1
             continue
         search.status = result.status
-        improved = result.plan is not None and search.offer(result.plan, plan_cost(problem, result.plan),
-                                                            time.monotonic() - started)
+        improved = result.plan is not None and search.offer(
+            result.plan, plan_cost(problem, result.plan), time.monotonic() - started
+        )
         if improved:
             last_improvement = time.monotonic()
         if result.status in _DEEPER:
@@ -145,12 +153,13 @@ def cheapest_plan(problem, quiet_window: float, deadline: float, output: IO[str]
             depth += 1
         elif not (result.status is Status.TIMEOUT and improved):
             # a depth cut short by the window or the deadline; one that still improved gets a new window
-            search.stopped_by_window = result.status is Status.TIMEOUT and search.plan is not None \
-                and stop_at < deadline
+            search.stopped_by_window = (
+                result.status is Status.TIMEOUT and search.plan is not None and stop_at < deadline
+            )
             return search
 
 
-def plan_cost(problem, plan) -> Optional[Fraction]:
+def plan_cost(problem, plan) -> Fraction | None:
     """The value of the problem's metric for ``plan``: action costs, makespan or plan length; None for
     a metric on the final state, which would need a simulation of the plan."""
     if len(problem.quality_metrics) != 1:
@@ -163,12 +172,14 @@ def plan_cost(problem, plan) -> Optional[Fraction]:
     if metric.is_minimize_sequential_plan_length():
         return Fraction(len(instances))
     if metric.is_minimize_makespan() and timed:
-        return max((Fraction(start) + Fraction(duration or 0) for start, _, duration in plan.timed_actions),
-                   default=Fraction(0))
+        return max(
+            (Fraction(start) + Fraction(duration or 0) for start, _, duration in plan.timed_actions),
+            default=Fraction(0),
+        )
     return None
 
 
-def _action_costs(problem, metric, instances) -> Optional[Fraction]:
+def _action_costs(problem, metric, instances) -> Fraction | None:
     total = Fraction(0)
     for instance in instances:
         cost = metric.get_action_cost(instance.action)
@@ -183,5 +194,5 @@ def _action_costs(problem, metric, instances) -> Optional[Fraction]:
     return total
 
 
-def _number(value: Optional[Fraction]) -> str:
+def _number(value: Fraction | None) -> str:
     return "unknown" if value is None else f"{float(value):g}"

@@ -11,13 +11,15 @@ interface put in the feedback's ``information`` (``reason``, ``failure_mode``); 
 at-start conditions with constants are checked with the constant (not a wildcard), and numeric
 at-start conditions are checked too.
 """
+
 from __future__ import annotations
 
 import threading
 import time
 from abc import ABC, abstractmethod
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Optional, Protocol, Sequence
+from typing import Protocol
 
 from plp_rosplan.kb.items import FACT, INEQUALITY, KnowledgeItem
 from plp_rosplan.pddl.details import OperatorDetails, grounded
@@ -80,11 +82,14 @@ class AtStartConditions:
     conditions are asked as positive facts that must be false (the KB stores what is true).
     """
 
-    def __init__(self, operator_details: Callable[[str], Optional[OperatorDetails]],
-                 query: Callable[[list[KnowledgeItem]], list[bool]]):
+    def __init__(
+        self,
+        operator_details: Callable[[str], OperatorDetails | None],
+        query: Callable[[list[KnowledgeItem]], list[bool]],
+    ):
         self._operator_details = operator_details
         self._query = query
-        self._details: dict[str, Optional[OperatorDetails]] = {}
+        self._details: dict[str, OperatorDetails | None] = {}
 
     def unmet(self, action: PlanAction) -> list[str]:
         if action.name not in self._details:
@@ -93,15 +98,22 @@ class AtStartConditions:
         if details is None:
             return [f"operator '{action.name}' is unknown to the knowledge base"]
         ground = grounded(details, action.bindings)
-        checks = ([(_fact_item(ref), True) for ref in ground.at_start_simple_condition]
-                  + [(_fact_item(ref), False) for ref in ground.at_start_neg_condition]
-                  + [(KnowledgeItem(INEQUALITY, ineq=inequality), True)
-                     for inequality in ground.at_start_comparison])
+        checks = (
+            [(_fact_item(ref), True) for ref in ground.at_start_simple_condition]
+            + [(_fact_item(ref), False) for ref in ground.at_start_neg_condition]
+            + [
+                (KnowledgeItem(INEQUALITY, ineq=inequality), True)
+                for inequality in ground.at_start_comparison
+            ]
+        )
         if not checks:
             return []
         answers = self._query([item for item, _ in checks])
-        return [_describe(item, expected) for (item, expected), answer in zip(checks, answers)
-                if answer != expected]
+        return [
+            _describe(item, expected)
+            for (item, expected), answer in zip(checks, answers)
+            if answer != expected
+        ]
 
 
 def _fact_item(ref) -> KnowledgeItem:
@@ -125,13 +137,13 @@ class Dispatch(ABC):
         self._lock = threading.RLock()
         self._done = threading.Event()
         self._timers: list[Timer] = []
-        self._precondition_timer: Optional[Timer] = None
+        self._precondition_timer: Timer | None = None
         self._blocked: dict[int, list[str]] = {}  # action id -> unmet conditions
         self.received: set[int] = set()
         self.dispatched: dict[int, float] = {}  # action id -> dispatch time
         self.completed: set[int] = set()
         self.failed: set[int] = set()
-        self.result: Optional[DispatchResult] = None
+        self.result: DispatchResult | None = None
 
     # -------------------------------------------------------------- events
     def start(self) -> None:
@@ -157,8 +169,11 @@ class Dispatch(ABC):
                 self.failed.add(action_id)
                 word = "failed" if status == FeedbackStatus.FAILED else "reported its precondition false"
                 detail = describe_failure(information)
-                self._finish(False, f"action {action_id} {self._describe(action_id)} {word}"
-                                    + (f": {detail}" if detail else ""))
+                self._finish(
+                    False,
+                    f"action {action_id} {self._describe(action_id)} {word}"
+                    + (f": {detail}" if detail else ""),
+                )
                 return
             else:
                 return
@@ -176,7 +191,7 @@ class Dispatch(ABC):
             if self.result is None:
                 self._finish(False, reason)
 
-    def wait(self, timeout: Optional[float] = None) -> Optional[DispatchResult]:
+    def wait(self, timeout: float | None = None) -> DispatchResult | None:
         self._done.wait(timeout)
         return self.result
 
@@ -194,7 +209,7 @@ class Dispatch(ABC):
         """Sends every action that may go now, and finishes when the plan is done."""
 
     @abstractmethod
-    def _action(self, action_id: int) -> Optional[PlanAction]:
+    def _action(self, action_id: int) -> PlanAction | None:
         """The plan's action with this id."""
 
     def _describe(self, action_id: int) -> str:
@@ -211,17 +226,22 @@ class Dispatch(ABC):
         self.dispatched[action.action_id] = self._clock.now()
         self._port.dispatch(action)
         if self._options.timeout_actions:
-            deadline = (action.duration * (1 + self._options.action_timeout_fraction)
-                        + self._options.action_timeout_margin)
+            deadline = (
+                action.duration * (1 + self._options.action_timeout_fraction)
+                + self._options.action_timeout_margin
+            )
             self._later(deadline, lambda: self._check_deadline(action))
         return True
 
     def _check_deadline(self, action: PlanAction) -> None:
         with self._lock:
             if self.result is None and action.action_id not in self.completed:
-                self._finish(False, f"action {action.action_id} {action} did not finish within its "
-                                    f"planned {action.duration:g} s (+{self._options.action_timeout_fraction:g} "
-                                    f"x, +{self._options.action_timeout_margin:g} s)")
+                self._finish(
+                    False,
+                    f"action {action.action_id} {action} did not finish within its "
+                    f"planned {action.duration:g} s (+{self._options.action_timeout_fraction:g} "
+                    f"x, +{self._options.action_timeout_margin:g} s)",
+                )
 
     def _wait_for_preconditions(self) -> None:
         """Nothing runs, so only the KB can change: give it ``precondition_wait`` seconds."""
@@ -244,8 +264,9 @@ class Dispatch(ABC):
                 action = self._action(action_id)
                 if self.reports_feedback:
                     self._port.feedback(action, FeedbackStatus.PRECONDITION_FALSE)
-                self._finish(False, f"preconditions of action {action_id} {action} do not hold: "
-                                    + ", ".join(unmet))
+                self._finish(
+                    False, f"preconditions of action {action_id} {action} do not hold: " + ", ".join(unmet)
+                )
 
     def _later(self, delay: float, callback: Callable[[], None]) -> Timer:
         timer = self._clock.call_later(delay, callback)
@@ -267,14 +288,19 @@ class Dispatch(ABC):
 class SimpleDispatch(Dispatch):
     """ROSPlan's simple dispatcher: each action in plan order, after the previous one succeeded."""
 
-    def __init__(self, plan: Sequence[PlanAction], port: DispatchPort, clock: Clock,
-                 options: DispatchOptions = DispatchOptions()):
+    def __init__(
+        self,
+        plan: Sequence[PlanAction],
+        port: DispatchPort,
+        clock: Clock,
+        options: DispatchOptions = DispatchOptions(),
+    ):
         super().__init__(port, clock, options)
         self.plan = list(plan)
         self._by_id = {action.action_id: action for action in self.plan}
         self._next = 0
 
-    def _action(self, action_id: int) -> Optional[PlanAction]:
+    def _action(self, action_id: int) -> PlanAction | None:
         return self._by_id.get(action_id)
 
     def _begin(self) -> None:
@@ -300,6 +326,7 @@ class SimpleDispatch(Dispatch):
 @dataclass
 class EsterelState:
     """Which nodes have fired and which edges are active; the DOT graph shows it."""
+
     active_edges: set[int] = field(default_factory=set)
     fired_nodes: set[int] = field(default_factory=set)
     node_times: dict[int, float] = field(default_factory=dict)  # seconds since the dispatch started
@@ -310,15 +337,20 @@ class EsterelDispatch(Dispatch):
 
     reports_feedback = False  # as ROSPlan's: only the action interfaces publish feedback
 
-    def __init__(self, plan: EsterelPlan, port: DispatchPort, clock: Clock,
-                 options: DispatchOptions = DispatchOptions()):
+    def __init__(
+        self,
+        plan: EsterelPlan,
+        port: DispatchPort,
+        clock: Clock,
+        options: DispatchOptions = DispatchOptions(),
+    ):
         super().__init__(port, clock, options)
         self.plan = plan
         self.state = EsterelState()
         self._by_id = {action.action_id: action for action in plan.actions}
         self._window_timers: dict[int, Timer] = {}
 
-    def _action(self, action_id: int) -> Optional[PlanAction]:
+    def _action(self, action_id: int) -> PlanAction | None:
         return self._by_id.get(action_id)
 
     def _begin(self) -> None:
@@ -370,17 +402,24 @@ class EsterelDispatch(Dispatch):
             edge = self.plan.edges[edge_id]
             source_time = self.state.node_times.get(edge.source_ids[0], 0.0)
             earliest = max(earliest, (source_time + edge.duration_lower_bound) * (1 - fraction))
-            latest = min(latest, (source_time + edge.duration_upper_bound) * (1 + fraction)
-                         + self._options.action_timeout_margin)
+            latest = min(
+                latest,
+                (source_time + edge.duration_upper_bound) * (1 + fraction)
+                + self._options.action_timeout_margin,
+            )
         now = self._clock.now() - self._started
         if now < earliest:
             if node.node_id not in self._window_timers:
-                self._window_timers[node.node_id] = self._later(earliest - now,
-                                                                lambda: self._window_opened(node.node_id))
+                self._window_timers[node.node_id] = self._later(
+                    earliest - now, lambda: self._window_opened(node.node_id)
+                )
             return False
         if now > latest:
-            self._finish(False, f"{node.name} {node.action} missed its time window "
-                                f"(latest {latest:.3f} s after the start, now {now:.3f} s)")
+            self._finish(
+                False,
+                f"{node.name} {node.action} missed its time window "
+                f"(latest {latest:.3f} s after the start, now {now:.3f} s)",
+            )
             return False
         return True
 

@@ -3,6 +3,7 @@
 The text is ROSPlan's byte for byte (viewers and tests compare it), except that an action without
 parameters is labelled ``name()`` where ROSPlan prints an unbalanced ``name(``.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -18,6 +19,7 @@ _EDGE_TYPE_COLOURS = {EdgeType.CONDITION: "green", EdgeType.START_END: "red", Ed
 @dataclass
 class DispatchView:
     """The part of a dispatch's state the graph shows (all empty before a dispatch)."""
+
     received: set[int] = field(default_factory=set)  # action ids with feedback "enabled"
     dispatched: set[int] = field(default_factory=set)
     completed: set[int] = field(default_factory=set)
@@ -25,15 +27,18 @@ class DispatchView:
 
 
 def _bound(value: float) -> str:
-    return "inf" if value == UNBOUNDED else "%g" % value
+    return "inf" if value == UNBOUNDED else f"{value:g}"
 
 
-def plan_graph_dot(plan: EsterelPlan, view: DispatchView = DispatchView(),
-                   display_edge_type: bool = False) -> str:
+def plan_graph_dot(
+    plan: EsterelPlan, view: DispatchView = DispatchView(), display_edge_type: bool = False
+) -> str:
     out = ["digraph plan {\n"]
     for node in plan.nodes:
         if node.node_type == NodeType.PLAN_START:
-            out.append(f'{node.node_id}[ label="{node.name}",style=filled,fillcolor=black,fontcolor=white];\n')
+            out.append(
+                f'{node.node_id}[ label="{node.name}",style=filled,fillcolor=black,fontcolor=white];\n'
+            )
             continue
         action_id = node.action.action_id
         label = f'{node.node_id}[ label="{node.name}\n(' + ",".join(node.action.argument_values) + ")"
@@ -47,7 +52,9 @@ def plan_graph_dot(plan: EsterelPlan, view: DispatchView = DispatchView(),
             colour = "red" if edge.edge_id in view.active_edges else "black"
         for sink in edge.sink_ids:
             for source in edge.source_ids:
-                out.append(f'"{source}" -> "{sink}" [ label="[{_bound(edge.duration_lower_bound)}, '
-                           f'{_bound(edge.duration_upper_bound)}]" , penwidth=2, color="{colour}"]\n')
+                out.append(
+                    f'"{source}" -> "{sink}" [ label="[{_bound(edge.duration_lower_bound)}, '
+                    f'{_bound(edge.duration_upper_bound)}]" , penwidth=2, color="{colour}"]\n'
+                )
     out.append("}\n")
     return "".join(out)

@@ -12,9 +12,11 @@ same facts (ROSPlan reference §4.1):
 - ``undo`` gives the updates that take a list back, for an action that failed or was cancelled
   after its at-start effects were written (ROSPlan leaves them, which can strand the robot).
 """
+
 from __future__ import annotations
 
-from typing import Callable, Collection, Literal, Mapping, NamedTuple, Optional, Sequence
+from collections.abc import Callable, Collection, Mapping, Sequence
+from typing import Literal, NamedTuple
 
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE, KnowledgeItem, fact
 from plp_rosplan.pddl.details import FormulaRef, OperatorDetails, grounded
@@ -22,17 +24,23 @@ from plp_rosplan.pddl.details import FormulaRef, OperatorDetails, grounded
 When = Literal["start", "end"]
 # A predicate's declared parameter names; None (or KeyError, as from ``dict.__getitem__``) when the
 # domain has no such predicate.
-PredicateLabels = Callable[[str], Optional[Sequence[str]]]
+PredicateLabels = Callable[[str], Sequence[str] | None]
 
 
 class FactUpdate(NamedTuple):
     """One ``update_array`` entry: ``kind`` is ADD_KNOWLEDGE or REMOVE_KNOWLEDGE, ``item`` a FACT."""
+
     kind: int
     item: KnowledgeItem
 
 
-def effect_updates(details: OperatorDetails, bindings: Mapping[str, str], labels: PredicateLabels,
-                   sensed: Collection[str] = (), when: When = "start") -> list[FactUpdate]:
+def effect_updates(
+    details: OperatorDetails,
+    bindings: Mapping[str, str],
+    labels: PredicateLabels,
+    sensed: Collection[str] = (),
+    when: When = "start",
+) -> list[FactUpdate]:
     """The updates of the ``when`` effects of ``details`` grounded with ``bindings``.
 
     ``bindings`` maps the operator's parameter names (without ``?``, as in an ActionDispatch) to
@@ -47,14 +55,17 @@ def effect_updates(details: OperatorDetails, bindings: Mapping[str, str], labels
     else:
         deletes, adds = ground.at_end_del_effects, ground.at_end_add_effects
     action = details.formula.name
-    return ([FactUpdate(REMOVE_KNOWLEDGE, _fact(ref, labels, action)) for ref in deletes if ref.name not in sensed]
-            + [FactUpdate(ADD_KNOWLEDGE, _fact(ref, labels, action)) for ref in adds if ref.name not in sensed])
+    return [
+        FactUpdate(REMOVE_KNOWLEDGE, _fact(ref, labels, action)) for ref in deletes if ref.name not in sensed
+    ] + [FactUpdate(ADD_KNOWLEDGE, _fact(ref, labels, action)) for ref in adds if ref.name not in sensed]
 
 
 def undo(updates: Sequence[FactUpdate]) -> list[FactUpdate]:
     """The updates that take ``updates`` back, last first."""
-    return [FactUpdate(ADD_KNOWLEDGE if kind == REMOVE_KNOWLEDGE else REMOVE_KNOWLEDGE, item)
-            for kind, item in reversed(updates)]
+    return [
+        FactUpdate(ADD_KNOWLEDGE if kind == REMOVE_KNOWLEDGE else REMOVE_KNOWLEDGE, item)
+        for kind, item in reversed(updates)
+    ]
 
 
 def _fact(ref: FormulaRef, labels: PredicateLabels, action: str) -> KnowledgeItem:
@@ -66,6 +77,8 @@ def _fact(ref: FormulaRef, labels: PredicateLabels, action: str) -> KnowledgeIte
         raise ValueError(f"action '{action}': effect on '{ref.name}', which is not a predicate of the domain")
     values = [value for _, value in ref.typed_parameters]
     if len(keys) != len(values):
-        raise ValueError(f"action '{action}': effect ({ref.name} {' '.join(values)}) has {len(values)} "
-                         f"argument(s), the predicate declares {len(keys)} ({', '.join(keys) or 'none'})")
+        raise ValueError(
+            f"action '{action}': effect ({ref.name} {' '.join(values)}) has {len(values)} "
+            f"argument(s), the predicate declares {len(keys)} ({', '.join(keys) or 'none'})"
+        )
     return fact(ref.name, *zip(keys, values))

@@ -14,8 +14,10 @@ reply on stdout ``{"outcome": ..., "plan": popf_text, "message": text, "engine":
 "warnings": [text], "quality": text}`` (``quality``: the cost search's cost, improvements and why it
 stopped), outcome being one of the ``plp_rosplan.planning.planners.Outcome`` values.
 """
+
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import select
@@ -26,7 +28,8 @@ import traceback
 import warnings
 from dataclasses import dataclass, field
 
-from unified_planning.engines import CompilationKind, PlanGenerationResultStatus as Status
+from unified_planning.engines import CompilationKind
+from unified_planning.engines import PlanGenerationResultStatus as Status
 from unified_planning.io import PDDLReader
 from unified_planning.plans import SequentialPlan, TimeTriggeredPlan
 from unified_planning.shortcuts import Compiler, OneshotPlanner, get_environment
@@ -47,8 +50,11 @@ _METRIC_ORDER = ("aries", "tamer")
 # effect may leave conditional effects behind).  aries and tamer reject all of these, which
 # PLP-compiled domains use.
 _COMPILATIONS = (
-    (CompilationKind.QUANTIFIERS_REMOVING, "quantifiers",
-     frozenset({"FORALL_EFFECTS", "EXISTENTIAL_CONDITIONS", "UNIVERSAL_CONDITIONS"})),
+    (
+        CompilationKind.QUANTIFIERS_REMOVING,
+        "quantifiers",
+        frozenset({"FORALL_EFFECTS", "EXISTENTIAL_CONDITIONS", "UNIVERSAL_CONDITIONS"}),
+    ),
     (CompilationKind.CONDITIONAL_EFFECTS_REMOVING, "conditional effects", frozenset({"CONDITIONAL_EFFECTS"})),
 )
 
@@ -118,13 +124,16 @@ def choose_engine(problem) -> EngineChoice:
         engine = _supporting_engine(without_metric)
         if engine:
             choice.problem, choice.engine = without_metric, engine
-            choice.warnings.append(f"metric ignored: no installed engine supports it with this problem; "
-                                   f"{engine} plans without it")
+            choice.warnings.append(
+                f"metric ignored: no installed engine supports it with this problem; "
+                f"{engine} plans without it"
+            )
     if not choice.engine:
         compiled = f" after compiling away {' and '.join(choice.removed)}" if choice.removed else ""
         raise UnsupportedProblem(
             f"no installed unified-planning engine ({', '.join(_PLAIN_ORDER)}) supports this problem{compiled} "
-            f"(features: {', '.join(sorted(choice.problem.kind.features))})")
+            f"(features: {', '.join(sorted(choice.problem.kind.features))})"
+        )
     return choice
 
 
@@ -133,14 +142,24 @@ def plan_text(plan) -> str:
         return ""
     if isinstance(plan, TimeTriggeredPlan):
         return "".join(
-            format_plan_line(float(start), action.action.name, [str(p) for p in action.actual_parameters],
-                             SEQUENTIAL_STEP if duration is None else float(duration))
-            for start, action, duration in plan.timed_actions)
+            format_plan_line(
+                float(start),
+                action.action.name,
+                [str(p) for p in action.actual_parameters],
+                SEQUENTIAL_STEP if duration is None else float(duration),
+            )
+            for start, action, duration in plan.timed_actions
+        )
     if isinstance(plan, SequentialPlan):
         return "".join(
-            format_plan_line(index * SEQUENTIAL_STEP, action.action.name,
-                             [str(p) for p in action.actual_parameters], SEQUENTIAL_STEP)
-            for index, action in enumerate(plan.actions))
+            format_plan_line(
+                index * SEQUENTIAL_STEP,
+                action.action.name,
+                [str(p) for p in action.actual_parameters],
+                SEQUENTIAL_STEP,
+            )
+            for index, action in enumerate(plan.actions)
+        )
     raise RuntimeError(f"the engine returned a {type(plan).__name__}, which has no POPF text form")
 
 
@@ -156,8 +175,11 @@ def solve(domain_path: str, problem_path: str, timeout: float, quiet_window: flo
     except UnsupportedProblem as error:
         return {"outcome": "invalid_input", "message": f"{problem_path}: {error}"}
     except Exception:
-        return {"outcome": "crashed", "message": "compiling the problem for the engines failed: "
-                                                 + traceback.format_exc(limit=3).strip()}
+        return {
+            "outcome": "crashed",
+            "message": "compiling the problem for the engines failed: "
+            + traceback.format_exc(limit=3).strip(),
+        }
     # aries writes a log file per run into /tmp unless it is given a stream (tamer warns if given one)
     with open(os.devnull, "w") as engine_output:
         try:
@@ -167,13 +189,19 @@ def solve(domain_path: str, problem_path: str, timeout: float, quiet_window: flo
                 return _cheapest(choice, quiet_window, deadline, timeout, engine_output)
             return _first(choice, engine_output)
         except Exception:
-            return {"outcome": "crashed", "engine": choice.label, "message": traceback.format_exc(limit=3).strip()}
+            return {
+                "outcome": "crashed",
+                "engine": choice.label,
+                "message": traceback.format_exc(limit=3).strip(),
+            }
 
 
 def _first(choice: EngineChoice, engine_output) -> dict:
     """The engine's first plan."""
     with OneshotPlanner(name=choice.engine) as planner:
-        result = planner.solve(choice.problem, output_stream=engine_output if choice.engine == "aries" else None)
+        result = planner.solve(
+            choice.problem, output_stream=engine_output if choice.engine == "aries" else None
+        )
     plan = choice.original_plan(result.plan) if result.status in _SOLVED else None
     logs = [str(m.message) for m in result.log_messages or ()]
     reply = {"engine": choice.label, "warnings": choice.warnings, "message": "; ".join(logs)}
@@ -186,8 +214,9 @@ def _first(choice: EngineChoice, engine_output) -> dict:
     return {**reply, "outcome": "crashed", "message": f"{choice.engine} ended with {result.status.name}"}
 
 
-def _cheapest(choice: EngineChoice, quiet_window: float, deadline: float, timeout: float,
-              engine_output) -> dict:
+def _cheapest(
+    choice: EngineChoice, quiet_window: float, deadline: float, timeout: float, engine_output
+) -> dict:
     """The cheapest plan aries finds (``cost_search``)."""
     search = cheapest_plan(choice.problem, quiet_window, deadline, engine_output)
     warnings = list(choice.warnings)
@@ -198,12 +227,20 @@ def _cheapest(choice: EngineChoice, quiet_window: float, deadline: float, timeou
         warnings.append("the cost search gave up; aries was asked for any plan instead")
         return {**_first(choice, engine_output), "warnings": warnings}
     if search.plan is not None:
-        return {**reply, "outcome": "plan_found", "plan": plan_text(choice.original_plan(search.plan)),
-                "quality": search.describe()}
+        return {
+            **reply,
+            "outcome": "plan_found",
+            "plan": plan_text(choice.original_plan(search.plan)),
+            "quality": search.describe(),
+        }
     if search.proven_unsolvable:
         return {**reply, "outcome": "no_plan", "message": f"aries reports {search.status.name}"}
     if search.ran_out_of_time:
-        return {**reply, "outcome": "timeout", "message": f"no plan within {timeout:g} s ({search.describe()})"}
+        return {
+            **reply,
+            "outcome": "timeout",
+            "message": f"no plan within {timeout:g} s ({search.describe()})",
+        }
     return {**reply, "outcome": "crashed", "message": f"aries ended with {search.status.name}"}
 
 
@@ -213,8 +250,9 @@ def _run_child(write_fd: int, request: dict) -> None:
     devnull = os.open(os.devnull, os.O_WRONLY)
     os.dup2(devnull, 1)
     try:
-        reply = solve(request["domain"], request["problem"], float(request["timeout"]),
-                      float(request["quiet_window"]))
+        reply = solve(
+            request["domain"], request["problem"], float(request["timeout"]), float(request["quiet_window"])
+        )
     except BaseException:
         reply = {"outcome": "crashed", "message": traceback.format_exc(limit=3).strip()}
     with os.fdopen(write_fd, "w") as pipe:
@@ -246,18 +284,18 @@ def _wait_for_child(pid: int, read_fd: int, timeout: float) -> dict:
         except json.JSONDecodeError:
             pass
     if os.WIFSIGNALED(status):
-        return {"outcome": "crashed",
-                "message": f"planner process killed by signal {signal.Signals(os.WTERMSIG(status)).name}"}
+        return {
+            "outcome": "crashed",
+            "message": f"planner process killed by signal {signal.Signals(os.WTERMSIG(status)).name}",
+        }
     return {"outcome": "crashed", "message": f"planner process exited with status {os.WEXITSTATUS(status)}"}
 
 
 def _kill_group(pid: int) -> None:
     """Kills the process group of the child ``pid``; while the child is unreaped, or any process of
     its group lives, the group id cannot be reused."""
-    try:
+    with contextlib.suppress(ProcessLookupError):
         os.killpg(pid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
 
 
 def serve(requests, replies) -> None:

@@ -5,12 +5,13 @@ nodes, edges, ids and bounds (the amazon test plan gives 13 nodes and 21 edges):
 in time order; each condition is linked to its latest achiever (or to a timed literal); nodes whose
 effects clash with earlier nodes get interference edges; a node with neither hangs off plan_start.
 """
+
 from __future__ import annotations
 
 import struct
 import sys
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import Callable, Iterable, Optional, Sequence
 
 from plp_rosplan.kb.items import KnowledgeItem
 from plp_rosplan.pddl.details import OperatorDetails, grounded
@@ -39,7 +40,7 @@ class EsterelNode:
     node_type: int
     node_id: int
     name: str
-    action: Optional[PlanAction] = None
+    action: PlanAction | None = None
     edges_out: list[int] = field(default_factory=list)
     edges_in: list[int] = field(default_factory=list)
 
@@ -87,6 +88,7 @@ def _atoms(refs: Iterable) -> tuple[GroundAtom, ...]:
 @dataclass(frozen=True)
 class GroundDetails:
     """One action's conditions and effects, ground, in ROSPlan's DomainOperator lists."""
+
     at_start_simple_condition: tuple[GroundAtom, ...] = ()
     over_all_simple_condition: tuple[GroundAtom, ...] = ()
     at_end_simple_condition: tuple[GroundAtom, ...] = ()
@@ -99,7 +101,7 @@ class GroundDetails:
     at_end_del_effects: tuple[GroundAtom, ...] = ()
 
     @classmethod
-    def of(cls, details: OperatorDetails, bindings: dict[str, str]) -> "GroundDetails":
+    def of(cls, details: OperatorDetails, bindings: dict[str, str]) -> GroundDetails:
         ground = grounded(details, bindings)
         return cls(**{name: _atoms(getattr(ground, name)) for name in cls.__dataclass_fields__})
 
@@ -123,9 +125,13 @@ def _float32(value: float) -> float:
     return struct.unpack("f", struct.pack("f", value))[0]
 
 
-def build_esterel_plan(actions: Sequence[PlanAction], operator_details: Callable[[str], OperatorDetails],
-                       timed_knowledge: Sequence[KnowledgeItem] = (), now: int = 0,
-                       epsilon: float = 0.01) -> EsterelPlan:
+def build_esterel_plan(
+    actions: Sequence[PlanAction],
+    operator_details: Callable[[str], OperatorDetails],
+    timed_knowledge: Sequence[KnowledgeItem] = (),
+    now: int = 0,
+    epsilon: float = 0.01,
+) -> EsterelPlan:
     """The Esterel graph of ``actions``.
 
     ``operator_details(name)`` gives the operator's details; ``timed_knowledge`` are the KB's pending
@@ -143,17 +149,27 @@ def build_esterel_plan(actions: Sequence[PlanAction], operator_details: Callable
         times[start.node_id] = _float32(action.dispatch_time)
         times[end.node_id] = _float32(_float32(action.dispatch_time) + _float32(action.duration))
     order = sorted(times, key=lambda node_id: times[node_id])  # stable: ties keep node-id order
-    tils = sorted((_Til((item.initial_time - now) / 1e9,
-                        (item.attribute_name, tuple(value for _, value in item.values)), not item.is_negative)
-                   for item in timed_knowledge if item.initial_time >= now),
-                  key=lambda til: til.time)
+    tils = sorted(
+        (
+            _Til(
+                (item.initial_time - now) / 1e9,
+                (item.attribute_name, tuple(value for _, value in item.values)),
+                not item.is_negative,
+            )
+            for item in timed_knowledge
+            if item.initial_time >= now
+        ),
+        key=lambda til: til.time,
+    )
     for position, node_id in enumerate(order):
         if node_id == 0:
             continue
         node = plan.nodes[node_id]
         earlier = order[:position][::-1]  # latest first
         if node.node_type == NodeType.ACTION_END:
-            plan.add_edge(EdgeType.START_END, node_id - 1, node_id, node.action.duration, node.action.duration)
+            plan.add_edge(
+                EdgeType.START_END, node_id - 1, node_id, node.action.duration, node.action.duration
+            )
         supported = _add_causal_edges(plan, node, earlier, details, times, tils, epsilon)
         interfered = _add_interference_edges(plan, node, earlier, details)
         if not supported and not interfered:
@@ -163,24 +179,35 @@ def build_esterel_plan(actions: Sequence[PlanAction], operator_details: Callable
 
 def _conditions(node: EsterelNode, details: GroundDetails) -> list[_Condition]:
     if node.node_type == NodeType.ACTION_START:
-        return ([_Condition(a, True, False) for a in details.at_start_simple_condition]
-                + [_Condition(a, True, True) for a in details.over_all_simple_condition]
-                + [_Condition(a, False, False) for a in details.at_start_neg_condition]
-                + [_Condition(a, False, True) for a in details.over_all_neg_condition])
-    return ([_Condition(a, True, False) for a in details.at_end_simple_condition]
-            + [_Condition(a, False, False) for a in details.at_end_neg_condition])
+        return (
+            [_Condition(a, True, False) for a in details.at_start_simple_condition]
+            + [_Condition(a, True, True) for a in details.over_all_simple_condition]
+            + [_Condition(a, False, False) for a in details.at_start_neg_condition]
+            + [_Condition(a, False, True) for a in details.over_all_neg_condition]
+        )
+    return [_Condition(a, True, False) for a in details.at_end_simple_condition] + [
+        _Condition(a, False, False) for a in details.at_end_neg_condition
+    ]
 
 
-def _effects(node: EsterelNode, details: GroundDetails) -> tuple[tuple[GroundAtom, ...], tuple[GroundAtom, ...]]:
+def _effects(
+    node: EsterelNode, details: GroundDetails
+) -> tuple[tuple[GroundAtom, ...], tuple[GroundAtom, ...]]:
     """(adds, deletes) of the node's moment."""
     if node.node_type == NodeType.ACTION_START:
         return details.at_start_add_effects, details.at_start_del_effects
     return details.at_end_add_effects, details.at_end_del_effects
 
 
-def _add_causal_edges(plan: EsterelPlan, node: EsterelNode, earlier: list[int],
-                      details: dict[int, GroundDetails], times: dict[int, float],
-                      tils: list[_Til], epsilon: float) -> bool:
+def _add_causal_edges(
+    plan: EsterelPlan,
+    node: EsterelNode,
+    earlier: list[int],
+    details: dict[int, GroundDetails],
+    times: dict[int, float],
+    tils: list[_Til],
+    epsilon: float,
+) -> bool:
     created = False
     node_time = times[node.node_id]
     for condition in _conditions(node, details[node.node_id]):
@@ -192,8 +219,15 @@ def _add_causal_edges(plan: EsterelPlan, node: EsterelNode, earlier: list[int],
     return created
 
 
-def _add_support_edge(plan: EsterelPlan, node: EsterelNode, condition: _Condition, earlier: list[int],
-                      details: dict[int, GroundDetails], times: dict[int, float], tils: list[_Til]) -> bool:
+def _add_support_edge(
+    plan: EsterelPlan,
+    node: EsterelNode,
+    condition: _Condition,
+    earlier: list[int],
+    details: dict[int, GroundDetails],
+    times: dict[int, float],
+    tils: list[_Til],
+) -> bool:
     """Links ``condition`` to its latest achiever before ``node``: a timed literal or a node's effect."""
     pending = [til for til in reversed(tils) if til.time <= times[node.node_id]]
     for predecessor in earlier:
@@ -211,8 +245,9 @@ def _add_support_edge(plan: EsterelPlan, node: EsterelNode, condition: _Conditio
     return False
 
 
-def _add_interference_edges(plan: EsterelPlan, node: EsterelNode, earlier: list[int],
-                            details: dict[int, GroundDetails]) -> bool:
+def _add_interference_edges(
+    plan: EsterelPlan, node: EsterelNode, earlier: list[int], details: dict[int, GroundDetails]
+) -> bool:
     adds, deletes = _effects(node, details[node.node_id])
     created = False
     for predecessor in earlier:
@@ -227,8 +262,12 @@ def _add_interference_edges(plan: EsterelPlan, node: EsterelNode, earlier: list[
             positive = other_details.at_end_simple_condition + other_details.over_all_simple_condition
             negative = other_details.at_end_neg_condition + other_details.over_all_neg_condition
         other_adds, other_deletes = _effects(other, other_details)
-        if (_meets(deletes, positive) or _meets(adds, negative)
-                or _meets(deletes, other_adds) or _meets(adds, other_deletes)):
+        if (
+            _meets(deletes, positive)
+            or _meets(adds, negative)
+            or _meets(deletes, other_adds)
+            or _meets(adds, other_deletes)
+        ):
             plan.add_edge(EdgeType.INTERFERENCE, predecessor, node.node_id, 0, UNBOUNDED)
             created = True
     return created

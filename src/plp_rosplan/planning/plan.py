@@ -3,10 +3,11 @@
 Kept free of ROS so that plan parsing, the Esterel graph and the dispatch schedulers can be tested
 without a master; ``planning/nodes/messages.py`` converts these to and from the wire types.
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, replace
-from typing import Sequence
 
 CANCEL_ACTION = "cancel_action"  # the ActionDispatch name every ROSPlan action interface treats as "stop"
 
@@ -14,6 +15,7 @@ CANCEL_ACTION = "cancel_action"  # the ActionDispatch name every ROSPlan action 
 @dataclass(frozen=True)
 class PlanAction:
     """One grounded action of a plan: ``parameters`` pairs operator parameter keys with objects."""
+
     action_id: int
     name: str
     parameters: tuple[tuple[str, str], ...] = ()
@@ -29,16 +31,17 @@ class PlanAction:
     def argument_values(self) -> tuple[str, ...]:
         return tuple(value for _, value in self.parameters)
 
-    def as_cancel(self) -> "PlanAction":
+    def as_cancel(self) -> PlanAction:
         """The copy sent to stop this action while it runs."""
         return replace(self, name=CANCEL_ACTION)
 
     def __str__(self) -> str:
-        return "(" + " ".join((self.name,) + self.argument_values) + ")"
+        return "(" + " ".join((self.name, *self.argument_values)) + ")"
 
 
 class FeedbackStatus:
     """``rosplan_dispatch_msgs/ActionFeedback`` status codes (HEAD, integer form)."""
+
     PRECONDITION_FALSE = 0
     ENABLED = 1  # also ACTION_DISPATCHED_TO_GOAL_STATE
     SUCCEEDED = 2  # ACTION_SUCCEEDED_TO_GOAL_STATE
@@ -51,8 +54,19 @@ class FeedbackStatus:
 FAILURE_REASON = "reason"  # the reason, in words
 FAILURE_MODE = "failure_mode"  # a PLP failure mode's name, or one of FAILURE_KINDS
 # Failures that are not a PLP failure mode, as the PLP dispatchers name them (plp_rosplan.dispatch).
-FAILURE_KINDS = frozenset({"timeout", "progress_measure", "maintained_condition", "failure_termination_condition",
-                           "module", "busy", "parameters", "knowledge_base", "domain"})
+FAILURE_KINDS = frozenset(
+    {
+        "timeout",
+        "progress_measure",
+        "maintained_condition",
+        "failure_termination_condition",
+        "module",
+        "busy",
+        "parameters",
+        "knowledge_base",
+        "domain",
+    }
+)
 
 
 def describe_failure(information: Sequence[tuple[str, str]]) -> str:

@@ -8,11 +8,12 @@ The reading rules are ROSPlan's (reference §3.4), quirks included, so that a pl
 same actions, ids and times as the C++ parsers: reading stops at the first line shorter than two
 characters, lines lacking any of ``[ ] ( ) :`` are skipped, numbers are read like C ``atof``.
 """
+
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Callable, Optional, Sequence
 
 from plp_rosplan.planning.plan import PlanAction
 
@@ -55,17 +56,18 @@ def read_plan_lines(text: str) -> list[PlanLine]:
         closing = line.find(")", opening)
         if closing < 0:
             continue  # the only ")" precedes the "(": not an action
-        body = line[opening + 1:closing]
+        body = line[opening + 1 : closing]
         name, separator, rest = body.partition(" ")
         arguments = tuple(rest.split(" ")) if separator else ()
         bracket = line.find("[", closing)
-        duration_text = line[bracket + 1:line.find("]", bracket)] if bracket >= 0 else ""
-        result.append(PlanLine(number, atof(line[:line.find(":")]), name, arguments, atof(duration_text)))
+        duration_text = line[bracket + 1 : line.find("]", bracket)] if bracket >= 0 else ""
+        result.append(PlanLine(number, atof(line[: line.find(":")]), name, arguments, atof(duration_text)))
     return result
 
 
-def bind_plan(lines: Sequence[PlanLine],
-              operator_parameters: Callable[[str], Optional[Sequence[str]]]) -> list[PlanAction]:
+def bind_plan(
+    lines: Sequence[PlanLine], operator_parameters: Callable[[str], Sequence[str] | None]
+) -> list[PlanAction]:
     """Actions with ids 0, 1, ... whose arguments are paired with the operator's parameter keys.
 
     ``operator_parameters(name)`` gives the operator's parameter keys (no ``?``), or None when the
@@ -76,22 +78,35 @@ def bind_plan(lines: Sequence[PlanLine],
     for action_id, line in enumerate(lines):
         keys = operator_parameters(line.name)
         if keys is None:
-            raise PlanTextError(line.line, f"'{line.name}' is not an operator of the domain; "
-                                           "plan and domain must come from the same PDDL files")
+            raise PlanTextError(
+                line.line,
+                f"'{line.name}' is not an operator of the domain; "
+                "plan and domain must come from the same PDDL files",
+            )
         if len(line.arguments) < len(keys):
-            raise PlanTextError(line.line, f"'{line.name}' takes {len(keys)} arguments "
-                                           f"({', '.join(keys)}), the plan gives {len(line.arguments)}")
-        actions.append(PlanAction(action_id=action_id, name=line.name,
-                                  parameters=tuple(zip(keys, line.arguments)),
-                                  duration=line.duration, dispatch_time=line.dispatch_time))
+            raise PlanTextError(
+                line.line,
+                f"'{line.name}' takes {len(keys)} arguments "
+                f"({', '.join(keys)}), the plan gives {len(line.arguments)}",
+            )
+        actions.append(
+            PlanAction(
+                action_id=action_id,
+                name=line.name,
+                parameters=tuple(zip(keys, line.arguments)),
+                duration=line.duration,
+                dispatch_time=line.dispatch_time,
+            )
+        )
     return actions
 
 
 def format_plan_line(start: float, name: str, arguments: Sequence[str], duration: float) -> str:
-    return "%.3f: (%s)  [%.3f]\n" % (start, " ".join((name, *arguments)), duration)
+    return "{:.3f}: ({})  [{:.3f}]\n".format(start, " ".join((name, *arguments)), duration)
 
 
 # ---------------------------------------------------------------- planner outputs
+
 
 @dataclass(frozen=True)
 class PlannerOutput:

@@ -5,6 +5,7 @@ crashed planner and a rejected input, so that the node can say which one happene
 returning a silent empty plan.  Both leave the planner's output in ``<data_path>plan.pddl`` as ROSPlan
 does.
 """
+
 from __future__ import annotations
 
 import json
@@ -19,7 +20,6 @@ import time
 from dataclasses import dataclass
 from enum import Enum
 from pathlib import Path
-from typing import Optional
 
 import plp_rosplan
 from plp_rosplan.planning.plan_text import read_planner_output
@@ -60,11 +60,13 @@ class PlanningResult:
         """One log line: which planner, what happened, and why."""
         actions = len(self.plan.splitlines())
         quality = f"; {self.quality}" if self.quality else ""
-        what = {Outcome.PLAN_FOUND: f"plan found ({actions} actions{quality})",
-                Outcome.NO_PLAN: "no plan exists for this problem",
-                Outcome.TIMEOUT: "planner timed out",
-                Outcome.CRASHED: "planner crashed",
-                Outcome.INVALID_INPUT: "planner rejected its input"}[self.outcome]
+        what = {
+            Outcome.PLAN_FOUND: f"plan found ({actions} actions{quality})",
+            Outcome.NO_PLAN: "no plan exists for this problem",
+            Outcome.TIMEOUT: "planner timed out",
+            Outcome.CRASHED: "planner crashed",
+            Outcome.INVALID_INPUT: "planner rejected its input",
+        }[self.outcome]
         detail = f": {self.message}" if self.message and not self.found else ""
         return f"{self.planner or 'planner'}: {what} after {self.seconds:.2f} s{detail}"
 
@@ -109,9 +111,9 @@ def substitute_placeholders(command: str, domain_path: str, problem_path: str) -
 class EmbeddedPlanner:
     """Client of the worker process (``embedded_worker``); the worker is restarted if it dies."""
 
-    def __init__(self, python: Optional[str] = None):
+    def __init__(self, python: str | None = None):
         self._python = python or worker_python()
-        self._worker: Optional[subprocess.Popen] = None
+        self._worker: subprocess.Popen | None = None
         self._ready = False
         self._received = b""
         self._lock = threading.Lock()
@@ -135,14 +137,26 @@ class EmbeddedPlanner:
     def plan(self, request: PlanningRequest) -> PlanningResult:
         started = time.monotonic()
         with self._lock:
-            reply = self._ask({"domain": request.domain_path, "problem": request.problem_path,
-                               "timeout": request.timeout, "quiet_window": request.quiet_window},
-                              request.timeout)
+            reply = self._ask(
+                {
+                    "domain": request.domain_path,
+                    "problem": request.problem_path,
+                    "timeout": request.timeout,
+                    "quiet_window": request.quiet_window,
+                },
+                request.timeout,
+            )
         outcome = Outcome(reply.get("outcome", Outcome.CRASHED.value))
         planner = "embedded " + reply["engine"] if reply.get("engine") else "embedded planner"
-        result = PlanningResult(outcome, reply.get("plan", ""), reply.get("message", ""), planner,
-                                time.monotonic() - started, tuple(reply.get("warnings", ())),
-                                reply.get("quality", ""))
+        result = PlanningResult(
+            outcome,
+            reply.get("plan", ""),
+            reply.get("message", ""),
+            planner,
+            time.monotonic() - started,
+            tuple(reply.get("warnings", ())),
+            reply.get("quality", ""),
+        )
         _write_plan_file(request.plan_file, result)
         return result
 
@@ -152,10 +166,15 @@ class EmbeddedPlanner:
         package_root = str(Path(plp_rosplan.__file__).resolve().parents[1])
         environment = dict(os.environ)
         environment["PYTHONPATH"] = os.pathsep.join(
-            p for p in (package_root, environment.get("PYTHONPATH", "")) if p)
+            p for p in (package_root, environment.get("PYTHONPATH", "")) if p
+        )
         self._worker = subprocess.Popen(
-            [self._python, "-m", "plp_rosplan.planning.embedded_worker"], stdin=subprocess.PIPE,
-            stdout=subprocess.PIPE, env=environment, bufsize=0)
+            [self._python, "-m", "plp_rosplan.planning.embedded_worker"],
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            env=environment,
+            bufsize=0,
+        )
         self._ready = False
         self._received = b""
 
@@ -177,9 +196,11 @@ class EmbeddedPlanner:
             worker.wait()
             self._worker = None
             reason = "did not answer in time" if isinstance(error, TimeoutError) else "exited"
-            return {"outcome": Outcome.CRASHED.value,
-                    "message": f"the embedded planner worker {reason} (status {worker.returncode}); "
-                               "it is restarted for the next request"}
+            return {
+                "outcome": Outcome.CRASHED.value,
+                "message": f"the embedded planner worker {reason} (status {worker.returncode}); "
+                "it is restarted for the next request",
+            }
 
     def _next_line(self, fd: int, deadline: float) -> bytes:
         """The next reply line; the worker's pipe is read raw so no line hides in a buffer."""
@@ -202,8 +223,13 @@ def plan_with_command(request: PlanningRequest) -> PlanningResult:
     request.plan_file.parent.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
     with open(request.plan_file, "w") as output:
-        process = subprocess.Popen(["/bin/sh", "-c", command], stdout=output, stderr=subprocess.PIPE,
-                                   text=True, start_new_session=True)
+        process = subprocess.Popen(
+            ["/bin/sh", "-c", command],
+            stdout=output,
+            stderr=subprocess.PIPE,
+            text=True,
+            start_new_session=True,
+        )
         try:
             _, errors = process.communicate(timeout=request.timeout)
             killed = False
@@ -222,12 +248,18 @@ def plan_with_command(request: PlanningRequest) -> PlanningResult:
         return PlanningResult(Outcome.TIMEOUT, "", f"no plan within {limit}", planner, seconds)
     if process.returncode < 0 or process.returncode > 128:
         signal_number = -process.returncode if process.returncode < 0 else process.returncode - 128
-        return PlanningResult(Outcome.CRASHED, "", f"killed by signal {signal_number}; {tail}", planner,
-                              seconds)
+        return PlanningResult(
+            Outcome.CRASHED, "", f"killed by signal {signal_number}; {tail}", planner, seconds
+        )
     if process.returncode == 127:
         return PlanningResult(Outcome.CRASHED, "", f"command not found: {command!r}", planner, seconds)
-    return PlanningResult(Outcome.NO_PLAN, "", f"exit status {process.returncode}, no plan in the output; "
-                                               f"{tail}", planner, seconds)
+    return PlanningResult(
+        Outcome.NO_PLAN,
+        "",
+        f"exit status {process.returncode}, no plan in the output; {tail}",
+        planner,
+        seconds,
+    )
 
 
 def _planner_name(command: str) -> str:
@@ -255,7 +287,7 @@ def _write_plan_file(path: Path, result: PlanningResult) -> None:
 class Planners:
     """Chooses the embedded planner or the external command for each request."""
 
-    def __init__(self, embedded: Optional[EmbeddedPlanner] = None):
+    def __init__(self, embedded: EmbeddedPlanner | None = None):
         self.embedded = embedded or EmbeddedPlanner()
 
     def plan(self, request: PlanningRequest) -> PlanningResult:

@@ -7,15 +7,32 @@ after its timed literals if it has any, ``(not(`` without a space in goals, ``%g
 One difference: a unary minus token prints as ``(- x)``, where ROSPlan prints nothing (its own KB
 never produces that token in problem expressions; it writes ``(- 0 x)``).
 """
+
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Optional, Sequence
 
 from plp_rosplan.kb.items import EXPRESSION, FACT, KnowledgeItem
-from plp_rosplan.pddl.tokens import (ADD, CONSTANT, DIV, DURATION, EQUALS, FUNCTION, GREATER, GREATEREQ,
-                                     HASHT, LESS, LESSEQ, MUL, OPERATOR, SUB, TOTAL_TIME, UMINUS,
-                                     ExprToken)
+from plp_rosplan.pddl.tokens import (
+    ADD,
+    CONSTANT,
+    DIV,
+    DURATION,
+    EQUALS,
+    FUNCTION,
+    GREATER,
+    GREATEREQ,
+    HASHT,
+    LESS,
+    LESSEQ,
+    MUL,
+    OPERATOR,
+    SUB,
+    TOTAL_TIME,
+    UMINUS,
+    ExprToken,
+)
 
 _OPERATOR_TEXT = {ADD: "(+", SUB: "(-", MUL: "(*", DIV: "(/", UMINUS: "(-"}
 _SPECIAL_TEXT = {HASHT: "#t", TOTAL_TIME: "(total-time)", DURATION: "?duration"}
@@ -42,17 +59,18 @@ class FunctionState:
 @dataclass
 class ProblemSnapshot:
     """What the KB says, in the order ROSPlan asks: types → instances, predicates, functions, goals."""
+
     domain_name: str
     objects: list[tuple[str, list[str]]] = field(default_factory=list)  # (type, instances), domain order
     predicates: list[PredicateState] = field(default_factory=list)
     functions: list[FunctionState] = field(default_factory=list)
     goals: list[KnowledgeItem] = field(default_factory=list)
-    metric: Optional[KnowledgeItem] = None
+    metric: KnowledgeItem | None = None
     now: int = 0  # KB time in nanoseconds when the snapshot was taken
 
 
 def _number(value: float) -> str:
-    return "%g" % value
+    return f"{value:g}"
 
 
 def expression_text(tokens: Sequence[ExprToken]) -> str:
@@ -67,8 +85,9 @@ def expression_text(tokens: Sequence[ExprToken]) -> str:
         if token.expr_type == CONSTANT:
             parts.append(" " + _number(token.constant))
         elif token.expr_type == FUNCTION:
-            parts.append(" " + _atom_text(token.function.name,
-                                          [value for _, value in token.function.typed_parameters]))
+            parts.append(
+                " " + _atom_text(token.function.name, [value for _, value in token.function.typed_parameters])
+            )
         else:
             parts.append(" " + _SPECIAL_TEXT.get(token.special_type, "#t"))
         while operands_needed:
@@ -107,8 +126,10 @@ def problem_text(snapshot: ProblemSnapshot) -> str:
     for predicate in snapshot.predicates:
         out.extend(f"    {_literal_text(fact)}\n" for fact in predicate.facts)
         out.append("\n")
-        out.extend(f"    (at {_offset(fact.initial_time, snapshot.now)} {_literal_text(fact)})\n"
-                   for fact in predicate.timed)
+        out.extend(
+            f"    (at {_offset(fact.initial_time, snapshot.now)} {_literal_text(fact)})\n"
+            for fact in predicate.timed
+        )
         if predicate.timed:
             out.append("\n")
     later = snapshot.now + int(_PLAN_START_DELAY * _NANOSECONDS)
@@ -134,6 +155,11 @@ def condition_text(item: KnowledgeItem) -> str:
     if item.knowledge_type == FACT:
         text = _item_atom(item)
     else:
-        text = ("(" + _COMPARISON_TEXT.get(item.ineq.comparison_type, "=") + expression_text(item.ineq.lhs)
-                + expression_text(item.ineq.rhs) + ")")
+        text = (
+            "("
+            + _COMPARISON_TEXT.get(item.ineq.comparison_type, "=")
+            + expression_text(item.ineq.lhs)
+            + expression_text(item.ineq.rhs)
+            + ")"
+        )
     return f"(not{text})" if item.is_negative else text

@@ -5,10 +5,11 @@ at-end effects on success.  A simulated failure rolls the at-start effects back 
 ROSPlan leaves them, which strands e.g. a robot whose ``robot_at`` was deleted at start, so that no
 replanning can help).
 """
+
 from __future__ import annotations
 
 import random
-from typing import Iterable, Optional
+from collections.abc import Iterable
 
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.effects import FactUpdate, PredicateLabels, effect_updates
@@ -20,9 +21,16 @@ class MalformedDispatch(ValueError):
 
 
 class SimulatedBehaviour:
-    def __init__(self, details: OperatorDetails, predicate_labels: PredicateLabels,
-                 duration: float = -1.0, duration_stddev: float = 0.0, probability: float = 1.0,
-                 seed: Optional[int] = None, sensed: Iterable[str] = ()):
+    def __init__(
+        self,
+        details: OperatorDetails,
+        predicate_labels: PredicateLabels,
+        duration: float = -1.0,
+        duration_stddev: float = 0.0,
+        probability: float = 1.0,
+        seed: int | None = None,
+        sensed: Iterable[str] = (),
+    ):
         """``predicate_labels(name)``: the predicate's declared parameter names (the keys of the facts
         written to the KB); ``duration`` < 0 means "as planned"; sensed predicates are left alone."""
         self.action_name = details.formula.name
@@ -39,8 +47,10 @@ class SimulatedBehaviour:
         given = action.bindings
         missing = [key for key in self.parameter_keys if key not in given]
         if missing:
-            raise MalformedDispatch(f"action {action.action_id} {action.name}: no value for parameter(s) "
-                                    f"{', '.join(missing)} (expected keys {', '.join(self.parameter_keys)})")
+            raise MalformedDispatch(
+                f"action {action.action_id} {action.name}: no value for parameter(s) "
+                f"{', '.join(missing)} (expected keys {', '.join(self.parameter_keys)})"
+            )
         return given
 
     def start_effects(self, bindings: dict[str, str]) -> list[FactUpdate]:

@@ -13,13 +13,15 @@ ask for a replan while the loop runs (``Supervision.request_replan``):
   (ROSPlan's ``cancel_dispatch`` cancels only a running dispatch); that plan then runs to its end and
   the next attempt, if one is needed, still says the reason.
 """
+
 from __future__ import annotations
 
 import json
 import threading
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from enum import Enum
-from typing import Callable, Optional, Protocol
+from typing import Protocol
 
 
 class StepFailed(Exception):
@@ -88,15 +90,20 @@ class _Failure:
 class Supervision:
     """One supervised run: at most ``max_attempts`` attempts until a dispatch reports the goals achieved."""
 
-    def __init__(self, pipeline: PlanningPipeline, max_attempts: int, log: Callable[[str], None],
-                 should_stop: Callable[[], bool] = lambda: False):
+    def __init__(
+        self,
+        pipeline: PlanningPipeline,
+        max_attempts: int,
+        log: Callable[[str], None],
+        should_stop: Callable[[], bool] = lambda: False,
+    ):
         self._pipeline = pipeline
         self._max_attempts = max_attempts
         self._log = log
         self._should_stop = should_stop
         self._lock = threading.Lock()
         self._phase = Phase.IDLE
-        self._requested: Optional[str] = None  # reason of a replan asked for during this attempt
+        self._requested: str | None = None  # reason of a replan asked for during this attempt
 
     def run(self) -> SupervisionResult:
         failures: list[str] = []
@@ -131,9 +138,12 @@ class Supervision:
             with self._lock:
                 self._requested = None
             return False, f"the running dispatch could not be cancelled: {error}"
-        return True, "the running dispatch is cancelled; the next attempt plans from the current knowledge base"
+        return (
+            True,
+            "the running dispatch is cancelled; the next attempt plans from the current knowledge base",
+        )
 
-    def _attempt(self) -> Optional[_Failure]:
+    def _attempt(self) -> _Failure | None:
         """None when the goals are achieved, else why not."""
         # a request made before this attempt generates its problem is answered by that problem
         self._enter(Phase.PREPARING)
@@ -166,10 +176,11 @@ class Supervision:
             self._requested = None
 
 
-def _judge(outcome: DispatchOutcome) -> Optional[_Failure]:
+def _judge(outcome: DispatchOutcome) -> _Failure | None:
     if outcome.success and outcome.goal_achieved:
         return None
     if not outcome.success:
         return _Failure(f"dispatch failed: {outcome.reason or 'no reason given'}")
-    return _Failure("the plan was executed but the goals do not hold (the world differs from what the "
-                    "plan expected)")
+    return _Failure(
+        "the plan was executed but the goals do not hold (the world differs from what the plan expected)"
+    )

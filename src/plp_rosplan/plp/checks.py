@@ -11,30 +11,104 @@ failure modes, so for one condition, P(success | c) + sum of P(failure mode | c)
 (entries are matched by their condition as written, whatever its key_description).  The entries of
 one outcome for *different* conditions are not summed: P(s | c1) = 0.9 and P(s | c2) = 0.8 is fine.
 """
+
 from __future__ import annotations
 
+from collections.abc import Iterator, Sequence
 from dataclasses import fields, is_dataclass
 from functools import cache
-from typing import Any, Iterator, Sequence
+from typing import Any
 
 from plp_rosplan.plp.conditions import (
-    AndCondition, AssignmentEffect, ConditionalEffect, ExistsCondition, ForallCondition,
-    ForallEffect, FormulaCondition, NameUse, NotCondition, NotEffect, OrCondition, ParameterRef,
-    PredicateCondition, PredicateEffect, RangeCondition, condition_names, effect_names,
-    format_condition)
+    AndCondition,
+    AssignmentEffect,
+    ConditionalEffect,
+    ExistsCondition,
+    ForallCondition,
+    ForallEffect,
+    FormulaCondition,
+    NameUse,
+    NotCondition,
+    NotEffect,
+    OrCondition,
+    ParameterRef,
+    PredicateCondition,
+    PredicateEffect,
+    RangeCondition,
+    condition_names,
+    effect_names,
+    format_condition,
+)
 from plp_rosplan.plp.diagnostics import DiagnosticSink
 from plp_rosplan.plp.evaluation import constant_number
 from plp_rosplan.plp.expressions import (
-    Absolute, Arithmetic, Boolean, Call, Compare, Field, Index, Indexed, Logical, Name, Negate, Not,
-    Null, Number, Pi, Previous, String, Unparsed, names_used)
+    Absolute,
+    Arithmetic,
+    Boolean,
+    Call,
+    Compare,
+    Field,
+    Index,
+    Indexed,
+    Logical,
+    Name,
+    Negate,
+    Not,
+    Null,
+    Number,
+    Pi,
+    Previous,
+    String,
+    Unparsed,
+    names_used,
+)
 from plp_rosplan.plp.model import (
-    PLP, AchievePLP, ConditionObservation, DetectPLP, Exponential, Gamma, MaintainPLP, Normal,
-    ObservePLP, Parameter, Probability, ProbabilityTable, ProgressMeasure, Uniform)
+    PLP,
+    AchievePLP,
+    ConditionObservation,
+    DetectPLP,
+    Exponential,
+    Gamma,
+    MaintainPLP,
+    Normal,
+    ObservePLP,
+    Parameter,
+    Probability,
+    ProbabilityTable,
+    ProgressMeasure,
+    Uniform,
+)
 
-_EXPRESSIONS = (Number, String, Boolean, Null, Pi, Name, Indexed, Call, Field, Index, Previous,
-                Negate, Not, Absolute, Arithmetic, Compare, Logical, Unparsed)
-_CONDITIONS = (PredicateCondition, FormulaCondition, RangeCondition, NotCondition, ForallCondition,
-               ExistsCondition, AndCondition, OrCondition)
+_EXPRESSIONS = (
+    Number,
+    String,
+    Boolean,
+    Null,
+    Pi,
+    Name,
+    Indexed,
+    Call,
+    Field,
+    Index,
+    Previous,
+    Negate,
+    Not,
+    Absolute,
+    Arithmetic,
+    Compare,
+    Logical,
+    Unparsed,
+)
+_CONDITIONS = (
+    PredicateCondition,
+    FormulaCondition,
+    RangeCondition,
+    NotCondition,
+    ForallCondition,
+    ExistsCondition,
+    AndCondition,
+    OrCondition,
+)
 _EFFECTS = (PredicateEffect, NotEffect, AssignmentEffect, ForallEffect, ConditionalEffect)
 _TOLERANCE = 1e-9
 
@@ -109,8 +183,11 @@ def check_declarations(plp: PLP, sink: DiagnosticSink) -> None:
     first_line: dict[str, int] = {}
     for declaration in (*plp.parameters, *plp.variables, *plp.constants):
         if declaration.name in first_line:
-            sink.error(declaration.line, f"'{declaration.name}' is declared twice (first at line "
-                                         f"{first_line[declaration.name]}); names must be unique")
+            sink.error(
+                declaration.line,
+                f"'{declaration.name}' is declared twice (first at line "
+                f"{first_line[declaration.name]}); names must be unique",
+            )
         else:
             first_line[declaration.name] = declaration.line
 
@@ -125,8 +202,11 @@ def check_names(plp: PLP, sink: DiagnosticSink) -> None:
     for use in [*uses, *_name_uses(plp)]:
         if use.name not in declared and use not in seen:
             seen.add(use)
-            sink.warning(use.line, f"'{use.name}' is used but declared nowhere in {plp.name} (not a "
-                                   "parameter, variable or constant)")
+            sink.warning(
+                use.line,
+                f"'{use.name}' is used but declared nowhere in {plp.name} (not a "
+                "parameter, variable or constant)",
+            )
 
 
 def check_probabilities(plp: PLP, nodes: Sequence[Any], sink: DiagnosticSink) -> None:
@@ -155,10 +235,14 @@ def _check_outcome_sums(outcomes: list[tuple[str, ProbabilityTable]], sink: Diag
         total = sum(value for _, value, _ in terms)
         if len(terms) > 1 and total > 1 + _TOLERANCE:
             given = f" | {condition}" if condition is not None else ""
-            parts = " + ".join(f"P({outcome}{given}) {value:g} (line {line})"
-                               for outcome, value, line in terms)
-            sink.error(terms[-1][2], f"{parts} = {total:g} > 1: the outcomes of one condition "
-                                     "cannot have probabilities summing over 1")
+            parts = " + ".join(
+                f"P({outcome}{given}) {value:g} (line {line})" for outcome, value, line in terms
+            )
+            sink.error(
+                terms[-1][2],
+                f"{parts} = {total:g} > 1: the outcomes of one condition "
+                "cannot have probabilities summing over 1",
+            )
 
 
 def check_distributions(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
@@ -166,45 +250,57 @@ def check_distributions(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
         if isinstance(node, Uniform):
             low, high = constant_number(node.lower_bound), constant_number(node.upper_bound)
             if low is not None and high is not None and low > high:
-                sink.error(node.line, f"uniform distribution with lower_bound {low:g} above "
-                                      f"upper_bound {high:g}")
+                sink.error(
+                    node.line, f"uniform distribution with lower_bound {low:g} above upper_bound {high:g}"
+                )
         elif isinstance(node, Normal):
             variance = constant_number(node.variance)
             if variance is not None and variance < 0:
                 sink.error(node.line, f"normal distribution with negative variance {variance:g}")
         elif isinstance(node, (Gamma, Exponential)):
-            named = {"k-shape": node.shape, "second parameter": node.scale} \
-                if isinstance(node, Gamma) else {"rate": node.rate}
+            named = (
+                {"k-shape": node.shape, "second parameter": node.scale}
+                if isinstance(node, Gamma)
+                else {"rate": node.rate}
+            )
             for name, expr in named.items():
                 value = constant_number(expr)
                 if value is not None and value <= 0:
                     kind = "gamma" if isinstance(node, Gamma) else "exp"
-                    sink.error(node.line, f"{kind} distribution with {name} {value:g}; it must "
-                                          "be positive")
+                    sink.error(node.line, f"{kind} distribution with {name} {value:g}; it must be positive")
 
 
 def check_frequencies(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
     for node in nodes:
         if isinstance(node, ProgressMeasure) and node.frequency <= 0:
-            sink.error(node.line, f"progress_measure frequency {node.frequency:g} must be positive "
-                                  "(checks per second)")
-        elif isinstance(node, Parameter) and node.read_frequency is not None \
-                and node.read_frequency <= 0:
-            sink.error(node.line, f"read_frequency {node.read_frequency:g} of '{node.name}' must be "
-                                  "positive")
+            sink.error(
+                node.line,
+                f"progress_measure frequency {node.frequency:g} must be positive (checks per second)",
+            )
+        elif isinstance(node, Parameter) and node.read_frequency is not None and node.read_frequency <= 0:
+            sink.error(node.line, f"read_frequency {node.read_frequency:g} of '{node.name}' must be positive")
 
 
-_GOALS = {AchievePLP: "achievement_goal", ObservePLP: "observation_goal",
-          MaintainPLP: "maintained_condition", DetectPLP: "detection_goal"}
+_GOALS = {
+    AchievePLP: "achievement_goal",
+    ObservePLP: "observation_goal",
+    MaintainPLP: "maintained_condition",
+    DetectPLP: "detection_goal",
+}
 
 
 def check_goal(plp: PLP, sink: DiagnosticSink) -> None:
     attribute = _GOALS[type(plp)]
     if getattr(plp, attribute) is None:
-        element = "observation_goal_condition or observation_goal_parameter" \
-            if isinstance(plp, ObservePLP) else attribute
-        sink.warning(plp.line, f"{plp.kind.value} PLP {plp.name} has no {element}; it cannot be "
-                               "planned with or monitored")
+        element = (
+            "observation_goal_condition or observation_goal_parameter"
+            if isinstance(plp, ObservePLP)
+            else attribute
+        )
+        sink.warning(
+            plp.line,
+            f"{plp.kind.value} PLP {plp.name} has no {element}; it cannot be planned with or monitored",
+        )
 
 
 def check_plp_model(plp: PLP, sink: DiagnosticSink) -> None:

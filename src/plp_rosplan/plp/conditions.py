@@ -8,10 +8,12 @@ The XML elements map one to one: ``predicate_condition`` -> :class:`PredicateCon
 ``forall_effect``, ``conditional_effect``).  ``line`` is the 1-based source line and takes no part in
 equality, so two conditions written alike in different places compare equal.
 """
+
 from __future__ import annotations
 
+from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
-from typing import Any, Iterable, Iterator, Protocol, Union
+from typing import Any, Protocol, Union
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
 from plp_rosplan.plp.expressions import Compare, Comparison, Expr, format_expression, names_used
@@ -126,8 +128,16 @@ class OrCondition:
     line: int = field(default=0, compare=False)
 
 
-Condition = Union[PredicateCondition, FormulaCondition, RangeCondition, NotCondition,
-                  ForallCondition, ExistsCondition, AndCondition, OrCondition]
+Condition = Union[
+    PredicateCondition,
+    FormulaCondition,
+    RangeCondition,
+    NotCondition,
+    ForallCondition,
+    ExistsCondition,
+    AndCondition,
+    OrCondition,
+]
 
 # ---------------------------------------------------------------- effects
 
@@ -164,7 +174,7 @@ class ForallEffect:
     """``body`` applied for every value of the variables."""
 
     variables: tuple[QuantifiedVariable, ...]
-    body: Union[PredicateEffect, NotEffect, AssignmentEffect]
+    body: PredicateEffect | NotEffect | AssignmentEffect
     line: int = field(default=0, compare=False)
 
 
@@ -173,7 +183,7 @@ class ConditionalEffect:
     """``when condition: effect``."""
 
     condition: Condition
-    effect: Union[PredicateEffect, NotEffect, AssignmentEffect, ForallEffect]
+    effect: PredicateEffect | NotEffect | AssignmentEffect | ForallEffect
     line: int = field(default=0, compare=False)
 
 
@@ -199,8 +209,10 @@ def format_condition(condition: Condition) -> str:
             return f"{format_expression(left)} {operator.symbol} {format_expression(right)}"
         case RangeCondition(value=value, range=r):
             low, high = "[" if r.min_inclusive else "(", "]" if r.max_inclusive else ")"
-            return (f"{format_expression(value)} in {low}{format_expression(r.minimum)}, "
-                    f"{format_expression(r.maximum)}{high}")
+            return (
+                f"{format_expression(value)} in {low}{format_expression(r.minimum)}, "
+                f"{format_expression(r.maximum)}{high}"
+            )
         case NotCondition(operand=operand):
             return f"not ({format_condition(operand)})"
         case ForallCondition(variables=variables, body=body):
@@ -260,8 +272,9 @@ def condition_names(condition: Condition, bound: frozenset[str] = frozenset()) -
             yield from _free(used, line, bound)
         case NotCondition(operand=operand):
             yield from condition_names(operand, bound)
-        case ForallCondition(variables=variables, body=body) | \
-                ExistsCondition(variables=variables, body=body):
+        case (
+            ForallCondition(variables=variables, body=body) | ExistsCondition(variables=variables, body=body)
+        ):
             yield from condition_names(body, _bound(variables, bound))
         case AndCondition(operands=operands) | OrCondition(operands=operands):
             for operand in operands:
@@ -310,8 +323,9 @@ def _in_range(value: Any, r: Range, env: Environment) -> bool:
     return above and below
 
 
-def _all_bindings(variables: tuple[QuantifiedVariable, ...], env: Environment,
-                  world: World) -> Iterator[Environment]:
+def _all_bindings(
+    variables: tuple[QuantifiedVariable, ...], env: Environment, world: World
+) -> Iterator[Environment]:
     if not variables:
         yield env
         return
@@ -332,11 +346,9 @@ def evaluate_condition(condition: Condition, env: Environment, world: World) -> 
         case NotCondition(operand=operand):
             return not evaluate_condition(operand, env, world)
         case ForallCondition(variables=variables, body=body):
-            return all(evaluate_condition(body, e, world)
-                       for e in _all_bindings(variables, env, world))
+            return all(evaluate_condition(body, e, world) for e in _all_bindings(variables, env, world))
         case ExistsCondition(variables=variables, body=body):
-            return any(evaluate_condition(body, e, world)
-                       for e in _all_bindings(variables, env, world))
+            return any(evaluate_condition(body, e, world) for e in _all_bindings(variables, env, world))
         case AndCondition(operands=operands):
             return all(evaluate_condition(o, env, world) for o in operands)
         case OrCondition(operands=operands):

@@ -4,12 +4,13 @@ An *error* means the file cannot be used at all; a *warning* means it loads but 
 on it (planning, dispatching, monitoring) will be reported unusable.  Loaders gather every problem of a
 file before giving up, then raise one :class:`PLPError` that lists them all.
 """
+
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from enum import Enum
 from pathlib import Path
-from typing import Iterable
 
 
 class Severity(str, Enum):

@@ -6,18 +6,41 @@ to :data:`FUNCTIONS`; fields of messages and records are read only through :func
 refuses names starting with ``_`` and anything that is not a declared data field (``__slots__`` of a
 ROS message, a dataclass or named-tuple field, a mapping key) or that is callable.
 """
+
 from __future__ import annotations
 
 import math
 from collections import ChainMap
-from collections.abc import Mapping, MutableMapping, Sequence
+from collections.abc import Callable, Mapping, MutableMapping, Sequence
 from dataclasses import dataclass, field, fields, is_dataclass
-from typing import Any, Callable
+from typing import Any
 
 from plp_rosplan.plp.expressions import (
-    Absolute, Arithmetic, ArithmeticOperator, Boolean, Call, Compare, Comparison, Expr, Field,
-    FieldPath, Index, Indexed, Logical, LogicalOperator, Name, Negate, Not, Null, Number, Pi,
-    Previous, String, Unparsed, format_expression)
+    Absolute,
+    Arithmetic,
+    ArithmeticOperator,
+    Boolean,
+    Call,
+    Compare,
+    Comparison,
+    Expr,
+    Field,
+    FieldPath,
+    Index,
+    Indexed,
+    Logical,
+    LogicalOperator,
+    Name,
+    Negate,
+    Not,
+    Null,
+    Number,
+    Pi,
+    Previous,
+    String,
+    Unparsed,
+    format_expression,
+)
 
 
 class EvaluationError(ValueError):
@@ -112,8 +135,12 @@ def set_field(obj: Any, name: str, value: Any) -> None:
 
 
 def _element(container: Any, index: Any) -> Any:
-    if isinstance(container, (Sequence, bytes)) and not isinstance(container, str) \
-            and isinstance(index, int) and not isinstance(index, bool):
+    if (
+        isinstance(container, (Sequence, bytes))
+        and not isinstance(container, str)
+        and isinstance(index, int)
+        and not isinstance(index, bool)
+    ):
         try:
             return container[index]
         except IndexError:
@@ -175,6 +202,7 @@ def _fixed(count: int, implementation: Callable[..., Any]) -> Callable[[tuple[An
         if len(args) != count:
             raise EvaluationError(f"{function}() takes {count} argument(s), got {len(args)}")
         return implementation(*(_number(a, function) for a in args))
+
     return call
 
 
@@ -184,6 +212,7 @@ def _aggregate(implementation: Callable[[list[float]], Any]) -> Callable[[tuple[
         if not values and implementation is not sum:
             raise EvaluationError(f"{function}() of no values")
         return implementation(values)
+
     return call
 
 
@@ -194,10 +223,18 @@ def _length(args: tuple[Any, ...], function: str) -> int:
 
 
 FUNCTIONS: Mapping[str, Callable[[tuple[Any, ...], str], Any]] = {
-    "abs": _fixed(1, abs), "sqrt": _fixed(1, math.sqrt), "sin": _fixed(1, math.sin),
-    "cos": _fixed(1, math.cos), "floor": _fixed(1, math.floor), "ceil": _fixed(1, math.ceil),
-    "atan2": _fixed(2, math.atan2), "hypot": _aggregate(lambda v: math.hypot(*v)),
-    "min": _aggregate(min), "max": _aggregate(max), "sum": _aggregate(sum), "len": _length,
+    "abs": _fixed(1, abs),
+    "sqrt": _fixed(1, math.sqrt),
+    "sin": _fixed(1, math.sin),
+    "cos": _fixed(1, math.cos),
+    "floor": _fixed(1, math.floor),
+    "ceil": _fixed(1, math.ceil),
+    "atan2": _fixed(2, math.atan2),
+    "hypot": _aggregate(lambda v: math.hypot(*v)),
+    "min": _aggregate(min),
+    "max": _aggregate(max),
+    "sum": _aggregate(sum),
+    "len": _length,
 }
 
 
@@ -209,12 +246,17 @@ def _compare(operator: Comparison, left: Any, right: Any) -> bool:
         return left == right
     if operator is Comparison.NE:
         return left != right
-    comparable = (_is_number(left) and _is_number(right)) or \
-        (isinstance(left, str) and isinstance(right, str))
+    comparable = (_is_number(left) and _is_number(right)) or (
+        isinstance(left, str) and isinstance(right, str)
+    )
     if not comparable:
         raise EvaluationError(f"cannot order {_describe(left)} and {_describe(right)}")
-    return {Comparison.LT: left < right, Comparison.LE: left <= right,
-            Comparison.GT: left > right, Comparison.GE: left >= right}[operator]
+    return {
+        Comparison.LT: left < right,
+        Comparison.LE: left <= right,
+        Comparison.GT: left > right,
+        Comparison.GE: left >= right,
+    }[operator]
 
 
 def _truth(value: Any, expr: Expr) -> bool:

@@ -25,19 +25,22 @@ the PLP's declarations; :func:`bare_words_as_strings` makes that decision once, 
 Every node is a frozen dataclass, and ``parse_expression(format_expression(e)) == e`` for every ``e``
 that :func:`parse_expression` returns.  The interpreter is :mod:`plp_rosplan.plp.evaluation`.
 """
+
 from __future__ import annotations
 
 import re
+from collections.abc import Container, Iterator
 from dataclasses import dataclass
 from enum import Enum
-from typing import Container, Iterator, Union
+from typing import Union
 
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import LarkError, UnexpectedInput
 
 # Functions an expression may call; the interpreter implements exactly these.
 FUNCTION_NAMES = frozenset(
-    {"abs", "min", "max", "sum", "len", "sqrt", "hypot", "atan2", "sin", "cos", "floor", "ceil"})
+    {"abs", "min", "max", "sum", "len", "sqrt", "hypot", "atan2", "sin", "cos", "floor", "ceil"}
+)
 
 
 class ParseError(ValueError):
@@ -68,14 +71,22 @@ class Comparison(Enum):
         try:
             return _COMPARISON_TEXT[text.strip()]
         except KeyError:
-            raise ParseError(f"unknown comparison operator '{text}'; use one of "
-                             f"{', '.join(_COMPARISON_TEXT)}") from None
+            raise ParseError(
+                f"unknown comparison operator '{text}'; use one of {', '.join(_COMPARISON_TEXT)}"
+            ) from None
 
 
 _COMPARISON_TEXT = {
-    "=": Comparison.EQ, "!=": Comparison.NE, "<": Comparison.LT, "<=": Comparison.LE,
-    ">": Comparison.GT, ">=": Comparison.GE, "less": Comparison.LT,
-    "less_equal": Comparison.LE, "greater": Comparison.GT, "greater_equal": Comparison.GE,
+    "=": Comparison.EQ,
+    "!=": Comparison.NE,
+    "<": Comparison.LT,
+    "<=": Comparison.LE,
+    ">": Comparison.GT,
+    ">=": Comparison.GE,
+    "less": Comparison.LT,
+    "less_equal": Comparison.LE,
+    "greater": Comparison.GT,
+    "greater_equal": Comparison.GE,
 }
 
 
@@ -235,8 +246,26 @@ class Unparsed:
     reason: str
 
 
-Expr = Union[Number, String, Boolean, Null, Pi, Name, Indexed, Call, Field, Index, Previous, Negate,
-             Not, Absolute, Arithmetic, Compare, Logical, Unparsed]
+Expr = Union[
+    Number,
+    String,
+    Boolean,
+    Null,
+    Pi,
+    Name,
+    Indexed,
+    Call,
+    Field,
+    Index,
+    Previous,
+    Negate,
+    Not,
+    Absolute,
+    Arithmetic,
+    Compare,
+    Logical,
+    Unparsed,
+]
 
 
 @dataclass(frozen=True)
@@ -411,8 +440,7 @@ def _unbalanced(text: str) -> str:
 _LONE_NUMBER = re.compile(rf"\s*({_NUMBER_PATTERN})\s*")
 _LONE_WORD = re.compile(rf"\s*({_NAME_PATTERN})\s*")
 _LITERAL_WORDS: dict[str, Expr] = {"true": Boolean(True), "false": Boolean(False), "null": Null()}
-_GRAMMAR_WORDS = frozenset({"and", "or", "not", "pi", "less", "less_equal", "greater",
-                            "greater_equal"})
+_GRAMMAR_WORDS = frozenset({"and", "or", "not", "pi", "less", "less_equal", "greater", "greater_equal"})
 
 
 def _lone_token(text: str) -> Expr | None:
@@ -450,8 +478,12 @@ def parse_field_path(text: str) -> FieldPath:
 # ---------------------------------------------------------------- printer
 
 _LOGICAL_LEVEL = {LogicalOperator.OR: 1, LogicalOperator.AND: 2}
-_ARITHMETIC_LEVEL = {ArithmeticOperator.ADD: 5, ArithmeticOperator.SUB: 5,
-                     ArithmeticOperator.MUL: 6, ArithmeticOperator.DIV: 6}
+_ARITHMETIC_LEVEL = {
+    ArithmeticOperator.ADD: 5,
+    ArithmeticOperator.SUB: 5,
+    ArithmeticOperator.MUL: 6,
+    ArithmeticOperator.DIV: 6,
+}
 _NOT_LEVEL, _COMPARE_LEVEL, _NEGATE_LEVEL, _POSTFIX_LEVEL, _ATOM_LEVEL = 3, 4, 7, 8, 9
 
 
@@ -538,8 +570,11 @@ def _children(expr: Expr) -> tuple[Expr, ...]:
             return (target, index)
         case Negate(operand=operand) | Not(operand=operand) | Absolute(operand=operand):
             return (operand,)
-        case Arithmetic(left=left, right=right) | Compare(left=left, right=right) | \
-                Logical(left=left, right=right):
+        case (
+            Arithmetic(left=left, right=right)
+            | Compare(left=left, right=right)
+            | Logical(left=left, right=right)
+        ):
             return (left, right)
     return ()
 
@@ -569,13 +604,16 @@ def bare_words_as_strings(expr: Expr, declared: Container[str], *, is_value: boo
     if is_value and isinstance(expr, Name) and expr.name not in declared:
         return String(expr.name)
     match expr:
-        case Compare(operator=operator, left=left, right=right) if operator in (Comparison.EQ,
-                                                                                Comparison.NE):
-            return Compare(operator, bare_words_as_strings(left, declared),
-                           bare_words_as_strings(right, declared, is_value=True))
+        case Compare(operator=operator, left=left, right=right) if operator in (Comparison.EQ, Comparison.NE):
+            return Compare(
+                operator,
+                bare_words_as_strings(left, declared),
+                bare_words_as_strings(right, declared, is_value=True),
+            )
         case Logical(operator=operator, left=left, right=right):
-            return Logical(operator, bare_words_as_strings(left, declared),
-                           bare_words_as_strings(right, declared))
+            return Logical(
+                operator, bare_words_as_strings(left, declared), bare_words_as_strings(right, declared)
+            )
         case Not(operand=operand):
             return Not(bare_words_as_strings(operand, declared))
     return expr

@@ -44,14 +44,15 @@ the others.  A message type is a class named by an ``import``, a ROS name (``pkg
 Python name (``pkg.msg.Type``) or a std_msgs type (``String``, as the original toolchain assumed).
 Binding and ``field_value`` expressions use the PLP expression language; there, strings are quoted.
 """
+
 from __future__ import annotations
 
 import dataclasses
 import importlib
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from enum import Enum
 from pathlib import Path
-from typing import Iterable
 
 from lxml import etree
 
@@ -71,8 +72,11 @@ class ChannelKind(str, Enum):
     ACTION = "ROS_action"
 
 
-_TYPE_ATTRIBUTE = {ChannelKind.TOPIC: "message_type", ChannelKind.SERVICE: "service_type",
-                   ChannelKind.ACTION: "action_type"}
+_TYPE_ATTRIBUTE = {
+    ChannelKind.TOPIC: "message_type",
+    ChannelKind.SERVICE: "service_type",
+    ChannelKind.ACTION: "action_type",
+}
 
 
 class MessagePart(str, Enum):
@@ -92,12 +96,42 @@ _CHANNEL_PARTS = {
     ChannelKind.ACTION: (MessagePart.GOAL, MessagePart.RESULT, MessagePart.FEEDBACK),
 }
 
-STD_MSGS_TYPES = frozenset({
-    "Bool", "Byte", "ByteMultiArray", "Char", "ColorRGBA", "Duration", "Empty", "Float32",
-    "Float32MultiArray", "Float64", "Float64MultiArray", "Header", "Int16", "Int16MultiArray",
-    "Int32", "Int32MultiArray", "Int64", "Int64MultiArray", "Int8", "Int8MultiArray",
-    "MultiArrayDimension", "MultiArrayLayout", "String", "Time", "UInt16", "UInt16MultiArray",
-    "UInt32", "UInt32MultiArray", "UInt64", "UInt64MultiArray", "UInt8", "UInt8MultiArray"})
+STD_MSGS_TYPES = frozenset(
+    {
+        "Bool",
+        "Byte",
+        "ByteMultiArray",
+        "Char",
+        "ColorRGBA",
+        "Duration",
+        "Empty",
+        "Float32",
+        "Float32MultiArray",
+        "Float64",
+        "Float64MultiArray",
+        "Header",
+        "Int16",
+        "Int16MultiArray",
+        "Int32",
+        "Int32MultiArray",
+        "Int64",
+        "Int64MultiArray",
+        "Int8",
+        "Int8MultiArray",
+        "MultiArrayDimension",
+        "MultiArrayLayout",
+        "String",
+        "Time",
+        "UInt16",
+        "UInt16MultiArray",
+        "UInt32",
+        "UInt32MultiArray",
+        "UInt64",
+        "UInt64MultiArray",
+        "UInt8",
+        "UInt8MultiArray",
+    }
+)
 """Message types the glue may name without importing them (the original always imported String)."""
 
 
@@ -136,10 +170,11 @@ class ParameterLocation:
         if self.field is not None and self.field.part is not None:
             return self.field.part
         sent = group is ParameterGroup.EXECUTION
-        return {ChannelKind.TOPIC: MessagePart.MESSAGE,
-                ChannelKind.SERVICE: MessagePart.REQUEST if sent else MessagePart.RESPONSE,
-                ChannelKind.ACTION: MessagePart.GOAL if sent else MessagePart.RESULT}[
-            self.channel.kind]
+        return {
+            ChannelKind.TOPIC: MessagePart.MESSAGE,
+            ChannelKind.SERVICE: MessagePart.REQUEST if sent else MessagePart.RESPONSE,
+            ChannelKind.ACTION: MessagePart.GOAL if sent else MessagePart.RESULT,
+        }[self.channel.kind]
 
 
 @dataclass(frozen=True)
@@ -251,15 +286,17 @@ class GlueReader(ExpressionReader):
         try:
             return parse_field_path(text)
         except ParseError as error:
-            self.sink.error(line_of(element), f"field_name \"{text}\" is not a field path such as "
-                                              f"pose.position.x or ranges[0]: {error.detail}")
+            self.sink.error(
+                line_of(element),
+                f'field_name "{text}" is not a field path such as '
+                f"pose.position.x or ranges[0]: {error.detail}",
+            )
             return FieldPath((text,))
 
     @staticmethod
     def channel(element: etree._Element) -> Channel:
         kind = ChannelKind(element.tag)
-        return Channel(kind, element.get("name"), element.get(_TYPE_ATTRIBUTE[kind]),
-                       line_of(element))
+        return Channel(kind, element.get("name"), element.get(_TYPE_ATTRIBUTE[kind]), line_of(element))
 
     def location(self, element: etree._Element) -> ParameterLocation:
         param = child(element, "param")
@@ -267,46 +304,71 @@ class GlueReader(ExpressionReader):
         message_field = child(where, "field_in_message")
         part = message_field.get("part") if message_field is not None else None
         return ParameterLocation(
-            ParameterRef(param.get("name"), tuple(f.get("value").strip()
-                                                  for f in children(param, "field")),
-                         line_of(param)),
+            ParameterRef(
+                param.get("name"),
+                tuple(f.get("value").strip() for f in children(param, "field")),
+                line_of(param),
+            ),
             self.channel(where),
-            MessageField(self.path(message_field), message_field.get("field_type"),
-                         MessagePart(part) if part else None, line_of(message_field))
-            if message_field is not None else None,
-            line_of(element))
+            MessageField(
+                self.path(message_field),
+                message_field.get("field_type"),
+                MessagePart(part) if part else None,
+                line_of(message_field),
+            )
+            if message_field is not None
+            else None,
+            line_of(element),
+        )
 
     def call(self, element: etree._Element) -> ChannelCall:
         target = children(element)[0]
-        return ChannelCall(self.channel(target),
-                           tuple(FieldValue(self.path(v), self.expression(v), line_of(v))
-                                 for v in children(target, "field_value")),
-                           line_of(element))
+        return ChannelCall(
+            self.channel(target),
+            tuple(
+                FieldValue(self.path(v), self.expression(v), line_of(v))
+                for v in children(target, "field_value")
+            ),
+            line_of(element),
+        )
 
     def single_call(self, tag: str) -> ChannelCall | None:
         elements = children(self.document.root, tag)
         for extra in elements[1:]:
-            self.sink.error(line_of(extra), f"a second <{tag}> (the first is at line "
-                                            f"{line_of(elements[0])}); a glue file has at most one")
+            self.sink.error(
+                line_of(extra),
+                f"a second <{tag}> (the first is at line "
+                f"{line_of(elements[0])}); a glue file has at most one",
+            )
         return self.call(elements[0]) if elements else None
 
     def read(self) -> Glue:
         root = self.document.root
         locations = tuple(self.location(e) for e in children(root, "parameter_location"))
-        bindings = tuple(VariableBinding(e.get("variable"),
-                                         self.expression(child(e, "expression")), line_of(e))
-                         for e in children(root, "variable_binding"))
-        _report_repeats(((str(loc.parameter), loc.line) for loc in locations),
-                        "parameter_location for", self.sink)
+        bindings = tuple(
+            VariableBinding(e.get("variable"), self.expression(child(e, "expression")), line_of(e))
+            for e in children(root, "variable_binding")
+        )
+        _report_repeats(
+            ((str(loc.parameter), loc.line) for loc in locations), "parameter_location for", self.sink
+        )
         _report_repeats(((b.variable, b.line) for b in bindings), "variable_binding for", self.sink)
         return Glue(
-            source=self.document.path, line=line_of(root),
-            imports=tuple(PythonImport(e.get("from"),
-                                       tuple((c.text or "").strip()
-                                             for c in children(e, "python_class")), line_of(e))
-                          for e in children(root, "import")),
-            parameter_locations=locations, variable_bindings=bindings,
-            trigger=self.single_call("trigger"), stop=self.single_call("stop"))
+            source=self.document.path,
+            line=line_of(root),
+            imports=tuple(
+                PythonImport(
+                    e.get("from"),
+                    tuple((c.text or "").strip() for c in children(e, "python_class")),
+                    line_of(e),
+                )
+                for e in children(root, "import")
+            ),
+            parameter_locations=locations,
+            variable_bindings=bindings,
+            trigger=self.single_call("trigger"),
+            stop=self.single_call("stop"),
+        )
 
 
 def _report_repeats(items: Iterable[tuple[str, int]], what: str, sink: DiagnosticSink) -> None:
@@ -335,10 +397,13 @@ def check_types(glue: Glue, sink: DiagnosticSink, *, check_imports: bool) -> Non
     for channel in glue.channels():
         type_name = glue.resolve_type(channel)
         if type_name is None:
-            sink.warning(channel.line, f"type '{channel.type_name}' of {channel.name} is not "
-                                       f"imported: add <import from=\"package.msg\"><python_class>"
-                                       f"{channel.type_name}</python_class></import> or write it "
-                                       "as package/Type")
+            sink.warning(
+                channel.line,
+                f"type '{channel.type_name}' of {channel.name} is not "
+                f'imported: add <import from="package.msg"><python_class>'
+                f"{channel.type_name}</python_class></import> or write it "
+                "as package/Type",
+            )
         else:
             resolved.setdefault(type_name, channel.line)
     for imported in glue.imports:
@@ -367,39 +432,51 @@ def check_against_plp(glue: Glue, plp: PLP, sink: DiagnosticSink) -> None:
     for binding in glue.variable_bindings:
         if plp.variable(binding.variable) is None:
             what = "a parameter" if plp.parameter(binding.variable) else "declared nowhere"
-            sink.error(binding.line, f"variable_binding for '{binding.variable}', which is {what} "
-                                     f"in {plp.name}; bindings compute the PLP's <var>s")
+            sink.error(
+                binding.line,
+                f"variable_binding for '{binding.variable}', which is {what} "
+                f"in {plp.name}; bindings compute the PLP's <var>s",
+            )
         for name in names_used(binding.expression):
             if name not in plp.declared_names:
-                sink.warning(binding.line, f"binding of '{binding.variable}' uses '{name}', which "
-                                           f"{plp.name} does not declare")
+                sink.warning(
+                    binding.line,
+                    f"binding of '{binding.variable}' uses '{name}', which {plp.name} does not declare",
+                )
     for parameter in plp.execution_parameters:
         if glue.location(parameter.ref) is None:
-            sink.warning(glue.line, f"execution parameter '{parameter.ref}' of {plp.name} (line "
-                                    f"{parameter.line}) has no parameter_location; the module "
-                                    "cannot receive it")
+            sink.warning(
+                glue.line,
+                f"execution parameter '{parameter.ref}' of {plp.name} (line "
+                f"{parameter.line}) has no parameter_location; the module "
+                "cannot receive it",
+            )
     if not glue.trigger_channels(plp):
-        sink.warning(glue.line, f"nothing starts {plp.name}: locate its execution parameters or "
-                                "add a <trigger>")
+        sink.warning(
+            glue.line, f"nothing starts {plp.name}: locate its execution parameters or add a <trigger>"
+        )
 
 
 def _check_location(location: ParameterLocation, plp: PLP, sink: DiagnosticSink) -> None:
     ref = location.parameter
     declared = plp.parameter(ref.name)
     if declared is None:
-        sink.error(location.line, f"parameter_location for '{ref}', which is not a parameter of "
-                                  f"{plp.name}")
+        sink.error(location.line, f"parameter_location for '{ref}', which is not a parameter of {plp.name}")
         return
     if declared.fields != ref.fields:
-        sink.error(location.line, f"parameter_location for '{ref}', but {plp.name} declares "
-                                  f"'{declared.ref}' (line {declared.line}); the fields must match")
+        sink.error(
+            location.line,
+            f"parameter_location for '{ref}', but {plp.name} declares "
+            f"'{declared.ref}' (line {declared.line}); the fields must match",
+        )
         return
     part = location.part(declared.group)
     sent = declared.group is ParameterGroup.EXECUTION
     if part is not MessagePart.MESSAGE and (part in _SENT_PARTS) != sent:
-        allowed = [p.value for p in _CHANNEL_PARTS[location.channel.kind]
-                   if (p in _SENT_PARTS) == sent]
+        allowed = [p.value for p in _CHANNEL_PARTS[location.channel.kind] if (p in _SENT_PARTS) == sent]
         role = "is sent to the module" if sent else "is read from the module"
-        sink.error(location.field.line if location.field else location.line,
-                   f"'{ref}' ({declared.group.value}) {role}, so it belongs in the "
-                   f"{' or '.join(allowed)} of {location.channel.name}, not in the {part.value}")
+        sink.error(
+            location.field.line if location.field else location.line,
+            f"'{ref}' ({declared.group.value}) {role}, so it belongs in the "
+            f"{' or '.join(allowed)} of {location.channel.name}, not in the {part.value}",
+        )

@@ -5,11 +5,12 @@ of the file; every ``load_*`` function returns the model or raises one :class:`P
 every problem, so a PLP is never half-loaded.  A PLP's glue file is its ``glue_file_location``
 (relative to the PLP file) or, failing that, ``<name>_glue.xml`` beside it.
 """
+
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Iterable, Mapping
 
 from lxml import etree
 
@@ -42,14 +43,16 @@ def _check_plp(path: Path, tree: _Tree) -> tuple[PLP | None, list[Diagnostic]]:
     return (None if sink.has_errors else plp), sorted(sink.diagnostics)
 
 
-def check_glue(path: str | Path, plp: PLP | None = None, *,
-               check_imports: bool = False) -> tuple[Glue | None, list[Diagnostic]]:
+def check_glue(
+    path: str | Path, plp: PLP | None = None, *, check_imports: bool = False
+) -> tuple[Glue | None, list[Diagnostic]]:
     """Reads and checks one glue file, against its PLP when given."""
     return _check_glue(Path(path), None, plp, check_imports)
 
 
-def _check_glue(path: Path, tree: _Tree, plp: PLP | None,
-                check_imports: bool) -> tuple[Glue | None, list[Diagnostic]]:
+def _check_glue(
+    path: Path, tree: _Tree, plp: PLP | None, check_imports: bool
+) -> tuple[Glue | None, list[Diagnostic]]:
     sink = DiagnosticSink(path)
     document = read_document(path, sink, tree)
     if document is not None and document.kind != GLUE_ROOT:
@@ -105,8 +108,9 @@ class Library:
 def _root_kind(path: Path) -> str | None:
     """The root element name, if the file looks like a PLP or glue file (or is broken XML)."""
     try:
-        for _, element in etree.iterparse(str(path), events=("start",), resolve_entities=False,
-                                          no_network=True, load_dtd=False):
+        for _, element in etree.iterparse(
+            str(path), events=("start",), resolve_entities=False, no_network=True, load_dtd=False
+        ):
             return local_name(element) if local_name(element) in SCHEMA_OF_ROOT else None
     except etree.XMLSyntaxError:
         return "broken"
@@ -141,8 +145,7 @@ def _files(paths: Iterable[str | Path]) -> dict[Path, tuple[Path, str | None, _T
     return found
 
 
-def survey(paths: Iterable[str | Path], *,
-           check_imports: bool = False) -> tuple[Library, list[Diagnostic]]:
+def survey(paths: Iterable[str | Path], *, check_imports: bool = False) -> tuple[Library, list[Diagnostic]]:
     """Checks every PLP and glue file in ``paths`` (files or folders), pairing PLPs with their glue.
 
     Returns the library of what loaded and every diagnostic, sorted by file and line.  Folders are
@@ -169,8 +172,11 @@ def survey(paths: Iterable[str | Path], *,
             continue
         if plp.name in plps:
             duplicate = DiagnosticSink(path)
-            duplicate.error(plp.line, f"a second PLP named '{plp.name}' (the first is in "
-                                      f"{plps[plp.name].source}); PLP names must be unique")
+            duplicate.error(
+                plp.line,
+                f"a second PLP named '{plp.name}' (the first is in "
+                f"{plps[plp.name].source}); PLP names must be unique",
+            )
             diagnostics += duplicate.diagnostics
             continue
         plps[plp.name] = plp
@@ -178,15 +184,13 @@ def survey(paths: Iterable[str | Path], *,
         diagnostics += _glue_location_warnings(plp, glue_path)
         if glue_path is not None:
             paired.add(glue_path.resolve())
-            glue, found = _check_glue(glue_path, trees.pop(glue_path.resolve(), None), plp,
-                                      check_imports)
+            glue, found = _check_glue(glue_path, trees.pop(glue_path.resolve(), None), plp, check_imports)
             diagnostics += found
             if glue is not None:
                 glues[plp.name] = glue
     for path in glue_files:
         if path.resolve() not in paired:
-            diagnostics += _check_glue(path, trees.pop(path.resolve(), None), None,
-                                       check_imports)[1]
+            diagnostics += _check_glue(path, trees.pop(path.resolve(), None), None, check_imports)[1]
     unique = sorted(set(diagnostics))
     return Library(plps, glues, tuple(d for d in unique if not d.is_error)), unique
 
@@ -195,13 +199,17 @@ def _glue_location_warnings(plp: PLP, glue_path: Path | None) -> list[Diagnostic
     sink = DiagnosticSink(plp.source or plp.name)
     named = glue_candidates(plp)[0]
     if plp.glue_file_location and glue_path != named:
-        sink.warning(plp.line, f"glue_file_location '{plp.glue_file_location}' does not exist "
-                               f"(looked for {named})")
+        sink.warning(
+            plp.line, f"glue_file_location '{plp.glue_file_location}' does not exist (looked for {named})"
+        )
     if glue_path is None:
         looked = " or ".join(str(p) for p in dict.fromkeys(glue_candidates(plp)))
         unmapped = ", ".join(str(p.ref) for p in plp.execution_parameters)
-        consequence = f"its execution parameters ({unmapped}) have no mapping" if unmapped \
+        consequence = (
+            f"its execution parameters ({unmapped}) have no mapping"
+            if unmapped
             else "nothing says how to start the module"
+        )
         sink.warning(plp.line, f"no glue file for {plp.name} (looked for {looked}): {consequence}")
     return sink.diagnostics
 

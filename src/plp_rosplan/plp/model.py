@@ -8,6 +8,7 @@ schemas accept a PLP with no content at all, and so does this model.
 Expressions are :mod:`plp_rosplan.plp.expressions` ASTs; conditions and effects are
 :mod:`plp_rosplan.plp.conditions` ASTs.  The loader (:mod:`plp_rosplan.plp.loader`) builds these.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
@@ -284,8 +285,9 @@ class PLP:
     @property
     def parameters(self) -> tuple[Parameter, ...]:
         """All parameters, execution first, then input, output and non-observable."""
-        return (self.execution_parameters + self.input_parameters + self.output_parameters
-                + self.non_observable)
+        return (
+            self.execution_parameters + self.input_parameters + self.output_parameters + self.non_observable
+        )
 
     def parameter(self, name: str) -> Parameter | None:
         return next((p for p in self.parameters if p.name == name), None)
@@ -406,7 +408,9 @@ class DetectPLP(PLP):
 AnyPLP = Union[AchievePLP, ObservePLP, MaintainPLP, DetectPLP]
 
 PLP_CLASSES: dict[str, type[PLP]] = {
-    "achieve_plp": AchievePLP, "observe_plp": ObservePLP,
-    "maintain_plp": MaintainPLP, "detect_plp": DetectPLP,
+    "achieve_plp": AchievePLP,
+    "observe_plp": ObservePLP,
+    "maintain_plp": MaintainPLP,
+    "detect_plp": DetectPLP,
 }
 """Root element name -> model class."""

@@ -4,10 +4,11 @@ Files from someone else are parsed without entity expansion, DTD loading or netw
 written for the original Detect schema (namespace ``http://tempuri.org/XMLSchema.xsd`` with qualified
 children) are rewritten in memory to the ``PLP-schemas`` form before validation, so they load too.
 """
+
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 
 from lxml import etree
@@ -19,8 +20,11 @@ PLP_NAMESPACE = "PLP-schemas"
 LEGACY_DETECT_NAMESPACE = "http://tempuri.org/XMLSchema.xsd"
 GLUE_ROOT = "code_generator_glue"
 SCHEMA_OF_ROOT = {
-    "achieve_plp": "achieve.xsd", "observe_plp": "observe.xsd", "maintain_plp": "maintain.xsd",
-    "detect_plp": "detect.xsd", GLUE_ROOT: "glue.xsd",
+    "achieve_plp": "achieve.xsd",
+    "observe_plp": "observe.xsd",
+    "maintain_plp": "maintain.xsd",
+    "detect_plp": "detect.xsd",
+    GLUE_ROOT: "glue.xsd",
 }
 
 
@@ -33,14 +37,20 @@ class Document:
     kind: str
 
 
-@lru_cache(maxsize=None)
+@cache
 def _schema(file_name: str) -> etree.XMLSchema:
     return etree.XMLSchema(etree.parse(str(SCHEMA_DIR / file_name)))
 
 
 def _parser() -> etree.XMLParser:
-    return etree.XMLParser(resolve_entities=False, no_network=True, load_dtd=False,
-                           huge_tree=False, remove_comments=True, remove_pis=True)
+    return etree.XMLParser(
+        resolve_entities=False,
+        no_network=True,
+        load_dtd=False,
+        huge_tree=False,
+        remove_comments=True,
+        remove_pis=True,
+    )
 
 
 def parse_file(path: Path) -> etree._ElementTree:
@@ -59,8 +69,7 @@ def _drop_legacy_namespace(root: etree._Element) -> None:
     etree.cleanup_namespaces(root)
 
 
-def parse_root(path: Path, sink: DiagnosticSink,
-               tree: etree._ElementTree | None = None) -> Document | None:
+def parse_root(path: Path, sink: DiagnosticSink, tree: etree._ElementTree | None = None) -> Document | None:
     """Parses the file (unless ``tree`` is its :func:`parse_file` result, which this may change)
     and checks its root; reports problems into ``sink`` and returns None on any."""
     if tree is None:
@@ -75,17 +84,20 @@ def parse_root(path: Path, sink: DiagnosticSink,
     root = tree.getroot()
     name, namespace = local_name(root), etree.QName(root).namespace
     if name not in SCHEMA_OF_ROOT:
-        sink.error(root.sourceline or 0,
-                   f"root element <{name}> is not a PLP or glue file; expected one of "
-                   f"{', '.join(SCHEMA_OF_ROOT)}")
+        sink.error(
+            root.sourceline or 0,
+            f"root element <{name}> is not a PLP or glue file; expected one of {', '.join(SCHEMA_OF_ROOT)}",
+        )
         return None
     if namespace == LEGACY_DETECT_NAMESPACE and name == "detect_plp":
         _drop_legacy_namespace(root)
     elif namespace != PLP_NAMESPACE:
-        sink.error(root.sourceline or 0,
-                   f"root element <{name}> must be in namespace '{PLP_NAMESPACE}' (write "
-                   f'<plps:{name} xmlns:plps="{PLP_NAMESPACE}" ...>), found '
-                   f"{repr(namespace) if namespace else 'no namespace'}")
+        sink.error(
+            root.sourceline or 0,
+            f"root element <{name}> must be in namespace '{PLP_NAMESPACE}' (write "
+            f'<plps:{name} xmlns:plps="{PLP_NAMESPACE}" ...>), found '
+            f"{repr(namespace) if namespace else 'no namespace'}",
+        )
         return None
     return Document(path, root, name)
 
@@ -98,16 +110,19 @@ def validate(document: Document, sink: DiagnosticSink) -> bool:
             return True
     except etree.XMLSchemaValidateError as error:
         # libxml2 gives up on unresolved entity references (entities are never expanded here).
-        sink.error(document.root.sourceline or 1, f"schema validation impossible: {error}; PLP and "
-                                                  "glue files must not use DOCTYPE entities")
+        sink.error(
+            document.root.sourceline or 1,
+            f"schema validation impossible: {error}; PLP and glue files must not use DOCTYPE entities",
+        )
         return False
     for entry in schema.error_log:
         sink.error(entry.line, f"schema: {entry.message}")
     return False
 
 
-def read_document(path: Path, sink: DiagnosticSink,
-                  tree: etree._ElementTree | None = None) -> Document | None:
+def read_document(
+    path: Path, sink: DiagnosticSink, tree: etree._ElementTree | None = None
+) -> Document | None:
     """A parsed, schema-valid document, or None after reporting why not (``tree``: as in
     :func:`parse_root`)."""
     document = parse_root(path, sink, tree)

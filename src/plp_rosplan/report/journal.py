@@ -6,12 +6,14 @@ they are written as JSON lines the moment they arrive, so a crashed run still le
 From the events the journal derives one record per executed action, the progress lines and the
 summary table the demo prints.
 """
+
 from __future__ import annotations
 
 import json
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import IO, Iterable, Optional
+from typing import IO
 
 from plp_rosplan.planning.plan import FeedbackStatus
 
@@ -25,18 +27,19 @@ OUTCOME_BY_STATUS = {
 @dataclass
 class ActionRun:
     """One dispatched action, from dispatch to its final feedback (``end`` None while running)."""
+
     plan_id: int
     action_id: int
     name: str
     arguments: tuple[str, ...]
     start: float
-    end: Optional[float] = None
+    end: float | None = None
     outcome: str = "running"
     reason: str = ""
 
     @property
     def label(self) -> str:
-        return "(" + " ".join((self.name,) + self.arguments) + ")"
+        return "(" + " ".join((self.name, *self.arguments)) + ")"
 
     @property
     def duration(self) -> float:
@@ -46,7 +49,7 @@ class ActionRun:
 class Journal:
     """Collects events; ``sink`` (a text stream) receives each one as a JSON line at once."""
 
-    def __init__(self, sink: Optional[IO[str]] = None) -> None:
+    def __init__(self, sink: IO[str] | None = None) -> None:
         self.events: list[dict] = []
         self.runs: list[ActionRun] = []
         self._sink = sink
@@ -54,7 +57,7 @@ class Journal:
 
     # ------------------------------------------------------------ recording
 
-    def record(self, t: float, event: str, **fields) -> Optional[ActionRun]:
+    def record(self, t: float, event: str, **fields) -> ActionRun | None:
         """Adds one event; returns the action run it finished, if any (for progress lines)."""
         entry = {"t": round(t, 3), "event": event, **fields}
         self.events.append(entry)
@@ -67,7 +70,7 @@ class Journal:
             return self._on_feedback(t, entry)
         return None
 
-    def _on_dispatch(self, t: float, entry: dict) -> Optional[ActionRun]:
+    def _on_dispatch(self, t: float, entry: dict) -> ActionRun | None:
         key = (entry.get("plan_id", 0), entry["action_id"])
         if entry["name"] == "cancel_action":
             run = self._running.pop(key, None)
@@ -79,7 +82,7 @@ class Journal:
         self.runs.append(run)
         return None
 
-    def _on_feedback(self, t: float, entry: dict) -> Optional[ActionRun]:
+    def _on_feedback(self, t: float, entry: dict) -> ActionRun | None:
         outcome = OUTCOME_BY_STATUS.get(entry["status"])
         if outcome is None:
             return None
@@ -93,7 +96,7 @@ class Journal:
     # ------------------------------------------------------------ reading back
 
     @classmethod
-    def load(cls, path: Path) -> "Journal":
+    def load(cls, path: Path) -> Journal:
         journal = cls()
         with open(path, encoding="utf-8") as stream:
             for number, line in enumerate(stream, 1):
@@ -130,8 +133,11 @@ class Journal:
         counts = _count(run.outcome for run in self.runs)
         replans = len(self.replans())
         lines.append("")
-        lines.append(f"actions: {len(self.runs)} ({', '.join(f'{n} {o}' for o, n in counts)})"
-                     if self.runs else "actions: 0")
+        lines.append(
+            f"actions: {len(self.runs)} ({', '.join(f'{n} {o}' for o, n in counts)})"
+            if self.runs
+            else "actions: 0"
+        )
         lines.append(f"replans: {replans}")
         lines.append(f"total time: {total_time:.2f} s")
         lines.append(f"goal achieved: {'yes' if goal_achieved else 'no'}")

@@ -1,4 +1,5 @@
 """The timeline picture: a Gantt chart of the executed actions, failed ones marked, replans shown."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -6,12 +7,17 @@ from pathlib import Path
 import matplotlib
 
 matplotlib.use("Agg")  # a file, never a window: the demo runs headless
-import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.pyplot as plt
 
-from plp_rosplan.report.journal import Journal  # noqa: E402
+from plp_rosplan.report.journal import Journal
 
-COLOURS = {"succeeded": "#3a8f3a", "failed": "#c0392b", "cancelled": "#999999",
-           "precondition false": "#e67e22", "running": "#5dade2"}
+COLOURS = {
+    "succeeded": "#3a8f3a",
+    "failed": "#c0392b",
+    "cancelled": "#999999",
+    "precondition false": "#e67e22",
+    "running": "#5dade2",
+}
 
 
 def draw_timeline(journal: Journal, path: Path, title: str = "Executed plan") -> Path:
@@ -20,8 +26,15 @@ def draw_timeline(journal: Journal, path: Path, title: str = "Executed plan") ->
     figure, axes = plt.subplots(figsize=(11, height))
     for row, run in enumerate(runs):
         width = max(run.duration, 0.05)
-        axes.barh(row, width, left=run.start, color=COLOURS.get(run.outcome, "#5dade2"),
-                  hatch="//" if run.outcome == "failed" else None, edgecolor="black", linewidth=0.5)
+        axes.barh(
+            row,
+            width,
+            left=run.start,
+            color=COLOURS.get(run.outcome, "#5dade2"),
+            hatch="//" if run.outcome == "failed" else None,
+            edgecolor="black",
+            linewidth=0.5,
+        )
         marker = "  FAILED" if run.outcome == "failed" else ""
         axes.text(run.start + width, row, f" {run.label}{marker}", va="center", fontsize=8)
     for replan in journal.replans():

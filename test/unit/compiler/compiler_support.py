@@ -1,4 +1,5 @@
 """Helpers of the compiler tests: fixture paths, and PLPs built in code."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -8,14 +9,46 @@ from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.pddl.model import Action
 from plp_rosplan.pddl.writer import effect, formula
 from plp_rosplan.plp.conditions import (
-    AssignmentEffect, ConditionalEffect, ExistsCondition, ForallCondition, ForallEffect,
-    FormulaCondition, NotCondition, NotEffect, OrCondition, ParameterRef, PredicateCondition,
-    PredicateEffect, QuantifiedVariable, Range, RangeCondition)
+    AssignmentEffect,
+    ConditionalEffect,
+    ExistsCondition,
+    ForallCondition,
+    ForallEffect,
+    FormulaCondition,
+    NotCondition,
+    NotEffect,
+    OrCondition,
+    ParameterRef,
+    PredicateCondition,
+    PredicateEffect,
+    QuantifiedVariable,
+    Range,
+    RangeCondition,
+)
 from plp_rosplan.plp.expressions import (
-    Arithmetic, ArithmeticOperator, Boolean, Comparison, Name, Null, Number)
+    Arithmetic,
+    ArithmeticOperator,
+    Boolean,
+    Comparison,
+    Name,
+    Null,
+    Number,
+)
 from plp_rosplan.plp.model import (
-    PLP, AchievePLP, ConcurrentModule, Concurrency, ConditionObservation, DetectPLP, MaintainPLP,
-    ObservePLP, Parameter, ParameterGroup, ParameterObservation, Resource, ResourceUse)
+    PLP,
+    AchievePLP,
+    Concurrency,
+    ConcurrentModule,
+    ConditionObservation,
+    DetectPLP,
+    MaintainPLP,
+    ObservePLP,
+    Parameter,
+    ParameterGroup,
+    ParameterObservation,
+    Resource,
+    ResourceUse,
+)
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures"
 REFERENCE = FIXTURES / "reference" / "plp-examples"
@@ -41,8 +74,11 @@ def action(compilation: Compilation, name: str) -> Action:
 def parts(compilation: Compilation, name: str) -> tuple[list[str], list[str]]:
     """The conjuncts of an action's condition and effect, as PDDL text."""
     found = action(compilation, name)
-    conditions = found.condition.operands if hasattr(found.condition, "operands") else \
-        ([found.condition] if found.condition is not None else [])
+    conditions = (
+        found.condition.operands
+        if hasattr(found.condition, "operands")
+        else ([found.condition] if found.condition is not None else [])
+    )
     return [formula(c) for c in conditions], [effect(e) for e in found.effect.operands]
 
 
@@ -61,35 +97,53 @@ def every_construct() -> list[PLP]:
     in_room = execution("a", type_name="room")
     battery = Name("battery")
     preconditions = (
-        _fact("at", "a"), NotCondition(_fact("blocked", "b")),
+        _fact("at", "a"),
+        NotCondition(_fact("blocked", "b")),
         OrCondition((_fact("lit", "a"), _fact("lit", "b"))),
         ForallCondition((room,), NotCondition(_fact("alarm", "r"))),
         ExistsCondition((room,), _fact("lit", "r")),
         FormulaCondition("charged", battery, Comparison.GT, Number(5)),
-        RangeCondition("warm", battery, Range(Number(0), True, Number(99), False)))
+        RangeCondition("warm", battery, Range(Number(0), True, Number(99), False)),
+    )
     side_effects = (
         NotEffect(PredicateEffect("at", ("a",))),
-        AssignmentEffect("drain", ParameterRef("battery"),
-                         Arithmetic(ArithmeticOperator.SUB, battery, Number(1))),
+        AssignmentEffect(
+            "drain", ParameterRef("battery"), Arithmetic(ArithmeticOperator.SUB, battery, Number(1))
+        ),
         ForallEffect((room,), AssignmentEffect("forget", ParameterRef("map", ("r",)), Null())),
         ConditionalEffect(_fact("lit", "b"), PredicateEffect("seen", ("b",))),
-        ConditionalEffect(_fact("at", "a"),
-                          ForallEffect((room,), NotEffect(PredicateEffect("dirty", ("r",))))),
-        AssignmentEffect("set", ParameterRef("ready"), Boolean(False)))
+        ConditionalEffect(
+            _fact("at", "a"), ForallEffect((room,), NotEffect(PredicateEffect("dirty", ("r",))))
+        ),
+        AssignmentEffect("set", ParameterRef("ready"), Boolean(False)),
+    )
     work = AchievePLP(
-        name="work", execution_parameters=execution("a", "b", type_name="room"),
+        name="work",
+        execution_parameters=execution("a", "b", type_name="room"),
         input_parameters=(Parameter("map", ParameterGroup.INPUT, ("a",)),),
         required_resources=(Resource("base", ResourceUse.EXCLUSIVE),),
         preconditions=preconditions,
         concurrency_conditions=(FormulaCondition("ok", Name("ready"), Comparison.EQ, Boolean(True)),),
         concurrent_modules=(ConcurrentModule("look", Concurrency.MUTEX),),
-        side_effects=side_effects, achievement_goal=_fact("at", "b"))
-    mapper = ObservePLP(name="map_room", execution_parameters=in_room,
-                        observation_goal=ParameterObservation(ParameterRef("map", ("a",))))
-    look = ObservePLP(name="look", execution_parameters=in_room,
-                      observation_goal=ConditionObservation(_fact("lit", "a"), "light"))
+        side_effects=side_effects,
+        achievement_goal=_fact("at", "b"),
+    )
+    mapper = ObservePLP(
+        name="map_room",
+        execution_parameters=in_room,
+        observation_goal=ParameterObservation(ParameterRef("map", ("a",))),
+    )
+    look = ObservePLP(
+        name="look",
+        execution_parameters=in_room,
+        observation_goal=ConditionObservation(_fact("lit", "a"), "light"),
+    )
     spot = DetectPLP(name="spot", execution_parameters=in_room, detection_goal=_fact("alarm", "a"))
-    hold = MaintainPLP(name="hold", execution_parameters=in_room, maintained_condition=_fact("lit", "a"),
-                       initially_true=False,
-                       side_effects=(AssignmentEffect("ready", ParameterRef("ready"), Boolean(True)),))
+    hold = MaintainPLP(
+        name="hold",
+        execution_parameters=in_room,
+        maintained_condition=_fact("lit", "a"),
+        initially_true=False,
+        side_effects=(AssignmentEffect("ready", ParameterRef("ready"), Boolean(True)),),
+    )
     return [work, mapper, look, spot, hold]

@@ -1,8 +1,8 @@
 """Fixtures of the compiler tests (helpers are in compiler_support.py)."""
+
 from pathlib import Path
 
 import pytest
-
 from compiler_support import COFFEE, REFERENCE
 
 

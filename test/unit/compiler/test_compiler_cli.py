@@ -1,4 +1,5 @@
 """`plp compile`: files written, the report, exit statuses, --check."""
+
 import re
 
 from compiler_support import COFFEE, REFERENCE
@@ -18,18 +19,40 @@ def test_compile_writes_the_domain_and_template_and_reports_located_findings(tmp
     assert lines[2] == "  walk_through_gateway (achieve): 10 s, p = 0.475, cost 744"
     findings = [line for line in lines if FINDING.match(line)]
     assert len(findings) == 9
-    assert any("walk_through_gateway.xml:81: warning: condition 'arm_moving = FALSE' "
-               "(arm_not_moving) is monitored at run time" in line for line in findings)
+    assert any(
+        "walk_through_gateway.xml:81: warning: condition 'arm_moving = FALSE' "
+        "(arm_not_moving) is monitored at run time" in line
+        for line in findings
+    )
     assert "(:goal (and))" in (out / "problem_template.pddl").read_text()
 
 
 def test_po_mode_writes_the_knowledge_problem_and_assumptions(tmp_path, capsys):
     out = tmp_path / "out"
     problem = COFFEE / "problem.pddl"
-    assert run(["compile", str(COFFEE), "-o", str(out), "--mode", "po", "--problem", str(problem),
-                "--assume", "person_at=false"]) == 0
-    assert sorted(p.name for p in out.iterdir()) == ["assumptions.json", "domain.pddl",
-                                                     "problem.pddl", "problem_template.pddl"]
+    assert (
+        run(
+            [
+                "compile",
+                str(COFFEE),
+                "-o",
+                str(out),
+                "--mode",
+                "po",
+                "--problem",
+                str(problem),
+                "--assume",
+                "person_at=false",
+            ]
+        )
+        == 0
+    )
+    assert sorted(p.name for p in out.iterdir()) == [
+        "assumptions.json",
+        "domain.pddl",
+        "problem.pddl",
+        "problem_template.pddl",
+    ]
     assert '"reason": "set by --assume"' in (out / "assumptions.json").read_text()
 
 
@@ -46,7 +69,8 @@ def test_a_plp_error_writes_nothing_and_exits_1(tmp_path, capsys):
             f'<plps:achieve_plp xmlns:plps="PLP-schemas" name="{name}" version="1"><parameters>'
             f'<execution_parameters><param name="a"/></execution_parameters></parameters>'
             f'<achievement_goal><predicate_condition name="at">{arity}</predicate_condition>'
-            f'</achievement_goal></plps:achieve_plp>')
+            f"</achievement_goal></plps:achieve_plp>"
+        )
     out = tmp_path / "out"
     assert run(["compile", str(library), "-o", str(out)]) == 1
     printed = capsys.readouterr().out
@@ -58,9 +82,11 @@ def test_a_plp_error_writes_nothing_and_exits_1(tmp_path, capsys):
 def test_an_unloadable_plp_is_reported_with_its_line_and_nothing_written(tmp_path, capsys):
     library = tmp_path / "plps"
     library.mkdir()
-    (library / "bad.xml").write_text('<plps:achieve_plp xmlns:plps="PLP-schemas" name="bad">'
-                                     '<success_probability><probability value="2"/>'
-                                     '</success_probability></plps:achieve_plp>')
+    (library / "bad.xml").write_text(
+        '<plps:achieve_plp xmlns:plps="PLP-schemas" name="bad">'
+        '<success_probability><probability value="2"/>'
+        "</success_probability></plps:achieve_plp>"
+    )
     assert run(["compile", str(library), "-o", str(tmp_path / "out")]) == 1
     printed = capsys.readouterr().out
     assert "bad.xml:1: error: probability 2 is outside [0, 1]" in printed
@@ -74,24 +100,30 @@ def test_assume_is_refused_outside_po_mode(tmp_path, capsys):
 
 def test_a_users_problem_is_completed_with_the_templates_locks_cost_and_metric(tmp_path, capsys):
     mine = tmp_path / "mine.pddl"
-    mine.write_text("(define (problem mine) (:domain plp_domain) (:objects a b g)\n"
-                    "  (:init (at a) (connected a b g) (idle_observe_gateway))\n"
-                    "  (:goal (and (at b))))\n")
+    mine.write_text(
+        "(define (problem mine) (:domain plp_domain) (:objects a b g)\n"
+        "  (:init (at a) (connected a b g) (idle_observe_gateway))\n"
+        "  (:goal (and (at b))))\n"
+    )
     out = tmp_path / "out"
     assert run(["compile", str(REFERENCE), "-o", str(out), "--problem", str(mine), "--check"]) == 0
     assert capsys.readouterr().out.splitlines()[-1] == "check: every reader accepts the output"
     text = (out / "problem.pddl").read_text()
-    assert text == ("(define (problem mine)\n  (:domain plp_domain)\n  (:objects\n    a b g\n  )\n"
-                    "  (:init\n    (at a)\n    (connected a b g)\n    (idle_observe_gateway)\n"
-                    "    (free_robot_wheels)\n    (idle_walk_through_gateway)\n"
-                    "    (= (total-cost) 0)\n  )\n  (:goal (and\n    (at b)\n  ))\n"
-                    "  (:metric minimize (total-cost))\n)\n")
+    assert text == (
+        "(define (problem mine)\n  (:domain plp_domain)\n  (:objects\n    a b g\n  )\n"
+        "  (:init\n    (at a)\n    (connected a b g)\n    (idle_observe_gateway)\n"
+        "    (free_robot_wheels)\n    (idle_walk_through_gateway)\n"
+        "    (= (total-cost) 0)\n  )\n  (:goal (and\n    (at b)\n  ))\n"
+        "  (:metric minimize (total-cost))\n)\n"
+    )
 
 
 def test_a_users_problem_naming_an_unknown_predicate_is_refused_with_its_line(tmp_path, capsys):
     mine = tmp_path / "mine.pddl"
-    mine.write_text("(define (problem mine) (:domain plp_domain) (:objects a)\n"
-                    "  (:init (at a)\n   (flying a))\n  (:goal (and)))\n")
+    mine.write_text(
+        "(define (problem mine) (:domain plp_domain) (:objects a)\n"
+        "  (:init (at a)\n   (flying a))\n  (:goal (and)))\n"
+    )
     assert run(["compile", str(REFERENCE), "-o", str(tmp_path / "out"), "--problem", str(mine)]) == 1
     printed = capsys.readouterr().out.splitlines()[-1]
     assert printed.startswith(f"plp compile: {mine}:3: ") and "flying" in printed
@@ -101,8 +133,20 @@ def test_a_users_problem_naming_an_unknown_predicate_is_refused_with_its_line(tm
 def test_a_problem_for_another_domain_is_refused(tmp_path, capsys):
     problem = tmp_path / "other.pddl"
     problem.write_text("(define (problem p) (:domain other) (:init) (:goal (and)))\n")
-    assert run(["compile", str(REFERENCE), "-o", str(tmp_path / "out"), "--mode", "po",
-                "--problem", str(problem)]) == 1
-    assert "the problem is for domain 'other' but the domain read is 'plp_domain'" in \
-        capsys.readouterr().out
+    assert (
+        run(
+            [
+                "compile",
+                str(REFERENCE),
+                "-o",
+                str(tmp_path / "out"),
+                "--mode",
+                "po",
+                "--problem",
+                str(problem),
+            ]
+        )
+        == 1
+    )
+    assert "the problem is for domain 'other' but the domain read is 'plp_domain'" in capsys.readouterr().out
     assert not (tmp_path / "out").exists()

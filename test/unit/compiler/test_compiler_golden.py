@@ -4,6 +4,7 @@ output re-read by every reader (``--check``).
 Regenerate the golden files after an intended change with
 ``python test/unit/compiler/test_compiler_golden.py`` and review the diff.
 """
+
 from __future__ import annotations
 
 import sys
@@ -14,7 +15,12 @@ from compiler_support import COFFEE, FIXTURES, GOLDEN, REFERENCE, every_construc
 
 from plp_rosplan.compiler.check import check_written
 from plp_rosplan.compiler.compilation import (
-    DOMAIN_FILE, PROBLEM_FILE, TEMPLATE_FILE, compile_library, write_outputs)
+    DOMAIN_FILE,
+    PROBLEM_FILE,
+    TEMPLATE_FILE,
+    compile_library,
+    write_outputs,
+)
 from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.pddl.reader import read_problem_file
 from plp_rosplan.plp.loader import load_library
@@ -25,8 +31,10 @@ VARIANTS = {
     "po-temporal": CompileOptions(mode=Mode.PO),
     "po-classical": CompileOptions(mode=Mode.PO, temporal=False),
 }
-PROBLEMS = {True: FIXTURES / "compiler" / "gateway_problem.pddl",
-            False: FIXTURES / "compiler" / "gateway_problem_classical.pddl"}
+PROBLEMS = {
+    True: FIXTURES / "compiler" / "gateway_problem.pddl",
+    False: FIXTURES / "compiler" / "gateway_problem_classical.pddl",
+}
 
 
 def compile_into(library: Path, options: CompileOptions, out: Path, problem: Path | None) -> list[Path]:
@@ -47,8 +55,9 @@ def test_reference_examples_match_the_golden_files(variant, tmp_path):
     expected = GOLDEN / variant
     assert sorted(p.name for p in written) == sorted(p.name for p in expected.iterdir())
     for path in written:
-        assert path.read_bytes() == (expected / path.name).read_bytes(), \
+        assert path.read_bytes() == (expected / path.name).read_bytes(), (
             f"{variant}/{path.name} differs from the golden file"
+        )
 
 
 def test_compiling_twice_gives_the_same_bytes(tmp_path):
@@ -76,14 +85,22 @@ def test_every_reader_accepts_every_construct(variant, tmp_path):
     problems = [tmp_path / TEMPLATE_FILE] + ([tmp_path / PROBLEM_FILE] if options.po else [])
     assert check_written(tmp_path / DOMAIN_FILE, problems, classical=not options.temporal) == []
     requirements = set(compilation.domain.requirements)
-    assert {":negative-preconditions", ":disjunctive-preconditions", ":universal-preconditions",
-            ":existential-preconditions", ":conditional-effects", ":numeric-fluents",
-            ":action-costs", ":typing"} <= requirements
+    assert {
+        ":negative-preconditions",
+        ":disjunctive-preconditions",
+        ":universal-preconditions",
+        ":existential-preconditions",
+        ":conditional-effects",
+        ":numeric-fluents",
+        ":action-costs",
+        ":typing",
+    } <= requirements
 
 
 def test_the_check_reports_what_a_reader_rejects(tmp_path):
-    (tmp_path / DOMAIN_FILE).write_text("(define (domain d) (:predicates (p)) (:action a "
-                                        ":parameters () :precondition (q) :effect (p)))\n")
+    (tmp_path / DOMAIN_FILE).write_text(
+        "(define (domain d) (:predicates (p)) (:action a :parameters () :precondition (q) :effect (p)))\n"
+    )
     (tmp_path / TEMPLATE_FILE).write_text("(define (problem t) (:domain d) (:init) (:goal (and)))\n")
     rejections = check_written(tmp_path / DOMAIN_FILE, [tmp_path / TEMPLATE_FILE], classical=True)
     assert rejections[0].startswith("plp_rosplan PDDL reader: ")

@@ -1,4 +1,5 @@
 """The per-PLP mapping that dispatchers use to write observations into the KB."""
+
 import pytest
 from compiler_support import REFERENCE
 
@@ -18,7 +19,10 @@ def test_parameters_in_action_order_with_dispatch_names_and_plp_names(gateway):
     walk = action_mapping("walk_through_gateway", gateway)
     assert walk.action_name == "walk_through_gateway" and walk.kind is PLPKind.ACHIEVE
     assert [(p.name, p.plp_name, p.type) for p in walk.parameters] == [
-        ("areaa", "areaA", "object"), ("areab", "areaB", "object"), ("gateway", "gateway", "object")]
+        ("areaa", "areaA", "object"),
+        ("areab", "areaB", "object"),
+        ("gateway", "gateway", "object"),
+    ]
     assert walk.parameter("areaB").name == "areab" and walk.dispatcher_filled == ()
     assert walk.durative and walk.duration == 10 and walk.cost == 744
 
@@ -28,11 +32,17 @@ def test_observed_values_map_to_the_kv_fact_consumers_need(gateway):
     walk = action_mapping("walk_through_gateway", gateway)
     produced = observe.produces
     assert (produced.predicate, produced.args, produced.value, produced.fields) == (
-        "kv_gateway_location", ("?gateway",), "gateway_location", ("gateway",))
+        "kv_gateway_location",
+        ("?gateway",),
+        "gateway_location",
+        ("gateway",),
+    )
     assert produced.keys == ("gateway",)
     assert produced.ground_fields({"gateway": "door1"}) == ("kv_gateway_location", ("door1",))
-    assert produced.ground({"areaa": "a", "areab": "b", "gateway": "door1"}) == \
-        ("kv_gateway_location", ("door1",))
+    assert produced.ground({"areaa": "a", "areab": "b", "gateway": "door1"}) == (
+        "kv_gateway_location",
+        ("door1",),
+    )
     assert [r.predicate for r in walk.requires] == ["kv_gateway_location"]
 
 
@@ -54,7 +64,8 @@ def test_sensing_modules_give_the_sensed_literal(coffee):
     look = action_mapping("observe_cup", library)
     assert look.kind is PLPKind.OBSERVE
     assert [(s.predicate, s.args, s.keys, s.positive) for s in look.sensed] == [
-        ("cup_at", ("?cup", "?room"), ("cup", "room"), True)]
+        ("cup_at", ("?cup", "?room"), ("cup", "room"), True)
+    ]
     assert look.sensed[0].ground({"cup": "cup1", "room": "kitchen"}) == ("cup_at", ("cup1", "kitchen"))
     assert look.produces.predicate == "kv_cup_pose"
     assert action_mapping("detect_person", library).sensed[0].predicate == "person_at"
@@ -65,12 +76,14 @@ def test_observed_execution_parameters_are_filled_by_the_dispatcher(tmp_path):
     (tmp_path / "grasp.xml").write_text(
         '<plps:achieve_plp xmlns:plps="PLP-schemas" name="grasp" version="1"><parameters>'
         '<execution_parameters><param name="cup"/><param name="cup_pose"><field value="cup"/>'
-        '</param></execution_parameters></parameters></plps:achieve_plp>')
+        "</param></execution_parameters></parameters></plps:achieve_plp>"
+    )
     (tmp_path / "look.xml").write_text(
         '<plps:observe_plp xmlns:plps="PLP-schemas" name="look" version="1"><parameters>'
         '<execution_parameters><param name="cup"/></execution_parameters></parameters>'
         '<observation_goal_parameter><param name="cup_pose"><field value="cup"/></param>'
-        '</observation_goal_parameter></plps:observe_plp>')
+        "</observation_goal_parameter></plps:observe_plp>"
+    )
     grasp = action_mapping("grasp", load_library(tmp_path))
     assert [p.plp_name for p in grasp.parameters] == ["cup"]
     assert grasp.dispatcher_filled == ("cup_pose",)

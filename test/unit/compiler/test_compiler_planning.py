@@ -3,6 +3,7 @@
 The coffee library (test/fixtures/compiler/coffee: every PLP kind, a repeat module, resources,
 durative and classical, NFO and PO), and the reference examples (a forall effect).
 """
+
 from __future__ import annotations
 
 import shutil
@@ -19,10 +20,15 @@ from plp_rosplan.planning.plan_text import read_plan_lines
 from plp_rosplan.planning.planners import Planners, PlanningRequest
 from plp_rosplan.plp.loader import load_library
 
-DELIVERY = {("localize", ()), ("observe_door", ("d1", "kitchen")),
-            ("observe_cup", ("cup1", "kitchen")), ("grasp_top", ("cup1", "kitchen")),
-            ("hold_door_open", ("d1",)), ("navigate", ("kitchen", "office", "d1")),
-            ("place", ("cup1", "office"))}
+DELIVERY = {
+    ("localize", ()),
+    ("observe_door", ("d1", "kitchen")),
+    ("observe_cup", ("cup1", "kitchen")),
+    ("grasp_top", ("cup1", "kitchen")),
+    ("hold_door_open", ("d1",)),
+    ("navigate", ("kitchen", "office", "d1")),
+    ("place", ("cup1", "office")),
+}
 
 
 @dataclass(frozen=True)
@@ -43,8 +49,9 @@ def compile_to(library: Path, out: Path, problem: Path | None = None, **options)
 
 def without_locks(problem: Path, out: Path) -> Path:
     """The coffee problem for a classical domain, which has no lock facts."""
-    lines = [line for line in problem.read_text().splitlines()
-             if "(free_" not in line and "(idle_" not in line]
+    lines = [
+        line for line in problem.read_text().splitlines() if "(free_" not in line and "(idle_" not in line
+    ]
     out.write_text("\n".join(lines) + "\n")
     return out
 
@@ -82,8 +89,10 @@ def embedded():
 def plan_embedded(planners: Planners, domain: Path, problem: Path, out: Path) -> list[Step]:
     result = planners.plan(PlanningRequest(str(domain), str(problem), str(out) + "/", timeout=60))
     assert result.found, result.describe()
-    return [Step(line.dispatch_time, line.name, line.arguments, line.duration)
-            for line in read_plan_lines(result.plan)]
+    return [
+        Step(line.dispatch_time, line.name, line.arguments, line.duration)
+        for line in read_plan_lines(result.plan)
+    ]
 
 
 def test_the_embedded_planner_delivers_the_cup(embedded, tmp_path):
@@ -105,11 +114,11 @@ def library_with_alternative(folder: Path, grasp_top_probability: str) -> Path:
     shutil.copy(ALTERNATIVES / "grasp_side.xml", folder)
     grasp_top = folder / "grasp_top.xml"
     text = grasp_top.read_text()
-    grasp_top.write_text(text.replace('<probability value="0.9"/>',
-                                      f'<probability value="{grasp_top_probability}"/>'))
+    grasp_top.write_text(
+        text.replace('<probability value="0.9"/>', f'<probability value="{grasp_top_probability}"/>')
+    )
     problem = folder / "problem.pddl"
-    problem.write_text(problem.read_text().replace("(idle_grasp_top)",
-                                                   "(idle_grasp_side) (idle_grasp_top)"))
+    problem.write_text(problem.read_text().replace("(idle_grasp_top)", "(idle_grasp_side) (idle_grasp_top)"))
     return folder
 
 
@@ -125,14 +134,16 @@ def test_a_lower_success_probability_changes_the_chosen_plan(embedded, tmp_path)
 
 
 @pytest.mark.parametrize("temporal", [True, False], ids=["temporal", "classical"])
-def test_the_reference_examples_observe_the_gateway_then_walk_through_it(embedded, temporal,
-                                                                         tmp_path):
-    problem = FIXTURES / "compiler" / ("gateway_problem.pddl" if temporal
-                                       else "gateway_problem_classical.pddl")
+def test_the_reference_examples_observe_the_gateway_then_walk_through_it(embedded, temporal, tmp_path):
+    problem = (
+        FIXTURES / "compiler" / ("gateway_problem.pddl" if temporal else "gateway_problem_classical.pddl")
+    )
     domain = compile_to(REFERENCE, tmp_path, temporal=temporal)
     steps = plan_embedded(embedded, domain, problem, tmp_path)
-    assert [(s.name, s.args) for s in steps] == [("observe_gateway", ("a", "b", "g")),
-                                                 ("walk_through_gateway", ("a", "b", "g"))]
+    assert [(s.name, s.args) for s in steps] == [
+        ("observe_gateway", ("a", "b", "g")),
+        ("walk_through_gateway", ("a", "b", "g")),
+    ]
 
 
 def plan_satisficing(domain: Path, problem: Path) -> list[Step]:
@@ -146,8 +157,10 @@ def plan_satisficing(domain: Path, problem: Path) -> list[Step]:
     with OneshotPlanner(name=choice.engine) as planner:
         plan = planner.solve(choice.problem).plan
     assert plan is not None, "no plan"
-    return [Step(line.dispatch_time, line.name, line.arguments, line.duration)
-            for line in read_plan_lines(plan_text(choice.original_plan(plan)))]
+    return [
+        Step(line.dispatch_time, line.name, line.arguments, line.duration)
+        for line in read_plan_lines(plan_text(choice.original_plan(plan)))
+    ]
 
 
 def test_po_mode_plans_with_known_facts_and_sensing(tmp_path, monkeypatch):

@@ -1,9 +1,10 @@
 """Fake ports for the dispatcher runtime: a KB over a PDDL domain, a dict message store, a module
 that records what it is sent, a planner that records feedback, a clock the test moves."""
+
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -25,7 +26,7 @@ FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "dispatch"
 FETCH = ("locate_cup", "goto_cup", "grasp_cup")
 
 
-@lru_cache(maxsize=None)
+@cache
 def compiled(folder: str, mode: Mode):
     """The library in ``folder`` and the domain ``plp compile`` makes of it."""
     library = load_library(FIXTURES / folder)
@@ -174,20 +175,45 @@ class Rig:
             self.runtime.tick()
 
 
-def make_rig(plp_name: str, *, facts=(), po: bool = False, timeouts: TimeoutPolicy = TimeoutPolicy(),
-             assumptions=None, store: FakeStore | None = None, kb: FakeKB | None = None,
-             folder: str = "") -> Rig:
+def make_rig(
+    plp_name: str,
+    *,
+    facts=(),
+    po: bool = False,
+    timeouts: TimeoutPolicy = TimeoutPolicy(),
+    assumptions=None,
+    store: FakeStore | None = None,
+    kb: FakeKB | None = None,
+    folder: str = "",
+) -> Rig:
     folder = folder or ("fetch" if plp_name in FETCH else "kinds")
     mode = Mode.PO if po else Mode.NFO
     library, domain = compiled(folder, mode)
-    config = configure(DispatcherSettings(str(FIXTURES / folder), plp_name, plp_name,
-                                          CompileOptions(mode), timeouts=timeouts), library)
+    config = configure(
+        DispatcherSettings(
+            str(FIXTURES / folder), plp_name, plp_name, CompileOptions(mode), timeouts=timeouts
+        ),
+        library,
+    )
     kb = kb or FakeKB(domain, facts)
     store = store if store is not None else FakeStore()
     module, planner, clock, log = FakeModule(), FakePlanner(), Clock(), Log()
-    runtime = DispatcherRuntime(config.plp, config.glue, config.wiring, config.binding,
-                                config.types, config.unavailable, module, planner, kb, store,
-                                clock, log, config.options, assumptions)
+    runtime = DispatcherRuntime(
+        config.plp,
+        config.glue,
+        config.wiring,
+        config.binding,
+        config.types,
+        config.unavailable,
+        module,
+        planner,
+        kb,
+        store,
+        clock,
+        log,
+        config.options,
+        assumptions,
+    )
     return Rig(runtime, kb, store, module, planner, clock, log)
 
 

@@ -1,4 +1,5 @@
 """plp generate: short, valid, TODO-free dispatchers and a launch file; all errors with file:line."""
+
 from __future__ import annotations
 
 import py_compile
@@ -22,8 +23,11 @@ def test_one_short_valid_dispatcher_per_plp_and_a_launch_file(tmp_path):
     generated = generate(FIXTURES / "fetch", tmp_path)
     assert generated.ok, generated.diagnostics
     scripts = sorted(p.name for p in tmp_path.glob("*.py"))
-    assert scripts == ["plp_goto_cup_dispatcher.py", "plp_grasp_cup_dispatcher.py",
-                       "plp_locate_cup_dispatcher.py"]
+    assert scripts == [
+        "plp_goto_cup_dispatcher.py",
+        "plp_grasp_cup_dispatcher.py",
+        "plp_locate_cup_dispatcher.py",
+    ]
     for script in tmp_path.glob("*.py"):
         text = script.read_text()
         py_compile.compile(str(script), doraise=True)
@@ -55,19 +59,28 @@ def test_the_launch_file_starts_every_dispatcher_with_rosplan_defaults(tmp_path)
     assert arguments["replan_service"] == "/rosplan_plan_supervisor/request_replan"
     assert arguments["monitor"] == "false"
     nodes = {n.get("name"): n for n in root.findall("node")}
-    assert set(nodes) == {"plp_goto_cup_dispatcher", "plp_grasp_cup_dispatcher",
-                          "plp_locate_cup_dispatcher", "plp_monitor"}
+    assert set(nodes) == {
+        "plp_goto_cup_dispatcher",
+        "plp_grasp_cup_dispatcher",
+        "plp_locate_cup_dispatcher",
+        "plp_monitor",
+    }
     locate = nodes["plp_locate_cup_dispatcher"]
     assert (locate.get("pkg"), locate.get("type")) == ("plp_rosplan", "plp_dispatcher")
     assert locate.get("args") == "$(dirname)/plp_locate_cup_dispatcher.py"
-    assert {p.get("name"): p.get("value") for p in locate.findall("param")}["knowledge_base"] == \
-        "$(arg knowledge_base)"
+    assert {p.get("name"): p.get("value") for p in locate.findall("param")}[
+        "knowledge_base"
+    ] == "$(arg knowledge_base)"
     monitor = nodes["plp_monitor"]
     assert monitor.get("if") == "$(arg monitor)"
     watched = monitor.get("args").replace("$(dirname)", str(tmp_path))
     assert Path(watched).resolve() == (FIXTURES / "fetch").resolve()
     assert {p.get("name") for p in monitor.findall("param")} == {
-        "log", "report_topic", "action_dispatch_topic", "action_feedback_topic"}
+        "log",
+        "report_topic",
+        "action_dispatch_topic",
+        "action_feedback_topic",
+    }
 
 
 def test_every_error_is_reported_at_once_with_file_and_line_and_nothing_is_written(tmp_path):
@@ -86,8 +99,9 @@ def test_a_parameter_with_no_way_to_be_set_is_an_error():
     library = load_library(FIXTURES / "fetch")
     mapping = mappings(compile_library(library))["grasp_cup"]
     unmapped = replace(mapping, parameters=())  # as if the action did not pass the cup
-    diagnostics = check_dispatcher(library.plps["grasp_cup"], library.glue_for("grasp_cup"),
-                                   unmapped, library, allow_missing_types=False)
+    diagnostics = check_dispatcher(
+        library.plps["grasp_cup"], library.glue_for("grasp_cup"), unmapped, library, allow_missing_types=False
+    )
     [error] = diagnostics
     assert error.line == 6 and error.file.endswith("grasp_cup_glue.xml")
     assert "'cup' has no way to be set" in error.message
@@ -96,18 +110,29 @@ def test_a_parameter_with_no_way_to_be_set_is_an_error():
 def test_an_output_of_another_plp_is_a_way_to_set_a_parameter():
     library = load_library(FIXTURES / "fetch")
     mapping = mappings(compile_library(library))["goto_cup"]
-    without_pose = replace(mapping, parameters=tuple(p for p in mapping.parameters
-                                                     if p.plp_name != "cup_pose"))
-    assert check_dispatcher(library.plps["goto_cup"], library.glue_for("goto_cup"), without_pose,
-                            library, allow_missing_types=False) == []
+    without_pose = replace(
+        mapping, parameters=tuple(p for p in mapping.parameters if p.plp_name != "cup_pose")
+    )
+    assert (
+        check_dispatcher(
+            library.plps["goto_cup"],
+            library.glue_for("goto_cup"),
+            without_pose,
+            library,
+            allow_missing_types=False,
+        )
+        == []
+    )
 
 
 def test_reference_examples_name_the_missing_message_type(tmp_path):
     generated = generate(REFERENCE, tmp_path)
     errors = [d for d in generated.diagnostics if d.is_error]
     assert errors and not generated.files
-    assert any(d.file.endswith("observe_gateway_glue.xml") and d.line == 24
-               and "service_robot_msgs" in d.message for d in errors)
+    assert any(
+        d.file.endswith("observe_gateway_glue.xml") and d.line == 24 and "service_robot_msgs" in d.message
+        for d in errors
+    )
 
 
 def test_reference_examples_generate_with_allow_missing_types(tmp_path):
@@ -129,8 +154,11 @@ def test_a_catkin_package(tmp_path):
     assert "project(fetch_dispatchers)" in cmake and "scripts/plp_grasp_cup_dispatcher.py" in cmake
     launch = ElementTree.parse(tmp_path / "launch" / "dispatchers.launch").getroot()
     node = next(n for n in launch.findall("node") if n.get("name") == "plp_grasp_cup_dispatcher")
-    assert (node.get("pkg"), node.get("type"), node.get("args")) == \
-        ("fetch_dispatchers", "plp_grasp_cup_dispatcher.py", None)
+    assert (node.get("pkg"), node.get("type"), node.get("args")) == (
+        "fetch_dispatchers",
+        "plp_grasp_cup_dispatcher.py",
+        None,
+    )
     py_compile.compile(str(tmp_path / "scripts" / "plp_grasp_cup_dispatcher.py"), doraise=True)
 
 
@@ -149,7 +177,20 @@ def test_the_plp_command_prints_errors_and_exits_1(tmp_path, capsys):
 
 
 def test_the_plp_command_writes_and_exits_0(tmp_path, capsys):
-    assert cli.run(["generate", str(FIXTURES / "kinds"), "-o", str(tmp_path), "--mode", "po",
-                    "--default-timeout", "30"]) == 0
+    assert (
+        cli.run(
+            [
+                "generate",
+                str(FIXTURES / "kinds"),
+                "-o",
+                str(tmp_path),
+                "--mode",
+                "po",
+                "--default-timeout",
+                "30",
+            ]
+        )
+        == 0
+    )
     assert capsys.readouterr().out.startswith("wrote ")
     assert "default_timeout=30.0" in (tmp_path / "plp_spot_person_dispatcher.py").read_text()

@@ -1,4 +1,5 @@
 """The pure parts of a dispatcher: message introspection, wiring, parameter resolution."""
+
 from __future__ import annotations
 
 from pathlib import Path
@@ -7,8 +8,7 @@ import pytest
 from geometry_msgs.msg import Pose, PoseStamped
 from sensor_msgs.msg import LaserScan
 
-from plp_rosplan.dispatch.messages import (MessageTypeError, channel_types, convert_value,
-                                           field_type)
+from plp_rosplan.dispatch.messages import MessageTypeError, channel_types, convert_value, field_type
 from plp_rosplan.dispatch.resolution import output_keys, resolve
 from plp_rosplan.dispatch.wiring import wire
 from plp_rosplan.plp.expressions import parse_field_path
@@ -34,8 +34,11 @@ def test_field_types_come_from_the_generated_classes():
 
 
 def test_a_missing_field_names_the_fields_there_are():
-    with pytest.raises(MessageTypeError, match=r"geometry_msgs/Pose has no field 'postion' "
-                                               r"\(in 'pose'\); its fields: position, orientation"):
+    with pytest.raises(
+        MessageTypeError,
+        match=r"geometry_msgs/Pose has no field 'postion' "
+        r"\(in 'pose'\); its fields: position, orientation",
+    ):
         field_type(PoseStamped, path("pose.postion.x"))
     with pytest.raises(MessageTypeError, match="'pose.position.x' is a float64: it has no field"):
         field_type(PoseStamped, path("pose.position.x.y"))
@@ -52,8 +55,9 @@ def test_values_are_converted_to_the_field_type():
     assert convert_value(pose, "geometry_msgs/Pose") is pose
     with pytest.raises(ValueError, match="a float64 field cannot hold the text 'kitchen'"):
         convert_value("kitchen", "float64")
-    with pytest.raises(ValueError, match="a geometry_msgs/Point field cannot hold a "
-                                         "geometry_msgs/Pose message"):
+    with pytest.raises(
+        ValueError, match="a geometry_msgs/Point field cannot hold a geometry_msgs/Pose message"
+    ):
         convert_value(pose, "geometry_msgs/Point")
 
 
@@ -81,7 +85,11 @@ def test_legacy_glue_triggers_on_the_execution_parameters_topic():
     assert (trigger.channel.name, trigger.part) == ("/observe_gateway_cmd", MessagePart.MESSAGE)
     assert [str(w.parameter.ref) for w in trigger.writings] == ["areaA", "areaB", "gateway"]
     assert {str(r.parameter.ref) for r in wiring.readings} == {
-        "rgb_image", "odometry", "arm_controller", "gateway_location(gateway)"}
+        "rgb_image",
+        "odometry",
+        "arm_controller",
+        "gateway_location(gateway)",
+    }
     assert not wiring.cancels_action
 
 
@@ -118,9 +126,14 @@ def test_an_indexed_parameter_tries_its_index_before_the_planners_object():
     right, wrong = Pose(), Pose()
     store = Store({"output_cup_pose(cup1)": right, "cup2": wrong})
     wanted = {"cup": "string", "cup_pose": "geometry_msgs/Pose"}
-    resolution = resolve(goto, {"cup": "cup", "cup_pose": "cup_pose"},
-                         {"cup": "cup1", "cup_pose": "cup2"}, store,
-                         lambda p: wanted[p.name], lambda p: False)
+    resolution = resolve(
+        goto,
+        {"cup": "cup", "cup_pose": "cup_pose"},
+        {"cup": "cup1", "cup_pose": "cup2"},
+        store,
+        lambda p: wanted[p.name],
+        lambda p: False,
+    )
     assert resolution.problems == ()
     assert {p.name: v for p, v in resolution.values.items()} == {"cup": "cup1", "cup_pose": right}
     assert resolution.sources["cup_pose"] == "message store 'output_cup_pose(cup1)'"
@@ -130,8 +143,14 @@ def test_an_object_name_maps_to_a_stored_message():
     goto = load_library(FIXTURES / "fetch").plps["goto_cup"]
     pose = Pose()
     store = Store({"cup1": pose})
-    resolution = resolve(goto, {"cup": "cup", "cup_pose": "cup_pose"}, {"cup": "cup1"}, store,
-                         lambda p: "geometry_msgs/Pose", lambda p: False)
+    resolution = resolve(
+        goto,
+        {"cup": "cup", "cup_pose": "cup_pose"},
+        {"cup": "cup1"},
+        store,
+        lambda p: "geometry_msgs/Pose",
+        lambda p: False,
+    )
     assert resolution.problems == ()
     assert all(v is pose for v in resolution.values.values())
 
@@ -193,11 +212,15 @@ def test_undo_restores_world_facts_but_not_a_consumed_observation():
     from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE, fact
     from plp_rosplan.planning.effects import FactUpdate
 
-    at_start = [FactUpdate(REMOVE_KNOWLEDGE, fact("kv_cup_pose", ("cup", "cup1"))),
-                FactUpdate(REMOVE_KNOWLEDGE, fact("idle_grasp", ())),
-                FactUpdate(ADD_KNOWLEDGE, fact("arm_busy", ()))]
+    at_start = [
+        FactUpdate(REMOVE_KNOWLEDGE, fact("kv_cup_pose", ("cup", "cup1"))),
+        FactUpdate(REMOVE_KNOWLEDGE, fact("idle_grasp", ())),
+        FactUpdate(ADD_KNOWLEDGE, fact("arm_busy", ())),
+    ]
     assert [(kind, update.attribute_name) for kind, update in undo(at_start)] == [
-        (REMOVE_KNOWLEDGE, "arm_busy"), (ADD_KNOWLEDGE, "idle_grasp")]
+        (REMOVE_KNOWLEDGE, "arm_busy"),
+        (ADD_KNOWLEDGE, "idle_grasp"),
+    ]
 
 
 # ---------------------------------------------------------------- goals on their way

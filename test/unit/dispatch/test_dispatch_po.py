@@ -1,4 +1,5 @@
 """PO mode: failures and observations that refute the plan's assumptions revise the KB and replan."""
+
 from __future__ import annotations
 
 from diagnostic_msgs.srv import AddDiagnosticsResponse
@@ -15,17 +16,22 @@ STRONG, WEAK, WEAKNC = Strength.STRONG, Strength.WEAK, Strength.WEAKNC
 
 
 def test_a_failure_revises_the_assumed_precondition_and_asks_for_a_replan(rig_factory):
-    book = AssumptionBook([Assumption("near", ("cup1",), True, STRONG),
-                           Assumption("near", ("cup2",), True, STRONG)])
-    rig = rig_factory("grasp_cup", facts={("near", ("cup1",)), ("know_near", ("cup1",))},
-                      po=True, assumptions=book)
+    book = AssumptionBook(
+        [Assumption("near", ("cup1",), True, STRONG), Assumption("near", ("cup2",), True, STRONG)]
+    )
+    rig = rig_factory(
+        "grasp_cup", facts={("near", ("cup1",)), ("know_near", ("cup1",))}, po=True, assumptions=book
+    )
     rig.dispatch(3, "grasp_cup", cup="cup1")
-    rig.runtime.on_module_end(rig.channel("/toy/grasp"), ModuleEnd(True, "answered"),
-                              AddDiagnosticsResponse(False, ""))
+    rig.runtime.on_module_end(
+        rig.channel("/toy/grasp"), ModuleEnd(True, "answered"), AddDiagnosticsResponse(False, "")
+    )
     assert rig.planner.statuses[-1] == (3, FeedbackStatus.FAILED)
-    assert rig.kb.updates[-3:] == [(REMOVE_KNOWLEDGE, "near", (("cup", "cup1"),)),
-                                   (REMOVE_KNOWLEDGE, "know_near", (("cup", "cup1"),)),
-                                   (ADD_KNOWLEDGE, "know_not_near", (("cup", "cup1"),))]
+    assert rig.kb.updates[-3:] == [
+        (REMOVE_KNOWLEDGE, "near", (("cup", "cup1"),)),
+        (REMOVE_KNOWLEDGE, "know_near", (("cup", "cup1"),)),
+        (ADD_KNOWLEDGE, "know_not_near", (("cup", "cup1"),)),
+    ]
     [reason] = rig.planner.replans
     assert "grasp_cup cup1" in reason and "(near cup1) = true is revised to false" in reason
     assert len(book) == 1  # near(cup2) still stands
@@ -36,8 +42,9 @@ def test_each_assumption_is_revised_once(rig_factory):
     rig = rig_factory("grasp_cup", po=True, assumptions=book)
     for action_id in (1, 2):
         rig.dispatch(action_id, "grasp_cup", cup="cup1")
-        rig.runtime.on_module_end(rig.channel("/toy/grasp"), ModuleEnd(True, "answered"),
-                                  AddDiagnosticsResponse(False, ""))
+        rig.runtime.on_module_end(
+            rig.channel("/toy/grasp"), ModuleEnd(True, "answered"), AddDiagnosticsResponse(False, "")
+        )
     assert len(rig.planner.replans) == 1
 
 
@@ -65,16 +72,20 @@ def check_door_against_a_plan(rig_factory, plan):
 
 
 def test_a_refuted_assumption_a_coming_action_needs_replans_before_it_fails(rig_factory):
-    plan = [PlanAction(1, "check_door", (("door", "door1"),)),
-            PlanAction(2, "pass_door", (("door", "door1"),))]
+    plan = [
+        PlanAction(1, "check_door", (("door", "door1"),)),
+        PlanAction(2, "pass_door", (("door", "door1"),)),
+    ]
     rig = check_door_against_a_plan(rig_factory, plan)
     [reason] = rig.planner.replans
     assert reason.endswith("action 2 (pass_door door1) of the running plan relies on it")
 
 
 def test_a_refuted_assumption_no_coming_action_needs_keeps_the_plan(rig_factory):
-    plan = [PlanAction(1, "check_door", (("door", "door1"),)),
-            PlanAction(2, "pass_door", (("door", "door2"),))]
+    plan = [
+        PlanAction(1, "check_door", (("door", "door1"),)),
+        PlanAction(2, "pass_door", (("door", "door2"),)),
+    ]
     rig = check_door_against_a_plan(rig_factory, plan)
     assert rig.planner.replans == []
     assert any("the plan stays valid" in line for line in rig.log.lines)
@@ -82,8 +93,10 @@ def test_a_refuted_assumption_no_coming_action_needs_keeps_the_plan(rig_factory)
 
 
 def test_an_action_already_dispatched_is_not_endangered(rig_factory):
-    pass_first = [PlanAction(1, "pass_door", (("door", "door1"),)),
-                  PlanAction(2, "check_door", (("door", "door1"),))]
+    pass_first = [
+        PlanAction(1, "pass_door", (("door", "door1"),)),
+        PlanAction(2, "check_door", (("door", "door1"),)),
+    ]
     book = AssumptionBook([Assumption("open", ("door1",), True, WEAKNC)])
     rig = rig_factory("check_door", po=True, assumptions=book)
     rig.runtime.on_plan(pass_first)
@@ -107,10 +120,13 @@ def test_an_observation_confirming_an_assumption_changes_nothing_else(rig_factor
 
 def test_the_strong_assumption_is_blamed_before_a_weak_one():
     from plp_rosplan.pddl.details import FormulaRef, OperatorDetails
-    details = OperatorDetails(FormulaRef("pass", (("d", "door"), ("c", "cup"))),
-                              at_start_simple_condition=(FormulaRef("open", (("d", "door"),)),
-                                                         FormulaRef("near", (("c", "cup"),))))
-    book = AssumptionBook([Assumption("open", ("door1",), True, WEAK),
-                           Assumption("near", ("cup1",), True, STRONG)])
+
+    details = OperatorDetails(
+        FormulaRef("pass", (("d", "door"), ("c", "cup"))),
+        at_start_simple_condition=(FormulaRef("open", (("d", "door"),)), FormulaRef("near", (("c", "cup"),))),
+    )
+    book = AssumptionBook(
+        [Assumption("open", ("door1",), True, WEAK), Assumption("near", ("cup1",), True, STRONG)]
+    )
     revision = book.refuted_by_failure(details, {"d": "door1", "c": "cup1"})
     assert revision.assumption.predicate == "near"

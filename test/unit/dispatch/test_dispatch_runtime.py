@@ -1,4 +1,5 @@
 """The dispatcher runtime, one PLP kind at a time, through fake ports (no ROS master)."""
+
 from __future__ import annotations
 
 from diagnostic_msgs.srv import AddDiagnosticsResponse
@@ -133,8 +134,7 @@ def test_the_timeout_margin_is_added_to_the_quantile(rig_factory):
 def test_an_output_stored_by_one_module_fills_the_next_modules_goal(rig_factory):
     locate = rig_factory("locate_cup")
     locate.dispatch(1, "locate_cup", cup="cup1")
-    locate.runtime.on_message(locate.channel("/toy/locate/pose"), MessagePart.MESSAGE,
-                              pose_stamped(4.5))
+    locate.runtime.on_message(locate.channel("/toy/locate/pose"), MessagePart.MESSAGE, pose_stamped(4.5))
     locate.advance(0.1)
     goto = rig_factory("goto_cup", store=locate.store, kb=locate.kb)
     goto.dispatch(2, "goto_cup", cup="cup1")
@@ -144,8 +144,9 @@ def test_an_output_stored_by_one_module_fills_the_next_modules_goal(rig_factory)
     assert goal.target_pose.pose.position.x == 4.5
     assert goal.target_pose.header.frame_id == "cup1"
     goto.clock.t += 0.3
-    goto.runtime.on_module_end(goto.channel("/toy/move_base"), ModuleEnd(True, "goal succeeded"),
-                               MoveBaseResult())
+    goto.runtime.on_module_end(
+        goto.channel("/toy/move_base"), ModuleEnd(True, "goal succeeded"), MoveBaseResult()
+    )
     assert goto.planner.statuses == [(2, ENABLED), (2, SUCCEEDED)]
     # near(cup1) is goto_cup's own effect: only the module's report could decide the goal.
     assert "goal succeeded" in goto.planner.last_information()["reason"]
@@ -178,8 +179,11 @@ def test_other_actions_are_ignored(rig_factory):
 
 
 def grasp_answer(rig, success: bool) -> None:
-    rig.runtime.on_module_end(rig.channel("/toy/grasp"), ModuleEnd(True, "service /toy/grasp answered"),
-                              AddDiagnosticsResponse(success, ""))
+    rig.runtime.on_module_end(
+        rig.channel("/toy/grasp"),
+        ModuleEnd(True, "service /toy/grasp answered"),
+        AddDiagnosticsResponse(success, ""),
+    )
 
 
 def test_a_service_module_succeeds_on_its_success_termination_condition(rig_factory):
@@ -207,27 +211,36 @@ def test_a_failure_mode_is_named_in_the_feedback(rig_factory):
 def test_a_failed_service_call_fails_the_action(rig_factory):
     rig = rig_factory("grasp_cup")
     rig.dispatch(4, "grasp_cup", cup="cup1")
-    rig.runtime.on_module_end(rig.channel("/toy/grasp"),
-                              ModuleEnd(False, "service /toy/grasp failed: not available"))
+    rig.runtime.on_module_end(
+        rig.channel("/toy/grasp"), ModuleEnd(False, "service /toy/grasp failed: not available")
+    )
     assert rig.planner.statuses[-1] == (4, FAILED)
-    assert rig.planner.last_information() == {"reason": "service /toy/grasp failed: not available",
-                                              "failure_mode": "module"}
+    assert rig.planner.last_information() == {
+        "reason": "service /toy/grasp failed: not available",
+        "failure_mode": "module",
+    }
 
 
-def test_an_aborted_action_goal_fails_the_action(rig_factory, ):
+def test_an_aborted_action_goal_fails_the_action(
+    rig_factory,
+):
     store = {"output_cup_pose(cup1)": Pose()}
     rig = rig_factory("goto_cup")
     rig.store.items.update(store)
     rig.dispatch(2, "goto_cup", cup="cup1")
-    rig.runtime.on_module_end(rig.channel("/toy/move_base"),
-                              ModuleEnd(False, "action /toy/move_base ended ABORTED: no path"))
+    rig.runtime.on_module_end(
+        rig.channel("/toy/move_base"), ModuleEnd(False, "action /toy/move_base ended ABORTED: no path")
+    )
     assert rig.planner.statuses == [(2, ENABLED), (2, FAILED)]
     assert "ABORTED: no path" in rig.planner.last_information()["reason"]
 
 
 def push_answered(rig) -> None:
-    rig.runtime.on_module_end(rig.channel("/arm/push"), ModuleEnd(True, "service /arm/push answered"),
-                              TriggerResponse(True, "pushed"))
+    rig.runtime.on_module_end(
+        rig.channel("/arm/push"),
+        ModuleEnd(True, "service /arm/push answered"),
+        TriggerResponse(True, "pushed"),
+    )
 
 
 def test_an_answer_before_the_effect_shows_waits_for_the_success_termination_condition(rig_factory):
@@ -285,8 +298,12 @@ def test_cancel_stops_the_module_undoes_start_effects_and_sends_no_feedback(rig_
 
 
 def grasp_answered_late(rig, ticket: int, success: bool) -> None:
-    rig.runtime.on_module_end(rig.channel("/toy/grasp"), ModuleEnd(True, "service /toy/grasp answered"),
-                              AddDiagnosticsResponse(success, ""), ticket)
+    rig.runtime.on_module_end(
+        rig.channel("/toy/grasp"),
+        ModuleEnd(True, "service /toy/grasp answered"),
+        AddDiagnosticsResponse(success, ""),
+        ticket,
+    )
 
 
 def test_a_module_that_completes_after_its_cancel_has_its_effects_written(rig_factory):
@@ -448,8 +465,9 @@ def test_maintain_succeeds_at_its_time_exception_and_stops_the_module(rig_factor
     rig.dispatch(1, "hold_position")
     [(service, request)] = rig.module.calls
     assert (service, request.data) == ("/hold/start", True)
-    rig.runtime.on_module_end(rig.channel("/hold/start"), ModuleEnd(True, "started"),
-                              SetBoolResponse(True, ""))
+    rig.runtime.on_module_end(
+        rig.channel("/hold/start"), ModuleEnd(True, "started"), SetBoolResponse(True, "")
+    )
     assert rig.planner.statuses == [(1, ENABLED)]  # the service answering does not end maintenance
     drift = rig.channel("/hold/drift")
     rig.runtime.on_message(drift, MessagePart.MESSAGE, Float64(0.1))
@@ -464,8 +482,9 @@ def test_maintain_succeeds_at_its_time_exception_and_stops_the_module(rig_factor
 def test_maintain_fails_when_the_maintained_condition_stops_holding(rig_factory):
     rig = rig_factory("hold_position")
     rig.dispatch(1, "hold_position")
-    rig.runtime.on_module_end(rig.channel("/hold/start"), ModuleEnd(True, "started"),
-                              SetBoolResponse(True, ""))
+    rig.runtime.on_module_end(
+        rig.channel("/hold/start"), ModuleEnd(True, "started"), SetBoolResponse(True, "")
+    )
     drift = rig.channel("/hold/drift")
     rig.runtime.on_message(drift, MessagePart.MESSAGE, Float64(0.1))
     rig.advance(0.5)
@@ -530,11 +549,13 @@ def test_a_late_answer_to_an_earlier_run_is_ignored(rig_factory):
     assert rig.planner.statuses[-1] == (1, FAILED)
     rig.dispatch(2, "grasp_cup", cup="cup1")
     first, second = rig.module.tickets
-    rig.runtime.on_module_end(rig.channel("/toy/grasp"), ModuleEnd(True, "late"),
-                              AddDiagnosticsResponse(True, ""), first)
+    rig.runtime.on_module_end(
+        rig.channel("/toy/grasp"), ModuleEnd(True, "late"), AddDiagnosticsResponse(True, ""), first
+    )
     assert rig.planner.statuses[-1] == (2, ENABLED)
-    rig.runtime.on_module_end(rig.channel("/toy/grasp"), ModuleEnd(True, "answered"),
-                              AddDiagnosticsResponse(True, ""), second)
+    rig.runtime.on_module_end(
+        rig.channel("/toy/grasp"), ModuleEnd(True, "answered"), AddDiagnosticsResponse(True, ""), second
+    )
     assert rig.planner.statuses[-1] == (2, SUCCEEDED)
 
 

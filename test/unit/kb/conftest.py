@@ -1,5 +1,4 @@
 import pytest
-
 from kb_fixtures import load
 
 

@@ -1,4 +1,5 @@
 """Shared helpers of the KB unit tests (a unique module name: conftest.py names collide)."""
+
 from pathlib import Path
 
 from plp_rosplan.kb.base import KnowledgeBase

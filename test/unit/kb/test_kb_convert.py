@@ -1,33 +1,62 @@
 """Message <-> core conversions and the message-store codec (needs the built messages, no master)."""
+
 import pytest
 
 msgs = pytest.importorskip("rosplan_knowledge_msgs.msg")
 
 from geometry_msgs.msg import Point, Pose, Quaternion  # noqa: E402
-
 from kb_fixtures import fixture  # noqa: E402
-from plp_rosplan.kb.convert import (deserialize_message, details_to_msg, item_from_msg, item_to_msg,  # noqa: E402
-                                    operator_details_from_msg, serialize_message)
+
+from plp_rosplan.kb.convert import (
+    deserialize_message,
+    details_to_msg,
+    item_from_msg,
+    item_to_msg,
+    operator_details_from_msg,
+    serialize_message,
+)
 from plp_rosplan.kb.items import EXPRESSION, INEQUALITY, KnowledgeItem, fact  # noqa: E402
 from plp_rosplan.pddl.details import operator_details  # noqa: E402
 from plp_rosplan.pddl.reader import read_domain_file  # noqa: E402
-from plp_rosplan.pddl.tokens import (CONSTANT, FUNCTION, GREATER, OPERATOR, SUB, ExprToken, FormulaRef,  # noqa: E402
-                                     Inequality)
+from plp_rosplan.pddl.tokens import (
+    CONSTANT,
+    FUNCTION,
+    GREATER,
+    OPERATOR,
+    SUB,
+    ExprToken,
+    FormulaRef,
+    Inequality,
+)
 
 
-@pytest.mark.parametrize("item", [
-    fact("robot_at", ("v", "kenny"), ("wp", "wp0"), negative=True, initial_time=1_700_000_000_123_456_789),
-    KnowledgeItem(INEQUALITY, ineq=Inequality(GREATER, (ExprToken(OPERATOR, op=SUB),
-                                                        ExprToken(FUNCTION, function=FormulaRef("f", (("r", "a"),))),
-                                                        ExprToken(CONSTANT, constant=2.5)),
-                                              (ExprToken(CONSTANT, constant=1.0),))),
-    KnowledgeItem(EXPRESSION, optimization="minimize", expr=(ExprToken(CONSTANT, constant=3.0),)),
-    KnowledgeItem(2, attribute_name="energy", values=(("r", "r1"),), function_value=4.5, assign_op=3),
-])
+@pytest.mark.parametrize(
+    "item",
+    [
+        fact(
+            "robot_at", ("v", "kenny"), ("wp", "wp0"), negative=True, initial_time=1_700_000_000_123_456_789
+        ),
+        KnowledgeItem(
+            INEQUALITY,
+            ineq=Inequality(
+                GREATER,
+                (
+                    ExprToken(OPERATOR, op=SUB),
+                    ExprToken(FUNCTION, function=FormulaRef("f", (("r", "a"),))),
+                    ExprToken(CONSTANT, constant=2.5),
+                ),
+                (ExprToken(CONSTANT, constant=1.0),),
+            ),
+        ),
+        KnowledgeItem(EXPRESSION, optimization="minimize", expr=(ExprToken(CONSTANT, constant=3.0),)),
+        KnowledgeItem(2, attribute_name="energy", values=(("r", "r1"),), function_value=4.5, assign_op=3),
+    ],
+)
 def test_items_survive_a_round_trip_through_messages(item):
     msg = item_to_msg(item)
     assert isinstance(msg, msgs.KnowledgeItem)
     from io import BytesIO
+
     buffer = BytesIO()
     msg.serialize(buffer)  # the fast constructor builds a complete message
     decoded = msgs.KnowledgeItem()

@@ -1,4 +1,5 @@
 """Durable state (SQLite) and the message store."""
+
 import os
 import signal
 import sqlite3
@@ -6,8 +7,9 @@ import subprocess
 import sys
 from pathlib import Path
 
-from kb_fixtures import NOW, fixture, described, load
-from plp_rosplan.kb.items import (ADD_GOAL, ADD_KNOWLEDGE, REMOVE_KNOWLEDGE, fact, function, instance)
+from kb_fixtures import NOW, described, fixture, load
+
+from plp_rosplan.kb.items import ADD_GOAL, ADD_KNOWLEDGE, REMOVE_KNOWLEDGE, fact, function, instance
 from plp_rosplan.kb.store import MessageStore, open_database
 
 SRC = Path(__file__).resolve().parents[3] / "src"
@@ -15,10 +17,17 @@ SRC = Path(__file__).resolve().parents[3] / "src"
 
 def everything(kb):
     st = kb.state
-    return (described(st.propositions("")), [i.initial_time for i in st.propositions("")],
-            described(st.function_items("")), described(st.goal_items()), st.instance_names("", True, False),
-            [(i.describe(), i.initial_time) for i in st.timed_knowledge("")], st.metric,
-            {k: v[1] for k, v in st.sensed.items()}, [described(o) for o in st.oneof.values()])
+    return (
+        described(st.propositions("")),
+        [i.initial_time for i in st.propositions("")],
+        described(st.function_items("")),
+        described(st.goal_items()),
+        st.instance_names("", True, False),
+        [(i.describe(), i.initial_time) for i in st.timed_knowledge("")],
+        st.metric,
+        {k: v[1] for k, v in st.sensed.items()},
+        [described(o) for o in st.oneof.values()],
+    )
 
 
 def test_restart_resumes_the_exact_state(tmp_path):
@@ -116,7 +125,7 @@ def test_sigkill_after_acknowledged_updates_loses_nothing(tmp_path):
     kb = load("turtlebot/domain.pddl", None, path)
     assert kb.resumed
     stored = [v for f in kb.state.propositions("visited") for _, v in f.values]
-    assert stored[:acked + 1] == [f"wp{i}" for i in range(acked + 1)]
+    assert stored[: acked + 1] == [f"wp{i}" for i in range(acked + 1)]
 
 
 def test_message_store(tmp_path):
@@ -125,12 +134,18 @@ def test_message_store(tmp_path):
     store.put("door1", "geometry_msgs/Pose", "e45d45a5a1ce597b249e23fb30fc871f", b"\x01\x02")
     store.put("answer", "std_msgs/String", "992ce8a1687cec8c8bd883ec73ca41d1", b"\x02\x00\x00\x00hi")
     store.put("door1", "geometry_msgs/Pose", "e45d45a5a1ce597b249e23fb30fc871f", b"\x03")  # replaces
-    assert [(m.name, m.type) for m in store.list()] == [("answer", "std_msgs/String"),
-                                                       ("door1", "geometry_msgs/Pose")]
+    assert [(m.name, m.type) for m in store.list()] == [
+        ("answer", "std_msgs/String"),
+        ("door1", "geometry_msgs/Pose"),
+    ]
     assert [m.name for m in store.list("std_msgs/String")] == ["answer"]
     reopened = MessageStore(open_database(path), path)
     got = reopened.get("door1")
-    assert (got.type, got.md5sum, got.data) == ("geometry_msgs/Pose", "e45d45a5a1ce597b249e23fb30fc871f", b"\x03")
+    assert (got.type, got.md5sum, got.data) == (
+        "geometry_msgs/Pose",
+        "e45d45a5a1ce597b249e23fb30fc871f",
+        b"\x03",
+    )
     assert reopened.get("nothing") is None
     assert reopened.delete("door1") and not reopened.delete("door1")
     assert [m.name for m in reopened.list()] == ["answer"]

@@ -1,14 +1,43 @@
 """Update semantics of reference 6.3, queries of 6.4 and listings of 3.1 / 6.5."""
+
 import random
 
 from kb_fixtures import NOW, described
-from plp_rosplan.kb.items import (ADD_GOAL, ADD_KNOWLEDGE, ADD_METRIC, AP_ASSIGN_CTS, AP_DECREASE,
-                                  AP_INCREASE, AP_SCALE_DOWN, AP_SCALE_UP, EXPRESSION, INEQUALITY, REMOVE_GOAL, REMOVE_KNOWLEDGE, REMOVE_METRIC, KnowledgeItem,
-                                  fact, function, instance)
+
+from plp_rosplan.kb.items import (
+    ADD_GOAL,
+    ADD_KNOWLEDGE,
+    ADD_METRIC,
+    AP_ASSIGN_CTS,
+    AP_DECREASE,
+    AP_INCREASE,
+    AP_SCALE_DOWN,
+    AP_SCALE_UP,
+    EXPRESSION,
+    INEQUALITY,
+    REMOVE_GOAL,
+    REMOVE_KNOWLEDGE,
+    REMOVE_METRIC,
+    KnowledgeItem,
+    fact,
+    function,
+    instance,
+)
 from plp_rosplan.kb.matching import matches
 from plp_rosplan.kb.state import KnowledgeState
-from plp_rosplan.pddl.tokens import (CONSTANT, DIV, FUNCTION as F_TOKEN, GREATER, LESS, OPERATOR, SUB,
-                                     EQUALS, ExprToken, FormulaRef, Inequality)
+from plp_rosplan.pddl.tokens import (
+    CONSTANT,
+    DIV,
+    EQUALS,
+    GREATER,
+    LESS,
+    OPERATOR,
+    SUB,
+    ExprToken,
+    FormulaRef,
+    Inequality,
+)
+from plp_rosplan.pddl.tokens import FUNCTION as F_TOKEN
 
 
 def add(kb, item, now=NOW):
@@ -47,8 +76,7 @@ def test_new_facts_are_appended_with_their_case_and_stamp(amazon):
 def test_remove_fact_uses_wildcards_and_polarity(amazon):
     add(amazon, fact("path", "home", "london", negative=True))
     remove(amazon, fact("path", "home", ""))
-    assert described(amazon.state.propositions("path")) == ["(path amazon home)",
-                                                           "(not (path home london))"]
+    assert described(amazon.state.propositions("path")) == ["(path amazon home)", "(not (path home london))"]
     remove(amazon, fact(""))  # removes every fact
     assert amazon.state.propositions("") == []
 
@@ -60,12 +88,16 @@ def test_functions(rich):
     add(rich, function("energy", "r1", value=2, assign_op=AP_SCALE_UP))  # ROSPlan: += (bug kept)
     add(rich, function("energy", "r2", value=3, assign_op=AP_SCALE_DOWN))  # ROSPlan: -=
     add(rich, function("energy", "r1", value=100, assign_op=AP_ASSIGN_CTS))  # no change
-    assert [(f.values[0][1], f.function_value) for f in st.function_items("energy")] == [("r1", 57.0),
-                                                                                         ("r2", 77.0)]
+    assert [(f.values[0][1], f.function_value) for f in st.function_items("energy")] == [
+        ("r1", 57.0),
+        ("r2", 77.0),
+    ]
     add(rich, function("distance", "hall", "kitchen", value=4, assign_op=AP_INCREASE))  # not stored
     add(rich, function("distance", "kitchen", "hall", value=4))
-    assert [f.describe() for f in st.function_items("distance")] == ["(= (distance base hall) 3)",
-                                                                     "(= (distance kitchen hall) 4)"]
+    assert [f.describe() for f in st.function_items("distance")] == [
+        "(= (distance base hall) 3)",
+        "(= (distance kitchen hall) 4)",
+    ]
     assert rich.query([function("distance", "kitchen", "hall", value=99)]) == [True]  # value ignored
     remove(rich, function("distance", "", ""))
     assert st.function_items("distance") == []
@@ -74,10 +106,16 @@ def test_functions(rich):
 def test_instances(amazon):
     add(amazon, instance("place", "home"))  # exact duplicate
     add(amazon, instance("place", "Home"))  # case differs: a new instance
-    assert amazon.state.instance_names("place", False, False) == ["home", "amazon", "london", "myhouse",
-                                                                  "Home"]
-    assert amazon.query([instance("place", "home"), instance("place", "HOME"),
-                         instance("locatable", "driver")]) == [True, False, False]
+    assert amazon.state.instance_names("place", False, False) == [
+        "home",
+        "amazon",
+        "london",
+        "myhouse",
+        "Home",
+    ]
+    assert amazon.query(
+        [instance("place", "home"), instance("place", "HOME"), instance("locatable", "driver")]
+    ) == [True, False, False]
     remove(amazon, instance("place", "london"))
     assert "london" not in amazon.state.instance_names("place", False, False)
     assert described(amazon.state.propositions("link")) == []  # every link touched london
@@ -126,28 +164,33 @@ def test_inequality_queries_evaluate_prefix_correctly(rich):
     c = lambda v: ExprToken(CONSTANT, constant=v)  # noqa: E731
     sub = ExprToken(OPERATOR, op=SUB)
     div = ExprToken(OPERATOR, op=DIV)
-    assert rich.query([
-        ineq(GREATER, (energy("r1"),), (c(49.0),)),  # energy r1 = 50
-        ineq(EQUALS, (sub, energy("r2"), energy("r1")), (c(31.0),)),  # 81 - 50 (ROSPlan: -31)
-        ineq(LESS, (div, energy("R1"), c(2.0)), (c(25.5),)),  # value lookup ignores value case
-        ineq(EQUALS, (energy(""),), (c(50.0),)),  # wildcard: first stored energy
-        ineq(EQUALS, (energy("nobody"),), (c(0.0),)),  # unknown function value is 0
-        ineq(GREATER, (energy("r1"),), (c(49.0),), negative=True),  # is_negative ignored (ROSPlan)
-        ineq(GREATER, (div, c(1.0), c(0.0)), (c(0.0),)),  # undefined: false
-        KnowledgeItem(EXPRESSION),
-    ]) == [True, True, True, True, True, True, False, False]
+    assert rich.query(
+        [
+            ineq(GREATER, (energy("r1"),), (c(49.0),)),  # energy r1 = 50
+            ineq(EQUALS, (sub, energy("r2"), energy("r1")), (c(31.0),)),  # 81 - 50 (ROSPlan: -31)
+            ineq(LESS, (div, energy("R1"), c(2.0)), (c(25.5),)),  # value lookup ignores value case
+            ineq(EQUALS, (energy(""),), (c(50.0),)),  # wildcard: first stored energy
+            ineq(EQUALS, (energy("nobody"),), (c(0.0),)),  # unknown function value is 0
+            ineq(GREATER, (energy("r1"),), (c(49.0),), negative=True),  # is_negative ignored (ROSPlan)
+            ineq(GREATER, (div, c(1.0), c(0.0)), (c(0.0),)),  # undefined: false
+            KnowledgeItem(EXPRESSION),
+        ]
+    ) == [True, True, True, True, True, True, False, False]
 
 
 def test_negative_fact_queries_need_stored_negative_facts(rich):
-    assert rich.query([fact("charging", "r2", negative=True), fact("charging", "r1", negative=True),
-                       fact("charging", "r1")]) == [True, False, False]
+    assert rich.query(
+        [fact("charging", "r2", negative=True), fact("charging", "r1", negative=True), fact("charging", "r1")]
+    ) == [True, False, False]
 
 
 def test_timed_knowledge(rich):
     st = rich.state
     assert [(i.describe(), i.initial_time - NOW) for i in st.timed_knowledge("")] == [
-        ("(charging r1)", 10_000_000_000), ("(not (free left))", 12_500_000_000),
-        ("(= (energy r2) 7)", 20_000_000_000)]
+        ("(charging r1)", 10_000_000_000),
+        ("(not (free left))", 12_500_000_000),
+        ("(= (energy r2) 7)", 20_000_000_000),
+    ]
     assert described(st.timed_knowledge("free")) == ["(not (free left))"]
     # Removing needs the exact time; otherwise the stored fact is removed instead.
     remove(rich, fact("charging", "r1", initial_time=NOW + 9_000_000_000))
@@ -168,8 +211,12 @@ def test_clear_keeps_constants_oneof_and_sensed(rich):
     rich.set_sensed("free", True)
     assert rich.clear() is None
     st = rich.state
-    assert (st.propositions(""), st.function_items(""), st.goal_items(), st.timed_knowledge("")) == \
-        ([], [], [], [])
+    assert (st.propositions(""), st.function_items(""), st.goal_items(), st.timed_knowledge("")) == (
+        [],
+        [],
+        [],
+        [],
+    )
     assert st.instance_names("", True, False) == ["left", "right", "base"]
     assert st.metric == KnowledgeItem() and len(st.oneof) == 1
     assert rich.predicate_details("free")[1] is True
@@ -190,8 +237,10 @@ def test_predicate_details_register_sensed_flags(rich):
 
 
 def test_domain_queries(amazon, rich):
-    assert amazon.domain_types() == (["place", "locatable", "driver", "truck", "item"],
-                                     ["object", "object", "locatable", "locatable", "locatable"])
+    assert amazon.domain_types() == (
+        ["place", "locatable", "driver", "truck", "item"],
+        ["object", "object", "locatable", "locatable", "locatable"],
+    )
     assert rich.domain_types()[1][-1] == ""  # "room" declared without a super type
     assert [p.name for p in amazon.predicates()] == ["at", "in", "link", "path"]
     assert amazon.functions() == []
@@ -209,8 +258,13 @@ class ListModel:
     def add(self, item):
         if any(matches(item, f) for f in self.facts):
             return
-        flipped = KnowledgeItem(item.knowledge_type, item.initial_time, not item.is_negative,
-                                attribute_name=item.attribute_name, values=item.values)
+        flipped = KnowledgeItem(
+            item.knowledge_type,
+            item.initial_time,
+            not item.is_negative,
+            attribute_name=item.attribute_name,
+            values=item.values,
+        )
         for f in self.facts:
             if matches(flipped, f):
                 f.is_negative = not f.is_negative

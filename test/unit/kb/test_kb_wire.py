@@ -1,4 +1,5 @@
 """The fast KB wire codec writes and reads exactly genpy's bytes (needs the built messages)."""
+
 import random
 from io import BytesIO
 
@@ -9,8 +10,16 @@ srvs = pytest.importorskip("rosplan_knowledge_msgs.srv")
 
 from plp_rosplan.kb.convert import item_from_msg, item_to_msg  # noqa: E402
 from plp_rosplan.kb.items import KnowledgeItem  # noqa: E402
-from plp_rosplan.kb.wire import (ItemsRequest, ItemsResponse, QueryRequest, QueryResponse,  # noqa: E402
-                                 UpdateRequest, WireError, decode_items, encode_items)
+from plp_rosplan.kb.wire import (
+    ItemsRequest,
+    ItemsResponse,
+    QueryRequest,
+    QueryResponse,
+    UpdateRequest,
+    WireError,
+    decode_items,
+    encode_items,
+)
 from plp_rosplan.pddl.tokens import ExprToken, FormulaRef, Inequality  # noqa: E402
 
 
@@ -31,17 +40,38 @@ def random_items(seed: int, count: int) -> list[KnowledgeItem]:
         return tuple((word(), word()) for _ in range(n))
 
     def tokens():
-        return tuple(ExprToken(rng.randrange(4), rng.choice([0.0, 1.5, -2e9]), FormulaRef(word(), pairs(rng.randrange(3))),
-                               rng.randrange(5), rng.randrange(3)) for _ in range(rng.randrange(4)))
+        return tuple(
+            ExprToken(
+                rng.randrange(4),
+                rng.choice([0.0, 1.5, -2e9]),
+                FormulaRef(word(), pairs(rng.randrange(3))),
+                rng.randrange(5),
+                rng.randrange(3),
+            )
+            for _ in range(rng.randrange(4))
+        )
 
     items = []
     for _ in range(count):
         plain = rng.random() < 0.5
-        items.append(KnowledgeItem(
-            rng.randrange(5), rng.choice([0, 1, 1_700_000_000_123_456_789]), rng.random() < 0.5, word(), word(),
-            word(), pairs(rng.randrange(4)), rng.choice([0.0, 3.25, -1e-9]), rng.randrange(6),
-            "" if plain else word(), () if plain else tokens(),
-            Inequality() if plain else Inequality(rng.randrange(5), tokens(), tokens(), rng.random() < 0.5)))
+        items.append(
+            KnowledgeItem(
+                rng.randrange(5),
+                rng.choice([0, 1, 1_700_000_000_123_456_789]),
+                rng.random() < 0.5,
+                word(),
+                word(),
+                word(),
+                pairs(rng.randrange(4)),
+                rng.choice([0.0, 3.25, -1e-9]),
+                rng.randrange(6),
+                "" if plain else word(),
+                () if plain else tokens(),
+                Inequality()
+                if plain
+                else Inequality(rng.randrange(5), tokens(), tokens(), rng.random() < 0.5),
+            )
+        )
     return items
 
 
@@ -54,7 +84,7 @@ def test_encoding_is_genpys_byte_for_byte():
 def test_decoding_reads_genpys_bytes():
     items = random_items(2, 300)
     data = genpy_bytes(srvs.KnowledgeQueryServiceRequest([item_to_msg(i) for i in items]))
-    decoded, spans, end = decode_items(data, 0)
+    decoded, _spans, end = decode_items(data, 0)
     assert end == len(data)
     assert decoded == [item_from_msg(item_to_msg(i)) for i in items]
     request = QueryRequest().deserialize(data)
@@ -74,8 +104,9 @@ def test_request_classes():
 
 def test_query_response_echoes_false_items():
     items = random_items(5, 4)
-    request = QueryRequest().deserialize(genpy_bytes(srvs.KnowledgeQueryServiceRequest(
-        [item_to_msg(i) for i in items])))
+    request = QueryRequest().deserialize(
+        genpy_bytes(srvs.KnowledgeQueryServiceRequest([item_to_msg(i) for i in items]))
+    )
     data = genpy_bytes(QueryResponse(request, [True, False, True, False]))
     reply = srvs.KnowledgeQueryServiceResponse()
     reply.deserialize(data)
@@ -99,8 +130,11 @@ def test_encode_then_decode():
 
 def test_prebuilt_success_answers():
     from plp_rosplan.kb.wire import UPDATE_ARRAY_RESPONSES, UPDATE_RESPONSES
-    for responses, cls in ((UPDATE_RESPONSES, srvs.KnowledgeUpdateServiceResponse),
-                           (UPDATE_ARRAY_RESPONSES, srvs.KnowledgeUpdateServiceArrayResponse)):
+
+    for responses, cls in (
+        (UPDATE_RESPONSES, srvs.KnowledgeUpdateServiceResponse),
+        (UPDATE_ARRAY_RESPONSES, srvs.KnowledgeUpdateServiceArrayResponse),
+    ):
         for value in (True, False):
             assert isinstance(responses[value], cls)
             assert genpy_bytes(responses[value]) == genpy_bytes(cls(value))

@@ -1,4 +1,5 @@
 """Shared fixtures of the simulated-world tests: the demo's building and a way to drive in it."""
+
 from pathlib import Path
 
 import pytest

@@ -1,3 +1,4 @@
+import itertools
 import re
 
 import pytest
@@ -6,8 +7,10 @@ from plp_rosplan.mock.building import BuildingError, load_building
 from plp_rosplan.mock.geometry import Point, Pose2D
 
 SMALL = {
-    "rooms": {"a": {"min": [0, 0], "max": [2, 2], "waypoint": [1, 1, 0]},
-              "b": {"min": [2, 0], "max": [4, 2], "waypoint": [3, 1, 0]}},
+    "rooms": {
+        "a": {"min": [0, 0], "max": [2, 2], "waypoint": [1, 1, 0]},
+        "b": {"min": [2, 0], "max": [4, 2], "waypoint": [3, 1, 0]},
+    },
     "passages": {"ab": {"rooms": ["a", "b"], "from": [2, 0.5], "to": [2, 1.5]}},
 }
 
@@ -36,7 +39,7 @@ def test_routes_use_passages_and_avoid_the_door_unless_asked(building):
 
 def test_a_route_crosses_each_opening_between_its_side_points(building):
     path = building.route(building.rooms["lab"].waypoint.point, building.rooms["kitchen"].waypoint.point)
-    crossings = [building.crossing(a, b, clearance=0.2) for a, b in zip(path, path[1:])]
+    crossings = [building.crossing(a, b, clearance=0.2) for a, b in itertools.pairwise(path)]
     assert [c.name for c in crossings if c is not None] == ["lab_corridor", "kitchen_corridor"]
 
 
@@ -44,7 +47,9 @@ def test_room_frames_place_a_goal_relative_to_the_room_waypoint(building):
     kitchen = building.rooms["kitchen"].waypoint
     assert building.in_map_frame("kitchen", Pose2D(0, 0, 0)) == kitchen
     ahead = building.in_map_frame("kitchen", Pose2D(1.0, 0, 0))
-    assert ahead.x == pytest.approx(kitchen.x, abs=1e-3) and ahead.y == pytest.approx(kitchen.y + 1.0, abs=1e-3)
+    assert ahead.x == pytest.approx(kitchen.x, abs=1e-3) and ahead.y == pytest.approx(
+        kitchen.y + 1.0, abs=1e-3
+    )
     assert building.in_map_frame("map", Pose2D(1, 2, 0)) == Pose2D(1, 2, 0)
     assert building.in_map_frame("basement", Pose2D(0, 0, 0)) is None
 
@@ -54,16 +59,27 @@ def test_a_small_map_loads():
     assert small.route(Point(1, 1), Point(3, 1)) is not None
 
 
-@pytest.mark.parametrize("change, message", [
-    (lambda m: m.pop("rooms"), "'rooms' is missing"),
-    (lambda m: m["passages"]["ab"].update(rooms=["a", "c"]), "passages.ab.rooms names unknown room 'c'"),
-    (lambda m: m["rooms"]["a"].update(waypoint=[5, 5, 0]), "rooms.a.waypoint (5.0, 5.0) is outside the room"),
-    (lambda m: m["rooms"]["b"].update(min=[2]), "rooms.b.min must be a list of 2 numbers, got [2]"),
-    (lambda m: m["passages"]["ab"].update(to=[3, 1.5]), "passages.ab: from and to must lie on one axis-aligned wall"),
-])
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (lambda m: m.pop("rooms"), "'rooms' is missing"),
+        (lambda m: m["passages"]["ab"].update(rooms=["a", "c"]), "passages.ab.rooms names unknown room 'c'"),
+        (
+            lambda m: m["rooms"]["a"].update(waypoint=[5, 5, 0]),
+            "rooms.a.waypoint (5.0, 5.0) is outside the room",
+        ),
+        (lambda m: m["rooms"]["b"].update(min=[2]), "rooms.b.min must be a list of 2 numbers, got [2]"),
+        (
+            lambda m: m["passages"]["ab"].update(to=[3, 1.5]),
+            "passages.ab: from and to must lie on one axis-aligned wall",
+        ),
+    ],
+)
 def test_a_bad_map_is_refused_naming_the_entry(change, message):
-    broken = {"rooms": {k: dict(v) for k, v in SMALL["rooms"].items()},
-              "passages": {k: dict(v) for k, v in SMALL["passages"].items()}}
+    broken = {
+        "rooms": {k: dict(v) for k, v in SMALL["rooms"].items()},
+        "passages": {k: dict(v) for k, v in SMALL["passages"].items()},
+    }
     change(broken)
     with pytest.raises(BuildingError, match="^small map: .*" + re.escape(message)):
         load_building(broken, "small map")

@@ -9,8 +9,14 @@ from plp_rosplan.mock.world import OPEN_ANGLE, World
 
 def navigate(building, start: str, goal: str, block_probability: float = 0.0):
     world = World(building, start_room=start)
-    run = navigation_run(building, world.pose, building.rooms[goal].waypoint.point, world.limits,
-                         random.Random(0), block_probability)
+    run = navigation_run(
+        building,
+        world.pose,
+        building.rooms[goal].waypoint.point,
+        world.limits,
+        random.Random(0),
+        block_probability,
+    )
     return world, run
 
 
@@ -38,8 +44,10 @@ def test_a_navigation_without_passage_to_the_goal_is_refused(building):
     outside = building.rooms["lab"].waypoint.point
     world = World(building, start_room="kitchen")
     world.pose = Pose2D(20.0, 20.0)
-    assert navigation_run(building, world.pose, outside, world.limits, random.Random(0), 0.0) == \
-        "no path to the goal through open passages"
+    assert (
+        navigation_run(building, world.pose, outside, world.limits, random.Random(0), 0.0)
+        == "no path to the goal through open passages"
+    )
 
 
 def test_a_base_that_cannot_get_closer_is_stuck(building, drive):
@@ -66,9 +74,14 @@ def test_passing_a_door_can_be_refused_before_moving(building):
     kitchen, lab = World(building, start_room="kitchen"), World(building, start_room="lab")
     arguments = (building.rooms["kitchen"].waypoint, "office_door")
     assert door_pass_run(building, *arguments, False, kitchen.limits, random.Random(0), 0.0) == "door closed"
-    assert door_pass_run(building, lab.pose, "office_door", True, lab.limits, random.Random(0), 0.0) == "not at the door"
-    assert door_pass_run(building, kitchen.pose, "lab_corridor", True, kitchen.limits, random.Random(0), 0.0) == \
-        "unknown door 'lab_corridor'"
+    assert (
+        door_pass_run(building, lab.pose, "office_door", True, lab.limits, random.Random(0), 0.0)
+        == "not at the door"
+    )
+    assert (
+        door_pass_run(building, kitchen.pose, "lab_corridor", True, kitchen.limits, random.Random(0), 0.0)
+        == "unknown door 'lab_corridor'"
+    )
 
 
 def test_a_collision_with_the_door_frame_stops_the_base_before_the_door(building, drive):

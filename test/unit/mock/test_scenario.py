@@ -1,5 +1,6 @@
 """The demo's pieces agree: the initial state in plps/problem_goal.pddl is the world sim_world
 starts, the PLPs' runtimes cover what the simulated modules take, and the PLP files load."""
+
 import random
 import re
 import xml.etree.ElementTree as ElementTree
@@ -53,12 +54,15 @@ def test_the_initial_state_is_the_building_sim_world_starts(building, problem):
     assert objects(problem, "surface") == set(building.surfaces)
     passages = [o for o in building.openings.values() if not o.is_door]
     assert facts(problem, "connected") == {p.rooms for p in passages} | {p.rooms[::-1] for p in passages}
-    assert facts(problem, "door_between") == {(d.name, *d.rooms) for d in building.doors()} | \
-        {(d.name, *d.rooms[::-1]) for d in building.doors()}
+    assert facts(problem, "door_between") == {(d.name, *d.rooms) for d in building.doors()} | {
+        (d.name, *d.rooms[::-1]) for d in building.doors()
+    }
     assert facts(problem, "button_in") == {(b.name, b.room) for b in building.buttons.values()}
     assert facts(problem, "button_of") == {(b.name, b.door) for b in building.buttons.values()}
     assert facts(problem, "surface_in") == {(s.name, s.room) for s in building.surfaces.values()}
-    assert facts(problem, "cup_in") == {(c.name, building.surfaces[c.surface].room) for c in building.objects.values()}
+    assert facts(problem, "cup_in") == {
+        (c.name, building.surfaces[c.surface].room) for c in building.objects.values()
+    }
     assert not facts(problem, "door_open") and not any(d.initially_open for d in building.doors())
     default_room = ElementTree.parse(LAUNCH).find("arg[@name='start_room']").get("default")
     assert facts(problem, "robot_at") == {(default_room,)}
@@ -66,8 +70,9 @@ def test_the_initial_state_is_the_building_sim_world_starts(building, problem):
 
 
 def test_the_goal_is_the_cup_on_the_office_desk(problem):
-    assert [(a.predicate, tuple(x.name for x in a.args)) for a in problem.goal.operands] == \
-        [("cup_on", ("coffee_cup", "office_desk"))]
+    assert [(a.predicate, tuple(x.name for x in a.args)) for a in problem.goal.operands] == [
+        ("cup_on", ("coffee_cup", "office_desk"))
+    ]
 
 
 def test_the_plps_load_with_one_plp_of_each_kind_and_a_repeat_module(library):
@@ -96,24 +101,38 @@ def test_the_delivery_through_the_door_fits_the_plps(building, library, drive, a
     world = World(building, start_room="lab")
     rng = random.Random(0)
     for room in ("corridor", "kitchen"):
-        drive_leg(world, navigation_run(building, world.pose, building.rooms[room].waypoint.point, world.limits, rng, 0.0),
-                  drive, library, "navigate")
+        drive_leg(
+            world,
+            navigation_run(building, world.pose, building.rooms[room].waypoint.point, world.limits, rng, 0.0),
+            drive,
+            library,
+            "navigate",
+        )
     detector = ObjectDetector(rng, miss_probability=0.0)
     hardware = arm_hardware(world)
     arm = Arm(hardware, rng)
-    button = detector.look(building, world.pose, [Candidate(b.name, b.position) for b in building.buttons.values()])
+    button = detector.look(
+        building, world.pose, [Candidate(b.name, b.position) for b in building.buttons.values()]
+    )
     assert arm.press(world.pose, button.position, miss_probability=0.0).success
     while not world.door_is_open("office_door"):
         hardware.wait(0.05)
     low, high = success_bounds(library, "press_button")
     assert low <= hardware.waited <= high
-    cup = detector.look(building, world.pose, [Candidate(s.name, s.position, s.support) for s in world.object_states()])
+    cup = detector.look(
+        building, world.pose, [Candidate(s.name, s.position, s.support) for s in world.object_states()]
+    )
     hardware.waited = 0.0
     assert arm.grasp(world.pose, False, cup.position, slip_probability=0.0).success
     low, high = success_bounds(library, "grasp_cup")
     assert low <= hardware.waited <= high
-    drive_leg(world, door_pass_run(building, world.pose, "office_door", True, world.limits, rng, 0.0),
-              drive, library, "pass_door")
+    drive_leg(
+        world,
+        door_pass_run(building, world.pose, "office_door", True, world.limits, rng, 0.0),
+        drive,
+        library,
+        "pass_door",
+    )
     assert world.robot_room == "office"
     hardware.waited = 0.0
     assert arm.place(world.pose, True, building, "office_desk", failure_probability=0.0).success
@@ -125,8 +144,14 @@ def test_the_delivery_through_the_door_fits_the_plps(building, library, drive, a
 def test_every_passage_leg_the_planner_may_choose_fits_the_navigate_plp(building, problem, library, drive):
     for origin, destination in sorted(facts(problem, "connected")):
         world = World(building, start_room=origin)
-        run = navigation_run(building, world.pose, building.rooms[destination].waypoint.point, world.limits,
-                             random.Random(0), 0.0)
+        run = navigation_run(
+            building,
+            world.pose,
+            building.rooms[destination].waypoint.point,
+            world.limits,
+            random.Random(0),
+            0.0,
+        )
         drive_leg(world, run, drive, library, "navigate")
 
 
@@ -139,19 +164,24 @@ def test_a_seed_replays_each_module_and_modules_draw_independently():
 
 def test_module_defaults_match_the_plp_probabilities(library):
     """The nodes' default chance is what the PLPs promise (read from the node sources)."""
-    sources = (Path(__file__).resolve().parents[3] / "src" / "plp_rosplan" / "mock")
+    sources = Path(__file__).resolve().parents[3] / "src" / "plp_rosplan" / "mock"
     defaults = {}
     for source in sources.glob("*_node*.py"):
         for name, value in re.findall(r'probability_parameter\("~(\w+)", ([\d.]+)\)', source.read_text()):
             defaults.setdefault(source.stem, {})[name] = float(value)
     plps = library.plps
-    assert defaults["navigation_node"]["block_probability"] == pytest.approx(1 - constant_number(
-        plps["navigate"].success_probability.unconditional.value), abs=0.011)
-    assert defaults["arm_nodes"]["slip_probability"] == constant_number(plps["grasp_cup"].failure_modes[0].probability.unconditional.value)
+    assert defaults["navigation_node"]["block_probability"] == pytest.approx(
+        1 - constant_number(plps["navigate"].success_probability.unconditional.value), abs=0.011
+    )
+    assert defaults["arm_nodes"]["slip_probability"] == constant_number(
+        plps["grasp_cup"].failure_modes[0].probability.unconditional.value
+    )
 
 
 @pytest.mark.parametrize("seed, first_grasp_slips", [(0, False), (39, True)])
-def test_the_seeds_the_readme_names_replay_the_grasp_it_describes(building, arm_hardware, seed, first_grasp_slips):
+def test_the_seeds_the_readme_names_replay_the_grasp_it_describes(
+    building, arm_hardware, seed, first_grasp_slips
+):
     world = World(building, start_room="kitchen")
     arm = Arm(arm_hardware(world), module_random(seed, "grasp"))
     cup = world.object_states()[0].position

@@ -37,7 +37,12 @@ def test_the_door_detector_reads_a_door_only_from_the_rooms_it_joins(building):
     assert detector.reading(building, kitchen, "office_door", OPEN_ANGLE) is True
     assert detector.reading(building, kitchen, "office_door", 0.0) is False
     assert detector.reading(building, lab, "office_door", OPEN_ANGLE) is None
-    assert DoorDetector(random.Random(1), false_negative=1.0).reading(building, kitchen, "office_door", OPEN_ANGLE) is False
+    assert (
+        DoorDetector(random.Random(1), false_negative=1.0).reading(
+            building, kitchen, "office_door", OPEN_ANGLE
+        )
+        is False
+    )
 
 
 def test_the_localiser_gives_no_estimate_until_global_localisation_converged():

@@ -3,6 +3,7 @@
 The ``simulation`` fixture drives the pure :class:`Monitor` as the node would (trigger, inputs,
 result) with modules whose real behaviour is given, and returns the log it wrote.
 """
+
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -49,12 +50,12 @@ class Simulation:
     def __init__(self, library: Library, folder: Path):
         self.library, self.folder = library, folder
 
-    def place(self, behaviour: Behaviour, runs: int = 60, seed: int = 1,
-              name: str = "place.jsonl") -> Path:
+    def place(self, behaviour: Behaviour, runs: int = 60, seed: int = 1, name: str = "place.jsonl") -> Path:
         return simulate_place(self.library, self.folder / name, behaviour, runs, seed)
 
-    def fetch(self, runs: int = 80, seed: int = 2, light_success: float = 0.9,
-              name: str = "fetch.jsonl") -> Path:
+    def fetch(
+        self, runs: int = 80, seed: int = 2, light_success: float = 0.9, name: str = "fetch.jsonl"
+    ) -> Path:
         return simulate_fetch(self.library, self.folder / name, runs, seed, light_success)
 
 
@@ -63,8 +64,7 @@ def simulation(library: Library, tmp_path: Path) -> Simulation:
     return Simulation(library, tmp_path)
 
 
-def simulate_place(library: Library, log_path: Path, behaviour: Behaviour, runs: int,
-                   seed: int) -> Path:
+def simulate_place(library: Library, log_path: Path, behaviour: Behaviour, runs: int, seed: int) -> Path:
     rng = np.random.default_rng(seed)
     log = ExecutionLog(log_path)
     monitor = Monitor(library, NoFacts(), log.append)
@@ -74,15 +74,19 @@ def simulate_place(library: Library, log_path: Path, behaviour: Behaviour, runs:
     for _ in range(runs):
         monitor.trigger("toy_place", {spot: "table"}, now, "simulation")
         succeeded = rng.random() < behaviour.success
-        runtime = rng.gamma(behaviour.shape, behaviour.scale) if succeeded \
+        runtime = (
+            rng.gamma(behaviour.shape, behaviour.scale)
+            if succeeded
             else rng.exponential(1.0 / behaviour.failure_rate)
+        )
         monitor.update("toy_place", result, "placed" if succeeded else "slipped", now + runtime)
         now += runtime + 1.0
     return log_path
 
 
-def simulate_fetch(library: Library, log_path: Path, runs: int, seed: int,
-                   light_success: float = 0.9) -> Path:
+def simulate_fetch(
+    library: Library, log_path: Path, runs: int, seed: int, light_success: float = 0.9
+) -> Path:
     """toy_fetch with loads drawn light or heavy at random; heavy loads behave as declared, light
     ones succeed with ``light_success`` (the PLP says 0.9)."""
     rng = np.random.default_rng(seed)

@@ -1,11 +1,11 @@
 """Calibration statistics: Wilson intervals, flags for a simulated module that behaves otherwise
 than its PLP (and none for one that behaves as declared), declared ranges, per-run runtimes."""
+
 import pytest
 
 from plp_rosplan.monitor.calibrate import Settings, calibrate_module, format_table, wilson_interval
 from plp_rosplan.monitor.distributions import Mixture, RuntimeDistribution
-from plp_rosplan.monitor.estimate import ProbabilityEstimate, RunEstimate, RuntimeEstimate, \
-    failure_mode_names
+from plp_rosplan.monitor.estimate import ProbabilityEstimate, RunEstimate, RuntimeEstimate, failure_mode_names
 from plp_rosplan.monitor.log import ExecutionRecord, read_log
 from plp_rosplan.monitor.tracker import Outcome
 
@@ -34,8 +34,7 @@ def test_a_module_that_behaves_as_declared_is_not_flagged(library, simulation):
 
 def test_a_module_that_behaves_otherwise_is_flagged(library, simulation):
     calibration = calibrate(library, simulation.place(simulation.worse), "toy_place")
-    assert calibration.flags == ("success probability", "failure mode slipped",
-                                 "runtime given success")
+    assert calibration.flags == ("success probability", "failure mode slipped", "runtime given success")
     success = calibration.check("success probability")
     assert success.interval[1] < 0.8
     runtime = calibration.check("runtime given success")
@@ -75,11 +74,14 @@ def test_a_declared_range_is_flagged_only_when_the_interval_misses_all_of_it():
 
 def test_runtimes_are_tested_against_each_run_own_distribution():
     def estimate(upper):
-        return RunEstimate(runtime_given_success=RuntimeEstimate(
-            Mixture((RuntimeDistribution("uniform", (0.0, upper)),))))
+        return RunEstimate(
+            runtime_given_success=RuntimeEstimate(Mixture((RuntimeDistribution("uniform", (0.0, upper)),)))
+        )
+
     # Run i may take up to i + 1 seconds; spread over its own range, as declared.
-    consistent = [run(Outcome.SUCCESS, estimate(i + 1.0), runtime=(i + 1.0) * ((i * 0.37) % 1))
-                  for i in range(50)]
+    consistent = [
+        run(Outcome.SUCCESS, estimate(i + 1.0), runtime=(i + 1.0) * ((i * 0.37) % 1)) for i in range(50)
+    ]
     check = calibrate_module("look", consistent, ()).check("runtime given success")
     assert not check.flagged and check.declared == "50 distributions"
     late = [run(Outcome.SUCCESS, estimate(i + 1.0), runtime=(i + 1.0) * 0.99) for i in range(50)]
@@ -88,8 +90,7 @@ def test_runtimes_are_tested_against_each_run_own_distribution():
 
 def test_timeouts_count_as_failures_but_not_as_failure_runtimes(library, simulation):
     records = list(read_log(simulation.place(simulation.as_declared, runs=20)))
-    records[0] = ExecutionRecord(**{**records[0].__dict__, "outcome": Outcome.TIMEOUT,
-                                    "failure_mode": None})
+    records[0] = ExecutionRecord(**{**records[0].__dict__, "outcome": Outcome.TIMEOUT, "failure_mode": None})
     calibration = calibrate_module("toy_place", records, ("slipped",))
     failures = sum(1 for r in records if r.outcome is not Outcome.SUCCESS)
     assert calibration.check("success probability").trials == 20
@@ -103,7 +104,11 @@ def test_the_table_has_one_line_per_quantity(library, simulation):
     assert table[0] == "toy_place: 60 ended run(s), 0 preempted (plps/toy_place.xml)"
     assert table[1].split() == ["quantity", "declared", "observed", "verdict"]
     names = [line.split("  ")[1].strip() for line in table[2:6]]
-    assert names == ["success probability", "failure mode slipped", "runtime given success",
-                     "runtime given failure"]
+    assert names == [
+        "success probability",
+        "failure mode slipped",
+        "runtime given success",
+        "runtime given failure",
+    ]
     assert [line.split()[-1] for line in table[2:6]] == ["OFF", "OFF", "OFF", "ok"]
     assert "KS D=" in table[4] and "gamma(4, 0.5)" in table[4]

@@ -1,4 +1,5 @@
 """``plp calibrate LOG PLP_DIR [-o NEW_DIR] [--plot FILE.png]`` end to end on simulated logs."""
+
 import pytest
 
 from plp_rosplan.cli import run
@@ -14,8 +15,9 @@ def test_tables_flags_plot_and_calibrated_copy(simulation, plp_dir, tmp_path, ca
     printed = capsys.readouterr().out
     assert printed.index("toy_fetch: 80 ended run(s)") < printed.index("toy_place: 60 ended run(s)")
     assert "no runs logged for: toy_guard, toy_look, toy_press" in printed
-    assert ("flagged: toy_place (success probability, failure mode slipped, runtime given "
-            "success)") in printed
+    assert (
+        "flagged: toy_place (success probability, failure mode slipped, runtime given success)"
+    ) in printed
     assert f"plot: {plot}" in printed
     assert plot.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert f"calibrated PLPs: {out} (1 file(s) changed, the rest copied)" in printed

@@ -1,12 +1,19 @@
 """Distribution math: every kind against its closed forms, parameters from expressions, mixtures,
 fitting, and the errors for impossible parameters."""
+
 import math
 
 import numpy as np
 import pytest
 
 from plp_rosplan.monitor.distributions import (
-    DistributionError, Mixture, RuntimeDistribution, concrete, fit, parameter_expressions)
+    DistributionError,
+    Mixture,
+    RuntimeDistribution,
+    concrete,
+    fit,
+    parameter_expressions,
+)
 from plp_rosplan.plp.evaluation import Environment
 from plp_rosplan.plp.expressions import parse_expression
 from plp_rosplan.plp.model import Exponential, Gamma, Normal, OtherDistribution, Uniform
@@ -39,23 +46,27 @@ def test_exponential_is_a_rate():
     assert d.quantile(0.5) == pytest.approx(math.log(2) / 2)
 
 
-@pytest.mark.parametrize("kind, parameters, message", [
-    ("uniform", (5.0, 2.0), "upper bound must be greater"),
-    ("normal", (1.0, 0.0), "variance must be positive"),
-    ("gamma", (0.0, 1.0), "shape and scale must be positive"),
-    ("exponential", (-1.0,), "rate must be positive"),
-    ("normal", (1.0,), "normal takes 2 parameter(s)"),
-    ("beta", (1.0, 1.0), "unknown distribution kind 'beta'"),
-    ("uniform", (0.0, math.inf), "must be finite"),
-])
+@pytest.mark.parametrize(
+    "kind, parameters, message",
+    [
+        ("uniform", (5.0, 2.0), "upper bound must be greater"),
+        ("normal", (1.0, 0.0), "variance must be positive"),
+        ("gamma", (0.0, 1.0), "shape and scale must be positive"),
+        ("exponential", (-1.0,), "rate must be positive"),
+        ("normal", (1.0,), "normal takes 2 parameter(s)"),
+        ("beta", (1.0, 1.0), "unknown distribution kind 'beta'"),
+        ("uniform", (0.0, math.inf), "must be finite"),
+    ],
+)
 def test_impossible_parameters_are_refused_with_the_reason(kind, parameters, message):
     with pytest.raises(DistributionError, match=message.replace("(", r"\(").replace(")", r"\)")):
         RuntimeDistribution(kind, parameters)
 
 
 def test_parameters_are_expressions_evaluated_in_the_run_environment():
-    plp_uniform = Uniform(parse_expression("distance / speed"),
-                          parse_expression("(distance + 1) / speed"), line=12)
+    plp_uniform = Uniform(
+        parse_expression("distance / speed"), parse_expression("(distance + 1) / speed"), line=12
+    )
     d = concrete(plp_uniform, Environment({"distance": 4.0, "speed": 2.0}))
     assert d == RuntimeDistribution("uniform", (2.0, 2.5))
 
@@ -77,8 +88,9 @@ def test_parameter_expressions_follow_the_parameter_names():
 
 
 def test_a_mixture_averages_its_components():
-    mixture = Mixture((RuntimeDistribution("uniform", (0.0, 1.0)),
-                       RuntimeDistribution("uniform", (1.0, 2.0))))
+    mixture = Mixture(
+        (RuntimeDistribution("uniform", (0.0, 1.0)), RuntimeDistribution("uniform", (1.0, 2.0)))
+    )
     assert mixture.mean() == pytest.approx(1.0)
     assert mixture.cdf(0.5) == pytest.approx(0.25)
     assert mixture.quantile(0.25) == pytest.approx(0.5, abs=1e-6)
@@ -93,9 +105,10 @@ def test_distributions_round_trip_through_json():
         RuntimeDistribution.from_json({"kind": "normal"})
 
 
-@pytest.mark.parametrize("kind, truth", [
-    ("uniform", (2.0, 6.0)), ("normal", (5.0, 4.0)), ("gamma", (3.0, 2.0)),
-    ("exponential", (0.25,))])
+@pytest.mark.parametrize(
+    "kind, truth",
+    [("uniform", (2.0, 6.0)), ("normal", (5.0, 4.0)), ("gamma", (3.0, 2.0)), ("exponential", (0.25,))],
+)
 def test_fitting_recovers_the_parameters_of_seeded_samples(kind, truth):
     samples = RuntimeDistribution(kind, truth).scipy.rvs(size=4000, random_state=np.random.default_rng(3))
     fitted = fit(kind, samples)
@@ -110,12 +123,24 @@ def test_fitting_needs_samples_it_can_use():
         fit("gamma", [0.0, 1.0, 2.0])
 
 
-@pytest.mark.parametrize("kind, parameters", [
-    ("uniform", (1.0, 3.0)), ("uniform", (0.1, 0.7)), ("uniform", (-2.5, 1e9)), ("uniform", (3, 8)),
-    ("normal", (8.0, 5.0)), ("normal", (-0.0, 1.0)), ("normal", (1e-7, 1e-9)),
-    ("gamma", (4.0, 0.5)), ("gamma", (0.3, 7.1)), ("gamma", (3, 2)),
-    ("exponential", (2.0,)), ("exponential", (0.3,)), ("exponential", (7,)),
-])
+@pytest.mark.parametrize(
+    "kind, parameters",
+    [
+        ("uniform", (1.0, 3.0)),
+        ("uniform", (0.1, 0.7)),
+        ("uniform", (-2.5, 1e9)),
+        ("uniform", (3, 8)),
+        ("normal", (8.0, 5.0)),
+        ("normal", (-0.0, 1.0)),
+        ("normal", (1e-7, 1e-9)),
+        ("gamma", (4.0, 0.5)),
+        ("gamma", (0.3, 7.1)),
+        ("gamma", (3, 2)),
+        ("exponential", (2.0,)),
+        ("exponential", (0.3,)),
+        ("exponential", (7,)),
+    ],
+)
 def test_mean_without_scipy_is_exactly_scipys(kind, parameters):
     d = RuntimeDistribution(kind, parameters)
     mean, by_scipy = d.mean(), float(d.scipy.mean())

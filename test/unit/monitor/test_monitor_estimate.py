@@ -1,12 +1,12 @@
 """The PLP's estimate for one run: conditional tables read row by row, unknown conditions kept as a
 range, complements for observe PLPs and general failure, runtimes and their quantiles."""
+
 import pytest
 
-from plp_rosplan.monitor.distributions import RuntimeDistribution
-from plp_rosplan.monitor.estimate import (
-    RunEstimate, estimate_run, failure_mode_names, unknown_conditions)
-from plp_rosplan.monitor.truth import NoFacts
 from plp_rosplan.dispatch.values import ParameterValues
+from plp_rosplan.monitor.distributions import RuntimeDistribution
+from plp_rosplan.monitor.estimate import RunEstimate, estimate_run, failure_mode_names, unknown_conditions
+from plp_rosplan.monitor.truth import NoFacts
 from plp_rosplan.plp.loader import load_plp
 
 ROAD = """<?xml version="1.0" encoding="utf-8"?>
@@ -78,8 +78,7 @@ def test_undecided_conditions_give_the_range_and_mean_of_the_rows_that_may_apply
     assert (unknown.low, unknown.high) == (0.6, 0.9)
     assert unknown.point == pytest.approx(0.75)
     assert not unknown.exact and unknown.rows == (0, 1)
-    assert unknown.unknown == ("heavy = FALSE: 'heavy' has no value",
-                               "heavy = TRUE: 'heavy' has no value")
+    assert unknown.unknown == ("heavy = FALSE: 'heavy' has no value", "heavy = TRUE: 'heavy' has no value")
 
 
 def test_a_table_that_covers_nothing_keeps_all_rows_and_says_so(road):
@@ -126,11 +125,14 @@ def test_a_conditional_runtime_is_the_mixture_of_the_rows_that_may_apply(road):
 
 def test_a_runtime_that_cannot_be_computed_is_reported_with_why(tmp_path):
     path = tmp_path / "far.xml"
-    path.write_text("""<plps:achieve_plp name="far" xmlns:plps="PLP-schemas">
+    path.write_text(
+        """<plps:achieve_plp name="far" xmlns:plps="PLP-schemas">
       <parameters><input_parameters><param name="distance" /></input_parameters></parameters>
       <runtime_given_success><distribution><normal><mean value="distance" />
         <variance value="1" /></normal></distribution></runtime_given_success>
-    </plps:achieve_plp>""", encoding="utf-8")
+    </plps:achieve_plp>""",
+        encoding="utf-8",
+    )
     runtime = estimate(load_plp(path)).runtime_given_success
     assert runtime.distribution is None
     assert "normal mean: 'distance' has no value" in runtime.notes[0]

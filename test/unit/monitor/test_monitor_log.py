@@ -1,24 +1,31 @@
 """The execution log: records written as JSON lines are read back equal; bad lines are refused with
 the file and line."""
+
 import json
 
 import pytest
 
 from plp_rosplan.monitor.estimate import ProbabilityEstimate, RunEstimate
-from plp_rosplan.monitor.log import (
-    FORMAT, ExecutionLog, ExecutionRecord, LogError, LoggedWarning, read_log)
+from plp_rosplan.monitor.log import FORMAT, ExecutionLog, ExecutionRecord, LogError, LoggedWarning, read_log
 from plp_rosplan.monitor.tracker import Outcome, WarningKind
 
 
 def record(number: int, outcome: Outcome = Outcome.SUCCESS) -> ExecutionRecord:
     return ExecutionRecord(
-        plp="toy_place", execution=f"toy_place#{number}", triggered_at=10.0 * number,
-        outcome=outcome, runtime=1.25,
+        plp="toy_place",
+        execution=f"toy_place#{number}",
+        triggered_at=10.0 * number,
+        outcome=outcome,
+        runtime=1.25,
         estimate=RunEstimate(success=ProbabilityEstimate(0.8, 0.8, 0.8, True)),
         parameters={"spot": "table"},
         warnings=(LoggedWarning(WarningKind.LATE, 1.2, "late"),),
-        failure_mode="slipped" if outcome is Outcome.FAILURE else None, reason="why",
-        source="topic /toy_place/cmd", plp_file="/plps/toy_place.xml", plp_sha256="ab" * 32)
+        failure_mode="slipped" if outcome is Outcome.FAILURE else None,
+        reason="why",
+        source="topic /toy_place/cmd",
+        plp_file="/plps/toy_place.xml",
+        plp_sha256="ab" * 32,
+    )
 
 
 def test_records_are_appended_one_line_each_and_read_back_equal(tmp_path):
@@ -40,13 +47,22 @@ def test_blank_lines_are_skipped(tmp_path):
     assert [r.execution for r in read_log(path)] == ["toy_place#1"]
 
 
-@pytest.mark.parametrize("line, message", [
-    ("{not json", r"runs\.jsonl:2: not JSON"),
-    ('{"format": "something/else"}', r"runs\.jsonl:2: not an execution record .*format is "
-                                     r"'something/else'"),
-    ('{"format": "plp_rosplan.monitor/1", "plp": "x"}', r"runs\.jsonl:2: .*missing execution, "
-                                                          r"triggered_at, outcome, runtime, estimate"),
-])
+@pytest.mark.parametrize(
+    "line, message",
+    [
+        ("{not json", r"runs\.jsonl:2: not JSON"),
+        (
+            '{"format": "something/else"}',
+            r"runs\.jsonl:2: not an execution record .*format is "
+            r"'something/else'",
+        ),
+        (
+            '{"format": "plp_rosplan.monitor/1", "plp": "x"}',
+            r"runs\.jsonl:2: .*missing execution, "
+            r"triggered_at, outcome, runtime, estimate",
+        ),
+    ],
+)
 def test_a_bad_line_is_refused_with_its_line(tmp_path, line, message):
     path = tmp_path / "runs.jsonl"
     path.write_text(json.dumps(record(1).to_json()) + "\n" + line + "\n", encoding="utf-8")

@@ -1,5 +1,6 @@
 """Several modules: mutex and exclusive-resource warnings, preemption, the log record of each run,
 and the fields of the published report."""
+
 import math
 
 import pytest
@@ -38,21 +39,22 @@ def test_a_module_started_beside_its_mutex_partner_is_warned(monitor):
     reports = start(monitor, "toy_look", 2.0, area="kitchen")
     assert [r.event for r in reports] == [ReportEvent.TRIGGERED, ReportEvent.WARNING]
     assert reports[1].alert.kind is WarningKind.MUTEX
-    assert reports[1].alert.message == ("toy_look started while toy_fetch#1, which it is mutex "
-                                        "with, is running")
+    assert reports[1].alert.message == (
+        "toy_look started while toy_fetch#1, which it is mutex with, is running"
+    )
 
 
 def test_a_module_that_needs_a_held_exclusive_resource_is_warned(monitor):
     start(monitor, "toy_fetch", 1.0, target="cup")
     reports = start(monitor, "toy_place", 2.0, spot="table")
     assert [(r.alert.kind, r.alert.message) for r in reports if r.alert] == [
-        (WarningKind.RESOURCE, "toy_place started while toy_fetch#1 holds the exclusive resource arm")]
+        (WarningKind.RESOURCE, "toy_place started while toy_fetch#1 holds the exclusive resource arm")
+    ]
 
 
 def test_independent_modules_run_together_without_warnings(monitor):
     start(monitor, "toy_look", 1.0, area="kitchen")
-    assert [r.event for r in start(monitor, "toy_place", 1.5, spot="table")] == \
-        [ReportEvent.TRIGGERED]
+    assert [r.event for r in start(monitor, "toy_place", 1.5, spot="table")] == [ReportEvent.TRIGGERED]
 
 
 def test_each_ended_run_is_logged_with_its_estimate_and_warnings(monitor, logged):
@@ -63,8 +65,12 @@ def test_each_ended_run_is_logged_with_its_estimate_and_warnings(monitor, logged
     reports = monitor.update("toy_fetch", fetch.parameter("result"), "done", 3.0)
     assert [r.event for r in reports] == [ReportEvent.ENDED]
     [record] = logged
-    assert (record.plp, record.execution, record.outcome, record.runtime) == \
-        ("toy_fetch", "toy_fetch#1", Outcome.SUCCESS, pytest.approx(2.0))
+    assert (record.plp, record.execution, record.outcome, record.runtime) == (
+        "toy_fetch",
+        "toy_fetch#1",
+        Outcome.SUCCESS,
+        pytest.approx(2.0),
+    )
     assert record.parameters == {"target": "cup"}
     assert record.estimate.success.point == 0.9  # the load received before the trigger counted
     assert [w.kind for w in record.warnings] == [WarningKind.LATE]
@@ -86,7 +92,8 @@ def test_stopping_the_monitor_logs_the_running_executions(monitor, logged):
     monitor.stop(4.0)
     assert sorted((r.plp, r.outcome, r.reason) for r in logged) == [
         ("toy_look", Outcome.PREEMPTED, "the monitor stopped"),
-        ("toy_place", Outcome.PREEMPTED, "the monitor stopped")]
+        ("toy_place", Outcome.PREEMPTED, "the monitor stopped"),
+    ]
 
 
 def test_an_end_told_by_the_dispatcher_closes_the_run(monitor, logged):
@@ -103,27 +110,33 @@ def test_report_fields_at_the_trigger(monitor):
     fields = report_fields(report, (0.5, 0.9))
     assert fields["event"] == "triggered" and fields["execution_id"] == "toy_fetch#1"
     assert fields["parameters"] == [("target", "cup")]
-    assert (fields["success_probability"], fields["success_probability_low"],
-            fields["success_probability_high"], fields["success_probability_exact"]) == \
-        (0.6, 0.6, 0.6, True)
+    assert (
+        fields["success_probability"],
+        fields["success_probability_low"],
+        fields["success_probability_high"],
+        fields["success_probability_exact"],
+    ) == (0.6, 0.6, 0.6, True)
     assert fields["failure_modes"] == ["dropped", "slipped"]
     assert fields["failure_mode_probabilities"] == [0.3, 0.1]
     assert fields["runtime_distribution"] == "normal(1, 0.25)"
     assert fields["expected_runtime"] == pytest.approx(1.0)
     assert fields["runtime_quantile_levels"] == [0.5, 0.9]
     assert fields["runtime_quantiles"] == pytest.approx([1.0, 1.0 + 0.5 * 1.2815516])
-    assert fields["timeout"] == ("9.9 s (the 0.99 quantile of runtime_given_failure (uniform(0, 10)) "
-                                 "is 9.9 s)")
-    assert fields["message"] == ("toy_fetch#1 triggered (test): success probability 0.60, "
-                                 "expected runtime 1.00 s (normal(1, 0.25))")
+    assert fields["timeout"] == (
+        "9.9 s (the 0.99 quantile of runtime_given_failure (uniform(0, 10)) is 9.9 s)"
+    )
+    assert fields["message"] == (
+        "toy_fetch#1 triggered (test): success probability 0.60, expected runtime 1.00 s (normal(1, 0.25))"
+    )
     assert fields["outcome"] == fields["warning_kind"] == ""
 
 
 def test_report_fields_of_a_range_a_warning_and_an_end(monitor):
     [report] = start(monitor, "toy_look", 1.0, area="kitchen")
     fields = report_fields(report)
-    assert (fields["success_probability_low"], fields["success_probability_high"]) == \
-        pytest.approx((0.3, 0.9))
+    assert (fields["success_probability_low"], fields["success_probability_high"]) == pytest.approx(
+        (0.3, 0.9)
+    )
     assert not fields["success_probability_exact"]
     assert len(fields["unknown_conditions"]) == 2
     assert "between 0.30 and 0.90" in fields["message"]

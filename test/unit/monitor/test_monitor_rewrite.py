@@ -1,5 +1,6 @@
 """Calibrated PLPs go to a new folder: flagged numbers replaced (and only the value attributes
 changed), everything else copied, the input never touched, and the output still valid."""
+
 import pytest
 
 from plp_rosplan.monitor.calibrate import Settings, calibrate_module
@@ -14,9 +15,10 @@ from plp_rosplan.plp.validate import validate_paths
 
 def calibrations(library, log):
     records = list(read_log(log))
-    return [calibrate_module(name, [r for r in records if r.plp == name],
-                             failure_mode_names(library.plps[name]))
-            for name in sorted({r.plp for r in records})]
+    return [
+        calibrate_module(name, [r for r in records if r.plp == name], failure_mode_names(library.plps[name]))
+        for name in sorted({r.plp for r in records})
+    ]
 
 
 def snapshot(folder):
@@ -28,28 +30,33 @@ def test_a_flagged_plp_is_rewritten_into_a_new_valid_folder(library, simulation,
     log = simulation.place(simulation.worse)
     records = list(read_log(log))
     out = tmp_path / "calibrated"
-    result = rewrite_library(library, calibrations(library, log), plp_dir, out, Settings(),
-                             log.name)
+    result = rewrite_library(library, calibrations(library, log), plp_dir, out, Settings(), log.name)
     assert snapshot(plp_dir) == before  # the input is never written
     assert result.written == (out / "toy_place.xml",) and result.problems == ()
     assert validate_paths([out]) == []
 
     rate = sum(r.outcome is Outcome.SUCCESS for r in records) / len(records)
     place = load_plp(out / "toy_place.xml")
-    assert constant_number(place.success_probability.unconditional.value) == \
-        pytest.approx(rate, abs=5e-4)
-    assert constant_number(place.failure_modes[0].probability.unconditional.value) == \
-        pytest.approx(1 - rate, abs=5e-4)
-    shape, scale = (constant_number(e) for e in (place.runtime_given_success.unconditional.shape,
-                                                   place.runtime_given_success.unconditional.scale))
+    assert constant_number(place.success_probability.unconditional.value) == pytest.approx(rate, abs=5e-4)
+    assert constant_number(place.failure_modes[0].probability.unconditional.value) == pytest.approx(
+        1 - rate, abs=5e-4
+    )
+    shape, scale = (
+        constant_number(e)
+        for e in (
+            place.runtime_given_success.unconditional.shape,
+            place.runtime_given_success.unconditional.scale,
+        )
+    )
     assert shape * scale == pytest.approx(4.0, rel=0.25)  # the true mean of gamma(4, 1)
     assert place.runtime_given_failure == library.plps["toy_place"].runtime_given_failure
 
     old = (plp_dir / "toy_place.xml").read_text().splitlines()
     new = (out / "toy_place.xml").read_text().splitlines()
     comments = [line.strip() for line in new if "plp calibrate:" in line]
-    assert comments[0] == ("<!-- plp calibrate: success probability was 0.8; 60 ended runs in "
-                           "place.jsonl -->")
+    assert comments[0] == (
+        "<!-- plp calibrate: success probability was 0.8; 60 ended runs in place.jsonl -->"
+    )
     assert len(new) == len(old) + 3  # one comment line per edited element, nothing else added
     unchanged = [line for line in new if "plp calibrate:" not in line]
     assert sum(a != b for a, b in zip(old, unchanged)) == 4  # success, 2 gamma values, the mode
@@ -60,18 +67,19 @@ def test_a_flagged_plp_is_rewritten_into_a_new_valid_folder(library, simulation,
 
 def test_an_unflagged_library_is_copied_unchanged(library, simulation, plp_dir, tmp_path):
     log = simulation.place(simulation.as_declared)
-    result = rewrite_library(library, calibrations(library, log), plp_dir, tmp_path / "out",
-                             Settings(), log.name)
+    result = rewrite_library(
+        library, calibrations(library, log), plp_dir, tmp_path / "out", Settings(), log.name
+    )
     assert result.written == () and result.changes == ()
     assert snapshot(tmp_path / "out") == snapshot(plp_dir)
 
 
-def test_conditional_rows_get_the_rate_of_the_runs_decided_under_them(library, simulation,
-                                                                      plp_dir, tmp_path):
+def test_conditional_rows_get_the_rate_of_the_runs_decided_under_them(library, simulation, plp_dir, tmp_path):
     log = simulation.fetch(light_success=0.4)
     records = [r for r in read_log(log) if r.outcome is not Outcome.PREEMPTED]
-    result = rewrite_library(library, calibrations(library, log), plp_dir, tmp_path / "out",
-                             Settings(), log.name)
+    result = rewrite_library(
+        library, calibrations(library, log), plp_dir, tmp_path / "out", Settings(), log.name
+    )
     assert result.problems == ()
     fetch = load_plp(tmp_path / "out" / "toy_fetch.xml")
     for row in (0, 1):
@@ -89,9 +97,12 @@ def test_rows_never_decided_are_left_with_a_note(library, plp_dir, tmp_path):
     # toy_look's rows read a non-observable parameter: no run is ever decided under one of them.
     from plp_rosplan.monitor.estimate import ProbabilityEstimate, RunEstimate
     from plp_rosplan.monitor.log import ExecutionRecord
+
     declared = RunEstimate(success=ProbabilityEstimate(0.3, 0.9, 0.6, False, (0, 1)))
-    records = [ExecutionRecord("toy_look", f"toy_look#{i}", float(i), Outcome.FAILURE, 1.0, declared)
-               for i in range(30)]
+    records = [
+        ExecutionRecord("toy_look", f"toy_look#{i}", float(i), Outcome.FAILURE, 1.0, declared)
+        for i in range(30)
+    ]
     calibration = calibrate_module("toy_look", records, ())
     assert calibration.flags == ("success probability",)
     result = rewrite_library(library, [calibration], plp_dir, tmp_path / "out", Settings(), "log")
@@ -99,10 +110,13 @@ def test_rows_never_decided_are_left_with_a_note(library, plp_dir, tmp_path):
     assert any("row 1" in n and "0 runs decided under it" in n for n in result.notes)
 
 
-@pytest.mark.parametrize("where, message", [
-    (lambda source, tmp: source, "the output folder is the input folder"),
-    (lambda source, tmp: source / "calibrated", "is inside"),
-])
+@pytest.mark.parametrize(
+    "where, message",
+    [
+        (lambda source, tmp: source, "the output folder is the input folder"),
+        (lambda source, tmp: source / "calibrated", "is inside"),
+    ],
+)
 def test_the_output_folder_must_be_outside_the_input(tmp_path, plp_dir, where, message):
     source = tmp_path / "plps"
     source.mkdir()

@@ -1,11 +1,11 @@
 """One execution: the dispatcher's termination rules seen through the tracker, and the warnings only
 the monitor gives (late, concurrency), plus progress and maintained-condition warnings."""
+
 import pytest
 
 from plp_rosplan.dispatch.termination import TimeoutPolicy
 from plp_rosplan.dispatch.values import ParameterValues
-from plp_rosplan.monitor.tracker import (
-    Alert, Ending, ExecutionTracker, Outcome, TrackerSettings, WarningKind)
+from plp_rosplan.monitor.tracker import Alert, Ending, ExecutionTracker, Outcome, TrackerSettings, WarningKind
 from plp_rosplan.monitor.truth import NoFacts
 
 
@@ -27,13 +27,13 @@ def kinds(events):
 
 
 def test_a_late_warning_for_each_quantile_passed_once(library):
-    tracker, _, _ = start(library, "toy_fetch", TrackerSettings(warn_quantiles=(0.5, 0.9)),
-                          target="cup", load=0.3)
+    tracker, _, _ = start(
+        library, "toy_fetch", TrackerSettings(warn_quantiles=(0.5, 0.9)), target="cup", load=0.3
+    )
     assert tracker.tick(100.9) == []
     first = tracker.tick(101.2)
     assert kinds(first) == [WarningKind.LATE]
-    assert "past the 50% quantile (1.00 s) of its runtime given success (normal(1, 0.25))" \
-        in first[0].message
+    assert "past the 50% quantile (1.00 s) of its runtime given success (normal(1, 0.25))" in first[0].message
     assert first[0].elapsed == pytest.approx(1.2)
     assert kinds(tracker.tick(101.7)) == [WarningKind.LATE]  # the 90% quantile is 1.64 s
     assert tracker.tick(101.8) == []
@@ -71,8 +71,9 @@ def test_a_concurrency_condition_is_warned_about_once_per_violation(library):
 
 
 def test_a_run_without_an_end_times_out_at_the_quantile(library):
-    tracker, known, plp = start(library, "toy_fetch", TrackerSettings(
-        timeouts=TimeoutPolicy(quantile=0.99)), target="cup", load=0.3)
+    tracker, known, plp = start(
+        library, "toy_fetch", TrackerSettings(timeouts=TimeoutPolicy(quantile=0.99)), target="cup", load=0.3
+    )
     # The budget is the quantile of the longer runtime: failures take uniform(0, 10), so 9.9 s.
     assert "0.99 quantile of runtime_given_failure (uniform(0, 10)) is 9.9 s" in tracker.budget
     assert all(isinstance(e, Alert) for e in tracker.tick(102.0))
@@ -84,7 +85,7 @@ def test_a_run_without_an_end_times_out_at_the_quantile(library):
 
 
 def test_a_failed_progress_measure_is_warned_and_ends_the_run(library):
-    tracker, known, plp = start(library, "toy_guard", distance=0.5, speed=0.0)
+    tracker, _known, _plp = start(library, "toy_guard", distance=0.5, speed=0.0)
     assert tracker.tick(100.4) == []  # first check one period (0.5 s) after the trigger
     events = tracker.tick(100.6)
     assert kinds(events) == [WarningKind.PROGRESS, Outcome.FAILURE]
@@ -92,7 +93,7 @@ def test_a_failed_progress_measure_is_warned_and_ends_the_run(library):
 
 
 def test_a_maintain_run_succeeds_when_its_time_exception_passes(library):
-    tracker, known, plp = start(library, "toy_guard", distance=0.5, speed=1.0)
+    tracker, _known, _plp = start(library, "toy_guard", distance=0.5, speed=1.0)
     for now in (100.5, 101.0, 102.0, 103.0, 104.0, 104.9):
         assert tracker.tick(now) == []
     [ending] = tracker.tick(105.1)

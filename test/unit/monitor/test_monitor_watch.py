@@ -1,5 +1,6 @@
 """What the monitor listens to, from the glue: trigger topics and actions, services that cannot be
 seen, stop messages, and parameters read from trigger and dispatch messages."""
+
 from geometry_msgs.msg import Point
 from std_msgs.msg import String
 

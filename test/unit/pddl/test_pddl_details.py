@@ -1,9 +1,24 @@
 """ROSPlan's operator-details split (reference 3.1.2) and grounding."""
+
 from plp_rosplan.pddl.details import FormulaRef, grounded, operator_details
 from plp_rosplan.pddl.model import Atom, Constant, Not, Or, Timed, Variable
 from plp_rosplan.pddl.reader import read_domain_file
-from plp_rosplan.pddl.tokens import (ASSIGN, CONSTANT, DECREASE, FUNCTION, GREATEREQ, INCREASE, LESS,
-                                     MUL, OPERATOR, SCALE_UP, SPECIAL, DURATION, UMINUS, ExprToken)
+from plp_rosplan.pddl.tokens import (
+    ASSIGN,
+    CONSTANT,
+    DECREASE,
+    DURATION,
+    FUNCTION,
+    GREATEREQ,
+    INCREASE,
+    LESS,
+    MUL,
+    OPERATOR,
+    SCALE_UP,
+    SPECIAL,
+    UMINUS,
+    ExprToken,
+)
 
 F = FormulaRef
 
@@ -11,16 +26,31 @@ F = FormulaRef
 def test_goto_waypoint_is_the_worked_example(fixture_path):
     details = operator_details(read_domain_file(fixture_path("turtlebot/domain.pddl")), "goto_waypoint")
     assert details.formula == F("goto_waypoint", (("v", "robot"), ("from", "waypoint"), ("to", "waypoint")))
-    assert details.at_start_simple_condition == (F("robot_at", (("v", "robot"), ("from", "waypoint"))),
-                                                 F("localised", (("v", "robot"),)))
+    assert details.at_start_simple_condition == (
+        F("robot_at", (("v", "robot"), ("from", "waypoint"))),
+        F("localised", (("v", "robot"),)),
+    )
     assert details.over_all_simple_condition == (F("undocked", (("v", "robot"),)),)
     assert details.at_start_del_effects == (F("robot_at", (("v", "robot"), ("from", "waypoint"))),)
-    assert details.at_end_add_effects == (F("visited", (("to", "waypoint"),)),
-                                          F("robot_at", (("v", "robot"), ("to", "waypoint"))))
-    empty = ["at_start_add_effects", "at_end_del_effects", "at_start_assign_effects",
-             "at_end_assign_effects", "at_end_simple_condition", "at_start_neg_condition",
-             "over_all_neg_condition", "at_end_neg_condition", "at_start_comparison",
-             "at_end_comparison", "over_all_comparison", "unlisted_conditions", "unlisted_effects"]
+    assert details.at_end_add_effects == (
+        F("visited", (("to", "waypoint"),)),
+        F("robot_at", (("v", "robot"), ("to", "waypoint"))),
+    )
+    empty = [
+        "at_start_add_effects",
+        "at_end_del_effects",
+        "at_start_assign_effects",
+        "at_end_assign_effects",
+        "at_end_simple_condition",
+        "at_start_neg_condition",
+        "over_all_neg_condition",
+        "at_end_neg_condition",
+        "at_start_comparison",
+        "at_end_comparison",
+        "over_all_comparison",
+        "unlisted_conditions",
+        "unlisted_effects",
+    ]
     assert {name: getattr(details, name) for name in empty} == {name: () for name in empty}
     assert details.durative
 
@@ -29,8 +59,10 @@ def test_classical_actions_are_all_at_start(fixture_path):
     domain = read_domain_file(fixture_path("amazon/domain.pddl"))
     details = operator_details(domain, "load-truck")
     assert details.formula == F("load-truck", (("item", "item"), ("truck", "truck"), ("loc", "place")))
-    assert details.at_start_simple_condition == (F("at", (("truck", "truck"), ("loc", "place"))),
-                                                 F("at", (("item", "item"), ("loc", "place"))))
+    assert details.at_start_simple_condition == (
+        F("at", (("truck", "truck"), ("loc", "place"))),
+        F("at", (("item", "item"), ("loc", "place"))),
+    )
     assert details.at_start_del_effects == (F("at", (("item", "item"), ("loc", "place"))),)
     assert details.at_start_add_effects == (F("in", (("item", "item"), ("truck", "truck"))),)
     assert details.at_end_add_effects == details.at_end_del_effects == details.over_all_simple_condition == ()
@@ -54,21 +86,27 @@ def test_rich_lists_and_unlisted_parts(fixture_path):
     assert cmp.rhs == (ExprToken(OPERATOR, op=MUL), ExprToken(CONSTANT, constant=2.0), distance)
     assert not cmp.grounded
     assert [(a.assign_type, a.lhs.name, a.rhs) for a in move.at_start_assign_effects] == [
-        (DECREASE, "energy", (distance,)), (INCREASE, "total-cost", (ExprToken(CONSTANT, constant=1.0),))]
+        (DECREASE, "energy", (distance,)),
+        (INCREASE, "total-cost", (ExprToken(CONSTANT, constant=1.0),)),
+    ]
     assert isinstance(move.unlisted_conditions[0], Or)
     assert move.unlisted_conditions[1] == Not(Atom("=", (Variable("?from"), Variable("?to"))))
     assert len(move.unlisted_effects) == 2  # when, forall
     check = operator_details(domain, "check")
     assert check.at_start_comparison[0].comparison_type == LESS
-    assert check.at_start_comparison[0].lhs == (ExprToken(OPERATOR, op=UMINUS),
-                                                ExprToken(FUNCTION, function=F("energy", (("r", "robot"),))))
+    assert check.at_start_comparison[0].lhs == (
+        ExprToken(OPERATOR, op=UMINUS),
+        ExprToken(FUNCTION, function=F("energy", (("r", "robot"),))),
+    )
     assert [a.assign_type for a in check.at_start_assign_effects] == [SCALE_UP, 4, ASSIGN]
     charge = operator_details(domain, "charge")
     assert charge.at_start_simple_condition == (F("at", (("r", "robot"), ("base", "place"))),)
     assert charge.over_all_simple_condition == (F("charging", (("r", "robot"),)),)
     assert charge.at_end_neg_condition == (F("free", (("right", "gripper"),)),)
-    assert [c.comparison_type for c in charge.at_start_comparison + charge.over_all_comparison
-            + charge.at_end_comparison] == [LESS, 3, 0]
+    assert [
+        c.comparison_type
+        for c in charge.at_start_comparison + charge.over_all_comparison + charge.at_end_comparison
+    ] == [LESS, 3, 0]
     assert charge.at_start_del_effects == (F("free", (("right", "gripper"),)),)
     assert charge.at_end_assign_effects[0].rhs == (ExprToken(SPECIAL, special_type=DURATION),)
     assert [a.lhs.name for a in charge.at_start_assign_effects] == ["total-cost"]
@@ -92,6 +130,10 @@ def test_grounded_binds_parameters_and_keeps_constants(fixture_path):
 
 def test_grounding_details_without_terms_treats_non_parameters_as_constants():
     from plp_rosplan.pddl.details import OperatorDetails
-    details = OperatorDetails(formula=F("a", (("x", "t"),)),
-                              at_start_simple_condition=(F("p", (("x", "t"), ("home", "place"))),))
-    assert grounded(details, {"x": "o"}).at_start_simple_condition == (F("p", (("x", "o"), ("home", "home"))),)
+
+    details = OperatorDetails(
+        formula=F("a", (("x", "t"),)), at_start_simple_condition=(F("p", (("x", "t"), ("home", "place"))),)
+    )
+    assert grounded(details, {"x": "o"}).at_start_simple_condition == (
+        F("p", (("x", "o"), ("home", "home"))),
+    )

@@ -1,11 +1,34 @@
 """The PDDL reader on ROSPlan's test files, on every construct it supports, and on errors."""
+
 import pytest
 
-from plp_rosplan.pddl.model import (And, Assign, Atom, BinaryOp, Comparison, Constant, Exists, Forall,
-                                    ForallEffect, FunctionTerm, Imply, InitFact, InitFunction, Not, Number,
-                                    Or, PDDLError, Special, Timed, TimedLiteral, TypedName, UnaryMinus,
-                                    Variable, When)
 from plp_rosplan.pddl.lexer import tokenize
+from plp_rosplan.pddl.model import (
+    And,
+    Assign,
+    Atom,
+    BinaryOp,
+    Comparison,
+    Constant,
+    Exists,
+    Forall,
+    ForallEffect,
+    FunctionTerm,
+    Imply,
+    InitFact,
+    InitFunction,
+    Not,
+    Number,
+    Or,
+    PDDLError,
+    Special,
+    Timed,
+    TimedLiteral,
+    TypedName,
+    UnaryMinus,
+    Variable,
+    When,
+)
 from plp_rosplan.pddl.reader import read_domain, read_domain_file, read_problem, read_problem_file
 
 
@@ -14,19 +37,33 @@ def test_amazon_domain(fixture_path):
     assert d.name == "driverlog-simple"
     assert d.requirements == (":typing",)
     assert [(t.name, t.type) for t in d.types] == [
-        ("place", "object"), ("locatable", "object"), ("driver", "locatable"), ("truck", "locatable"),
-        ("item", "locatable")]
+        ("place", "object"),
+        ("locatable", "object"),
+        ("driver", "locatable"),
+        ("truck", "locatable"),
+        ("item", "locatable"),
+    ]
     assert d.untyped_types == ()
     assert [p.name for p in d.predicates] == ["at", "in", "link", "path"]
     assert d.predicate("link").params == (TypedName("?x", "place"), TypedName("?y", "place"))
-    assert [a.name for a in d.actions] == ["load-truck", "unload-truck", "board-truck", "get-out",
-                                           "drive-truck", "walk"]
+    assert [a.name for a in d.actions] == [
+        "load-truck",
+        "unload-truck",
+        "board-truck",
+        "get-out",
+        "drive-truck",
+        "walk",
+    ]
     drive = d.action("drive-truck")
     assert not drive.durative
     assert drive.params[1] == TypedName("?loc-from", "place")
-    assert drive.condition == And((Atom("at", (Variable("?truck"), Variable("?loc-from"))),
-                                   Atom("in", (Variable("?driver"), Variable("?truck"))),
-                                   Atom("link", (Variable("?loc-from"), Variable("?loc-to")))))
+    assert drive.condition == And(
+        (
+            Atom("at", (Variable("?truck"), Variable("?loc-from"))),
+            Atom("in", (Variable("?driver"), Variable("?truck"))),
+            Atom("link", (Variable("?loc-from"), Variable("?loc-to"))),
+        )
+    )
     assert drive.effect.operands[0] == Not(Atom("at", (Variable("?truck"), Variable("?loc-from"))))
 
 
@@ -48,8 +85,9 @@ def test_turtlebot_durative_actions(fixture_path):
     assert goto.durative
     assert goto.duration == Comparison("=", Special("?duration"), Number(1))
     assert goto.condition.operands[2] == Timed("all", Atom("undocked", (Variable("?v"),)))
-    assert goto.effect.operands[2] == Timed("start", Not(Atom("robot_at", (Variable("?v"),
-                                                                            Variable("?from")))))
+    assert goto.effect.operands[2] == Timed(
+        "start", Not(Atom("robot_at", (Variable("?v"), Variable("?from"))))
+    )
     localise = d.action("localise")
     assert localise.condition == Timed("all", Atom("undocked", (Variable("?v"),)))
     p = read_problem_file(fixture_path("turtlebot/initial_state_problem.pddl"), d)
@@ -69,37 +107,49 @@ def test_rich_domain_constructs(fixture_path):
     d = read_domain_file(fixture_path("rich/domain.pddl"))
     assert d.name == "rich-robot"  # lower-cased
     assert d.untyped_types == ("room",)
-    assert d.constants == [TypedName("base", "place"), TypedName("left", "gripper"),
-                           TypedName("right", "gripper")]
+    assert d.constants == [
+        TypedName("base", "place"),
+        TypedName("left", "gripper"),
+        TypedName("right", "gripper"),
+    ]
     assert [f.name for f in d.functions] == ["energy", "distance", "total-cost"]
     move = d.action("move")
     parts = move.condition.operands
     assert isinstance(parts[1], Or)
     assert parts[3] == Not(Atom("=", (Variable("?from"), Variable("?to"))))
-    assert parts[4] == Comparison(">=", FunctionTerm("energy", (Variable("?r"),)),
-                                  BinaryOp("*", Number(2), FunctionTerm("distance", (Variable("?from"),
-                                                                                     Variable("?to")))))
+    assert parts[4] == Comparison(
+        ">=",
+        FunctionTerm("energy", (Variable("?r"),)),
+        BinaryOp("*", Number(2), FunctionTerm("distance", (Variable("?from"), Variable("?to")))),
+    )
     assert isinstance(parts[5], Imply) and parts[5].antecedent.args[1] == Constant("base")
     effects = move.effect.operands
-    assert effects[2] == Assign("decrease", FunctionTerm("energy", (Variable("?r"),)),
-                                FunctionTerm("distance", (Variable("?from"), Variable("?to"))))
+    assert effects[2] == Assign(
+        "decrease",
+        FunctionTerm("energy", (Variable("?r"),)),
+        FunctionTerm("distance", (Variable("?from"), Variable("?to"))),
+    )
     assert effects[3] == Assign("increase", FunctionTerm("total-cost"), Number(1))
-    assert effects[4] == When(Atom("=", (Variable("?to"), Constant("base"))),
-                              Atom("charging", (Variable("?r"),)))
+    assert effects[4] == When(
+        Atom("=", (Variable("?to"), Constant("base"))), Atom("charging", (Variable("?r"),))
+    )
     assert isinstance(effects[5], ForallEffect) and effects[5].variables == (TypedName("?g", "gripper"),)
     assert d.action("noop").condition is None and d.action("noop").params == ()
     check = d.action("check")
     assert isinstance(check.condition.operands[0], Forall)
     assert isinstance(check.condition.operands[0].body, Exists)
-    assert check.condition.operands[1] == Comparison("<", UnaryMinus(FunctionTerm("energy", (Variable("?r"),))),
-                                                     Number(-1.5))
+    assert check.condition.operands[1] == Comparison(
+        "<", UnaryMinus(FunctionTerm("energy", (Variable("?r"),))), Number(-1.5)
+    )
     assert [e.op for e in check.effect.operands] == ["scale-up", "scale-down", "assign"]
     charge = d.action("charge")
     assert charge.duration.operands[1].rhs.op == "/"
-    assert charge.effect.operands[2] == Assign("increase", FunctionTerm("energy", (Variable("?r"),)),
-                                               BinaryOp("*", Special("#t"), Number(10)))
-    assert charge.effect.operands[3] == Timed("end", Assign("assign", FunctionTerm("energy", (Variable("?r"),)),
-                                                            Special("?duration")))
+    assert charge.effect.operands[2] == Assign(
+        "increase", FunctionTerm("energy", (Variable("?r"),)), BinaryOp("*", Special("#t"), Number(10))
+    )
+    assert charge.effect.operands[3] == Timed(
+        "end", Assign("assign", FunctionTerm("energy", (Variable("?r"),)), Special("?duration"))
+    )
 
 
 def test_rich_problem(fixture_path):
@@ -109,15 +159,19 @@ def test_rich_problem(fixture_path):
     assert p.facts[1] == InitFact(Atom("at", (Constant("r2"), Constant("hall"))))  # (AT r2 hall)
     assert p.facts[4] == InitFact(Atom("charging", (Constant("r2"),)), negative=True)
     assert p.functions[1] == InitFunction(FunctionTerm("energy", (Constant("r2"),)), 81.0)  # evaluated
-    assert p.timed == [TimedLiteral(10, InitFact(Atom("charging", (Constant("r1"),)))),
-                       TimedLiteral(12.5, InitFact(Atom("free", (Constant("left"),)), negative=True)),
-                       TimedLiteral(20, InitFunction(FunctionTerm("energy", (Constant("r2"),)), 7))]
+    assert p.timed == [
+        TimedLiteral(10, InitFact(Atom("charging", (Constant("r1"),)))),
+        TimedLiteral(12.5, InitFact(Atom("free", (Constant("left"),)), negative=True)),
+        TimedLiteral(20, InitFunction(FunctionTerm("energy", (Constant("r2"),)), 7)),
+    ]
     goals = p.goal.operands
-    assert goals[3] == Not(Comparison("<", FunctionTerm("energy", (Constant("r2"),)),
-                                      BinaryOp("-", Number(5), Number(2))))
+    assert goals[3] == Not(
+        Comparison("<", FunctionTerm("energy", (Constant("r2"),)), BinaryOp("-", Number(5), Number(2)))
+    )
     assert p.metric.optimization == "minimize"
-    assert p.metric.expr == BinaryOp("+", FunctionTerm("total-cost"),
-                                     BinaryOp("*", Number(2), FunctionTerm("energy", (Constant("r1"),))))
+    assert p.metric.expr == BinaryOp(
+        "+", FunctionTerm("total-cost"), BinaryOp("*", Number(2), FunctionTerm("energy", (Constant("r1"),)))
+    )
 
 
 def test_atom_lines_and_comments():
@@ -143,25 +197,33 @@ def bad_domain(old: str, new: str) -> str:
     return DOMAIN.replace(old, new)
 
 
-@pytest.mark.parametrize("old, new, line, words", [
-    ("(p ?x)", "(r ?x)", 7, "undeclared predicate 'r'"),
-    ("(p ?x)", "(p ?x ?x)", 7, "takes 1 argument(s), 2 given"),
-    ("(p ?x)", "(p ?y)", 7, "variable '?y'"),
-    ("(p ?x)", "(p c)", 7, "'c' is not a declared constant"),
-    ("(p ?x)", "(> (g ?x) 1)", 7, "undeclared function 'g'"),
-    ("(p ?x)", "(at start (p ?x))", 7, "only allowed in durative actions"),
-    ("(p ?x)", "(p ?x", 9, "expected ')'"),
-    (":effect (q))", ":effect (q)", 9, "expected ')' to close the define, found end of file"),
-    ("(:types t)", "(:types (t))", 3, "expected a type name or ')', found '('"),
-    ("(f ?x - t))", "(f ?x - u))", 5, "undeclared type 'u'"),
-    (":parameters (?x - t)", ":parameters (?x - robot)", 6, "undeclared type 'robot'"),
-    (":effect", ":efect", 8, "unknown keyword ':efect'"),
-    ("(:types t)", "(:types t - (either a b))", 3, "either"),
-    ("(:functions (f ?x - t))", "(:functions (f ?x - t) - object)", 5, "only numeric functions"),
-    ("(:requirements :typing)", "(:requirements :typing)\n  (:derived (q) (p x))", 3, "derived predicates"),
-    (":effect (q))", ":effect (or (q)))", 8, "'or' is a condition, not an effect"),
-    ("(define (domain d)", "(define (problem d)", 1, "expected '(domain NAME)'"),
-])
+@pytest.mark.parametrize(
+    "old, new, line, words",
+    [
+        ("(p ?x)", "(r ?x)", 7, "undeclared predicate 'r'"),
+        ("(p ?x)", "(p ?x ?x)", 7, "takes 1 argument(s), 2 given"),
+        ("(p ?x)", "(p ?y)", 7, "variable '?y'"),
+        ("(p ?x)", "(p c)", 7, "'c' is not a declared constant"),
+        ("(p ?x)", "(> (g ?x) 1)", 7, "undeclared function 'g'"),
+        ("(p ?x)", "(at start (p ?x))", 7, "only allowed in durative actions"),
+        ("(p ?x)", "(p ?x", 9, "expected ')'"),
+        (":effect (q))", ":effect (q)", 9, "expected ')' to close the define, found end of file"),
+        ("(:types t)", "(:types (t))", 3, "expected a type name or ')', found '('"),
+        ("(f ?x - t))", "(f ?x - u))", 5, "undeclared type 'u'"),
+        (":parameters (?x - t)", ":parameters (?x - robot)", 6, "undeclared type 'robot'"),
+        (":effect", ":efect", 8, "unknown keyword ':efect'"),
+        ("(:types t)", "(:types t - (either a b))", 3, "either"),
+        ("(:functions (f ?x - t))", "(:functions (f ?x - t) - object)", 5, "only numeric functions"),
+        (
+            "(:requirements :typing)",
+            "(:requirements :typing)\n  (:derived (q) (p x))",
+            3,
+            "derived predicates",
+        ),
+        (":effect (q))", ":effect (or (q)))", 8, "'or' is a condition, not an effect"),
+        ("(define (domain d)", "(define (problem d)", 1, "expected '(domain NAME)'"),
+    ],
+)
 def test_domain_errors_name_the_line(old, new, line, words):
     with pytest.raises(PDDLError) as err:
         read_domain(bad_domain(old, new), "d.pddl")
@@ -187,14 +249,17 @@ def test_sections_in_any_order():
     assert read_domain(text).actions[0].condition == Atom("p", (Variable("?x"),))
 
 
-@pytest.mark.parametrize("init, line, words", [
-    ("(p b)", 4, "'b' is not a declared object"),
-    ("(r a)", 4, "undeclared predicate 'r'"),
-    ("(p a a)", 4, "takes 1 argument(s), 2 given"),
-    ("(forall (?x - t) (p ?x))", 4, "'forall' is not allowed in :init"),
-    ("(= (f a) x)", 4, "expected a number"),
-    ("(at x (p a))", 4, "undeclared predicate 'at'"),
-])
+@pytest.mark.parametrize(
+    "init, line, words",
+    [
+        ("(p b)", 4, "'b' is not a declared object"),
+        ("(r a)", 4, "undeclared predicate 'r'"),
+        ("(p a a)", 4, "takes 1 argument(s), 2 given"),
+        ("(forall (?x - t) (p ?x))", 4, "'forall' is not allowed in :init"),
+        ("(= (f a) x)", 4, "expected a number"),
+        ("(at x (p a))", 4, "undeclared predicate 'at'"),
+    ],
+)
 def test_problem_errors_name_the_line(init, line, words):
     domain = read_domain(DOMAIN)
     text = f"(define (problem p) (:domain d)\n(:objects a - t)\n(:init\n  {init})\n(:goal (q)))"

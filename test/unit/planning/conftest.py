@@ -1,4 +1,5 @@
 """Shared fixtures of the planning tests: the ROSPlan PDDL copies in test/fixtures/pddl."""
+
 from pathlib import Path
 
 import pytest

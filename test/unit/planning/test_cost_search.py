@@ -1,4 +1,5 @@
 """The cost search's bookkeeping: the value of a plan under the metric, improvements, why it stopped."""
+
 from fractions import Fraction
 
 from unified_planning.io import PDDLReader
@@ -32,8 +33,12 @@ def problem_and_plan(tmp_path, metric):
     problem = PDDLReader().parse_problem(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"))
     drive = problem.action("drive")
     home, shop, park = (problem.object(name) for name in ("home", "shop", "park"))
-    plan = TimeTriggeredPlan([(Fraction(0), ActionInstance(drive, (home, shop)), Fraction(2)),
-                              (Fraction(21, 10), ActionInstance(drive, (shop, park)), Fraction(2))])
+    plan = TimeTriggeredPlan(
+        [
+            (Fraction(0), ActionInstance(drive, (home, shop)), Fraction(2)),
+            (Fraction(21, 10), ActionInstance(drive, (shop, park)), Fraction(2)),
+        ]
+    )
     return problem, plan
 
 
@@ -53,13 +58,17 @@ def test_only_cheaper_plans_count_as_improvements():
     assert search.offer("drive twice", Fraction(20), 0.7)
     search.depth, search.stopped_by_window = 3, True
     assert (search.plan, search.cost, search.improvements) == ("drive twice", 20, 1)
-    assert search.describe() == ("cost 20 after 1 improvement on the first plan (cost 100, after 0.25 s); "
-                                 "no cheaper plan within 1.5 s; depths 0-3 searched")
+    assert search.describe() == (
+        "cost 20 after 1 improvement on the first plan (cost 100, after 0.25 s); "
+        "no cheaper plan within 1.5 s; depths 0-3 searched"
+    )
 
 
 def test_a_search_that_lost_aries_too_often_gives_up():
     search = CostSearch(quiet_window=1.5, failures=["depth 1: Socket closed"] * 3)
     assert search.gave_up and not search.ran_out_of_time and not search.proven_unsolvable
     search.offer("plan", Fraction(7), 0.1)
-    assert search.describe() == "cost 7 (the first plan, after 0.10 s); stopped as aries failed at 3 depths; " \
-                                "no depth searched to its end"
+    assert (
+        search.describe() == "cost 7 (the first plan, after 0.10 s); stopped as aries failed at 3 depths; "
+        "no depth searched to its end"
+    )

@@ -1,4 +1,5 @@
 """Dispatch state machines driven by hand: a recording port and a clock whose timers fire on demand."""
+
 from dataclasses import dataclass, field
 
 from plp_rosplan.planning.dispatch import DispatchOptions, EsterelDispatch, SimpleDispatch
@@ -42,6 +43,7 @@ class ManualClock:
 @dataclass
 class RecordingPort:
     """Holds the KB as a set of true facts; an action's conditions are facts that must be in it."""
+
     conditions: dict = field(default_factory=dict)  # action name -> required facts
     knowledge: set = field(default_factory=set)
     sent: list = field(default_factory=list)
@@ -90,13 +92,17 @@ def test_failed_action_ends_the_dispatch_with_its_name():
 
 def test_failure_reason_and_mode_from_the_feedback_are_in_the_dispatch_reason():
     port, clock = RecordingPort(), ManualClock()
-    plan = [PlanAction(0, "undock", (("v", "robot"),)), PlanAction(3, "grasp_cup", (("r", "robot"), ("c", "cup1")))]
+    plan = [
+        PlanAction(0, "undock", (("v", "robot"),)),
+        PlanAction(3, "grasp_cup", (("r", "robot"), ("c", "cup1"))),
+    ]
     dispatch = SimpleDispatch(plan, port, clock)
     dispatch.start()
     dispatch.on_feedback(0, SUCCEEDED)
     dispatch.on_feedback(3, FAILED, [("reason", "gripper reports empty"), ("failure_mode", "cup_slipped")])
-    assert dispatch.result.reason == ("action 3 (grasp_cup robot cup1) failed: failure mode 'cup_slipped': "
-                                      "gripper reports empty")
+    assert dispatch.result.reason == (
+        "action 3 (grasp_cup robot cup1) failed: failure mode 'cup_slipped': gripper reports empty"
+    )
 
 
 def test_esterel_failure_reason_from_the_feedback():
@@ -112,13 +118,16 @@ def test_precondition_false_feedback_keeps_its_reason():
     dispatch = SimpleDispatch(plan_of("undock"), port, clock)
     dispatch.start()
     dispatch.on_feedback(0, FeedbackStatus.PRECONDITION_FALSE, [("reason", "(docked kenny) is false")])
-    assert dispatch.result.reason == ("action 0 (undock kenny) reported its precondition false: "
-                                      "(docked kenny) is false")
+    assert dispatch.result.reason == (
+        "action 0 (undock kenny) reported its precondition false: (docked kenny) is false"
+    )
 
 
 def test_false_precondition_waits_for_the_kb_then_gives_up():
     port, clock = RecordingPort(conditions={"localise": ["undocked kenny"]}), ManualClock()
-    dispatch = SimpleDispatch(plan_of("undock", "localise"), port, clock, DispatchOptions(precondition_wait=2.0))
+    dispatch = SimpleDispatch(
+        plan_of("undock", "localise"), port, clock, DispatchOptions(precondition_wait=2.0)
+    )
     dispatch.start()
     dispatch.on_feedback(0, SUCCEEDED)
     assert port.sent == [("undock", 0)] and dispatch.result is None
@@ -164,13 +173,20 @@ def two_parallel_actions_then_one():
     a, b, c = plan_of("a", "b", "c")
     nodes = [EsterelNode(NodeType.PLAN_START, 0, "plan_start")]
     for action in (a, b, c):
-        nodes += [EsterelNode(NodeType.ACTION_START, len(nodes), action.name + "_start", action),
-                  EsterelNode(NodeType.ACTION_END, len(nodes) + 1, action.name + "_end", action)]
+        nodes += [
+            EsterelNode(NodeType.ACTION_START, len(nodes), action.name + "_start", action),
+            EsterelNode(NodeType.ACTION_END, len(nodes) + 1, action.name + "_end", action),
+        ]
     plan = EsterelPlan(nodes)
-    for source, sink, kind in [(0, 1, EdgeType.CONDITION), (0, 3, EdgeType.CONDITION),
-                               (1, 2, EdgeType.START_END), (3, 4, EdgeType.START_END),
-                               (2, 5, EdgeType.CONDITION), (4, 5, EdgeType.CONDITION),
-                               (5, 6, EdgeType.START_END)]:
+    for source, sink, kind in [
+        (0, 1, EdgeType.CONDITION),
+        (0, 3, EdgeType.CONDITION),
+        (1, 2, EdgeType.START_END),
+        (3, 4, EdgeType.START_END),
+        (2, 5, EdgeType.CONDITION),
+        (4, 5, EdgeType.CONDITION),
+        (5, 6, EdgeType.START_END),
+    ]:
         plan.add_edge(kind, source, sink, 1.0 if kind == EdgeType.START_END else 0, 1e308)
     return plan
 
@@ -201,7 +217,9 @@ def test_esterel_failure_cancels_the_other_running_action():
 
 def test_esterel_waits_for_preconditions_while_actions_run():
     port, clock = RecordingPort(conditions={"b": ["localised kenny"]}), ManualClock()
-    dispatch = EsterelDispatch(two_parallel_actions_then_one(), port, clock, DispatchOptions(precondition_wait=1.0))
+    dispatch = EsterelDispatch(
+        two_parallel_actions_then_one(), port, clock, DispatchOptions(precondition_wait=1.0)
+    )
     dispatch.start()
     assert port.sent == [("a", 0)]
     clock.advance(5.0)  # a still runs, so the wait does not expire
@@ -215,7 +233,9 @@ def test_esterel_time_window_delays_a_start():
     plan = two_parallel_actions_then_one()
     plan.edges[1].duration_lower_bound = 2.0  # b starts no earlier than 2 s after plan_start
     port, clock = RecordingPort(), ManualClock()
-    dispatch = EsterelDispatch(plan, port, clock, DispatchOptions(timeout_actions=True, action_timeout_margin=10))
+    dispatch = EsterelDispatch(
+        plan, port, clock, DispatchOptions(timeout_actions=True, action_timeout_margin=10)
+    )
     dispatch.start()
     assert port.sent == []  # ROSPlan's bounds are never 0: "0" is stored as 0.001
     clock.advance(0.001)
@@ -225,8 +245,9 @@ def test_esterel_time_window_delays_a_start():
 
 
 def test_empty_esterel_plan_succeeds_at_once():
-    dispatch = EsterelDispatch(EsterelPlan([EsterelNode(NodeType.PLAN_START, 0, "plan_start")]),
-                               RecordingPort(), ManualClock())
+    dispatch = EsterelDispatch(
+        EsterelPlan([EsterelNode(NodeType.PLAN_START, 0, "plan_start")]), RecordingPort(), ManualClock()
+    )
     dispatch.start()
     assert dispatch.result.success
 
@@ -243,14 +264,17 @@ def test_at_start_conditions_cover_negative_and_numeric_ones(pddl_dir):
     from plp_rosplan.kb.items import FACT, INEQUALITY
     from plp_rosplan.pddl.details import operator_details
     from plp_rosplan.pddl.reader import read_domain
-    from plp_rosplan.pddl.tokens import evaluate, compare
+    from plp_rosplan.pddl.tokens import compare, evaluate
     from plp_rosplan.planning.dispatch import AtStartConditions
 
-    domain = read_domain("""(define (domain d) (:requirements :typing :fluents :negative-preconditions)
+    domain = read_domain(
+        """(define (domain d) (:requirements :typing :fluents :negative-preconditions)
       (:types robot) (:predicates (docked ?r - robot) (busy ?r - robot)) (:functions (energy ?r - robot))
       (:action go :parameters (?r - robot)
         :precondition (and (docked ?r) (not (busy ?r)) (>= (energy ?r) 5))
-        :effect (not (docked ?r))))""", "d.pddl")
+        :effect (not (docked ?r))))""",
+        "d.pddl",
+    )
     facts = {("docked", ("kenny",))}
     energy = {"kenny": 3.0}
     asked = []
@@ -263,9 +287,17 @@ def test_at_start_conditions_cover_negative_and_numeric_ones(pddl_dir):
                 answers.append((item.attribute_name, tuple(v for _, v in item.values)) in facts)
             else:
                 assert item.knowledge_type == INEQUALITY
-                value = lambda ref: energy[ref.typed_parameters[0][1]]
-                answers.append(compare(item.ineq.comparison_type, evaluate(item.ineq.lhs, value),
-                                       evaluate(item.ineq.rhs, value)))
+
+                def value(ref):
+                    return energy[ref.typed_parameters[0][1]]
+
+                answers.append(
+                    compare(
+                        item.ineq.comparison_type,
+                        evaluate(item.ineq.lhs, value),
+                        evaluate(item.ineq.rhs, value),
+                    )
+                )
         return answers
 
     conditions = AtStartConditions(lambda name: operator_details(domain, name), query)

@@ -30,12 +30,14 @@ def test_amazon_test_plan_gives_13_nodes_and_21_edges(pddl_dir):
     causes_of_drive = {plan.edges[e].source_ids[0]: plan.edges[e].edge_type for e in plan.nodes[7].edges_in}
     assert causes_of_drive == {5: EdgeType.CONDITION, 1: EdgeType.INTERFERENCE}
     start_end = [e for e in plan.edges if e.edge_type == EdgeType.START_END]
-    assert [(e.source_ids, e.sink_ids, e.duration_lower_bound) for e in start_end][0] == ([1], [2], 0.001)
+    assert next((e.source_ids, e.sink_ids, e.duration_lower_bound) for e in start_end) == ([1], [2], 0.001)
 
 
 def test_turtlebot_causal_chain_and_durations(pddl_dir):
-    text = ("0.000: (undock kenny wp0)  [2.000]\n2.010: (localise kenny)  [1.000]\n"
-            "3.020: (goto_waypoint kenny wp0 wp1)  [1.000]\n")
+    text = (
+        "0.000: (undock kenny wp0)  [2.000]\n2.010: (localise kenny)  [1.000]\n"
+        "3.020: (goto_waypoint kenny wp0 wp1)  [1.000]\n"
+    )
     plan = esterel_of(pddl_dir, "turtlebot", text)
     edges = {(e.source_ids[0], e.sink_ids[0]): e for e in plan.edges}
     assert edges[(1, 2)].duration_lower_bound == edges[(1, 2)].duration_upper_bound == 2.0
@@ -47,8 +49,10 @@ def test_turtlebot_causal_chain_and_durations(pddl_dir):
 def test_timed_literal_bounds_a_condition(pddl_dir):
     now = 50 * SECOND
     til = fact("localised", ("v", "kenny"), negative=True, initial_time=now + 10 * SECOND)
-    text = "0.000: (undock kenny wp0)  [2.000]\n2.010: (localise kenny)  [1.000]\n" \
-           "3.020: (goto_waypoint kenny wp0 wp1)  [1.000]\n"
+    text = (
+        "0.000: (undock kenny wp0)  [2.000]\n2.010: (localise kenny)  [1.000]\n"
+        "3.020: (goto_waypoint kenny wp0 wp1)  [1.000]\n"
+    )
     plan = esterel_of(pddl_dir, "turtlebot", text, timed_knowledge=[til], now=now, epsilon=0.5)
     deadline = [e for e in plan.edges if e.source_ids == [0] and e.sink_ids == [5]]
     assert deadline and deadline[0].duration_upper_bound == 9.5
@@ -57,7 +61,8 @@ def test_timed_literal_bounds_a_condition(pddl_dir):
 def test_empty_plan_dot_is_rosplans():
     plan = build_esterel_plan([], lambda name: None)
     assert plan_graph_dot(plan) == (
-        'digraph plan {\n0[ label="plan_start",style=filled,fillcolor=black,fontcolor=white];\n}\n')
+        'digraph plan {\n0[ label="plan_start",style=filled,fillcolor=black,fontcolor=white];\n}\n'
+    )
 
 
 def test_dot_shows_dispatch_state_and_bounds(pddl_dir):

@@ -1,5 +1,6 @@
 """The planner interface's problem inbox: a planning request that comes before the first problem
 instance waits for it instead of refusing (the latched message may still be on its way)."""
+
 import threading
 
 from plp_rosplan.planning.inbox import Inbox

@@ -2,8 +2,14 @@ import stat
 
 import pytest
 
-from plp_rosplan.planning.planners import (EmbeddedPlanner, Outcome, PlanningRequest, Planners,
-                                           plan_with_command, substitute_placeholders)
+from plp_rosplan.planning.planners import (
+    EmbeddedPlanner,
+    Outcome,
+    Planners,
+    PlanningRequest,
+    plan_with_command,
+    substitute_placeholders,
+)
 
 
 @pytest.fixture(scope="module")
@@ -15,16 +21,20 @@ def embedded():
 
 
 def request(pddl_dir, tmp_path, domain, problem, **kwargs):
-    return PlanningRequest(str(pddl_dir / domain / "domain.pddl"), str(pddl_dir / domain / problem),
-                           str(tmp_path), **kwargs)
+    return PlanningRequest(
+        str(pddl_dir / domain / "domain.pddl"), str(pddl_dir / domain / problem), str(tmp_path), **kwargs
+    )
 
 
 def test_embedded_planner_prints_popf_plan_text(embedded, pddl_dir, tmp_path):
     result = embedded.plan(request(pddl_dir, tmp_path, "test_domain", "test_problem.pddl"))
     assert result.outcome is Outcome.PLAN_FOUND
     assert result.plan == "0.000: (movetob ball)  [0.001]\n"
-    assert (tmp_path / "plan.pddl").read_text().endswith("; Time %.2f\n0.000: (movetob ball)  [0.001]\n"
-                                                         % result.seconds)
+    assert (
+        (tmp_path / "plan.pddl")
+        .read_text()
+        .endswith(f"; Time {result.seconds:.2f}\n0.000: (movetob ball)  [0.001]\n")
+    )
 
 
 def test_embedded_planner_solves_temporal_turtlebot(embedded, pddl_dir, tmp_path):
@@ -67,9 +77,14 @@ def fake_planner(tmp_path, body):
 
 
 def test_external_command_gets_domain_and_problem(tmp_path, pddl_dir):
-    script = fake_planner(tmp_path, 'echo "domain $1 problem $2" >&2\n'
-                                    'printf "; Plan found\\n; Time 0.00\\n0.000: (movetob ball)  [0.001]\\n"\n')
-    req = request(pddl_dir, tmp_path, "test_domain", "test_problem.pddl", planner_command=f"{script} DOMAIN PROBLEM")
+    script = fake_planner(
+        tmp_path,
+        'echo "domain $1 problem $2" >&2\n'
+        'printf "; Plan found\\n; Time 0.00\\n0.000: (movetob ball)  [0.001]\\n"\n',
+    )
+    req = request(
+        pddl_dir, tmp_path, "test_domain", "test_problem.pddl", planner_command=f"{script} DOMAIN PROBLEM"
+    )
     result = Planners().plan(req)
     assert result.found and result.plan == "0.000: (movetob ball)  [0.001]\n"
     assert result.planner == "planner.sh"
@@ -77,29 +92,56 @@ def test_external_command_gets_domain_and_problem(tmp_path, pddl_dir):
 
 
 def test_external_ff_output(tmp_path, pddl_dir):
-    script = fake_planner(tmp_path, 'printf "ff: found legal plan as follows\\n\\nstep    0: MOVETOB BALL\\n\\n"\n')
-    result = plan_with_command(request(pddl_dir, tmp_path, "test_domain", "test_problem.pddl",
-                                       planner_command=f"{script} -o DOMAIN -f PROBLEM"))
+    script = fake_planner(
+        tmp_path, 'printf "ff: found legal plan as follows\\n\\nstep    0: MOVETOB BALL\\n\\n"\n'
+    )
+    result = plan_with_command(
+        request(
+            pddl_dir,
+            tmp_path,
+            "test_domain",
+            "test_problem.pddl",
+            planner_command=f"{script} -o DOMAIN -f PROBLEM",
+        )
+    )
     assert result.plan == "0: (movetob ball)  [0.001]\n"
 
 
 def test_external_outcomes(tmp_path, pddl_dir):
     def run(body, **kwargs):
-        return plan_with_command(request(pddl_dir, tmp_path, "test_domain", "test_problem.pddl",
-                                         planner_command=fake_planner(tmp_path, body), **kwargs))
+        return plan_with_command(
+            request(
+                pddl_dir,
+                tmp_path,
+                "test_domain",
+                "test_problem.pddl",
+                planner_command=fake_planner(tmp_path, body),
+                **kwargs,
+            )
+        )
+
     assert run("echo ';; Problem unsolvable!'\nexit 1\n").outcome is Outcome.NO_PLAN
     assert run("exit 124\n").outcome is Outcome.TIMEOUT
     assert run("sleep 5\n", timeout=0.3).outcome is Outcome.TIMEOUT
     crashed = run("kill -SEGV $$\n")
     assert crashed.outcome is Outcome.CRASHED and "signal 11" in crashed.message
-    missing = plan_with_command(request(pddl_dir, tmp_path, "test_domain", "test_problem.pddl",
-                                        planner_command="no-such-planner DOMAIN PROBLEM"))
+    missing = plan_with_command(
+        request(
+            pddl_dir,
+            tmp_path,
+            "test_domain",
+            "test_problem.pddl",
+            planner_command="no-such-planner DOMAIN PROBLEM",
+        )
+    )
     assert missing.outcome is Outcome.CRASHED and "command not found" in missing.message
 
 
 def test_placeholders_are_replaced_once_each():
-    assert substitute_placeholders("p -d DOMAIN PROBLEM PROBLEM", "/x/PROBLEM.pddl", "/y/p.pddl") == \
-        "p -d /x/PROBLEM.pddl /y/p.pddl /y/p.pddl"
+    assert (
+        substitute_placeholders("p -d DOMAIN PROBLEM PROBLEM", "/x/PROBLEM.pddl", "/y/p.pddl")
+        == "p -d /x/PROBLEM.pddl /y/p.pddl /y/p.pddl"
+    )
 
 
 # A PLP-compiled domain in miniature: durative actions with a forall effect, a conditional effect and
@@ -148,8 +190,10 @@ def test_forall_and_conditional_effects_are_compiled_away_and_mapped_back(embedd
     assert result.planner == "embedded aries (after compiling away quantifiers and conditional effects)"
     lines = result.plan.splitlines()
     assert lines[0] == "0.000: (move hall kitchen)  [2.000]"
-    assert sorted(line.split(": ", 1)[1] for line in lines[1:]) == ["(inspect kitchen)  [1.000]",
-                                                                   "(sweep kitchen)  [1.000]"]
+    assert sorted(line.split(": ", 1)[1] for line in lines[1:]) == [
+        "(inspect kitchen)  [1.000]",
+        "(sweep kitchen)  [1.000]",
+    ]
     starts = {line.split()[1].lstrip("("): float(line.split(":")[0]) for line in lines}
     assert starts["inspect"] > starts["sweep"]  # same durations: inspect ends once the room is clean
     assert result.warnings == ()
@@ -184,8 +228,11 @@ def test_temporal_problem_with_action_costs_goes_to_aries(embedded, tmp_path):
     assert result.planner == "embedded aries"
     actions = [line.split(": ", 1)[1] for line in result.plan.splitlines()]
     assert actions[0] == "(move hall kitchen)  [2.000]"
-    assert sorted(actions[1:]) == ["(inspect kitchen)  [1.000]", "(wipe cup kitchen)  [1.000]",
-                                   "(wipe plate kitchen)  [1.000]"]
+    assert sorted(actions[1:]) == [
+        "(inspect kitchen)  [1.000]",
+        "(wipe cup kitchen)  [1.000]",
+        "(wipe plate kitchen)  [1.000]",
+    ]
 
 
 def test_metric_is_dropped_with_a_warning_when_only_that_makes_the_problem_solvable(embedded, tmp_path):
@@ -206,12 +253,14 @@ def test_metric_is_dropped_with_a_warning_when_only_that_makes_the_problem_solva
       (:init (at hall) (connected hall kitchen) (= (fuel) 2.5) (= (total-cost) 0))
       (:goal (at kitchen))
       (:metric minimize (total-cost)))""")
-    result = embedded.plan(PlanningRequest(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"),
-                                           str(tmp_path)))
+    result = embedded.plan(
+        PlanningRequest(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path))
+    )
     assert result.found and result.planner == "embedded tamer"
     assert result.plan == "0.000: (move hall kitchen)  [2.000]\n"
-    assert result.warnings == ("metric ignored: no installed engine supports it with this problem; "
-                               "tamer plans without it",)
+    assert result.warnings == (
+        "metric ignored: no installed engine supports it with this problem; tamer plans without it",
+    )
 
 
 # Two alternative ways to deliver, as a PLP compiler writes them: cost -1000 ln(success probability).
@@ -242,10 +291,17 @@ DELIVERY_PROBLEM = """(define (problem deliver) (:domain delivery)
 
 
 def delivery_request(tmp_path, hand, cart, problem=DELIVERY_PROBLEM, timeout=60.0):
-    (tmp_path / "domain.pddl").write_text(DELIVERY_DOMAIN.replace("HAND", str(hand)).replace("CART", str(cart)))
+    (tmp_path / "domain.pddl").write_text(
+        DELIVERY_DOMAIN.replace("HAND", str(hand)).replace("CART", str(cart))
+    )
     (tmp_path / "problem.pddl").write_text(problem)
-    return PlanningRequest(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path),
-                           timeout=timeout, quiet_window=0.5)
+    return PlanningRequest(
+        str(tmp_path / "domain.pddl"),
+        str(tmp_path / "problem.pddl"),
+        str(tmp_path),
+        timeout=timeout,
+        quiet_window=0.5,
+    )
 
 
 @pytest.mark.parametrize("hand, cart, chosen", [(105, 511, "carry_by_hand"), (511, 105, "carry_by_cart")])
@@ -284,11 +340,16 @@ def test_improvements_over_the_first_plan_are_counted(embedded, tmp_path):
       (:init (at port) (harbour port) (= (total-cost) 0))
       (:goal (and (visited museum) (at island)))
       (:metric minimize (total-cost)))""")
-    result = embedded.plan(PlanningRequest(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"),
-                                           str(tmp_path), quiet_window=0.5))
+    result = embedded.plan(
+        PlanningRequest(
+            str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path), quiet_window=0.5
+        )
+    )
     assert result.found, result.describe()
     assert [line.split(": ", 1)[1] for line in result.plan.splitlines()] == [
-        "(drive port museum)  [2.000]", "(drive museum island)  [2.000]"]
+        "(drive port museum)  [2.000]",
+        "(drive museum island)  [2.000]",
+    ]
     assert result.quality.startswith("cost 20 after 1 improvement on the first plan (cost 100, after ")
 
 

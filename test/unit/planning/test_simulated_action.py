@@ -24,9 +24,12 @@ def test_start_and_end_effects_of_a_dispatched_action(pddl_dir):
     goto = behaviour(pddl_dir, "goto_waypoint")
     bindings = goto.bindings(GOTO)
     assert readable(goto.start_effects(bindings)) == [
-        (REMOVE_KNOWLEDGE, "robot_at", (("v", "kenny"), ("wp", "wp0")))]
+        (REMOVE_KNOWLEDGE, "robot_at", (("v", "kenny"), ("wp", "wp0")))
+    ]
     assert readable(goto.end_effects(bindings)) == [
-        (ADD_KNOWLEDGE, "visited", (("wp", "wp1"),)), (ADD_KNOWLEDGE, "robot_at", (("v", "kenny"), ("wp", "wp1")))]
+        (ADD_KNOWLEDGE, "visited", (("wp", "wp1"),)),
+        (ADD_KNOWLEDGE, "robot_at", (("v", "kenny"), ("wp", "wp1"))),
+    ]
 
 
 def test_missing_parameter_is_reported(pddl_dir):

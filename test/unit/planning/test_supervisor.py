@@ -46,8 +46,14 @@ class ScriptedPipeline:
 
 def test_replans_until_the_goals_hold_and_logs_why():
     lines = []
-    pipeline = ScriptedPipeline([DispatchOutcome(False, False, "action 2 (dock kenny wp0) failed"), "plan",
-                                 DispatchOutcome(True, False), DispatchOutcome(True, True)])
+    pipeline = ScriptedPipeline(
+        [
+            DispatchOutcome(False, False, "action 2 (dock kenny wp0) failed"),
+            "plan",
+            DispatchOutcome(True, False),
+            DispatchOutcome(True, True),
+        ]
+    )
     result = Supervision(pipeline, 5, lines.append).run()
     assert result.goal_achieved and result.attempts == 4
     assert lines == [
@@ -56,7 +62,8 @@ def test_replans_until_the_goals_hold_and_logs_why():
         "attempt 3/5: replanning because the previous attempt failed: planning failed: embedded tamer: "
         "no plan exists for this problem",
         "attempt 4/5: replanning because the previous attempt failed: the plan was executed but the goals do "
-        "not hold (the world differs from what the plan expected)"]
+        "not hold (the world differs from what the plan expected)",
+    ]
 
 
 def test_gives_up_after_the_bound_and_reports_json():
@@ -64,12 +71,17 @@ def test_gives_up_after_the_bound_and_reports_json():
     assert not result.goal_achieved and result.attempts == 3
     assert result.describe() == "goals not achieved after 3 attempt(s); last failure: parsing failed"
     assert json.loads(result.to_json()) == {
-        "goal_achieved": False, "attempts": 3, "failures": ["parsing failed"] * 3,
-        "description": "goals not achieved after 3 attempt(s); last failure: parsing failed"}
+        "goal_achieved": False,
+        "attempts": 3,
+        "failures": ["parsing failed"] * 3,
+        "description": "goals not achieved after 3 attempt(s); last failure: parsing failed",
+    }
 
 
 def test_stops_when_asked():
-    result = Supervision(ScriptedPipeline(["parse"] * 3), 3, lambda line: None, should_stop=lambda: True).run()
+    result = Supervision(
+        ScriptedPipeline(["parse"] * 3), 3, lambda line: None, should_stop=lambda: True
+    ).run()
     assert result.attempts == 0 and not result.goal_achieved
 
 
@@ -99,7 +111,10 @@ def test_replan_request_during_dispatch_cancels_it_and_names_the_reason():
     result = answers[0]
     assert result.goal_achieved and result.attempts == 2
     assert result.failures == ["replan requested: cup1 is not at table2 (observed)"]
-    assert lines[1] == "attempt 2/10: replanning because a replan was requested: cup1 is not at table2 (observed)"
+    assert (
+        lines[1]
+        == "attempt 2/10: replanning because a replan was requested: cup1 is not at table2 (observed)"
+    )
 
 
 def test_replan_request_while_planning_skips_the_stale_plan():
@@ -125,7 +140,9 @@ def test_replan_request_without_a_run_is_refused():
     before = supervision.request_replan("door closed")
     supervision.run()
     after = supervision.request_replan("door closed")
-    assert before == after == (False, "no supervised run is planning or dispatching: there is nothing to replan")
+    assert (
+        before == after == (False, "no supervised run is planning or dispatching: there is nothing to replan")
+    )
 
 
 def test_a_dispatch_that_cannot_be_cancelled_refuses_the_request():
@@ -140,11 +157,17 @@ def test_a_dispatch_that_cannot_be_cancelled_refuses_the_request():
         return DispatchOutcome(False, False, "action 1 (goto_waypoint kenny wp0 wp1) failed")
 
     lines = []
-    supervision = Supervision(StubbornPipeline([dispatch_asked_to_replan, DispatchOutcome(True, True)]), 3,
-                              lines.append)
+    supervision = Supervision(
+        StubbornPipeline([dispatch_asked_to_replan, DispatchOutcome(True, True)]), 3, lines.append
+    )
     result = supervision.run()
-    assert outcome == [(False, "the running dispatch could not be cancelled: /rosplan_plan_dispatcher/"
-                               "cancel_dispatch failed: service not available")]
+    assert outcome == [
+        (
+            False,
+            "the running dispatch could not be cancelled: /rosplan_plan_dispatcher/"
+            "cancel_dispatch failed: service not available",
+        )
+    ]
     assert result.failures == ["dispatch failed: action 1 (goto_waypoint kenny wp0 wp1) failed"]
 
 

@@ -1,4 +1,5 @@
 """Paths to the PLP fixtures and the reference examples, and a way to find a defect's line."""
+
 from pathlib import Path
 
 import pytest

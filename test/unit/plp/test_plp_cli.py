@@ -1,4 +1,5 @@
 """`plp validate`: output format and exit status."""
+
 import os
 import re
 import subprocess
@@ -38,17 +39,31 @@ def test_good_files_print_nothing(fixtures, capsys):
 
 def test_the_plp_script_runs_validate(fixtures):
     env = dict(os.environ, PYTHONPATH=str(REPOSITORY / "src"))
-    done = subprocess.run([sys.executable, str(REPOSITORY / "scripts" / "plp"), "validate",
-                           str(fixtures / "broken" / "bad_frequency.xml")],
-                          capture_output=True, text=True, env=env, check=False)
+    done = subprocess.run(
+        [
+            sys.executable,
+            str(REPOSITORY / "scripts" / "plp"),
+            "validate",
+            str(fixtures / "broken" / "bad_frequency.xml"),
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=False,
+    )
     assert done.returncode == 1
     assert ":8: error: progress_measure frequency 0 must be positive" in done.stdout
 
 
 def _modules_loaded_after(code: str) -> set[str]:
     env = dict(os.environ, PYTHONPATH=str(REPOSITORY / "src"))
-    done = subprocess.run([sys.executable, "-c", code + "\nimport sys\nprint(' '.join(sys.modules))"],
-                          capture_output=True, text=True, env=env, check=True)
+    done = subprocess.run(
+        [sys.executable, "-c", code + "\nimport sys\nprint(' '.join(sys.modules))"],
+        capture_output=True,
+        text=True,
+        env=env,
+        check=True,
+    )
     return set(done.stdout.splitlines()[-1].split())
 
 
@@ -64,7 +79,8 @@ def test_plp_compile_does_not_load_scipy(tmp_path):
     loaded = _modules_loaded_after(
         "import contextlib, io\nimport plp_rosplan.cli as cli\n"
         f"with contextlib.redirect_stdout(io.StringIO()):\n"
-        f"    assert cli.run(['compile', {str(coffee)!r}, '-o', {str(tmp_path)!r}]) == 0")
+        f"    assert cli.run(['compile', {str(coffee)!r}, '-o', {str(tmp_path)!r}]) == 0"
+    )
     assert (tmp_path / "domain.pddl").is_file()
     assert "plp_rosplan.compiler.compilation" in loaded
     assert "scipy" not in loaded

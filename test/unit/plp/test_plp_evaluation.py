@@ -1,4 +1,5 @@
 """The interpreter: values, environments, functions, fields, conditions, and that it cannot run code."""
+
 import math
 import os
 from collections import namedtuple
@@ -7,18 +8,46 @@ from dataclasses import dataclass
 import pytest
 
 from plp_rosplan.plp.conditions import (
-    AndCondition, ExistsCondition, ForallCondition, FormulaCondition, NotCondition, OrCondition,
-    PredicateCondition, QuantifiedVariable, Range, RangeCondition, evaluate_condition,
-    format_condition)
+    AndCondition,
+    ExistsCondition,
+    ForallCondition,
+    FormulaCondition,
+    NotCondition,
+    OrCondition,
+    PredicateCondition,
+    QuantifiedVariable,
+    Range,
+    RangeCondition,
+    evaluate_condition,
+    format_condition,
+)
 from plp_rosplan.plp.evaluation import (
-    FUNCTIONS, Environment, EvaluationError, UnboundName, constant_number, evaluate, get_field,
-    read_path, set_field, write_path)
+    FUNCTIONS,
+    Environment,
+    EvaluationError,
+    UnboundName,
+    constant_number,
+    evaluate,
+    get_field,
+    read_path,
+    set_field,
+    write_path,
+)
 from plp_rosplan.plp.expressions import (
-    FUNCTION_NAMES, Call, Comparison, Name, Number, Unparsed, parse_expression, parse_field_path)
+    FUNCTION_NAMES,
+    Call,
+    Comparison,
+    Name,
+    Number,
+    Unparsed,
+    parse_expression,
+    parse_field_path,
+)
 
 
 class Point:
     """Like a genpy message: data fields are in __slots__."""
+
     __slots__ = ("x", "y")
     _type = "geometry_msgs/Point"
 
@@ -30,7 +59,7 @@ class Point:
 
 
 class Pose:
-    __slots__ = ("position", "angle", "hook")
+    __slots__ = ("angle", "hook", "position")
 
     def __init__(self, position, angle, hook=None):
         self.position, self.angle, self.hook = position, angle, hook
@@ -61,9 +90,10 @@ def test_arithmetic_comparison_and_logic():
 
 def test_indexed_parameters_fields_and_pre():
     pose = Pose(Point(3.0, 4.0), -0.5)
-    env = Environment({"gateway_location": {"door1": pose}, "gateway": "door1",
-                       "link": {("a", "b"): 7}, "distance": 2.0},
-                      at_start=Environment({"distance": 5.0}))
+    env = Environment(
+        {"gateway_location": {"door1": pose}, "gateway": "door1", "link": {("a", "b"): 7}, "distance": 2.0},
+        at_start=Environment({"distance": 5.0}),
+    )
     assert evaluate(parse_expression("|gateway_location(gateway).angle|"), env) == 0.5
     assert evaluate(parse_expression("gateway_location(gateway).position.x"), env) == 3.0
     assert evaluate(parse_expression('link("a", "b")'), env) == 7
@@ -80,12 +110,24 @@ def test_unbound_names_are_reported_by_name():
     assert raised.value.name == "speed"
 
 
-@pytest.mark.parametrize("text, expected", [
-    ("min(scan.ranges)", 0.5), ("max(scan.ranges)", 3.0), ("sum(scan.ranges)", 5.5),
-    ("len(scan.ranges)", 3), ("min(2, 1, 3)", 1), ("sqrt(16)", 4.0), ("hypot(3, 4)", 5.0),
-    ("abs(-2)", 2), ("floor(2.7)", 2), ("ceil(2.1)", 3), ("atan2(0, 1)", 0.0),
-    ("sin(0) + cos(0)", 1.0), ("scan.ranges[-1]", 2.0),
-])
+@pytest.mark.parametrize(
+    "text, expected",
+    [
+        ("min(scan.ranges)", 0.5),
+        ("max(scan.ranges)", 3.0),
+        ("sum(scan.ranges)", 5.5),
+        ("len(scan.ranges)", 3),
+        ("min(2, 1, 3)", 1),
+        ("sqrt(16)", 4.0),
+        ("hypot(3, 4)", 5.0),
+        ("abs(-2)", 2),
+        ("floor(2.7)", 2),
+        ("ceil(2.1)", 3),
+        ("atan2(0, 1)", 0.0),
+        ("sin(0) + cos(0)", 1.0),
+        ("scan.ranges[-1]", 2.0),
+    ],
+)
 def test_whitelisted_functions(text, expected):
     assert value(text, scan=Scan([0.5, 3.0, 2.0])) == pytest.approx(expected)
 
@@ -94,16 +136,19 @@ def test_the_function_table_is_exactly_the_grammar_whitelist():
     assert set(FUNCTIONS) == FUNCTION_NAMES
 
 
-@pytest.mark.parametrize("text, message", [
-    ("1 / 0", "division by zero"),
-    ("sqrt(-1)", "sqrt()"),
-    ("min(scan.ranges)", "min() of no values"),
-    ('1 + "a"', "needs a number"),
-    ('"a" < 1', "cannot order"),
-    ("atan2(1)", "takes 2 argument"),
-    ("1 and TRUE", "is not TRUE or FALSE"),
-    ("scan.ranges[5]", "out of range"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("1 / 0", "division by zero"),
+        ("sqrt(-1)", "sqrt()"),
+        ("min(scan.ranges)", "min() of no values"),
+        ('1 + "a"', "needs a number"),
+        ('"a" < 1', "cannot order"),
+        ("atan2(1)", "takes 2 argument"),
+        ("1 and TRUE", "is not TRUE or FALSE"),
+        ("scan.ranges[5]", "out of range"),
+    ],
+)
 def test_evaluation_errors_are_evaluation_errors(text, message):
     with pytest.raises(EvaluationError, match=message.replace("(", r"\(").replace(")", r"\)")):
         value(text, scan=Scan([]))
@@ -128,31 +173,41 @@ def test_constant_number():
 # ---------------------------------------------------------------- safety
 
 
-@pytest.mark.parametrize("text", [
-    "__import__('os').system('touch /tmp/plp_pwned')",
-    "__import__(\"os\")",
-    "eval(\"1\")",
-    "exec('import os')",
-    "open('/etc/passwd')",
-    "os.system('touch /tmp/plp_pwned')",
-    "x.__class__",
-    "x.__class__.__bases__",
-    "x._type",
-    "x.norm",
-    "msg.hook",
-    "d._secret",
-    "f.__globals__",
-    "x.__init__.__globals__",
-    "scan.ranges.__len__",
-    "mod.system",
-])
+@pytest.mark.parametrize(
+    "text",
+    [
+        "__import__('os').system('touch /tmp/plp_pwned')",
+        '__import__("os")',
+        'eval("1")',
+        "exec('import os')",
+        "open('/etc/passwd')",
+        "os.system('touch /tmp/plp_pwned')",
+        "x.__class__",
+        "x.__class__.__bases__",
+        "x._type",
+        "x.norm",
+        "msg.hook",
+        "d._secret",
+        "f.__globals__",
+        "x.__init__.__globals__",
+        "scan.ranges.__len__",
+        "mod.system",
+    ],
+)
 def test_hostile_expressions_fail_safely(text, tmp_path):
     marker = "/tmp/plp_pwned"
     if os.path.exists(marker):
         os.remove(marker)
-    env = Environment({"x": Point(1, 2), "msg": Pose(Point(0, 0), 0, hook=print),
-                       "d": {"_secret": 1}, "f": test_hostile_expressions_fail_safely,
-                       "scan": Scan([1.0]), "mod": os})
+    env = Environment(
+        {
+            "x": Point(1, 2),
+            "msg": Pose(Point(0, 0), 0, hook=print),
+            "d": {"_secret": 1},
+            "f": test_hostile_expressions_fail_safely,
+            "scan": Scan([1.0]),
+            "mod": os,
+        }
+    )
     try:
         ast = parse_expression(text)
     except ValueError:
@@ -169,8 +224,14 @@ def test_field_accessor_reads_only_declared_data_fields():
     assert get_field(Scan([1]), "ranges") == [1]
     assert get_field(Record(1, 2), "b") == 2
     assert get_field({"k": 3}, "k") == 3
-    for obj, name in [(Point(1, 2), "_type"), (Point(1, 2), "norm"), (Point(1, 2), "z"),
-                      (Record(1, 2), "count"), ("text", "upper"), (os, "system")]:
+    for obj, name in [
+        (Point(1, 2), "_type"),
+        (Point(1, 2), "norm"),
+        (Point(1, 2), "z"),
+        (Record(1, 2), "count"),
+        ("text", "upper"),
+        (os, "system"),
+    ]:
         with pytest.raises(EvaluationError):
             get_field(obj, name)
 
@@ -204,14 +265,15 @@ class Facts:
 
 
 def test_conditions_evaluate_over_facts_and_values():
-    world = Facts({("at", "kitchen"), ("door_of", "d1", "kitchen"), ("open", "d1")},
-                  {"area": ["kitchen", "hall"], "door": ["d1"]})
+    world = Facts(
+        {("at", "kitchen"), ("door_of", "d1", "kitchen"), ("open", "d1")},
+        {"area": ["kitchen", "hall"], "door": ["d1"]},
+    )
     env = Environment({"here": "kitchen", "speed": 0.4, "limit": 0.5})
     a = QuantifiedVariable("a", "area")
     at_a = PredicateCondition("at", ("a",))
     slow = FormulaCondition("slow", Name("speed"), Comparison.LT, Name("limit"))
-    in_range = RangeCondition("ok", Name("speed"),
-                              Range(Number(0), True, Name("limit"), False))
+    in_range = RangeCondition("ok", Name("speed"), Range(Number(0), True, Name("limit"), False))
     assert evaluate_condition(PredicateCondition("at", ("here",)), env, world)
     assert evaluate_condition(PredicateCondition("open", ("d1",)), env, world)  # an object name
     assert evaluate_condition(ExistsCondition((a,), at_a), env, world)
@@ -219,5 +281,7 @@ def test_conditions_evaluate_over_facts_and_values():
     assert evaluate_condition(AndCondition((slow, in_range)), env, world)
     assert evaluate_condition(OrCondition((NotCondition(slow), in_range)), env, world)
     assert not evaluate_condition(in_range, Environment({"speed": 0.5, "limit": 0.5}), world)
-    assert format_condition(ExistsCondition((a,), AndCondition((at_a, slow)))) == \
-        "exists a - area: ((at(a)) and (speed < limit))"
+    assert (
+        format_condition(ExistsCondition((a,), AndCondition((at_a, slow))))
+        == "exists a - area: ((at(a)) and (speed < limit))"
+    )

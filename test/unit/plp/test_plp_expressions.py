@@ -1,11 +1,38 @@
 """The expression grammar, AST, printer, name listing and bare-word rule."""
+
 import pytest
 
 from plp_rosplan.plp.expressions import (
-    Absolute, Arithmetic, ArithmeticOperator, Boolean, Call, Compare, Comparison, Field, FieldPath,
-    Index, Indexed, Logical, LogicalOperator, Name, Negate, Not, Null, Number, ParseError, Pi,
-    Previous, String, _lone_token, _parse, bare_words_as_strings, format_expression, names_used,
-    parse_expression, parse_field_path)
+    Absolute,
+    Arithmetic,
+    ArithmeticOperator,
+    Boolean,
+    Call,
+    Compare,
+    Comparison,
+    Field,
+    FieldPath,
+    Index,
+    Indexed,
+    Logical,
+    LogicalOperator,
+    Name,
+    Negate,
+    Not,
+    Null,
+    Number,
+    ParseError,
+    Pi,
+    Previous,
+    String,
+    _lone_token,
+    _parse,
+    bare_words_as_strings,
+    format_expression,
+    names_used,
+    parse_expression,
+    parse_field_path,
+)
 
 REFERENCE_EXPRESSIONS = [
     "(|gateway_location(gateway).angle|/angular_speed)+(gateway_location(gateway).distance/linear_speed)",
@@ -16,13 +43,42 @@ REFERENCE_EXPRESSIONS = [
     "energy_level - energy_consumed",
 ]
 
-ROUND_TRIP = REFERENCE_EXPRESSIONS + [
-    "a - (b - c)", "(a - b) - c", "a / (b * c)", "-(-x)", "-x.y", "(a + b).x", "(a + b)@pre",
-    "||a| - 1|", "x@pre.angle", "p(a, b).c[2]", "min(scan.ranges)", "max(1, 2.5, x)",
-    "not a = b", "not (a and b)", "a or b and c", "(a or b) and c", "(a = b) = c",
-    "x less_equal 3", "x greater_equal y", "x less 1 or x greater 2", "x != NULL",
-    "TRUE", "false", "Null", "PI / 2", "'single'", '"esc\\"aped\\\\"', "0.1", "1e-05", ".5",
-    "3 * -2", "sqrt(hypot(a, b))", "r[-1]", "a.b.c[1 + 2]@pre",
+ROUND_TRIP = [
+    *REFERENCE_EXPRESSIONS,
+    "a - (b - c)",
+    "(a - b) - c",
+    "a / (b * c)",
+    "-(-x)",
+    "-x.y",
+    "(a + b).x",
+    "(a + b)@pre",
+    "||a| - 1|",
+    "x@pre.angle",
+    "p(a, b).c[2]",
+    "min(scan.ranges)",
+    "max(1, 2.5, x)",
+    "not a = b",
+    "not (a and b)",
+    "a or b and c",
+    "(a or b) and c",
+    "(a = b) = c",
+    "x less_equal 3",
+    "x greater_equal y",
+    "x less 1 or x greater 2",
+    "x != NULL",
+    "TRUE",
+    "false",
+    "Null",
+    "PI / 2",
+    "'single'",
+    '"esc\\"aped\\\\"',
+    "0.1",
+    "1e-05",
+    ".5",
+    "3 * -2",
+    "sqrt(hypot(a, b))",
+    "r[-1]",
+    "a.b.c[1 + 2]@pre",
 ]
 
 
@@ -40,14 +96,21 @@ def test_reference_runtime_bound_parses_to_the_expected_tree():
     assert ast == Arithmetic(
         ArithmeticOperator.ADD,
         Arithmetic(ArithmeticOperator.DIV, Absolute(Field(location, "angle")), Name("angular_speed")),
-        Arithmetic(ArithmeticOperator.DIV, Field(location, "distance"), Name("linear_speed")))
+        Arithmetic(ArithmeticOperator.DIV, Field(location, "distance"), Name("linear_speed")),
+    )
 
 
-@pytest.mark.parametrize("word, symbol, operator", [
-    ("less", "<", Comparison.LT), ("less_equal", "<=", Comparison.LE),
-    ("greater", ">", Comparison.GT), ("greater_equal", ">=", Comparison.GE),
-    ("=", "=", Comparison.EQ), ("!=", "!=", Comparison.NE),
-])
+@pytest.mark.parametrize(
+    "word, symbol, operator",
+    [
+        ("less", "<", Comparison.LT),
+        ("less_equal", "<=", Comparison.LE),
+        ("greater", ">", Comparison.GT),
+        ("greater_equal", ">=", Comparison.GE),
+        ("=", "=", Comparison.EQ),
+        ("!=", "!=", Comparison.NE),
+    ],
+)
 def test_operator_words_map_to_the_right_comparison(word, symbol, operator):
     assert Comparison.from_text(word) is operator
     ast = parse_expression(f"x {word} 1")
@@ -75,29 +138,32 @@ def test_literals_and_keywords():
 
 def test_calls_are_only_whitelisted_functions_everything_else_is_an_indexed_parameter():
     assert parse_expression("min(a, b)") == Call("min", (Name("a"), Name("b")))
-    assert parse_expression("gateway_location(gateway)") == \
-        Indexed("gateway_location", (Name("gateway"),))
+    assert parse_expression("gateway_location(gateway)") == Indexed("gateway_location", (Name("gateway"),))
     assert parse_expression("system(x)") == Indexed("system", (Name("x"),))
 
 
 def test_logic_and_not():
     assert parse_expression("a and not b or c") == Logical(
-        LogicalOperator.OR, Logical(LogicalOperator.AND, Name("a"), Not(Name("b"))), Name("c"))
+        LogicalOperator.OR, Logical(LogicalOperator.AND, Name("a"), Not(Name("b"))), Name("c")
+    )
     assert parse_expression("-x@pre") == Negate(Previous(Name("x")))
     assert parse_expression("a[0]") == Index(Name("a"), Number(0))
 
 
-@pytest.mark.parametrize("text, message", [
-    ("a +", "unexpected end of text at column 3"),
-    ("a b", "unexpected 'b' at column 3"),
-    ("1 = 2 = 3", "unexpected '=' at column 7"),
-    ("((a)", "1 '(' never closed"),
-    ("a)", "1 ')' too many"),
-    ("x.1", "unexpected '1' at column 3"),
-    ("a ++ b", "unexpected '+' at column 4"),
-    ("  ", "empty expression"),
-    ('__import__("os").system("touch /tmp/x")', "unexpected '(' at column 24"),
-])
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("a +", "unexpected end of text at column 3"),
+        ("a b", "unexpected 'b' at column 3"),
+        ("1 = 2 = 3", "unexpected '=' at column 7"),
+        ("((a)", "1 '(' never closed"),
+        ("a)", "1 ')' too many"),
+        ("x.1", "unexpected '1' at column 3"),
+        ("a ++ b", "unexpected '+' at column 4"),
+        ("  ", "empty expression"),
+        ('__import__("os").system("touch /tmp/x")', "unexpected '(' at column 24"),
+    ],
+)
 def test_syntax_errors_say_where(text, message):
     with pytest.raises(ParseError) as raised:
         parse_expression(text)
@@ -112,19 +178,25 @@ def test_names_used_lists_each_name_once_in_order_without_functions_or_fields():
 
 def test_bare_words_in_value_positions_become_strings_when_undeclared():
     declared = {"result", "other"}
-    assert bare_words_as_strings(parse_expression("result = success"), declared) == \
-        Compare(Comparison.EQ, Name("result"), String("success"))
-    assert bare_words_as_strings(parse_expression("result != other"), declared) == \
-        Compare(Comparison.NE, Name("result"), Name("other"))
+    assert bare_words_as_strings(parse_expression("result = success"), declared) == Compare(
+        Comparison.EQ, Name("result"), String("success")
+    )
+    assert bare_words_as_strings(parse_expression("result != other"), declared) == Compare(
+        Comparison.NE, Name("result"), Name("other")
+    )
     # left-hand sides and ordered comparisons keep their names, so that they are reported
-    assert bare_words_as_strings(parse_expression("typo = 0"), declared) == \
-        Compare(Comparison.EQ, Name("typo"), Number(0))
-    assert bare_words_as_strings(parse_expression("result < limit"), declared) == \
-        Compare(Comparison.LT, Name("result"), Name("limit"))
+    assert bare_words_as_strings(parse_expression("typo = 0"), declared) == Compare(
+        Comparison.EQ, Name("typo"), Number(0)
+    )
+    assert bare_words_as_strings(parse_expression("result < limit"), declared) == Compare(
+        Comparison.LT, Name("result"), Name("limit")
+    )
     assert bare_words_as_strings(parse_expression("idle"), declared, is_value=True) == String("idle")
     assert bare_words_as_strings(parse_expression("a = b and not c = d"), declared) == Logical(
-        LogicalOperator.AND, Compare(Comparison.EQ, Name("a"), String("b")),
-        Not(Compare(Comparison.EQ, Name("c"), String("d"))))
+        LogicalOperator.AND,
+        Compare(Comparison.EQ, Name("a"), String("b")),
+        Not(Compare(Comparison.EQ, Name("c"), String("d"))),
+    )
 
 
 def test_field_paths():
@@ -137,12 +209,56 @@ def test_field_paths():
 
 
 LONE_TOKENS = [
-    "0", "1", "10", "007", "0.9", " 0.2 ", "1.", ".5", "1e5", "1E+5", "2.5e-3", ".5e2", "\t3\n",
-    "123456789012345678901234567890", "battery", " clear_path ", "_x1", "abs", "min", "e5",
-    "TRUE", "true", "False", "fAlSe", "NULL", "null", "PI", "truex", "nullable", "andy", "pie",
+    "0",
+    "1",
+    "10",
+    "007",
+    "0.9",
+    " 0.2 ",
+    "1.",
+    ".5",
+    "1e5",
+    "1E+5",
+    "2.5e-3",
+    ".5e2",
+    "\t3\n",
+    "123456789012345678901234567890",
+    "battery",
+    " clear_path ",
+    "_x1",
+    "abs",
+    "min",
+    "e5",
+    "TRUE",
+    "true",
+    "False",
+    "fAlSe",
+    "NULL",
+    "null",
+    "PI",
+    "truex",
+    "nullable",
+    "andy",
+    "pie",
 ]
-LEFT_TO_THE_GRAMMAR = ["and", "OR", "not", "pi", "Pi", "less", "greater_equal", "1 + 2", "-1",
-                       "x.y", "f(x)", "1 2", "1e", "'0.9'", "x@pre", "(1)"]
+LEFT_TO_THE_GRAMMAR = [
+    "and",
+    "OR",
+    "not",
+    "pi",
+    "Pi",
+    "less",
+    "greater_equal",
+    "1 + 2",
+    "-1",
+    "x.y",
+    "f(x)",
+    "1 2",
+    "1e",
+    "'0.9'",
+    "x@pre",
+    "(1)",
+]
 
 
 @pytest.mark.parametrize("text", LONE_TOKENS)

@@ -1,4 +1,5 @@
 """Glue files: the original format, the extensions, and their errors and warnings."""
+
 import pytest
 
 from plp_rosplan.plp.conditions import ParameterRef
@@ -17,9 +18,13 @@ def test_reference_glue_in_the_original_format(reference):
     folder = reference / "plp-examples"
     plp = load_plp(folder / "observe_gateway.xml")
     glue = load_glue(folder / "observe_gateway_glue.xml", plp)
-    assert [i.module for i in glue.imports] == ["nav_msgs.msg", "service_robot_msgs.msg",
-                                                "sensor_msgs.msg", "dynamixel_msgs.msg",
-                                                "geometry_msgs.msg"]
+    assert [i.module for i in glue.imports] == [
+        "nav_msgs.msg",
+        "service_robot_msgs.msg",
+        "sensor_msgs.msg",
+        "dynamixel_msgs.msg",
+        "geometry_msgs.msg",
+    ]
     gateway = glue.location(ParameterRef("gateway"))
     assert gateway.channel == Channel(ChannelKind.TOPIC, "/observe_gateway_cmd", "ObGWcmd")
     assert gateway.field.path == FieldPath(("gateway",))
@@ -50,8 +55,7 @@ def test_actionlib_trigger_field_paths_bindings_and_stop(fixtures, navigate):
     result = glue.location(ParameterRef("nav_result"))
     assert result.part(ParameterGroup.OUTPUT) is MessagePart.RESULT
     assert result.field.path == FieldPath(("outcome", "text"))
-    assert glue.binding("distance_to_wall").expression == \
-        Call("min", (Field(Name("laser_scan"), "ranges"),))
+    assert glue.binding("distance_to_wall").expression == Call("min", (Field(Name("laser_scan"), "ranges"),))
     assert glue.resolve_type(action) == TypeName("service_robot_msgs.msg", "NavigateAction")
 
 
@@ -60,8 +64,7 @@ def test_service_trigger_is_the_channel_of_the_execution_parameters(fixtures):
     glue = load_glue(fixtures / "good" / "keep_distance_glue.xml", plp)
     start = Channel(ChannelKind.SERVICE, "/follow/start", "service_robot_msgs/Follow")
     assert glue.trigger is None and glue.trigger_channels(plp) == (start,)
-    assert glue.location(ParameterRef("person")).part(ParameterGroup.EXECUTION) is \
-        MessagePart.REQUEST
+    assert glue.location(ParameterRef("person")).part(ParameterGroup.EXECUTION) is MessagePart.REQUEST
     assert glue.resolve_type(start) == TypeName("service_robot_msgs.srv", "Follow")
     assert glue.stop.channel.kind is ChannelKind.SERVICE
     distance = glue.location(ParameterRef("person_distance"))
@@ -87,24 +90,26 @@ def test_type_resolution_rules():
 
 
 GLUE_ERRORS = [
-    ("glue_unknown_parameter.xml", "parameter_location for 'speed', which is not a parameter of "
-                                   "navigate"),
-    ("glue_wrong_fields.xml", "parameter_location for 'laser_scan(origin)', but navigate declares "
-                              "'laser_scan' (line 11); the fields must match"),
-    ("glue_unknown_variable.xml", "variable_binding for 'speed', which is declared nowhere in "
-                                  "navigate"),
-    ("glue_wrong_part.xml", "'nav_result' (output_parameters) is read from the module, so it "
-                            "belongs in the result or feedback of /navigate, not in the goal"),
-    ("glue_duplicate_location.xml", "a second parameter_location for 'origin' (the first is at "
-                                    "line 4)"),
+    ("glue_unknown_parameter.xml", "parameter_location for 'speed', which is not a parameter of navigate"),
+    (
+        "glue_wrong_fields.xml",
+        "parameter_location for 'laser_scan(origin)', but navigate declares "
+        "'laser_scan' (line 11); the fields must match",
+    ),
+    ("glue_unknown_variable.xml", "variable_binding for 'speed', which is declared nowhere in navigate"),
+    (
+        "glue_wrong_part.xml",
+        "'nav_result' (output_parameters) is read from the module, so it "
+        "belongs in the result or feedback of /navigate, not in the goal",
+    ),
+    ("glue_duplicate_location.xml", "a second parameter_location for 'origin' (the first is at line 4)"),
     ("glue_bad_field_path.xml", 'field_name "ranges..min" is not a field path'),
     ("glue_two_triggers.xml", "a second <trigger> (the first is at line 16)"),
 ]
 
 
 @pytest.mark.parametrize("name, message", GLUE_ERRORS)
-def test_each_broken_glue_gives_one_precise_error(fixtures, navigate, line_of_marker, name,
-                                                  message):
+def test_each_broken_glue_gives_one_precise_error(fixtures, navigate, line_of_marker, name, message):
     path = fixtures / "broken" / name
     glue, diagnostics = check_glue(path, navigate)
     errors = [d for d in diagnostics if d.is_error]
@@ -118,18 +123,25 @@ def test_glue_warnings(fixtures, navigate, line_of_marker):
     glue, diagnostics = check_glue(path, navigate)
     assert glue is not None
     assert [(d.line, d.message) for d in diagnostics] == [
-        (line_of_marker(path, "UNIMPORTED"),
-         "type 'LaserScan' of /scan is not imported: add <import from=\"package.msg\">"
-         "<python_class>LaserScan</python_class></import> or write it as package/Type"),
-        (line_of_marker(path, "UNDECLARED"),
-         "binding of 'distance_to_wall' uses 'scan', which navigate does not declare"),
+        (
+            line_of_marker(path, "UNIMPORTED"),
+            "type 'LaserScan' of /scan is not imported: add <import from=\"package.msg\">"
+            "<python_class>LaserScan</python_class></import> or write it as package/Type",
+        ),
+        (
+            line_of_marker(path, "UNDECLARED"),
+            "binding of 'distance_to_wall' uses 'scan', which navigate does not declare",
+        ),
     ]
     unmapped = fixtures / "broken" / "glue_unmapped.xml"
     diagnostics = check_glue(unmapped, navigate)[1]
     assert [(d.line, d.message) for d in diagnostics] == [
-        (line_of_marker(unmapped, "UNMAPPED"),
-         "execution parameter 'origin' of navigate (line 7) has no parameter_location; the module "
-         "cannot receive it")]
+        (
+            line_of_marker(unmapped, "UNMAPPED"),
+            "execution parameter 'origin' of navigate (line 7) has no parameter_location; the module "
+            "cannot receive it",
+        )
+    ]
 
 
 def test_check_imports_reports_types_that_do_not_import(fixtures, navigate, line_of_marker):
@@ -137,9 +149,12 @@ def test_check_imports_reports_types_that_do_not_import(fixtures, navigate, line
     assert check_glue(path, navigate)[1] == []
     diagnostics = check_glue(path, navigate, check_imports=True)[1]
     assert [(d.line, d.message) for d in diagnostics] == [
-        (line_of_marker(path, "NOT-IMPORTABLE"),
-         "cannot import no_such_package_xyz.msg.Thing: ModuleNotFoundError: No module named "
-         "'no_such_package_xyz'")]
+        (
+            line_of_marker(path, "NOT-IMPORTABLE"),
+            "cannot import no_such_package_xyz.msg.Thing: ModuleNotFoundError: No module named "
+            "'no_such_package_xyz'",
+        )
+    ]
 
 
 def test_check_imports_survives_a_module_that_fails_while_importing(tmp_path, monkeypatch):
@@ -149,19 +164,24 @@ def test_check_imports_survives_a_module_that_fails_while_importing(tmp_path, mo
     (package / "msg" / "__init__.py").write_text("raise RuntimeError('needs a ROS master')\n")
     monkeypatch.syspath_prepend(str(tmp_path))
     glue_file = tmp_path / "glue.xml"
-    glue_file.write_text('<plps:code_generator_glue xmlns:plps="PLP-schemas"><parameter_location>'
-                         '<param name="x"/><ROS_topic name="/x" message_type="exploding_msgs/Boom"/>'
-                         '</parameter_location></plps:code_generator_glue>')
+    glue_file.write_text(
+        '<plps:code_generator_glue xmlns:plps="PLP-schemas"><parameter_location>'
+        '<param name="x"/><ROS_topic name="/x" message_type="exploding_msgs/Boom"/>'
+        "</parameter_location></plps:code_generator_glue>"
+    )
     diagnostics = check_glue(glue_file, check_imports=True)[1]
     assert [d.message for d in diagnostics] == [
-        "cannot import exploding_msgs.msg.Boom: RuntimeError: needs a ROS master"]
+        "cannot import exploding_msgs.msg.Boom: RuntimeError: needs a ROS master"
+    ]
 
 
 def test_glue_expressions_keep_quoted_strings(tmp_path):
     glue_file = tmp_path / "glue.xml"
-    glue_file.write_text('<plps:code_generator_glue xmlns:plps="PLP-schemas"><stop>'
-                         '<ROS_topic name="/cmd" message_type="String">'
-                         '<field_value field_name="data" value="\'stop\'"/></ROS_topic>'
-                         '</stop></plps:code_generator_glue>')
+    glue_file.write_text(
+        '<plps:code_generator_glue xmlns:plps="PLP-schemas"><stop>'
+        '<ROS_topic name="/cmd" message_type="String">'
+        '<field_value field_name="data" value="\'stop\'"/></ROS_topic>'
+        "</stop></plps:code_generator_glue>"
+    )
     glue = load_glue(glue_file)
     assert glue.stop.field_values[0].value == String("stop")

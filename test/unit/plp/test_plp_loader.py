@@ -1,24 +1,52 @@
 """Loading PLP files: the reference examples, one PLP of each kind, original-schema documents, and
 one broken file per kind of error."""
+
 import shutil
 
 import pytest
 from lxml import etree
 
 from plp_rosplan.plp.conditions import (
-    AssignmentEffect, ExistsCondition, ForallEffect, FormulaCondition, NotCondition, NotEffect,
-    OrCondition, ParameterRef, PredicateCondition, RangeCondition)
+    AssignmentEffect,
+    ExistsCondition,
+    ForallEffect,
+    FormulaCondition,
+    NotCondition,
+    NotEffect,
+    OrCondition,
+    ParameterRef,
+    PredicateCondition,
+    RangeCondition,
+)
 from plp_rosplan.plp.diagnostics import PLPError, Severity
 from plp_rosplan.plp.expressions import Comparison, Name, Null, Number, String, Unparsed
 from plp_rosplan.plp.loader import check_plp, load_library, load_plp, survey
 from plp_rosplan.plp.model import (
-    AchievePLP, Concurrency, ConditionObservation, DetectPLP, Exponential, Gamma, MaintainPLP,
-    Normal, ObservePLP, OtherDistribution, ParameterGroup, ParameterObservation, ResourceUse,
-    TimeException, Uniform, ValueType)
+    AchievePLP,
+    Concurrency,
+    ConditionObservation,
+    DetectPLP,
+    Exponential,
+    Gamma,
+    MaintainPLP,
+    Normal,
+    ObservePLP,
+    OtherDistribution,
+    ParameterGroup,
+    ParameterObservation,
+    ResourceUse,
+    TimeException,
+    Uniform,
+    ValueType,
+)
 from plp_rosplan.plp.validate import validate_paths
 
-ORIGINAL_SCHEMA = {"achieve_plp": "AchievePLP_schema.xsd", "observe_plp": "ObservePLP_schema.xsd",
-                   "maintain_plp": "MaintainPLP_schema.xsd", "detect_plp": "DetectPLP_schema.xsd"}
+ORIGINAL_SCHEMA = {
+    "achieve_plp": "AchievePLP_schema.xsd",
+    "observe_plp": "ObservePLP_schema.xsd",
+    "maintain_plp": "MaintainPLP_schema.xsd",
+    "detect_plp": "DetectPLP_schema.xsd",
+}
 
 
 def warnings_of(diagnostics):
@@ -33,10 +61,17 @@ def test_reference_walk_through_gateway_loads_and_warns_about_undeclared_names(r
     plp, diagnostics = check_plp(path)
     assert isinstance(plp, AchievePLP)
     assert not [d for d in diagnostics if d.is_error]
-    undeclared = [(line, message.split("'")[1]) for line, message in warnings_of(diagnostics)
-                  if "declared nowhere" in message]
-    assert undeclared == [(66, "begin_Aspeed"), (72, "begin_Lspeed"), (207, "begin_Aspeed"),
-                          (213, "begin_Lspeed")]
+    undeclared = [
+        (line, message.split("'")[1])
+        for line, message in warnings_of(diagnostics)
+        if "declared nowhere" in message
+    ]
+    assert undeclared == [
+        (66, "begin_Aspeed"),
+        (72, "begin_Lspeed"),
+        (207, "begin_Aspeed"),
+        (213, "begin_Lspeed"),
+    ]
     unparsed = [line for line, message in warnings_of(diagnostics) if "not an expression" in message]
     assert unparsed == [166, 268]  # the upper bounds miss a closing parenthesis
     assert all(d.file == str(path) for d in diagnostics)
@@ -53,20 +88,21 @@ def test_reference_walk_through_gateway_model(reference):
     assert plp.input_parameters[1].read_frequency == 5.0
     assert plp.required_resources[0].status is ResourceUse.EXCLUSIVE
     assert plp.preconditions[1] == PredicateCondition("connected", ("areaA", "areaB", "gateway"))
-    assert plp.preconditions[2] == FormulaCondition("no_angular_speed", Name("begin_Aspeed"),
-                                                    Comparison.EQ, Number(0))
+    assert plp.preconditions[2] == FormulaCondition(
+        "no_angular_speed", Name("begin_Aspeed"), Comparison.EQ, Number(0)
+    )
     assert plp.concurrent_modules[0].concurrency_type is Concurrency.MUTEX
     effect = plp.side_effects[0]
     assert isinstance(effect, ForallEffect) and effect.variables[0].name == "gw"
-    assert effect.body == AssignmentEffect("losing_observed_locations",
-                                           ParameterRef("gateway_location", ("gw",)), Null())
+    assert effect.body == AssignmentEffect(
+        "losing_observed_locations", ParameterRef("gateway_location", ("gw",)), Null()
+    )
     progress = plp.progress_measures[0]
     assert progress.frequency == 1.0 and isinstance(progress.condition, OrCondition)
     assert all(isinstance(c, RangeCondition) for c in progress.condition.operands)
     assert plp.achievement_goal == PredicateCondition("at", ("areaB",))
     assert plp.success_termination_conditions[0].right == String("success")
-    assert [c.probability.value for c in plp.success_probability.conditional] == \
-        [Number(0.95), Number(0)]
+    assert [c.probability.value for c in plp.success_probability.conditional] == [Number(0.95), Number(0)]
     assert len(plp.failure_modes) == 2
     assert isinstance(plp.failure_modes[1].condition.operands[0], NotCondition)
     assert plp.failure_termination_conditions[0].right == String("failed")
@@ -79,8 +115,7 @@ def test_reference_walk_through_gateway_model(reference):
 def test_reference_observe_gateway_loads_without_warnings(reference):
     plp, diagnostics = check_plp(reference / "plp-examples" / "observe_gateway.xml")
     assert isinstance(plp, ObservePLP) and diagnostics == []
-    assert plp.observation_goal == ParameterObservation(
-        ParameterRef("gateway_location", ("gateway",)))
+    assert plp.observation_goal == ParameterObservation(ParameterRef("gateway_location", ("gateway",)))
     assert len(plp.failure_to_observe_probability.conditional) == 2
     correct = plp.correct_param_observation_probability.probability_given_observed_value
     assert correct.unconditional.value == Number(0.95)
@@ -92,8 +127,10 @@ def test_validate_reference_folder_reports_warnings_with_file_and_line_and_no_er
     diagnostics = validate_paths([folder])
     assert diagnostics and not [d for d in diagnostics if d.is_error]
     walk = folder / "walk_through_gateway.xml"
-    assert f"{walk}:66: warning: 'begin_Aspeed' is used but declared nowhere in " \
-           "walk_through_gateway (not a parameter, variable or constant)" in map(str, diagnostics)
+    assert (
+        f"{walk}:66: warning: 'begin_Aspeed' is used but declared nowhere in "
+        "walk_through_gateway (not a parameter, variable or constant)" in map(str, diagnostics)
+    )
     strict = validate_paths([folder], strict=True)
     assert len(strict) == len(diagnostics) and all(d.is_error for d in strict)
 
@@ -102,8 +139,9 @@ def test_validate_reference_folder_reports_warnings_with_file_and_line_and_no_er
 
 
 def original_documents(reference, fixtures):
-    return sorted((reference / "plp-examples").glob("*gateway.xml")) + \
-        sorted((fixtures / "compat").glob("*.xml"))
+    return sorted((reference / "plp-examples").glob("*gateway.xml")) + sorted(
+        (fixtures / "compat").glob("*.xml")
+    )
 
 
 def test_every_compat_document_is_valid_for_the_original_schema_and_loads(reference, fixtures):
@@ -111,8 +149,9 @@ def test_every_compat_document_is_valid_for_the_original_schema_and_loads(refere
     assert len(documents) == 6
     for path in documents:
         root = etree.parse(str(path)).getroot()
-        schema = etree.XMLSchema(etree.parse(
-            str(reference / "plp-schemas" / ORIGINAL_SCHEMA[etree.QName(root).localname])))
+        schema = etree.XMLSchema(
+            etree.parse(str(reference / "plp-schemas" / ORIGINAL_SCHEMA[etree.QName(root).localname]))
+        )
         assert schema.validate(root), f"{path}: {schema.error_log}"
         plp, diagnostics = check_plp(path)
         assert plp is not None, [str(d) for d in diagnostics]
@@ -126,7 +165,8 @@ def test_legacy_detect_namespace_and_empty_plp_load(fixtures):
     idle, diagnostics = check_plp(fixtures / "compat" / "empty_achieve.xml")
     assert idle == AchievePLP(name="idle")
     assert warnings_of(diagnostics) == [
-        (3, "achieve PLP idle has no achievement_goal; it cannot be planned with or monitored")]
+        (3, "achieve PLP idle has no achievement_goal; it cannot be planned with or monitored")
+    ]
 
 
 def test_original_maintain_and_observe_parameter_documents(fixtures):
@@ -210,11 +250,16 @@ BROKEN = [
     ("malformed.xml", "not well-formed XML: Opening and ending tag mismatch"),
     ("wrong_namespace.xml", "must be in namespace 'PLP-schemas'"),
     ("not_a_plp.xml", "root element <launch_plp> is not a PLP or glue file"),
-    ("schema_violation.xml",
-     "schema: Element 'formula_condition': The attribute 'key_description' is required"),
+    (
+        "schema_violation.xml",
+        "schema: Element 'formula_condition': The attribute 'key_description' is required",
+    ),
     ("probability_range.xml", "probability 1.5 is outside [0, 1]"),
-    ("probability_sum.xml", "P(success | clear = TRUE) 0.7 (line 22) + P(failure mode at line 26 | "
-                            "clear = TRUE) 0.5 (line 38) = 1.2 > 1"),
+    (
+        "probability_sum.xml",
+        "P(success | clear = TRUE) 0.7 (line 22) + P(failure mode at line 26 | "
+        "clear = TRUE) 0.5 (line 38) = 1.2 > 1",
+    ),
     ("duplicate_name.xml", "'speed' is declared twice (first at line 6)"),
     ("bad_distribution.xml", "uniform distribution with lower_bound 10 above upper_bound 2"),
     ("bad_frequency.xml", "progress_measure frequency 0 must be positive"),
@@ -247,8 +292,10 @@ def test_one_exception_lists_every_problem_of_a_file(tmp_path):
     with pytest.raises(PLPError) as raised:
         load_plp(broken)
     errors = [(d.line, d.message) for d in raised.value.diagnostics if d.is_error]
-    assert errors == [(3, "probability 1.5 is outside [0, 1]"),
-                      (5, "normal distribution with negative variance -2")]
+    assert errors == [
+        (3, "probability 1.5 is outside [0, 1]"),
+        (5, "normal distribution with negative variance -2"),
+    ]
 
 
 def test_warnings_only_file_loads_and_strict_makes_them_errors(fixtures, line_of_marker):
@@ -256,13 +303,17 @@ def test_warnings_only_file_loads_and_strict_makes_them_errors(fixtures, line_of
     plp, diagnostics = check_plp(path)
     assert plp is not None
     assert warnings_of(diagnostics) == [
-        (line_of_marker(path, "UNDECLARED"),
-         "'spede' is used but declared nowhere in warnings (not a parameter, variable or constant)"),
-        (line_of_marker(path, "NO-TYPE"), "formula 'no_type' has an <operator> without type; read "
-                                          "as '='"),
-        (line_of_marker(path, "UNPARSED"), "<mean value=\"(speed + 1\"> is not an expression: "
-                                           "unexpected end of text at column 10 (1 '(' never "
-                                           "closed); what uses it is unusable"),
+        (
+            line_of_marker(path, "UNDECLARED"),
+            "'spede' is used but declared nowhere in warnings (not a parameter, variable or constant)",
+        ),
+        (line_of_marker(path, "NO-TYPE"), "formula 'no_type' has an <operator> without type; read as '='"),
+        (
+            line_of_marker(path, "UNPARSED"),
+            '<mean value="(speed + 1"> is not an expression: '
+            "unexpected end of text at column 10 (1 '(' never "
+            "closed); what uses it is unusable",
+        ),
     ]
     assert plp.preconditions[1].operator is Comparison.EQ
     strict = validate_paths([path], strict=True)
@@ -289,8 +340,7 @@ def test_missing_path_is_an_error(tmp_path):
 
 def test_library_of_the_good_fixtures(fixtures):
     library = load_library(fixtures / "good")
-    assert sorted(library.plps) == ["detect_person", "keep_distance", "navigate", "observe_door",
-                                    "plan_path"]
+    assert sorted(library.plps) == ["detect_person", "keep_distance", "navigate", "observe_door", "plan_path"]
     assert sorted(library.glues) == sorted(library.plps)
     assert library.glue_for("navigate").source.name == "navigate_glue.xml"
     assert library.diagnostics == ()
@@ -300,13 +350,17 @@ def test_glue_found_by_name_when_glue_file_location_is_wrong(fixtures, tmp_path)
     for name in ("keep_distance.xml", "keep_distance_glue.xml"):
         shutil.copy(fixtures / "good" / name, tmp_path / name)
     plp_path = tmp_path / "keep_distance.xml"
-    plp_path.write_text(plp_path.read_text().replace(
-        'name="keep_distance"', 'name="keep_distance" glue_file_location="elsewhere.xml"'))
+    plp_path.write_text(
+        plp_path.read_text().replace(
+            'name="keep_distance"', 'name="keep_distance" glue_file_location="elsewhere.xml"'
+        )
+    )
     library, diagnostics = survey([tmp_path])
     assert "keep_distance" in library.glues
     assert [str(d) for d in diagnostics] == [
         f"{plp_path}:4: warning: glue_file_location 'elsewhere.xml' does not exist (looked for "
-        f"{tmp_path / 'elsewhere.xml'})"]
+        f"{tmp_path / 'elsewhere.xml'})"
+    ]
 
 
 def test_plp_without_glue_is_reported_once(fixtures, tmp_path):
@@ -316,13 +370,16 @@ def test_plp_without_glue_is_reported_once(fixtures, tmp_path):
         "glue_file_location 'navigate_glue.xml' does not exist (looked for "
         f"{tmp_path / 'navigate_glue.xml'})",
         f"no glue file for navigate (looked for {tmp_path / 'navigate_glue.xml'}): its execution "
-        "parameters (origin, destination) have no mapping"]
+        "parameters (origin, destination) have no mapping",
+    ]
 
 
 def test_a_doctype_entity_is_an_error_not_a_crash(tmp_path):
     path = tmp_path / "entity.xml"
-    path.write_text('<?xml version="1.0"?>\n<!DOCTYPE x [<!ENTITY e "boom">]>\n'
-                    '<plps:detect_plp xmlns:plps="PLP-schemas" name="ent">&e;</plps:detect_plp>\n')
+    path.write_text(
+        '<?xml version="1.0"?>\n<!DOCTYPE x [<!ENTITY e "boom">]>\n'
+        '<plps:detect_plp xmlns:plps="PLP-schemas" name="ent">&e;</plps:detect_plp>\n'
+    )
     plp, diagnostics = check_plp(path)
     assert plp is None
     assert [(d.line, d.severity.value) for d in diagnostics] == [(3, "error")]

@@ -14,8 +14,14 @@ def story(journal):
     journal.record(0.2, "feedback", plan_id=1, action_id=0, status=FeedbackStatus.ENABLED)
     done = journal.record(2.0, "feedback", plan_id=1, action_id=0, status=FeedbackStatus.SUCCEEDED)
     journal.record(2.1, "dispatch", plan_id=1, action_id=1, name="grasp", arguments=["r", "cup"])
-    failed = journal.record(3.0, "feedback", plan_id=1, action_id=1, status=FeedbackStatus.FAILED,
-                            reason="failure mode grasp_slipped")
+    failed = journal.record(
+        3.0,
+        "feedback",
+        plan_id=1,
+        action_id=1,
+        status=FeedbackStatus.FAILED,
+        reason="failure mode grasp_slipped",
+    )
     journal.record(3.1, "kb_change", update="ADD_KNOWLEDGE", item="(on_floor cup)")
     journal.record(3.2, "attempt", attempt=2, reason="dispatch failed: grasp failed")
     return done, failed
@@ -25,8 +31,11 @@ def test_feedback_closes_the_run_it_belongs_to():
     journal = Journal()
     done, failed = story(journal)
     assert (done.label, done.outcome, done.duration) == ("(goto r a b)", "succeeded", pytest.approx(1.9))
-    assert (failed.label, failed.outcome, failed.reason) == ("(grasp r cup)", "failed",
-                                                             "failure mode grasp_slipped")
+    assert (failed.label, failed.outcome, failed.reason) == (
+        "(grasp r cup)",
+        "failed",
+        "failure mode grasp_slipped",
+    )
     assert "failed  (failure mode grasp_slipped)" in Journal.progress_line(failed)
 
 
@@ -60,7 +69,15 @@ def test_events_stream_as_json_lines_and_load_back(tmp_path):
     story(journal)
     lines = sink.getvalue().splitlines()
     assert [json.loads(line)["event"] for line in lines] == [
-        "attempt", "dispatch", "feedback", "feedback", "dispatch", "feedback", "kb_change", "attempt"]
+        "attempt",
+        "dispatch",
+        "feedback",
+        "feedback",
+        "dispatch",
+        "feedback",
+        "kb_change",
+        "attempt",
+    ]
     path = tmp_path / "log.jsonl"
     path.write_text(sink.getvalue())
     again = Journal.load(path)

@@ -1,4 +1,5 @@
 """What every planning node shares: ROSPlan's private naming, parameters and the KB client."""
+
 from __future__ import annotations
 
 import threading
@@ -39,8 +40,10 @@ class KnowledgeBaseClient:
         try:
             rospy.wait_for_service(self.service_name(service), timeout)
         except rospy.ROSException as error:
-            raise KnowledgeBaseError(f"{self.service_name(service)} is not available after {timeout:g} s: is "
-                                     f"the knowledge base '{self.name}' running? ({error})") from error
+            raise KnowledgeBaseError(
+                f"{self.service_name(service)} is not available after {timeout:g} s: is "
+                f"the knowledge base '{self.name}' running? ({error})"
+            ) from error
 
     def call(self, service: str, service_type, *args, **kwargs):
         """Calls the service; one retry with a fresh connection if the KB was restarted."""

@@ -4,25 +4,32 @@ Difference from ROSPlan: a plan line naming an unknown operator or lacking argum
 its line number (``parse_plan_from_file`` answers ``plan_parsed: false``) instead of producing an
 action without parameters.
 """
+
 from __future__ import annotations
 
 import threading
-from typing import Optional
 
 import rospy
 from rosplan_dispatch_msgs.msg import CompletePlan, EsterelPlan
 from rosplan_dispatch_msgs.srv import ParsingService, ParsingServiceResponse
-from rosplan_knowledge_msgs.srv import (GetAttributeService, GetDomainAttributeService,
-                                        GetDomainOperatorDetailsService)
+from rosplan_knowledge_msgs.srv import (
+    GetAttributeService,
+    GetDomainAttributeService,
+    GetDomainOperatorDetailsService,
+)
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from plp_rosplan.kb.convert import item_from_msg
+from plp_rosplan.kb.convert import item_from_msg, operator_details_from_msg
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.esterel import build_esterel_plan
-from plp_rosplan.planning.nodes.common import (DEFAULT_KNOWLEDGE_BASE, KnowledgeBaseClient, KnowledgeBaseError,
-                                               param, private_name)
-from plp_rosplan.kb.convert import operator_details_from_msg
+from plp_rosplan.planning.nodes.common import (
+    DEFAULT_KNOWLEDGE_BASE,
+    KnowledgeBaseClient,
+    KnowledgeBaseError,
+    param,
+    private_name,
+)
 from plp_rosplan.planning.nodes.messages import complete_plan_msg, esterel_msg
 from plp_rosplan.planning.plan_text import PlanTextError, bind_plan, read_plan_lines
 
@@ -38,10 +45,18 @@ class ParsingInterface:
         self._lock = threading.Lock()
         self._planner_output = ""
         self._received = False
-        rospy.Subscriber(private_name(param("planner_topic", "planner_output")), String, self._output_callback,
-                         queue_size=1)
-        self.publisher = rospy.Publisher(private_name(param("plan_topic", "complete_plan")),
-                                         EsterelPlan if kind == ESTEREL else CompletePlan, queue_size=1, latch=True)
+        rospy.Subscriber(
+            private_name(param("planner_topic", "planner_output")),
+            String,
+            self._output_callback,
+            queue_size=1,
+        )
+        self.publisher = rospy.Publisher(
+            private_name(param("plan_topic", "complete_plan")),
+            EsterelPlan if kind == ESTEREL else CompletePlan,
+            queue_size=1,
+            latch=True,
+        )
         rospy.Service(private_name("parse_plan"), Empty, self._parse_received)
         rospy.Service(private_name("parse_plan_from_file"), ParsingService, self._parse_file)
 
@@ -65,15 +80,17 @@ class ParsingInterface:
             with open(request.plan_path) as plan_file:
                 text = plan_file.read()
         except OSError as error:
-            rospy.logwarn(f"parse_plan_from_file: cannot read '{request.plan_path}' ({error.strerror}); "
-                          "publishing an empty plan, as ROSPlan does")
+            rospy.logwarn(
+                f"parse_plan_from_file: cannot read '{request.plan_path}' ({error.strerror}); "
+                "publishing an empty plan, as ROSPlan does"
+            )
             text = ""
         return ParsingServiceResponse(plan_parsed=self.parse(text, request.plan_path))
 
     def parse(self, text: str, source: str) -> bool:
-        details: dict[str, Optional[OperatorDetails]] = {}
+        details: dict[str, OperatorDetails | None] = {}
 
-        def operator(name: str) -> Optional[OperatorDetails]:
+        def operator(name: str) -> OperatorDetails | None:
             if name not in details:
                 try:
                     reply = self.kb.call("domain/operator_details", GetDomainOperatorDetailsService, name)
@@ -104,8 +121,13 @@ class ParsingInterface:
     def _timed_knowledge(self) -> list:
         try:
             predicates = self.kb.call("domain/predicates", GetDomainAttributeService).items
-            return [item_from_msg(item) for predicate in predicates
-                    for item in self.kb.call("state/timed_knowledge", GetAttributeService, predicate.name).attributes]
+            return [
+                item_from_msg(item)
+                for predicate in predicates
+                for item in self.kb.call(
+                    "state/timed_knowledge", GetAttributeService, predicate.name
+                ).attributes
+            ]
         except KnowledgeBaseError as error:
             rospy.logwarn(f"timed knowledge not read, the plan graph has no timed-literal edges: {error}")
             return []

@@ -4,31 +4,52 @@ Beyond ROSPlan: ``~dispatch_outcome`` (latched String) says how the last dispatc
 the ``reason`` and ``failure_mode`` a failed action's feedback carries in ``information``);
 ``~precondition_wait`` and ``~action_timeout_margin`` tune the waits of ``planning.dispatch``.
 """
+
 from __future__ import annotations
 
 import threading
-from typing import Optional, Union
 
 import actionlib
 import rospy
-from rosplan_dispatch_msgs.msg import (ActionDispatch, ActionFeedback, CompletePlan, EsterelPlan as EsterelPlanMsg,
-                                       NonBlockingDispatchAction, NonBlockingDispatchFeedback,
-                                       NonBlockingDispatchResult)
+from rosplan_dispatch_msgs.msg import (
+    ActionDispatch,
+    ActionFeedback,
+    CompletePlan,
+    NonBlockingDispatchAction,
+    NonBlockingDispatchFeedback,
+    NonBlockingDispatchResult,
+)
+from rosplan_dispatch_msgs.msg import EsterelPlan as EsterelPlanMsg
 from rosplan_dispatch_msgs.srv import DispatchService, DispatchServiceResponse
 from rosplan_knowledge_msgs.msg import StatusUpdate
-from rosplan_knowledge_msgs.srv import (GetAttributeService, GetDomainOperatorDetailsService,
-                                        KnowledgeQueryService)
+from rosplan_knowledge_msgs.srv import (
+    GetAttributeService,
+    GetDomainOperatorDetailsService,
+    KnowledgeQueryService,
+)
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from plp_rosplan.kb.convert import item_to_msg
-from plp_rosplan.planning.dispatch import (AtStartConditions, Dispatch, DispatchOptions, DispatchResult,
-                                           EsterelDispatch, RealClock, SimpleDispatch)
+from plp_rosplan.kb.convert import item_to_msg, operator_details_from_msg
+from plp_rosplan.planning.dispatch import (
+    AtStartConditions,
+    Dispatch,
+    DispatchOptions,
+    DispatchResult,
+    EsterelDispatch,
+    RealClock,
+    SimpleDispatch,
+)
 from plp_rosplan.planning.dot import DispatchView, plan_graph_dot
 from plp_rosplan.planning.esterel import EsterelPlan
-from plp_rosplan.planning.nodes.common import (DEFAULT_KNOWLEDGE_BASE, KnowledgeBaseClient, KnowledgeBaseError,
-                                               fail_service, param, private_name)
-from plp_rosplan.kb.convert import operator_details_from_msg
+from plp_rosplan.planning.nodes.common import (
+    DEFAULT_KNOWLEDGE_BASE,
+    KnowledgeBaseClient,
+    KnowledgeBaseError,
+    fail_service,
+    param,
+    private_name,
+)
 from plp_rosplan.planning.nodes.messages import action_of, dispatch_msg, esterel_of
 from plp_rosplan.planning.plan import PlanAction
 
@@ -62,33 +83,54 @@ class PlanDispatcher:
         self.options = DispatchOptions(
             timeout_actions=bool(param("timeout_actions", kind == ESTEREL)),
             action_timeout_fraction=float(param("action_timeout_fraction", 0.0)),
-            action_timeout_margin=float(param("action_timeout_margin", DispatchOptions.action_timeout_margin)),
-            precondition_wait=float(param("precondition_wait", DispatchOptions.precondition_wait)))
+            action_timeout_margin=float(
+                param("action_timeout_margin", DispatchOptions.action_timeout_margin)
+            ),
+            precondition_wait=float(param("precondition_wait", DispatchOptions.precondition_wait)),
+        )
         self.display_edge_type = bool(param("display_edge_type", False))
         self.conditions = AtStartConditions(self._operator_details, self._query)
-        self.plan: Union[list[PlanAction], EsterelPlan] = [] if kind == SIMPLE else EsterelPlan()
-        self.current: Optional[Dispatch] = None
+        self.plan: list[PlanAction] | EsterelPlan = [] if kind == SIMPLE else EsterelPlan()
+        self.current: Dispatch | None = None
         self._busy = threading.Lock()
         feedback_topic = private_name(param("action_feedback_topic", "action_feedback"))
         # queue sizes above 1: a dispatch burst must not lose messages to a slow subscriber
-        self.dispatch_publisher = rospy.Publisher(private_name(param("action_dispatch_topic", "action_dispatch")),
-                                                  ActionDispatch, queue_size=100, latch=True)
+        self.dispatch_publisher = rospy.Publisher(
+            private_name(param("action_dispatch_topic", "action_dispatch")),
+            ActionDispatch,
+            queue_size=100,
+            latch=True,
+        )
         self.feedback_publisher = rospy.Publisher(feedback_topic, ActionFeedback, queue_size=100, latch=True)
-        self.outcome_publisher = rospy.Publisher(private_name("dispatch_outcome"), String, queue_size=1, latch=True)
-        self.graph: Optional[GraphPublisher] = None
+        self.outcome_publisher = rospy.Publisher(
+            private_name("dispatch_outcome"), String, queue_size=1, latch=True
+        )
+        self.graph: GraphPublisher | None = None
         if kind == ESTEREL:
-            self.graph = GraphPublisher(rospy.Publisher(private_name(param("plan_graph_topic", "plan_graph")),
-                                                        String, queue_size=1000, latch=True), self.render_graph)
+            self.graph = GraphPublisher(
+                rospy.Publisher(
+                    private_name(param("plan_graph_topic", "plan_graph")), String, queue_size=1000, latch=True
+                ),
+                self.render_graph,
+            )
             self.graph.start()
             self.graph.mark_stale()
-        rospy.Subscriber(private_name(param("plan_topic", "complete_plan")),
-                         EsterelPlanMsg if kind == ESTEREL else CompletePlan, self._plan_callback, queue_size=1)
+        rospy.Subscriber(
+            private_name(param("plan_topic", "complete_plan")),
+            EsterelPlanMsg if kind == ESTEREL else CompletePlan,
+            self._plan_callback,
+            queue_size=1,
+        )
         rospy.Subscriber(feedback_topic, ActionFeedback, self._feedback_callback, queue_size=1000)
-        rospy.Subscriber(self.kb.service_name("status/update"), StatusUpdate, self._knowledge_callback,
-                         queue_size=10)
-        self.action_server = actionlib.SimpleActionServer(private_name("dispatch_plan_action"),
-                                                          NonBlockingDispatchAction, self._dispatch_goal,
-                                                          auto_start=False)
+        rospy.Subscriber(
+            self.kb.service_name("status/update"), StatusUpdate, self._knowledge_callback, queue_size=10
+        )
+        self.action_server = actionlib.SimpleActionServer(
+            private_name("dispatch_plan_action"),
+            NonBlockingDispatchAction,
+            self._dispatch_goal,
+            auto_start=False,
+        )
         self.action_server.register_preempt_callback(self._preempt_goal)
         self.action_server.start()
         rospy.Service(private_name("dispatch_plan"), DispatchService, self._dispatch_service)
@@ -116,14 +158,17 @@ class PlanDispatcher:
     # -------------------------------------------------------------- KB
     def _operator_details(self, name: str):
         try:
-            return operator_details_from_msg(self.kb.call("domain/operator_details",
-                                                          GetDomainOperatorDetailsService, name).op)
+            return operator_details_from_msg(
+                self.kb.call("domain/operator_details", GetDomainOperatorDetailsService, name).op
+            )
         except KnowledgeBaseError as error:
             rospy.logwarn(f"operator '{name}': {error}")
             return None
 
     def _query(self, items) -> list[bool]:
-        return list(self.kb.call("query_state", KnowledgeQueryService, [item_to_msg(i) for i in items]).results)
+        return list(
+            self.kb.call("query_state", KnowledgeQueryService, [item_to_msg(i) for i in items]).results
+        )
 
     def goals_achieved(self) -> bool:
         try:
@@ -151,8 +196,9 @@ class PlanDispatcher:
             return  # our own "dispatched" echo
         current = self.current
         if current is not None:
-            current.on_feedback(message.action_id, message.status,
-                                [(pair.key, pair.value) for pair in message.information])
+            current.on_feedback(
+                message.action_id, message.status, [(pair.key, pair.value) for pair in message.information]
+            )
         self._forward(message)
 
     def _knowledge_callback(self, _message: StatusUpdate) -> None:
@@ -165,7 +211,7 @@ class PlanDispatcher:
             self.action_server.publish_feedback(NonBlockingDispatchFeedback(feedback=message))
 
     # -------------------------------------------------------------- dispatch
-    def run(self) -> Optional[tuple[DispatchResult, bool]]:
+    def run(self) -> tuple[DispatchResult, bool] | None:
         """Dispatches the current plan to its end; None when a dispatch is already running."""
         if not self._busy.acquire(blocking=False):
             return None
@@ -178,8 +224,9 @@ class PlanDispatcher:
             dispatch.start()
             result = dispatch.wait()
             achieved = self.goals_achieved()
-            line = ("dispatch succeeded" if result.success else f"dispatch failed: {result.reason}") + \
-                   f"; goals {'achieved' if achieved else 'not achieved'}"
+            line = (
+                "dispatch succeeded" if result.success else f"dispatch failed: {result.reason}"
+            ) + f"; goals {'achieved' if achieved else 'not achieved'}"
             (rospy.loginfo if result.success else rospy.logwarn)(line)
             self.outcome_publisher.publish(String(result.reason if not result.success else line))
             self.changed()
@@ -190,8 +237,12 @@ class PlanDispatcher:
     def render_graph(self) -> str:
         current = self.current
         if isinstance(current, EsterelDispatch) and current.result is None:
-            view = DispatchView(set(current.received), set(current.dispatched), set(current.completed),
-                                set(current.state.active_edges))
+            view = DispatchView(
+                set(current.received),
+                set(current.dispatched),
+                set(current.completed),
+                set(current.state.active_edges),
+            )
             return plan_graph_dot(current.plan, view, self.display_edge_type)
         return plan_graph_dot(self.plan, DispatchView(), self.display_edge_type)
 

@@ -7,6 +7,7 @@ says what the last run gave: a plan, no plan, a timeout, a crash or a rejected i
 with a metric (PLP-compiled domains minimise ``total-cost``) the embedded planner returns the
 cheapest plan it finds, once no cheaper one came within ``~planner_quiet_window`` seconds (1.5).
 """
+
 from __future__ import annotations
 
 import os
@@ -14,19 +15,30 @@ import threading
 
 import actionlib
 import rospy
-from rosplan_dispatch_msgs.msg import PlanAction as PlanActionMsg, PlanResult
+from rosplan_dispatch_msgs.msg import PlanAction as PlanActionMsg
+from rosplan_dispatch_msgs.msg import PlanResult
 from rosplan_dispatch_msgs.srv import PlanningService, PlanningServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
 from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.common import fail_service, param, private_name
-from plp_rosplan.planning.planners import (DEFAULT_QUIET_WINDOW, EMBEDDED, Planners, PlanningRequest,
-                                           PlanningResult, with_trailing_slash)
+from plp_rosplan.planning.planners import (
+    DEFAULT_QUIET_WINDOW,
+    EMBEDDED,
+    Planners,
+    PlanningRequest,
+    PlanningResult,
+    with_trailing_slash,
+)
 
 # ROSPlan's values when the parameters are unset (except the planner: embedded instead of POPF).
-DEFAULTS = {"domain_path": "common/domain.pddl", "problem_path": "common/problem.pddl", "data_path": "common/",
-            "planner_command": EMBEDDED}
+DEFAULTS = {
+    "domain_path": "common/domain.pddl",
+    "problem_path": "common/problem.pddl",
+    "data_path": "common/",
+    "planner_command": EMBEDDED,
+}
 DEFAULT_TIMEOUT = 60.0
 PROBLEM_WAIT = 5.0  # s a planning request waits for the first problem instance to arrive
 
@@ -41,14 +53,17 @@ class PlannerInterface:
         problem_topic = private_name(param("problem_topic", "problem_instance"))
         rospy.Subscriber(problem_topic, String, self._problem_callback, queue_size=1)
         self._problem_topic = problem_topic
-        self.plan_publisher = rospy.Publisher(private_name(param("planner_topic", "planner_output")), String,
-                                              queue_size=1, latch=True)
-        self.outcome_publisher = rospy.Publisher(private_name("planning_outcome"), String, queue_size=1,
-                                                 latch=True)
+        self.plan_publisher = rospy.Publisher(
+            private_name(param("planner_topic", "planner_output")), String, queue_size=1, latch=True
+        )
+        self.outcome_publisher = rospy.Publisher(
+            private_name("planning_outcome"), String, queue_size=1, latch=True
+        )
         rospy.Service(private_name("planning_server"), Empty, self._plan_with_params)
         rospy.Service(private_name("planning_server_params"), PlanningService, self._plan_with_request)
-        self.action_server = actionlib.SimpleActionServer(private_name("start_planning"), PlanActionMsg,
-                                                          self._plan_action, auto_start=False)
+        self.action_server = actionlib.SimpleActionServer(
+            private_name("start_planning"), PlanActionMsg, self._plan_action, auto_start=False
+        )
         self.action_server.start()
         rospy.on_shutdown(self.planners.close)
 
@@ -56,43 +71,67 @@ class PlannerInterface:
         self._problem.put(message.data)
 
     def _plan_with_params(self, _request) -> EmptyResponse:
-        found = self.plan(**{key: str(param(key, default)) for key, default in DEFAULTS.items()},
-                          use_problem_topic=bool(param("use_problem_topic", False)))
+        found = self.plan(
+            **{key: str(param(key, default)) for key, default in DEFAULTS.items()},
+            use_problem_topic=bool(param("use_problem_topic", False)),
+        )
         if not found:
             fail_service("planning_server: no plan (see the log line above and ~planning_outcome)")
         return EmptyResponse()
 
     def _plan_with_request(self, request) -> PlanningServiceResponse:
-        return PlanningServiceResponse(plan_found=self.plan(
-            request.domain_path, request.problem_path, request.data_path, request.planner_command,
-            request.use_problem_topic))
+        return PlanningServiceResponse(
+            plan_found=self.plan(
+                request.domain_path,
+                request.problem_path,
+                request.data_path,
+                request.planner_command,
+                request.use_problem_topic,
+            )
+        )
 
     def _plan_action(self, goal) -> None:
-        found = self.plan(goal.domain_path, goal.problem_path, goal.data_path, goal.planner_command,
-                          goal.use_problem_topic)
+        found = self.plan(
+            goal.domain_path, goal.problem_path, goal.data_path, goal.planner_command, goal.use_problem_topic
+        )
         if found:
             self.action_server.set_succeeded(PlanResult())
         else:
             self.action_server.set_aborted(PlanResult())
 
-    def plan(self, domain_path: str, problem_path: str, data_path: str, planner_command: str,
-             use_problem_topic: bool) -> bool:
+    def plan(
+        self,
+        domain_path: str,
+        problem_path: str,
+        data_path: str,
+        planner_command: str,
+        use_problem_topic: bool,
+    ) -> bool:
         with self._lock:
             if use_problem_topic:
                 problem_text = self._problem.latest(PROBLEM_WAIT)
                 if problem_text is None:
-                    return self._report_refusal(f"use_problem_topic is set but no problem was received on "
-                                                f"{self._problem_topic} within {PROBLEM_WAIT:g} s: call the "
-                                                "problem interface first")
+                    return self._report_refusal(
+                        f"use_problem_topic is set but no problem was received on "
+                        f"{self._problem_topic} within {PROBLEM_WAIT:g} s: call the "
+                        "problem interface first"
+                    )
                 try:
                     os.makedirs(os.path.dirname(os.path.abspath(problem_path)), exist_ok=True)
                     with open(problem_path, "w") as problem_file:
                         problem_file.write(problem_text)
                 except OSError as error:
-                    return self._report_refusal(f"cannot write the received problem to '{problem_path}': {error}")
-            request = PlanningRequest(domain_path, problem_path, with_trailing_slash(data_path), planner_command,
-                                      float(param("planner_timeout", DEFAULT_TIMEOUT)),
-                                      float(param("planner_quiet_window", DEFAULT_QUIET_WINDOW)))
+                    return self._report_refusal(
+                        f"cannot write the received problem to '{problem_path}': {error}"
+                    )
+            request = PlanningRequest(
+                domain_path,
+                problem_path,
+                with_trailing_slash(data_path),
+                planner_command,
+                float(param("planner_timeout", DEFAULT_TIMEOUT)),
+                float(param("planner_quiet_window", DEFAULT_QUIET_WINDOW)),
+            )
             result = self.planners.plan(request)
             self._report(result)
             if result.found:

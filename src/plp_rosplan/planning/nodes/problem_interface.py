@@ -1,20 +1,33 @@
 """``rosplan_problem_interface``: writes the PDDL problem of the live KB (ROSPlan's ``problemInterface``)."""
+
 from __future__ import annotations
 
 import os
 import sys
-from typing import Callable
+from collections.abc import Callable
 
 import rospy
 from rosplan_dispatch_msgs.srv import ProblemService, ProblemServiceResponse
-from rosplan_knowledge_msgs.srv import (GetAttributeService, GetDomainAttributeService, GetDomainNameService,
-                                        GetDomainTypeService, GetInstanceService, GetMetricService)
+from rosplan_knowledge_msgs.srv import (
+    GetAttributeService,
+    GetDomainAttributeService,
+    GetDomainNameService,
+    GetDomainTypeService,
+    GetInstanceService,
+    GetMetricService,
+)
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
 from plp_rosplan.kb.convert import item_from_msg
-from plp_rosplan.planning.nodes.common import (DEFAULT_KNOWLEDGE_BASE, KnowledgeBaseClient, KnowledgeBaseError,
-                                               fail_service, param, private_name)
+from plp_rosplan.planning.nodes.common import (
+    DEFAULT_KNOWLEDGE_BASE,
+    KnowledgeBaseClient,
+    KnowledgeBaseError,
+    fail_service,
+    param,
+    private_name,
+)
 from plp_rosplan.planning.problem import FunctionState, PredicateState, ProblemSnapshot, problem_text
 
 DEFAULT_PROBLEM_PATH = "common/problem.pddl"  # ROSPlan's value when ~problem_path is unset
@@ -25,12 +38,15 @@ class ProblemInterface:
     def __init__(self):
         language = str(param("planning_language", "")).lower()
         if language not in ("", "pddl", "ppddl"):
-            rospy.logfatal(f"~planning_language is '{language}': this problem interface writes PDDL only "
-                           "(set it to PDDL or leave it empty)")
+            rospy.logfatal(
+                f"~planning_language is '{language}': this problem interface writes PDDL only "
+                "(set it to PDDL or leave it empty)"
+            )
             sys.exit(1)
         self.kb = KnowledgeBaseClient(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE))
-        self.publisher = rospy.Publisher(private_name(param("problem_topic", "problem_instance")), String,
-                                         queue_size=1, latch=True)
+        self.publisher = rospy.Publisher(
+            private_name(param("problem_topic", "problem_instance")), String, queue_size=1, latch=True
+        )
         rospy.Service(private_name("problem_generation_server"), Empty, self.generate_from_param)
         rospy.Service(private_name("problem_generation_server_params"), ProblemService, self.generate_to_path)
 
@@ -40,8 +56,9 @@ class ProblemInterface:
 
     def generate_to_path(self, request) -> ProblemServiceResponse:
         text = self.generate(request.problem_path)
-        return ProblemServiceResponse(problem_generated=True,
-                                      problem_string=text if request.problem_string_response else "")
+        return ProblemServiceResponse(
+            problem_generated=True, problem_string=text if request.problem_string_response else ""
+        )
 
     def generate(self, path: str) -> str:
         if not path.endswith(_PDDL_EXTENSIONS):
@@ -62,16 +79,26 @@ class ProblemInterface:
 
     def snapshot(self) -> ProblemSnapshot:
         """The KB content, asked in ROSPlan's order; a failing section is logged and left out."""
-        snapshot = ProblemSnapshot(self.kb.call("domain/name", GetDomainNameService).domain_name,
-                                   now=rospy.Time.now().to_nsec())
-        types = self._section("domain/types", lambda: self.kb.call("domain/types", GetDomainTypeService).types)
+        snapshot = ProblemSnapshot(
+            self.kb.call("domain/name", GetDomainNameService).domain_name, now=rospy.Time.now().to_nsec()
+        )
+        types = self._section(
+            "domain/types", lambda: self.kb.call("domain/types", GetDomainTypeService).types
+        )
         for type_name in types or ():
-            instances = self._section(f"state/instances {type_name}", lambda: self.kb.call(
-                "state/instances", GetInstanceService, type_name, False, False).instances)
+            instances = self._section(
+                f"state/instances {type_name}",
+                lambda: (
+                    self.kb.call("state/instances", GetInstanceService, type_name, False, False).instances
+                ),
+            )
             snapshot.objects.append((type_name, list(instances or ())))
         for name in self._names("domain/predicates"):
-            snapshot.predicates.append(PredicateState(name, self._items("state/propositions", name),
-                                                      self._items("state/timed_knowledge", name)))
+            snapshot.predicates.append(
+                PredicateState(
+                    name, self._items("state/propositions", name), self._items("state/timed_knowledge", name)
+                )
+            )
         for name in self._names("domain/functions"):
             snapshot.functions.append(FunctionState(name, self._items("state/functions", name)))
         snapshot.goals = self._items("state/goals", "")
@@ -84,8 +111,9 @@ class ProblemInterface:
         return [item.name for item in items or ()]
 
     def _items(self, service: str, name: str) -> list:
-        attributes = self._section(f"{service} {name}".strip(),
-                                   lambda: self.kb.call(service, GetAttributeService, name).attributes)
+        attributes = self._section(
+            f"{service} {name}".strip(), lambda: self.kb.call(service, GetAttributeService, name).attributes
+        )
         return [item_from_msg(item) for item in attributes or ()]
 
     @staticmethod

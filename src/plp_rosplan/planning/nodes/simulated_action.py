@@ -8,31 +8,47 @@ start effects back too (a replan after a cancel must find the robot where it was
 missing operator parameters is answered with feedback 10 instead of silence; ``~seed`` makes the
 outcomes repeatable; the operator's formula is published once, latched, instead of at 1 Hz.
 """
+
 from __future__ import annotations
 
 import sys
 import threading
-from typing import Optional
 
 import rospy
 from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 from rosplan_knowledge_msgs.msg import DomainFormula
-from rosplan_knowledge_msgs.srv import (GetDomainOperatorDetailsService, GetDomainPredicateDetailsService,
-                                        KnowledgeUpdateServiceArray)
+from rosplan_knowledge_msgs.srv import (
+    GetDomainOperatorDetailsService,
+    GetDomainPredicateDetailsService,
+    KnowledgeUpdateServiceArray,
+)
 
-from plp_rosplan.kb.convert import item_to_msg
-from plp_rosplan.planning.nodes.common import (DEFAULT_KNOWLEDGE_BASE, KnowledgeBaseClient, KnowledgeBaseError,
-                                               param, private_name)
+from plp_rosplan.kb.convert import item_to_msg, operator_details_from_msg
 from plp_rosplan.planning.effects import FactUpdate, undo
-from plp_rosplan.kb.convert import operator_details_from_msg
+from plp_rosplan.planning.nodes.common import (
+    DEFAULT_KNOWLEDGE_BASE,
+    KnowledgeBaseClient,
+    KnowledgeBaseError,
+    param,
+    private_name,
+)
 from plp_rosplan.planning.nodes.messages import action_of
 from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus
 from plp_rosplan.planning.simulated_action import SimulatedBehaviour
 
-_ATOM_LISTS = ("at_start_add_effects", "at_start_del_effects", "at_end_add_effects", "at_end_del_effects",
-               "at_start_simple_condition", "over_all_simple_condition", "at_end_simple_condition",
-               "at_start_neg_condition", "over_all_neg_condition", "at_end_neg_condition")
+_ATOM_LISTS = (
+    "at_start_add_effects",
+    "at_start_del_effects",
+    "at_end_add_effects",
+    "at_end_del_effects",
+    "at_start_simple_condition",
+    "over_all_simple_condition",
+    "at_end_simple_condition",
+    "at_start_neg_condition",
+    "over_all_neg_condition",
+    "at_end_neg_condition",
+)
 
 
 class SimulatedActionNode:
@@ -51,21 +67,33 @@ class SimulatedActionNode:
             if answer.is_sensed:
                 sensed.add(name)
         seed = param("seed", None)
-        self.behaviour = SimulatedBehaviour(details, labels.__getitem__,
-                                            float(param("action_duration", -1.0)),
-                                            float(param("action_duration_stddev", 0.0)),
-                                            float(param("action_probability", 1.0)),
-                                            None if seed is None else int(seed), sensed)
+        self.behaviour = SimulatedBehaviour(
+            details,
+            labels.__getitem__,
+            float(param("action_duration", -1.0)),
+            float(param("action_duration_stddev", 0.0)),
+            float(param("action_probability", 1.0)),
+            None if seed is None else int(seed),
+            sensed,
+        )
         self._draw_lock = threading.Lock()  # one random stream, drawn in dispatch order
         self._cancelled: dict[int, threading.Event] = {}
-        parameters = rospy.Publisher(self.kb.service_name("pddl_action_parameters"), DomainFormula,
-                                     queue_size=10, latch=True)
+        parameters = rospy.Publisher(
+            self.kb.service_name("pddl_action_parameters"), DomainFormula, queue_size=10, latch=True
+        )
         parameters.publish(reply.op.formula)
         self.feedback_publisher = rospy.Publisher(
-            private_name(param("action_feedback_topic", "default_feedback_topic")), ActionFeedback,
-            queue_size=100, latch=True)
-        rospy.Subscriber(private_name(param("action_dispatch_topic", "default_dispatch_topic")), ActionDispatch,
-                         self._dispatch_callback, queue_size=1000)
+            private_name(param("action_feedback_topic", "default_feedback_topic")),
+            ActionFeedback,
+            queue_size=100,
+            latch=True,
+        )
+        rospy.Subscriber(
+            private_name(param("action_dispatch_topic", "default_dispatch_topic")),
+            ActionDispatch,
+            self._dispatch_callback,
+            queue_size=1000,
+        )
 
     def _dispatch_callback(self, message: ActionDispatch) -> None:
         if message.name == CANCEL_ACTION:
@@ -82,8 +110,9 @@ class SimulatedActionNode:
             success = self.behaviour.succeeds()
         threading.Thread(target=self._execute, args=(message, event, duration, success), daemon=True).start()
 
-    def _execute(self, message: ActionDispatch, cancelled: threading.Event, duration: float,
-                 success: bool) -> None:
+    def _execute(
+        self, message: ActionDispatch, cancelled: threading.Event, duration: float, success: bool
+    ) -> None:
         action = action_of(message)
         try:
             bindings = self.behaviour.bindings(action)
@@ -91,8 +120,9 @@ class SimulatedActionNode:
             end_effects = self.behaviour.end_effects(bindings)
         except ValueError as error:  # MalformedDispatch, or effects the KB's predicates cannot hold
             rospy.logerr(f"{error}; answering ACTION_FAILED")
-            self._feedback(message, FeedbackStatus.FAILED,
-                           {FAILURE_REASON: str(error), FAILURE_MODE: "parameters"})
+            self._feedback(
+                message, FeedbackStatus.FAILED, {FAILURE_REASON: str(error), FAILURE_MODE: "parameters"}
+            )
             return
         self._feedback(message, FeedbackStatus.ENABLED)
         self._apply(start_effects, action)
@@ -117,16 +147,26 @@ class SimulatedActionNode:
         if not updates:
             return
         try:
-            self.kb.call("update_array", KnowledgeUpdateServiceArray, [kind for kind, _ in updates],
-                         [item_to_msg(item) for _, item in updates])
+            self.kb.call(
+                "update_array",
+                KnowledgeUpdateServiceArray,
+                [kind for kind, _ in updates],
+                [item_to_msg(item) for _, item in updates],
+            )
         except KnowledgeBaseError as error:
             rospy.logerr(f"action {action.action_id} {action}: effects not applied: {error}")
 
-    def _feedback(self, message: ActionDispatch, status: int,
-                  information: Optional[dict[str, str]] = None) -> None:
-        self.feedback_publisher.publish(ActionFeedback(
-            action_id=message.action_id, plan_id=message.plan_id, status=status,
-            information=[KeyValue(key, value) for key, value in (information or {}).items()]))
+    def _feedback(
+        self, message: ActionDispatch, status: int, information: dict[str, str] | None = None
+    ) -> None:
+        self.feedback_publisher.publish(
+            ActionFeedback(
+                action_id=message.action_id,
+                plan_id=message.plan_id,
+                status=status,
+                information=[KeyValue(key, value) for key, value in (information or {}).items()],
+            )
+        )
 
 
 def main() -> None:

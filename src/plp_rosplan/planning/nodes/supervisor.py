@@ -12,10 +12,10 @@ on demand; ``~request_replan`` (plp_rosplan/RequestReplan) cancels the running d
 Latched topics: ``~attempts`` (String) one line per attempt, ``~result`` (String) how the last run
 ended, as JSON ``{"goal_achieved", "attempts", "failures", "description"}``.
 """
+
 from __future__ import annotations
 
 import threading
-from typing import Optional
 
 import rospy
 from rosplan_dispatch_msgs.srv import DispatchService, DispatchServiceResponse
@@ -58,15 +58,22 @@ class OutcomeListener:
 
 class ServicePipeline:
     def __init__(self):
-        names = {key: str(param(key, default)).strip("/") for key, default in (
-            ("problem_interface", "rosplan_problem_interface"), ("planner_interface", "rosplan_planner_interface"),
-            ("parsing_interface", "rosplan_parsing_interface"), ("plan_dispatcher", "rosplan_plan_dispatcher"))}
+        names = {
+            key: str(param(key, default)).strip("/")
+            for key, default in (
+                ("problem_interface", "rosplan_problem_interface"),
+                ("planner_interface", "rosplan_planner_interface"),
+                ("parsing_interface", "rosplan_parsing_interface"),
+                ("plan_dispatcher", "rosplan_plan_dispatcher"),
+            )
+        }
         self.services = {
             "problem": f"/{names['problem_interface']}/problem_generation_server",
             "plan": f"/{names['planner_interface']}/planning_server",
             "parse": f"/{names['parsing_interface']}/parse_plan",
             "dispatch": f"/{names['plan_dispatcher']}/dispatch_plan",
-            "cancel": f"/{names['plan_dispatcher']}/cancel_dispatch"}
+            "cancel": f"/{names['plan_dispatcher']}/cancel_dispatch",
+        }
         self.planning_outcome = OutcomeListener(f"/{names['planner_interface']}/planning_outcome")
         self.dispatch_outcome = OutcomeListener(f"/{names['plan_dispatcher']}/dispatch_outcome")
 
@@ -108,17 +115,19 @@ class Supervisor:
         self.result_publisher = rospy.Publisher(private_name("result"), String, queue_size=1, latch=True)
         self.attempts_publisher = rospy.Publisher(private_name("attempts"), String, queue_size=10, latch=True)
         self._running = threading.Lock()
-        self._current: Optional[Supervision] = None
+        self._current: Supervision | None = None
         rospy.Service(private_name("supervise"), DispatchService, self._supervise_service)
         rospy.Service(private_name("request_replan"), RequestReplan, self._request_replan_service)
 
-    def run(self) -> Optional[SupervisionResult]:
+    def run(self) -> SupervisionResult | None:
         """One supervised run; None if one is already going on."""
         if not self._running.acquire(blocking=False):
             return None
         try:
             self.pipeline.wait()
-            self._current = Supervision(self.pipeline, self.max_attempts, self._attempt_line, rospy.is_shutdown)
+            self._current = Supervision(
+                self.pipeline, self.max_attempts, self._attempt_line, rospy.is_shutdown
+            )
             result = self._current.run()
         finally:
             self._current = None
@@ -147,7 +156,8 @@ class Supervisor:
         else:
             accepted, message = current.request_replan(request.reason)
         (rospy.loginfo if accepted else rospy.logwarn)(
-            f"replan requested ({request.reason.strip() or 'no reason given'}): {message}")
+            f"replan requested ({request.reason.strip() or 'no reason given'}): {message}"
+        )
         return RequestReplanResponse(accepted=accepted, message=message)
 
 
