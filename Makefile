@@ -15,10 +15,7 @@ build: deps
 unit: build
 	@bash $(ROOT)/tools/run_tests.sh unit
 
-roslint: build
-	@bash $(ROOT)/tools/lint.sh
-
-test: build
+rostest: build
 	@bash $(ROOT)/tools/run_tests.sh rostest
 
 lint: build
