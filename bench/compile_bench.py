@@ -159,7 +159,7 @@ def time_command(library: Path, out: Path, *flags: str) -> float:
 
 def main() -> None:
     from plp_rosplan.compiler.compilation import compile_library
-    from plp_rosplan.plp.loader import survey
+    from plp_rosplan.plp.library_loader import survey
 
     with tempfile.TemporaryDirectory() as temporary:
         library, out = Path(temporary) / "plps", Path(temporary) / "out"

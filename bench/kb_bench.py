@@ -5,7 +5,8 @@ Starts its own master, a bare std_srvs/Empty server (the floor no service round 
 the KB, each in its own process, then prints every measurement as a ratio to the bare round trip of
 the same run.  For reference it also times a trivial server of the KB's own service types (answers
 at once with prebuilt messages, stores nothing): the part of a ratio that is rospy's message
-(de)serialization, which no KB can avoid.  Also prints the time from starting the KB process to its services answering, with a
+(de)serialization, which no KB can avoid.  Also prints the time from starting the KB process to its
+services answering, with a
 10,000-fact problem file (memory only, with a fresh ~persist_path, and resuming that database).
 Prints numbers only; it never passes or fails.  Targets: update and query_state within 1.5x,
 update_array(1000) under 50x, start-up under 2 s.

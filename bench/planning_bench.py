@@ -219,7 +219,8 @@ def main() -> None:
     startup, tiny, turtlebot = planner_times()
     print(
         f"  embedded planner: worker start-up {startup:.2f} s (paid once per planner node); "
-        f"per request: test_domain {tiny * 1e3:.0f} ms, turtlebot median {statistics.median(turtlebot):.2f} s "
+        f"per request: test_domain {tiny * 1e3:.0f} ms, "
+        f"turtlebot median {statistics.median(turtlebot):.2f} s "
         f"(min {min(turtlebot):.2f} s over {len(turtlebot)}); a fresh interpreter per request would add "
         f"{startup:.2f} s each"
     )

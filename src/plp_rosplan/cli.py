@@ -12,10 +12,10 @@ import importlib
 import sys
 
 COMMAND_MODULES: tuple[str, ...] = (
-    "plp_rosplan.plp.validate",
-    "plp_rosplan.compiler.command",
-    "plp_rosplan.dispatch.command",
-    "plp_rosplan.monitor.command",
+    "plp_rosplan.plp.validate_command",
+    "plp_rosplan.compiler.compile_command",
+    "plp_rosplan.action_interface.generate_command",
+    "plp_rosplan.monitor.calibrate_command",
 )
 
 

@@ -38,8 +38,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 
 from plp_rosplan.compiler import naming
-from plp_rosplan.compiler.effects import goal_effects, translate_effects
+from plp_rosplan.compiler.effect_translation import goal_effects, translate_effects
 from plp_rosplan.compiler.estimates import action_cost, duration_estimate, success_probability, whole_seconds
+from plp_rosplan.compiler.findings import Report
 from plp_rosplan.compiler.formulas import (
     declared_atom,
     known_value_atom,
@@ -47,11 +48,18 @@ from plp_rosplan.compiler.formulas import (
     translate_conditions,
 )
 from plp_rosplan.compiler.options import CompileOptions
-from plp_rosplan.compiler.report import Report
 from plp_rosplan.compiler.scope import Declarations, Scope
 from plp_rosplan.compiler.vocabulary import Vocabulary, produced_value, sensed_condition
 from plp_rosplan.pddl.model import Atom, Effect, ForallEffect, Formula, Not, TypedName, When
-from plp_rosplan.plp.model import PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP, Parameter, ResourceUse
+from plp_rosplan.plp.plp_model import (
+    PLP,
+    AchievePLP,
+    DetectPLP,
+    MaintainPLP,
+    ObservePLP,
+    Parameter,
+    ResourceUse,
+)
 
 
 @dataclass(frozen=True)

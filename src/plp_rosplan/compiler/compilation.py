@@ -12,17 +12,17 @@ from pathlib import Path
 
 from plp_rosplan.compiler import emit, naming
 from plp_rosplan.compiler.actions import ActionSchema, build_schema
-from plp_rosplan.compiler.assumptions import write_assumptions
+from plp_rosplan.compiler.assumption_file import write_assumptions
+from plp_rosplan.compiler.findings import Report
 from plp_rosplan.compiler.knowledge import is_world_predicate, know_schema
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.compiler.po_problem import po_problem
-from plp_rosplan.compiler.report import Report
 from plp_rosplan.compiler.scope import Declarations
 from plp_rosplan.compiler.vocabulary import build_vocabulary
 from plp_rosplan.pddl.model import Domain, Problem, Signature
 from plp_rosplan.pddl.writer import write_domain, write_problem
-from plp_rosplan.plp.loader import Library
-from plp_rosplan.plp.model import PLP, Concurrency
+from plp_rosplan.plp.library_loader import Library
+from plp_rosplan.plp.plp_model import PLP, Concurrency
 
 DOMAIN_FILE = "domain.pddl"
 TEMPLATE_FILE = "problem_template.pddl"

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 from plp_rosplan.monitor.distributions import DistributionError, concrete, parameter_expressions
 from plp_rosplan.plp.evaluation import Environment, constant_number
 from plp_rosplan.plp.expressions import Expr, Unparsed, format_expression, names_used
-from plp_rosplan.plp.model import (
+from plp_rosplan.plp.plp_model import (
     PLP,
     AchievePLP,
     DetectPLP,

@@ -36,7 +36,7 @@ from plp_rosplan.plp.conditions import (
 )
 from plp_rosplan.plp.expressions import Boolean, Expr, Indexed, Name, Null
 from plp_rosplan.plp.expressions import Comparison as PLPComparison
-from plp_rosplan.plp.model import ParameterGroup
+from plp_rosplan.plp.plp_model import ParameterGroup
 
 _OPERATORS = {
     PLPComparison.EQ: "=",

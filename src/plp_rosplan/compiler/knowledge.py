@@ -27,8 +27,8 @@ from collections.abc import Callable
 
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.actions import ActionSchema
+from plp_rosplan.compiler.findings import Report
 from plp_rosplan.compiler.formulas import negate
-from plp_rosplan.compiler.report import Report
 from plp_rosplan.pddl.model import (
     And,
     Assign,

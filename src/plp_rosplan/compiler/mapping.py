@@ -28,8 +28,8 @@ from plp_rosplan.compiler.actions import ActionSchema, KnownValue
 from plp_rosplan.compiler.compilation import Compilation, compile_library
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.pddl.model import And, Atom, Domain, Not
-from plp_rosplan.plp.loader import Library
-from plp_rosplan.plp.model import PLP, PLPKind
+from plp_rosplan.plp.library_loader import Library
+from plp_rosplan.plp.plp_model import PLP, PLPKind
 
 
 @dataclass(frozen=True)

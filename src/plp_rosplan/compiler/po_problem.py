@@ -33,7 +33,7 @@ from itertools import product
 
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.actions import ActionSchema
-from plp_rosplan.compiler.assumptions import Assumption, AssumptionSet, PredicatePolicy, Strength
+from plp_rosplan.compiler.assumption_file import Assumption, AssumptionSet, PredicatePolicy, Strength
 from plp_rosplan.compiler.knowledge import is_world_predicate, lift_goal
 from plp_rosplan.pddl.model import (
     And,

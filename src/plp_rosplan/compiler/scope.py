@@ -12,12 +12,12 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 from plp_rosplan.compiler import naming
-from plp_rosplan.compiler.report import Report
+from plp_rosplan.compiler.findings import Report
 from plp_rosplan.compiler.vocabulary import Vocabulary
 from plp_rosplan.pddl.model import Constant, Signature, Term, TypedName, Variable
 from plp_rosplan.plp.conditions import QuantifiedVariable
 from plp_rosplan.plp.expressions import String
-from plp_rosplan.plp.model import PLP, ParameterGroup
+from plp_rosplan.plp.plp_model import PLP, ParameterGroup
 
 OBJECT = "object"
 _GROUP_DESCRIPTION = {

@@ -28,7 +28,7 @@ from plp_rosplan.plp.conditions import (
     condition_names,
 )
 from plp_rosplan.plp.expressions import Boolean, Comparison, Expr, Indexed, Name, Null, String
-from plp_rosplan.plp.model import (
+from plp_rosplan.plp.plp_model import (
     PLP,
     AchievePLP,
     ConditionObservation,

@@ -12,14 +12,14 @@ from __future__ import annotations
 import hashlib
 from collections.abc import Sequence
 
-from ..pddl.details import OperatorDetails, action_ref, operator_details, signature_ref
-from ..pddl.model import Domain, Problem
-from ..pddl.tokens import FormulaRef
-from .items import ADD_KNOWLEDGE, ADD_METRIC, KnowledgeItem
-from .loader import problem_items
-from .state import KnowledgeState
-from .store import MessageStore, StateStore, StoreError, open_database
-from .validate import Validator
+from plp_rosplan.kb.items import ADD_KNOWLEDGE, ADD_METRIC, KnowledgeItem
+from plp_rosplan.kb.problem_loader import problem_items
+from plp_rosplan.kb.state import KnowledgeState
+from plp_rosplan.kb.store import MessageStore, StateStore, StoreError, open_database
+from plp_rosplan.kb.update_checks import Validator
+from plp_rosplan.pddl.details import OperatorDetails, action_ref, operator_details, signature_ref
+from plp_rosplan.pddl.model import Domain, Problem
+from plp_rosplan.pddl.rosplan_formulas import FormulaRef
 
 
 class KnowledgeBase:

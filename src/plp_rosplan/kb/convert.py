@@ -27,10 +27,10 @@ from rosplan_knowledge_msgs.msg import (
     KnowledgeItem,
 )
 
-from ..pddl.details import OperatorDetails
-from ..pddl.model import Constant, Variable
-from ..pddl.tokens import FUNCTION, Assignment, ExprToken, FormulaRef, Inequality
-from .items import KnowledgeItem as Item
+from plp_rosplan.kb.items import KnowledgeItem as Item
+from plp_rosplan.pddl.details import OperatorDetails
+from plp_rosplan.pddl.model import Constant, Variable
+from plp_rosplan.pddl.rosplan_formulas import FUNCTION, Assignment, ExprToken, FormulaRef, Inequality
 
 _NS = 1_000_000_000
 _ZERO_TIME = genpy.Time(0, 0)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from ..pddl.tokens import ExprToken, FormulaRef, Inequality, Tokens
+from plp_rosplan.pddl.rosplan_formulas import ExprToken, FormulaRef, Inequality, Tokens
 
 __all__ = [
     "ADD_GOAL",

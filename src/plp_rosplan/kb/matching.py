@@ -15,7 +15,7 @@ a dictionary lookup replaces the scan.
 
 from __future__ import annotations
 
-from .items import EXPRESSION, FACT, FUNCTION, INEQUALITY, INSTANCE, KnowledgeItem
+from plp_rosplan.kb.items import EXPRESSION, FACT, FUNCTION, INEQUALITY, INSTANCE, KnowledgeItem
 
 Key = tuple[str, tuple[str, ...]]
 

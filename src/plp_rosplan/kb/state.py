@@ -17,9 +17,7 @@ from __future__ import annotations
 
 from typing import Protocol
 
-from ..pddl.model import Domain
-from ..pddl.tokens import ExpressionError, FormulaRef, compare, evaluate
-from .items import (
+from plp_rosplan.kb.items import (
     ADD_GOAL,
     ADD_KNOWLEDGE,
     ADD_METRIC,
@@ -37,7 +35,9 @@ from .items import (
     REMOVE_METRIC,
     KnowledgeItem,
 )
-from .matching import contains_instance, ground_key, item_key, matches
+from plp_rosplan.kb.matching import contains_instance, ground_key, item_key, matches
+from plp_rosplan.pddl.model import Domain
+from plp_rosplan.pddl.rosplan_formulas import ExpressionError, FormulaRef, compare, evaluate
 
 METRIC_RID = 0
 

@@ -24,9 +24,9 @@ import sqlite3
 import time
 from dataclasses import dataclass
 
-from ..pddl.tokens import ExprToken, FormulaRef, Inequality
-from .items import KnowledgeItem
-from .state import KnowledgeState
+from plp_rosplan.kb.items import KnowledgeItem
+from plp_rosplan.kb.state import KnowledgeState
+from plp_rosplan.pddl.rosplan_formulas import ExprToken, FormulaRef, Inequality
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS meta (key TEXT PRIMARY KEY, value TEXT NOT NULL);

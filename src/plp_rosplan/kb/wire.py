@@ -31,8 +31,8 @@ from rosplan_knowledge_msgs.srv import (
     KnowledgeUpdateServiceResponse,
 )
 
-from ..pddl.tokens import ExprToken, FormulaRef, Inequality
-from .items import KnowledgeItem
+from plp_rosplan.kb.items import KnowledgeItem
+from plp_rosplan.pddl.rosplan_formulas import ExprToken, FormulaRef, Inequality
 
 _NS = 1_000_000_000
 _HEAD = struct.Struct("<BIIB")  # knowledge_type, secs, nsecs, is_negative

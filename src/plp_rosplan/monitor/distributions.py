@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
 from plp_rosplan.plp.expressions import Expr
-from plp_rosplan.plp.model import Distribution, Exponential, Gamma, Normal, OtherDistribution, Uniform
+from plp_rosplan.plp.plp_model import Distribution, Exponential, Gamma, Normal, OtherDistribution, Uniform
 
 if TYPE_CHECKING:
     import numpy as np

@@ -24,7 +24,7 @@ from plp_rosplan.monitor.distributions import DistributionError, Mixture, concre
 from plp_rosplan.monitor.truth import Truth, decide
 from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
-from plp_rosplan.plp.model import (
+from plp_rosplan.plp.plp_model import (
     PLP,
     AchievePLP,
     DetectPLP,

@@ -13,7 +13,8 @@ What changes, for a PLP whose calibration flags something (the others are copied
   Distributions that depend on run parameters or conditions are left, with a note.
 
 Elements are found by tag and source line (the model keeps both); only their ``value`` attributes
-change in the text, and a comment line before each says what it was, so a diff shows just that.  Each rewritten file is checked again with the PLP loader.
+change in the text, and a comment line before each says what it was, so a diff shows just that.  Each
+rewritten file is checked again with the PLP loader.
 """
 
 from __future__ import annotations
@@ -33,8 +34,8 @@ from plp_rosplan.monitor.estimate import ProbabilityEstimate, failure_mode_name
 from plp_rosplan.monitor.log import ExecutionRecord
 from plp_rosplan.monitor.tracker import Outcome
 from plp_rosplan.plp.evaluation import constant_number
-from plp_rosplan.plp.loader import Library, check_plp
-from plp_rosplan.plp.model import (
+from plp_rosplan.plp.library_loader import Library, check_plp
+from plp_rosplan.plp.plp_model import (
     PLP,
     AchievePLP,
     DetectPLP,

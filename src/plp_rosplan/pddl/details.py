@@ -16,7 +16,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, fields, is_dataclass, replace
 
-from .model import (
+from plp_rosplan.pddl.model import (
     Action,
     And,
     Assign,
@@ -38,7 +38,7 @@ from .model import (
     Variable,
     When,
 )
-from .tokens import (
+from plp_rosplan.pddl.rosplan_formulas import (
     ASSIGN_CODES,
     Assignment,
     FormulaRef,

@@ -10,7 +10,7 @@ from __future__ import annotations
 import re
 from itertools import repeat
 
-from .model import PDDLError
+from plp_rosplan.pddl.model import PDDLError
 
 _TOKEN = re.compile(r"[()]|[^\s()]+")
 

@@ -9,7 +9,6 @@ take no part in equality.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Union
 
 # ---------------------------------------------------------------- terms and numeric expressions
 
@@ -26,7 +25,7 @@ class Constant:
     name: str
 
 
-Term = Union[Variable, Constant]
+Term = Variable | Constant
 
 
 @dataclass(frozen=True)
@@ -61,7 +60,7 @@ class Special:
     name: str
 
 
-NumericExpr = Union[Number, FunctionTerm, BinaryOp, UnaryMinus, Special]
+NumericExpr = Number | FunctionTerm | BinaryOp | UnaryMinus | Special
 
 # ---------------------------------------------------------------- goal descriptions (conditions)
 
@@ -121,7 +120,7 @@ class Timed:
     formula: Formula
 
 
-Formula = Union[Atom, Not, And, Or, Imply, Forall, Exists, Comparison, Timed]
+Formula = Atom | Not | And | Or | Imply | Forall | Exists | Comparison | Timed
 
 # ---------------------------------------------------------------- effects
 
@@ -149,7 +148,7 @@ class ForallEffect:
 
 # An effect is a conjunction (And) of: Atom (add), Not(Atom) (delete), Assign, When, ForallEffect,
 # each possibly wrapped in Timed for durative actions.
-Effect = Union[Atom, Not, And, Assign, When, ForallEffect, Timed]
+Effect = Atom | Not | And | Assign | When | ForallEffect | Timed
 
 # ---------------------------------------------------------------- declarations
 

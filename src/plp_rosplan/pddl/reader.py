@@ -11,8 +11,8 @@ and variables, arities); ``read_problem`` does the same against the domain when 
 
 from __future__ import annotations
 
-from .lexer import TokenStream
-from .model import (
+from plp_rosplan.pddl.lexer import TokenStream
+from plp_rosplan.pddl.model import (
     Action,
     And,
     Assign,

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Sequence
 
-from .model import (
+from plp_rosplan.pddl.model import (
     Action,
     And,
     Assign,

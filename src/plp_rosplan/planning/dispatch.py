@@ -374,10 +374,13 @@ class EsterelDispatch(Dispatch):
                     if node.action.action_id in self.completed:
                         self._fire(node)
                         progress = True
-                elif node.node_type == NodeType.ACTION_START and self._in_window(node):
-                    if self._try_dispatch(node.action):
-                        self._fire(node)
-                        progress = True
+                elif (
+                    node.node_type == NodeType.ACTION_START
+                    and self._in_window(node)
+                    and self._try_dispatch(node.action)
+                ):
+                    self._fire(node)
+                    progress = True
         if self.result is not None:
             return
         if len(self.state.fired_nodes) == len(self.plan.nodes):

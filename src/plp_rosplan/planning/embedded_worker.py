@@ -131,7 +131,8 @@ def choose_engine(problem) -> EngineChoice:
     if not choice.engine:
         compiled = f" after compiling away {' and '.join(choice.removed)}" if choice.removed else ""
         raise UnsupportedProblem(
-            f"no installed unified-planning engine ({', '.join(_PLAIN_ORDER)}) supports this problem{compiled} "
+            f"no installed unified-planning engine ({', '.join(_PLAIN_ORDER)}) supports this problem"
+            f"{compiled} "
             f"(features: {', '.join(sorted(choice.problem.kind.features))})"
         )
     return choice

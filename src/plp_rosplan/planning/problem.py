@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from plp_rosplan.kb.items import EXPRESSION, FACT, KnowledgeItem
-from plp_rosplan.pddl.tokens import (
+from plp_rosplan.pddl.rosplan_formulas import (
     ADD,
     CONSTANT,
     DIV,

@@ -12,7 +12,7 @@ import random
 from collections.abc import Iterable
 
 from plp_rosplan.pddl.details import OperatorDetails
-from plp_rosplan.planning.effects import FactUpdate, PredicateLabels, effect_updates
+from plp_rosplan.planning.action_effects import FactUpdate, PredicateLabels, effect_updates
 from plp_rosplan.planning.plan import PlanAction
 
 

@@ -62,7 +62,7 @@ from plp_rosplan.plp.expressions import (
     Unparsed,
     names_used,
 )
-from plp_rosplan.plp.model import (
+from plp_rosplan.plp.plp_model import (
     PLP,
     AchievePLP,
     ConditionObservation,

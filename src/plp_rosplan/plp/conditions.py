@@ -13,7 +13,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, field
-from typing import Any, Protocol, Union
+from typing import Any, Protocol
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
 from plp_rosplan.plp.expressions import Compare, Comparison, Expr, format_expression, names_used
@@ -128,16 +128,16 @@ class OrCondition:
     line: int = field(default=0, compare=False)
 
 
-Condition = Union[
-    PredicateCondition,
-    FormulaCondition,
-    RangeCondition,
-    NotCondition,
-    ForallCondition,
-    ExistsCondition,
-    AndCondition,
-    OrCondition,
-]
+Condition = (
+    PredicateCondition
+    | FormulaCondition
+    | RangeCondition
+    | NotCondition
+    | ForallCondition
+    | ExistsCondition
+    | AndCondition
+    | OrCondition
+)
 
 # ---------------------------------------------------------------- effects
 
@@ -187,7 +187,7 @@ class ConditionalEffect:
     line: int = field(default=0, compare=False)
 
 
-Effect = Union[PredicateEffect, NotEffect, AssignmentEffect, ForallEffect, ConditionalEffect]
+Effect = PredicateEffect | NotEffect | AssignmentEffect | ForallEffect | ConditionalEffect
 
 # ---------------------------------------------------------------- printing
 

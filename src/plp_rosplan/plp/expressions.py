@@ -17,7 +17,8 @@ free string; this module gives those strings a grammar (lark, LALR)::
                  | NAME "(" expression, ... ")" | "(" expression ")" | "|" expression "|"
 
 ``TRUE``, ``FALSE``, ``NULL``, ``and``, ``or`` and ``not`` are read in any letter case, ``PI`` only
-upper-case; they and the operator words are reserved (not names).  ``NAME(args)`` is a function call when NAME is one of :data:`FUNCTION_NAMES` and an
+upper-case; they and the operator words are reserved (not names).  ``NAME(args)`` is a function call when
+NAME is one of :data:`FUNCTION_NAMES` and an
 indexed parameter otherwise (``gateway_location(gateway)``).  ``x@pre`` is the value ``x`` had when the
 module started.  Whether a bare word is a name or a string literal (``result = success``) depends on
 the PLP's declarations; :func:`bare_words_as_strings` makes that decision once, at load time.
@@ -32,7 +33,6 @@ import re
 from collections.abc import Container, Iterator
 from dataclasses import dataclass
 from enum import Enum
-from typing import Union
 
 from lark import Lark, Token, Transformer, v_args
 from lark.exceptions import LarkError, UnexpectedInput
@@ -246,26 +246,26 @@ class Unparsed:
     reason: str
 
 
-Expr = Union[
-    Number,
-    String,
-    Boolean,
-    Null,
-    Pi,
-    Name,
-    Indexed,
-    Call,
-    Field,
-    Index,
-    Previous,
-    Negate,
-    Not,
-    Absolute,
-    Arithmetic,
-    Compare,
-    Logical,
-    Unparsed,
-]
+Expr = (
+    Number
+    | String
+    | Boolean
+    | Null
+    | Pi
+    | Name
+    | Indexed
+    | Call
+    | Field
+    | Index
+    | Previous
+    | Negate
+    | Not
+    | Absolute
+    | Arithmetic
+    | Compare
+    | Logical
+    | Unparsed
+)
 
 
 @dataclass(frozen=True)

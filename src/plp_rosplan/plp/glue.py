@@ -59,8 +59,8 @@ from lxml import etree
 from plp_rosplan.plp.conditions import ParameterRef
 from plp_rosplan.plp.diagnostics import DiagnosticSink
 from plp_rosplan.plp.expressions import Expr, FieldPath, ParseError, names_used, parse_field_path
-from plp_rosplan.plp.model import PLP, ParameterGroup
-from plp_rosplan.plp.reader import ExpressionReader, child, children, line_of
+from plp_rosplan.plp.model_builder import ExpressionReader, child, children, line_of
+from plp_rosplan.plp.plp_model import PLP, ParameterGroup
 from plp_rosplan.plp.xmlio import Document
 
 

@@ -34,7 +34,7 @@ from plp_rosplan.plp.expressions import (
     Null,
     Number,
 )
-from plp_rosplan.plp.model import (
+from plp_rosplan.plp.plp_model import (
     PLP,
     AchievePLP,
     Concurrency,

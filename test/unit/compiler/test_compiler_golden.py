@@ -23,7 +23,7 @@ from plp_rosplan.compiler.compilation import (
 )
 from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.pddl.reader import read_problem_file
-from plp_rosplan.plp.loader import load_library
+from plp_rosplan.plp.library_loader import load_library
 
 VARIANTS = {
     "nfo-temporal": CompileOptions(),

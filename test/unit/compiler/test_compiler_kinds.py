@@ -3,7 +3,7 @@
 from compiler_support import action, compile_plps, execution, messages, parts
 
 from plp_rosplan.plp.conditions import ParameterRef, PredicateCondition
-from plp_rosplan.plp.model import (
+from plp_rosplan.plp.plp_model import (
     AchievePLP,
     ConditionObservation,
     DetectPLP,

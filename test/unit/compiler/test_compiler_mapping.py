@@ -6,8 +6,8 @@ from compiler_support import REFERENCE
 from plp_rosplan.compiler.compilation import compile_library
 from plp_rosplan.compiler.mapping import action_mapping, mappings
 from plp_rosplan.compiler.options import CompileOptions
-from plp_rosplan.plp.loader import load_library
-from plp_rosplan.plp.model import PLPKind
+from plp_rosplan.plp.library_loader import load_library
+from plp_rosplan.plp.plp_model import PLPKind
 
 
 @pytest.fixture(scope="module")

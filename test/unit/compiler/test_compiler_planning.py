@@ -18,7 +18,7 @@ from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.pddl.reader import read_problem_file
 from plp_rosplan.planning.plan_text import read_plan_lines
 from plp_rosplan.planning.planners import Planners, PlanningRequest
-from plp_rosplan.plp.loader import load_library
+from plp_rosplan.plp.library_loader import load_library
 
 DELIVERY = {
     ("localize", ()),

@@ -5,7 +5,7 @@ import json
 import pytest
 from compiler_support import compile_plps, execution, parts
 
-from plp_rosplan.compiler.assumptions import (
+from plp_rosplan.compiler.assumption_file import (
     AssumptionFileError,
     Strength,
     parse_assumptions,
@@ -28,7 +28,7 @@ from plp_rosplan.plp.conditions import (
     PredicateEffect,
     QuantifiedVariable,
 )
-from plp_rosplan.plp.model import AchievePLP, ConditionObservation, ObservePLP
+from plp_rosplan.plp.plp_model import AchievePLP, ConditionObservation, ObservePLP
 
 PO = {"mode": Mode.PO}
 

@@ -32,7 +32,7 @@ from plp_rosplan.plp.expressions import (
     Number,
     String,
 )
-from plp_rosplan.plp.model import (
+from plp_rosplan.plp.plp_model import (
     AchievePLP,
     Concurrency,
     ConcurrentModule,

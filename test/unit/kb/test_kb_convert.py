@@ -4,8 +4,8 @@ import pytest
 
 msgs = pytest.importorskip("rosplan_knowledge_msgs.msg")
 
-from geometry_msgs.msg import Point, Pose, Quaternion  # noqa: E402
-from kb_fixtures import fixture  # noqa: E402
+from geometry_msgs.msg import Point, Pose, Quaternion
+from kb_fixtures import fixture
 
 from plp_rosplan.kb.convert import (
     deserialize_message,
@@ -15,10 +15,10 @@ from plp_rosplan.kb.convert import (
     operator_details_from_msg,
     serialize_message,
 )
-from plp_rosplan.kb.items import EXPRESSION, INEQUALITY, KnowledgeItem, fact  # noqa: E402
-from plp_rosplan.pddl.details import operator_details  # noqa: E402
-from plp_rosplan.pddl.reader import read_domain_file  # noqa: E402
-from plp_rosplan.pddl.tokens import (
+from plp_rosplan.kb.items import EXPRESSION, INEQUALITY, KnowledgeItem, fact
+from plp_rosplan.pddl.details import operator_details
+from plp_rosplan.pddl.reader import read_domain_file
+from plp_rosplan.pddl.rosplan_formulas import (
     CONSTANT,
     FUNCTION,
     GREATER,

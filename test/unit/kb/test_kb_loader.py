@@ -3,7 +3,7 @@
 from kb_fixtures import NOW, described, load
 
 from plp_rosplan.kb.items import EXPRESSION, FACT, INEQUALITY, KnowledgeItem
-from plp_rosplan.pddl.tokens import (
+from plp_rosplan.pddl.rosplan_formulas import (
     ADD,
     CONSTANT,
     FUNCTION,
@@ -78,7 +78,7 @@ def test_rich_goals_metric_and_negative_init(rich):
 def test_or_goals_are_reported():
     from kb_fixtures import fixture
 
-    from plp_rosplan.kb.loader import problem_items
+    from plp_rosplan.kb.problem_loader import problem_items
     from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
 
     d = read_domain_file(fixture("rich/domain.pddl"))

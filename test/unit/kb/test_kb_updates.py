@@ -25,7 +25,7 @@ from plp_rosplan.kb.items import (
 )
 from plp_rosplan.kb.matching import matches
 from plp_rosplan.kb.state import KnowledgeState
-from plp_rosplan.pddl.tokens import (
+from plp_rosplan.pddl.rosplan_formulas import (
     CONSTANT,
     DIV,
     EQUALS,
@@ -37,7 +37,7 @@ from plp_rosplan.pddl.tokens import (
     FormulaRef,
     Inequality,
 )
-from plp_rosplan.pddl.tokens import FUNCTION as F_TOKEN
+from plp_rosplan.pddl.rosplan_formulas import FUNCTION as F_TOKEN
 
 
 def add(kb, item, now=NOW):

@@ -16,7 +16,7 @@ from plp_rosplan.kb.items import (
     function,
     instance,
 )
-from plp_rosplan.pddl.tokens import (
+from plp_rosplan.pddl.rosplan_formulas import (
     ADD,
     CONSTANT,
     OPERATOR,
@@ -24,7 +24,7 @@ from plp_rosplan.pddl.tokens import (
     FormulaRef,
     Inequality,
 )
-from plp_rosplan.pddl.tokens import FUNCTION as F_TOKEN
+from plp_rosplan.pddl.rosplan_formulas import FUNCTION as F_TOKEN
 
 
 def snapshot(kb):

@@ -8,8 +8,8 @@ import pytest
 msgs = pytest.importorskip("rosplan_knowledge_msgs.msg")
 srvs = pytest.importorskip("rosplan_knowledge_msgs.srv")
 
-from plp_rosplan.kb.convert import item_from_msg, item_to_msg  # noqa: E402
-from plp_rosplan.kb.items import KnowledgeItem  # noqa: E402
+from plp_rosplan.kb.convert import item_from_msg, item_to_msg
+from plp_rosplan.kb.items import KnowledgeItem
 from plp_rosplan.kb.wire import (
     ItemsRequest,
     ItemsResponse,
@@ -20,7 +20,7 @@ from plp_rosplan.kb.wire import (
     decode_items,
     encode_items,
 )
-from plp_rosplan.pddl.tokens import ExprToken, FormulaRef, Inequality  # noqa: E402
+from plp_rosplan.pddl.rosplan_formulas import ExprToken, FormulaRef, Inequality
 
 
 def genpy_bytes(message) -> bytes:

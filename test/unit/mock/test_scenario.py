@@ -15,8 +15,8 @@ from plp_rosplan.mock.sensing import Candidate, ObjectDetector
 from plp_rosplan.mock.world import World
 from plp_rosplan.pddl.reader import read_problem_file
 from plp_rosplan.plp.evaluation import constant_number
-from plp_rosplan.plp.loader import load_library
-from plp_rosplan.plp.validate import validate_paths
+from plp_rosplan.plp.library_loader import load_library
+from plp_rosplan.plp.validate_command import validate_paths
 
 PLPS = Path(__file__).resolve().parents[3] / "plps"
 

@@ -3,7 +3,7 @@
 import pytest
 
 from plp_rosplan.cli import run
-from plp_rosplan.plp.validate import validate_paths
+from plp_rosplan.plp.validate_command import validate_paths
 
 
 def test_tables_flags_plot_and_calibrated_copy(simulation, plp_dir, tmp_path, capsys):

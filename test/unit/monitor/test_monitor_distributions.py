@@ -16,7 +16,7 @@ from plp_rosplan.monitor.distributions import (
 )
 from plp_rosplan.plp.evaluation import Environment
 from plp_rosplan.plp.expressions import parse_expression
-from plp_rosplan.plp.model import Exponential, Gamma, Normal, OtherDistribution, Uniform
+from plp_rosplan.plp.plp_model import Exponential, Gamma, Normal, OtherDistribution, Uniform
 
 
 def test_uniform_mean_quantiles_and_cdf():

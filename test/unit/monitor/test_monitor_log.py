@@ -77,7 +77,7 @@ def test_a_bad_outcome_or_runtime_is_refused(tmp_path):
     with pytest.raises(LogError, match=r":1: .*'maybe' is not a valid Outcome"):
         list(read_log(path))
     path.write_text(json.dumps({**data, "runtime": -1}) + "\n", encoding="utf-8")
-    with pytest.raises(LogError, match="runtime -1.0 is not a duration"):
+    with pytest.raises(LogError, match=r"runtime -1\.0 is not a duration"):
         list(read_log(path))
 
 

@@ -5,8 +5,8 @@ import math
 
 import pytest
 
+from plp_rosplan.monitor.execution_report import ReportEvent, report_fields
 from plp_rosplan.monitor.monitor import Monitor, mutex, shared_exclusive_resources
-from plp_rosplan.monitor.report import ReportEvent, report_fields
 from plp_rosplan.monitor.tracker import Outcome, WarningKind
 from plp_rosplan.monitor.truth import NoFacts
 

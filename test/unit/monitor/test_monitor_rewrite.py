@@ -9,8 +9,8 @@ from plp_rosplan.monitor.log import read_log
 from plp_rosplan.monitor.rewrite import RewriteError, prepare_output, rewrite_library
 from plp_rosplan.monitor.tracker import Outcome
 from plp_rosplan.plp.evaluation import constant_number
-from plp_rosplan.plp.loader import load_plp
-from plp_rosplan.plp.validate import validate_paths
+from plp_rosplan.plp.library_loader import load_plp
+from plp_rosplan.plp.validate_command import validate_paths
 
 
 def calibrations(library, log):

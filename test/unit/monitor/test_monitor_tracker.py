@@ -3,8 +3,8 @@ the monitor gives (late, concurrency), plus progress and maintained-condition wa
 
 import pytest
 
-from plp_rosplan.dispatch.termination import TimeoutPolicy
-from plp_rosplan.dispatch.values import ParameterValues
+from plp_rosplan.action_interface.termination import TimeoutPolicy
+from plp_rosplan.action_interface.values import ParameterValues
 from plp_rosplan.monitor.tracker import Alert, Ending, ExecutionTracker, Outcome, TrackerSettings, WarningKind
 from plp_rosplan.monitor.truth import NoFacts
 

@@ -5,7 +5,7 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import String
 
 from plp_rosplan.monitor.watch import arguments, dispatched_arguments, is_stop, watch
-from plp_rosplan.plp.loader import load_glue, load_plp
+from plp_rosplan.plp.library_loader import load_glue, load_plp
 
 GLUE = """<plps:code_generator_glue xmlns:plps="PLP-schemas">
   <parameter_location><param name="spot" />

@@ -3,7 +3,7 @@
 from plp_rosplan.pddl.details import FormulaRef, grounded, operator_details
 from plp_rosplan.pddl.model import Atom, Constant, Not, Or, Timed, Variable
 from plp_rosplan.pddl.reader import read_domain_file
-from plp_rosplan.pddl.tokens import (
+from plp_rosplan.pddl.rosplan_formulas import (
     ASSIGN,
     CONSTANT,
     DECREASE,

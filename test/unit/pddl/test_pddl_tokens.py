@@ -3,7 +3,7 @@
 import pytest
 
 from plp_rosplan.pddl.model import BinaryOp, Constant, FunctionTerm, Number, Special, UnaryMinus
-from plp_rosplan.pddl.tokens import (
+from plp_rosplan.pddl.rosplan_formulas import (
     ADD,
     CONSTANT,
     DIV,

@@ -264,7 +264,7 @@ def test_at_start_conditions_cover_negative_and_numeric_ones(pddl_dir):
     from plp_rosplan.kb.items import FACT, INEQUALITY
     from plp_rosplan.pddl.details import operator_details
     from plp_rosplan.pddl.reader import read_domain
-    from plp_rosplan.pddl.tokens import compare, evaluate
+    from plp_rosplan.pddl.rosplan_formulas import compare, evaluate
     from plp_rosplan.planning.dispatch import AtStartConditions
 
     domain = read_domain(

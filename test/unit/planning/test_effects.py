@@ -3,7 +3,7 @@ import pytest
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE
 from plp_rosplan.pddl.details import operator_details
 from plp_rosplan.pddl.reader import read_domain, read_domain_file
-from plp_rosplan.planning.effects import FactUpdate, effect_updates, undo
+from plp_rosplan.planning.action_effects import FactUpdate, effect_updates, undo
 
 GOTO = {"v": "kenny", "from": "wp0", "to": "wp1"}
 

@@ -62,7 +62,7 @@ def test_grammar_quirks():
         "4: (after short line)  [1]\n"
     )
     lines = read_plan_lines(text)
-    assert [(l.name, l.arguments, l.dispatch_time, l.duration) for l in lines] == [
+    assert [(line.name, line.arguments, line.dispatch_time, line.duration) for line in lines] == [
         ("movetob", ("ball",), 1.5, 2.5),
         ("noargs", (), 2.0, 1.0),
         ("two", ("", "spaces"), 3.0, 1.0),
@@ -76,9 +76,9 @@ def test_atof_reads_the_leading_number_only():
 
 
 def test_unknown_operator_and_missing_arguments_are_errors():
-    with pytest.raises(PlanTextError, match="plan line 1: 'fly' is not an operator"):
+    with pytest.raises(PlanTextError, match=r"plan line 1: 'fly' is not an operator"):
         bind_plan(read_plan_lines("0.0: (fly a)  [1]\n"), AMAZON_KEYS.get)
-    with pytest.raises(PlanTextError, match="'walk' takes 3 arguments .* gives 1"):
+    with pytest.raises(PlanTextError, match=r"'walk' takes 3 arguments .* gives 1"):
         bind_plan(read_plan_lines("0.0: (walk driver)  [1]\n"), AMAZON_KEYS.get)
 
 

@@ -2,7 +2,7 @@ from plp_rosplan.kb.items import EXPRESSION, INEQUALITY, KnowledgeItem, fact
 from plp_rosplan.kb.items import function as function_item
 from plp_rosplan.pddl.model import And, Atom
 from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
-from plp_rosplan.pddl.tokens import (
+from plp_rosplan.pddl.rosplan_formulas import (
     CONSTANT,
     FUNCTION,
     GREATEREQ,

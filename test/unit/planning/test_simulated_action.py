@@ -34,7 +34,7 @@ def test_start_and_end_effects_of_a_dispatched_action(pddl_dir):
 
 def test_missing_parameter_is_reported(pddl_dir):
     goto = behaviour(pddl_dir, "goto_waypoint")
-    with pytest.raises(MalformedDispatch, match="no value for parameter.*to"):
+    with pytest.raises(MalformedDispatch, match=r"no value for parameter.*to"):
         goto.bindings(PlanAction(3, "goto_waypoint", (("v", "kenny"), ("from", "wp0"))))
 
 

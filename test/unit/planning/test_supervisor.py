@@ -58,7 +58,8 @@ def test_replans_until_the_goals_hold_and_logs_why():
     assert result.goal_achieved and result.attempts == 4
     assert lines == [
         "attempt 1/5: planning from the current knowledge base",
-        "attempt 2/5: replanning because the previous attempt failed: dispatch failed: action 2 (dock kenny wp0) failed",
+        "attempt 2/5: replanning because the previous attempt failed: dispatch failed: "
+        "action 2 (dock kenny wp0) failed",
         "attempt 3/5: replanning because the previous attempt failed: planning failed: embedded tamer: "
         "no plan exists for this problem",
         "attempt 4/5: replanning because the previous attempt failed: the plan was executed but the goals do "

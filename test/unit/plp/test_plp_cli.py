@@ -70,7 +70,9 @@ def _modules_loaded_after(code: str) -> set[str]:
 # scipy costs about a second to import here; issue 8 gives `plp compile` of 1,000 PLPs 2 s in all.
 def test_building_the_plp_command_does_not_load_scipy():
     loaded = _modules_loaded_after("import plp_rosplan.cli as cli\ncli.build_parser()")
-    assert "plp_rosplan.compiler.command" in loaded and "plp_rosplan.monitor.command" in loaded
+    assert (
+        "plp_rosplan.compiler.compile_command" in loaded and "plp_rosplan.monitor.calibrate_command" in loaded
+    )
     assert "scipy" not in loaded
 
 

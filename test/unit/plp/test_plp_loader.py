@@ -20,8 +20,8 @@ from plp_rosplan.plp.conditions import (
 )
 from plp_rosplan.plp.diagnostics import PLPError, Severity
 from plp_rosplan.plp.expressions import Comparison, Name, Null, Number, String, Unparsed
-from plp_rosplan.plp.loader import check_plp, load_library, load_plp, survey
-from plp_rosplan.plp.model import (
+from plp_rosplan.plp.library_loader import check_plp, load_library, load_plp, survey
+from plp_rosplan.plp.plp_model import (
     AchievePLP,
     Concurrency,
     ConditionObservation,
@@ -39,7 +39,7 @@ from plp_rosplan.plp.model import (
     Uniform,
     ValueType,
 )
-from plp_rosplan.plp.validate import validate_paths
+from plp_rosplan.plp.validate_command import validate_paths
 
 ORIGINAL_SCHEMA = {
     "achieve_plp": "AchievePLP_schema.xsd",

@@ -30,7 +30,7 @@ from plp_rosplan.planning.nodes.common import (
     param,
     private_name,
 )
-from plp_rosplan.planning.nodes.messages import complete_plan_msg, esterel_msg
+from plp_rosplan.planning.nodes.message_conversion import complete_plan_msg, esterel_msg
 from plp_rosplan.planning.plan_text import PlanTextError, bind_plan, read_plan_lines
 
 SIMPLE, ESTEREL = "simple", "esterel"

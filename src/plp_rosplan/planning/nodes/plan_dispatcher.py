@@ -50,7 +50,7 @@ from plp_rosplan.planning.nodes.common import (
     param,
     private_name,
 )
-from plp_rosplan.planning.nodes.messages import action_of, dispatch_msg, esterel_of
+from plp_rosplan.planning.nodes.message_conversion import action_of, dispatch_msg, esterel_of
 from plp_rosplan.planning.plan import PlanAction
 
 SIMPLE, ESTEREL = "simple", "esterel"

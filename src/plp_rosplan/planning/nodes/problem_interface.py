@@ -88,7 +88,7 @@ class ProblemInterface:
         for type_name in types or ():
             instances = self._section(
                 f"state/instances {type_name}",
-                lambda: (
+                lambda type_name=type_name: (
                     self.kb.call("state/instances", GetInstanceService, type_name, False, False).instances
                 ),
             )

@@ -1,0 +1,122 @@
+"""From a generated dispatcher's few settings to everything its runtime needs (no rospy).
+
+The generated file names the PLP library, the PLP, its compiled action and the compile options;
+this module loads the library, takes the PLP's glue, derives the wiring, imports the message classes
+of every channel and asks the compiler how the action stands for the PLP
+(:func:`plp_rosplan.compiler.mapping.action_mapping`, with the options the domain was compiled
+with, so the dispatcher writes exactly the facts the planner expects).  A channel whose type cannot
+be imported (its package is not built here) is not fatal: it is listed in ``unavailable`` with the
+glue file and line, the running dispatcher logs it, and an action that needs that channel fails with
+that reason instead of hanging.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from plp_rosplan.action_interface.assumption_revision import AssumptionBook
+from plp_rosplan.action_interface.message_types import ChannelTypes, MessageTypeError, channel_types
+from plp_rosplan.action_interface.runtime import ActionBinding, Options
+from plp_rosplan.action_interface.timeouts import TimeoutPolicy
+from plp_rosplan.action_interface.wiring import Wiring, wire
+from plp_rosplan.compiler.assumption_file import read_assumptions
+from plp_rosplan.compiler.mapping import action_mapping
+from plp_rosplan.compiler.options import CompileOptions
+from plp_rosplan.plp.glue import Channel, Glue
+from plp_rosplan.plp.library_loader import Library, load_library
+from plp_rosplan.plp.plp_model import PLP
+
+
+class ConfigurationError(ValueError):
+    """Settings that do not fit the PLP library (the message says what to regenerate or fix)."""
+
+
+@dataclass(frozen=True)
+class DispatcherSettings:
+    """What a generated dispatcher file says."""
+
+    plp_dir: str
+    plp_name: str
+    action: str  # the compiled action's name, as the generator saw it
+    compile_options: CompileOptions = CompileOptions()
+    assumptions_file: str = ""  # PO mode: the compiler's assumptions.json
+    timeouts: TimeoutPolicy = TimeoutPolicy()
+
+
+@dataclass(frozen=True)
+class Configuration:
+    plp: PLP
+    glue: Glue | None
+    wiring: Wiring
+    binding: ActionBinding
+    options: Options
+    assumptions: AssumptionBook | None = None
+    types: Mapping[Channel, ChannelTypes] = field(default_factory=dict)
+    unavailable: Mapping[Channel, str] = field(default_factory=dict)
+
+
+def channel_problem(glue: Glue, channel: Channel, reason: str) -> str:
+    where = f"{glue.source}:{channel.line}" if glue.source is not None else f"line {channel.line}"
+    return f"{where}: {channel.kind.value} {channel.name}: {reason}"
+
+
+def import_types(glue: Glue | None) -> tuple[dict[Channel, ChannelTypes], dict[Channel, str]]:
+    """The classes of every channel of ``glue``, and why each missing one is missing."""
+    types: dict[Channel, ChannelTypes] = {}
+    unavailable: dict[Channel, str] = {}
+    if glue is None:
+        return types, unavailable
+    for channel in glue.channels():
+        try:
+            types[channel] = channel_types(glue, channel)
+        except MessageTypeError as error:
+            unavailable[channel] = str(error)
+    return types, unavailable
+
+
+def configure(settings: DispatcherSettings, library: Library | None = None) -> Configuration:
+    """Raises :class:`~plp_rosplan.plp.diagnostics.PLPError` for PLP or glue files with errors,
+    :class:`ConfigurationError` when the settings no longer match them."""
+    library = library or load_library(settings.plp_dir)
+    plp = library.plps.get(settings.plp_name)
+    if plp is None:
+        raise ConfigurationError(
+            f"{settings.plp_dir} has no PLP named '{settings.plp_name}' "
+            "(was it renamed? run plp generate again)"
+        )
+    mapping = action_mapping(plp, library, settings.compile_options)
+    if mapping.action_name != settings.action:
+        raise ConfigurationError(
+            f"{plp.name} now compiles to action '{mapping.action_name}', not "
+            f"'{settings.action}': run plp generate again"
+        )
+    glue = library.glue_for(plp.name)
+    types, missing = import_types(glue)
+    unavailable = {channel: channel_problem(glue, channel, reason) for channel, reason in missing.items()}
+    assumptions = None
+    if settings.compile_options.po and settings.assumptions_file:
+        assumptions = AssumptionBook(read_assumptions(settings.assumptions_file).assumptions)
+    return Configuration(
+        plp,
+        glue,
+        wire(plp, glue),
+        ActionBinding.of(mapping),
+        Options(settings.timeouts, settings.compile_options.po),
+        assumptions,
+        types,
+        unavailable,
+    )
+
+
+def beside(generated_file: str, path: str) -> str:
+    """``path`` as a generated file writes it: relative paths are relative to that file."""
+    if not path:
+        return path
+    candidate = Path(path)
+    return str(
+        candidate
+        if candidate.is_absolute()
+        else (Path(generated_file).resolve().parent / candidate).resolve()
+    )

@@ -1,0 +1,459 @@
+"""The ROS edges of a PLP dispatcher: the runtime's ports over rospy, actionlib and the KB services.
+
+Every ROS callback (a dispatch, a subscribed message, a service answer, an action result or
+feedback, the timer) is put on one queue and handled by one worker thread, in arrival order.  The
+runtime never runs inside an actionlib or rospy callback thread, so it may cancel a goal or call a
+service without deadlocking on their internal locks, and a slow KB call delays, but never loses, the
+messages behind it.  A bad message is logged and skipped; the node goes on.
+
+Node parameters (private; the launch file of ``plp generate`` sets them):
+``~knowledge_base`` (rosplan_knowledge_base), ``~action_dispatch_topic`` and
+``~action_feedback_topic`` (/rosplan_plan_dispatcher/action_dispatch, .../action_feedback),
+``~replan_service`` (/rosplan_plan_supervisor/request_replan), ``~plan_topic``
+(/rosplan_parsing_interface/complete_plan, EsterelPlan or CompletePlan), ``~tick_rate`` (10 Hz),
+``~service_wait`` (5 s to wait for a module's service or action server before failing),
+``~timeout_quantile``, ``~timeout_floor``, ``~default_timeout`` (override the generated file).
+"""
+
+from __future__ import annotations
+
+import queue
+import runpy
+import sys
+import threading
+from collections.abc import Callable, Sequence
+from typing import Any
+
+import actionlib
+import genpy
+import rospy
+from actionlib_msgs.msg import GoalStatus
+from diagnostic_msgs.msg import KeyValue
+from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan, EsterelPlan
+from rosplan_knowledge_msgs.msg import KnowledgeItem as KnowledgeItemMsg
+from rosplan_knowledge_msgs.srv import (
+    GetDomainOperatorDetailsService,
+    GetDomainPredicateDetailsService,
+    GetInstanceService,
+    KnowledgeQueryService,
+    KnowledgeUpdateServiceArray,
+)
+from std_msgs.msg import Bool, Float64, Int64, String
+
+from plp_rosplan import srv as plp_srv
+from plp_rosplan.action_interface.configure import (
+    Configuration,
+    ConfigurationError,
+    DispatcherSettings,
+    beside,
+    configure,
+)
+from plp_rosplan.action_interface.goal_gate import GoalGate
+from plp_rosplan.action_interface.kb_facts import KnowledgeBaseError
+from plp_rosplan.action_interface.message_types import BUILTIN_TYPES, ChannelTypes
+from plp_rosplan.action_interface.runtime import DispatcherRuntime
+from plp_rosplan.action_interface.termination import ModuleEnd
+from plp_rosplan.action_interface.timeouts import TimeoutPolicy
+from plp_rosplan.compiler.assumption_file import AssumptionFileError
+from plp_rosplan.compiler.options import CompileOptions, Mode
+from plp_rosplan.kb.convert import (
+    deserialize_message,
+    item_to_msg,
+    operator_details_from_msg,
+    serialize_message,
+)
+from plp_rosplan.kb.items import fact
+from plp_rosplan.planning.nodes import common as planning_common
+from plp_rosplan.planning.nodes.common import KnowledgeBaseClient, param, private_name
+from plp_rosplan.planning.nodes.message_conversion import action_of, esterel_of
+from plp_rosplan.planning.plan import PlanAction
+from plp_rosplan.plp.diagnostics import PLPError
+from plp_rosplan.plp.glue import Channel, ChannelKind, MessagePart
+
+DEFAULT_KNOWLEDGE_BASE = "rosplan_knowledge_base"
+DEFAULT_DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"
+DEFAULT_FEEDBACK_TOPIC = "/rosplan_plan_dispatcher/action_feedback"
+DEFAULT_REPLAN_SERVICE = "/rosplan_plan_supervisor/request_replan"
+DEFAULT_PLAN_TOPIC = "/rosplan_parsing_interface/complete_plan"
+_WRAPPERS = {bool: Bool, int: Int64, float: Float64, str: String}
+
+
+class _Events:
+    """One worker thread running queued callables in order."""
+
+    def __init__(self) -> None:
+        self._queue: queue.Queue[Callable[[], None]] = queue.Queue()
+        threading.Thread(target=self._work, name="plp_dispatcher_events", daemon=True).start()
+
+    def put(self, job: Callable[[], None]) -> None:
+        self._queue.put(job)
+
+    def _work(self) -> None:
+        while not rospy.is_shutdown():
+            try:
+                job = self._queue.get(timeout=0.5)
+            except queue.Empty:
+                continue
+            try:
+                job()
+            except Exception as error:  # the node outlives any single bad event
+                rospy.logerr(f"PLP dispatcher: {type(error).__name__}: {error}")
+
+
+class RosKnowledgeBase:
+    """The runtime's KB port over ROSPlan's KB services (answers about the domain are cached)."""
+
+    def __init__(self, name: str):
+        self.client = KnowledgeBaseClient(name)
+        self._operators: dict[str, Any] = {}
+        self._labels: dict[str, tuple[str, ...]] = {}
+
+    def _call(self, service: str, service_type: type, *args: Any) -> Any:
+        try:
+            return self.client.call(service, service_type, *args)
+        except planning_common.KnowledgeBaseError as error:
+            raise KnowledgeBaseError(str(error)) from None
+
+    def operator(self, name: str):
+        if name not in self._operators:
+            self._wait("domain/operator_details")
+            reply = self._call("domain/operator_details", GetDomainOperatorDetailsService, name)
+            self._operators[name] = operator_details_from_msg(reply.op)
+        return self._operators[name]
+
+    def labels(self, predicate: str) -> tuple[str, ...] | None:
+        if predicate not in self._labels:
+            try:
+                reply = self._call("domain/predicate_details", GetDomainPredicateDetailsService, predicate)
+            except KnowledgeBaseError:
+                return None  # the KB refuses unknown predicates (not cached: it may be restarting)
+            self._labels[predicate] = tuple(kv.key for kv in reply.predicate.typed_parameters)
+        return self._labels[predicate]
+
+    def update(self, updates: Sequence[tuple[int, Any]]) -> str:
+        reply = self._call(
+            "update_array",
+            KnowledgeUpdateServiceArray,
+            [kind for kind, _ in updates],
+            [item_to_msg(item) for _, item in updates],
+        )
+        return "" if reply.success else "update_array answered success=false (the KB logs why)"
+
+    def holds(self, predicate: str, args: Sequence[str]) -> bool:
+        item: KnowledgeItemMsg = item_to_msg(fact(predicate, *args))
+        return bool(self._call("query_state", KnowledgeQueryService, [item]).results[0])
+
+    def instances(self, type_name: str) -> Sequence[str]:
+        return list(self._call("state/instances", GetInstanceService, type_name, True, True).instances)
+
+    def _wait(self, service: str) -> None:
+        try:
+            self.client.wait(service)
+        except planning_common.KnowledgeBaseError as error:
+            raise KnowledgeBaseError(str(error)) from None
+
+
+class RosMessageStore:
+    """The runtime's message-store port over the KB's ``message_store/*`` services.  Plain values
+    (a float read from a field) are stored as the std_msgs message of their type and given back
+    unwrapped to a module that wants a plain field."""
+
+    def __init__(self, kb: RosKnowledgeBase):
+        self.kb = kb
+
+    def put(self, name: str, value: Any) -> None:
+        wrapper = _WRAPPERS.get(type(value))
+        message = wrapper(value) if wrapper is not None else value
+        if not hasattr(message, "_type"):
+            raise ValueError(f"a {type(value).__name__} is not a ROS message")
+        type_name, md5sum, data = serialize_message(message)
+        try:
+            reply = self.kb.client.call(
+                "message_store/put", plp_srv.MessageStorePut, name, type_name, md5sum, data
+            )
+        except planning_common.KnowledgeBaseError as error:
+            raise RuntimeError(str(error)) from None
+        if not reply.success:
+            raise RuntimeError(reply.message)
+
+    def get(self, name: str, ros_type: str | None) -> Any | None:
+        plain = ros_type is None or ros_type in BUILTIN_TYPES
+        try:
+            reply = self.kb.client.call(
+                "message_store/get", plp_srv.MessageStoreGet, name, "" if plain else ros_type
+            )
+        except planning_common.KnowledgeBaseError as error:
+            rospy.logwarn(f"message store: {error}")
+            return None
+        if not reply.found:
+            return None
+        try:
+            message = deserialize_message(reply.type, reply.md5sum, reply.data)
+        except ValueError as error:
+            rospy.logwarn(f"message store: '{name}': {error}")
+            return None
+        if plain and ros_type is not None and type(message) in _WRAPPERS.values():
+            return message.data
+        return message
+
+
+class RosModule:
+    """The module's channels: publishers, service calls in threads, one action client per server."""
+
+    def __init__(
+        self,
+        sent: Sequence[Channel],
+        types: dict[Channel, ChannelTypes],
+        events: _Events,
+        service_wait: float,
+    ):
+        """``sent``: the channels the dispatcher starts and stops the module on."""
+        self.types, self.events, self.service_wait = types, events, service_wait
+        self.runtime: DispatcherRuntime | None = None
+        self._publishers: dict[Channel, rospy.Publisher] = {}
+        self._clients: dict[Channel, actionlib.SimpleActionClient] = {}
+        self._goals = GoalGate()
+        for channel in sent:
+            channel_types = types.get(channel)
+            if channel_types is None:
+                continue  # unavailable: the runtime fails the actions that need it
+            if channel.kind is ChannelKind.TOPIC:
+                self._publishers[channel] = rospy.Publisher(channel.name, channel_types.handle, queue_size=10)
+            elif channel.kind is ChannelKind.ACTION:
+                self._clients[channel] = actionlib.SimpleActionClient(channel.name, channel_types.handle)
+
+    def publish(self, channel: Channel, message: Any) -> None:
+        self._publishers[channel].publish(message)
+
+    def call(self, channel: Channel, request: Any, ticket: int) -> None:
+        threading.Thread(target=self._call, args=(channel, request, ticket), daemon=True).start()
+
+    def _call(self, channel: Channel, request: Any, ticket: int) -> None:
+        try:
+            rospy.wait_for_service(channel.name, self.service_wait)
+            response = rospy.ServiceProxy(channel.name, self.types[channel].handle)(request)
+            end, answer = ModuleEnd(True, f"service {channel.name} answered"), response
+        except (rospy.ROSException, rospy.ServiceException) as error:
+            end, answer = ModuleEnd(False, f"service {channel.name} failed: {error}"), None
+        self.events.put(lambda: self.runtime.on_module_end(channel, end, answer, ticket))
+
+    def send_goal(self, channel: Channel, goal: Any, ticket: int) -> None:
+        self._goals.hand_over(channel, ticket)
+        threading.Thread(target=self._send_goal, args=(channel, goal, ticket), daemon=True).start()
+
+    def _send_goal(self, channel: Channel, goal: Any, ticket: int) -> None:
+        client = self._clients[channel]
+        if not client.wait_for_server(rospy.Duration(self.service_wait)):
+            end = ModuleEnd(
+                False, f"action server {channel.name} is not available after {self.service_wait:g} s"
+            )
+            self.events.put(lambda: self.runtime.on_module_end(channel, end, None, ticket))
+            return
+
+        def done(state: int, result: Any) -> None:
+            text = client.get_goal_status_text()
+            name = _STATE_NAMES.get(state, str(state))
+            end = ModuleEnd(
+                state == GoalStatus.SUCCEEDED,
+                f"action {channel.name} ended {name}{': ' + text if text else ''}",
+            )
+            self.events.put(lambda: self.runtime.on_module_end(channel, end, result, ticket))
+
+        def feedback(message: Any) -> None:
+            self.events.put(lambda: self.runtime.on_message(channel, MessagePart.FEEDBACK, message))
+
+        self._goals.send(channel, ticket, lambda: client.send_goal(goal, done_cb=done, feedback_cb=feedback))
+
+    def cancel_goal(self, channel: Channel) -> None:
+        self._goals.cancel(channel, self._clients[channel].cancel_goal)
+
+
+_STATE_NAMES = {
+    getattr(GoalStatus, n): n
+    for n in (
+        "PENDING",
+        "ACTIVE",
+        "PREEMPTED",
+        "SUCCEEDED",
+        "ABORTED",
+        "REJECTED",
+        "PREEMPTING",
+        "RECALLING",
+        "RECALLED",
+        "LOST",
+    )
+}
+
+
+class RosPlanner:
+    """Feedback to the plan dispatcher (latched, as ROSPlan's interfaces publish it) and replan
+    requests to the supervisor."""
+
+    def __init__(self, feedback_topic: str, replan_service: str):
+        self.publisher = rospy.Publisher(feedback_topic, ActionFeedback, queue_size=100, latch=True)
+        self.replan_service = replan_service
+
+    def feedback(self, action: PlanAction, status: int, information: Sequence[tuple[str, str]]) -> None:
+        self.publisher.publish(
+            ActionFeedback(action.action_id, action.plan_id, status, [KeyValue(k, v) for k, v in information])
+        )
+
+    def request_replan(self, reason: str) -> tuple[bool, str]:
+        try:
+            rospy.wait_for_service(self.replan_service, 2.0)
+            reply = rospy.ServiceProxy(self.replan_service, plp_srv.RequestReplan)(reason)
+        except (rospy.ROSException, rospy.ServiceException) as error:
+            return False, f"{self.replan_service}: {error}"
+        return reply.accepted, reply.message
+
+
+def plan_actions(message: rospy.AnyMsg) -> list[PlanAction]:
+    """The actions of a plan as either parser publishes it (EsterelPlan or CompletePlan)."""
+    type_name = message._connection_header.get("type", "")
+    if type_name == EsterelPlan._type:
+        plan = EsterelPlan()
+        plan.deserialize(message._buff)
+        return esterel_of(plan).actions
+    if type_name == CompletePlan._type:
+        plan = CompletePlan()
+        plan.deserialize(message._buff)
+        return [action_of(a) for a in plan.plan]
+    raise ValueError(f"a {type_name or 'message of unknown type'} is not a plan")
+
+
+class RosLog:
+    def info(self, text: str) -> None:
+        rospy.loginfo(text)
+
+    def warn(self, text: str) -> None:
+        rospy.logwarn(text)
+
+    def error(self, text: str) -> None:
+        rospy.logerr(text)
+
+
+class RosClock:
+    def now(self) -> float:
+        return rospy.get_time()
+
+
+def _start(config: Configuration) -> DispatcherRuntime:
+    events = _Events()
+    kb = RosKnowledgeBase(str(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE)))
+    sent = [t.channel for t in config.wiring.triggers] + (
+        [config.wiring.stop.channel] if config.wiring.stop is not None else []
+    )
+    module = RosModule(sent, dict(config.types), events, float(param("service_wait", 5.0)))
+    planner = RosPlanner(
+        private_name(str(param("action_feedback_topic", DEFAULT_FEEDBACK_TOPIC))),
+        str(param("replan_service", DEFAULT_REPLAN_SERVICE)),
+    )
+    runtime = DispatcherRuntime(
+        config.plp,
+        config.glue,
+        config.wiring,
+        config.binding,
+        config.types,
+        config.unavailable,
+        module,
+        planner,
+        kb,
+        RosMessageStore(kb),
+        RosClock(),
+        RosLog(),
+        config.options,
+        config.assumptions,
+    )
+    module.runtime = runtime
+
+    def dispatched(message: ActionDispatch) -> None:
+        events.put(lambda: runtime.on_dispatch(action_of(message)))
+
+    rospy.Subscriber(
+        private_name(str(param("action_dispatch_topic", DEFAULT_DISPATCH_TOPIC))),
+        ActionDispatch,
+        dispatched,
+        queue_size=1000,
+    )
+
+    def planned(message: rospy.AnyMsg) -> None:
+        try:
+            actions = plan_actions(message)
+        except (ValueError, genpy.DeserializationError) as error:
+            rospy.logwarn(f"ignoring a plan on {message._connection_header.get('topic')}: {error}")
+            return
+        events.put(lambda: runtime.on_plan(actions))
+
+    rospy.Subscriber(
+        private_name(str(param("plan_topic", DEFAULT_PLAN_TOPIC))), rospy.AnyMsg, planned, queue_size=2
+    )
+    for channel in config.wiring.subscriptions:
+        if channel not in config.types:
+            continue
+
+        def received(message: Any, channel: Channel = channel) -> None:
+            events.put(lambda: runtime.on_message(channel, MessagePart.MESSAGE, message))
+
+        rospy.Subscriber(channel.name, config.types[channel].handle, received, queue_size=10)
+    rate = float(param("tick_rate", 10.0))
+    rospy.Timer(rospy.Duration(1.0 / rate), lambda _event: events.put(runtime.tick))
+    return runtime
+
+
+def main(
+    generated_file: str,
+    *,
+    plp_dir: str,
+    plp: str,
+    action: str,
+    mode: str = "nfo",
+    temporal: bool = True,
+    numeric: bool = True,
+    domain_name: str = CompileOptions().domain_name,
+    assumptions: str = "",
+    timeout_quantile: float = TimeoutPolicy().quantile,
+    timeout_floor: float = TimeoutPolicy().floor,
+    default_timeout: float = TimeoutPolicy().default,
+    timeout_margin: float = TimeoutPolicy().margin,
+) -> None:
+    """The main of a generated dispatcher: configure, connect, spin.  Paths are relative to the
+    generated file; the node's private parameters override the timeout settings.  Exits with
+    status 1 and the reason when the PLP library or the settings cannot be used."""
+    rospy.init_node(f"plp_{plp}_dispatcher")
+    node = rospy.get_name()
+    settings = DispatcherSettings(
+        beside(generated_file, plp_dir),
+        plp,
+        action,
+        CompileOptions(Mode(mode), temporal, numeric, domain_name),
+        beside(generated_file, assumptions),
+        TimeoutPolicy(
+            float(param("timeout_quantile", timeout_quantile)),
+            float(param("timeout_floor", timeout_floor)),
+            float(param("default_timeout", default_timeout)),
+            float(param("timeout_margin", timeout_margin)),
+        ),
+    )
+    try:
+        config = configure(settings)
+    except (PLPError, ConfigurationError, AssumptionFileError, ValueError, OSError) as error:
+        rospy.logfatal(f"{node}: cannot start the dispatcher of {plp}:\n{error}")
+        sys.exit(1)
+    for reason in config.unavailable.values():
+        rospy.logerr(f"{node}: {reason}; actions that need it fail with this reason")
+    _start(config)
+    rospy.loginfo(
+        f"{node}: dispatching action '{config.binding.action}' to the module of "
+        f"{config.plp.name} ({config.plp.kind.value} PLP)"
+    )
+    rospy.spin()
+
+
+def run_generated_file() -> None:
+    """``plp_dispatcher FILE.py``: runs a file written by ``plp generate`` as a node, so that a
+    launch file outside any package can start it (``pkg="plp_rosplan" type="plp_dispatcher"``)."""
+    arguments = rospy.myargv(sys.argv)[1:]
+    if len(arguments) != 1:
+        sys.stderr.write("usage: plp_dispatcher GENERATED_DISPATCHER.py\n")
+        sys.exit(2)
+    runpy.run_path(arguments[0], run_name="__main__")

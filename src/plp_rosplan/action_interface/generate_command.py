@@ -1,0 +1,110 @@
+"""``plp generate PLP_DIR -o OUT_DIR [--mode nfo|po] [--classical] [--package NAME] ...``.
+
+Writes one dispatcher node per PLP (``OUT_DIR/plp_<name>_dispatcher.py``) and
+``OUT_DIR/dispatchers.launch``; with ``--package NAME`` a catkin package in OUT_DIR (``scripts/``,
+``launch/``, package.xml, CMakeLists.txt).  The compile options must be those the domain loaded by
+the KB was compiled with.  Exit status 0 when written, 1 when any file has an error (all of them are
+printed, each with its file and line, and nothing is written).
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from plp_rosplan.action_interface.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
+from plp_rosplan.compiler.options import CompileOptions, Mode
+
+
+def run(arguments: argparse.Namespace) -> int:
+    # Imported here: the generator pulls in jinja2, the compiler and the message classes, which
+    # the other plp subcommands do not need.
+    from plp_rosplan.action_interface.codegen import GenerateOptions, describe, generate
+
+    options = GenerateOptions(
+        CompileOptions(
+            Mode(arguments.mode), not arguments.classical, not arguments.no_numeric, arguments.domain_name
+        ),
+        arguments.assumptions or "",
+        TimeoutPolicy(
+            arguments.timeout_quantile,
+            arguments.timeout_floor,
+            arguments.default_timeout,
+            arguments.timeout_margin,
+        ),
+        arguments.package or "",
+        arguments.allow_missing_types,
+    )
+    generated = generate(arguments.plp_dir, arguments.output, options)
+    for line in describe(generated):
+        print(line)
+    return 0 if generated.ok else 1
+
+
+def add_command(subcommands: argparse._SubParsersAction) -> None:
+    defaults = TimeoutPolicy()
+    parser = subcommands.add_parser(
+        "generate",
+        help="generate a dispatcher node per PLP and a launch file",
+        description="Write OUT_DIR/plp_<name>_dispatcher.py for every PLP in PLP_DIR and "
+        "OUT_DIR/dispatchers.launch starting them all. Use the compile options the "
+        "knowledge base's domain was compiled with.",
+    )
+    parser.add_argument("plp_dir", metavar="PLP_DIR", help="folder of PLP and glue files")
+    parser.add_argument("-o", "--output", required=True, metavar="OUT_DIR", help="output folder")
+    parser.add_argument(
+        "--mode",
+        choices=[m.value for m in Mode],
+        default=Mode.NFO.value,
+        help="as given to plp compile (default: %(default)s)",
+    )
+    parser.add_argument("--classical", action="store_true", help="as given to plp compile")
+    parser.add_argument("--no-numeric", action="store_true", help="as given to plp compile")
+    parser.add_argument(
+        "--domain-name",
+        default=CompileOptions.domain_name,
+        metavar="NAME",
+        help="as given to plp compile (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--assumptions",
+        metavar="FILE",
+        help="PO mode: the compiler's assumptions.json (default: OUT_DIR/assumptions.json)",
+    )
+    parser.add_argument("--package", metavar="NAME", help="write a complete catkin package NAME into OUT_DIR")
+    parser.add_argument(
+        "--allow-missing-types",
+        action="store_true",
+        help="generate even when a glue message type cannot be imported here; "
+        "the dispatcher then fails the actions that need it, naming it",
+    )
+    parser.add_argument(
+        "--timeout-quantile",
+        type=float,
+        default=defaults.quantile,
+        metavar="Q",
+        help="runtime quantile after which a run times out (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--timeout-floor",
+        type=float,
+        default=defaults.floor,
+        metavar="SECONDS",
+        help="shortest timeout (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--default-timeout",
+        type=float,
+        default=defaults.default,
+        metavar="SECONDS",
+        help="timeout of a PLP without runtime distributions (default: %(default)s)",
+    )
+    parser.add_argument(
+        "--timeout-margin",
+        type=float,
+        default=ROS_LATENCY_MARGIN,
+        metavar="SECONDS",
+        help="seconds added to the quantile for the ROS round "
+        "trips and scheduling delays a profile's runtimes "
+        "do not include (default: %(default)s)",
+    )
+    parser.set_defaults(run=run)

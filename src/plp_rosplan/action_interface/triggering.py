@@ -1,0 +1,165 @@
+"""Starting and stopping a module through its glue channels: the messages, and sending them.
+
+A trigger message is the channel's empty message (topic message, service request, action goal)
+with the glue's constants written first and the execution parameters after them, each converted to
+its field's ROS type (a PDDL object name is text; ``"3"`` fills a float64 field as 3.0).  Stopping
+sends the glue's ``<stop>`` (a message or a service call with constant fields); without one, an
+action trigger is stopped by cancelling its goal.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any, Protocol
+
+from plp_rosplan.action_interface.message_types import (
+    ChannelTypes,
+    MessageTypeError,
+    convert_value,
+    field_type,
+)
+from plp_rosplan.action_interface.values import ParameterValues
+from plp_rosplan.action_interface.wiring import Trigger, Wiring
+from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, write_path
+from plp_rosplan.plp.glue import Channel, ChannelKind
+from plp_rosplan.plp.plp_model import Parameter
+
+
+class ModulePort(Protocol):
+    """The module's channels.  ``call`` and ``send_goal`` return at once; the answer comes back
+    through :meth:`DispatcherRuntime.on_module_end` with the same ``ticket`` (and action feedback
+    through ``on_message``), so a late answer to an earlier run is recognised and ignored."""
+
+    def publish(self, channel: Channel, message: Any) -> None: ...
+
+    def call(self, channel: Channel, request: Any, ticket: int) -> None: ...
+
+    def send_goal(self, channel: Channel, goal: Any, ticket: int) -> None: ...
+
+    def cancel_goal(self, channel: Channel) -> None: ...
+
+
+class TriggerError(ValueError):
+    """A trigger or stop message that cannot be built (the message says which field and why)."""
+
+
+class ModuleDriver:
+    def __init__(
+        self,
+        wiring: Wiring,
+        types: Mapping[Channel, ChannelTypes],
+        unavailable: Mapping[Channel, str],
+        port: ModulePort,
+    ):
+        self.wiring, self.types, self.unavailable, self.port = wiring, types, unavailable, port
+        self._tickets = 0
+        self._constant_paths = {c.path for t in wiring.triggers for c in t.constants}
+
+    # ------------------------------------------------------------ what the parameters need
+
+    def expected_type(self, parameter: Parameter) -> str | None:
+        """The ROS type the trigger's field for ``parameter`` holds (None when unknown)."""
+        for route in self.wiring.routes_of(parameter):
+            types = self.types.get(route.channel)
+            if types is None:
+                continue
+            try:
+                cls = types.part_class(route.part)
+                if route.location.field is None:
+                    return getattr(cls, "_type", None)
+                return field_type(cls, route.location.field.path)
+            except MessageTypeError:
+                continue
+        return None
+
+    def set_by_glue(self, parameter: Parameter) -> bool:
+        """Whether a constant of the glue's trigger fills ``parameter``'s field."""
+        return any(
+            r.location.field is not None and r.location.field.path in self._constant_paths
+            for r in self.wiring.routes_of(parameter)
+        )
+
+    def unavailable_triggers(self) -> list[str]:
+        return [self.unavailable[t.channel] for t in self.wiring.triggers if t.channel in self.unavailable]
+
+    # ------------------------------------------------------------ starting
+
+    def messages(self, values: ParameterValues) -> list[tuple[Trigger, Any]]:
+        """One message per trigger; raises :class:`TriggerError` naming every field that fails."""
+        built, problems = [], []
+        env = values.environment()
+        for trigger in self.wiring.triggers:
+            try:
+                built.append((trigger, self._build(trigger, env, values)))
+            except (ValueError, MessageTypeError, EvaluationError) as error:
+                problems.append(f"cannot fill the {trigger.part.value} of {trigger.channel.name}: {error}")
+        if problems:
+            raise TriggerError("; ".join(problems))
+        return built
+
+    def _build(self, trigger: Trigger, env: Environment, values: ParameterValues | None) -> Any:
+        types = self.types[trigger.channel]
+        message = types.new(trigger.part)
+        cls = types.part_class(trigger.part)
+        for constant in trigger.constants:
+            write_path(
+                message,
+                constant.path,
+                convert_value(evaluate(constant.value, env), field_type(cls, constant.path)),
+            )
+        for route in trigger.writings if values is not None else ():
+            try:
+                value = values.value(route.parameter)
+            except EvaluationError:
+                continue  # a glue constant fills it (the resolution made sure)
+            if route.location.field is None:
+                message = convert_value(value, getattr(cls, "_type", ""))
+                continue
+            try:
+                write_path(
+                    message,
+                    route.location.field.path,
+                    convert_value(value, field_type(cls, route.location.field.path)),
+                )
+            except ValueError as error:
+                raise ValueError(f"{route.parameter.ref} into {route.location.field.path}: {error}") from None
+        return message
+
+    def send(self, messages: list[tuple[Trigger, Any]]) -> int | None:
+        """Sends the messages; returns the ticket of the call or goal whose answer ends the run
+        (None when the module is only sent topic messages)."""
+        ticket = None
+        for trigger, message in messages:
+            kind = trigger.channel.kind
+            if kind is ChannelKind.TOPIC:
+                self.port.publish(trigger.channel, message)
+                continue
+            self._tickets += 1
+            ticket = self._tickets
+            if kind is ChannelKind.SERVICE:
+                self.port.call(trigger.channel, message, ticket)
+            else:
+                self.port.send_goal(trigger.channel, message, ticket)
+        return ticket
+
+    # ------------------------------------------------------------ stopping
+
+    def stop(self, goal_active: bool) -> str:
+        """Stops the module; returns "" or why it could not be stopped."""
+        call = self.wiring.stop
+        if call is not None and call.channel.kind is not ChannelKind.ACTION:
+            if call.channel in self.unavailable:
+                return f"cannot stop the module: {self.unavailable[call.channel]}"
+            try:
+                message = self._build(Trigger(call.channel, call.field_values), Environment(), None)
+            except (ValueError, MessageTypeError, EvaluationError) as error:
+                return f"cannot build the stop message: {error}"
+            if call.channel.kind is ChannelKind.TOPIC:
+                self.port.publish(call.channel, message)
+            else:
+                self._tickets += 1  # nobody waits for the stop call's answer
+                self.port.call(call.channel, message, self._tickets)
+        elif self.wiring.cancels_action and goal_active:
+            channel = call.channel if call is not None else self.wiring.trigger_on(ChannelKind.ACTION).channel
+            self.port.cancel_goal(channel)
+        return ""

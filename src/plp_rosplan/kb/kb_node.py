@@ -1,0 +1,309 @@
+"""rospy node ``rosplan_knowledge_base``: ROSPlan's knowledgeBase services over ``base.KnowledgeBase``.
+
+Only message conversion, parameters and logging live here.  Every handler holds one lock around the
+core (rospy runs each service connection in its own thread).  Refused updates answer
+``success=false`` and log the reason; an unexpected error in a handler is logged and answered as a
+failed call, the node goes on.  A domain that cannot be read ends the node with exit status 1 after
+logging ``file:line: reason``.
+"""
+
+from __future__ import annotations
+
+import sys
+import threading
+import time
+from collections.abc import Callable
+
+import rospy
+from rosplan_knowledge_msgs import srv as ks
+from rosplan_knowledge_msgs.msg import StatusUpdate
+from std_srvs.srv import Empty, EmptyResponse
+
+from plp_rosplan import srv as ps
+from plp_rosplan.kb.base import KnowledgeBase
+from plp_rosplan.kb.convert import details_to_msg, formula_to_msg, item_to_msg
+from plp_rosplan.kb.store import StoreError
+from plp_rosplan.kb.wire import (
+    UPDATE_ARRAY_RESPONSES,
+    UPDATE_RESPONSES,
+    ItemsRequest,
+    ItemsResponse,
+    QueryRequest,
+    QueryResponse,
+    UpdateRequest,
+    fast_service,
+)
+from plp_rosplan.pddl.model import PDDLError
+from plp_rosplan.pddl.reader import read_domain, read_problem_file
+
+# The busy services decode requests and encode item lists with the wire codec (same types and md5s).
+_UPDATE = fast_service(ks.KnowledgeUpdateService, UpdateRequest)
+_UPDATE_ARRAY = fast_service(ks.KnowledgeUpdateServiceArray, ItemsRequest)
+_QUERY = fast_service(ks.KnowledgeQueryService, QueryRequest)
+
+
+class KnowledgeBaseNode:
+    def __init__(self, kb: KnowledgeBase, kb_rate: float):
+        self.kb = kb
+        self.lock = threading.Lock()
+        self.status = rospy.Publisher("~status/update", StatusUpdate, queue_size=100)
+        self.services = [
+            rospy.Service("~" + name, srv_type, self._guard(name, handler))
+            for name, srv_type, handler in self._table()
+        ]
+        self.timer = rospy.Timer(rospy.Duration(1.0 / kb_rate), self._fire_due)
+        # ROS time in ns; on the wall clock (no /use_sim_time) without building rospy.Time objects.
+        self._now = time.time_ns if rospy.rostime.is_wallclock() else (lambda: rospy.get_rostime().to_nsec())
+
+    def _table(self) -> list[tuple[str, type, Callable]]:
+        return [
+            ("domain/name", ks.GetDomainNameService, self.domain_name),
+            ("domain/types", ks.GetDomainTypeService, self.domain_types),
+            (
+                "domain/predicates",
+                ks.GetDomainAttributeService,
+                lambda _: ks.GetDomainAttributeServiceResponse(
+                    [formula_to_msg(p) for p in self.kb.predicates()]
+                ),
+            ),
+            (
+                "domain/functions",
+                ks.GetDomainAttributeService,
+                lambda _: ks.GetDomainAttributeServiceResponse(
+                    [formula_to_msg(f) for f in self.kb.functions()]
+                ),
+            ),
+            (
+                "domain/operators",
+                ks.GetDomainOperatorService,
+                lambda _: ks.GetDomainOperatorServiceResponse(
+                    [formula_to_msg(o) for o in self.kb.operators()]
+                ),
+            ),
+            ("domain/operator_details", ks.GetDomainOperatorDetailsService, self.operator_details),
+            ("domain/predicate_details", ks.GetDomainPredicateDetailsService, self.predicate_details),
+            ("query_state", _QUERY, self.query_state),
+            ("update", _UPDATE, self.update),
+            ("update_array", _UPDATE_ARRAY, self.update_array),
+            ("update_constraints_oneof", _UPDATE_ARRAY, self.update_oneof),
+            ("clear", Empty, self.clear),
+            ("state/instances", ks.GetInstanceService, self.instances),
+            (
+                "state/propositions",
+                ks.GetAttributeService,
+                lambda req: ItemsResponse(self.kb.state.propositions(req.predicate_name)),
+            ),
+            (
+                "state/functions",
+                ks.GetAttributeService,
+                lambda req: ItemsResponse(self.kb.state.function_items(req.predicate_name)),
+            ),
+            (
+                "state/timed_knowledge",
+                ks.GetAttributeService,
+                lambda req: ItemsResponse(self.kb.state.timed_knowledge(req.predicate_name)),
+            ),
+            ("state/goals", ks.GetAttributeService, lambda _: ItemsResponse(self.kb.state.goal_items())),
+            (
+                "state/metric",
+                ks.GetMetricService,
+                lambda _: ks.GetMetricServiceResponse(item_to_msg(self.kb.state.metric)),
+            ),
+            ("update_sensed_predicates", ks.SetNamedBool, self.set_sensed),
+            ("message_store/put", ps.MessageStorePut, self.store_put),
+            ("message_store/get", ps.MessageStoreGet, self.store_get),
+            ("message_store/list", ps.MessageStoreList, self.store_list),
+            ("message_store/delete", ps.MessageStoreDelete, self.store_delete),
+        ]
+
+    def _guard(self, name: str, handler: Callable) -> Callable:
+        """Serialise on the lock; an unexpected exception becomes a logged, failed call."""
+        lock = self.lock
+
+        def guarded(request):
+            try:
+                with lock:
+                    return handler(request)
+            except Exception as exc:  # the KB must outlive any single bad call
+                rospy.logerr("knowledge base: %s failed: %s: %s", name, type(exc).__name__, exc)
+                return None
+
+        return guarded
+
+    # ------------------------------------------------------------ domain
+
+    def domain_name(self, _req):
+        return ks.GetDomainNameServiceResponse(self.kb.domain_name())
+
+    def domain_types(self, _req):
+        types, supers = self.kb.domain_types()
+        return ks.GetDomainTypeServiceResponse(types, supers)
+
+    def operator_details(self, req):
+        details = self.kb.operator_details(req.name)
+        if details is None:
+            rospy.logwarn("knowledge base: domain/operator_details: no operator named '%s'", req.name)
+            return None
+        return ks.GetDomainOperatorDetailsServiceResponse(details_to_msg(details))
+
+    def predicate_details(self, req):
+        found = self.kb.predicate_details(req.name)
+        if found is None:
+            rospy.logwarn("knowledge base: domain/predicate_details: no predicate named '%s'", req.name)
+            return None
+        return ks.GetDomainPredicateDetailsServiceResponse(formula_to_msg(found[0]), found[1])
+
+    # ------------------------------------------------------------ updates and queries
+
+    def update(self, req):
+        reason = self.kb.update(req.update_type, req.item, self._now())
+        if reason is not None:
+            rospy.logwarn("knowledge base: update refused, nothing changed: %s", reason)
+        return UPDATE_RESPONSES[reason is None]
+
+    def update_array(self, req):
+        # uint8[] arrives as bytes; iterating gives the ints.  Extra entries of the longer list are
+        # ignored, as in ROSPlan.
+        pairs = list(zip(req.update_type, req.items))
+        reason = self.kb.update_array(pairs, self._now())
+        if reason is not None:
+            rospy.logwarn("knowledge base: update_array refused, nothing changed: %s", reason)
+            return UPDATE_ARRAY_RESPONSES[False]
+        caller = getattr(req, "_connection_header", {}).get("callerid", "")
+        self.status.publish(StatusUpdate(caller, rospy.get_rostime()))
+        return UPDATE_ARRAY_RESPONSES[True]
+
+    def update_oneof(self, req):
+        reason, holding = self.kb.update_oneof(req.items)
+        if reason is not None:
+            rospy.logwarn("knowledge base: update_constraints_oneof refused: %s", reason)
+        elif holding > 1:
+            rospy.logerr(
+                "knowledge base: one-of constraint stored while %d of its %d items are true",
+                holding,
+                len(req.items),
+            )
+        return UPDATE_ARRAY_RESPONSES[reason is None]
+
+    def query_state(self, req):
+        return QueryResponse(req, self.kb.query(req.items))
+
+    def clear(self, _req):
+        error = self.kb.clear()
+        if error is not None:
+            rospy.logerr("knowledge base: clear: %s", error)
+            return None
+        return EmptyResponse()
+
+    def set_sensed(self, req):
+        error = self.kb.set_sensed(req.name, req.value)
+        if error is not None:
+            rospy.logerr("knowledge base: update_sensed_predicates: %s", error)
+        return ks.SetNamedBoolResponse(error is None)
+
+    def instances(self, req):
+        return ks.GetInstanceServiceResponse(
+            self.kb.state.instance_names(req.type_name, req.include_constants, req.include_subtypes)
+        )
+
+    def _fire_due(self, _event) -> None:
+        due = self.kb.state.next_due  # read without the lock: a stale value only delays a tick
+        if due is None:
+            return
+        now = self._now()
+        if due > now:
+            return
+        with self.lock:
+            _, error = self.kb.fire_due(now)
+        if error is not None:
+            rospy.logerr_throttle(10, f"knowledge base: timed knowledge: {error}")
+
+    # ------------------------------------------------------------ message store
+
+    def store_put(self, req):
+        if not req.name or not req.type:
+            return ps.MessageStorePutResponse(False, "name and type must not be empty")
+        try:
+            self.kb.messages.put(req.name, req.type, req.md5sum, req.data)
+        except StoreError as exc:
+            rospy.logerr("knowledge base: message_store/put: %s", exc)
+            return ps.MessageStorePutResponse(False, str(exc))
+        return ps.MessageStorePutResponse(True, "")
+
+    def store_get(self, req):
+        stored = self.kb.messages.get(req.name)
+        if stored is None:
+            return ps.MessageStoreGetResponse(False, "", "", b"", f"nothing stored under '{req.name}'")
+        if req.type and req.type != stored.type:
+            return ps.MessageStoreGetResponse(
+                False, stored.type, stored.md5sum, b"", f"'{req.name}' is a {stored.type}, not a {req.type}"
+            )
+        return ps.MessageStoreGetResponse(True, stored.type, stored.md5sum, stored.data, "")
+
+    def store_list(self, req):
+        stored = self.kb.messages.list(req.type)
+        return ps.MessageStoreListResponse([m.name for m in stored], [m.type for m in stored])
+
+    def store_delete(self, req):
+        return ps.MessageStoreDeleteResponse(self.kb.messages.delete(req.name))
+
+
+def open_knowledge_base() -> tuple[KnowledgeBase, float]:
+    """Read the parameters, the domain and (unless resuming a persisted state) the problem."""
+    fallback = rospy.get_param("/rosplan/domain_path", "common/domain.pddl")
+    domain_path = rospy.get_param("~domain_path", fallback)
+    problem_path = rospy.get_param("~problem_path", "")
+    persist_path = rospy.get_param("~persist_path", "")
+    persist_fsync = bool(rospy.get_param("~persist_fsync", False))
+    rospy.get_param("~use_unknowns", False)  # accepted for ROSPlan compatibility; no effect there either
+    kb_rate = float(rospy.get_param("~kb_rate", 100.0))
+    if kb_rate <= 0:
+        raise ValueError(f"~kb_rate must be positive, got {kb_rate}")
+    if not domain_path.endswith(".pddl"):
+        raise PDDLError(
+            domain_path,
+            0,
+            "only PDDL domains (.pddl) are supported "
+            "(ROSPlan's PPDDL, RDDL and HDDL knowledge bases are not)",
+        )
+    try:
+        with open(domain_path, encoding="utf-8") as handle:
+            text = handle.read()
+    except OSError as exc:
+        raise PDDLError(domain_path, 0, f"cannot read the domain file: {exc.strerror}") from exc
+    domain = read_domain(text, domain_path)
+    kb = KnowledgeBase(domain, persist_path, durable=persist_fsync, domain_text=text)
+    if kb.resumed:
+        rospy.loginfo("knowledge base: resumed from %s: %s", persist_path, kb.state.counts())
+        if kb.domain_changed:
+            rospy.logwarn(
+                "knowledge base: %s was saved with a different domain file than %s", persist_path, domain_path
+            )
+        return kb, kb_rate
+    problem = None
+    if problem_path:
+        try:
+            problem = read_problem_file(problem_path, domain)
+        except PDDLError as exc:
+            rospy.logwarn("knowledge base: problem not loaded, starting empty: %s", exc)
+    for warning in kb.load_problem(problem, rospy.get_rostime().to_nsec()):
+        rospy.logwarn("knowledge base: %s: %s", problem_path, warning)
+    return kb, kb_rate
+
+
+def main() -> None:
+    rospy.init_node("rosplan_knowledge_base")
+    started = time.monotonic()
+    try:
+        kb, kb_rate = open_knowledge_base()
+    except (PDDLError, StoreError, ValueError) as exc:
+        rospy.logfatal("knowledge base: %s", exc)
+        sys.exit(1)
+    KnowledgeBaseNode(kb, kb_rate)
+    rospy.loginfo(
+        "knowledge base: domain '%s' ready in %.2f s: %s",
+        kb.domain.name,
+        time.monotonic() - started,
+        kb.state.counts(),
+    )
+    rospy.spin()
