@@ -6,8 +6,12 @@ all its conditions and effects at start (ROSPlan's recommended behaviour, withou
 tag).  Atom arguments are keyed by the argument as written (variable without ``?``, or the
 constant's name), so they link to ``formula.typed_parameters`` keys.
 
-The lists cannot hold disjunctions, implications, quantifiers, object equality, negated compound
-conditions, conditional or universal effects, or continuous effects; ROSPlan drops those.  They are
+Object equality is listed as ROSPlan lists it: ``(= ?a ?b)`` as a simple condition named ``=``
+with both arguments, ``(not (= ?a ?b))`` as a negative one (the KB's ``query_state`` evaluates such
+a fact as equality of its two values).  Effects are listed in file order.
+
+The lists cannot hold disjunctions, implications, quantifiers, negated compound conditions,
+conditional or universal effects, or continuous effects; ROSPlan drops those.  They are
 kept here in ``unlisted_conditions`` / ``unlisted_effects``, and the whole condition and effect in
 ``condition`` / ``effect``, for a dispatcher that wants to check them.
 """
@@ -153,7 +157,7 @@ class _Splitter:
                 self.condition(part, tag, negated)
         elif isinstance(f, Not) and isinstance(f.operand, (Atom, Not, Timed)):
             self.condition(f.operand, tag, not negated)
-        elif isinstance(f, Atom) and f.predicate != "=" and tag is not None:
+        elif isinstance(f, Atom) and tag is not None:
             kind = "neg" if negated else "simple"
             self.lists[f"{_TAGS[tag]}_{kind}_condition"].append(self.ref(f.predicate, f.args))
         elif isinstance(f, Comparison) and not negated and tag is not None:

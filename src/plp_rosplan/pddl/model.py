@@ -4,11 +4,23 @@ Identifiers are stored as written after lower-casing (VAL, and therefore ROSPlan
 identifier).  Variables keep their leading ``?``.  Every node is a frozen dataclass so that formulas can
 be compared, hashed and shared.  ``line`` fields hold the 1-based source line (0 when built in code) and
 take no part in equality.
+
+Conditions and effects share three connectives, ``Not``, ``And`` and ``Timed``, which are generic in
+what they hold: a condition is made of ``Not[Formula]``, ``And[Formula]`` and ``Timed[Formula]``, an
+effect of ``Not[Atom]`` (a delete), ``And[Effect]`` and ``Timed[Effect]``.  The two are therefore
+distinct types for the type checker (an ``Or`` inside an effect, or a delete of a conjunction, is a
+type error) while ``(not (p))`` is one value wherever it is written.
+
+A type is a name, or ``(either a b)`` written with single spaces (``either_type``); ``type_members``
+gives the names it stands for.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Generic, TypeVar
+
+Operand = TypeVar("Operand", covariant=True)
 
 # ---------------------------------------------------------------- terms and numeric expressions
 
@@ -73,13 +85,13 @@ class Atom:
 
 
 @dataclass(frozen=True)
-class Not:
-    operand: Formula
+class Not(Generic[Operand]):
+    operand: Operand
 
 
 @dataclass(frozen=True)
-class And:
-    operands: tuple[Formula, ...]
+class And(Generic[Operand]):
+    operands: tuple[Operand, ...]
 
 
 @dataclass(frozen=True)
@@ -113,14 +125,16 @@ class Comparison:
 
 
 @dataclass(frozen=True)
-class Timed:
+class Timed(Generic[Operand]):
     """A temporal annotation inside a durative action: ``at start``, ``over all`` or ``at end``."""
 
     when: str  # "start", "all", "end"
-    formula: Formula
+    formula: Operand
 
 
-Formula = Atom | Not | And | Or | Imply | Forall | Exists | Comparison | Timed
+Formula = (
+    Atom | Not["Formula"] | And["Formula"] | Or | Imply | Forall | Exists | Comparison | Timed["Formula"]
+)
 
 # ---------------------------------------------------------------- effects
 
@@ -148,17 +162,31 @@ class ForallEffect:
 
 # An effect is a conjunction (And) of: Atom (add), Not(Atom) (delete), Assign, When, ForallEffect,
 # each possibly wrapped in Timed for durative actions.
-Effect = Atom | Not | And | Assign | When | ForallEffect | Timed
+Effect = Atom | Not[Atom] | And["Effect"] | Assign | When | ForallEffect | Timed["Effect"]
 
 # ---------------------------------------------------------------- declarations
 
 
 @dataclass(frozen=True)
 class TypedName:
-    """A typed variable, parameter or object: ``?v - robot`` or ``kenny - robot``."""
+    """A typed variable, parameter or object: ``?v - robot``, ``kenny - robot`` or
+    ``?x - (either person plane)`` (``type`` is then ``"(either person plane)"``)."""
 
     name: str
     type: str = "object"
+
+
+def either_type(members: tuple[str, ...]) -> str:
+    """The type text of ``(either ...)``: one name stays itself, several are written in order."""
+    unique = tuple(dict.fromkeys(members))
+    return unique[0] if len(unique) == 1 else f"(either {' '.join(unique)})"
+
+
+def type_members(type_name: str) -> tuple[str, ...]:
+    """The type names a type stands for: its members for ``(either a b)``, else itself."""
+    if type_name.startswith("(either "):
+        return tuple(type_name[len("(either ") : -1].split())
+    return (type_name,)
 
 
 @dataclass(frozen=True)
@@ -203,6 +231,7 @@ class Domain:
     # Types declared without "- parent": their parent is "object" above, but ROSPlan's domain/types
     # reports an empty super type for them (and "object" only for types written "- object").
     untyped_types: tuple[str, ...] = ()
+    warnings: list[str] = field(default_factory=list)  # "file:line: warning: ..." (unknown requirements)
 
     def predicate(self, name: str) -> Signature | None:
         return next((p for p in self.predicates if p.name == name), None)
@@ -253,6 +282,7 @@ class Problem:
     goal: Formula | None = None
     metric: Metric | None = None
     source: str = ""
+    warnings: list[str] = field(default_factory=list)
 
 
 @dataclass

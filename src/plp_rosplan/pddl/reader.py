@@ -6,10 +6,19 @@ token array.  Every identifier is lower-cased, as VAL (and therefore ROSPlan) do
 ``PDDLError(source, line, message)`` pointing at the offending token.
 
 ``read_domain`` checks what a domain can check by itself (declared predicates, functions, constants
-and variables, arities); ``read_problem`` does the same against the domain when one is given.
+and variables, arities); ``read_problem`` does the same against the domain when one is given, and
+also that every argument of an ``:init`` or goal atom is an object of the parameter's type.
+
+The dialect is ROSPlan's (VAL's): comments and any case anywhere, ``?v -robot`` (the dash glued to
+the type), ``(either a b)`` types, ``(= ?a ?b)`` between objects, a type, an object and a predicate
+sharing one name, numbers written ``3``, ``3.``, ``.5``, ``-2.5`` or ``1e+06``, and ``:requirements``
+it does not know, which are kept and reported in ``warnings`` instead of refused.
 """
 
 from __future__ import annotations
+
+import re
+from typing import cast
 
 from plp_rosplan.pddl.lexer import TokenStream
 from plp_rosplan.pddl.model import (
@@ -46,6 +55,8 @@ from plp_rosplan.pddl.model import (
     UnaryMinus,
     Variable,
     When,
+    either_type,
+    type_members,
 )
 
 _COMPARISONS = (">", "<", ">=", "<=", "=")
@@ -58,6 +69,42 @@ _UNSUPPORTED = {
     ":process": "processes",
     ":event": "events",
 }
+
+# PDDL 1.2 to 3.1 and PDDL+; a requirement not listed here is kept with a warning.
+KNOWN_REQUIREMENTS = frozenset(
+    [
+        ":strips",
+        ":typing",
+        ":negative-preconditions",
+        ":disjunctive-preconditions",
+        ":equality",
+        ":existential-preconditions",
+        ":universal-preconditions",
+        ":quantified-preconditions",
+        ":conditional-effects",
+        ":fluents",
+        ":numeric-fluents",
+        ":object-fluents",
+        ":adl",
+        ":durative-actions",
+        ":duration-inequalities",
+        ":continuous-effects",
+        ":derived-predicates",
+        ":timed-initial-literals",
+        ":preferences",
+        ":constraints",
+        ":action-costs",
+        ":time",
+        ":domain-axioms",
+        ":subgoals-through-axioms",
+        ":safety-constraints",
+        ":expression-evaluation",
+        ":open-world",
+        ":true-negation",
+        ":ucpop",
+    ]
+)
+_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:e[+-]?\d+)?")
 
 Scope = dict[str, str]  # variable (with "?") -> type
 
@@ -80,7 +127,8 @@ def read_problem_file(path: str, domain: Domain | None = None) -> Problem:
 
 def _read_file(path: str) -> str:
     try:
-        with open(path, encoding="utf-8") as handle:
+        # utf-8-sig: a byte-order mark, as some editors write one, is not part of the text.
+        with open(path, encoding="utf-8-sig") as handle:
             return handle.read()
     except OSError as exc:
         raise PDDLError(path, 0, f"cannot read the file: {exc.strerror}") from exc
@@ -89,11 +137,38 @@ def _read_file(path: str) -> str:
 
 
 def _is_number(token: str) -> bool:
-    try:
-        float(token)
-    except ValueError:
-        return False
-    return token[0] in "0123456789.-+"
+    return _NUMBER.fullmatch(token) is not None
+
+
+class _TypeTree:
+    """Which object types an argument of a declared type accepts (subtypes, ``either`` members)."""
+
+    def __init__(self, types: list[TypedName]):
+        parent = {t.name: t.type for t in types}
+        self.ancestors: dict[str, frozenset[str]] = {}
+        for name in [*parent, "object"]:
+            chain = {name, "object"}
+            up = parent.get(name)
+            while up is not None and up not in chain:
+                chain.add(up)
+                up = parent.get(up)
+            self.ancestors[name] = frozenset(chain)
+        self._accepted: dict[str, frozenset[str] | None] = {}
+
+    def accepted(self, type_name: str) -> frozenset[str] | None:
+        """The plain type names an argument of ``type_name`` accepts; None for any."""
+        if type_name not in self._accepted:
+            wanted = set(type_members(type_name))
+            self._accepted[type_name] = (
+                None
+                if "object" in wanted
+                else frozenset(t for t, chain in self.ancestors.items() if chain & wanted)
+            )
+        return self._accepted[type_name]
+
+    def fits(self, object_type: str, type_name: str) -> bool:
+        accepted = self.accepted(type_name)
+        return accepted is None or any(m in accepted for m in type_members(object_type))
 
 
 class _Reader(TokenStream):
@@ -107,11 +182,14 @@ class _Reader(TokenStream):
         self.need_tag = False  # inside a durative :condition/:effect, literals must be time-tagged
         self.tagged = 0  # depth of enclosing (at start/at end/over all)
         self.known_types: set[str] | None = None  # None: types are not checked
+        self.warnings: list[str] = []
+        self.type_tree: _TypeTree | None = None  # set when reading a problem against its domain
         if domain is not None:
             self.known_types = {t.name for t in domain.types} | {"object"}
             self.predicates = {p.name: p for p in domain.predicates}
             self.functions = {f.name: f for f in domain.functions}
             self.constants = {c.name: c.type for c in domain.constants}
+            self.type_tree = _TypeTree(domain.types)
 
     # ------------------------------------------------------------ file structure
 
@@ -163,6 +241,7 @@ class _Reader(TokenStream):
             self.pos = start + 2
             if keyword == ":requirements":
                 dom.requirements = self.requirements()
+                dom.warnings = self.warnings
             elif keyword == ":types":
                 dom.types, dom.untyped_types = self.types()
                 self.known_types = {t.name for t in dom.types} | {"object"}
@@ -197,9 +276,9 @@ class _Reader(TokenStream):
                     )
             elif keyword == ":requirements":
                 self.requirements()
+                prob.warnings = self.warnings
             elif keyword == ":objects":
-                prob.objects = self.typed_list(variables=False, what="object")
-                self.constants.update((o.name, o.type) for o in prob.objects)
+                prob.objects = self.objects()
             elif keyword == ":init":
                 self.init(prob)
             elif keyword == ":goal":
@@ -219,12 +298,32 @@ class _Reader(TokenStream):
             tok = self.name("a requirement")
             if not tok.startswith(":"):
                 raise self.error(f"requirement '{tok}' must start with ':'", self.pos - 1)
+            if tok not in KNOWN_REQUIREMENTS:
+                where = f"{self.source or '<string>'}:{self.line(self.pos - 1)}"
+                self.warnings.append(f"{where}: warning: unknown requirement '{tok}', ignored")
             out.append(tok)
         return tuple(out)
 
+    def objects(self) -> list[TypedName]:
+        """``:objects``; a name declared twice, or again as a constant, must keep its type."""
+        positions: list[int] = []
+        objects = self.typed_list(variables=False, what="object", positions=positions)
+        for obj, pos in zip(objects, positions):
+            known = self.constants.get(obj.name)
+            if known is not None and known != obj.type:
+                what = "a domain constant" if self.dom and self.dom_constant(obj.name) else "declared"
+                raise self.error(
+                    f"object '{obj.name}' is {what} of type {known} and here of type {obj.type}", pos
+                )
+            self.constants[obj.name] = obj.type
+        return objects
+
+    def dom_constant(self, name: str) -> bool:
+        return self.dom is not None and any(c.name == name for c in self.dom.constants)
+
     def types(self) -> tuple[list[TypedName], tuple[str, ...]]:
         self.known_types = None  # parents may be declared later in the same list
-        declared = self.typed_list(variables=False, what="type", keep_bare=True)
+        declared = self.typed_list(variables=False, what="type", keep_bare=True, either=False)
         types = [TypedName(t.name, t.type or "object") for t in declared]
         bare = [t.name for t in declared if t.type == ""]
         names = {t.name for t in types}
@@ -236,24 +335,41 @@ class _Reader(TokenStream):
                 names.add(parent)
         return types, tuple(bare)
 
-    def typed_list(self, variables: bool, what: str, keep_bare: bool = False) -> list[TypedName]:
-        """``a b - t c`` up to the closing ')'.  Untyped names get "object" (or "" if keep_bare)."""
+    def typed_list(
+        self,
+        variables: bool,
+        what: str,
+        keep_bare: bool = False,
+        either: bool = True,
+        positions: list[int] | None = None,
+    ) -> list[TypedName]:
+        """``a b - t c`` up to the closing ')'.  Untyped names get "object" (or "" if keep_bare).
+
+        ``-t`` (the dash glued to the type, which VAL reads as ``- t``) is accepted; ``either``
+        allows ``- (either a b)``.  ``positions`` receives the token position of each name.
+        """
         out: list[TypedName] = []
         pending: list[str] = []
+        pending_pos: list[int] = []
         while True:
             tok = self.peek()
             if tok == ")":
                 break
-            if tok == "-":
+            if tok[:1] == "-":
                 if not pending:
-                    raise self.error(f"'-' without a {what} name before it")
+                    raise self.error(f"'{tok}' without a {what} name before it")
                 self.pos += 1
-                type_pos = self.pos
-                type_name = self.type_name()
-                if self.known_types is not None and type_name not in self.known_types:
-                    raise self.error(f"undeclared type '{type_name}'", type_pos)
+                type_pos = self.pos if tok == "-" else self.pos - 1
+                type_name = self.type_name(either) if tok == "-" else tok[1:]
+                undeclared = [
+                    m for m in type_members(type_name) if self.known_types and m not in self.known_types
+                ]
+                if undeclared:
+                    raise self.error(f"undeclared type '{undeclared[0]}'", type_pos)
                 out.extend(TypedName(n, type_name) for n in pending)
-                pending = []
+                if positions is not None:
+                    positions.extend(pending_pos)
+                pending, pending_pos = [], []
                 continue
             name = self.name(f"a {what} name or ')'")
             if variables != name.startswith("?"):
@@ -262,13 +378,29 @@ class _Reader(TokenStream):
                     self.pos - 1,
                 )
             pending.append(name)
+            pending_pos.append(self.pos - 1)
         out.extend(TypedName(n, "" if keep_bare else "object") for n in pending)
+        if positions is not None:
+            positions.extend(pending_pos)
         return out
 
-    def type_name(self) -> str:
-        if self.peek() == "(":
-            raise self.error("'(either ...)' types are not supported; declare a common supertype")
-        return self.name("a type name")
+    def type_name(self, either: bool) -> str:
+        if self.peek() != "(":
+            return self.name("a type name")
+        start = self.pos
+        if not either:
+            raise self.error("'(either ...)' is not allowed here, only a type name")
+        self.pos += 1
+        if self.peek() != "either":
+            raise self.error(f"expected a type name or '(either ...)', found '({self.peek()}'", start)
+        self.pos += 1
+        members = []
+        while self.peek() != ")":
+            members.append(self.name("a type name in '(either ...)'"))
+        self.pos += 1
+        if not members:
+            raise self.error("'(either)' names no type", start)
+        return either_type(tuple(members))
 
     def signatures(self, what: str, table: dict[str, Signature]) -> list[Signature]:
         out: list[Signature] = []
@@ -283,9 +415,9 @@ class _Reader(TokenStream):
             sig = Signature(name, params, line)
             table[name] = sig
             out.append(sig)
-            if what == "function" and self.peek() == "-":
-                self.pos += 1
-                result = self.type_name()
+            if what == "function" and self.peek()[:1] == "-":
+                glued = self.next()[1:]
+                result = glued or self.type_name(either=False)
                 if result != "number":
                     raise self.error(
                         f"function '{name}' returns '{result}'; only numeric functions are supported",
@@ -335,9 +467,9 @@ class _Reader(TokenStream):
         return Action(
             name,
             params,
-            parts.get(":condition" if durative else ":precondition"),
-            parts.get(":effect"),
-            parts.get(":duration", And(()) if durative else None),
+            cast("Formula | None", parts.get(":condition" if durative else ":precondition")),
+            cast("Effect | None", parts.get(":effect")),
+            cast("Formula | None", parts.get(":duration", And(()) if durative else None)),
             line,
         )
 
@@ -363,7 +495,22 @@ class _Reader(TokenStream):
         self.pos += 1
         if sig is not None and len(sig.params) != len(args):
             raise self.error(f"{what} '{name}' takes {len(sig.params)} argument(s), {len(args)} given", pos)
+        if sig is not None and self.type_tree is not None:
+            for i, arg in enumerate(args):
+                if isinstance(arg, Constant):
+                    self.check_type(arg.name, sig, i, what, pos)
         return tuple(args)
+
+    def check_type(self, obj: str, sig: Signature, index: int, what: str, pos: int) -> None:
+        """In a problem: the object ``obj`` must be of the type of parameter ``index`` of ``sig``."""
+        wanted = sig.params[index].type
+        have = self.constants.get(obj, "object")
+        if self.type_tree is not None and not self.type_tree.fits(have, wanted):
+            raise self.error(
+                f"'{obj}' is of type {have}, but argument {index + 1} of {what} '{sig.name}' "
+                f"({sig.params[index].name}) takes type {wanted}",
+                pos,
+            )
 
     def function_term(self, scope: Scope) -> FunctionTerm:
         """Reads ``(f a b)`` after the '('."""
@@ -410,12 +557,9 @@ class _Reader(TokenStream):
             return Special(tok)
         if tok == "total-time":
             return Special(tok)
-        try:
+        if _is_number(tok):
             return Number(float(tok))
-        except ValueError:
-            raise self.error(
-                f"expected a number, a function term '(f ...)', ?duration or #t, found '{tok}'", pos
-            ) from None
+        raise self.error(f"expected a number, a function term '(f ...)', ?duration or #t, found '{tok}'", pos)
 
     def atom(self, scope: Scope) -> Atom:
         """Reads ``(p a b)`` after the '('."""
@@ -589,6 +733,7 @@ class _Reader(TokenStream):
         predicates = self.predicates
         checked = self.dom is not None
         objects = self.constants
+        tree = self.type_tree
         interned: dict[str, Constant] = {}
         facts = prob.facts
         while toks[self.pos] == "(":
@@ -614,6 +759,11 @@ class _Reader(TokenStream):
                     raise self.error(
                         f"predicate '{head}' takes {len(sig.params)} argument(s), {len(names)} given", pos + 1
                     )
+                if sig is not None and tree is not None:
+                    for i, name in enumerate(names):
+                        accepted = tree.accepted(sig.params[i].type)
+                        if accepted is not None and objects[name] not in accepted:
+                            self.check_type(name, sig, i, "predicate", pos + 1)
                 args = []
                 for name in names:
                     const = interned.get(name)

@@ -1,7 +1,7 @@
 """ROSPlan's operator-details split (reference 3.1.2) and grounding."""
 
 from plp_rosplan.pddl.details import FormulaRef, grounded, operator_details
-from plp_rosplan.pddl.model import Atom, Constant, Not, Or, Timed, Variable
+from plp_rosplan.pddl.model import Atom, Constant, Imply, Or, Timed, Variable
 from plp_rosplan.pddl.reader import read_domain_file
 from plp_rosplan.pddl.rosplan_formulas import (
     ASSIGN,
@@ -78,7 +78,11 @@ def test_lookup_is_exact(fixture_path):
 def test_rich_lists_and_unlisted_parts(fixture_path):
     domain = read_domain_file(fixture_path("rich/domain.pddl"))
     move = operator_details(domain, "move")
-    assert move.at_start_neg_condition == (F("charging", (("r", "robot"),)),)
+    # (not (= ?from ?to)) is listed as ROSPlan lists it: a negative condition named "=".
+    assert move.at_start_neg_condition == (
+        F("charging", (("r", "robot"),)),
+        F("=", (("from", "place"), ("to", "place"))),
+    )
     (cmp,) = move.at_start_comparison
     energy = ExprToken(FUNCTION, function=F("energy", (("r", "robot"),)))
     distance = ExprToken(FUNCTION, function=F("distance", (("from", "place"), ("to", "place"))))
@@ -90,7 +94,7 @@ def test_rich_lists_and_unlisted_parts(fixture_path):
         (INCREASE, "total-cost", (ExprToken(CONSTANT, constant=1.0),)),
     ]
     assert isinstance(move.unlisted_conditions[0], Or)
-    assert move.unlisted_conditions[1] == Not(Atom("=", (Variable("?from"), Variable("?to"))))
+    assert isinstance(move.unlisted_conditions[1], Imply) and len(move.unlisted_conditions) == 2
     assert len(move.unlisted_effects) == 2  # when, forall
     check = operator_details(domain, "check")
     assert check.at_start_comparison[0].comparison_type == LESS
