@@ -36,7 +36,7 @@ from plp_rosplan.kb.items import (
     KnowledgeItem,
 )
 from plp_rosplan.kb.matching import contains_instance, ground_key, item_key, matches
-from plp_rosplan.pddl.model import Domain
+from plp_rosplan.pddl.model import Domain, type_members
 from plp_rosplan.pddl.rosplan_formulas import ExpressionError, FormulaRef, compare, evaluate
 
 METRIC_RID = 0
@@ -62,9 +62,12 @@ class KnowledgeState:
     def __init__(self, domain: Domain | None = None):
         self.domain = domain
         self.journal: Journal | None = None
+        # Constants and instances of an (either a b) type belong to each member type.
         self.constants: dict[str, list[str]] = {}
         for const in domain.constants if domain else ():
-            self.constants.setdefault(const.type, []).append(const.name)
+            for member in type_members(const.type):
+                self.constants.setdefault(member, []).append(const.name)
+        self.constant_names = frozenset(c.name for c in domain.constants) if domain else frozenset()
         self.instances: dict[str, dict[str, int]] = {}  # type -> name -> rid, insertion order
         self.facts: dict[tuple, _Entry] = {}
         self.fact_index: dict[str, dict[tuple, _Entry]] = {}
@@ -133,13 +136,14 @@ class KnowledgeState:
             self._add_instance(item)
 
     def _add_instance(self, item: KnowledgeItem) -> None:
-        if item.instance_name in self.constants.get(item.instance_type, ()):
-            return
-        names = self.instances.setdefault(item.instance_type, {})
-        if item.instance_name not in names:
-            rid = self._rid()
-            names[item.instance_name] = rid
-            self._put("instance", rid, (item.instance_type, item.instance_name))
+        if item.instance_name in self.constant_names:
+            return  # a domain constant exists already; as an instance too it would be declared twice
+        for type_name in type_members(item.instance_type):
+            names = self.instances.setdefault(type_name, {})
+            if item.instance_name not in names:
+                rid = self._rid()
+                names[item.instance_name] = rid
+                self._put("instance", rid, (type_name, item.instance_name))
 
     def _add_fact(self, item: KnowledgeItem) -> None:
         key = ground_key(item)
@@ -207,12 +211,15 @@ class KnowledgeState:
             self._remove_instance(item)
 
     def _remove_instance(self, item: KnowledgeItem) -> None:
-        names = self.instances.get(item.instance_type)
-        if not names:
+        removed: list[str] = []
+        for type_name in type_members(item.instance_type):
+            names = self.instances.get(type_name, {})
+            doomed = [n for n in names if not item.instance_name or n == item.instance_name]
+            for name in doomed:
+                self._delete("instance", names.pop(name))
+            removed += doomed
+        if not removed:
             return
-        removed = [n for n in names if not item.instance_name or n == item.instance_name]
-        for name in removed:
-            self._delete("instance", names.pop(name))
         for table, index, collection in (
             (self.facts, self.fact_index, "fact"),
             (self.functions, self.function_index, "function"),
@@ -305,13 +312,19 @@ class KnowledgeState:
     def holds(self, item: KnowledgeItem) -> bool:
         kind = item.knowledge_type
         if kind == FACT:
+            if item.attribute_name == "=" and len(item.values) == 2:
+                # Object equality, which operator details list as a condition named "=".
+                same = item.values[0][1].lower() == item.values[1][1].lower()
+                return same != item.is_negative
             return self._first_fact(item, item.is_negative) is not None
         if kind == FUNCTION:
             return self._first_function(item) is not None
         if kind == INSTANCE:
-            return item.instance_name in self.instances.get(
-                item.instance_type, ()
-            ) or item.instance_name in self.constants.get(item.instance_type, ())
+            return any(
+                item.instance_name in self.instances.get(t, ())
+                or item.instance_name in self.constants.get(t, ())
+                for t in type_members(item.instance_type)
+            )
         if kind == INEQUALITY:
             # is_negative is ignored, as in ROSPlan.  Evaluation is correct prefix order (ROSPlan
             # computes (- a b) as b - a); a malformed or undefined expression does not hold.
@@ -418,13 +431,15 @@ class KnowledgeState:
             if include_constants:
                 names += [n for t in sorted(self.constants) for n in self.constants[t]]
             return names
-        types = (self.descendants(type_name) if include_subtypes else []) + [type_name]
-        names = []
+        types: list[str] = []
+        for member in type_members(type_name):
+            types += (self.descendants(member) if include_subtypes else []) + [member]
+        names: list[str] = []
         for t in types:
             names += self.instances.get(t, {})
             if include_constants:
                 names += self.constants.get(t, [])
-        return names
+        return list(dict.fromkeys(names))
 
     def descendants(self, type_name: str) -> list[str]:
         if self.domain is None:

@@ -27,7 +27,7 @@ from plp_rosplan.kb.items import (
     UPDATE_TYPES,
     KnowledgeItem,
 )
-from plp_rosplan.pddl.model import Domain
+from plp_rosplan.pddl.model import Domain, type_members
 from plp_rosplan.pddl.rosplan_formulas import (
     COMPARISON_SYMBOLS,
     ExpressionError,
@@ -73,7 +73,7 @@ class Validator:
         return self.check_attribute(item)
 
     def check_instance(self, item: KnowledgeItem, removing: bool) -> str | None:
-        if self.domain is not None and item.instance_type not in self.types:
+        if self.domain is not None and any(t not in self.types for t in type_members(item.instance_type)):
             return (
                 f"instance_type '{item.instance_type}' is not a type of domain "
                 f"'{self.domain.name}' (types: {', '.join(sorted(self.types))})"

@@ -1,17 +1,28 @@
-"""The PDDL problem text ROSPlan's problem interface writes from the knowledge base (reference §3.2).
+"""The PDDL problem text ROSPlan's problem interface writes from the knowledge base.
 
-The text must match ROSPlan's byte for byte (its tests compare strings), so this writer follows the C++
-generator's layout: one objects line per type, an empty line after every predicate's facts, another
-after its timed literals if it has any, ``(not(`` without a space in goals, ``%g`` numbers.  It takes a
-``ProblemSnapshot`` (the KB services' answers as ``kb.items.KnowledgeItem``) so it is tested without a KB.
-One difference: a unary minus token prints as ``(- x)``, where ROSPlan prints nothing (its own KB
-never produces that token in problem expressions; it writes ``(- 0 x)``).
+For the problems ROSPlan writes correctly the text matches ROSPlan's byte for byte (its tests compare
+strings), so this writer follows the C++ generator's layout: one objects line per type, an empty line
+after every predicate's facts, another after its timed literals if it has any, ``(not(`` without a
+space in goals, ``%g`` numbers.  It takes a ``ProblemSnapshot`` (the KB services' answers as
+``kb.items.KnowledgeItem``) so it is tested without a KB.
+
+Where ROSPlan's text is not a problem a planner reads, this one differs, so that every problem it
+writes is valid PDDL for its domain:
+
+* objects of type ``object`` (all objects of an untyped domain) are written, bare, on the last
+  objects line (ROSPlan leaves them out, and planners then refuse the undeclared names);
+* an object the KB holds under several types is written once, as ``name - (either a b)``;
+* a number ``%g`` would print with an exponent (``1.01234e+06``, which PDDL has not) is written in
+  full positional form;
+* a unary minus token prints as ``(- x)``, where ROSPlan prints nothing (its own KB never produces
+  that token in problem expressions; it writes ``(- 0 x)``).
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from decimal import Decimal
 
 from plp_rosplan.kb.items import EXPRESSION, FACT, KnowledgeItem
 from plp_rosplan.pddl.rosplan_formulas import (
@@ -61,7 +72,8 @@ class ProblemSnapshot:
     """What the KB says, in the order ROSPlan asks: types → instances, predicates, functions, goals."""
 
     domain_name: str
-    objects: list[tuple[str, list[str]]] = field(default_factory=list)  # (type, instances), domain order
+    # (type, instances) in domain/types order, then ("object", instances of the root type)
+    objects: list[tuple[str, list[str]]] = field(default_factory=list)
     predicates: list[PredicateState] = field(default_factory=list)
     functions: list[FunctionState] = field(default_factory=list)
     goals: list[KnowledgeItem] = field(default_factory=list)
@@ -70,7 +82,8 @@ class ProblemSnapshot:
 
 
 def _number(value: float) -> str:
-    return f"{value:g}"
+    text = f"{value:g}"
+    return text if "e" not in text else format(Decimal(repr(value)).normalize(), "f")
 
 
 def expression_text(tokens: Sequence[ExprToken]) -> str:
@@ -119,9 +132,7 @@ def _offset(time: int, now: int) -> str:
 
 def problem_text(snapshot: ProblemSnapshot) -> str:
     out = ["(define (problem task)\n", f"(:domain {snapshot.domain_name})\n", "(:objects\n"]
-    for type_name, instances in snapshot.objects:
-        if instances and type_name != "object":
-            out.append("    " + "".join(name + " " for name in instances) + "- " + type_name + "\n")
+    out.extend(_objects_lines(snapshot.objects))
     out.append(")\n(:init\n")
     for predicate in snapshot.predicates:
         out.extend(f"    {_literal_text(fact)}\n" for fact in predicate.facts)
@@ -148,6 +159,34 @@ def problem_text(snapshot: ProblemSnapshot) -> str:
         out.append(f"(:metric {metric.optimization}{expression_text(metric.expr)})\n")
     out.append(")\n")
     return "".join(out)
+
+
+def _objects_lines(objects: Sequence[tuple[str, Sequence[str]]]) -> list[str]:
+    """ROSPlan's line per type, then the objects of several types, then the bare ``object`` ones.
+
+    Bare names must come last: read back, a bare name takes the type of the next ``- type``.
+    """
+    types_of: dict[str, list[str]] = {}
+    for type_name, instances in objects:
+        for name in instances:
+            held = types_of.setdefault(name, [])
+            if type_name not in held:
+                held.append(type_name)
+    for held in types_of.values():
+        if len(held) > 1 and "object" in held:
+            held.remove("object")  # every object is an object: the other types say more
+    lines = []
+    for type_name, _ in objects:
+        if type_name == "object":
+            continue
+        names = [n for n, held in types_of.items() if held == [type_name]]
+        if names:
+            lines.append("    " + "".join(name + " " for name in names) + "- " + type_name + "\n")
+    lines += [f"    {n} - (either {' '.join(held)})\n" for n, held in types_of.items() if len(held) > 1]
+    bare = [n for n, held in types_of.items() if held == ["object"]]
+    if bare:
+        lines.append("    " + " ".join(bare) + "\n")
+    return lines
 
 
 def condition_text(item: KnowledgeItem) -> str:

@@ -1,7 +1,9 @@
+from problem_checks import read_by_planners
+
 from plp_rosplan.kb.items import EXPRESSION, INEQUALITY, KnowledgeItem, fact
 from plp_rosplan.kb.items import function as function_item
 from plp_rosplan.pddl.model import And, Atom
-from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
+from plp_rosplan.pddl.reader import read_domain, read_domain_file, read_problem, read_problem_file
 from plp_rosplan.pddl.rosplan_formulas import (
     CONSTANT,
     FUNCTION,
@@ -62,7 +64,19 @@ def snapshot_as_the_kb_holds_it(pddl_dir, name):
 
 
 def test_amazon_problem_text_is_rosplans_byte_for_byte(pddl_dir):
-    assert problem_text(snapshot_as_the_kb_holds_it(pddl_dir, "amazon")) == AMAZON_EXPECTED
+    text = problem_text(snapshot_as_the_kb_holds_it(pddl_dir, "amazon"))
+    assert text == AMAZON_EXPECTED
+    read_by_planners((pddl_dir / "amazon" / "domain.pddl").read_text(), text)
+
+
+# The domain of the hand-made snapshots below.
+D_DOMAIN = """(define (domain d)
+  (:requirements :typing :fluents :timed-initial-literals :negative-preconditions)
+  (:types robot place)
+  (:predicates (p ?r - robot) (q) (near ?x))
+  (:functions (energy ?r - robot) (f))
+  (:action a :parameters (?r - robot) :precondition (p ?r) :effect (not (p ?r))))
+"""
 
 
 def function(name, *args):
@@ -76,7 +90,7 @@ def inequality(comparison, lhs, rhs, negative=False):
 def test_timed_literals_functions_negative_goals_and_metric():
     snapshot = ProblemSnapshot(
         "d",
-        [("robot", ["r1"]), ("object", ["ignored"]), ("place", [])],
+        [("robot", ["r1", "r2"]), ("place", []), ("object", ["thing"])],
         [
             PredicateState(
                 "p",
@@ -103,12 +117,35 @@ def test_timed_literals_functions_negative_goals_and_metric():
         ),
         now=100 * SECOND,
     )
-    assert problem_text(snapshot) == (
-        "(define (problem task)\n(:domain d)\n(:objects\n    r1 - robot\n)\n(:init\n"
+    text = problem_text(snapshot)
+    assert text == (
+        "(define (problem task)\n(:domain d)\n(:objects\n    r1 r2 - robot\n    thing\n)\n(:init\n"
         "    (p r1)\n    (not (p r2))\n\n    (at 11.5 (not (p r1)))\n\n\n"
         "    (= (energy r1) 10)\n    (at 30 (= (energy r1) 0.5))\n\n)\n"
         "(:goal (and\n    (not(p r1))\n    (>=  (energy r1) 5)\n))\n(:metric minimize (total-time))\n)\n"
     )
+    read_by_planners(D_DOMAIN, text, beyond_unified_planning="timed initial fluents")
+    untimed = text.replace("    (at 30 (= (energy r1) 0.5))\n", "")
+    read_by_planners(D_DOMAIN, untimed)
+
+
+def test_objects_of_the_root_type_and_of_several_types_are_declared_once():
+    snapshot = ProblemSnapshot(
+        "d",
+        [("robot", ["r1", "both"]), ("place", ["both", "home"]), ("object", ["r1", "thing", "home"])],
+        [PredicateState("p", [fact("p", "r1"), fact("p", "both")])],
+    )
+    text = problem_text(snapshot)
+    # ROSPlan writes "both" twice and leaves "thing" out: planners refuse either file.
+    assert (
+        "(:objects\n    r1 - robot\n    home - place\n    both - (either robot place)\n    thing\n)" in text
+    )
+    assert [(o.name, o.type) for o in read_problem(text, "", read_domain(D_DOMAIN)).objects] == [
+        ("r1", "robot"),
+        ("home", "place"),
+        ("both", "(either robot place)"),
+        ("thing", "object"),
+    ]
 
 
 def test_expression_operators_close_after_their_operands():
@@ -124,4 +161,23 @@ def test_expression_operators_close_after_their_operands():
 
 def test_negative_inequality_goal_and_less_spacing():
     goal = inequality(LESS, (function("f"),), (ExprToken(CONSTANT, 1e6 + 12345),), negative=True)
-    assert problem_text(ProblemSnapshot("d", goals=[goal])).endswith("    (not(< (f) 1.01234e+06))\n))\n)\n")
+    text = problem_text(ProblemSnapshot("d", goals=[goal]))
+    # %g would write 1.01234e+06, which is not a PDDL number.
+    assert text.endswith("    (not(< (f) 1012345))\n))\n)\n")
+    read_by_planners(D_DOMAIN, text)
+
+
+def test_numbers_are_rosplans_g_without_exponents():
+    values = [0.5, 3.0, -2.25, 123456.0, 1e-7, 2.5e20]
+    snapshot = ProblemSnapshot(
+        "d", functions=[FunctionState("f", [function_item("f", value=v)]) for v in values]
+    )
+    text = problem_text(snapshot)
+    assert [line.strip() for line in text.splitlines() if line.startswith("    (=")] == [
+        "(= (f) 0.5)",
+        "(= (f) 3)",
+        "(= (f) -2.25)",
+        "(= (f) 123456)",
+        "(= (f) 0.0000001)",
+        "(= (f) 250000000000000000000)",
+    ]

@@ -85,7 +85,8 @@ class ProblemInterface:
         types = self._section(
             "domain/types", lambda: self.kb.call("domain/types", GetDomainTypeService).types
         )
-        for type_name in types or ():
+        # Beyond ROSPlan: instances of the root type too (every object of an untyped domain).
+        for type_name in dict.fromkeys([*(types or ()), "object"]):
             instances = self._section(
                 f"state/instances {type_name}",
                 lambda type_name=type_name: (
