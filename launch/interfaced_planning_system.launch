@@ -9,8 +9,11 @@
 <launch>
   <arg name="domain_path"            default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
   <arg name="problem_path"           default=""/>
-  <arg name="autom_gen_problem_path" default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/problem.pddl"/>
-  <arg name="data_path"              default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/"/>
+  <!-- What the planning system writes (the generated problem, the planner's plan.pddl) goes to a
+       data folder, $ROS_HOME/plp_rosplan/ (~/.ros/plp_rosplan/ when ROS_HOME is unset), never into
+       the package, which may be read-only. -->
+  <arg name="data_path"              default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/')"/>
+  <arg name="autom_gen_problem_path" default="$(arg data_path)problem.pddl"/>
   <arg name="use_problem_topic"      default="true"/>
   <arg name="planner_command"        default="embedded"/>
   <arg name="planner_interface"      default="popf_planner_interface"/>

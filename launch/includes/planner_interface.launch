@@ -5,8 +5,9 @@
   <arg name="problem_topic"     default="/rosplan_problem_interface/problem_instance"/>
   <arg name="planner_topic"     default="planner_output"/>
   <arg name="domain_path"       default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
-  <arg name="problem_path"      default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/problem.pddl"/>
-  <arg name="data_path"         default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/"/>
+  <!-- written files go to a data folder ($ROS_HOME/plp_rosplan/), never into the package -->
+  <arg name="data_path"         default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/')"/>
+  <arg name="problem_path"      default="$(arg data_path)problem.pddl"/>
   <!-- "embedded" (or empty): unified-planning in-process; else a shell command with DOMAIN and PROBLEM -->
   <arg name="planner_command"   default="embedded"/>
   <arg name="planner_interface" default="popf_planner_interface"/>

@@ -3,7 +3,8 @@
   <arg name="node_name"         default="rosplan_problem_interface"/>
   <arg name="knowledge_base"    default="rosplan_knowledge_base"/>
   <arg name="domain_path"       default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
-  <arg name="problem_path"      default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/problem.pddl"/>
+  <!-- the generated problem goes to a data folder ($ROS_HOME/plp_rosplan/), never into the package -->
+  <arg name="problem_path"      default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/problem.pddl')"/>
   <arg name="problem_topic"     default="problem_instance"/>
   <arg name="planning_language" default="PDDL"/>
 

@@ -3,8 +3,8 @@
 Only message conversion, parameters and logging live here.  Every handler holds one lock around the
 core (rospy runs each service connection in its own thread).  Refused updates answer
 ``success=false`` and log the reason; an unexpected error in a handler is logged and answered as a
-failed call, the node goes on.  A domain that cannot be read ends the node with exit status 1 after
-logging ``file:line: reason``.
+failed call, the node goes on.  A domain that cannot be read, or a problem that does not fit it,
+ends the node with exit status 1 after logging ``file:line: reason``.
 """
 
 from __future__ import annotations
@@ -280,12 +280,11 @@ def open_knowledge_base() -> tuple[KnowledgeBase, float]:
                 "knowledge base: %s was saved with a different domain file than %s", persist_path, domain_path
             )
         return kb, kb_rate
-    problem = None
-    if problem_path:
-        try:
-            problem = read_problem_file(problem_path, domain)
-        except PDDLError as exc:
-            rospy.logwarn("knowledge base: problem not loaded, starting empty: %s", exc)
+    # A problem that does not fit the domain is refused whole (PDDLError ends the node), never
+    # loaded half-way as ROSPlan does.
+    problem = read_problem_file(problem_path, domain) if problem_path else None
+    for warning in [*domain.warnings, *(problem.warnings if problem else ())]:
+        rospy.logwarn("knowledge base: %s", warning)
     for warning in kb.load_problem(problem, rospy.get_rostime().to_nsec()):
         rospy.logwarn("knowledge base: %s: %s", problem_path, warning)
     return kb, kb_rate
