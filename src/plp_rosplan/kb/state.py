@@ -214,10 +214,10 @@ class KnowledgeState:
         removed: list[str] = []
         for type_name in type_members(item.instance_type):
             names = self.instances.get(type_name, {})
-            doomed = [n for n in names if not item.instance_name or n == item.instance_name]
-            for name in doomed:
+            gone = [n for n in names if not item.instance_name or n == item.instance_name]
+            for name in gone:
                 self._delete("instance", names.pop(name))
-            removed += doomed
+            removed += gone
         if not removed:
             return
         for table, index, collection in (
@@ -434,12 +434,12 @@ class KnowledgeState:
         types: list[str] = []
         for member in type_members(type_name):
             types += (self.descendants(member) if include_subtypes else []) + [member]
-        names: list[str] = []
+        found: list[str] = []
         for t in types:
-            names += self.instances.get(t, {})
+            found += self.instances.get(t, {})
             if include_constants:
-                names += self.constants.get(t, [])
-        return list(dict.fromkeys(names))
+                found += self.constants.get(t, [])
+        return list(dict.fromkeys(found))
 
     def descendants(self, type_name: str) -> list[str]:
         if self.domain is None:

@@ -19,6 +19,7 @@ kept here in ``unlisted_conditions`` / ``unlisted_effects``, and the whole condi
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, is_dataclass, replace
+from typing import Any, TypeVar, cast
 
 from plp_rosplan.pddl.model import (
     Action,
@@ -64,6 +65,7 @@ __all__ = [
 ]
 
 _TAGS = {"start": "at_start", "all": "over_all", "end": "at_end"}
+Node = TypeVar("Node")
 Refs = tuple[FormulaRef, ...]
 
 
@@ -204,7 +206,7 @@ def grounded(details: OperatorDetails, bindings: dict[str, str]) -> OperatorDeta
     parts are substituted too (quantified variables stay variables).
     """
     parameters = frozenset(key for key, _ in details.formula.typed_parameters)
-    changes: dict[str, object] = {}
+    changes: dict[str, Any] = {}  # field name -> its grounded value (each field has its own type)
     for f in fields(OperatorDetails):
         value = getattr(details, f.name)
         if f.name == "formula":
@@ -220,7 +222,9 @@ def grounded(details: OperatorDetails, bindings: dict[str, str]) -> OperatorDeta
     return replace(details, **changes)
 
 
-def _ground_item(item, bindings: dict[str, str], parameters: frozenset[str]):
+def _ground_item(
+    item: FormulaRef | Inequality | Assignment, bindings: dict[str, str], parameters: frozenset[str]
+) -> FormulaRef | Inequality | Assignment:
     if isinstance(item, FormulaRef):
         return substitute_ref(item, bindings, parameters)
     if isinstance(item, Inequality):
@@ -238,21 +242,25 @@ def _ground_item(item, bindings: dict[str, str], parameters: frozenset[str]):
     )
 
 
-def substitute(node, bindings: dict[str, str]):
+def substitute(node: Node, bindings: dict[str, str]) -> Node:
     """A model formula/effect with bound variables (``?x`` for key ``x``) replaced by constants."""
+    return cast(Node, _substitute(node, bindings))
+
+
+def _substitute(node: object, bindings: dict[str, str]) -> object:
     if node is None or isinstance(node, (str, int, float, bool)):
         return node
     if isinstance(node, Variable):
         value = bindings.get(node.name[1:])
         return node if value is None else Constant(value)
     if isinstance(node, tuple):
-        return tuple(substitute(x, bindings) for x in node)
+        return tuple(_substitute(x, bindings) for x in node)
     if isinstance(node, (Forall, Exists, ForallEffect)):
         shadowed = {v.name[1:] for v in node.variables}
         bindings = {k: v for k, v in bindings.items() if k not in shadowed}
-    if isinstance(node, TypedName) or not is_dataclass(node):
+    if isinstance(node, TypedName) or not is_dataclass(node) or isinstance(node, type):
         return node
     return replace(
         node,
-        **{f.name: substitute(getattr(node, f.name), bindings) for f in fields(node) if f.name != "line"},
+        **{f.name: _substitute(getattr(node, f.name), bindings) for f in fields(node) if f.name != "line"},
     )

@@ -282,7 +282,7 @@ class _Reader(TokenStream):
             elif keyword == ":init":
                 self.init(prob)
             elif keyword == ":goal":
-                prob.goal = self.formula({}, top=True)
+                prob.goal = self.top_formula({})
             else:
                 prob.metric = self.metric()
             self.close(keyword)
@@ -456,13 +456,13 @@ class _Reader(TokenStream):
                 parts[key] = params
             elif key in (":precondition", ":condition"):
                 self.need_tag = durative
-                parts[key] = self.formula(scope, top=True)
+                parts[key] = self.top_formula(scope)
             elif key == ":duration":
                 self.need_tag = False
-                parts[key] = self.formula(scope, top=True) or And(())
+                parts[key] = self.top_formula(scope) or And(())
             else:
                 self.need_tag = durative
-                parts[key] = self.effect(scope, top=True)
+                parts[key] = self.top_effect(scope)
         self.durative = self.need_tag = False
         return Action(
             name,
@@ -589,15 +589,25 @@ class _Reader(TokenStream):
 
     # ------------------------------------------------------------ conditions and effects
 
-    def formula(self, scope: Scope, top: bool = False) -> Formula | None:
+    def top_formula(self, scope: Scope) -> Formula | None:
+        """A goal, precondition or duration: ``()`` there means none."""
+        if self.peek() == "(" and self.peek(1) == ")":
+            self.pos += 2
+            return None
+        return self.formula(scope)
+
+    def top_effect(self, scope: Scope) -> Effect | None:
+        if self.peek() == "(" and self.peek(1) == ")":
+            self.pos += 2
+            return None
+        return self.effect(scope)
+
+    def formula(self, scope: Scope) -> Formula:
         start = self.pos
         self.expect("(", "to open a condition")
         head = self.peek()
         if head == ")":
-            self.pos += 1
-            if not top:
-                raise self.error("empty '()' inside a condition", start)
-            return None
+            raise self.error("empty '()' inside a condition", start)
         tag = self.timed_tag()
         if tag is not None:
             if not self.durative:
@@ -667,15 +677,12 @@ class _Reader(TokenStream):
             and not _is_number(second)
         )
 
-    def effect(self, scope: Scope, top: bool = False) -> Effect | None:
+    def effect(self, scope: Scope) -> Effect:
         start = self.pos
         self.expect("(", "to open an effect")
         head = self.peek()
         if head == ")":
-            self.pos += 1
-            if not top:
-                raise self.error("empty '()' inside an effect", start)
-            return None
+            raise self.error("empty '()' inside an effect", start)
         tag = self.timed_tag()
         if tag is not None:
             if not self.durative:
@@ -788,7 +795,7 @@ class _Reader(TokenStream):
             else:
                 prob.functions.append(item)
 
-    def init_element(self, start: int):
+    def init_element(self, start: int) -> InitFact | InitFunction:
         head = self.peek(1)
         if head in ("forall", "when", "and", "or", "imply", "exists"):
             raise self.error(

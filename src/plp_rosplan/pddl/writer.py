@@ -8,7 +8,8 @@ everything below is written inline.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any
 
 from plp_rosplan.pddl.model import (
     Action,
@@ -242,7 +243,7 @@ def _goal_lines(goal: Formula) -> list[str]:
     return [f"{_INDENT}(:goal {formula(goal)})"]
 
 
-def _action_part(keyword: str, body, inline) -> list[str]:
+def _action_part(keyword: str, body: Formula | Effect | None, inline: Callable[[Any], str]) -> list[str]:
     pad = _INDENT * 2
     if isinstance(body, And) and body.operands:
         return [f"{pad}{keyword} (and", *(f"{pad}{_INDENT}{inline(x)}" for x in body.operands), f"{pad})"]
