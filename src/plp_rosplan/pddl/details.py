@@ -6,8 +6,12 @@ all its conditions and effects at start (ROSPlan's recommended behaviour, withou
 tag).  Atom arguments are keyed by the argument as written (variable without ``?``, or the
 constant's name), so they link to ``formula.typed_parameters`` keys.
 
-The lists cannot hold disjunctions, implications, quantifiers, object equality, negated compound
-conditions, conditional or universal effects, or continuous effects; ROSPlan drops those.  They are
+Object equality is listed as ROSPlan lists it: ``(= ?a ?b)`` as a simple condition named ``=``
+with both arguments, ``(not (= ?a ?b))`` as a negative one (the KB's ``query_state`` evaluates such
+a fact as equality of its two values).  Effects are listed in file order.
+
+The lists cannot hold disjunctions, implications, quantifiers, negated compound conditions,
+conditional or universal effects, or continuous effects; ROSPlan drops those.  They are
 kept here in ``unlisted_conditions`` / ``unlisted_effects``, and the whole condition and effect in
 ``condition`` / ``effect``, for a dispatcher that wants to check them.
 """
@@ -15,6 +19,7 @@ kept here in ``unlisted_conditions`` / ``unlisted_effects``, and the whole condi
 from __future__ import annotations
 
 from dataclasses import dataclass, fields, is_dataclass, replace
+from typing import Any, TypeVar, cast
 
 from plp_rosplan.pddl.model import (
     Action,
@@ -60,6 +65,7 @@ __all__ = [
 ]
 
 _TAGS = {"start": "at_start", "all": "over_all", "end": "at_end"}
+Node = TypeVar("Node")
 Refs = tuple[FormulaRef, ...]
 
 
@@ -153,7 +159,7 @@ class _Splitter:
                 self.condition(part, tag, negated)
         elif isinstance(f, Not) and isinstance(f.operand, (Atom, Not, Timed)):
             self.condition(f.operand, tag, not negated)
-        elif isinstance(f, Atom) and f.predicate != "=" and tag is not None:
+        elif isinstance(f, Atom) and tag is not None:
             kind = "neg" if negated else "simple"
             self.lists[f"{_TAGS[tag]}_{kind}_condition"].append(self.ref(f.predicate, f.args))
         elif isinstance(f, Comparison) and not negated and tag is not None:
@@ -200,7 +206,7 @@ def grounded(details: OperatorDetails, bindings: dict[str, str]) -> OperatorDeta
     parts are substituted too (quantified variables stay variables).
     """
     parameters = frozenset(key for key, _ in details.formula.typed_parameters)
-    changes: dict[str, object] = {}
+    changes: dict[str, Any] = {}  # field name -> its grounded value (each field has its own type)
     for f in fields(OperatorDetails):
         value = getattr(details, f.name)
         if f.name == "formula":
@@ -216,7 +222,9 @@ def grounded(details: OperatorDetails, bindings: dict[str, str]) -> OperatorDeta
     return replace(details, **changes)
 
 
-def _ground_item(item, bindings: dict[str, str], parameters: frozenset[str]):
+def _ground_item(
+    item: FormulaRef | Inequality | Assignment, bindings: dict[str, str], parameters: frozenset[str]
+) -> FormulaRef | Inequality | Assignment:
     if isinstance(item, FormulaRef):
         return substitute_ref(item, bindings, parameters)
     if isinstance(item, Inequality):
@@ -234,21 +242,25 @@ def _ground_item(item, bindings: dict[str, str], parameters: frozenset[str]):
     )
 
 
-def substitute(node, bindings: dict[str, str]):
+def substitute(node: Node, bindings: dict[str, str]) -> Node:
     """A model formula/effect with bound variables (``?x`` for key ``x``) replaced by constants."""
+    return cast(Node, _substitute(node, bindings))
+
+
+def _substitute(node: object, bindings: dict[str, str]) -> object:
     if node is None or isinstance(node, (str, int, float, bool)):
         return node
     if isinstance(node, Variable):
         value = bindings.get(node.name[1:])
         return node if value is None else Constant(value)
     if isinstance(node, tuple):
-        return tuple(substitute(x, bindings) for x in node)
+        return tuple(_substitute(x, bindings) for x in node)
     if isinstance(node, (Forall, Exists, ForallEffect)):
         shadowed = {v.name[1:] for v in node.variables}
         bindings = {k: v for k, v in bindings.items() if k not in shadowed}
-    if isinstance(node, TypedName) or not is_dataclass(node):
+    if isinstance(node, TypedName) or not is_dataclass(node) or isinstance(node, type):
         return node
     return replace(
         node,
-        **{f.name: substitute(getattr(node, f.name), bindings) for f in fields(node) if f.name != "line"},
+        **{f.name: _substitute(getattr(node, f.name), bindings) for f in fields(node) if f.name != "line"},
     )
