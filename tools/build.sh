@@ -11,9 +11,16 @@ ln -sfn "$root" "$ws/src/plp_rosplan"
 for pkg in rosplan_dispatch_msgs rosplan_knowledge_msgs; do
   ln -sfn "$root/rosplan_msgs/$pkg" "$ws/src/$pkg"
 done
+# ROSPlan's package names (launch files, executables, the C++ action-interface base), and a package of
+# C++ action interfaces written as ROSPlan users write them, which the compat rostests run.
+for pkg in "$root"/rosplan_compat/rosplan_*/; do
+  ln -sfn "${pkg%/}" "$ws/src/$(basename "$pkg")"
+done
+ln -sfn "$root/test/rostest/compat_cpp_user" "$ws/src/compat_cpp_user"
 
-interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs CMakeLists.txt -type f 2>/dev/null || true; } \
-  | sort | md5sum)"
+interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs CMakeLists.txt -type f 2>/dev/null || true
+  find rosplan_compat test/rostest/compat_cpp_user \( -name CMakeLists.txt -o -name package.xml -o -name '*.cmake' \) \
+    2>/dev/null || true; } | sort | md5sum)"
 force=()
 if [ "$(cat "$ws/.interfaces" 2>/dev/null)" != "$interface_list" ]; then force=(--force-cmake); fi
 

@@ -1,0 +1,16 @@
+<?xml version="1.0"?>
+<!-- ROSPlan's planner interface include (same arguments), run by plp_rosplan; ~planner_timeout and the
+     embedded planner are in $(find plp_rosplan)/launch/includes/planner_interface.launch. -->
+<launch>
+  <arg name="node_name"         default="rosplan_planner_interface"/>
+  <arg name="use_problem_topic" default="true"/>
+  <arg name="problem_topic"     default="/rosplan_problem_interface/problem_instance"/>
+  <arg name="planner_topic"     default="planner_output"/>
+  <arg name="domain_path"       default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
+  <arg name="problem_path"      default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/problem.pddl"/>
+  <arg name="data_path"         default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/"/>
+  <arg name="planner_command"   default="timeout 10 $(find rosplan_planning_system)/common/bin/popf DOMAIN PROBLEM"/>
+  <arg name="planner_interface" default="popf_planner_interface"/>
+
+  <include file="$(find plp_rosplan)/launch/includes/planner_interface.launch" pass_all_args="true"/>
+</launch>
