@@ -21,6 +21,7 @@ from rosplan_dispatch_msgs.srv import PlanningService, PlanningServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
+from plp_rosplan.compat.planner_commands import wrapper_call
 from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.common import fail_service, param, private_name
 from plp_rosplan.planning.planners import (
@@ -46,7 +47,8 @@ PROBLEM_WAIT = 5.0  # s a planning request waits for the first problem instance 
 class PlannerInterface:
     def __init__(self):
         self.planners = Planners()
-        if str(param("planner_command", EMBEDDED)).strip() in ("", EMBEDDED):
+        command = str(param("planner_command", EMBEDDED))
+        if command.strip() in ("", EMBEDDED) or wrapper_call(command, "", "") is not None:
             self.planners.embedded.start()
         self._lock = threading.Lock()
         self._problem = Inbox()
@@ -124,12 +126,19 @@ class PlannerInterface:
                     return self._report_refusal(
                         f"cannot write the received problem to '{problem_path}': {error}"
                     )
+            timeout = float(param("planner_timeout", DEFAULT_TIMEOUT))
+            wrapper = wrapper_call(planner_command, domain_path, problem_path)
+            if wrapper is not None:  # ROSPlan's common/bin/popf: the warm worker answers at once
+                rospy.loginfo(wrapper.note())
+                planner_command = EMBEDDED
+                domain_path, problem_path = wrapper.domain_path, wrapper.problem_path
+                timeout = min(timeout, wrapper.time_limit or timeout)
             request = PlanningRequest(
                 domain_path,
                 problem_path,
                 with_trailing_slash(data_path),
                 planner_command,
-                float(param("planner_timeout", DEFAULT_TIMEOUT)),
+                timeout,
                 float(param("planner_quiet_window", DEFAULT_QUIET_WINDOW)),
             )
             result = self.planners.plan(request)
