@@ -16,10 +16,10 @@ done
 for pkg in "$root"/rosplan_compat/rosplan_*/; do
   ln -sfn "${pkg%/}" "$ws/src/$(basename "$pkg")"
 done
-ln -sfn "$root/test/rostest/compat_cpp_user" "$ws/src/compat_cpp_user"
+ln -sfn "$root/test/rostest/compat_user" "$ws/src/compat_user"
 
 interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs CMakeLists.txt -type f 2>/dev/null || true
-  find rosplan_compat test/rostest/compat_cpp_user \( -name CMakeLists.txt -o -name package.xml -o -name '*.cmake' \) \
+  find rosplan_compat test/rostest/compat_user \( -name CMakeLists.txt -o -name package.xml -o -name '*.cmake' \) \
     2>/dev/null || true; } | sort | md5sum)"
 force=()
 if [ "$(cat "$ws/.interfaces" 2>/dev/null)" != "$interface_list" ]; then force=(--force-cmake); fi

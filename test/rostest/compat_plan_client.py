@@ -45,10 +45,22 @@ class CompatPlanTests(unittest.TestCase):
                 rospy.sleep(0.2)
 
     def test_the_plan_runs_through_the_action_interfaces(self):
-        for name in SERVICES:
-            rospy.ServiceProxy(name, Empty)()
+        plans = []
+        rospy.Subscriber("/rosplan_planner_interface/planner_output", String, plans.append)
+        problem, planning, parsing = (rospy.ServiceProxy(name, Empty) for name in SERVICES)
+        problem()
+        planning()
+        # The parser takes the plan from a topic: give it the time this client needs to receive it.
+        deadline = rospy.Time.now() + rospy.Duration(10)
+        while not plans and rospy.Time.now() < deadline:
+            rospy.sleep(0.05)
+        rospy.sleep(0.5)
+        parsing()
         reply = rospy.ServiceProxy(DISPATCH, DispatchService)()
         self.assertTrue(reply.success)
+        for fact in rospy.get_param("~wait_for_facts", []):
+            name, *arguments = fact.split()
+            self.assertIn(tuple(arguments), facts(name))
         self.assertTrue(reply.goal_achieved)
         self.assertEqual(facts("carrying"), [("kenny", "letter")])
         self.assertEqual(facts("parcel_at"), [])

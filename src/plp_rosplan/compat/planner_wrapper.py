@@ -42,7 +42,7 @@ def popf_output(result: PlanningResult) -> str:
 def ff_output(result: PlanningResult) -> str:
     if not result.found:
         return f"ff: goal can be simplified to FALSE. No plan will solve it\n; {result.describe()}\n"
-    steps = []
+    steps: list[str] = []
     for line in result.plan.splitlines():
         match = _POPF_LINE.match(line)
         if match:

@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 2.8.3)
-project(compat_cpp_user)
+project(compat_user)
 
 add_compile_options(-std=c++11)
 

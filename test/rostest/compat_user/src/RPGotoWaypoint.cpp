@@ -1,4 +1,4 @@
-#include "compat_cpp_user/RPGotoWaypoint.h"
+#include "compat_user/RPGotoWaypoint.h"
 
 /* The implementation of RPGotoWaypoint.h */
 namespace KCL_rosplan {

@@ -1,6 +1,6 @@
 <?xml version="1.0"?>
 <package format="2">
-  <name>compat_cpp_user</name>
+  <name>compat_user</name>
   <version>0.0.1</version>
   <description>Action interfaces written the way ROSPlan users write them, built against
     rosplan_planning_system by the compat rostests.</description>

@@ -1,0 +1,17 @@
+; The door of wp2 is not known to be open: the sensing interface says so.
+(define (problem fetch_the_letter) (:domain parcel_courier)
+(:objects
+    wp0 wp1 wp2 - waypoint
+    kenny - robot
+    letter - parcel
+)
+(:init
+    (robot_at kenny wp0)
+    (parcel_at letter wp2)
+    (door_open wp0) (door_open wp1)
+)
+(:goal (and
+    (carrying kenny letter)
+    (visited wp1)
+))
+)
