@@ -1,0 +1,12 @@
+<?xml version="1.0"?>
+<!-- ROSPlan's sensing example launch file (same argument); pass your own configuration with config. -->
+<launch>
+  <arg name="main_rate" default="10"/>
+  <arg name="config"    default="$(find rosplan_sensing_interface)/launch/example.yaml"/>
+
+  <node name="rosplan_sensing_interface" pkg="rosplan_sensing_interface" type="sensing_interface.py"
+        respawn="false" output="screen">
+    <rosparam command="load" file="$(arg config)"/>
+    <param name="main_rate" value="$(arg main_rate)"/>
+  </node>
+</launch>
