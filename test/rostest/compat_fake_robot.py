@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The robot behind the Python action interface test: a move_base server that says which waypoint a
-goal reached, the two gripper services, and the sensor of wp2's door (open)."""
+goal reached, the two gripper services, the sensor of wp2's door (open) and the lights service (on at
+wp1 and wp2)."""
 
 import actionlib
 import rospy
@@ -29,6 +30,7 @@ def main():
     server.start()
     rospy.Service("/compat_test/pick", Trigger, lambda _: TriggerResponse(False, "too rough for a letter"))
     rospy.Service("/compat_test/pick_gently", Trigger, lambda _: TriggerResponse(True, "picked"))
+    rospy.Service("/compat_test/lights", Trigger, lambda _: TriggerResponse(True, "wp1 wp2"))
     door.publish(Bool(True))
     rospy.spin()
 

@@ -61,6 +61,9 @@ class CompatPlanTests(unittest.TestCase):
         for fact in rospy.get_param("~wait_for_facts", []):
             name, *arguments = fact.split()
             self.assertIn(tuple(arguments), facts(name))
+        for fact in rospy.get_param("~absent_facts", []):  # sensed false: stored negative, not positive
+            name, *arguments = fact.split()
+            self.assertNotIn(tuple(arguments), facts(name))
         self.assertTrue(reply.goal_achieved)
         self.assertEqual(facts("carrying"), [("kenny", "letter")])
         self.assertEqual(facts("parcel_at"), [])

@@ -126,7 +126,7 @@ def groundings(
     return [tuple(combination) for combination in itertools.product(*choices)]
 
 
-def compute(source: Source, message: Any, params: Sequence[str]) -> Any:
+def compute(source: Source, message: Any, params: Sequence[Sequence[str]]) -> Any:
     """The value of the source's operation for a received message (or service response)."""
     if source.operation is None:
         raise SensingConfigError(f"{source.predicate}: no operation")

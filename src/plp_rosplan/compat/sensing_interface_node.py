@@ -4,7 +4,8 @@ Turns ROS topics and services into knowledge-base facts and functions, as config
 ``~services`` (see :mod:`plp_rosplan.compat.sensing_config`).  ``~knowledge_base`` (default
 ``/rosplan_knowledge_base``), ``~main_rate`` (Hz, default 10) and ``~functions`` (a list whose first
 element is the path of a Python file, ``$(find pkg)`` expanded; its functions named after predicates
-compute values, ``req_<predicate>()`` builds service requests; it sees ``rospy`` and
+compute values from ``(msg, params)`` (``params[i]``: the objects parameter i stands for),
+``req_<predicate>()`` builds service requests; it sees ``rospy`` and
 ``get_kb_attribute(name)``).  Every configured predicate is declared sensed; changed values go to the
 KB in one ``update_array`` per period, all ADD_KNOWLEDGE (a false fact as a negative one); when
 another client changes the KB, every sensed value is sent again.
@@ -158,7 +159,11 @@ class SensingInterface:
             rospy.sleep(max(source.period, 0.05))
 
     def _sense(self, index: int, source: Source, message: Any, extra: tuple) -> None:
-        params = [",".join(a) for a in self.grounded[index]]
+        grounded = self.grounded[index]
+        # per predicate parameter, the objects it stands for (one, or every instance for a wildcard)
+        params = [
+            list(dict.fromkeys(g[i] for g in grounded)) for i in range(len(grounded[0]) if grounded else 0)
+        ]
         try:
             if source.operation is not None:
                 result = compute(source, message, params)

@@ -15,6 +15,7 @@
 	(carrying ?v - robot ?p - parcel)
 	(door_open ?wp - waypoint)
 	(visited ?wp - waypoint)
+	(light_on ?wp - waypoint)
 )
 
 ;; Move to any waypoint whose door is open
