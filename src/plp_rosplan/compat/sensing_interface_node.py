@@ -195,7 +195,7 @@ class SensingInterface:
         try:
             self.kb.call("update_array", KnowledgeUpdateServiceArray, [ADD_KNOWLEDGE] * len(items), items)
         except KnowledgeBaseError as error:
-            rospy.logerr(f"sensing: the knowledge base did not take the sensed values: {error}")
+            rospy.logerr_throttle(5.0, f"sensing: the knowledge base did not take the sensed values: {error}")
             with self._lock:
                 self.cache.resend_all()
 
