@@ -5,7 +5,7 @@ by the embedded planner, for projects that run ROSPlan's planner binaries by pat
 ``<time>: (<action> <args>)  [<duration>]`` lines; ``Metric-FF``/``ff -o DOMAIN -f PROBLEM`` print FF's
 ``ff: found legal plan as follows`` and ``step N: ACTION ARGS`` lines.  Exit status 0 with a plan, 1
 without one, 2 for a bad command line.  Run by plp_rosplan's planner interface, these commands do not
-start at all: it recognises them (:mod:`plp_rosplan.compat.planner_commands`) and plans in-process.
+start at all: it recognises them (:mod:`plp_rosplan.planning.planner_commands`) and plans in-process.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import re
 import sys
 import tempfile
 
-from plp_rosplan.compat.planner_commands import CommandLineError, split_files
+from plp_rosplan.planning.planner_commands import CommandLineError, split_files
 from plp_rosplan.planning.planners import EMBEDDED, EmbeddedPlanner, PlanningRequest, PlanningResult
 
 STANDALONE_TIME_LIMIT = 60.0  # s; a caller's ``timeout`` ends the process earlier

@@ -21,9 +21,9 @@ from rosplan_dispatch_msgs.srv import PlanningService, PlanningServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from plp_rosplan.compat.planner_commands import wrapper_call
 from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.common import fail_service, param, private_name
+from plp_rosplan.planning.planner_commands import wrapper_call
 from plp_rosplan.planning.planners import (
     DEFAULT_QUIET_WINDOW,
     EMBEDDED,

@@ -3,7 +3,7 @@ from pathlib import Path
 
 import pytest
 
-from plp_rosplan.compat.planner_commands import CommandLineError, split_files, wrapper_call
+from plp_rosplan.planning.planner_commands import CommandLineError, split_files, wrapper_call
 
 ROOT = Path(__file__).resolve().parents[3]
 BIN = ROOT / "rosplan_compat" / "rosplan_planning_system" / "common" / "bin"
