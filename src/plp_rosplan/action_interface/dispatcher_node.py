@@ -30,14 +30,6 @@ import rospy
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan, EsterelPlan
-from rosplan_knowledge_msgs.msg import KnowledgeItem as KnowledgeItemMsg
-from rosplan_knowledge_msgs.srv import (
-    GetDomainOperatorDetailsService,
-    GetDomainPredicateDetailsService,
-    GetInstanceService,
-    KnowledgeQueryService,
-    KnowledgeUpdateServiceArray,
-)
 from std_msgs.msg import Bool, Float64, Int64, String
 
 from plp_rosplan import srv as plp_srv
@@ -49,32 +41,29 @@ from plp_rosplan.action_interface.configure import (
     configure,
 )
 from plp_rosplan.action_interface.goal_gate import GoalGate
-from plp_rosplan.action_interface.kb_facts import KnowledgeBaseError
 from plp_rosplan.action_interface.message_types import BUILTIN_TYPES, ChannelTypes
 from plp_rosplan.action_interface.runtime import DispatcherRuntime
 from plp_rosplan.action_interface.termination import ModuleEnd
 from plp_rosplan.action_interface.timeouts import TimeoutPolicy
 from plp_rosplan.compiler.assumption_file import AssumptionFileError
 from plp_rosplan.compiler.options import CompileOptions, Mode
-from plp_rosplan.kb.convert import (
-    deserialize_message,
-    item_to_msg,
-    operator_details_from_msg,
-    serialize_message,
-)
-from plp_rosplan.kb.items import fact
-from plp_rosplan.planning.nodes import common as planning_common
-from plp_rosplan.planning.nodes.common import KnowledgeBaseClient, param, private_name
+from plp_rosplan.kb.items import KnowledgeItem, fact
+from plp_rosplan.kb.kb_client import KnowledgeBaseClient
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, KnowledgeBaseError
+from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.nodes.message_conversion import action_of, esterel_of
 from plp_rosplan.planning.plan import PlanAction
 from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.glue import Channel, ChannelKind, MessagePart
+from plp_rosplan.ros_node_support import (
+    ACTION_DISPATCH_TOPIC,
+    ACTION_FEEDBACK_TOPIC,
+    PLAN_TOPIC,
+    REQUEST_REPLAN_SERVICE,
+    param,
+    private_name,
+)
 
-DEFAULT_KNOWLEDGE_BASE = "rosplan_knowledge_base"
-DEFAULT_DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"
-DEFAULT_FEEDBACK_TOPIC = "/rosplan_plan_dispatcher/action_feedback"
-DEFAULT_REPLAN_SERVICE = "/rosplan_plan_supervisor/request_replan"
-DEFAULT_PLAN_TOPIC = "/rosplan_parsing_interface/complete_plan"
 _WRAPPERS = {bool: Bool, int: Int64, float: Float64, str: String}
 
 
@@ -101,56 +90,48 @@ class _Events:
 
 
 class RosKnowledgeBase:
-    """The runtime's KB port over ROSPlan's KB services (answers about the domain are cached)."""
+    """The runtime's KB port over the KB client (answers about the domain are cached)."""
 
-    def __init__(self, name: str):
-        self.client = KnowledgeBaseClient(name)
-        self._operators: dict[str, Any] = {}
+    def __init__(self, client: KnowledgeBaseClient):
+        self.client = client
+        self._operators: dict[str, OperatorDetails] = {}
         self._labels: dict[str, tuple[str, ...]] = {}
 
-    def _call(self, service: str, service_type: type, *args: Any) -> Any:
-        try:
-            return self.client.call(service, service_type, *args)
-        except planning_common.KnowledgeBaseError as error:
-            raise KnowledgeBaseError(str(error)) from None
-
-    def operator(self, name: str):
+    def operator(self, name: str) -> OperatorDetails | None:
         if name not in self._operators:
-            self._wait("domain/operator_details")
-            reply = self._call("domain/operator_details", GetDomainOperatorDetailsService, name)
-            self._operators[name] = operator_details_from_msg(reply.op)
+            try:
+                self._operators[name] = self.client.operator(name)
+            except KnowledgeBaseError as error:
+                if error.refused:
+                    return None  # the KB has no such operator (not cached: it may be restarting)
+                raise
         return self._operators[name]
 
     def labels(self, predicate: str) -> tuple[str, ...] | None:
         if predicate not in self._labels:
             try:
-                reply = self._call("domain/predicate_details", GetDomainPredicateDetailsService, predicate)
-            except KnowledgeBaseError:
-                return None  # the KB refuses unknown predicates (not cached: it may be restarting)
-            self._labels[predicate] = tuple(kv.key for kv in reply.predicate.typed_parameters)
+                details = self.client.predicate(predicate)
+            except KnowledgeBaseError as error:
+                if error.refused:
+                    return None  # the KB has no such predicate (not cached: it may be restarting)
+                raise
+            self._labels[predicate] = tuple(key for key, _ in details.formula.typed_parameters)
         return self._labels[predicate]
 
-    def update(self, updates: Sequence[tuple[int, Any]]) -> str:
-        reply = self._call(
-            "update_array",
-            KnowledgeUpdateServiceArray,
-            [kind for kind, _ in updates],
-            [item_to_msg(item) for _, item in updates],
-        )
-        return "" if reply.success else "update_array answered success=false (the KB logs why)"
+    def update(self, updates: Sequence[tuple[int, KnowledgeItem]]) -> str:
+        try:
+            self.client.update_array(updates)
+        except KnowledgeBaseError as error:
+            if error.refused:
+                return str(error)
+            raise
+        return ""
 
     def holds(self, predicate: str, args: Sequence[str]) -> bool:
-        item: KnowledgeItemMsg = item_to_msg(fact(predicate, *args))
-        return bool(self._call("query_state", KnowledgeQueryService, [item]).results[0])
+        return self.client.holds(fact(predicate, *args))
 
     def instances(self, type_name: str) -> Sequence[str]:
-        return list(self._call("state/instances", GetInstanceService, type_name, True, True).instances)
-
-    def _wait(self, service: str) -> None:
-        try:
-            self.client.wait(service)
-        except planning_common.KnowledgeBaseError as error:
-            raise KnowledgeBaseError(str(error)) from None
+        return self.client.instances(type_name, include_constants=True, include_subtypes=True)
 
 
 class RosMessageStore:
@@ -158,39 +139,24 @@ class RosMessageStore:
     (a float read from a field) are stored as the std_msgs message of their type and given back
     unwrapped to a module that wants a plain field."""
 
-    def __init__(self, kb: RosKnowledgeBase):
-        self.kb = kb
+    def __init__(self, client: KnowledgeBaseClient):
+        self.client = client
 
     def put(self, name: str, value: Any) -> None:
         wrapper = _WRAPPERS.get(type(value))
         message = wrapper(value) if wrapper is not None else value
         if not hasattr(message, "_type"):
             raise ValueError(f"a {type(value).__name__} is not a ROS message")
-        type_name, md5sum, data = serialize_message(message)
-        try:
-            reply = self.kb.client.call(
-                "message_store/put", plp_srv.MessageStorePut, name, type_name, md5sum, data
-            )
-        except planning_common.KnowledgeBaseError as error:
-            raise RuntimeError(str(error)) from None
-        if not reply.success:
-            raise RuntimeError(reply.message)
+        self.client.put_message(name, message)
 
     def get(self, name: str, ros_type: str | None) -> Any | None:
         plain = ros_type is None or ros_type in BUILTIN_TYPES
         try:
-            reply = self.kb.client.call(
-                "message_store/get", plp_srv.MessageStoreGet, name, "" if plain else ros_type
-            )
-        except planning_common.KnowledgeBaseError as error:
-            rospy.logwarn(f"message store: {error}")
-            return None
-        if not reply.found:
-            return None
-        try:
-            message = deserialize_message(reply.type, reply.md5sum, reply.data)
-        except ValueError as error:
+            message = self.client.get_message(name, "" if plain or ros_type is None else ros_type)
+        except (KnowledgeBaseError, ValueError) as error:
             rospy.logwarn(f"message store: '{name}': {error}")
+            return None
+        if message is None:
             return None
         if plain and ros_type is not None and type(message) in _WRAPPERS.values():
             return message.data
@@ -339,14 +305,14 @@ class RosClock:
 
 def _start(config: Configuration) -> DispatcherRuntime:
     events = _Events()
-    kb = RosKnowledgeBase(str(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE)))
+    client = KnowledgeBaseClient(str(param("knowledge_base", KNOWLEDGE_BASE_NODE)))
     sent = [t.channel for t in config.wiring.triggers] + (
         [config.wiring.stop.channel] if config.wiring.stop is not None else []
     )
     module = RosModule(sent, dict(config.types), events, float(param("service_wait", 5.0)))
     planner = RosPlanner(
-        private_name(str(param("action_feedback_topic", DEFAULT_FEEDBACK_TOPIC))),
-        str(param("replan_service", DEFAULT_REPLAN_SERVICE)),
+        private_name(str(param("action_feedback_topic", ACTION_FEEDBACK_TOPIC))),
+        str(param("replan_service", REQUEST_REPLAN_SERVICE)),
     )
     runtime = DispatcherRuntime(
         config.plp,
@@ -357,8 +323,8 @@ def _start(config: Configuration) -> DispatcherRuntime:
         config.unavailable,
         module,
         planner,
-        kb,
-        RosMessageStore(kb),
+        RosKnowledgeBase(client),
+        RosMessageStore(client),
         RosClock(),
         RosLog(),
         config.options,
@@ -370,7 +336,7 @@ def _start(config: Configuration) -> DispatcherRuntime:
         events.put(lambda: runtime.on_dispatch(action_of(message)))
 
     rospy.Subscriber(
-        private_name(str(param("action_dispatch_topic", DEFAULT_DISPATCH_TOPIC))),
+        private_name(str(param("action_dispatch_topic", ACTION_DISPATCH_TOPIC))),
         ActionDispatch,
         dispatched,
         queue_size=1000,
@@ -384,9 +350,7 @@ def _start(config: Configuration) -> DispatcherRuntime:
             return
         events.put(lambda: runtime.on_plan(actions))
 
-    rospy.Subscriber(
-        private_name(str(param("plan_topic", DEFAULT_PLAN_TOPIC))), rospy.AnyMsg, planned, queue_size=2
-    )
+    rospy.Subscriber(private_name(str(param("plan_topic", PLAN_TOPIC))), rospy.AnyMsg, planned, queue_size=2)
     for channel in config.wiring.subscriptions:
         if channel not in config.types:
             continue

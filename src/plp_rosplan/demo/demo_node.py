@@ -22,10 +22,16 @@ from rosplan_knowledge_msgs.msg import StatusUpdate
 from std_msgs.msg import String
 
 from plp_rosplan.demo.steps import DemoFiles, StepError, prepare
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, kb_path
 from plp_rosplan.report.journal import Journal
 from plp_rosplan.report.timeline import draw_timeline
-
-SUPERVISOR = "/rosplan_plan_supervisor"
+from plp_rosplan.ros_node_support import (
+    ACTION_DISPATCH_TOPIC,
+    ACTION_FEEDBACK_TOPIC,
+    PLAN_SUPERVISOR,
+    param,
+    required_param,
+)
 
 
 class Recorder:
@@ -36,17 +42,16 @@ class Recorder:
         self.started = started
         self.result: dict | None = None
         self._subscribers = [
+            rospy.Subscriber(ACTION_DISPATCH_TOPIC, ActionDispatch, self._on_dispatch, queue_size=100),
+            rospy.Subscriber(ACTION_FEEDBACK_TOPIC, ActionFeedback, self._on_feedback, queue_size=100),
             rospy.Subscriber(
-                "/rosplan_plan_dispatcher/action_dispatch", ActionDispatch, self._on_dispatch, queue_size=100
+                kb_path(KNOWLEDGE_BASE_NODE, "status/update"),
+                StatusUpdate,
+                self._on_kb_change,
+                queue_size=100,
             ),
-            rospy.Subscriber(
-                "/rosplan_plan_dispatcher/action_feedback", ActionFeedback, self._on_feedback, queue_size=100
-            ),
-            rospy.Subscriber(
-                "/rosplan_knowledge_base/status/update", StatusUpdate, self._on_kb_change, queue_size=100
-            ),
-            rospy.Subscriber(SUPERVISOR + "/attempts", String, self._on_attempt, queue_size=10),
-            rospy.Subscriber(SUPERVISOR + "/result", String, self._on_result, queue_size=1),
+            rospy.Subscriber(PLAN_SUPERVISOR + "/attempts", String, self._on_attempt, queue_size=10),
+            rospy.Subscriber(PLAN_SUPERVISOR + "/result", String, self._on_result, queue_size=1),
         ]
 
     def now(self) -> float:
@@ -122,11 +127,11 @@ def stop_system(process: subprocess.Popen) -> None:
 
 def main() -> None:
     rospy.init_node("plp_demo", disable_signals=False)
-    plp_dir = Path(rospy.get_param("~plp_dir"))
-    problem_path = Path(rospy.get_param("~problem_path"))
-    files = DemoFiles(Path(rospy.get_param("~out_dir")))
-    seed = int(rospy.get_param("~seed", 1))
-    timeout = float(rospy.get_param("~timeout", 150.0))
+    plp_dir = Path(required_param("plp_dir", "the folder of the PLPs and glue files"))
+    problem_path = Path(required_param("problem_path", "the PDDL problem with the goal"))
+    files = DemoFiles(Path(required_param("out_dir", "where the demo writes its files")))
+    seed = int(param("seed", 1))
+    timeout = float(param("timeout", 150.0))
     result_publisher = rospy.Publisher("~result", String, queue_size=1, latch=True)
 
     try:
@@ -146,8 +151,8 @@ def main() -> None:
     rospy.on_shutdown(lambda: stop_system(system))
     print(f"coffee delivery, seed {seed}: system starting (log {files.out_dir / 'system.log'})", flush=True)
     try:
-        rospy.wait_for_service(SUPERVISOR + "/supervise", timeout=60)
-        rospy.ServiceProxy(SUPERVISOR + "/supervise", DispatchService)()
+        rospy.wait_for_service(PLAN_SUPERVISOR + "/supervise", timeout=60)
+        rospy.ServiceProxy(PLAN_SUPERVISOR + "/supervise", DispatchService)()
         deadline = time.monotonic() + timeout
         while recorder.result is None and time.monotonic() < deadline and not rospy.is_shutdown():
             rospy.sleep(0.1)
@@ -177,6 +182,6 @@ def main() -> None:
         flush=True,
     )
     result_publisher.publish(json.dumps({"delivered": delivered, **outcome}))
-    if rospy.get_param("~stay_up", False):
+    if param("stay_up", False):
         rospy.spin()
     raise SystemExit(0 if delivered else 1)

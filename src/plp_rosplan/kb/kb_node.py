@@ -22,6 +22,7 @@ from std_srvs.srv import Empty, EmptyResponse
 from plp_rosplan import srv as ps
 from plp_rosplan.kb.base import KnowledgeBase
 from plp_rosplan.kb.convert import details_to_msg, formula_to_msg, item_to_msg
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE
 from plp_rosplan.kb.store import StoreError
 from plp_rosplan.kb.wire import (
     UPDATE_ARRAY_RESPONSES,
@@ -35,6 +36,7 @@ from plp_rosplan.kb.wire import (
 )
 from plp_rosplan.pddl.model import PDDLError
 from plp_rosplan.pddl.reader import read_domain, read_problem_file
+from plp_rosplan.ros_node_support import param
 
 # The busy services decode requests and encode item lists with the wire codec (same types and md5s).
 _UPDATE = fast_service(ks.KnowledgeUpdateService, UpdateRequest)
@@ -251,12 +253,12 @@ class KnowledgeBaseNode:
 def open_knowledge_base() -> tuple[KnowledgeBase, float]:
     """Read the parameters, the domain and (unless resuming a persisted state) the problem."""
     fallback = rospy.get_param("/rosplan/domain_path", "common/domain.pddl")
-    domain_path = rospy.get_param("~domain_path", fallback)
-    problem_path = rospy.get_param("~problem_path", "")
-    persist_path = rospy.get_param("~persist_path", "")
-    persist_fsync = bool(rospy.get_param("~persist_fsync", False))
-    rospy.get_param("~use_unknowns", False)  # accepted for ROSPlan compatibility; no effect there either
-    kb_rate = float(rospy.get_param("~kb_rate", 100.0))
+    domain_path = param("domain_path", fallback)
+    problem_path = param("problem_path", "")
+    persist_path = param("persist_path", "")
+    persist_fsync = bool(param("persist_fsync", False))
+    param("use_unknowns", False)  # accepted for ROSPlan compatibility; no effect there either
+    kb_rate = float(param("kb_rate", 100.0))
     if kb_rate <= 0:
         raise ValueError(f"~kb_rate must be positive, got {kb_rate}")
     if not domain_path.endswith(".pddl"):
@@ -292,7 +294,7 @@ def open_knowledge_base() -> tuple[KnowledgeBase, float]:
 
 
 def main() -> None:
-    rospy.init_node("rosplan_knowledge_base")
+    rospy.init_node(KNOWLEDGE_BASE_NODE)
     started = time.monotonic()
     try:
         kb, kb_rate = open_knowledge_base()

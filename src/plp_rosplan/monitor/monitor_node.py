@@ -42,11 +42,11 @@ from plp_rosplan.monitor.tracker import Outcome, TrackerSettings
 from plp_rosplan.monitor.truth import NoFacts
 from plp_rosplan.monitor.watch import Watch, arguments, dispatched_arguments, is_stop, watch
 from plp_rosplan.msg import PLPExecutionReport
-from plp_rosplan.planning.nodes.common import param, private_name
 from plp_rosplan.planning.plan import FAILURE_MODE, FAILURE_REASON
 from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.glue import Channel, MessagePart
 from plp_rosplan.plp.library_loader import Library, load_library
+from plp_rosplan.ros_node_support import ACTION_DISPATCH_TOPIC, ACTION_FEEDBACK_TOPIC, param, private_name
 
 _DISPATCHES_KEPT = 1000
 _PREEMPTED_STATES = (GoalStatus.PREEMPTED, GoalStatus.RECALLED)
@@ -68,8 +68,8 @@ class MonitorNode:
         self.actions = self._action_names(library)
         for name, watched in self.watches.items():
             self._subscribe(name, watched)
-        dispatch = param("action_dispatch_topic", "/rosplan_plan_dispatcher/action_dispatch")
-        feedback = param("action_feedback_topic", "/rosplan_plan_dispatcher/action_feedback")
+        dispatch = param("action_dispatch_topic", ACTION_DISPATCH_TOPIC)
+        feedback = param("action_feedback_topic", ACTION_FEEDBACK_TOPIC)
         self._listen(dispatch, ActionDispatch, "action dispatch", self._on_dispatch)
         self._listen(feedback, ActionFeedback, "action feedback", self._on_feedback)
         self.timer = rospy.Timer(

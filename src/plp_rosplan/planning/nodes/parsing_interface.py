@@ -12,26 +12,17 @@ import threading
 import rospy
 from rosplan_dispatch_msgs.msg import CompletePlan, EsterelPlan
 from rosplan_dispatch_msgs.srv import ParsingService, ParsingServiceResponse
-from rosplan_knowledge_msgs.srv import (
-    GetAttributeService,
-    GetDomainAttributeService,
-    GetDomainOperatorDetailsService,
-)
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from plp_rosplan.kb.convert import item_from_msg, operator_details_from_msg
+from plp_rosplan.kb.items import KnowledgeItem
+from plp_rosplan.kb.kb_client import KnowledgeBaseClient
+from plp_rosplan.kb.kb_services import ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT, KnowledgeBaseError
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.esterel import build_esterel_plan
-from plp_rosplan.planning.nodes.common import (
-    DEFAULT_KNOWLEDGE_BASE,
-    KnowledgeBaseClient,
-    KnowledgeBaseError,
-    param,
-    private_name,
-)
 from plp_rosplan.planning.nodes.message_conversion import complete_plan_msg, esterel_msg
 from plp_rosplan.planning.plan_text import PlanTextError, bind_plan, read_plan_lines
+from plp_rosplan.ros_node_support import param, private_name
 
 SIMPLE, ESTEREL = "simple", "esterel"
 DEFAULT_NODE_NAMES = {SIMPLE: "rosplan_plan_parser", ESTEREL: "rosplan_parsing_interface"}
@@ -40,7 +31,7 @@ DEFAULT_NODE_NAMES = {SIMPLE: "rosplan_plan_parser", ESTEREL: "rosplan_parsing_i
 class ParsingInterface:
     def __init__(self, kind: str):
         self.kind = kind
-        self.kb = KnowledgeBaseClient(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE))
+        self.kb = KnowledgeBaseClient(param("knowledge_base", ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT))
         self.epsilon = float(param("epsilon_time", 0.1))
         self._lock = threading.Lock()
         self._planner_output = ""
@@ -93,8 +84,7 @@ class ParsingInterface:
         def operator(name: str) -> OperatorDetails | None:
             if name not in details:
                 try:
-                    reply = self.kb.call("domain/operator_details", GetDomainOperatorDetailsService, name)
-                    details[name] = operator_details_from_msg(reply.op)
+                    details[name] = self.kb.operator(name)
                 except KnowledgeBaseError as error:
                     rospy.logwarn(f"operator '{name}': {error}")
                     details[name] = None
@@ -118,15 +108,12 @@ class ParsingInterface:
         rospy.loginfo(f"{source}: parsed {len(actions)} action(s)")
         return True
 
-    def _timed_knowledge(self) -> list:
+    def _timed_knowledge(self) -> list[KnowledgeItem]:
         try:
-            predicates = self.kb.call("domain/predicates", GetDomainAttributeService).items
             return [
-                item_from_msg(item)
-                for predicate in predicates
-                for item in self.kb.call(
-                    "state/timed_knowledge", GetAttributeService, predicate.name
-                ).attributes
+                item
+                for predicate in self.kb.domain_predicates()
+                for item in self.kb.timed_knowledge(predicate.name)
             ]
         except KnowledgeBaseError as error:
             rospy.logwarn(f"timed knowledge not read, the plan graph has no timed-literal edges: {error}")

@@ -22,15 +22,12 @@ from rosplan_dispatch_msgs.msg import (
 from rosplan_dispatch_msgs.msg import EsterelPlan as EsterelPlanMsg
 from rosplan_dispatch_msgs.srv import DispatchService, DispatchServiceResponse
 from rosplan_knowledge_msgs.msg import StatusUpdate
-from rosplan_knowledge_msgs.srv import (
-    GetAttributeService,
-    GetDomainOperatorDetailsService,
-    KnowledgeQueryService,
-)
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from plp_rosplan.kb.convert import item_to_msg, operator_details_from_msg
+from plp_rosplan.kb.kb_client import KnowledgeBaseClient
+from plp_rosplan.kb.kb_services import ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT, KnowledgeBaseError
+from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.dispatch import (
     AtStartConditions,
     Dispatch,
@@ -42,16 +39,9 @@ from plp_rosplan.planning.dispatch import (
 )
 from plp_rosplan.planning.dot import DispatchView, plan_graph_dot
 from plp_rosplan.planning.esterel import EsterelPlan
-from plp_rosplan.planning.nodes.common import (
-    DEFAULT_KNOWLEDGE_BASE,
-    KnowledgeBaseClient,
-    KnowledgeBaseError,
-    fail_service,
-    param,
-    private_name,
-)
 from plp_rosplan.planning.nodes.message_conversion import action_of, dispatch_msg, esterel_of
 from plp_rosplan.planning.plan import PlanAction
+from plp_rosplan.ros_node_support import fail_service, param, private_name
 
 SIMPLE, ESTEREL = "simple", "esterel"
 DEFAULT_NODE_NAMES = {SIMPLE: "rosplan_simple_plan_dispatcher", ESTEREL: "rosplan_esterel_plan_dispatcher"}
@@ -79,7 +69,7 @@ class GraphPublisher(threading.Thread):
 class PlanDispatcher:
     def __init__(self, kind: str):
         self.kind = kind
-        self.kb = KnowledgeBaseClient(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE))
+        self.kb = KnowledgeBaseClient(param("knowledge_base", ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT))
         self.options = DispatchOptions(
             timeout_actions=bool(param("timeout_actions", kind == ESTEREL)),
             action_timeout_fraction=float(param("action_timeout_fraction", 0.0)),
@@ -89,7 +79,7 @@ class PlanDispatcher:
             precondition_wait=float(param("precondition_wait", DispatchOptions.precondition_wait)),
         )
         self.display_edge_type = bool(param("display_edge_type", False))
-        self.conditions = AtStartConditions(self._operator_details, self._query)
+        self.conditions = AtStartConditions(self._operator_details, self.kb.query)
         self.plan: list[PlanAction] | EsterelPlan = [] if kind == SIMPLE else EsterelPlan()
         self.current: Dispatch | None = None
         self._busy = threading.Lock()
@@ -122,9 +112,7 @@ class PlanDispatcher:
             queue_size=1,
         )
         rospy.Subscriber(feedback_topic, ActionFeedback, self._feedback_callback, queue_size=1000)
-        rospy.Subscriber(
-            self.kb.service_name("status/update"), StatusUpdate, self._knowledge_callback, queue_size=10
-        )
+        rospy.Subscriber(self.kb.path("status/update"), StatusUpdate, self._knowledge_callback, queue_size=10)
         self.action_server = actionlib.SimpleActionServer(
             private_name("dispatch_plan_action"),
             NonBlockingDispatchAction,
@@ -156,24 +144,17 @@ class PlanDispatcher:
             self.graph.mark_stale()
 
     # -------------------------------------------------------------- KB
-    def _operator_details(self, name: str):
+    def _operator_details(self, name: str) -> OperatorDetails | None:
         try:
-            return operator_details_from_msg(
-                self.kb.call("domain/operator_details", GetDomainOperatorDetailsService, name).op
-            )
+            return self.kb.operator(name)
         except KnowledgeBaseError as error:
             rospy.logwarn(f"operator '{name}': {error}")
             return None
 
-    def _query(self, items) -> list[bool]:
-        return list(
-            self.kb.call("query_state", KnowledgeQueryService, [item_to_msg(i) for i in items]).results
-        )
-
     def goals_achieved(self) -> bool:
         try:
-            goals = self.kb.call("state/goals", GetAttributeService, "").attributes
-            return not goals or self.kb.call("query_state", KnowledgeQueryService, goals).all_true
+            goals = self.kb.goals()
+            return not goals or all(self.kb.query(goals))
         except KnowledgeBaseError as error:
             rospy.logerr(f"goal check: {error}")
             return False

@@ -22,7 +22,6 @@ from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
 from plp_rosplan.planning.inbox import Inbox
-from plp_rosplan.planning.nodes.common import fail_service, param, private_name
 from plp_rosplan.planning.planners import (
     DEFAULT_QUIET_WINDOW,
     EMBEDDED,
@@ -31,6 +30,7 @@ from plp_rosplan.planning.planners import (
     PlanningResult,
     with_trailing_slash,
 )
+from plp_rosplan.ros_node_support import fail_service, param, private_name
 
 # ROSPlan's values when the parameters are unset (except the planner: embedded instead of POPF).
 DEFAULTS = {

@@ -5,33 +5,23 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Callable
+from functools import partial
+from typing import TypeVar
 
 import rospy
 from rosplan_dispatch_msgs.srv import ProblemService, ProblemServiceResponse
-from rosplan_knowledge_msgs.srv import (
-    GetAttributeService,
-    GetDomainAttributeService,
-    GetDomainNameService,
-    GetDomainTypeService,
-    GetInstanceService,
-    GetMetricService,
-)
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from plp_rosplan.kb.convert import item_from_msg
-from plp_rosplan.planning.nodes.common import (
-    DEFAULT_KNOWLEDGE_BASE,
-    KnowledgeBaseClient,
-    KnowledgeBaseError,
-    fail_service,
-    param,
-    private_name,
-)
+from plp_rosplan.kb.kb_client import KnowledgeBaseClient
+from plp_rosplan.kb.kb_services import ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT, KnowledgeBaseError
+from plp_rosplan.pddl.rosplan_formulas import FormulaRef
 from plp_rosplan.planning.problem import FunctionState, PredicateState, ProblemSnapshot, problem_text
+from plp_rosplan.ros_node_support import fail_service, param, private_name
 
 DEFAULT_PROBLEM_PATH = "common/problem.pddl"  # ROSPlan's value when ~problem_path is unset
 _PDDL_EXTENSIONS = (".pddl", ".ppddl")
+T = TypeVar("T")
 
 
 class ProblemInterface:
@@ -43,7 +33,7 @@ class ProblemInterface:
                 "(set it to PDDL or leave it empty)"
             )
             sys.exit(1)
-        self.kb = KnowledgeBaseClient(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE))
+        self.kb = KnowledgeBaseClient(param("knowledge_base", ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT))
         self.publisher = rospy.Publisher(
             private_name(param("problem_topic", "problem_instance")), String, queue_size=1, latch=True
         )
@@ -79,45 +69,34 @@ class ProblemInterface:
 
     def snapshot(self) -> ProblemSnapshot:
         """The KB content, asked in ROSPlan's order; a failing section is logged and left out."""
-        snapshot = ProblemSnapshot(
-            self.kb.call("domain/name", GetDomainNameService).domain_name, now=rospy.Time.now().to_nsec()
-        )
-        types = self._section(
-            "domain/types", lambda: self.kb.call("domain/types", GetDomainTypeService).types
-        )
-        for type_name in types or ():
-            instances = self._section(
-                f"state/instances {type_name}",
-                lambda type_name=type_name: (
-                    self.kb.call("state/instances", GetInstanceService, type_name, False, False).instances
-                ),
-            )
-            snapshot.objects.append((type_name, list(instances or ())))
-        for name in self._names("domain/predicates"):
+        kb = self.kb
+        snapshot = ProblemSnapshot(kb.domain_name(), now=rospy.Time.now().to_nsec())
+        for type_name in self._section("domain/types", kb.domain_types) or []:
+            instances = self._section(f"state/instances {type_name}", partial(kb.instances, type_name))
+            snapshot.objects.append((type_name, instances or []))
+        for name in self._names("domain/predicates", kb.domain_predicates):
             snapshot.predicates.append(
                 PredicateState(
-                    name, self._items("state/propositions", name), self._items("state/timed_knowledge", name)
+                    name,
+                    self._section(f"state/propositions {name}", partial(kb.propositions, name)) or [],
+                    self._section(f"state/timed_knowledge {name}", partial(kb.timed_knowledge, name)) or [],
                 )
             )
-        for name in self._names("domain/functions"):
-            snapshot.functions.append(FunctionState(name, self._items("state/functions", name)))
-        snapshot.goals = self._items("state/goals", "")
-        metric = self._section("state/metric", lambda: self.kb.call("state/metric", GetMetricService).metric)
-        snapshot.metric = item_from_msg(metric) if metric is not None else None
+        for name in self._names("domain/functions", kb.domain_functions):
+            snapshot.functions.append(
+                FunctionState(
+                    name, self._section(f"state/functions {name}", partial(kb.function_values, name)) or []
+                )
+            )
+        snapshot.goals = self._section("state/goals", kb.goals) or []
+        snapshot.metric = self._section("state/metric", kb.metric)
         return snapshot
 
-    def _names(self, service: str) -> list[str]:
-        items = self._section(service, lambda: self.kb.call(service, GetDomainAttributeService).items)
-        return [item.name for item in items or ()]
-
-    def _items(self, service: str, name: str) -> list:
-        attributes = self._section(
-            f"{service} {name}".strip(), lambda: self.kb.call(service, GetAttributeService, name).attributes
-        )
-        return [item_from_msg(item) for item in attributes or ()]
+    def _names(self, what: str, fetch: Callable[[], list[FormulaRef]]) -> list[str]:
+        return [formula.name for formula in self._section(what, fetch) or []]
 
     @staticmethod
-    def _section(what: str, fetch: Callable):
+    def _section(what: str, fetch: Callable[[], T]) -> T | None:
         try:
             return fetch()
         except KnowledgeBaseError as error:

@@ -1,4 +1,4 @@
-"""A simulated action interface, like ROSPlan's ``simulatedAction`` (reference §3.6 and §4.1).
+"""A simulated action interface, like ROSPlan's ``simulatedAction``.
 
 It answers dispatches of one PDDL action: feedback 1, at-start effects, wait, at-end effects and
 feedback 2 — or, with probability ``1 - action_probability``, roll the start effects back and send 10
@@ -18,24 +18,15 @@ import rospy
 from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 from rosplan_knowledge_msgs.msg import DomainFormula
-from rosplan_knowledge_msgs.srv import (
-    GetDomainOperatorDetailsService,
-    GetDomainPredicateDetailsService,
-    KnowledgeUpdateServiceArray,
-)
 
-from plp_rosplan.kb.convert import item_to_msg, operator_details_from_msg
+from plp_rosplan.kb.convert import formula_to_msg
+from plp_rosplan.kb.kb_client import KnowledgeBaseClient
+from plp_rosplan.kb.kb_services import ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT, KnowledgeBaseError
 from plp_rosplan.planning.action_effects import FactUpdate, undo
-from plp_rosplan.planning.nodes.common import (
-    DEFAULT_KNOWLEDGE_BASE,
-    KnowledgeBaseClient,
-    KnowledgeBaseError,
-    param,
-    private_name,
-)
 from plp_rosplan.planning.nodes.message_conversion import action_of
-from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus
+from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus, PlanAction
 from plp_rosplan.planning.simulated_action import SimulatedBehaviour
+from plp_rosplan.ros_node_support import param, private_name
 
 _ATOM_LISTS = (
     "at_start_add_effects",
@@ -54,17 +45,14 @@ _ATOM_LISTS = (
 class SimulatedActionNode:
     def __init__(self, action_name: str):
         self.action_name = action_name
-        self.kb = KnowledgeBaseClient(param("knowledge_base", DEFAULT_KNOWLEDGE_BASE))
-        self.kb.wait("domain/operator_details")
-        reply = self.kb.call("domain/operator_details", GetDomainOperatorDetailsService, action_name)
-        details = operator_details_from_msg(reply.op)
+        self.kb = KnowledgeBaseClient(param("knowledge_base", ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT))
+        details = self.kb.operator(action_name)
         labels: dict[str, list[str]] = {}
         sensed: set[str] = set()
-        self.kb.wait("domain/predicate_details")
         for name in {ref.name for field in _ATOM_LISTS for ref in getattr(details, field)}:
-            answer = self.kb.call("domain/predicate_details", GetDomainPredicateDetailsService, name)
-            labels[name] = [kv.key for kv in answer.predicate.typed_parameters]
-            if answer.is_sensed:
+            predicate = self.kb.predicate(name)
+            labels[name] = [key for key, _ in predicate.formula.typed_parameters]
+            if predicate.is_sensed:
                 sensed.add(name)
         seed = param("seed", None)
         self.behaviour = SimulatedBehaviour(
@@ -79,9 +67,9 @@ class SimulatedActionNode:
         self._draw_lock = threading.Lock()  # one random stream, drawn in dispatch order
         self._cancelled: dict[int, threading.Event] = {}
         parameters = rospy.Publisher(
-            self.kb.service_name("pddl_action_parameters"), DomainFormula, queue_size=10, latch=True
+            self.kb.path("pddl_action_parameters"), DomainFormula, queue_size=10, latch=True
         )
-        parameters.publish(reply.op.formula)
+        parameters.publish(formula_to_msg(details.formula))
         self.feedback_publisher = rospy.Publisher(
             private_name(param("action_feedback_topic", "default_feedback_topic")),
             ActionFeedback,
@@ -143,16 +131,11 @@ class SimulatedActionNode:
             self._apply(undo(start_effects), action)
             self._feedback(message, FeedbackStatus.FAILED, {FAILURE_REASON: reason})
 
-    def _apply(self, updates: list[FactUpdate], action) -> None:
+    def _apply(self, updates: list[FactUpdate], action: PlanAction) -> None:
         if not updates:
             return
         try:
-            self.kb.call(
-                "update_array",
-                KnowledgeUpdateServiceArray,
-                [kind for kind, _ in updates],
-                [item_to_msg(item) for _, item in updates],
-            )
+            self.kb.update_array(updates)
         except KnowledgeBaseError as error:
             rospy.logerr(f"action {action.action_id} {action}: effects not applied: {error}")
 

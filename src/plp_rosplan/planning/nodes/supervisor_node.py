@@ -22,8 +22,8 @@ from rosplan_dispatch_msgs.srv import DispatchService, DispatchServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty
 
-from plp_rosplan.planning.nodes.common import fail_service, param, private_name
 from plp_rosplan.planning.supervisor import DispatchOutcome, StepFailed, Supervision, SupervisionResult
+from plp_rosplan.ros_node_support import fail_service, param, private_name
 from plp_rosplan.srv import RequestReplan, RequestReplanResponse
 
 _SERVICE_WAIT = 30.0

@@ -1,0 +1,51 @@
+"""What every rospy node of the package shares: ROSPlan's private naming, parameters, failing a
+service call, and the names of the ROSPlan pipeline's topics and services that nodes outside it
+(PLP dispatchers, the monitor, the demo) use by default.
+
+ROSPlan's C++ nodes create their node handle as ``NodeHandle("~")``, so every relative name they
+use, and every relative name given to them as a parameter value, resolves under the node;
+:func:`private_name` does the same for a rospy node.  The knowledge base's names are in
+:mod:`plp_rosplan.kb.kb_services`.
+"""
+
+from __future__ import annotations
+
+import sys
+from typing import Any, NoReturn
+
+import rospy
+
+# The plan dispatcher's topics, as the launch files name the dispatcher: where actions go out and
+# their feedback comes back.
+ACTION_DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"
+ACTION_FEEDBACK_TOPIC = "/rosplan_plan_dispatcher/action_feedback"
+# The plan the parsing interface publishes.
+PLAN_TOPIC = "/rosplan_parsing_interface/complete_plan"
+# The plan supervisor node, and its service that asks for a new plan.
+PLAN_SUPERVISOR = "/rosplan_plan_supervisor"
+REQUEST_REPLAN_SERVICE = PLAN_SUPERVISOR + "/request_replan"
+
+
+def private_name(name: str) -> str:
+    """A relative name resolved under the node, as a C++ ``NodeHandle("~")`` does; absolute ones stay."""
+    return name if name.startswith("/") else str(rospy.resolve_name("~" + name))
+
+
+def param(name: str, default: Any) -> Any:
+    """The node's private parameter ``~name``, or ``default`` when it is not set."""
+    return rospy.get_param("~" + name, default)
+
+
+def required_param(name: str, meaning: str) -> Any:
+    """The node's private parameter ``~name``; without it the node cannot start, so it logs what
+    the parameter is for and exits with status 1."""
+    if not rospy.has_param("~" + name):
+        rospy.logfatal(f"{rospy.get_name()}: the parameter ~{name} is required: {meaning}")
+        sys.exit(1)
+    return rospy.get_param("~" + name)
+
+
+def fail_service(message: str) -> NoReturn:
+    """Makes a rospy service handler fail the call (ROSPlan's "return false"), after logging why."""
+    rospy.logerr(message)
+    raise rospy.ServiceException(message)
