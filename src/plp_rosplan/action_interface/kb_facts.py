@@ -14,14 +14,11 @@ from typing import Any, Protocol
 
 from plp_rosplan.action_interface.kb_writes import Atom, atom_key
 from plp_rosplan.compiler.naming import pddl_name
+from plp_rosplan.kb.kb_services import KnowledgeBaseError
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.action_effects import FactUpdate
 from plp_rosplan.plp.conditions import QuantifiedVariable
 from plp_rosplan.plp.evaluation import EvaluationError
-
-
-class KnowledgeBaseError(RuntimeError):
-    """The knowledge base could not be asked (its service is down or refused the call)."""
 
 
 class KnowledgeBase(Protocol):

@@ -62,7 +62,7 @@ class FakeKB:
 
     def holds(self, predicate, args):
         if self.down:
-            raise KnowledgeBaseError("service not available")
+            raise KnowledgeBaseError("/rosplan_knowledge_base/query_state", "not up", refused=False)
         return (predicate, tuple(args)) in self.facts
 
     def instances(self, type_name):
