@@ -155,13 +155,13 @@ class KnowledgeBase:
         try:
             self.store.commit()
         except StoreError as exc:
-            self._reload()
+            self._reload(self.store)
             return f"{exc}; the change was not applied"
         return None
 
-    def _reload(self) -> None:
+    def _reload(self, store: StateStore) -> None:
         """Back to the last committed state after a failed write."""
-        self.store.discard()
+        store.discard()
         self.state = KnowledgeState(self.domain)
-        self.store.load(self.state)
-        self.state.journal = self.store
+        store.load(self.state)
+        self.state.journal = store

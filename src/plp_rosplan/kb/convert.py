@@ -13,6 +13,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import fields, replace
 from io import BytesIO
+from typing import Any
 
 import genpy
 import roslib.message
@@ -83,7 +84,7 @@ def operator_details_from_msg(msg: DomainOperator) -> OperatorDetails:
     is not one of the operator's parameters is a constant.  Knowing it, grounding writes the constant
     instead of ROSPlan's ``""`` wildcard into precondition queries and effects.
     """
-    lists = {}
+    lists: dict[str, Any] = {}  # each field's tuple has its own element type
     for name in DomainOperator.__slots__:
         if name in ("formula", "probabilistic_effects"):
             continue
@@ -108,12 +109,12 @@ def _with_constants(details: OperatorDetails) -> OperatorDetails:
         )
         return replace(ref, terms=terms)
 
-    def tokens(items):
+    def tokens(items: Sequence[ExprToken]) -> tuple[ExprToken, ...]:
         return tuple(
             replace(t, function=with_terms(t.function)) if t.expr_type == FUNCTION else t for t in items
         )
 
-    changes = {}
+    changes: dict[str, Any] = {}
     for field in fields(OperatorDetails):
         value = getattr(details, field.name)
         if field.name.endswith("assign_effects"):

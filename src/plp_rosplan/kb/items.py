@@ -7,6 +7,7 @@ match).  ``values`` are ``(key, value)`` pairs; keys are labels, ignored by matc
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 from plp_rosplan.pddl.rosplan_formulas import ExprToken, FormulaRef, Inequality, Tokens
@@ -128,5 +129,5 @@ def instance(type_name: str, name: str) -> KnowledgeItem:
     return KnowledgeItem(INSTANCE, instance_type=type_name, instance_name=name)
 
 
-def _pairs(values) -> tuple[tuple[str, str], ...]:
+def _pairs(values: Iterable[str | tuple[str, str]]) -> tuple[tuple[str, str], ...]:
     return tuple(v if isinstance(v, tuple) else ("", v) for v in values)

@@ -13,6 +13,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable
+from typing import Any
 
 import rospy
 from rosplan_knowledge_msgs import srv as ks
@@ -45,7 +46,7 @@ _QUERY = fast_service(ks.KnowledgeQueryService, QueryRequest)
 
 
 class KnowledgeBaseNode:
-    def __init__(self, kb: KnowledgeBase, kb_rate: float):
+    def __init__(self, kb: KnowledgeBase, kb_rate: float) -> None:
         self.kb = kb
         self.lock = threading.Lock()
         self.status = rospy.Publisher("~status/update", StatusUpdate, queue_size=100)
@@ -57,7 +58,7 @@ class KnowledgeBaseNode:
         # ROS time in ns; on the wall clock (no /use_sim_time) without building rospy.Time objects.
         self._now = time.time_ns if rospy.rostime.is_wallclock() else (lambda: rospy.get_rostime().to_nsec())
 
-    def _table(self) -> list[tuple[str, type, Callable]]:
+    def _table(self) -> list[tuple[str, Any, Callable[[Any], Any]]]:
         return [
             ("domain/name", ks.GetDomainNameService, self.domain_name),
             ("domain/types", ks.GetDomainTypeService, self.domain_types),
@@ -118,11 +119,11 @@ class KnowledgeBaseNode:
             ("message_store/delete", ps.MessageStoreDelete, self.store_delete),
         ]
 
-    def _guard(self, name: str, handler: Callable) -> Callable:
+    def _guard(self, name: str, handler: Callable[[Any], Any]) -> Callable[[Any], Any]:
         """Serialise on the lock; an unexpected exception becomes a logged, failed call."""
         lock = self.lock
 
-        def guarded(request):
+        def guarded(request: Any) -> Any:
             try:
                 with lock:
                     return handler(request)
@@ -134,21 +135,25 @@ class KnowledgeBaseNode:
 
     # ------------------------------------------------------------ domain
 
-    def domain_name(self, _req):
+    def domain_name(self, _req: ks.GetDomainNameServiceRequest) -> ks.GetDomainNameServiceResponse:
         return ks.GetDomainNameServiceResponse(self.kb.domain_name())
 
-    def domain_types(self, _req):
+    def domain_types(self, _req: ks.GetDomainTypeServiceRequest) -> ks.GetDomainTypeServiceResponse:
         types, supers = self.kb.domain_types()
         return ks.GetDomainTypeServiceResponse(types, supers)
 
-    def operator_details(self, req):
+    def operator_details(
+        self, req: ks.GetDomainOperatorDetailsServiceRequest
+    ) -> ks.GetDomainOperatorDetailsServiceResponse | None:
         details = self.kb.operator_details(req.name)
         if details is None:
             rospy.logwarn("knowledge base: domain/operator_details: no operator named '%s'", req.name)
             return None
         return ks.GetDomainOperatorDetailsServiceResponse(details_to_msg(details))
 
-    def predicate_details(self, req):
+    def predicate_details(
+        self, req: ks.GetDomainPredicateDetailsServiceRequest
+    ) -> ks.GetDomainPredicateDetailsServiceResponse | None:
         found = self.kb.predicate_details(req.name)
         if found is None:
             rospy.logwarn("knowledge base: domain/predicate_details: no predicate named '%s'", req.name)
@@ -157,13 +162,13 @@ class KnowledgeBaseNode:
 
     # ------------------------------------------------------------ updates and queries
 
-    def update(self, req):
+    def update(self, req: UpdateRequest) -> object:
         reason = self.kb.update(req.update_type, req.item, self._now())
         if reason is not None:
             rospy.logwarn("knowledge base: update refused, nothing changed: %s", reason)
         return UPDATE_RESPONSES[reason is None]
 
-    def update_array(self, req):
+    def update_array(self, req: ItemsRequest) -> object:
         # uint8[] arrives as bytes; iterating gives the ints.  Extra entries of the longer list are
         # ignored, as in ROSPlan.
         pairs = list(zip(req.update_type, req.items))
@@ -175,7 +180,7 @@ class KnowledgeBaseNode:
         self.status.publish(StatusUpdate(caller, rospy.get_rostime()))
         return UPDATE_ARRAY_RESPONSES[True]
 
-    def update_oneof(self, req):
+    def update_oneof(self, req: ItemsRequest) -> object:
         reason, holding = self.kb.update_oneof(req.items)
         if reason is not None:
             rospy.logwarn("knowledge base: update_constraints_oneof refused: %s", reason)
@@ -187,28 +192,28 @@ class KnowledgeBaseNode:
             )
         return UPDATE_ARRAY_RESPONSES[reason is None]
 
-    def query_state(self, req):
+    def query_state(self, req: QueryRequest) -> QueryResponse:
         return QueryResponse(req, self.kb.query(req.items))
 
-    def clear(self, _req):
+    def clear(self, _req: object) -> EmptyResponse | None:
         error = self.kb.clear()
         if error is not None:
             rospy.logerr("knowledge base: clear: %s", error)
             return None
         return EmptyResponse()
 
-    def set_sensed(self, req):
+    def set_sensed(self, req: ks.SetNamedBoolRequest) -> ks.SetNamedBoolResponse:
         error = self.kb.set_sensed(req.name, req.value)
         if error is not None:
             rospy.logerr("knowledge base: update_sensed_predicates: %s", error)
         return ks.SetNamedBoolResponse(error is None)
 
-    def instances(self, req):
+    def instances(self, req: ks.GetInstanceServiceRequest) -> ks.GetInstanceServiceResponse:
         return ks.GetInstanceServiceResponse(
             self.kb.state.instance_names(req.type_name, req.include_constants, req.include_subtypes)
         )
 
-    def _fire_due(self, _event) -> None:
+    def _fire_due(self, _event: rospy.timer.TimerEvent) -> None:
         due = self.kb.state.next_due  # read without the lock: a stale value only delays a tick
         if due is None:
             return
@@ -222,7 +227,7 @@ class KnowledgeBaseNode:
 
     # ------------------------------------------------------------ message store
 
-    def store_put(self, req):
+    def store_put(self, req: ps.MessageStorePutRequest) -> ps.MessageStorePutResponse:
         if not req.name or not req.type:
             return ps.MessageStorePutResponse(False, "name and type must not be empty")
         try:
@@ -232,7 +237,7 @@ class KnowledgeBaseNode:
             return ps.MessageStorePutResponse(False, str(exc))
         return ps.MessageStorePutResponse(True, "")
 
-    def store_get(self, req):
+    def store_get(self, req: ps.MessageStoreGetRequest) -> ps.MessageStoreGetResponse:
         stored = self.kb.messages.get(req.name)
         if stored is None:
             return ps.MessageStoreGetResponse(False, "", "", b"", f"nothing stored under '{req.name}'")
@@ -242,11 +247,11 @@ class KnowledgeBaseNode:
             )
         return ps.MessageStoreGetResponse(True, stored.type, stored.md5sum, stored.data, "")
 
-    def store_list(self, req):
+    def store_list(self, req: ps.MessageStoreListRequest) -> ps.MessageStoreListResponse:
         stored = self.kb.messages.list(req.type)
         return ps.MessageStoreListResponse([m.name for m in stored], [m.type for m in stored])
 
-    def store_delete(self, req):
+    def store_delete(self, req: ps.MessageStoreDeleteRequest) -> ps.MessageStoreDeleteResponse:
         return ps.MessageStoreDeleteResponse(self.kb.messages.delete(req.name))
 
 

@@ -13,6 +13,7 @@ Values are keyed by the predicate's (or function's) declared parameter names wit
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 from plp_rosplan.kb.items import EXPRESSION, FACT, FUNCTION, INEQUALITY, INSTANCE, KnowledgeItem
@@ -31,6 +32,7 @@ from plp_rosplan.pddl.model import (
     Not,
     Or,
     Problem,
+    Term,
     Timed,
 )
 from plp_rosplan.pddl.rosplan_formulas import FormulaRef, comparison_inequality, expression_tokens
@@ -80,7 +82,9 @@ class _Labels:
         self.predicates = {p.name: tuple(x.name.lstrip("?") for x in p.params) for p in domain.predicates}
         self.functions = {f.name: tuple(x.name.lstrip("?") for x in f.params) for f in domain.functions}
 
-    def values(self, table: dict, name: str, args) -> tuple[tuple[str, str], ...]:
+    def values(
+        self, table: dict[str, tuple[str, ...]], name: str, args: Sequence[Term]
+    ) -> tuple[tuple[str, str], ...]:
         labels = table.get(name, ())
         return tuple((labels[i] if i < len(labels) else "", arg.name) for i, arg in enumerate(args))
 

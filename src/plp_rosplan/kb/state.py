@@ -15,7 +15,7 @@ Times are integer nanoseconds.  Validation is not done here (see ``validate``).
 
 from __future__ import annotations
 
-from typing import Protocol
+from typing import Any, Protocol
 
 from plp_rosplan.kb.items import (
     ADD_GOAL,
@@ -226,7 +226,12 @@ class KnowledgeState:
                 self._unstore(table, index, key, collection)
 
     def _remove_matching(
-        self, table: dict, index: dict, candidates, item: KnowledgeItem, collection: str
+        self,
+        table: dict[tuple, _Entry],
+        index: dict[str, dict[tuple, _Entry]],
+        candidates: list[tuple[tuple, _Entry]],
+        item: KnowledgeItem,
+        collection: str,
     ) -> None:
         doomed = [key for key, entry in candidates if matches(item, entry.item)]
         for key in doomed:
@@ -369,7 +374,7 @@ class KnowledgeState:
             (entry for _, entry in self._function_candidates(item) if matches(item, entry.item)), None
         )
 
-    def _fact_candidates(self, item: KnowledgeItem):
+    def _fact_candidates(self, item: KnowledgeItem) -> list[tuple[tuple, _Entry]]:
         key = ground_key(item)
         if key is not None:
             entry = self.facts.get(key)
@@ -378,7 +383,7 @@ class KnowledgeState:
             return list(self.facts.items())
         return list(self.fact_index.get(item.attribute_name.lower(), {}).items())
 
-    def _function_candidates(self, item: KnowledgeItem):
+    def _function_candidates(self, item: KnowledgeItem) -> list[tuple[tuple, _Entry]]:
         key = ground_key(item)
         if key is not None:
             full = (*key, item.is_negative)
@@ -443,7 +448,7 @@ class KnowledgeState:
 
     # ------------------------------------------------------------ restoring from the store
 
-    def restore(self, collection: str, rid: int, payload) -> None:
+    def restore(self, collection: str, rid: int, payload: Any) -> None:
         """Put back one record exactly as journaled (no update semantics)."""
         if collection == "instance":
             type_name, name = payload

@@ -22,7 +22,9 @@ from __future__ import annotations
 import json
 import sqlite3
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from plp_rosplan.kb.items import KnowledgeItem
 from plp_rosplan.kb.state import KnowledgeState
@@ -138,7 +140,7 @@ class StateStore:
         return len(rows)
 
 
-def _encode(collection: str, payload) -> object:
+def _encode(collection: str, payload: Any) -> object:
     if collection in ("instance", "sensed"):
         return list(payload)
     if collection == "oneof":
@@ -146,7 +148,7 @@ def _encode(collection: str, payload) -> object:
     return item_to_json(payload)
 
 
-def _decode(collection: str, data) -> object:
+def _decode(collection: str, data: Any) -> object:
     if collection in ("instance", "sensed"):
         return tuple(data)
     if collection == "oneof":
@@ -194,7 +196,7 @@ def item_from_json(data: list) -> KnowledgeItem:
     )
 
 
-def _tokens_to_json(tokens) -> list:
+def _tokens_to_json(tokens: Sequence[ExprToken]) -> list[object]:
     return [
         [
             t.expr_type,

@@ -19,7 +19,8 @@ array is a uint32 length followed by its content; strings are UTF-8.
 from __future__ import annotations
 
 import struct
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from typing import IO, Any, TypeVar
 
 from rosplan_knowledge_msgs.srv import (
     GetAttributeServiceResponse,
@@ -46,6 +47,10 @@ _DEFAULT_INEQUALITY = Inequality()
 _PLAIN_TAIL = bytes(4 + 4 + 1 + 4 + 4 + 1)
 _PLAIN = len(_PLAIN_TAIL)
 _EMPTY = b"\x00\x00\x00\x00"
+
+
+_Unpack = Callable[[bytes, int], tuple[Any, ...]]
+_Request = TypeVar("_Request")
 
 
 class WireError(ValueError):
@@ -90,7 +95,11 @@ def _tokens(data: bytes, pos: int) -> tuple[tuple[ExprToken, ...], int]:
 
 
 def decode_item(
-    data: bytes, pos: int, _u32=_U32.unpack_from, _head=_HEAD_LEN.unpack_from, _value_op=_VALUE_OP.unpack_from
+    data: bytes,
+    pos: int,
+    _u32: _Unpack = _U32.unpack_from,
+    _head: _Unpack = _HEAD_LEN.unpack_from,
+    _value_op: _Unpack = _VALUE_OP.unpack_from,
 ) -> tuple[KnowledgeItem, int]:
     # Strings are read inline: this runs once per item of every busy request.  A length that runs
     # past the end leaves pos beyond the data, and the next fixed-size read raises.
@@ -124,6 +133,7 @@ def decode_item(
         pos += size
     value, op = _value_op(data, pos)
     pos += 9
+    expr: tuple[ExprToken, ...]
     if data[pos : pos + _PLAIN] == _PLAIN_TAIL:
         optimization, expr, ineq = "", (), _DEFAULT_INEQUALITY
         pos += _PLAIN
@@ -169,11 +179,13 @@ def decode_items(data: bytes, pos: int) -> tuple[list[KnowledgeItem], list[tuple
     return items, spans, pos
 
 
-def _decoding(what: str):
+def _decoding(
+    what: str,
+) -> Callable[[Callable[[_Request, bytes], _Request]], Callable[[_Request, bytes], _Request]]:
     """Turn the struct/index errors of truncated or garbled bytes into one WireError."""
 
-    def wrap(function):
-        def decode(self, data):
+    def wrap(function: Callable[[_Request, bytes], _Request]) -> Callable[[_Request, bytes], _Request]:
+        def decode(self: _Request, data: bytes) -> _Request:
             try:
                 return function(self, data)
             except (struct.error, IndexError, WireError) as exc:
@@ -247,12 +259,13 @@ class UpdateRequest(KnowledgeUpdateServiceRequest):
 
     __slots__ = ("item",)
 
-    def __init__(self):  # rospy makes one per request; the generated one builds unused defaults
+    def __init__(self) -> None:  # rospy makes one per request; the generated one builds unused defaults
         pass
 
     @_decoding("KnowledgeUpdateService")
-    def deserialize(self, data: bytes):
-        self.update_type = data[0]
+    def deserialize(self, data: bytes) -> UpdateRequest:
+        # update_type is a slot of the generated base class, which mypy cannot see (genpy ships no types)
+        self.update_type = data[0]  # type: ignore[misc]
         self.item, _ = decode_item(data, 1)
         return self
 
@@ -262,13 +275,14 @@ class ItemsRequest(KnowledgeUpdateServiceArrayRequest):
 
     __slots__ = ("items",)
 
-    def __init__(self):
+    def __init__(self) -> None:
         pass
 
     @_decoding("KnowledgeUpdateServiceArray")
-    def deserialize(self, data: bytes):
+    def deserialize(self, data: bytes) -> ItemsRequest:
         (count,) = _U32.unpack_from(data, 0)
-        self.update_type = data[4 : 4 + count]
+        # update_type is a slot of the generated base class, which mypy cannot see (genpy ships no types)
+        self.update_type = data[4 : 4 + count]  # type: ignore[misc]
         self.items, _, _ = decode_items(data, 4 + count)
         return self
 
@@ -278,11 +292,11 @@ class QueryRequest(KnowledgeQueryServiceRequest):
 
     __slots__ = ("items", "raw", "spans")
 
-    def __init__(self):
+    def __init__(self) -> None:
         pass
 
     @_decoding("KnowledgeQueryService")
-    def deserialize(self, data: bytes):
+    def deserialize(self, data: bytes) -> QueryRequest:
         self.raw = data
         self.items, self.spans, _ = decode_items(data, 0)
         return self
@@ -305,7 +319,7 @@ class QueryResponse(KnowledgeQueryServiceResponse):
             ]
         )
 
-    def serialize(self, buff) -> None:
+    def serialize(self, buff: IO[bytes]) -> None:
         buff.write(self._raw)
 
 
@@ -317,11 +331,11 @@ class ItemsResponse(GetAttributeServiceResponse):
     def __init__(self, items: Iterable[KnowledgeItem]):
         self._raw = encode_items(list(items))
 
-    def serialize(self, buff) -> None:
+    def serialize(self, buff: IO[bytes]) -> None:
         buff.write(self._raw)
 
 
-def _success_responses(response_class) -> dict[bool, object]:
+def _success_responses(response_class: type) -> dict[bool, object]:
     """Immutable ``bool success`` answers, made once: the busiest reply needs no construction."""
     raw_class = type(
         "Raw" + response_class.__name__,
@@ -339,7 +353,7 @@ UPDATE_RESPONSES = _success_responses(KnowledgeUpdateServiceResponse)
 UPDATE_ARRAY_RESPONSES = _success_responses(KnowledgeUpdateServiceArrayResponse)
 
 
-def fast_service(service_class, request_class):
+def fast_service(service_class: Any, request_class: type) -> type:
     """A service class for ``rospy.Service`` that decodes requests with ``request_class``."""
     return type(
         service_class.__name__,
