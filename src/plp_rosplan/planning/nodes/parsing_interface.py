@@ -103,7 +103,9 @@ class ParsingInterface:
             self.publisher.publish(complete_plan_msg(actions))
         else:
             now = rospy.Time.now().to_nsec()
-            plan = build_esterel_plan(actions, operator, self._timed_knowledge(), now, self.epsilon)
+            # bind_plan refused every action whose operator the KB does not know
+            known = {name: found for name, found in details.items() if found is not None}
+            plan = build_esterel_plan(actions, known.__getitem__, self._timed_knowledge(), now, self.epsilon)
             self.publisher.publish(esterel_msg(plan))
         rospy.loginfo(f"{source}: parsed {len(actions)} action(s)")
         return True

@@ -169,7 +169,7 @@ class PlanDispatcher:
         self.plan = plan
         if self.current is None or self.current.result is not None:
             self.changed()
-        count = len(plan) if self.kind == SIMPLE else len(plan.actions)
+        count = len(plan) if isinstance(plan, list) else len(plan.actions)
         rospy.loginfo(f"received a plan of {count} action(s)")
 
     def _feedback_callback(self, message: ActionFeedback) -> None:
@@ -197,13 +197,14 @@ class PlanDispatcher:
         if not self._busy.acquire(blocking=False):
             return None
         try:
-            if self.kind == SIMPLE:
+            if isinstance(self.plan, list):
                 dispatch: Dispatch = SimpleDispatch(self.plan, self, RealClock(), self.options)
             else:
                 dispatch = EsterelDispatch(self.plan, self, RealClock(), self.options)
             self.current = dispatch
             dispatch.start()
             result = dispatch.wait()
+            assert result is not None, "wait() without a timeout returns once the dispatch has ended"
             achieved = self.goals_achieved()
             line = (
                 "dispatch succeeded" if result.success else f"dispatch failed: {result.reason}"
@@ -225,7 +226,8 @@ class PlanDispatcher:
                 set(current.state.active_edges),
             )
             return plan_graph_dot(current.plan, view, self.display_edge_type)
-        return plan_graph_dot(self.plan, DispatchView(), self.display_edge_type)
+        plan = self.plan if isinstance(self.plan, EsterelPlan) else EsterelPlan()  # only Esterel has a graph
+        return plan_graph_dot(plan, DispatchView(), self.display_edge_type)
 
     def _dispatch_service(self, _request) -> DispatchServiceResponse:
         outcome = self.run()

@@ -81,7 +81,7 @@ class ServicePipeline:
         for service in self.services.values():
             rospy.wait_for_service(service, _SERVICE_WAIT)
 
-    def _call(self, step: str, service_type, listener: OutcomeListener = None):
+    def _call(self, step: str, service_type, listener: OutcomeListener | None = None):
         before = listener.count if listener else 0
         try:
             return rospy.ServiceProxy(self.services[step], service_type)()
