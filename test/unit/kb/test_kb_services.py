@@ -83,35 +83,33 @@ def run(attempt, time: FakeTime, forgotten: list | None = None):
 # ---------------------------------------------------------------- classification
 
 
-def test_an_error_raised_while_handling_a_transport_error_is_transient():
-    error = raised_while_handling(LinkDown("connection reset"), CallFailed("transport error"))
-    assert POLICY.classify(error) is Failure.TRANSIENT
-
-
-def test_a_transport_error_itself_is_transient():
-    assert POLICY.classify(LinkDown("broken pipe")) is Failure.TRANSIENT
-
-
-def test_a_service_not_found_by_the_master_is_transient():
-    error = raised_while_handling(NoSuchService("no provider"), CallFailed("service unavailable"))
-    assert POLICY.classify(error) is Failure.TRANSIENT
-
-
-def test_an_error_raised_from_a_transport_error_is_transient():
+def raised_from(cause: Exception, error: Exception) -> Exception:
     try:
-        raise CallFailed("unable to connect") from LinkDown("refused")
-    except CallFailed as error:
-        assert POLICY.classify(error) is Failure.TRANSIENT
+        raise error from cause
+    except type(error) as raised:
+        return raised
 
 
-def test_an_error_without_a_transport_cause_is_a_refusal_whatever_its_text_says():
-    # the text of a refusal may mention connections: only the types decide
-    assert POLICY.classify(CallFailed("unable to communicate: connection does not exist")) is Failure.REFUSED
-
-
-def test_a_shutdown_ends_the_call_even_when_raised_during_a_transport_error():
-    error = raised_while_handling(LinkDown("reset"), Shutdown("node shutdown interrupted service call"))
-    assert POLICY.classify(error) is Failure.INTERRUPTED
+@pytest.mark.parametrize(
+    ("error", "failure"),
+    [
+        # what a ROS client raises while handling a transport error: tried again
+        (
+            raised_while_handling(LinkDown("connection reset"), CallFailed("transport error")),
+            Failure.TRANSIENT,
+        ),
+        (LinkDown("broken pipe"), Failure.TRANSIENT),
+        (raised_while_handling(NoSuchService("no provider"), CallFailed("unavailable")), Failure.TRANSIENT),
+        (raised_from(LinkDown("refused"), CallFailed("unable to connect")), Failure.TRANSIENT),
+        # the text of a refusal may mention connections: only the types decide
+        (CallFailed("unable to communicate: connection does not exist"), Failure.REFUSED),
+        # a shutdown ends the call even when it happens during a transport error
+        (raised_while_handling(LinkDown("reset"), Shutdown("node shutdown")), Failure.INTERRUPTED),
+    ],
+    ids=["while-handling", "transport", "not-found", "raised-from", "refusal", "shutdown"],
+)
+def test_the_exception_types_decide_the_failure(error, failure):
+    assert POLICY.classify(error) is failure
 
 
 def test_a_cycle_in_the_exception_chain_ends_the_walk():
