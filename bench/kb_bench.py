@@ -5,7 +5,9 @@ Starts its own master, a bare std_srvs/Empty server (the floor no service round 
 the KB, each in its own process, then prints every measurement as a ratio to the bare round trip of
 the same run.  For reference it also times a trivial server of the KB's own service types (answers
 at once with prebuilt messages, stores nothing): the part of a ratio that is rospy's message
-(de)serialization, which no KB can avoid.  Also prints the time from starting the KB process to its
+(de)serialization, which no KB can avoid.  It times the typed client (``kb_client``, core items in
+and out) on the same calls, to show what its conversions and retry wrapper add to a raw proxy.  Also
+prints the time from starting the KB process to its
 services answering, with a
 10,000-fact problem file (memory only, with a fresh ~persist_path, and resuming that database).
 Prints numbers only; it never passes or fails.  Targets: update and query_state within 1.5x,
@@ -198,6 +200,27 @@ def run(procs: Processes) -> None:
     }
     trivial = {persistent: timings("/trivial_kb/", persistent) for persistent in (True, False)}
 
+    from plp_rosplan.kb import items
+    from plp_rosplan.kb.kb_client import KnowledgeBaseClient
+
+    def client_timings() -> dict[str, tuple[float, float]]:
+        """The typed client's calls, timed like ``timings`` (its connections are persistent)."""
+        client = KnowledgeBaseClient("rosplan_knowledge_base")
+        probe_item = [items.fact("visited", ("wp", f"wp{FACTS // 2}"))]
+        batch_items = [items.fact("visited", ("wp", f"batch{i}")) for i in range(1000)]
+        flip = iter(range(10**9))
+
+        def update_batch() -> None:
+            kind = items.ADD_KNOWLEDGE if next(flip) % 2 == 0 else items.REMOVE_KNOWLEDGE
+            client.update_array([(kind, item) for item in batch_items])
+
+        floor = bare[True]
+        return {
+            "query_state (1 fact)": against_floor(lambda: client.query(probe_item), 300, floor, 300),
+            "update_array (1,000 facts)": against_floor(update_batch, 10, floor, 300),
+            "state/propositions (all 10,000)": against_floor(lambda: client.propositions(""), 3, floor, 300),
+        }
+
     def measure(label: str) -> None:
         print(f"  {label}")
         for persistent in (True, False):
@@ -221,6 +244,14 @@ def run(procs: Processes) -> None:
                     f"      {name:34s} {seconds * 1e3:9.3f} ms {seconds / floor:8.2f}x   "
                     f"({reference / reference_floor:8.2f}x)  {targets.get(name, '')}"
                 )
+            if persistent:
+                print(f"      typed client (core items)          {'':9s}    {'ratio':>8s}   (raw proxy)")
+                for name, (seconds, floor) in client_timings().items():
+                    raw, raw_floor = kb[name]
+                    print(
+                        f"      {name:34s} {seconds * 1e3:9.3f} ms {seconds / floor:8.2f}x   "
+                        f"({raw / raw_floor:8.2f}x)"
+                    )
 
     print(f"kb_bench: KB with {FACTS:,} facts, ratios to a bare std_srvs/Empty round trip of the same run")
     kb, startup = start_kb(procs, problem)

@@ -2,8 +2,10 @@
 
 Every call goes to ``/<kb>/<service>`` over one persistent connection per service (a call per
 dispatched action must stay cheap), made on first use; calls on one connection are serialised, as
-rospy's persistent proxies are not safe to share between threads.  A call that fails is tried again
-or not as :data:`ROS_RETRY` decides from the exception's type; what reaches the caller is always a
+rospy's persistent proxies are not safe to share between threads.  The busy calls (``update_array``,
+the ``state/*`` listings) write and read their bytes with the KB's wire codec, without a genpy
+message per item.  A call that fails is tried again or not as :data:`ROS_RETRY` decides from the
+exception's type; what reaches the caller is always a
 :class:`~plp_rosplan.kb.kb_services.KnowledgeBaseError` naming the service and the reason.
 """
 
@@ -36,6 +38,7 @@ from plp_rosplan.kb.kb_services import (
     RetryPolicy,
     kb_path,
 )
+from plp_rosplan.kb.wire import ITEMS_CLIENT_SERVICE, ItemsUpdate
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.pddl.rosplan_formulas import FormulaRef
 
@@ -159,7 +162,7 @@ class KnowledgeBaseClient:
         return item_from_msg(self.call("state/metric", ks.GetMetricService).metric)
 
     def _items(self, service: str, name: str) -> list[KnowledgeItem]:
-        return [item_from_msg(i) for i in self.call(service, ks.GetAttributeService, name).attributes]
+        return list(self.call(service, ITEMS_CLIENT_SERVICE, name).items)
 
     def query(self, items: Sequence[KnowledgeItem]) -> list[bool]:
         """``query_state``: whether each item holds."""
@@ -178,12 +181,7 @@ class KnowledgeBaseClient:
 
     def update_array(self, updates: Sequence[tuple[int, KnowledgeItem]]) -> None:
         """All of ``(update_type, item)`` or, when the KB refuses one (it logs why), none."""
-        reply = self.call(
-            "update_array",
-            ks.KnowledgeUpdateServiceArray,
-            [kind for kind, _ in updates],
-            [item_to_msg(item) for _, item in updates],
-        )
+        reply = self.call("update_array", ks.KnowledgeUpdateServiceArray, ItemsUpdate(updates))
         if not reply.success:
             raise self._refused(
                 "update_array",

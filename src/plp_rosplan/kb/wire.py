@@ -6,7 +6,9 @@ and a ``DomainInequality`` with two more each), which makes it, not the KB, the 
 a fraction of that.  The request and response classes below subclass the generated ones (same
 ``_type`` and ``_md5sum``, so clients see no difference) and replace only ``deserialize`` /
 ``serialize``; rospy creates requests with ``request_class()`` and writes responses with
-``serialize(buffer)``, which is all these classes implement.  ``test_kb_wire`` checks the bytes against
+``serialize(buffer)``, which is all these classes implement.  The client's side has the mirror
+image: an ``update_array`` request written from core updates and a ``GetAttributeService`` answer
+read into core items (:mod:`plp_rosplan.kb.kb_client`).  ``test_kb_wire`` checks the bytes against
 genpy's for every field.
 
 Layout (ROS serialization, little-endian): ``KnowledgeItem`` = uint8 knowledge_type, time (uint32
@@ -23,6 +25,7 @@ from collections.abc import Callable, Iterable, Sequence
 from typing import IO, Any, TypeVar
 
 from rosplan_knowledge_msgs.srv import (
+    GetAttributeService,
     GetAttributeServiceResponse,
     KnowledgeQueryServiceRequest,
     KnowledgeQueryServiceResponse,
@@ -189,7 +192,7 @@ def _decoding(
             try:
                 return function(self, data)
             except (struct.error, IndexError, WireError) as exc:
-                raise WireError(f"malformed {what} request: {exc}") from exc
+                raise WireError(f"malformed {what}: {exc}") from exc
 
         return decode
 
@@ -262,7 +265,7 @@ class UpdateRequest(KnowledgeUpdateServiceRequest):
     def __init__(self) -> None:  # rospy makes one per request; the generated one builds unused defaults
         pass
 
-    @_decoding("KnowledgeUpdateService")
+    @_decoding("KnowledgeUpdateService request")
     def deserialize(self, data: bytes) -> UpdateRequest:
         # update_type is a slot of the generated base class, which mypy cannot see (genpy ships no types)
         self.update_type = data[0]  # type: ignore[misc]
@@ -278,7 +281,7 @@ class ItemsRequest(KnowledgeUpdateServiceArrayRequest):
     def __init__(self) -> None:
         pass
 
-    @_decoding("KnowledgeUpdateServiceArray")
+    @_decoding("KnowledgeUpdateServiceArray request")
     def deserialize(self, data: bytes) -> ItemsRequest:
         (count,) = _U32.unpack_from(data, 0)
         # update_type is a slot of the generated base class, which mypy cannot see (genpy ships no types)
@@ -295,7 +298,7 @@ class QueryRequest(KnowledgeQueryServiceRequest):
     def __init__(self) -> None:
         pass
 
-    @_decoding("KnowledgeQueryService")
+    @_decoding("KnowledgeQueryService request")
     def deserialize(self, data: bytes) -> QueryRequest:
         self.raw = data
         self.items, self.spans, _ = decode_items(data, 0)
@@ -353,15 +356,49 @@ UPDATE_RESPONSES = _success_responses(KnowledgeUpdateServiceResponse)
 UPDATE_ARRAY_RESPONSES = _success_responses(KnowledgeUpdateServiceArrayResponse)
 
 
-def fast_service(service_class: Any, request_class: type) -> type:
-    """A service class for ``rospy.Service`` that decodes requests with ``request_class``."""
+class ItemsUpdate(KnowledgeUpdateServiceArrayRequest):
+    """``KnowledgeUpdateServiceArray`` request written straight from ``(update_type, item)`` pairs."""
+
+    __slots__ = ("_raw",)
+
+    def __init__(self, updates: Sequence[tuple[int, KnowledgeItem]]) -> None:
+        kinds = bytes(kind for kind, _ in updates)
+        self._raw = _U32.pack(len(kinds)) + kinds + encode_items([item for _, item in updates])
+
+    def serialize(self, buff: IO[bytes]) -> None:
+        buff.write(self._raw)
+
+
+class ItemsAnswer(GetAttributeServiceResponse):
+    """``GetAttributeService`` answer decoded to core ``items`` (the ``state/*`` listings)."""
+
+    __slots__ = ("items",)
+
+    def __init__(self) -> None:
+        pass
+
+    @_decoding("GetAttributeService answer")
+    def deserialize(self, data: bytes) -> ItemsAnswer:
+        self.items, _, _ = decode_items(data, 0)
+        return self
+
+
+def fast_service(
+    service_class: Any, request_class: type | None = None, response_class: type | None = None
+) -> type:
+    """A service class for ``rospy.Service`` or ``rospy.ServiceProxy`` whose requests or answers
+    are read with the given classes instead of the generated ones."""
     return type(
         service_class.__name__,
         (),
         {
             "_type": service_class._type,
             "_md5sum": service_class._md5sum,
-            "_request_class": request_class,
-            "_response_class": service_class._response_class,
+            "_request_class": request_class or service_class._request_class,
+            "_response_class": response_class or service_class._response_class,
         },
     )
+
+
+# The client's state/* listings, read with the codec.
+ITEMS_CLIENT_SERVICE = fast_service(GetAttributeService, response_class=ItemsAnswer)

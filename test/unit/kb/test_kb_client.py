@@ -2,11 +2,13 @@
 (rospy and the messages are needed, no master)."""
 
 from dataclasses import replace
+from io import BytesIO
 
 import pytest
 
 rospy = pytest.importorskip("rospy")
 
+import roslib.message
 from rosplan_knowledge_msgs import srv as ks
 from rospy.exceptions import TransportTerminated
 from std_msgs.msg import Float64
@@ -34,8 +36,15 @@ SHOP = """
 """
 
 
+def wire(message) -> bytes:
+    buffer = BytesIO()
+    message.serialize(buffer)
+    return buffer.getvalue()
+
+
 class FakeServices:
-    """Stands in for ``rospy.ServiceProxy``: each service answers with a handler of the test."""
+    """Stands in for ``rospy.ServiceProxy``: each service answers with a handler of the test.  Requests
+    and answers travel as bytes, read as the KB and the client read them, so the wire codec is used."""
 
     def __init__(self):
         self.handlers = {}
@@ -43,15 +52,21 @@ class FakeServices:
         self.opened: list[str] = []
         self.closed: list[str] = []
 
-    def __call__(self, name, service_type, persistent=False):
+    def __call__(self, name, service_class, persistent=False):
         assert persistent, "every KB connection is persistent"
         self.opened.append(name)
         services = self
+        generated = roslib.message.get_service_class(service_class._type)
 
         class Proxy:
             def __call__(self, *args):
-                services.requests.append((name, args))
-                return services.handlers[name](*args)
+                given = args[0] if len(args) == 1 and hasattr(args[0], "_md5sum") else None
+                request = given if given is not None else service_class._request_class(*args)
+                received = generated._request_class().deserialize(wire(request))
+                fields = tuple(getattr(received, slot) for slot in received.__slots__)
+                services.requests.append((name, fields))
+                answer = services.handlers[name](*fields)
+                return service_class._response_class().deserialize(wire(answer))
 
             def close(self):
                 services.closed.append(name)
@@ -107,7 +122,7 @@ def test_update_array_sends_kinds_and_items_and_raises_when_refused(kb, services
     updates = [(REMOVE_KNOWLEDGE, fact("at", "kenny", "Dock")), (ADD_KNOWLEDGE, fact("charged", "kenny"))]
     kb.update_array(updates)
     kinds, items = services.requests[0][1]
-    assert kinds == [REMOVE_KNOWLEDGE, ADD_KNOWLEDGE]
+    assert list(kinds) == [REMOVE_KNOWLEDGE, ADD_KNOWLEDGE]
     assert items == [item_to_msg(item) for _, item in updates]
     with pytest.raises(KnowledgeBaseError) as caught:
         kb.update_array(updates)

@@ -11,8 +11,11 @@ srvs = pytest.importorskip("rosplan_knowledge_msgs.srv")
 from plp_rosplan.kb.convert import item_from_msg, item_to_msg
 from plp_rosplan.kb.items import KnowledgeItem
 from plp_rosplan.kb.wire import (
+    ITEMS_CLIENT_SERVICE,
+    ItemsAnswer,
     ItemsRequest,
     ItemsResponse,
+    ItemsUpdate,
     QueryRequest,
     QueryResponse,
     UpdateRequest,
@@ -100,6 +103,25 @@ def test_request_classes():
     data = genpy_bytes(srvs.KnowledgeUpdateServiceArrayRequest([0, 2, 1], [item_to_msg(i) for i in items]))
     request = ItemsRequest().deserialize(data)
     assert list(request.update_type) == [0, 2, 1] and len(request.items) == 5
+
+
+def test_the_clients_update_array_request_is_genpys_byte_for_byte():
+    items = random_items(8, 200)
+    kinds = [i % 3 for i in range(len(items))]
+    expected = genpy_bytes(srvs.KnowledgeUpdateServiceArrayRequest(kinds, [item_to_msg(i) for i in items]))
+    assert genpy_bytes(ItemsUpdate(list(zip(kinds, items)))) == expected
+
+
+def test_the_clients_listing_answer_reads_genpys_bytes():
+    items = random_items(9, 200)
+    data = genpy_bytes(srvs.GetAttributeServiceResponse([item_to_msg(i) for i in items]))
+    assert ItemsAnswer().deserialize(data).items == [item_from_msg(item_to_msg(i)) for i in items]
+    assert (ITEMS_CLIENT_SERVICE._type, ITEMS_CLIENT_SERVICE._md5sum) == (
+        srvs.GetAttributeService._type,
+        srvs.GetAttributeService._md5sum,
+    )
+    with pytest.raises(WireError, match="malformed GetAttributeService answer"):
+        ItemsAnswer().deserialize(data[:-3])
 
 
 def test_query_response_echoes_false_items():
