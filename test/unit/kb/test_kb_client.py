@@ -224,3 +224,14 @@ def test_later_calls_reuse_the_connection(kb, services):
     kb.domain_name()
     kb.domain_name()
     assert services.opened == ["/shop_kb/domain/name"]
+
+
+def test_a_real_call_without_a_master_is_tried_until_the_deadline(monkeypatch):
+    """rospy's own exception chain (a failed master lookup), not a fake: classified transient."""
+    monkeypatch.setenv("ROS_MASTER_URI", "http://127.0.0.1:9")  # nothing listens on the discard port
+    kb = KnowledgeBaseClient("nowhere_kb", replace(kb_client.ROS_RETRY, deadline=0.3))
+    with pytest.raises(KnowledgeBaseError) as caught:
+        kb.domain_name()
+    assert not caught.value.refused
+    assert caught.value.service == "/nowhere_kb/domain/name"
+    assert caught.value.reason.startswith("no answer within 0.3 s, is the knowledge base running?")
