@@ -39,10 +39,12 @@ from plp_rosplan.compat.action_config import (
 )
 from plp_rosplan.compat.action_tracking import ActionKey, ActionTracker
 from plp_rosplan.kb.convert import item_to_msg, operator_details_from_msg
+from plp_rosplan.kb.kb_client import KnowledgeBaseClient
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, KnowledgeBaseError
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.action_effects import FactUpdate
-from plp_rosplan.planning.nodes.common import KnowledgeBaseClient, KnowledgeBaseError, param
 from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_REASON, FeedbackStatus
+from plp_rosplan.ros_node_support import param
 
 SERVER_WAIT = 10.0  # s, per attempt to reach an action server or service
 ATOM_FIELDS = (
@@ -68,7 +70,7 @@ def _import(package: str, kind: str, name: str) -> Any:
 
 class ActionInterfaceManager:
     def __init__(self, configs: list[ActionConfig]):
-        self.kb = KnowledgeBaseClient(str(param("knowledge_base", "rosplan_knowledge_base")))
+        self.kb = KnowledgeBaseClient(str(param("knowledge_base", KNOWLEDGE_BASE_NODE)))
         self.configs = {config.name: config for config in configs}
         self.operators: dict[str, OperatorDetails] = {}
         labels: dict[str, list[str]] = {}

@@ -46,7 +46,9 @@ from plp_rosplan.compat.sensing_config import (
     read_sources,
     sensed_values,
 )
-from plp_rosplan.planning.nodes.common import KnowledgeBaseClient, KnowledgeBaseError, param
+from plp_rosplan.kb.kb_client import KnowledgeBaseClient
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, KnowledgeBaseError
+from plp_rosplan.ros_node_support import param
 
 _FIND = re.compile(r"\$\(find ([^)\s]+)\)")
 ADD_KNOWLEDGE = 0
@@ -76,7 +78,7 @@ def _import(ros_type: str, kind: str) -> Any:
 
 class SensingInterface:
     def __init__(self) -> None:
-        self.kb = KnowledgeBaseClient(str(param("knowledge_base", "/rosplan_knowledge_base")))
+        self.kb = KnowledgeBaseClient(str(param("knowledge_base", "/" + KNOWLEDGE_BASE_NODE)))
         sources = read_sources(param("topics", None), param("services", None))
         functions = param("functions", None)
         self.script = _load_script(str(functions[0]), self._kb_attribute) if functions else None
@@ -92,7 +94,7 @@ class SensingInterface:
             self.kb.call("update_sensed_predicates", SetNamedBool, name, True)
         for index, source in enumerate(sources):
             self._connect(index, source)
-        rospy.Subscriber(self.kb.service_name("status/update"), StatusUpdate, self._kb_changed)
+        rospy.Subscriber(self.kb.path("status/update"), StatusUpdate, self._kb_changed)
         rate = float(param("main_rate", 10.0))
         rospy.Timer(rospy.Duration(1.0 / max(rate, 0.1)), self._flush)
 

@@ -13,6 +13,7 @@ import sys
 import threading
 import time
 from collections.abc import Callable
+from typing import Any
 
 import rospy
 from rosplan_knowledge_msgs import srv as ks
@@ -22,6 +23,7 @@ from std_srvs.srv import Empty, EmptyResponse
 from plp_rosplan import srv as ps
 from plp_rosplan.kb.base import KnowledgeBase
 from plp_rosplan.kb.convert import details_to_msg, formula_to_msg, item_to_msg
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE
 from plp_rosplan.kb.store import StoreError
 from plp_rosplan.kb.wire import (
     UPDATE_ARRAY_RESPONSES,
@@ -35,6 +37,7 @@ from plp_rosplan.kb.wire import (
 )
 from plp_rosplan.pddl.model import PDDLError
 from plp_rosplan.pddl.reader import read_domain, read_problem_file
+from plp_rosplan.ros_node_support import param
 
 # The busy services decode requests and encode item lists with the wire codec (same types and md5s).
 _UPDATE = fast_service(ks.KnowledgeUpdateService, UpdateRequest)
@@ -43,7 +46,7 @@ _QUERY = fast_service(ks.KnowledgeQueryService, QueryRequest)
 
 
 class KnowledgeBaseNode:
-    def __init__(self, kb: KnowledgeBase, kb_rate: float):
+    def __init__(self, kb: KnowledgeBase, kb_rate: float) -> None:
         self.kb = kb
         self.lock = threading.Lock()
         self.status = rospy.Publisher("~status/update", StatusUpdate, queue_size=100)
@@ -55,7 +58,7 @@ class KnowledgeBaseNode:
         # ROS time in ns; on the wall clock (no /use_sim_time) without building rospy.Time objects.
         self._now = time.time_ns if rospy.rostime.is_wallclock() else (lambda: rospy.get_rostime().to_nsec())
 
-    def _table(self) -> list[tuple[str, type, Callable]]:
+    def _table(self) -> list[tuple[str, Any, Callable[[Any], Any]]]:
         return [
             ("domain/name", ks.GetDomainNameService, self.domain_name),
             ("domain/types", ks.GetDomainTypeService, self.domain_types),
@@ -116,11 +119,11 @@ class KnowledgeBaseNode:
             ("message_store/delete", ps.MessageStoreDelete, self.store_delete),
         ]
 
-    def _guard(self, name: str, handler: Callable) -> Callable:
+    def _guard(self, name: str, handler: Callable[[Any], Any]) -> Callable[[Any], Any]:
         """Serialise on the lock; an unexpected exception becomes a logged, failed call."""
         lock = self.lock
 
-        def guarded(request):
+        def guarded(request: Any) -> Any:
             try:
                 with lock:
                     return handler(request)
@@ -132,21 +135,25 @@ class KnowledgeBaseNode:
 
     # ------------------------------------------------------------ domain
 
-    def domain_name(self, _req):
+    def domain_name(self, _req: ks.GetDomainNameServiceRequest) -> ks.GetDomainNameServiceResponse:
         return ks.GetDomainNameServiceResponse(self.kb.domain_name())
 
-    def domain_types(self, _req):
+    def domain_types(self, _req: ks.GetDomainTypeServiceRequest) -> ks.GetDomainTypeServiceResponse:
         types, supers = self.kb.domain_types()
         return ks.GetDomainTypeServiceResponse(types, supers)
 
-    def operator_details(self, req):
+    def operator_details(
+        self, req: ks.GetDomainOperatorDetailsServiceRequest
+    ) -> ks.GetDomainOperatorDetailsServiceResponse | None:
         details = self.kb.operator_details(req.name)
         if details is None:
             rospy.logwarn("knowledge base: domain/operator_details: no operator named '%s'", req.name)
             return None
         return ks.GetDomainOperatorDetailsServiceResponse(details_to_msg(details))
 
-    def predicate_details(self, req):
+    def predicate_details(
+        self, req: ks.GetDomainPredicateDetailsServiceRequest
+    ) -> ks.GetDomainPredicateDetailsServiceResponse | None:
         found = self.kb.predicate_details(req.name)
         if found is None:
             rospy.logwarn("knowledge base: domain/predicate_details: no predicate named '%s'", req.name)
@@ -155,13 +162,13 @@ class KnowledgeBaseNode:
 
     # ------------------------------------------------------------ updates and queries
 
-    def update(self, req):
+    def update(self, req: UpdateRequest) -> object:
         reason = self.kb.update(req.update_type, req.item, self._now())
         if reason is not None:
             rospy.logwarn("knowledge base: update refused, nothing changed: %s", reason)
         return UPDATE_RESPONSES[reason is None]
 
-    def update_array(self, req):
+    def update_array(self, req: ItemsRequest) -> object:
         # uint8[] arrives as bytes; iterating gives the ints.  Extra entries of the longer list are
         # ignored, as in ROSPlan.
         pairs = list(zip(req.update_type, req.items))
@@ -173,7 +180,7 @@ class KnowledgeBaseNode:
         self.status.publish(StatusUpdate(caller, rospy.get_rostime()))
         return UPDATE_ARRAY_RESPONSES[True]
 
-    def update_oneof(self, req):
+    def update_oneof(self, req: ItemsRequest) -> object:
         reason, holding = self.kb.update_oneof(req.items)
         if reason is not None:
             rospy.logwarn("knowledge base: update_constraints_oneof refused: %s", reason)
@@ -185,28 +192,28 @@ class KnowledgeBaseNode:
             )
         return UPDATE_ARRAY_RESPONSES[reason is None]
 
-    def query_state(self, req):
+    def query_state(self, req: QueryRequest) -> QueryResponse:
         return QueryResponse(req, self.kb.query(req.items))
 
-    def clear(self, _req):
+    def clear(self, _req: object) -> EmptyResponse | None:
         error = self.kb.clear()
         if error is not None:
             rospy.logerr("knowledge base: clear: %s", error)
             return None
         return EmptyResponse()
 
-    def set_sensed(self, req):
+    def set_sensed(self, req: ks.SetNamedBoolRequest) -> ks.SetNamedBoolResponse:
         error = self.kb.set_sensed(req.name, req.value)
         if error is not None:
             rospy.logerr("knowledge base: update_sensed_predicates: %s", error)
         return ks.SetNamedBoolResponse(error is None)
 
-    def instances(self, req):
+    def instances(self, req: ks.GetInstanceServiceRequest) -> ks.GetInstanceServiceResponse:
         return ks.GetInstanceServiceResponse(
             self.kb.state.instance_names(req.type_name, req.include_constants, req.include_subtypes)
         )
 
-    def _fire_due(self, _event) -> None:
+    def _fire_due(self, _event: rospy.timer.TimerEvent) -> None:
         due = self.kb.state.next_due  # read without the lock: a stale value only delays a tick
         if due is None:
             return
@@ -220,7 +227,7 @@ class KnowledgeBaseNode:
 
     # ------------------------------------------------------------ message store
 
-    def store_put(self, req):
+    def store_put(self, req: ps.MessageStorePutRequest) -> ps.MessageStorePutResponse:
         if not req.name or not req.type:
             return ps.MessageStorePutResponse(False, "name and type must not be empty")
         try:
@@ -230,7 +237,7 @@ class KnowledgeBaseNode:
             return ps.MessageStorePutResponse(False, str(exc))
         return ps.MessageStorePutResponse(True, "")
 
-    def store_get(self, req):
+    def store_get(self, req: ps.MessageStoreGetRequest) -> ps.MessageStoreGetResponse:
         stored = self.kb.messages.get(req.name)
         if stored is None:
             return ps.MessageStoreGetResponse(False, "", "", b"", f"nothing stored under '{req.name}'")
@@ -240,23 +247,23 @@ class KnowledgeBaseNode:
             )
         return ps.MessageStoreGetResponse(True, stored.type, stored.md5sum, stored.data, "")
 
-    def store_list(self, req):
+    def store_list(self, req: ps.MessageStoreListRequest) -> ps.MessageStoreListResponse:
         stored = self.kb.messages.list(req.type)
         return ps.MessageStoreListResponse([m.name for m in stored], [m.type for m in stored])
 
-    def store_delete(self, req):
+    def store_delete(self, req: ps.MessageStoreDeleteRequest) -> ps.MessageStoreDeleteResponse:
         return ps.MessageStoreDeleteResponse(self.kb.messages.delete(req.name))
 
 
 def open_knowledge_base() -> tuple[KnowledgeBase, float]:
     """Read the parameters, the domain and (unless resuming a persisted state) the problem."""
     fallback = rospy.get_param("/rosplan/domain_path", "common/domain.pddl")
-    domain_path = rospy.get_param("~domain_path", fallback)
-    problem_path = rospy.get_param("~problem_path", "")
-    persist_path = rospy.get_param("~persist_path", "")
-    persist_fsync = bool(rospy.get_param("~persist_fsync", False))
-    rospy.get_param("~use_unknowns", False)  # accepted for ROSPlan compatibility; no effect there either
-    kb_rate = float(rospy.get_param("~kb_rate", 100.0))
+    domain_path = param("domain_path", fallback)
+    problem_path = param("problem_path", "")
+    persist_path = param("persist_path", "")
+    persist_fsync = bool(param("persist_fsync", False))
+    param("use_unknowns", False)  # accepted for ROSPlan compatibility; no effect there either
+    kb_rate = float(param("kb_rate", 100.0))
     if kb_rate <= 0:
         raise ValueError(f"~kb_rate must be positive, got {kb_rate}")
     if not domain_path.endswith(".pddl"):
@@ -291,7 +298,7 @@ def open_knowledge_base() -> tuple[KnowledgeBase, float]:
 
 
 def main() -> None:
-    rospy.init_node("rosplan_knowledge_base")
+    rospy.init_node(KNOWLEDGE_BASE_NODE)
     started = time.monotonic()
     try:
         kb, kb_rate = open_knowledge_base()

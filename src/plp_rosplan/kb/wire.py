@@ -6,7 +6,9 @@ and a ``DomainInequality`` with two more each), which makes it, not the KB, the 
 a fraction of that.  The request and response classes below subclass the generated ones (same
 ``_type`` and ``_md5sum``, so clients see no difference) and replace only ``deserialize`` /
 ``serialize``; rospy creates requests with ``request_class()`` and writes responses with
-``serialize(buffer)``, which is all these classes implement.  ``test_kb_wire`` checks the bytes against
+``serialize(buffer)``, which is all these classes implement.  The client's side has the mirror
+image: an ``update_array`` request written from core updates and a ``GetAttributeService`` answer
+read into core items (:mod:`plp_rosplan.kb.kb_client`).  ``test_kb_wire`` checks the bytes against
 genpy's for every field.
 
 Layout (ROS serialization, little-endian): ``KnowledgeItem`` = uint8 knowledge_type, time (uint32
@@ -19,9 +21,11 @@ array is a uint32 length followed by its content; strings are UTF-8.
 from __future__ import annotations
 
 import struct
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
+from typing import IO, Any, TypeVar
 
 from rosplan_knowledge_msgs.srv import (
+    GetAttributeService,
     GetAttributeServiceResponse,
     KnowledgeQueryServiceRequest,
     KnowledgeQueryServiceResponse,
@@ -46,6 +50,10 @@ _DEFAULT_INEQUALITY = Inequality()
 _PLAIN_TAIL = bytes(4 + 4 + 1 + 4 + 4 + 1)
 _PLAIN = len(_PLAIN_TAIL)
 _EMPTY = b"\x00\x00\x00\x00"
+
+
+_Unpack = Callable[[bytes, int], tuple[Any, ...]]
+_Request = TypeVar("_Request")
 
 
 class WireError(ValueError):
@@ -90,7 +98,11 @@ def _tokens(data: bytes, pos: int) -> tuple[tuple[ExprToken, ...], int]:
 
 
 def decode_item(
-    data: bytes, pos: int, _u32=_U32.unpack_from, _head=_HEAD_LEN.unpack_from, _value_op=_VALUE_OP.unpack_from
+    data: bytes,
+    pos: int,
+    _u32: _Unpack = _U32.unpack_from,
+    _head: _Unpack = _HEAD_LEN.unpack_from,
+    _value_op: _Unpack = _VALUE_OP.unpack_from,
 ) -> tuple[KnowledgeItem, int]:
     # Strings are read inline: this runs once per item of every busy request.  A length that runs
     # past the end leaves pos beyond the data, and the next fixed-size read raises.
@@ -124,6 +136,7 @@ def decode_item(
         pos += size
     value, op = _value_op(data, pos)
     pos += 9
+    expr: tuple[ExprToken, ...]
     if data[pos : pos + _PLAIN] == _PLAIN_TAIL:
         optimization, expr, ineq = "", (), _DEFAULT_INEQUALITY
         pos += _PLAIN
@@ -169,15 +182,17 @@ def decode_items(data: bytes, pos: int) -> tuple[list[KnowledgeItem], list[tuple
     return items, spans, pos
 
 
-def _decoding(what: str):
+def _decoding(
+    what: str,
+) -> Callable[[Callable[[_Request, bytes], _Request]], Callable[[_Request, bytes], _Request]]:
     """Turn the struct/index errors of truncated or garbled bytes into one WireError."""
 
-    def wrap(function):
-        def decode(self, data):
+    def wrap(function: Callable[[_Request, bytes], _Request]) -> Callable[[_Request, bytes], _Request]:
+        def decode(self: _Request, data: bytes) -> _Request:
             try:
                 return function(self, data)
             except (struct.error, IndexError, WireError) as exc:
-                raise WireError(f"malformed {what} request: {exc}") from exc
+                raise WireError(f"malformed {what}: {exc}") from exc
 
         return decode
 
@@ -247,12 +262,13 @@ class UpdateRequest(KnowledgeUpdateServiceRequest):
 
     __slots__ = ("item",)
 
-    def __init__(self):  # rospy makes one per request; the generated one builds unused defaults
+    def __init__(self) -> None:  # rospy makes one per request; the generated one builds unused defaults
         pass
 
-    @_decoding("KnowledgeUpdateService")
-    def deserialize(self, data: bytes):
-        self.update_type = data[0]
+    @_decoding("KnowledgeUpdateService request")
+    def deserialize(self, data: bytes) -> UpdateRequest:
+        # update_type is a slot of the generated base class, which mypy cannot see (genpy ships no types)
+        self.update_type = data[0]  # type: ignore[misc]
         self.item, _ = decode_item(data, 1)
         return self
 
@@ -262,13 +278,14 @@ class ItemsRequest(KnowledgeUpdateServiceArrayRequest):
 
     __slots__ = ("items",)
 
-    def __init__(self):
+    def __init__(self) -> None:
         pass
 
-    @_decoding("KnowledgeUpdateServiceArray")
-    def deserialize(self, data: bytes):
+    @_decoding("KnowledgeUpdateServiceArray request")
+    def deserialize(self, data: bytes) -> ItemsRequest:
         (count,) = _U32.unpack_from(data, 0)
-        self.update_type = data[4 : 4 + count]
+        # update_type is a slot of the generated base class, which mypy cannot see (genpy ships no types)
+        self.update_type = data[4 : 4 + count]  # type: ignore[misc]
         self.items, _, _ = decode_items(data, 4 + count)
         return self
 
@@ -278,11 +295,11 @@ class QueryRequest(KnowledgeQueryServiceRequest):
 
     __slots__ = ("items", "raw", "spans")
 
-    def __init__(self):
+    def __init__(self) -> None:
         pass
 
-    @_decoding("KnowledgeQueryService")
-    def deserialize(self, data: bytes):
+    @_decoding("KnowledgeQueryService request")
+    def deserialize(self, data: bytes) -> QueryRequest:
         self.raw = data
         self.items, self.spans, _ = decode_items(data, 0)
         return self
@@ -305,7 +322,7 @@ class QueryResponse(KnowledgeQueryServiceResponse):
             ]
         )
 
-    def serialize(self, buff) -> None:
+    def serialize(self, buff: IO[bytes]) -> None:
         buff.write(self._raw)
 
 
@@ -317,11 +334,11 @@ class ItemsResponse(GetAttributeServiceResponse):
     def __init__(self, items: Iterable[KnowledgeItem]):
         self._raw = encode_items(list(items))
 
-    def serialize(self, buff) -> None:
+    def serialize(self, buff: IO[bytes]) -> None:
         buff.write(self._raw)
 
 
-def _success_responses(response_class) -> dict[bool, object]:
+def _success_responses(response_class: type) -> dict[bool, object]:
     """Immutable ``bool success`` answers, made once: the busiest reply needs no construction."""
     raw_class = type(
         "Raw" + response_class.__name__,
@@ -339,15 +356,49 @@ UPDATE_RESPONSES = _success_responses(KnowledgeUpdateServiceResponse)
 UPDATE_ARRAY_RESPONSES = _success_responses(KnowledgeUpdateServiceArrayResponse)
 
 
-def fast_service(service_class, request_class):
-    """A service class for ``rospy.Service`` that decodes requests with ``request_class``."""
+class ItemsUpdate(KnowledgeUpdateServiceArrayRequest):
+    """``KnowledgeUpdateServiceArray`` request written straight from ``(update_type, item)`` pairs."""
+
+    __slots__ = ("_raw",)
+
+    def __init__(self, updates: Sequence[tuple[int, KnowledgeItem]]) -> None:
+        kinds = bytes(kind for kind, _ in updates)
+        self._raw = _U32.pack(len(kinds)) + kinds + encode_items([item for _, item in updates])
+
+    def serialize(self, buff: IO[bytes]) -> None:
+        buff.write(self._raw)
+
+
+class ItemsAnswer(GetAttributeServiceResponse):
+    """``GetAttributeService`` answer decoded to core ``items`` (the ``state/*`` listings)."""
+
+    __slots__ = ("items",)
+
+    def __init__(self) -> None:
+        pass
+
+    @_decoding("GetAttributeService answer")
+    def deserialize(self, data: bytes) -> ItemsAnswer:
+        self.items, _, _ = decode_items(data, 0)
+        return self
+
+
+def fast_service(
+    service_class: Any, request_class: type | None = None, response_class: type | None = None
+) -> type:
+    """A service class for ``rospy.Service`` or ``rospy.ServiceProxy`` whose requests or answers
+    are read with the given classes instead of the generated ones."""
     return type(
         service_class.__name__,
         (),
         {
             "_type": service_class._type,
             "_md5sum": service_class._md5sum,
-            "_request_class": request_class,
-            "_response_class": service_class._response_class,
+            "_request_class": request_class or service_class._request_class,
+            "_response_class": response_class or service_class._response_class,
         },
     )
+
+
+# The client's state/* listings, read with the codec.
+ITEMS_CLIENT_SERVICE = fast_service(GetAttributeService, response_class=ItemsAnswer)

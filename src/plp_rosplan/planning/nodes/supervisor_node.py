@@ -22,8 +22,8 @@ from rosplan_dispatch_msgs.srv import DispatchService, DispatchServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty
 
-from plp_rosplan.planning.nodes.common import fail_service, param, private_name
 from plp_rosplan.planning.supervisor import DispatchOutcome, StepFailed, Supervision, SupervisionResult
+from plp_rosplan.ros_node_support import fail_service, param, private_name
 from plp_rosplan.srv import RequestReplan, RequestReplanResponse
 
 _SERVICE_WAIT = 30.0
@@ -81,7 +81,7 @@ class ServicePipeline:
         for service in self.services.values():
             rospy.wait_for_service(service, _SERVICE_WAIT)
 
-    def _call(self, step: str, service_type, listener: OutcomeListener = None):
+    def _call(self, step: str, service_type, listener: OutcomeListener | None = None):
         before = listener.count if listener else 0
         try:
             return rospy.ServiceProxy(self.services[step], service_type)()
