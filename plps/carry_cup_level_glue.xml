@@ -32,4 +32,9 @@
       <field_value field_name="data" value="FALSE" />
     </ROS_service>
   </stop>
+
+  <!-- planning arguments only: the module does not take them -->
+  <planning_only>
+    <param name="cup" />
+  </planning_only>
 </plps:code_generator_glue>

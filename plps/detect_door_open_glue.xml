@@ -20,4 +20,10 @@
       <field_value field_name="data" value="''" />
     </ROS_topic>
   </stop>
+
+  <!-- planning arguments only: the module does not take them -->
+  <planning_only>
+    <param name="beyond" />
+    <param name="room" />
+  </planning_only>
 </plps:code_generator_glue>

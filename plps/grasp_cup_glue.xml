@@ -30,4 +30,10 @@
       <field_in_message field_name="message" part="response" />
     </ROS_service>
   </parameter_location>
+
+  <!-- planning arguments only: the module does not take them -->
+  <planning_only>
+    <param name="cup" />
+    <param name="room" />
+  </planning_only>
 </plps:code_generator_glue>

@@ -49,4 +49,9 @@
   <stop>
     <ROS_action name="/move_base" action_type="move_base_msgs/MoveBaseAction" />
   </stop>
+
+  <!-- planning arguments only: the module does not take them -->
+  <planning_only>
+    <param name="origin" />
+  </planning_only>
 </plps:code_generator_glue>

@@ -26,4 +26,10 @@
   <trigger>
     <ROS_service name="/button_detector/detect" service_type="std_srvs/Trigger" />
   </trigger>
+
+  <!-- planning arguments only: the module does not take them -->
+  <planning_only>
+    <param name="button" />
+    <param name="room" />
+  </planning_only>
 </plps:code_generator_glue>

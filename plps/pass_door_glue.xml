@@ -33,4 +33,10 @@
       <field_value field_name="data" value="'stop'" />
     </ROS_topic>
   </stop>
+
+  <!-- planning arguments only: the module does not take them -->
+  <planning_only>
+    <param name="destination" />
+    <param name="origin" />
+  </planning_only>
 </plps:code_generator_glue>

@@ -39,4 +39,10 @@
   <variable_binding variable="cup_is_level">
     <expression value="|cup_tilt| &lt; 0.1" />
   </variable_binding>
+
+  <!-- planning arguments only: the module does not take them -->
+  <planning_only>
+    <param name="cup" />
+    <param name="room" />
+  </planning_only>
 </plps:code_generator_glue>

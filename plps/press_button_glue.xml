@@ -33,4 +33,11 @@
   <variable_binding variable="door_angle">
     <expression value="door_states.position[0]" />
   </variable_binding>
+
+  <!-- planning arguments only: the module does not take them -->
+  <planning_only>
+    <param name="button" />
+    <param name="door" />
+    <param name="room" />
+  </planning_only>
 </plps:code_generator_glue>

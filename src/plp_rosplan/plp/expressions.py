@@ -579,6 +579,13 @@ def _children(expr: Expr) -> tuple[Expr, ...]:
     return ()
 
 
+def walk(expr: Expr) -> Iterator[Expr]:
+    """``expr`` and every expression inside it, outermost first."""
+    yield expr
+    for child in _children(expr):
+        yield from walk(child)
+
+
 def _iter_names(expr: Expr) -> Iterator[str]:
     if isinstance(expr, (Name, Indexed)):
         yield expr.name

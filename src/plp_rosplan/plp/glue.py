@@ -31,6 +31,21 @@ PLP's declaration) with a ``ROS_topic`` and an optional ``field_in_message``.  E
       <!-- what starts the module; by default, the channels that carry its execution parameters -->
       <trigger><ROS_action name="/move_base" action_type="MoveBaseAction"/></trigger>
 
+      <!-- goal fields from data (see plp_rosplan.plp.value_sources): the message stored under the
+           object's name, a KB function of the arguments, a ROS parameter keyed by them -->
+      <trigger><ROS_action name="/go_to_point" action_type="course_msgs/GoToPointAction">
+        <field_value field_name="x" value="stored(destination).x"/>
+        <field_value field_name="y" value="y_of(destination)"/>
+        <field_value field_name="theta" value="ros_param('/waypoints', destination, 'theta')"/>
+      </ROS_action></trigger>
+
+      <!-- a table of messages by object name, loaded into the message store at launch; checked
+           against a problem by plp validate/generate --problem -->
+      <message_table file="waypoints.yaml"/>
+
+      <!-- a parameter only the planner needs: the module does not take it (no warning) -->
+      <planning_only><param name="origin"/></planning_only>
+
       <!-- what stops it: a message or service call with constant fields; for an action, a cancel -->
       <stop>
         <ROS_topic name="/walk_cmd" message_type="String">
@@ -61,6 +76,7 @@ from plp_rosplan.plp.diagnostics import DiagnosticSink
 from plp_rosplan.plp.expressions import Expr, FieldPath, ParseError, names_used, parse_field_path
 from plp_rosplan.plp.model_builder import ExpressionReader, child, children, line_of
 from plp_rosplan.plp.plp_model import PLP, ParameterGroup
+from plp_rosplan.plp.value_sources import parameters_read
 from plp_rosplan.plp.xmlio import Document
 
 
@@ -224,6 +240,15 @@ class TypeName:
         return f"{self.module}.{self.name}"
 
 
+@dataclass(frozen=True)
+class MessageTable:
+    """A table of messages by object name (:mod:`plp_rosplan.plp.message_table`); ``path`` is
+    resolved against the glue file's folder."""
+
+    path: Path
+    line: int = field(default=0, compare=False)
+
+
 @dataclass(frozen=True, kw_only=True)
 class Glue:
     """The model of one glue file."""
@@ -235,6 +260,11 @@ class Glue:
     variable_bindings: tuple[VariableBinding, ...] = ()
     trigger: ChannelCall | None = None
     stop: ChannelCall | None = None
+    message_tables: tuple[MessageTable, ...] = ()
+    planning_only: tuple[ParameterRef, ...] = ()
+
+    def is_planning_only(self, parameter: ParameterRef) -> bool:
+        return any(p.name == parameter.name for p in self.planning_only)
 
     def location(self, parameter: ParameterRef) -> ParameterLocation | None:
         return next((p for p in self.parameter_locations if p.parameter == parameter), None)
@@ -353,8 +383,20 @@ class GlueReader(ExpressionReader):
             ((str(loc.parameter), loc.line) for loc in locations), "parameter_location for", self.sink
         )
         _report_repeats(((b.variable, b.line) for b in bindings), "variable_binding for", self.sink)
+        base = self.document.path.parent if self.document.path is not None else Path()
         return Glue(
             source=self.document.path,
+            message_tables=tuple(
+                MessageTable(base / e.get("file", "").strip(), line_of(e))
+                for e in children(root, "message_table")
+            ),
+            planning_only=tuple(
+                ParameterRef(
+                    p.get("name"), tuple(f.get("value").strip() for f in children(p, "field")), line_of(p)
+                )
+                for e in children(root, "planning_only")
+                for p in children(e, "param")
+            ),
             line=line_of(root),
             imports=tuple(
                 PythonImport(
@@ -443,18 +485,49 @@ def check_against_plp(glue: Glue, plp: PLP, sink: DiagnosticSink) -> None:
                     binding.line,
                     f"binding of '{binding.variable}' uses '{name}', which {plp.name} does not declare",
                 )
+    read_by_trigger = _read_by_trigger(glue, plp, sink)
+    for ref in glue.planning_only:
+        declared = plp.parameter(ref.name)
+        if declared is None or declared not in plp.execution_parameters:
+            sink.error(ref.line, f"planning_only '{ref}' is not an execution parameter of {plp.name}")
+        elif glue.location(declared.ref) is not None or ref.name in read_by_trigger:
+            sink.error(
+                ref.line,
+                f"'{ref}' is marked planning_only, but the glue also sends it to the module; "
+                "remove one of the two",
+            )
     for parameter in plp.execution_parameters:
-        if glue.location(parameter.ref) is None:
+        if (
+            glue.location(parameter.ref) is None
+            and parameter.name not in read_by_trigger
+            and not glue.is_planning_only(parameter.ref)
+        ):
             sink.warning(
                 glue.line,
                 f"execution parameter '{parameter.ref}' of {plp.name} (line "
-                f"{parameter.line}) has no parameter_location; the module "
-                "cannot receive it",
+                f"{parameter.line}) has no source: no parameter_location sends it and no trigger "
+                "field_value reads it; if only the planner needs it, add "
+                f'<planning_only><param name="{parameter.name}"/></planning_only>',
             )
     if not glue.trigger_channels(plp):
         sink.warning(
             glue.line, f"nothing starts {plp.name}: locate its execution parameters or add a <trigger>"
         )
+
+
+def _read_by_trigger(glue: Glue, plp: PLP, sink: DiagnosticSink) -> set[str]:
+    """The parameters the trigger's field values read; warns about names the PLP does not declare."""
+    read: set[str] = set()
+    for value in glue.trigger.field_values if glue.trigger is not None else ():
+        for name in parameters_read(value.value):
+            if name in plp.declared_names:
+                read.add(name)
+            else:
+                sink.warning(
+                    value.line,
+                    f"field_value '{value.path}' reads '{name}', which {plp.name} does not declare",
+                )
+    return read
 
 
 def _check_location(location: ParameterLocation, plp: PLP, sink: DiagnosticSink) -> None:

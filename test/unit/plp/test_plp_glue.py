@@ -138,8 +138,9 @@ def test_glue_warnings(fixtures, navigate, line_of_marker):
     assert [(d.line, d.message) for d in diagnostics] == [
         (
             line_of_marker(unmapped, "UNMAPPED"),
-            "execution parameter 'origin' of navigate (line 7) has no parameter_location; the module "
-            "cannot receive it",
+            "execution parameter 'origin' of navigate (line 7) has no source: no parameter_location "
+            "sends it and no trigger field_value reads it; if only the planner needs it, add "
+            '<planning_only><param name="origin"/></planning_only>',
         )
     ]
 
