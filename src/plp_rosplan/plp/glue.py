@@ -392,7 +392,9 @@ class GlueReader(ExpressionReader):
             ),
             planning_only=tuple(
                 ParameterRef(
-                    p.get("name"), tuple(f.get("value").strip() for f in children(p, "field")), line_of(p)
+                    p.get("name", ""),
+                    tuple((f.get("value") or "").strip() for f in children(p, "field")),
+                    line_of(p),
                 )
                 for e in children(root, "planning_only")
                 for p in children(e, "param")

@@ -112,7 +112,8 @@ def test_planning_only_must_name_an_unsent_execution_parameter(tmp_path, navigat
     assert [(d.line, d.message) for d in diagnostics] == [
         (
             5,
-            "'destination' is marked planning_only, but the glue also sends it to the module; remove one of the two",
+            "'destination' is marked planning_only, but the glue also sends it to the module; "
+            "remove one of the two",
         ),
         (6, "planning_only 'nav_result' is not an execution parameter of navigate"),
     ]
