@@ -33,6 +33,7 @@ from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback, CompletePl
 from rosplan_knowledge_msgs.msg import KnowledgeItem as KnowledgeItemMsg
 from rosplan_knowledge_msgs.srv import (
     GetDomainOperatorDetailsService,
+    GetAttributeService,
     GetDomainPredicateDetailsService,
     GetInstanceService,
     KnowledgeQueryService,
@@ -143,6 +144,16 @@ class RosKnowledgeBase:
         item: KnowledgeItemMsg = item_to_msg(fact(predicate, *args))
         return bool(self._call("query_state", KnowledgeQueryService, [item]).results[0])
 
+    def function_value(self, function: str, args: Sequence[str]) -> float | None:
+        """The value of ``(function args...)``, None when the KB has none (matched without case,
+        as the KB matches facts)."""
+        reply = self._call("state/functions", GetAttributeService, function)
+        wanted = [a.lower() for a in args]
+        for item in reply.attributes:
+            if [kv.value.lower() for kv in item.values] == wanted:
+                return float(item.function_value)
+        return None
+
     def instances(self, type_name: str) -> Sequence[str]:
         return list(self._call("state/instances", GetInstanceService, type_name, True, True).instances)
 
@@ -195,6 +206,26 @@ class RosMessageStore:
         if plain and ros_type is not None and type(message) in _WRAPPERS.values():
             return message.data
         return message
+
+
+class RosLookups:
+    """The glue's values from data: the message store, ROS parameters and KB function values."""
+
+    def __init__(self, kb: RosKnowledgeBase, store: RosMessageStore):
+        self.kb, self.store = kb, store
+
+    def stored(self, name: str) -> Any | None:
+        return self.store.get(name, None)
+
+    def ros_parameter(self, name: str) -> Any | None:
+        return rospy.get_param(name, None)
+
+    def kb_function(self, function: str, args: tuple[str, ...]) -> float | None:
+        try:
+            return self.kb.function_value(function, args)
+        except KnowledgeBaseError as error:
+            rospy.logwarn(f"({function} {' '.join(args)}): {error}")
+            return None
 
 
 class RosModule:
@@ -348,6 +379,7 @@ def _start(config: Configuration) -> DispatcherRuntime:
         private_name(str(param("action_feedback_topic", DEFAULT_FEEDBACK_TOPIC))),
         str(param("replan_service", DEFAULT_REPLAN_SERVICE)),
     )
+    store = RosMessageStore(kb)
     runtime = DispatcherRuntime(
         config.plp,
         config.glue,
@@ -358,11 +390,12 @@ def _start(config: Configuration) -> DispatcherRuntime:
         module,
         planner,
         kb,
-        RosMessageStore(kb),
+        store,
         RosClock(),
         RosLog(),
         config.options,
         config.assumptions,
+        RosLookups(kb, store),
     )
     module.runtime = runtime
 

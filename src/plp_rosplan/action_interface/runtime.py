@@ -48,6 +48,7 @@ from plp_rosplan.planning.action_effects import FactUpdate
 from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus, PlanAction
 from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
 from plp_rosplan.plp.plp_model import PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP
+from plp_rosplan.plp.value_sources import Lookups
 
 
 class PlannerPort(Protocol):
@@ -123,12 +124,14 @@ class DispatcherRuntime:
         log: Log,
         options: Options = Options(),
         assumptions: AssumptionBook | None = None,
+        lookups: Lookups | None = None,
     ):
         self.plp, self.glue, self.wiring, self.binding = plp, glue, wiring, binding
         self.driver = ModuleDriver(wiring, types, unavailable, module)
         self.planner, self.kb, self.store = planner, kb, store
         self.clock, self.log, self.options = clock, log, options
         self.assumptions = assumptions
+        self.lookups = lookups  # where the glue's values from data are looked up
         self.values = ParameterValues(plp, glue.variable_bindings if glue else ())
         self._run: _Run | None = None
         self._unanswered: dict[int, _Run] = {}  # ended runs whose module may still answer, by ticket
@@ -271,7 +274,7 @@ class DispatcherRuntime:
             return
         self.values.start_run(resolution.values)
         try:
-            messages = self.driver.messages(self.values)
+            messages = self.driver.messages(self.values, self.lookups)
         except TriggerError as error:
             self._fail_at_once(action, str(error), "parameters")
             return

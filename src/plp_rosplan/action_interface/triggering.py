@@ -23,6 +23,7 @@ from plp_rosplan.action_interface.wiring import Trigger, Wiring
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, write_path
 from plp_rosplan.plp.glue import Channel, ChannelKind
 from plp_rosplan.plp.plp_model import Parameter
+from plp_rosplan.plp.value_sources import Lookups, SourceEnvironment
 
 
 class ModulePort(Protocol):
@@ -84,10 +85,11 @@ class ModuleDriver:
 
     # ------------------------------------------------------------ starting
 
-    def messages(self, values: ParameterValues) -> list[tuple[Trigger, Any]]:
-        """One message per trigger; raises :class:`TriggerError` naming every field that fails."""
+    def messages(self, values: ParameterValues, lookups: Lookups | None = None) -> list[tuple[Trigger, Any]]:
+        """One message per trigger; raises :class:`TriggerError` naming every field that fails.
+        ``lookups`` answer the glue's values from data (:mod:`plp_rosplan.plp.value_sources`)."""
         built, problems = [], []
-        env = values.environment()
+        env = SourceEnvironment.over(values.environment(), lookups, values.plp.declared_names)
         for trigger in self.wiring.triggers:
             try:
                 built.append((trigger, self._build(trigger, env, values)))
@@ -102,11 +104,11 @@ class ModuleDriver:
         message = types.new(trigger.part)
         cls = types.part_class(trigger.part)
         for constant in trigger.constants:
-            write_path(
-                message,
-                constant.path,
-                convert_value(evaluate(constant.value, env), field_type(cls, constant.path)),
-            )
+            try:
+                value = evaluate(constant.value, env)
+            except EvaluationError as error:
+                raise EvaluationError(f"{constant.path}: {error}") from None
+            write_path(message, constant.path, convert_value(value, field_type(cls, constant.path)))
         for route in trigger.writings if values is not None else ():
             try:
                 value = values.value(route.parameter)

@@ -574,3 +574,47 @@ def test_an_unavailable_sensor_type_only_leaves_its_values_unknown(rig_factory):
     rig = rig_factory("walk_through_gateway", folder="reference")
     readable = {c.name for c in rig.runtime.driver.types}
     assert "/komodo_1/scan" in readable and "/komodo_1/motor_states/arm_port" not in readable
+
+
+# ---------------------------------------------------------------- goal fields from data
+
+
+class PlaceData:
+    """The message store, a KB function and ROS parameters, as the dispatcher's ROS edge answers them."""
+
+    def __init__(self, store):
+        self.store = store
+        self.functions = {("y_of", "wp2"): -1.5}
+        self.parameters = {"/waypoints/wp2/w": 1.0}
+
+    def stored(self, name):
+        return self.store.get(name, None)
+
+    def ros_parameter(self, name):
+        return self.parameters.get(name)
+
+    def kb_function(self, function, args):
+        return self.functions.get((function, *args))
+
+
+def test_goal_fields_come_from_the_store_a_kb_function_and_a_ros_parameter(rig_factory):
+    rig = rig_factory("go_to_place", folder="places", facts=[("robot_at", ("wp1",))])
+    rig.store.put("wp2", Point(2.5, 1.0, 0.0))
+    rig.runtime.lookups = PlaceData(rig.store)
+    rig.dispatch(3, "go_to_place", origin="wp1", destination="wp2")
+    assert rig.planner.statuses == [(3, ENABLED)]
+    [(server, goal)] = rig.module.goals
+    pose = goal.target_pose
+    assert (server, pose.header.frame_id) == ("/move_base", "map")
+    assert (pose.pose.position.x, pose.pose.position.y, pose.pose.orientation.w) == (2.5, -1.5, 1.0)
+
+
+def test_a_place_missing_from_the_data_fails_the_dispatch_naming_it(rig_factory):
+    rig = rig_factory("go_to_place", folder="places", facts=[("robot_at", ("wp1",))])
+    rig.runtime.lookups = PlaceData(rig.store)
+    rig.dispatch(4, "go_to_place", origin="wp1", destination="wp2")
+    assert rig.planner.statuses == [(4, FAILED)]
+    assert rig.planner.last_information()["reason"] == (
+        "cannot fill the goal of /move_base: target_pose.pose.position.x: "
+        "the message store has nothing under 'wp2'"
+    )
