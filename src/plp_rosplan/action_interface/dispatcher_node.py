@@ -32,8 +32,8 @@ from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback, CompletePlan, EsterelPlan
 from rosplan_knowledge_msgs.msg import KnowledgeItem as KnowledgeItemMsg
 from rosplan_knowledge_msgs.srv import (
-    GetDomainOperatorDetailsService,
     GetAttributeService,
+    GetDomainOperatorDetailsService,
     GetDomainPredicateDetailsService,
     GetInstanceService,
     KnowledgeQueryService,
