@@ -15,6 +15,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "plp_rosplan.plp.validate_command",
     "plp_rosplan.compiler.compile_command",
     "plp_rosplan.action_interface.generate_command",
+    "plp_rosplan.action_interface.load_table_command",
     "plp_rosplan.monitor.calibrate_command",
 )
 
@@ -28,6 +29,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def run(argv: list[str] | None = None) -> int:
+    # roslaunch appends remappings (__name:=..., __log:=...) when it starts a command as a node.
+    argv = [a for a in (sys.argv[1:] if argv is None else argv) if ":=" not in a]
     arguments = build_parser().parse_args(argv)
     return arguments.run(arguments)
 

@@ -1,0 +1,48 @@
+"""``plp load-table FILE... [--knowledge-base NAME]``: puts every message of the tables into the KB's
+message store under its object name (see :mod:`plp_rosplan.plp.message_table`).  All tables are
+checked before anything is stored; exit status 1 with ``file:line: reason`` for a bad table, or the
+reason when the store cannot be reached.  ``dispatchers.launch`` runs it as a node at launch."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+
+def run(arguments: argparse.Namespace) -> int:
+    # Imported here: rospy and the message classes are only needed by this subcommand.
+    import rospy
+
+    from plp_rosplan.action_interface.table_loader_client import LoadError, load_tables
+    from plp_rosplan.plp.message_table import TableError
+
+    rospy.init_node("plp_load_table", anonymous=True, disable_signals=True)
+    try:
+        lines = load_tables(arguments.tables, arguments.knowledge_base, arguments.wait)
+    except (TableError, LoadError, OSError) as error:
+        sys.stderr.write(f"plp load-table: {error}\n")
+        return 1
+    for line in lines:
+        print(line)
+    return 0
+
+
+def add_command(subcommands: argparse._SubParsersAction) -> None:
+    parser = subcommands.add_parser(
+        "load-table",
+        help="load YAML/JSON tables of messages into the knowledge base's message store",
+        description="Store every entry of each table (object name -> message) in the message store "
+        "of the knowledge base, where dispatchers find them (glue: stored(object)).",
+    )
+    parser.add_argument("tables", nargs="+", metavar="FILE", help="table files (YAML or JSON)")
+    parser.add_argument(
+        "--knowledge-base", default="rosplan_knowledge_base", metavar="NAME", help="(default: %(default)s)"
+    )
+    parser.add_argument(
+        "--wait",
+        type=float,
+        default=10.0,
+        metavar="SECONDS",
+        help="how long to wait for the KB (default: %(default)s)",
+    )
+    parser.set_defaults(run=run)

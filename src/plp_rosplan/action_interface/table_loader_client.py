@@ -1,0 +1,48 @@
+"""Puts the messages of tables into the KB's message store (``~message_store/put``): the ROS edge of
+``plp load-table``."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import Any
+
+import rospy
+
+from plp_rosplan import srv as plp_srv
+from plp_rosplan.action_interface.table_messages import table_messages
+from plp_rosplan.kb.convert import serialize_message
+from plp_rosplan.plp.message_table import read_table
+
+
+class LoadError(RuntimeError):
+    """The store refused an entry or could not be reached (the message says which and why)."""
+
+
+def load_tables(paths: Sequence[str], knowledge_base: str, wait: float) -> list[str]:
+    """Loads every table (all are read and checked before the first is stored); returns one line
+    per table saying what was stored.  Raises TableError, OSError or :class:`LoadError`."""
+    tables = [(path, table_messages(read_table(path))) for path in paths]
+    service = f"/{knowledge_base.strip('/')}/message_store/put"
+    try:
+        rospy.wait_for_service(service, wait)
+    except rospy.ROSException:
+        raise LoadError(
+            f"{service} is not available after {wait:g} s: is the knowledge base running?"
+        ) from None
+    put = rospy.ServiceProxy(service, plp_srv.MessageStorePut)
+    done = []
+    for path, messages in tables:
+        for name, message in messages:
+            _put(put, service, name, message)
+        done.append(f"{path}: stored {len(messages)} message(s) ({', '.join(n for n, _ in messages)})")
+    return done
+
+
+def _put(put: Any, service: str, name: str, message: Any) -> None:
+    type_name, md5sum, data = serialize_message(message)
+    try:
+        reply = put(name, type_name, md5sum, data)
+    except rospy.ServiceException as error:
+        raise LoadError(f"{service} failed for '{name}': {error}") from None
+    if not reply.success:
+        raise LoadError(f"{service} refused '{name}': {reply.message}")
