@@ -33,6 +33,7 @@ def run(arguments: argparse.Namespace) -> int:
         ),
         arguments.package or "",
         arguments.allow_missing_types,
+        arguments.problem or "",
     )
     generated = generate(arguments.plp_dir, arguments.output, options)
     for line in describe(generated):
@@ -71,6 +72,12 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
         help="PO mode: the compiler's assumptions.json (default: OUT_DIR/assumptions.json)",
     )
     parser.add_argument("--package", metavar="NAME", help="write a complete catkin package NAME into OUT_DIR")
+    parser.add_argument(
+        "--problem",
+        metavar="FILE",
+        help="a problem to check the library against: every object a dispatcher looks a value up "
+        "for (a table entry, a KB function value) must have it",
+    )
     parser.add_argument(
         "--allow-missing-types",
         action="store_true",

@@ -19,10 +19,12 @@ from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.compiler.po_problem import po_problem
 from plp_rosplan.compiler.scope import Declarations
 from plp_rosplan.compiler.vocabulary import build_vocabulary
-from plp_rosplan.pddl.model import Domain, Problem, Signature
+from plp_rosplan.pddl.model import Domain, Problem, Signature, Variable
 from plp_rosplan.pddl.writer import write_domain, write_problem
 from plp_rosplan.plp.library_loader import Library
+from plp_rosplan.plp.expressions import Name
 from plp_rosplan.plp.plp_model import PLP, Concurrency
+from plp_rosplan.plp.value_sources import SourceKind, source_uses
 
 DOMAIN_FILE = "domain.pddl"
 TEMPLATE_FILE = "problem_template.pddl"
@@ -103,6 +105,29 @@ def _predicates(declarations: Declarations, options: CompileOptions) -> list[Sig
     return declared
 
 
+def _declare_glue_functions(library: Library, declarations: Declarations, report: Report) -> None:
+    """The KB functions a glue reads (``x_of(destination)``) are declared, so that the KB accepts
+    their values: one argument per PLP parameter, typed as the parameter."""
+    for name in sorted(library.plps):
+        plp, glue = library.plps[name], library.glue_for(name)
+        if glue is None or glue.trigger is None:
+            continue
+        for value in glue.trigger.field_values:
+            for use in source_uses(value.value, plp.declared_names):
+                if use.kind is not SourceKind.KB_FUNCTION:
+                    continue
+                parameters = [plp.parameter(a.name) if isinstance(a, Name) else None for a in use.args]
+                if all(p is not None for p in parameters):
+                    declarations.functions.use(
+                        use.name,
+                        tuple(Variable(f"?{p.name}") for p in parameters if p is not None),
+                        tuple(declarations.object_type(p.type) for p in parameters if p is not None),
+                        plp,
+                        value.line,
+                        report,
+                    )
+
+
 def compile_library(
     library: Library | Mapping[str, PLP], options: CompileOptions = CompileOptions()
 ) -> Compilation:
@@ -116,6 +141,8 @@ def compile_library(
         build_schema(plps[name], vocabulary, declarations, report, options, partners[name])
         for name in sorted(plps)
     ]
+    if isinstance(library, Library):
+        _declare_glue_functions(library, declarations, report)
     _check_names(schemas, declarations, report)
     emitted = [know_schema(s, report) for s in schemas] if options.po else schemas
     actions = [emit.durative_action(s) if options.temporal else emit.classical_action(s) for s in emitted]

@@ -1,0 +1,39 @@
+"""plp generate --problem: every object a dispatcher looks a value up for must have it."""
+
+from pathlib import Path
+
+from plp_rosplan.action_interface.codegen import GenerateOptions, generate
+
+PLACES = Path(__file__).resolve().parents[2] / "fixtures" / "dispatch" / "places"
+
+
+def test_objects_missing_from_the_table_and_the_init_are_named_with_the_files(tmp_path):
+    generated = generate(PLACES, tmp_path / "out", GenerateOptions(problem_file=str(PLACES / "problem.pddl")))
+    assert not generated.ok and generated.files == ()
+    assert [str(d) for d in generated.diagnostics] == [
+        f"{PLACES}/go_to_place_glue.xml:8: error: object 'wp3' ({PLACES}/problem.pddl:3) has no entry in "
+        f"{PLACES}/places.yaml, which field_value 'target_pose.pose.position.x' reads as "
+        "stored(destination): add 'wp3:' to the table",
+        f"{PLACES}/go_to_place_glue.xml:9: error: object 'wp3' ({PLACES}/problem.pddl:3) has no value of "
+        "(y_of wp3) in the problem's :init, which field_value 'target_pose.pose.position.y' reads: "
+        "add (= (y_of wp3) VALUE)",
+    ]
+
+
+def test_a_problem_whose_objects_all_resolve_generates(tmp_path):
+    problem = tmp_path / "problem.pddl"
+    problem.write_text(
+        "(define (problem p) (:domain plp_domain)\n (:objects wp1 WP2 - waypoint)\n"
+        " (:init (robot_at wp1) (= (y_of wp1) 0) (= (y_of wp2) 1))\n (:goal (robot_at wp2)))\n"
+    )
+    generated = generate(PLACES, tmp_path / "out", GenerateOptions(problem_file=str(problem)))
+    assert generated.ok, [str(d) for d in generated.diagnostics]
+
+
+def test_a_problem_that_does_not_read_is_one_error(tmp_path):
+    problem = tmp_path / "problem.pddl"
+    problem.write_text(
+        "(define (problem p) (:domain plp_domain)\n (:objects wp1 - waypoint)\n (:init (robot_at wp1)\n"
+    )
+    generated = generate(PLACES, tmp_path / "out", GenerateOptions(problem_file=str(problem)))
+    assert [d.file for d in generated.diagnostics] == [str(problem)]
