@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import ast
 import os
+import re
 import stat
 import textwrap
 from dataclasses import dataclass
@@ -218,9 +219,29 @@ def _relative(target: Path, start: Path) -> str:
     return os.path.relpath(target, start)
 
 
+def package_location(target: Path) -> str | None:
+    """``$(find pkg)/sub/dir`` when ``target`` lies in a catkin package (the nearest folder above it
+    with a package.xml), so that the generated files keep finding it wherever they are moved."""
+    target = target.resolve()
+    for folder in (target, *target.parents):
+        manifest = folder / "package.xml"
+        if manifest.is_file():
+            match = re.search(r"<name>\s*([^<\s]+)\s*</name>", manifest.read_text(encoding="utf-8"))
+            if match is None:
+                return None
+            inside = target.relative_to(folder).as_posix()
+            return f"$(find {match.group(1)})" + (f"/{inside}" if inside != "." else "")
+    return None
+
+
+def _location(target: Path, start: Path) -> str:
+    """How a generated file names ``target``: by its package, else relative to ``start``."""
+    return package_location(target) or _relative(target, start)
+
+
 def _from_launch(target: Path, launch_dir: Path) -> str:
-    path = _relative(target, launch_dir)
-    return path if os.path.isabs(path) else f"$(dirname)/{path}"
+    path = _location(target, launch_dir)
+    return path if os.path.isabs(path) or path.startswith("$(") else f"$(dirname)/{path}"
 
 
 def _describe_trigger(wiring: Wiring) -> str:
@@ -267,13 +288,13 @@ def render_dispatcher(
             kind=plp.kind.value,
             plp=plp.name,
             summary=summary,
-            plp_dir=_relative(plp_dir, script_dir),
+            plp_dir=_location(plp_dir, script_dir),
             action=mapping.action_name,
             mode=compile_options.mode.value,
             temporal=compile_options.temporal,
             numeric=compile_options.numeric,
             domain_name=compile_options.domain_name,
-            assumptions=_relative(assumptions, script_dir) if assumptions is not None else "",
+            assumptions=_location(assumptions, script_dir) if assumptions is not None else "",
             timeout_quantile=options.timeouts.quantile,
             timeout_floor=options.timeouts.floor,
             default_timeout=options.timeouts.default,
@@ -393,6 +414,13 @@ def _write(
         nodes=nodes,
         launch_hint=f"{package} {LAUNCH_FILE}" if package else str(out_dir / LAUNCH_FILE),
         monitor_plp_dir=_from_launch(plp_dir, launch_dir),
+        tables=" ".join(
+            dict.fromkeys(
+                _from_launch(table.path, launch_dir)
+                for glue in library.glues.values()
+                for table in glue.message_tables
+            )
+        ),
     )
     launch_path = launch_dir / LAUNCH_FILE
     launch_path.write_text(launch, encoding="utf-8")

@@ -12,6 +12,7 @@ that reason instead of hanging.
 
 from __future__ import annotations
 
+import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -110,10 +111,27 @@ def configure(settings: DispatcherSettings, library: Library | None = None) -> C
     )
 
 
+_FIND = re.compile(r"^\$\(find ([^)\s]+)\)(/.*)?$")
+
+
+def find_package(name: str) -> str:
+    """The folder of catkin package ``name`` (rospkg reads ROS_PACKAGE_PATH; no master needed)."""
+    import rospkg  # only when a path names a package
+
+    try:
+        return str(rospkg.RosPack().get_path(name))
+    except rospkg.ResourceNotFound:
+        raise ConfigurationError(f"package '{name}' is not found: is its workspace sourced?") from None
+
+
 def beside(generated_file: str, path: str) -> str:
-    """``path`` as a generated file writes it: relative paths are relative to that file."""
+    """``path`` as a generated file writes it: ``$(find pkg)/sub`` inside a package, else relative
+    to that file."""
     if not path:
         return path
+    found = _FIND.match(path)
+    if found is not None:
+        return str(Path(find_package(found.group(1)) + (found.group(2) or "")).resolve())
     candidate = Path(path)
     return str(
         candidate

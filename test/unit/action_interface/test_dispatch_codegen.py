@@ -5,6 +5,7 @@ from __future__ import annotations
 import py_compile
 import xml.etree.ElementTree as ElementTree
 from dataclasses import replace
+import shutil
 from pathlib import Path
 
 from plp_rosplan import cli
@@ -45,8 +46,18 @@ def test_the_generated_paths_resolve_to_the_plp_folder(tmp_path):
     generate(FIXTURES / "fetch", tmp_path / "out")
     text = (tmp_path / "out" / "plp_locate_cup_dispatcher.py").read_text()
     written = text.split('plp_dir="')[1].split('"')[0]
-    script = str(tmp_path / "out" / "plp_locate_cup_dispatcher.py")
+    assert written == "$(find plp_rosplan)/test/fixtures/dispatch/fetch"
+    script = str(tmp_path / "elsewhere" / "plp_locate_cup_dispatcher.py")
     assert Path(beside(script, written)) == (FIXTURES / "fetch").resolve()
+
+
+def test_outside_a_package_the_paths_are_relative_to_the_generated_files(tmp_path):
+    shutil.copytree(FIXTURES / "fetch", tmp_path / "plps")
+    generate(tmp_path / "plps", tmp_path / "out")
+    text = (tmp_path / "out" / "plp_locate_cup_dispatcher.py").read_text()
+    assert 'plp_dir="../plps"' in text
+    launch = (tmp_path / "out" / "dispatchers.launch").read_text()
+    assert 'args="$(dirname)/../plps"' in launch
 
 
 def test_the_launch_file_starts_every_dispatcher_with_rosplan_defaults(tmp_path):
@@ -73,8 +84,7 @@ def test_the_launch_file_starts_every_dispatcher_with_rosplan_defaults(tmp_path)
     ] == "$(arg knowledge_base)"
     monitor = nodes["plp_monitor"]
     assert monitor.get("if") == "$(arg monitor)"
-    watched = monitor.get("args").replace("$(dirname)", str(tmp_path))
-    assert Path(watched).resolve() == (FIXTURES / "fetch").resolve()
+    assert monitor.get("args") == "$(find plp_rosplan)/test/fixtures/dispatch/fetch"
     assert {p.get("name") for p in monitor.findall("param")} == {
         "log",
         "report_topic",
@@ -194,3 +204,17 @@ def test_the_plp_command_writes_and_exits_0(tmp_path, capsys):
     )
     assert capsys.readouterr().out.startswith("wrote ")
     assert "default_timeout=30.0" in (tmp_path / "plp_spot_person_dispatcher.py").read_text()
+
+
+def test_the_launch_file_loads_the_tables_the_glues_name(tmp_path):
+    places = FIXTURES / "places"
+    generate(places, tmp_path)
+    root = ElementTree.parse(tmp_path / "dispatchers.launch").getroot()
+    arguments = {a.get("name"): a.get("default") for a in root.findall("arg")}
+    assert arguments["message_tables"] == "$(find plp_rosplan)/test/fixtures/dispatch/places/places.yaml"
+    assert arguments["load_tables"] == "true"
+    loader = next(n for n in root.findall("node") if n.get("name") == "plp_load_tables")
+    assert loader.get("args") == "load-table --knowledge-base $(arg knowledge_base) $(arg message_tables)"
+    generate(FIXTURES / "fetch", tmp_path / "fetch")
+    root = ElementTree.parse(tmp_path / "fetch" / "dispatchers.launch").getroot()
+    assert {a.get("name"): a.get("default") for a in root.findall("arg")}["load_tables"] == "false"
