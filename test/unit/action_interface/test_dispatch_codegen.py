@@ -74,6 +74,7 @@ def test_the_launch_file_starts_every_dispatcher_with_rosplan_defaults(tmp_path)
         "plp_goto_cup_dispatcher",
         "plp_grasp_cup_dispatcher",
         "plp_locate_cup_dispatcher",
+        "plp_load_tables",
         "plp_monitor",
     }
     locate = nodes["plp_locate_cup_dispatcher"]
