@@ -9,6 +9,7 @@ Python: nothing here needs a ROS master or rospy.
 
 from __future__ import annotations
 
+import difflib
 import importlib
 import re
 from collections.abc import Mapping
@@ -78,6 +79,25 @@ def _import_class(module: str, name: str) -> type:
     return found
 
 
+def _check_action_name(module: str, written: str, base: str) -> None:
+    """One clear error for a misspelt action type, naming the actions the package has."""
+    try:
+        imported = importlib.import_module(module)
+    except Exception:  # reported by _import_class with the reason
+        return
+    if isinstance(getattr(imported, f"{base}Action", None), type):
+        return
+    actions = sorted(
+        n[: -len("Action")]
+        for n in dir(imported)
+        if n.endswith("Action") and isinstance(getattr(imported, n[: -len("Action")] + "Goal", None), type)
+    )
+    close = difflib.get_close_matches(base, actions, n=1)
+    hint = f"; did you mean {close[0]}Action?" if close else ""
+    have = ", ".join(f"{a}Action" for a in actions) or "none"
+    raise MessageTypeError(f"{module} has no action type {written} (its actions: {have}){hint}")
+
+
 def channel_types(glue: Glue, channel: Channel) -> ChannelTypes:
     """Imports the classes of ``channel``; :class:`MessageTypeError` says what is missing."""
     type_name = glue.resolve_type(channel)
@@ -106,6 +126,7 @@ def channel_types(glue: Glue, channel: Channel) -> ChannelTypes:
         )
     base = type_name.name[: -len("Action")] if type_name.name.endswith("Action") else type_name.name
     module = type_name.module.replace(".srv", ".msg")
+    _check_action_name(module, type_name.name, base)
     action = _import_class(module, f"{base}Action")
     return ChannelTypes(
         channel,

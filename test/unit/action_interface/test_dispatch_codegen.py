@@ -219,3 +219,14 @@ def test_the_launch_file_loads_the_tables_the_glues_name(tmp_path):
     generate(FIXTURES / "fetch", tmp_path / "fetch")
     root = ElementTree.parse(tmp_path / "fetch" / "dispatchers.launch").getroot()
     assert {a.get("name"): a.get("default") for a in root.findall("arg")}["load_tables"] == "false"
+
+
+def test_a_misspelt_action_type_is_one_error_naming_the_actions_of_its_package(tmp_path):
+    shutil.copytree(FIXTURES / "places", tmp_path / "plps")
+    glue = tmp_path / "plps" / "go_to_place_glue.xml"
+    glue.write_text(glue.read_text().replace("move_base_msgs/MoveBaseAction", "move_base_msgs/MoveBaseActon"))
+    generated = generate(tmp_path / "plps", tmp_path / "out")
+    assert [d.message for d in generated.diagnostics] == [
+        "ROS_action /move_base: move_base_msgs.msg has no action type MoveBaseActon (its actions: "
+        "MoveBaseAction); did you mean MoveBaseAction? (--allow-missing-types generates anyway)"
+    ]
