@@ -16,6 +16,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "plp_rosplan.compiler.compile_command",
     "plp_rosplan.action_interface.generate_command",
     "plp_rosplan.action_interface.load_table_command",
+    "plp_rosplan.action_interface.scaffold_command",
     "plp_rosplan.monitor.calibrate_command",
 )
 
