@@ -36,10 +36,10 @@ import jinja2
 
 from plp_rosplan.action_interface.configure import import_types
 from plp_rosplan.action_interface.message_types import MessageTypeError, field_type
+from plp_rosplan.action_interface.problem_checks import check_problem
 from plp_rosplan.action_interface.templates import TEMPLATE_DIR
 from plp_rosplan.action_interface.timeouts import TimeoutPolicy
 from plp_rosplan.action_interface.wiring import Trigger, Wiring, wire
-from plp_rosplan.action_interface.problem_checks import check_problem
 from plp_rosplan.compiler.compilation import ASSUMPTIONS_FILE, Compilation, compile_library
 from plp_rosplan.compiler.mapping import ActionMapping, mappings
 from plp_rosplan.compiler.options import CompileOptions

@@ -47,7 +47,7 @@ def channel_fields(kind: ChannelKind, name: str, type_name: str) -> dict[Message
     """The top-level fields of each part of the channel's messages (imports the genpy classes)."""
     channel = Channel(kind, name, type_name)
     types = channel_types(Glue(), channel)
-    return {part: list(cls.__slots__) for part, cls in types.parts.items()}
+    return {part: list(getattr(cls, "__slots__", ())) for part, cls in types.parts.items()}
 
 
 def plp_name_of(channel_name: str) -> str:

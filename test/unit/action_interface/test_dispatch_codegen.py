@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import py_compile
+import shutil
 import xml.etree.ElementTree as ElementTree
 from dataclasses import replace
-import shutil
 from pathlib import Path
 
 from plp_rosplan import cli
