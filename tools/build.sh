@@ -11,8 +11,12 @@ ln -sfn "$root" "$ws/src/plp_rosplan"
 for pkg in rosplan_dispatch_msgs rosplan_knowledge_msgs; do
   ln -sfn "$root/rosplan_msgs/$pkg" "$ws/src/$pkg"
 done
+# Packages the tests run, written as other people's modules (they import nothing of plp_rosplan).
+for pkg in "$root"/test/packages/*/; do
+  ln -sfn "${pkg%/}" "$ws/src/$(basename "$pkg")"
+done
 
-interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs CMakeLists.txt -type f 2>/dev/null || true; } \
+interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs test/packages CMakeLists.txt -type f 2>/dev/null || true; } \
   | sort | md5sum)"
 force=()
 if [ "$(cat "$ws/.interfaces" 2>/dev/null)" != "$interface_list" ]; then force=(--force-cmake); fi

@@ -9,7 +9,8 @@ PLP parameter's type, subtypes included, constants of the domain too) must have 
 - a KB function ``f(p)``: ``(= (f obj) v)`` in the problem's ``:init``.
 
 ROS parameters are only known on the running system and are not checked.  Each missing value is one
-error at the field_value's line, naming the object, where the problem declares it and the table.
+error at the first field_value's line that reads it, naming the object, where the problem declares
+it, the table and every field that reads it.
 """
 
 from __future__ import annotations
@@ -69,26 +70,48 @@ def check_problem(library: Library, domain: Domain, problem: Problem, problem_pa
             continue
         sink = DiagnosticSink(glue.source or f"{name} glue")
         tables = _tables(glue, sink)
+        # One missing value is one error however many fields read it: (kind, source, object) ->
+        # the first line, the parameter and the fields.
+        missing: dict[tuple[SourceKind, str, str], tuple[int, str, list[str]]] = {}
         for value in glue.trigger.field_values:
             for use in source_uses(value.value, plp.declared_names):
                 for obj, parameter in _objects(plp, domain, problem, use):
-                    shown = f"object '{obj}' ({problem_path}:{where.get(obj.lower(), 0)})"
                     if use.kind is SourceKind.MESSAGE_STORE and glue.message_tables:
-                        if not any(t.entry(obj) is not None for t in tables):
-                            files = " or ".join(str(t.path) for t in glue.message_tables)
-                            sink.error(
-                                value.line,
-                                f"{shown} has no entry in {files}, which field_value '{value.path}' reads "
-                                f"as stored({parameter}): add '{obj}:' to the table",
-                            )
-                    elif use.kind is SourceKind.KB_FUNCTION and (use.name, (obj.lower(),)) not in values:
-                        sink.error(
-                            value.line,
-                            f"{shown} has no value of ({use.name} {obj}) in the problem's :init, which "
-                            f"field_value '{value.path}' reads: add (= ({use.name} {obj}) VALUE)",
+                        absent = not any(t.entry(obj) is not None for t in tables)
+                    elif use.kind is SourceKind.KB_FUNCTION:
+                        absent = (use.name, (obj.lower(),)) not in values
+                    else:
+                        continue
+                    if absent:
+                        line, _, fields = missing.setdefault(
+                            (use.kind, use.name, obj), (value.line, parameter, [])
                         )
+                        fields.append(str(value.path))
+        for (kind, source, obj), (line, parameter, fields) in missing.items():
+            shown = f"object '{obj}' ({problem_path}:{where.get(obj.lower(), 0)})"
+            readers = _readers(fields)
+            if kind is SourceKind.MESSAGE_STORE:
+                files = " or ".join(str(t.path) for t in glue.message_tables)
+                sink.error(
+                    line,
+                    f"{shown} has no entry in {files}, which {readers} as stored({parameter}): "
+                    f"add '{obj}:' to the table",
+                )
+            else:
+                sink.error(
+                    line,
+                    f"{shown} has no value of ({source} {obj}) in the problem's :init, which {readers}: "
+                    f"add (= ({source} {obj}) VALUE)",
+                )
         found += sink.diagnostics
     return found
+
+
+def _readers(fields: list[str]) -> str:
+    if len(fields) == 1:
+        return f"field_value '{fields[0]}' reads"
+    named = [f"'{f}'" for f in dict.fromkeys(fields)]
+    return f"field_values {', '.join(named[:-1])} and {named[-1]} read"
 
 
 def _tables(glue: Glue, sink: DiagnosticSink) -> list[Table]:

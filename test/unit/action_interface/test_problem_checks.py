@@ -1,7 +1,9 @@
 """plp generate --problem: every object a dispatcher looks a value up for must have it."""
 
+import shutil
 from pathlib import Path
 
+from plp_rosplan import cli
 from plp_rosplan.action_interface.codegen import GenerateOptions, generate
 
 PLACES = Path(__file__).resolve().parents[2] / "fixtures" / "dispatch" / "places"
@@ -37,3 +39,30 @@ def test_a_problem_that_does_not_read_is_one_error(tmp_path):
     )
     generated = generate(PLACES, tmp_path / "out", GenerateOptions(problem_file=str(problem)))
     assert [d.file for d in generated.diagnostics] == [str(problem)]
+
+
+GO_TO_POINT = Path(__file__).resolve().parents[2] / "fixtures" / "go_to_point"
+
+
+def test_a_waypoint_missing_from_the_table_is_one_error_naming_it_and_the_table(tmp_path):
+    plps = tmp_path / "plps"
+    shutil.copytree(GO_TO_POINT / "plps", plps)
+    table = plps / "waypoints.yaml"
+    table.write_text("".join(line for line in table.read_text().splitlines(True) if "wp2" not in line))
+    problem = str(GO_TO_POINT / "problem.pddl")
+    assert cli.run(["generate", str(plps), "-o", str(tmp_path / "out"), "--problem", problem]) == 1
+    assert not (tmp_path / "out").exists()
+    generated = generate(plps, tmp_path / "out", GenerateOptions(problem_file=problem))
+    assert [str(d) for d in generated.diagnostics] == [
+        f"{plps}/go_to_point_glue.xml:32: error: object 'wp2' ({problem}:4) has no entry in {table}, "
+        "which field_values 'x', 'y' and 'theta' read as stored(destination): add 'wp2:' to the table"
+    ]
+
+
+def test_the_go_to_point_set_as_shipped_checks_clean(tmp_path):
+    generated = generate(
+        GO_TO_POINT / "plps",
+        tmp_path / "out",
+        GenerateOptions(problem_file=str(GO_TO_POINT / "problem.pddl")),
+    )
+    assert generated.ok, [str(d) for d in generated.diagnostics]
