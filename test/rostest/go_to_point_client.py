@@ -104,6 +104,7 @@ class GoToPointTests(GeneratedSystemTestCase):
             "/rosplan_knowledge_base/domain/predicate_details", GetDomainPredicateDetailsService
         )("robot_at")
         key = details.predicate.typed_parameters[0].key
+        self.assertEqual(key, "waypoint")  # the argument's type, whichever PLP parameter it is
 
         self.supervise()  # the problem's goal: (robot_at wp3)
         self.assert_robot_at("wp3", key)

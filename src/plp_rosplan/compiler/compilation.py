@@ -17,6 +17,7 @@ from plp_rosplan.compiler.findings import Report
 from plp_rosplan.compiler.knowledge import is_world_predicate, know_schema
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.compiler.po_problem import po_problem
+from plp_rosplan.compiler.predicate_labels import DeclaredSignatures, read_declarations
 from plp_rosplan.compiler.scope import Declarations
 from plp_rosplan.compiler.vocabulary import build_vocabulary
 from plp_rosplan.pddl.model import Domain, Problem, Signature, Variable
@@ -95,9 +96,11 @@ def _check_names(schemas: list[ActionSchema], declarations: Declarations, report
             )
 
 
-def _predicates(declarations: Declarations, options: CompileOptions) -> list[Signature]:
+def _predicates(
+    declarations: Declarations, options: CompileOptions, labelled: DeclaredSignatures, report: Report
+) -> list[Signature]:
     declared = []
-    for signature in declarations.predicates.declarations():
+    for signature in declarations.predicates.declarations(labelled, report):
         declared.append(signature)
         if options.po and is_world_predicate(signature.name):
             declared.append(replace(signature, name=naming.know_true(signature.name)))
@@ -144,6 +147,9 @@ def compile_library(
     if isinstance(library, Library):
         _declare_glue_functions(library, declarations, report)
     _check_names(schemas, declarations, report)
+    labelled, problems = read_declarations(plps)
+    for problem in problems:
+        report.error_in(str(problem.file), problem.line, problem.message)
     emitted = [know_schema(s, report) for s in schemas] if options.po else schemas
     actions = [emit.durative_action(s) if options.temporal else emit.classical_action(s) for s in emitted]
     domain = emit.domain(
@@ -151,8 +157,8 @@ def compile_library(
         actions,
         declarations.types,
         declarations.constants,
-        _predicates(declarations, options),
-        declarations.functions.declarations(),
+        _predicates(declarations, options, labelled, report),
+        declarations.functions.declarations(labelled, report),
     )
     locks = [lock for s in schemas for lock in (s.lock, *s.resources) if lock]
     return Compilation(options, domain, emit.problem_template(domain, locks), tuple(schemas), report)

@@ -29,6 +29,13 @@ class Report:
         """Something that makes the output wrong: nothing is written."""
         self._add(Diagnostic(plp_file(plp), line or plp.line, Severity.ERROR, message))
 
+    def warning_in(self, file: str, line: int, message: str) -> None:
+        """A warning about a library file that is not a PLP."""
+        self._add(Diagnostic(file, line, Severity.WARNING, message))
+
+    def error_in(self, file: str, line: int, message: str) -> None:
+        self._add(Diagnostic(file, line, Severity.ERROR, message))
+
     def _add(self, diagnostic: Diagnostic) -> None:
         self._findings.setdefault(diagnostic, None)
 

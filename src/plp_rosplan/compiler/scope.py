@@ -13,13 +13,13 @@ from dataclasses import dataclass, field, replace
 
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.findings import Report
+from plp_rosplan.compiler.predicate_labels import OBJECT, DeclaredSignatures, declared_labels, labels
 from plp_rosplan.compiler.vocabulary import Vocabulary
 from plp_rosplan.pddl.model import Constant, Signature, Term, TypedName, Variable
 from plp_rosplan.plp.conditions import QuantifiedVariable
 from plp_rosplan.plp.expressions import String
 from plp_rosplan.plp.plp_model import PLP, ParameterGroup
 
-OBJECT = "object"
 _GROUP_DESCRIPTION = {
     ParameterGroup.INPUT: "an input parameter",
     ParameterGroup.OUTPUT: "an output parameter",
@@ -78,18 +78,19 @@ class Signatures:
         use = self._uses[name]
         return use.plp, use.line
 
-    def declaration(self, name: str) -> Signature:
-        """The declaration: a position used with one type keeps it, otherwise ``object``."""
+    def declaration(self, name: str, declared: DeclaredSignatures, report: Report) -> Signature:
+        """The declaration: a position used with one type keeps it, otherwise ``object``; the labels
+        as :mod:`plp_rosplan.compiler.predicate_labels` says."""
         use = self._uses[name]
-        params, seen = [], set()
-        for position, (types, written) in enumerate(zip(use.types, use.names)):
-            label = written if written not in seen else f"?arg{position + 1}"
-            seen.add(label)
-            params.append(TypedName(label, next(iter(types)) if len(types) == 1 else OBJECT))
-        return Signature(name, tuple(params))
+        types = [next(iter(t)) if len(t) == 1 else OBJECT for t in use.types]
+        written, problem = declared_labels(declared, name, types)
+        if problem is not None:
+            report.warning_in(str(problem.file), problem.line, problem.message)
+        names = written or labels(types, use.names)
+        return Signature(name, tuple(TypedName(n, t) for n, t in zip(names, types)))
 
-    def declarations(self) -> list[Signature]:
-        return [self.declaration(n) for n in self.names()]
+    def declarations(self, declared: DeclaredSignatures, report: Report) -> list[Signature]:
+        return [self.declaration(n, declared, report) for n in self.names()]
 
 
 @dataclass
@@ -176,6 +177,7 @@ class Scope:
 
     def terms(self, names: tuple[str, ...], line: int) -> tuple[tuple[Term, ...], tuple[str, ...]] | None:
         resolved = [self.term(n, line) for n in names]
-        if any(r is None for r in resolved):
+        found = [r for r in resolved if r is not None]
+        if len(found) < len(resolved):
             return None
-        return tuple(r[0] for r in resolved), tuple(r[1] for r in resolved)
+        return tuple(r[0] for r in found), tuple(r[1] for r in found)
