@@ -12,7 +12,7 @@ import importlib
 import sys
 
 COMMAND_MODULES: tuple[str, ...] = (
-    "plp_rosplan.plp.validate_command",
+    "plp_rosplan.action_interface.problem_validate_command",  # plp validate, and --problem
     "plp_rosplan.compiler.compile_command",
     "plp_rosplan.action_interface.generate_command",
     "plp_rosplan.action_interface.load_table_command",

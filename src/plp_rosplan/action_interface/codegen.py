@@ -36,15 +36,13 @@ import jinja2
 
 from plp_rosplan.action_interface.configure import import_types
 from plp_rosplan.action_interface.message_types import MessageTypeError, field_type
-from plp_rosplan.action_interface.problem_checks import check_problem
+from plp_rosplan.action_interface.problem_checks import ParameterNames, problem_diagnostics
 from plp_rosplan.action_interface.templates import TEMPLATE_DIR
 from plp_rosplan.action_interface.timeouts import TimeoutPolicy
 from plp_rosplan.action_interface.wiring import Trigger, Wiring, wire
 from plp_rosplan.compiler.compilation import ASSUMPTIONS_FILE, Compilation, compile_library
 from plp_rosplan.compiler.mapping import ActionMapping, mappings
 from plp_rosplan.compiler.options import CompileOptions
-from plp_rosplan.pddl.model import PDDLError
-from plp_rosplan.pddl.reader import read_problem_file
 from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, has_errors
 from plp_rosplan.plp.glue import ChannelKind, Glue
 from plp_rosplan.plp.library_loader import Library, survey
@@ -62,6 +60,7 @@ class GenerateOptions:
     package: str = ""  # non-empty: write a catkin package of that name
     allow_missing_types: bool = False
     problem_file: str = ""  # non-empty: check that every object of it resolves (problem_checks)
+    ros_parameters: ParameterNames | None = None  # the ROS parameters known to be set, for that check
 
 
 @dataclass(frozen=True)
@@ -346,21 +345,13 @@ def generate(
             library.plps[name], library.glue_for(name), mapped[name], library, options.allow_missing_types
         )
     if options.problem_file:
-        found += _problem_diagnostics(library, compilation, Path(options.problem_file))
+        found += problem_diagnostics(
+            library, compilation.domain, Path(options.problem_file), options.ros_parameters
+        )
     found = sorted(set(found))
     if has_errors(found):
         return Generated((), tuple(found))
     return Generated(tuple(_write(library, mapped, plp_dir, out_dir, options)), tuple(found))
-
-
-def _problem_diagnostics(library: Library, compilation: Compilation, path: Path) -> list[Diagnostic]:
-    try:
-        problem = read_problem_file(str(path), compilation.domain)
-    except (PDDLError, OSError) as error:
-        sink = DiagnosticSink(path)
-        sink.error(getattr(error, "line", 0), getattr(error, "message", str(error)))
-        return sink.diagnostics
-    return check_problem(library, compilation.domain, problem, path)
 
 
 def _assumptions_path(out_dir: Path, options: GenerateOptions) -> Path | None:

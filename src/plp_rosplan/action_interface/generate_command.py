@@ -10,6 +10,8 @@ printed, each with its file and line, and nothing is written).
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
 from plp_rosplan.action_interface.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
 from plp_rosplan.compiler.options import CompileOptions, Mode
@@ -19,7 +21,13 @@ def run(arguments: argparse.Namespace) -> int:
     # Imported here: the generator pulls in jinja2, the compiler and the message classes, which
     # the other plp subcommands do not need.
     from plp_rosplan.action_interface.codegen import GenerateOptions, describe, generate
+    from plp_rosplan.action_interface.problem_checks import ParametersFileError, parameters_in_file
 
+    try:
+        ros_parameters = parameters_in_file(Path(arguments.parameters)) if arguments.parameters else None
+    except ParametersFileError as error:
+        print(f"plp generate: --parameters {error}", file=sys.stderr)
+        return 1
     options = GenerateOptions(
         CompileOptions(
             Mode(arguments.mode), not arguments.classical, not arguments.no_numeric, arguments.domain_name
@@ -34,6 +42,7 @@ def run(arguments: argparse.Namespace) -> int:
         arguments.package or "",
         arguments.allow_missing_types,
         arguments.problem or "",
+        ros_parameters,
     )
     generated = generate(arguments.plp_dir, arguments.output, options)
     for line in describe(generated):
@@ -77,6 +86,12 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
         metavar="FILE",
         help="a problem to check the library against: every object a dispatcher looks a value up "
         "for (a table entry, a KB function value) must have it",
+    )
+    parser.add_argument(
+        "--parameters",
+        metavar="FILE",
+        help="with --problem: the ROS parameters the system will have (a YAML file as rosparam load "
+        "takes); every ros_param(...) a dispatcher reads must be set in it",
     )
     parser.add_argument(
         "--allow-missing-types",

@@ -5,6 +5,7 @@ from pathlib import Path
 
 from plp_rosplan import cli
 from plp_rosplan.action_interface.codegen import GenerateOptions, generate
+from plp_rosplan.action_interface.problem_checks import parameters_in_file
 
 PLACES = Path(__file__).resolve().parents[2] / "fixtures" / "dispatch" / "places"
 
@@ -66,3 +67,50 @@ def test_the_go_to_point_set_as_shipped_checks_clean(tmp_path):
         GenerateOptions(problem_file=str(GO_TO_POINT / "problem.pddl")),
     )
     assert generated.ok, [str(d) for d in generated.diagnostics]
+
+
+def test_validate_problem_names_the_missing_waypoint_and_the_table(tmp_path, capsys):
+    plps = tmp_path / "plps"
+    shutil.copytree(GO_TO_POINT / "plps", plps)
+    table = plps / "waypoints.yaml"
+    table.write_text(table.read_text().replace("wp1:", "wp9:"))
+    problem = str(GO_TO_POINT / "problem.pddl")
+    assert cli.run(["validate", str(plps), "--problem", problem]) == 1
+    assert capsys.readouterr().out.splitlines() == [
+        f"{plps}/go_to_point_glue.xml:32: error: object 'wp1' ({problem}:4) has no entry in {table}, "
+        "which field_values 'x', 'y' and 'theta' read as stored(destination): add 'wp1:' to the table"
+    ]
+    assert cli.run(["validate", str(GO_TO_POINT / "plps"), "--problem", problem]) == 0
+
+
+def test_ros_parameters_are_checked_against_a_parameters_file(tmp_path, capsys):
+    problem = tmp_path / "problem.pddl"
+    problem.write_text(
+        "(define (problem p) (:domain plp_domain)\n (:objects wp1 wp2 - waypoint)\n"
+        " (:init (robot_at wp1) (= (y_of wp1) 0) (= (y_of wp2) 1))\n (:goal (robot_at wp2)))\n"
+    )
+    parameters = tmp_path / "parameters.yaml"
+    parameters.write_text("waypoints:\n  wp1: {w: 1.0}\n  wp2: {x: 2.0}\n")
+    arguments = ["validate", str(PLACES), "--problem", str(problem), "--parameters", str(parameters)]
+    assert cli.run(arguments) == 1
+    assert capsys.readouterr().out.splitlines() == [
+        f"{PLACES}/go_to_place_glue.xml:11: error: object 'wp2' ({problem}:2) has no ROS parameter "
+        "/waypoints/wp2/w, which field_value 'target_pose.pose.orientation.w' reads: set it (a <param> "
+        "or <rosparam> in the launch file, and in the --parameters file)"
+    ]
+    parameters.write_text("waypoints:\n  wp1: {w: 1.0}\n  wp2: {w: 0.5}\n")
+    assert cli.run(arguments) == 0
+    generated = generate(
+        PLACES,
+        tmp_path / "out",
+        GenerateOptions(problem_file=str(problem), ros_parameters=parameters_in_file(parameters)),
+    )
+    assert generated.ok, [str(d) for d in generated.diagnostics]
+
+
+def test_a_parameters_file_that_does_not_read_names_its_line(tmp_path, capsys):
+    parameters = tmp_path / "parameters.yaml"
+    parameters.write_text("waypoints:\n  wp1: {w: 1.0\n")
+    problem = str(PLACES / "problem.pddl")
+    assert cli.run(["validate", str(PLACES), "--problem", problem, "--parameters", str(parameters)]) == 1
+    assert f"--parameters {parameters}:3: not YAML" in capsys.readouterr().err
