@@ -13,7 +13,6 @@ store.
 import os
 import threading
 
-import roslaunch
 import rospy
 from diagnostic_msgs.msg import KeyValue
 from generated_system import GeneratedSystemTestCase, plp
@@ -30,7 +29,6 @@ from plp_rosplan.kb.convert import deserialize_message
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIXTURES = os.path.join(HERE, "..", "fixtures", "dispatch")
-PLANNING_LAUNCH = os.path.join(HERE, "..", "..", "launch", "interfaced_planning_system.launch")
 SUCCEEDED, FAILED = 2, 10
 CUP1 = (1.5, 2.5)  # the pose dispatchers.test gives the toy locate module
 
@@ -69,19 +67,11 @@ class DispatcherIntegrationTests(GeneratedSystemTestCase):
             queue_size=100,
         )
         rospy.Subscriber("/toy/move_base/goal", MoveBaseActionGoal, cls.recorder.on_goal, queue_size=10)
-        planning = [
-            PLANNING_LAUNCH,
-            f"domain_path:={os.path.join(compiled, 'domain.pddl')}",
-            f"problem_path:={os.path.join(FIXTURES, 'fetch_problem.pddl')}",
-            f"autom_gen_problem_path:={os.path.join(cls.work, 'problem.pddl')}",
-            f"data_path:={cls.work}/",
-        ]
-        dispatchers = os.path.join(generated, "dispatchers.launch")  # as generated, no argument
-        roslaunch.configure_logging(rospy.get_param("/run_id"))
-        cls.launch = roslaunch.parent.ROSLaunchParent(
-            rospy.get_param("/run_id"), [(planning[0], planning[1:]), dispatchers], is_core=False
+        cls.launch_system(
+            os.path.join(compiled, "domain.pddl"),
+            os.path.join(FIXTURES, "fetch_problem.pddl"),
+            os.path.join(generated, "dispatchers.launch"),
         )
-        cls.launch.start()
         cls.wait_for_dispatchers(None, 3, "/dispatchers_client")
         rospy.wait_for_service("/rosplan_plan_supervisor/supervise", 60)
 

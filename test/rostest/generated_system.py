@@ -1,5 +1,6 @@
 """What the rostest clients that compile PLPs and launch generated dispatchers share."""
 
+import os
 import shutil
 import subprocess
 import sys
@@ -9,8 +10,13 @@ import traceback
 import unittest
 
 import rosgraph
+import roslaunch
+import rospy
 
 DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"
+PLANNING_LAUNCH = os.path.join(
+    os.path.dirname(os.path.abspath(__file__)), "..", "..", "launch", "interfaced_planning_system.launch"
+)
 
 
 def plp(*arguments):
@@ -56,6 +62,23 @@ class GeneratedSystemTestCase(unittest.TestCase):
             cls.launch.shutdown()
         if cls.work:
             shutil.rmtree(cls.work, ignore_errors=True)
+
+    @classmethod
+    def launch_system(cls, domain, problem, dispatchers_launch):
+        """Starts the planning system (embedded planner) on ``domain`` and ``problem`` with the
+        generated ``dispatchers_launch`` as written (no argument)."""
+        planning = [
+            PLANNING_LAUNCH,
+            f"domain_path:={domain}",
+            f"problem_path:={problem}",
+            f"autom_gen_problem_path:={os.path.join(cls.work, 'problem.pddl')}",
+            f"data_path:={cls.work}/",
+        ]
+        roslaunch.configure_logging(rospy.get_param("/run_id"))
+        cls.launch = roslaunch.parent.ROSLaunchParent(
+            rospy.get_param("/run_id"), [(planning[0], planning[1:]), dispatchers_launch], is_core=False
+        )
+        cls.launch.start()
 
     @classmethod
     def wait_for_dispatchers(cls, publisher, count, caller, timeout=60.0):

@@ -12,7 +12,6 @@ second goal added by hand to the KB, as a user would with rosservice.
 import math
 import os
 
-import roslaunch
 import rospy
 import yaml
 from diagnostic_msgs.msg import KeyValue
@@ -34,7 +33,6 @@ from plp_rosplan.action_interface.scaffold import without_choices
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIXTURE = os.path.join(HERE, "..", "fixtures", "go_to_point")
 PLPS = os.path.join(FIXTURE, "plps")
-PLANNING_LAUNCH = os.path.join(HERE, "..", "..", "launch", "interfaced_planning_system.launch")
 REACHED = 0.1  # metres: the server stops within 0.05 of the goal
 
 
@@ -62,20 +60,11 @@ class GoToPointTests(GeneratedSystemTestCase):
         compiled, generated = os.path.join(cls.work, "compiled"), os.path.join(cls.work, "generated")
         plp("compile", PLPS, "-o", compiled)
         plp("generate", PLPS, "-o", generated, "--problem", os.path.join(FIXTURE, "problem.pddl"))
-        planning = [
-            PLANNING_LAUNCH,
-            f"domain_path:={os.path.join(compiled, 'domain.pddl')}",
-            f"problem_path:={os.path.join(FIXTURE, 'problem.pddl')}",
-            f"autom_gen_problem_path:={os.path.join(cls.work, 'problem.pddl')}",
-            f"data_path:={cls.work}/",
-        ]
-        roslaunch.configure_logging(rospy.get_param("/run_id"))
-        cls.launch = roslaunch.parent.ROSLaunchParent(
-            rospy.get_param("/run_id"),
-            [(planning[0], planning[1:]), os.path.join(generated, "dispatchers.launch")],
-            is_core=False,
+        cls.launch_system(
+            os.path.join(compiled, "domain.pddl"),
+            os.path.join(FIXTURE, "problem.pddl"),
+            os.path.join(generated, "dispatchers.launch"),
         )
-        cls.launch.start()
         cls.wait_for_dispatchers(None, 1, "/go_to_point_client")
         rospy.wait_for_service("/rosplan_plan_supervisor/supervise", 60)
 

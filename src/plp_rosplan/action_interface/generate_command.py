@@ -13,6 +13,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from plp_rosplan.action_interface.problem_validate_command import add_problem_arguments
 from plp_rosplan.action_interface.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
 from plp_rosplan.compiler.options import CompileOptions, Mode
 
@@ -81,18 +82,7 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
         help="PO mode: the compiler's assumptions.json (default: OUT_DIR/assumptions.json)",
     )
     parser.add_argument("--package", metavar="NAME", help="write a complete catkin package NAME into OUT_DIR")
-    parser.add_argument(
-        "--problem",
-        metavar="FILE",
-        help="a problem to check the library against: every object a dispatcher looks a value up "
-        "for (a table entry, a KB function value) must have it",
-    )
-    parser.add_argument(
-        "--parameters",
-        metavar="FILE",
-        help="with --problem: the ROS parameters the system will have (a YAML file as rosparam load "
-        "takes); every ros_param(...) a dispatcher reads must be set in it",
-    )
+    add_problem_arguments(parser)
     parser.add_argument(
         "--allow-missing-types",
         action="store_true",

@@ -44,9 +44,8 @@ def run(arguments: argparse.Namespace) -> int:
     return 1 if has_errors(diagnostics) else 0
 
 
-def add_command(subcommands: argparse._SubParsersAction) -> None:
-    validate_command.add_command(subcommands)
-    parser = subcommands.choices["validate"]
+def add_problem_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--problem FILE`` and ``--parameters FILE``, as ``plp validate`` and ``plp generate`` take them."""
     parser.add_argument(
         "--problem",
         metavar="FILE",
@@ -59,4 +58,10 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
         help="with --problem: the ROS parameters the system will have (a YAML file as rosparam load "
         "takes); every ros_param(...) a dispatcher reads must be set in it",
     )
+
+
+def add_command(subcommands: argparse._SubParsersAction) -> None:
+    validate_command.add_command(subcommands)
+    parser = subcommands.choices["validate"]
+    add_problem_arguments(parser)
     parser.set_defaults(run=run)

@@ -17,15 +17,10 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from plp_rosplan.action_interface.message_types import channel_types
-from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
+from plp_rosplan.plp.glue import TYPE_ATTRIBUTE, Channel, ChannelKind, Glue, MessagePart
 
 CHOICE_BEGIN = "<!-- CHOICE:"
 CHOICE_END = "<!-- END CHOICE -->"
-_TYPE_ATTRIBUTE = {
-    ChannelKind.TOPIC: "message_type",
-    ChannelKind.SERVICE: "service_type",
-    ChannelKind.ACTION: "action_type",
-}
 _SENT = {
     ChannelKind.TOPIC: MessagePart.MESSAGE,
     ChannelKind.SERVICE: MessagePart.REQUEST,
@@ -59,7 +54,7 @@ def skeleton(kind: ChannelKind, name: str, type_name: str, fields: dict[MessageP
     sent = fields.get(_SENT[kind], [])
     answered = fields.get(MessagePart.RESULT, fields.get(MessagePart.RESPONSE, []))
     feedback = fields.get(MessagePart.FEEDBACK, [])
-    channel_open = f'<{kind.value} name="{name}" {_TYPE_ATTRIBUTE[kind]}="{type_name}">'
+    channel_open = f'<{kind.value} name="{name}" {TYPE_ATTRIBUTE[kind]}="{type_name}">'
     part_attribute = (lambda p: "") if kind is ChannelKind.TOPIC else (lambda p: f' part="{p.value}"')
 
     def location(parameter: str, part: MessagePart) -> str:

@@ -8,10 +8,10 @@ from typing import Any
 
 import rospy
 
-from plp_rosplan import srv as plp_srv
 from plp_rosplan.action_interface.table_messages import table_messages
 from plp_rosplan.kb.convert import serialize_message
 from plp_rosplan.plp.message_table import read_table
+from plp_rosplan.srv import MessageStorePut
 
 
 class LoadError(RuntimeError):
@@ -29,7 +29,7 @@ def load_tables(paths: Sequence[str], knowledge_base: str, wait: float) -> list[
         raise LoadError(
             f"{service} is not available after {wait:g} s: is the knowledge base running?"
         ) from None
-    put = rospy.ServiceProxy(service, plp_srv.MessageStorePut)
+    put = rospy.ServiceProxy(service, MessageStorePut)
     done = []
     for path, messages in tables:
         for name, message in messages:

@@ -88,7 +88,7 @@ class ChannelKind(str, Enum):
     ACTION = "ROS_action"
 
 
-_TYPE_ATTRIBUTE = {
+TYPE_ATTRIBUTE = {
     ChannelKind.TOPIC: "message_type",
     ChannelKind.SERVICE: "service_type",
     ChannelKind.ACTION: "action_type",
@@ -326,7 +326,7 @@ class GlueReader(ExpressionReader):
     @staticmethod
     def channel(element: etree._Element) -> Channel:
         kind = ChannelKind(element.tag)
-        return Channel(kind, element.get("name"), element.get(_TYPE_ATTRIBUTE[kind]), line_of(element))
+        return Channel(kind, element.get("name"), element.get(TYPE_ATTRIBUTE[kind]), line_of(element))
 
     def location(self, element: etree._Element) -> ParameterLocation:
         param = child(element, "param")
