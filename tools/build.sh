@@ -7,20 +7,26 @@ set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 ws="${PLP_ROSPLAN_WS:-${XDG_CACHE_HOME:-$HOME/.cache}/plp_rosplan/ws-$(printf %s "$root" | md5sum | cut -c1-8)}"
 mkdir -p "$ws/src"
+# Links to packages that moved or went away would break catkin's package search.
+find "$ws/src" -maxdepth 1 -xtype l -delete
 ln -sfn "$root" "$ws/src/plp_rosplan"
 for pkg in rosplan_dispatch_msgs rosplan_knowledge_msgs; do
   ln -sfn "$root/rosplan_msgs/$pkg" "$ws/src/$pkg"
 done
-# ROSPlan's package names (launch files, executables, the C++ action-interface base), and a package of
-# C++ action interfaces written as ROSPlan users write them, which the compat rostests run.
+# ROSPlan's package names (launch files, executables, the C++ action-interface base).
 for pkg in "$root"/rosplan_compat/rosplan_*/; do
   ln -sfn "${pkg%/}" "$ws/src/$(basename "$pkg")"
 done
-ln -sfn "$root/test/rostest/compat_user" "$ws/src/compat_user"
+# Packages the tests run, written as other people's code (they import nothing of plp_rosplan): a module
+# server, and C++ and Python action interfaces written as ROSPlan users write them.
+for pkg in "$root"/test/packages/*/; do
+  ln -sfn "${pkg%/}" "$ws/src/$(basename "$pkg")"
+done
 
-interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs CMakeLists.txt -type f 2>/dev/null || true
-  find rosplan_compat test/rostest/compat_user \( -name CMakeLists.txt -o -name package.xml -o -name '*.cmake' \) \
-    2>/dev/null || true; } | sort | md5sum)"
+interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs test/packages CMakeLists.txt -type f \
+  2>/dev/null || true
+  find rosplan_compat \( -name CMakeLists.txt -o -name package.xml -o -name '*.cmake' \) 2>/dev/null || true; } \
+  | sort | md5sum)"
 force=()
 if [ "$(cat "$ws/.interfaces" 2>/dev/null)" != "$interface_list" ]; then force=(--force-cmake); fi
 

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import ast
 import os
+import re
 import stat
 import textwrap
 from dataclasses import dataclass
@@ -35,6 +36,7 @@ import jinja2
 
 from plp_rosplan.action_interface.configure import import_types
 from plp_rosplan.action_interface.message_types import MessageTypeError, field_type
+from plp_rosplan.action_interface.problem_checks import ParameterNames, problem_diagnostics
 from plp_rosplan.action_interface.templates import TEMPLATE_DIR
 from plp_rosplan.action_interface.timeouts import TimeoutPolicy
 from plp_rosplan.action_interface.wiring import Trigger, Wiring, wire
@@ -57,6 +59,8 @@ class GenerateOptions:
     timeouts: TimeoutPolicy = TimeoutPolicy()
     package: str = ""  # non-empty: write a catkin package of that name
     allow_missing_types: bool = False
+    problem_file: str = ""  # non-empty: check that every object of it resolves (problem_checks)
+    ros_parameters: ParameterNames | None = None  # the ROS parameters known to be set, for that check
 
 
 @dataclass(frozen=True)
@@ -214,9 +218,29 @@ def _relative(target: Path, start: Path) -> str:
     return os.path.relpath(target, start)
 
 
+def package_location(target: Path) -> str | None:
+    """``$(find pkg)/sub/dir`` when ``target`` lies in a catkin package (the nearest folder above it
+    with a package.xml), so that the generated files keep finding it wherever they are moved."""
+    target = target.resolve()
+    for folder in (target, *target.parents):
+        manifest = folder / "package.xml"
+        if manifest.is_file():
+            match = re.search(r"<name>\s*([^<\s]+)\s*</name>", manifest.read_text(encoding="utf-8"))
+            if match is None:
+                return None
+            inside = target.relative_to(folder).as_posix()
+            return f"$(find {match.group(1)})" + (f"/{inside}" if inside != "." else "")
+    return None
+
+
+def _location(target: Path, start: Path) -> str:
+    """How a generated file names ``target``: by its package, else relative to ``start``."""
+    return package_location(target) or _relative(target, start)
+
+
 def _from_launch(target: Path, launch_dir: Path) -> str:
-    path = _relative(target, launch_dir)
-    return path if os.path.isabs(path) else f"$(dirname)/{path}"
+    path = _location(target, launch_dir)
+    return path if os.path.isabs(path) or path.startswith("$(") else f"$(dirname)/{path}"
 
 
 def _describe_trigger(wiring: Wiring) -> str:
@@ -263,13 +287,13 @@ def render_dispatcher(
             kind=plp.kind.value,
             plp=plp.name,
             summary=summary,
-            plp_dir=_relative(plp_dir, script_dir),
+            plp_dir=_location(plp_dir, script_dir),
             action=mapping.action_name,
             mode=compile_options.mode.value,
             temporal=compile_options.temporal,
             numeric=compile_options.numeric,
             domain_name=compile_options.domain_name,
-            assumptions=_relative(assumptions, script_dir) if assumptions is not None else "",
+            assumptions=_location(assumptions, script_dir) if assumptions is not None else "",
             timeout_quantile=options.timeouts.quantile,
             timeout_floor=options.timeouts.floor,
             default_timeout=options.timeouts.default,
@@ -319,6 +343,10 @@ def generate(
     for name in sorted(library.plps):
         found += check_dispatcher(
             library.plps[name], library.glue_for(name), mapped[name], library, options.allow_missing_types
+        )
+    if options.problem_file:
+        found += problem_diagnostics(
+            library, compilation.domain, Path(options.problem_file), options.ros_parameters
         )
     found = sorted(set(found))
     if has_errors(found):
@@ -377,6 +405,13 @@ def _write(
         nodes=nodes,
         launch_hint=f"{package} {LAUNCH_FILE}" if package else str(out_dir / LAUNCH_FILE),
         monitor_plp_dir=_from_launch(plp_dir, launch_dir),
+        tables=" ".join(
+            dict.fromkeys(
+                _from_launch(table.path, launch_dir)
+                for glue in library.glues.values()
+                for table in glue.message_tables
+            )
+        ),
     )
     launch_path = launch_dir / LAUNCH_FILE
     launch_path.write_text(launch, encoding="utf-8")

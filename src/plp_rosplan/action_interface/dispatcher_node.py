@@ -130,6 +130,15 @@ class RosKnowledgeBase:
     def holds(self, predicate: str, args: Sequence[str]) -> bool:
         return self.client.holds(fact(predicate, *args))
 
+    def function_value(self, function: str, args: Sequence[str]) -> float | None:
+        """The value of ``(function args...)``, None when the KB has none (matched without case,
+        as the KB matches facts)."""
+        wanted = [a.lower() for a in args]
+        for item in self.client.function_values(function):
+            if [value.lower() for _, value in item.values] == wanted:
+                return float(item.function_value)
+        return None
+
     def instances(self, type_name: str) -> Sequence[str]:
         return self.client.instances(type_name, include_constants=True, include_subtypes=True)
 
@@ -161,6 +170,26 @@ class RosMessageStore:
         if plain and ros_type is not None and type(message) in _WRAPPERS.values():
             return message.data
         return message
+
+
+class RosLookups:
+    """The glue's values from data: the message store, ROS parameters and KB function values."""
+
+    def __init__(self, kb: RosKnowledgeBase, store: RosMessageStore):
+        self.kb, self.store = kb, store
+
+    def stored(self, name: str) -> Any | None:
+        return self.store.get(name, None)
+
+    def ros_parameter(self, name: str) -> Any | None:
+        return rospy.get_param(name, None)
+
+    def kb_function(self, function: str, args: tuple[str, ...]) -> float | None:
+        try:
+            return self.kb.function_value(function, args)
+        except KnowledgeBaseError as error:
+            rospy.logwarn(f"({function} {' '.join(args)}): {error}")
+            return None
 
 
 class RosModule:
@@ -314,6 +343,7 @@ def _start(config: Configuration) -> DispatcherRuntime:
         private_name(str(param("action_feedback_topic", ACTION_FEEDBACK_TOPIC))),
         str(param("replan_service", REQUEST_REPLAN_SERVICE)),
     )
+    kb, store = RosKnowledgeBase(client), RosMessageStore(client)
     runtime = DispatcherRuntime(
         config.plp,
         config.glue,
@@ -323,12 +353,13 @@ def _start(config: Configuration) -> DispatcherRuntime:
         config.unavailable,
         module,
         planner,
-        RosKnowledgeBase(client),
-        RosMessageStore(client),
+        kb,
+        store,
         RosClock(),
         RosLog(),
         config.options,
         config.assumptions,
+        RosLookups(kb, store),
     )
     module.runtime = runtime
 

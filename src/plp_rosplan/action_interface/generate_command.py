@@ -10,7 +10,10 @@ printed, each with its file and line, and nothing is written).
 from __future__ import annotations
 
 import argparse
+import sys
+from pathlib import Path
 
+from plp_rosplan.action_interface.problem_validate_command import add_problem_arguments
 from plp_rosplan.action_interface.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
 from plp_rosplan.compiler.options import CompileOptions, Mode
 
@@ -19,7 +22,13 @@ def run(arguments: argparse.Namespace) -> int:
     # Imported here: the generator pulls in jinja2, the compiler and the message classes, which
     # the other plp subcommands do not need.
     from plp_rosplan.action_interface.codegen import GenerateOptions, describe, generate
+    from plp_rosplan.action_interface.problem_checks import ParametersFileError, parameters_in_file
 
+    try:
+        ros_parameters = parameters_in_file(Path(arguments.parameters)) if arguments.parameters else None
+    except ParametersFileError as error:
+        print(f"plp generate: --parameters {error}", file=sys.stderr)
+        return 1
     options = GenerateOptions(
         CompileOptions(
             Mode(arguments.mode), not arguments.classical, not arguments.no_numeric, arguments.domain_name
@@ -33,6 +42,8 @@ def run(arguments: argparse.Namespace) -> int:
         ),
         arguments.package or "",
         arguments.allow_missing_types,
+        arguments.problem or "",
+        ros_parameters,
     )
     generated = generate(arguments.plp_dir, arguments.output, options)
     for line in describe(generated):
@@ -71,6 +82,7 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
         help="PO mode: the compiler's assumptions.json (default: OUT_DIR/assumptions.json)",
     )
     parser.add_argument("--package", metavar="NAME", help="write a complete catkin package NAME into OUT_DIR")
+    add_problem_arguments(parser)
     parser.add_argument(
         "--allow-missing-types",
         action="store_true",

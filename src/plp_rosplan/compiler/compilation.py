@@ -17,12 +17,15 @@ from plp_rosplan.compiler.findings import Report
 from plp_rosplan.compiler.knowledge import is_world_predicate, know_schema
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.compiler.po_problem import po_problem
+from plp_rosplan.compiler.predicate_labels import DeclaredSignatures, read_declarations
 from plp_rosplan.compiler.scope import Declarations
 from plp_rosplan.compiler.vocabulary import build_vocabulary
-from plp_rosplan.pddl.model import Domain, Problem, Signature
+from plp_rosplan.pddl.model import Domain, Problem, Signature, Variable
 from plp_rosplan.pddl.writer import write_domain, write_problem
+from plp_rosplan.plp.expressions import Name
 from plp_rosplan.plp.library_loader import Library
 from plp_rosplan.plp.plp_model import PLP, Concurrency
+from plp_rosplan.plp.value_sources import SourceKind, source_uses
 
 DOMAIN_FILE = "domain.pddl"
 TEMPLATE_FILE = "problem_template.pddl"
@@ -93,14 +96,39 @@ def _check_names(schemas: list[ActionSchema], declarations: Declarations, report
             )
 
 
-def _predicates(declarations: Declarations, options: CompileOptions) -> list[Signature]:
+def _predicates(
+    declarations: Declarations, options: CompileOptions, labelled: DeclaredSignatures, report: Report
+) -> list[Signature]:
     declared = []
-    for signature in declarations.predicates.declarations():
+    for signature in declarations.predicates.declarations(labelled, report):
         declared.append(signature)
         if options.po and is_world_predicate(signature.name):
             declared.append(replace(signature, name=naming.know_true(signature.name)))
             declared.append(replace(signature, name=naming.know_false(signature.name)))
     return declared
+
+
+def _declare_glue_functions(library: Library, declarations: Declarations, report: Report) -> None:
+    """The KB functions a glue reads (``x_of(destination)``) are declared, so that the KB accepts
+    their values: one argument per PLP parameter, typed as the parameter."""
+    for name in sorted(library.plps):
+        plp, glue = library.plps[name], library.glue_for(name)
+        if glue is None or glue.trigger is None:
+            continue
+        for value in glue.trigger.field_values:
+            for use in source_uses(value.value, plp.declared_names):
+                if use.kind is not SourceKind.KB_FUNCTION:
+                    continue
+                parameters = [plp.parameter(a.name) if isinstance(a, Name) else None for a in use.args]
+                if all(p is not None for p in parameters):
+                    declarations.functions.use(
+                        use.name,
+                        tuple(Variable(f"?{p.name}") for p in parameters if p is not None),
+                        tuple(declarations.object_type(p.type) for p in parameters if p is not None),
+                        plp,
+                        value.line,
+                        report,
+                    )
 
 
 def compile_library(
@@ -116,7 +144,12 @@ def compile_library(
         build_schema(plps[name], vocabulary, declarations, report, options, partners[name])
         for name in sorted(plps)
     ]
+    if isinstance(library, Library):
+        _declare_glue_functions(library, declarations, report)
     _check_names(schemas, declarations, report)
+    labelled, problems = read_declarations(plps)
+    for problem in problems:
+        report.error_in(str(problem.file), problem.line, problem.message)
     emitted = [know_schema(s, report) for s in schemas] if options.po else schemas
     actions = [emit.durative_action(s) if options.temporal else emit.classical_action(s) for s in emitted]
     domain = emit.domain(
@@ -124,8 +157,8 @@ def compile_library(
         actions,
         declarations.types,
         declarations.constants,
-        _predicates(declarations, options),
-        declarations.functions.declarations(),
+        _predicates(declarations, options, labelled, report),
+        declarations.functions.declarations(labelled, report),
     )
     locks = [lock for s in schemas for lock in (s.lock, *s.resources) if lock]
     return Compilation(options, domain, emit.problem_template(domain, locks), tuple(schemas), report)

@@ -5,7 +5,7 @@ from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE
 from plp_rosplan.pddl.details import operator_details
 from plp_rosplan.pddl.reader import read_domain_file
 
-DOMAIN = Path(__file__).resolve().parents[2] / "rostest" / "compat_user" / "pddl" / "domain.pddl"
+DOMAIN = Path(__file__).resolve().parents[2] / "packages" / "compat_user" / "pddl" / "domain.pddl"
 GOTO = {"v": "kenny", "from": "wp0", "to": "wp2"}
 
 
