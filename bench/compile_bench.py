@@ -1,16 +1,23 @@
 #!/usr/bin/env python3
-"""Compiler benchmark: ``plp compile`` of 1,000 generated PLPs, as a user runs it.
+"""Compiler benchmark: ``plp compile`` of 1,000 PLPs, as a user runs it.
 
-Writes 1,000 PLP files of every kind (achieve, observe a parameter, observe a condition, maintain,
-detect, some repeat, some with exclusive resources, numeric fluents and conditional tables) into a
-temporary folder, then times the whole command (a fresh ``python -m plp_rosplan.cli compile``
-process: start-up, loading and checking, compiling, writing) for temporal NFO, classical NFO and
-temporal PO output, without ``--check``.  Also times loading and compiling in this process, to show
-where the time goes.  Prints numbers and the ratio to the 2 s budget; it never passes or fails.
+Two libraries of 1,000 PLPs each are written into a temporary folder:
+
+- generated: PLP files of every kind (achieve, observe a parameter, observe a condition, maintain,
+  detect, some repeat, some with exclusive resources, numeric fluents and conditional tables);
+- reference: 1,000 renamed copies of the reference ``walk_through_gateway`` PLP and its glue file,
+  whose runtime and probability expressions are the long ones real PLPs have (the same few texts
+  in every copy, which is what a library of similar modules looks like).
+
+For each, the whole command (a fresh ``python -m plp_rosplan.cli compile`` process: start-up, loading
+and checking, compiling, writing) is timed for temporal NFO, classical NFO and temporal PO output,
+without ``--check``.  Loading and compiling are also timed in this process, to show where the time
+goes.  Prints a table of the times and their ratio to the 2 s target; it never passes or fails.
 """
 
 from __future__ import annotations
 
+import resource
 import statistics
 import subprocess
 import sys
@@ -20,6 +27,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
+REFERENCE = ROOT / "test" / "fixtures" / "reference" / "plp-examples"
+REFERENCE_PLP = "walk_through_gateway"
 
 PLPS = 1_000
 ROOMS = 40
@@ -143,9 +152,25 @@ def write_library(folder: Path) -> None:
         (folder / f"plp_{i:04d}.xml").write_text(HEADER + KINDS[i % len(KINDS)](i), encoding="utf-8")
 
 
-def time_command(library: Path, out: Path, *flags: str) -> float:
-    times = []
+def write_reference_copies(folder: Path) -> None:
+    """1,000 copies of the reference PLP, each named apart and paired with its own glue file."""
+    plp = (REFERENCE / f"{REFERENCE_PLP}.xml").read_text(encoding="utf-8-sig")
+    glue = (REFERENCE / f"{REFERENCE_PLP}_glue.xml").read_bytes()
+    for i in range(PLPS):
+        name = f"{REFERENCE_PLP}_{i:04d}"
+        copy = plp.replace(f'name="{REFERENCE_PLP}"', f'name="{name}"', 1).replace(
+            f'glue_file_location="{REFERENCE_PLP}_glue.xml"', f'glue_file_location="{name}_glue.xml"', 1
+        )
+        (folder / f"{name}.xml").write_text(copy, encoding="utf-8")
+        (folder / f"{name}_glue.xml").write_bytes(glue)
+
+
+def time_command(library: Path, out: Path, *flags: str) -> tuple[float, float]:
+    """Median wall and processor seconds of the command; on a busy machine the processor time is
+    what it would take alone (the command runs on one core)."""
+    walls, processors = [], []
     for _ in range(RUNS):
+        before = resource.getrusage(resource.RUSAGE_CHILDREN)
         started = time.perf_counter()
         subprocess.run(
             [sys.executable, "-m", "plp_rosplan.cli", "compile", str(library), "-o", str(out), *flags],
@@ -153,39 +178,62 @@ def time_command(library: Path, out: Path, *flags: str) -> float:
             stdout=subprocess.DEVNULL,
             env={"PYTHONPATH": str(ROOT / "src"), "PATH": "/usr/bin:/bin"},
         )
-        times.append(time.perf_counter() - started)
-    return statistics.median(times)
+        walls.append(time.perf_counter() - started)
+        after = resource.getrusage(resource.RUSAGE_CHILDREN)
+        processors.append(after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime)
+    return statistics.median(walls), statistics.median(processors)
 
 
-def main() -> None:
+OUTPUTS = (
+    ("temporal NFO", ()),
+    ("classical NFO", ("--classical",)),
+    ("temporal PO", ("--mode", "po")),
+)
+
+
+def time_in_process(label: str, library: Path) -> None:
     from plp_rosplan.compiler.compilation import compile_library
     from plp_rosplan.plp.library_loader import survey
 
+    started = time.perf_counter()
+    loaded, _ = survey([library])
+    loading = time.perf_counter() - started
+    started = time.perf_counter()
+    compilation = compile_library(loaded)
+    compiling = time.perf_counter() - started
+    print(
+        f"{label}: {len(loaded.plps)} PLPs, {len(compilation.domain.actions)} actions, "
+        f"{len(compilation.report.diagnostics)} findings; in process: loading and checking "
+        f"{loading:.2f} s, compiling {compiling:.2f} s"
+    )
+
+
+def main() -> None:
     with tempfile.TemporaryDirectory() as temporary:
-        library, out = Path(temporary) / "plps", Path(temporary) / "out"
-        library.mkdir()
-        write_library(library)
-        started = time.perf_counter()
-        loaded, _ = survey([library])
-        loading = time.perf_counter() - started
-        started = time.perf_counter()
-        compilation = compile_library(loaded)
-        compiling = time.perf_counter() - started
+        out = Path(temporary) / "out"
+        libraries = {
+            "generated": Path(temporary) / "generated",
+            f"{REFERENCE_PLP} x{PLPS}": Path(temporary) / "reference",
+        }
+        for folder in libraries.values():
+            folder.mkdir()
+        write_library(libraries["generated"])
+        write_reference_copies(libraries[f"{REFERENCE_PLP} x{PLPS}"])
+        for label, library in libraries.items():
+            time_in_process(label, library)
+        rows = [
+            (label, output, *time_command(library, out, *flags))
+            for label, library in libraries.items()
+            for output, flags in OUTPUTS
+        ]
+    width = max(len(label) for label in libraries)
+    print(f"\nplp compile of {PLPS:,} PLPs in a fresh process (median of {RUNS} runs)")
+    print(f"{'library':<{width}}  {'output':<13}  {'wall s':>6}  {'cpu s':>6}  {'target':>6}  {'ratio':>5}")
+    for label, output, wall, processor in rows:
         print(
-            f"{len(loaded.plps)} PLPs, {len(compilation.domain.actions)} actions, "
-            f"{len(compilation.report.diagnostics)} findings"
+            f"{label:<{width}}  {output:<13}  {wall:>6.2f}  {processor:>6.2f}  {BUDGET:>6.1f}  "
+            f"{wall / BUDGET:>5.2f}{'' if wall <= BUDGET else '  over target'}"
         )
-        print(f"in process: loading and checking {loading:.2f} s, compiling {compiling:.2f} s")
-        for label, flags in (
-            ("temporal NFO", ()),
-            ("classical NFO", ("--classical",)),
-            ("temporal PO", ("--mode", "po")),
-        ):
-            seconds = time_command(library, out, *flags)
-            print(
-                f"plp compile, {label}: {seconds:.2f} s wall (median of {RUNS}), "
-                f"{seconds / BUDGET:.2f} x the {BUDGET:g} s budget"
-            )
 
 
 if __name__ == "__main__":

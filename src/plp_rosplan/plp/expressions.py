@@ -24,7 +24,10 @@ module started.  Whether a bare word is a name or a string literal (``result = s
 the PLP's declarations; :func:`bare_words_as_strings` makes that decision once, at load time.
 
 Every node is a frozen dataclass, and ``parse_expression(format_expression(e)) == e`` for every ``e``
-that :func:`parse_expression` returns.  The interpreter is :mod:`plp_rosplan.plp.evaluation`.
+that :func:`parse_expression` returns.  A library of similar PLPs repeats the same few texts
+thousands of times, so each distinct text is parsed once per process and its tree shared: the nodes
+are immutable, and a text's tree depends on nothing but the text.  The interpreter is
+:mod:`plp_rosplan.plp.evaluation`.
 """
 
 from __future__ import annotations
@@ -33,8 +36,9 @@ import re
 from collections.abc import Container, Iterator
 from dataclasses import dataclass
 from enum import Enum
+from functools import lru_cache
 
-from lark import Lark, Token, Transformer, v_args
+from lark import Lark, Token, Transformer, Tree, v_args
 from lark.exceptions import LarkError, UnexpectedInput
 
 # Functions an expression may call; the interpreter implements exactly these.
@@ -344,7 +348,7 @@ def _number(text: str) -> Number:
 
 
 @v_args(inline=True)
-class _ToAst(Transformer):
+class _ToAst(Transformer[Token, Expr]):
     """Turns lark parse trees into expression nodes."""
 
     def number(self, token: Token) -> Number:
@@ -404,25 +408,42 @@ class _ToAst(Transformer):
     def compare(self, left: Expr, operator: Comparison, right: Expr) -> Compare:
         return Compare(operator, left, right)
 
-    def field_path(self, *tokens: Token) -> FieldPath:
-        return FieldPath(tuple(int(t) if t.type == "INDEX" else str(t) for t in tokens))
-
 
 _PARSER = Lark(_GRAMMAR, parser="lalr", start=["expression", "field_path"], maybe_placeholders=True)
 _TO_AST = _ToAst()
+# Distinct texts kept parsed: far more than a library of PLPs and glue files holds, few enough that a
+# long-running node reading new texts does not grow without bound.
+_TEXTS_KEPT = 16_384
 
 
-def _parse(text: str, start: str):
+@dataclass(frozen=True)
+class _Failure:
+    """Why a text does not parse, kept in place of its tree so that a bad text is parsed once too."""
+
+    detail: str
+
+
+def _grammar_tree(text: str, start: str) -> Tree[Token] | _Failure:
     try:
-        return _TO_AST.transform(_PARSER.parse(text, start=start))
+        return _PARSER.parse(text, start=start)
     except UnexpectedInput as error:
         column = getattr(error, "column", None)
         where = f" at column {column}" if isinstance(column, int) and column > 0 else ""
         found = getattr(error, "token", None) or getattr(error, "char", None)
         what = f"unexpected '{found}'" if found else "unexpected end of text"
-        raise ParseError(f"{what}{where}{_unbalanced(text)}", text) from None
+        return _Failure(f"{what}{where}{_unbalanced(text)}")
     except (LarkError, RecursionError) as error:
-        raise ParseError(f"cannot be read ({type(error).__name__})", text) from None
+        return _Failure(f"cannot be read ({type(error).__name__})")
+
+
+def _expression_by_grammar(text: str) -> Expr | _Failure:
+    tree = _grammar_tree(text, "expression")
+    if isinstance(tree, _Failure):
+        return tree
+    try:
+        return _TO_AST.transform(tree)
+    except (LarkError, RecursionError) as error:
+        return _Failure(f"cannot be read ({type(error).__name__})")
 
 
 def _unbalanced(text: str) -> str:
@@ -460,19 +481,41 @@ def _lone_token(text: str) -> Expr | None:
     return None if folded in _GRAMMAR_WORDS else Name(name)
 
 
+@lru_cache(maxsize=_TEXTS_KEPT)
+def _expression(text: str) -> Expr | _Failure:
+    lone = _lone_token(text)
+    return lone if lone is not None else _expression_by_grammar(text)
+
+
 def parse_expression(text: str) -> Expr:
     """Parses one expression; raises :class:`ParseError` with the column of the problem."""
     if not text.strip():
         raise ParseError("empty expression")
-    lone = _lone_token(text)
-    return lone if lone is not None else _parse(text, "expression")
+    parsed = _expression(text)
+    if isinstance(parsed, _Failure):
+        raise ParseError(parsed.detail, text)
+    return parsed
+
+
+@lru_cache(maxsize=_TEXTS_KEPT)
+def _field_path(text: str) -> FieldPath | _Failure:
+    tree = _grammar_tree(text, "field_path")
+    if isinstance(tree, _Failure):
+        return tree
+    # The rule keeps only NAME and INDEX tokens (the punctuation between them is anonymous).
+    return FieldPath(
+        tuple(int(t) if t.type == "INDEX" else str(t) for t in tree.children if isinstance(t, Token))
+    )
 
 
 def parse_field_path(text: str) -> FieldPath:
     """Parses a message field path such as ``pose.position.x`` or ``status_list[0].status``."""
     if not text.strip():
         raise ParseError("empty field path")
-    return _parse(text, "field_path")
+    parsed = _field_path(text)
+    if isinstance(parsed, _Failure):
+        raise ParseError(parsed.detail, text)
+    return parsed
 
 
 # ---------------------------------------------------------------- printer

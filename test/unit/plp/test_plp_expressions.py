@@ -1,5 +1,7 @@
 """The expression grammar, AST, printer, name listing and bare-word rule."""
 
+import dataclasses
+
 import pytest
 
 from plp_rosplan.plp.expressions import (
@@ -25,8 +27,8 @@ from plp_rosplan.plp.expressions import (
     Pi,
     Previous,
     String,
+    _expression_by_grammar,
     _lone_token,
-    _parse,
     bare_words_as_strings,
     format_expression,
     names_used,
@@ -265,9 +267,36 @@ LEFT_TO_THE_GRAMMAR = [
 def test_lone_numbers_and_words_skip_lark_and_give_the_grammars_node(text):
     assert _lone_token(text) is not None
     # repr, because Number(1) == Number(1.0)
-    assert repr(parse_expression(text)) == repr(_parse(text, "expression"))
+    assert repr(parse_expression(text)) == repr(_expression_by_grammar(text))
 
 
 @pytest.mark.parametrize("text", LEFT_TO_THE_GRAMMAR)
 def test_reserved_words_and_anything_longer_go_through_lark(text):
     assert _lone_token(text) is None
+
+
+def test_each_distinct_text_is_parsed_once_and_its_tree_shared():
+    text = "(|gateway_location(gateway).angle|/angular_speed) + 0.5"
+    first = parse_expression(text)
+    assert parse_expression(text) is first
+    assert parse_expression(f" {text}") == first  # another text, parsed on its own
+    assert parse_field_path("pose.position.x") is parse_field_path("pose.position.x")
+
+
+def test_shared_trees_cannot_be_changed():
+    tree = parse_expression("speed * 2 + offset")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        tree.left = Name("other")
+    assert format_expression(parse_expression("speed * 2 + offset")) == "speed * 2 + offset"
+
+
+@pytest.mark.parametrize("text, message", [("((a)", "1 '(' never closed"), ("pose..x", "unexpected")])
+def test_a_text_that_does_not_parse_fails_every_time_with_the_same_message(text, message):
+    parse = parse_field_path if ".." in text else parse_expression
+    messages = []
+    for _ in range(2):
+        with pytest.raises(ParseError) as raised:
+            parse(text)
+        messages.append(str(raised.value))
+    assert messages[0] == messages[1]
+    assert message in messages[0] and text in messages[0]
