@@ -14,10 +14,9 @@ one outcome for *different* conditions are not summed: P(s | c1) = 0.9 and P(s |
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import fields, is_dataclass
-from functools import cache
-from typing import Any
+from typing import TypeVar
 
 from plp_rosplan.plp.conditions import (
     AndCondition,
@@ -111,9 +110,23 @@ _CONDITIONS = (
 )
 _EFFECTS = (PredicateEffect, NotEffect, AssignmentEffect, ForallEffect, ConditionalEffect)
 _TOLERANCE = 1e-9
+T = TypeVar("T")
 
 
-@cache
+def _per_class(compute: Callable[[type], T]) -> Callable[[type], T]:
+    """``compute`` remembered per class (``functools.cache`` would do, but its type declares a class
+    an unusable key)."""
+    known: dict[type, T] = {}
+
+    def lookup(kind: type) -> T:
+        if kind not in known:
+            known[kind] = compute(kind)
+        return known[kind]
+
+    return lookup
+
+
+@_per_class
 def _node_fields(kind: type) -> tuple[str, ...] | None:
     """The fields of a model class, None for what is not a model node (expressions included).
 
@@ -124,22 +137,22 @@ def _node_fields(kind: type) -> tuple[str, ...] | None:
     return tuple(f.name for f in fields(kind))
 
 
-@cache
+@_per_class
 def _name_use_fields(kind: type) -> tuple[str, ...] | None:
     names = _node_fields(kind)
     return None if names is None else tuple(n for n in names if n not in ("name", "source"))
 
 
-@cache
+@_per_class
 def _may_use_names(kind: type) -> bool:
     """False for the plain values (text, numbers, None) that :func:`_name_uses` has nothing in."""
     return issubclass(kind, tuple) or is_dataclass(kind)
 
 
-def _nodes(root: Any) -> list[Any]:
+def _nodes(root: object) -> list[object]:
     """Every model node under ``root`` (pre-order), not descending into expressions."""
-    found = []
-    pending = [root]
+    found: list[object] = []
+    pending: list[object] = [root]
     while pending:
         node = pending.pop()
         if isinstance(node, tuple):
@@ -152,7 +165,7 @@ def _nodes(root: Any) -> list[Any]:
     return found
 
 
-def _name_uses(node: Any, line: int = 0) -> Iterator[NameUse]:
+def _name_uses(node: object, line: int = 0) -> Iterator[NameUse]:
     if isinstance(node, tuple):
         for item in node:
             yield from _name_uses(item, line)
@@ -181,7 +194,7 @@ def _name_uses(node: Any, line: int = 0) -> Iterator[NameUse]:
 
 def check_declarations(plp: PLP, sink: DiagnosticSink) -> None:
     first_line: dict[str, int] = {}
-    for declaration in (*plp.parameters, *plp.variables, *plp.constants):
+    for declaration in plp.declarations:
         if declaration.name in first_line:
             sink.error(
                 declaration.line,
@@ -209,7 +222,7 @@ def check_names(plp: PLP, sink: DiagnosticSink) -> None:
             )
 
 
-def check_probabilities(plp: PLP, nodes: Sequence[Any], sink: DiagnosticSink) -> None:
+def check_probabilities(plp: PLP, nodes: Sequence[object], sink: DiagnosticSink) -> None:
     for node in nodes:
         if isinstance(node, Probability):
             value = constant_number(node.value)
@@ -225,7 +238,9 @@ def check_probabilities(plp: PLP, nodes: Sequence[Any], sink: DiagnosticSink) ->
 def _check_outcome_sums(outcomes: list[tuple[str, ProbabilityTable]], sink: DiagnosticSink) -> None:
     by_condition: dict[str | None, list[tuple[str, float, int]]] = {}
     for outcome, table in outcomes:
-        entries = [(None, table.unconditional)] if table.unconditional else []
+        entries: list[tuple[str | None, Probability]] = (
+            [(None, table.unconditional)] if table.unconditional else []
+        )
         entries += [(format_condition(c.condition), c.probability) for c in table.conditional]
         for condition, probability in entries:
             value = constant_number(probability.value)
@@ -245,7 +260,7 @@ def _check_outcome_sums(outcomes: list[tuple[str, ProbabilityTable]], sink: Diag
             )
 
 
-def check_distributions(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
+def check_distributions(nodes: Sequence[object], sink: DiagnosticSink) -> None:
     for node in nodes:
         if isinstance(node, Uniform):
             low, high = constant_number(node.lower_bound), constant_number(node.upper_bound)
@@ -270,7 +285,7 @@ def check_distributions(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
                     sink.error(node.line, f"{kind} distribution with {name} {value:g}; it must be positive")
 
 
-def check_frequencies(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
+def check_frequencies(nodes: Sequence[object], sink: DiagnosticSink) -> None:
     for node in nodes:
         if isinstance(node, ProgressMeasure) and node.frequency <= 0:
             sink.error(

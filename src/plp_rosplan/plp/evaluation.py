@@ -10,8 +10,7 @@ ROS message, a dataclass or named-tuple field, a mapping key) or that is callabl
 from __future__ import annotations
 
 import math
-from collections import ChainMap
-from collections.abc import Callable, Mapping, MutableMapping, Sequence
+from collections.abc import Callable, Iterator, Mapping, MutableMapping, Sequence
 from dataclasses import dataclass, field, fields, is_dataclass
 from typing import Any
 
@@ -87,7 +86,24 @@ class Environment:
     def bind(self, name: str, value: Any) -> Environment:
         """A child environment where ``name`` (a quantified variable) is ``value``, also at start."""
         start = self.at_start.bind(name, value) if self.at_start is not None else None
-        return Environment(ChainMap({name: value}, self.values), start)
+        return Environment(_WithBinding(name, value, self.values), start)
+
+
+class _WithBinding(Mapping[str, Any]):
+    """``values`` and one more name, without copying them (a quantifier binds a name per object)."""
+
+    def __init__(self, name: str, value: Any, values: Mapping[str, Any]):
+        self._name, self._value, self._values = name, value, values
+
+    def __getitem__(self, key: str) -> Any:
+        return self._value if key == self._name else self._values[key]
+
+    def __iter__(self) -> Iterator[str]:
+        yield self._name
+        yield from (key for key in self._values if key != self._name)
+
+    def __len__(self) -> int:
+        return len(self._values) + (self._name not in self._values)
 
 
 # ---------------------------------------------------------------- fields
@@ -100,8 +116,9 @@ def _declared_fields(obj: Any) -> frozenset[str]:
         names.update((slots,) if isinstance(slots, str) else slots)
     if is_dataclass(obj) and not isinstance(obj, type):
         names.update(f.name for f in fields(obj))
-    if isinstance(obj, tuple) and hasattr(type(obj), "_fields"):
-        names.update(type(obj)._fields)
+    named_fields = getattr(type(obj), "_fields", None)
+    if isinstance(obj, tuple) and isinstance(named_fields, tuple):
+        names.update(named_fields)
     return frozenset(names)
 
 

@@ -59,9 +59,9 @@ from lxml import etree
 from plp_rosplan.plp.conditions import ParameterRef
 from plp_rosplan.plp.diagnostics import DiagnosticSink
 from plp_rosplan.plp.expressions import Expr, FieldPath, ParseError, names_used, parse_field_path
-from plp_rosplan.plp.model_builder import ExpressionReader, child, children, line_of
+from plp_rosplan.plp.model_builder import ExpressionReader
 from plp_rosplan.plp.plp_model import PLP, ParameterGroup
-from plp_rosplan.plp.xmlio import Document
+from plp_rosplan.plp.xmlio import Document, attribute, child, children, line_of, required_child
 
 
 class ChannelKind(str, Enum):
@@ -296,17 +296,19 @@ class GlueReader(ExpressionReader):
     @staticmethod
     def channel(element: etree._Element) -> Channel:
         kind = ChannelKind(element.tag)
-        return Channel(kind, element.get("name"), element.get(_TYPE_ATTRIBUTE[kind]), line_of(element))
+        return Channel(
+            kind, attribute(element, "name"), attribute(element, _TYPE_ATTRIBUTE[kind]), line_of(element)
+        )
 
     def location(self, element: etree._Element) -> ParameterLocation:
-        param = child(element, "param")
+        param = required_child(element, "param")
         where = next(c for c in children(element) if c.tag != "param")
         message_field = child(where, "field_in_message")
         part = message_field.get("part") if message_field is not None else None
         return ParameterLocation(
             ParameterRef(
-                param.get("name"),
-                tuple(f.get("value").strip() for f in children(param, "field")),
+                attribute(param, "name"),
+                tuple(attribute(f, "value").strip() for f in children(param, "field")),
                 line_of(param),
             ),
             self.channel(where),
@@ -346,7 +348,9 @@ class GlueReader(ExpressionReader):
         root = self.document.root
         locations = tuple(self.location(e) for e in children(root, "parameter_location"))
         bindings = tuple(
-            VariableBinding(e.get("variable"), self.expression(child(e, "expression")), line_of(e))
+            VariableBinding(
+                attribute(e, "variable"), self.expression(required_child(e, "expression")), line_of(e)
+            )
             for e in children(root, "variable_binding")
         )
         _report_repeats(

@@ -19,7 +19,14 @@ from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, PLPError, ha
 from plp_rosplan.plp.glue import Glue, check_against_plp, read_glue
 from plp_rosplan.plp.model_builder import read_plp
 from plp_rosplan.plp.plp_model import PLP
-from plp_rosplan.plp.xmlio import GLUE_ROOT, SCHEMA_OF_ROOT, local_name, parse_file, read_document
+from plp_rosplan.plp.xmlio import (
+    GLUE_ROOT,
+    SCHEMA_OF_ROOT,
+    line_of,
+    local_name,
+    parse_file,
+    read_document,
+)
 
 # A tree the library scan parsed already, handed on so that every file is parsed once.
 _Tree = etree._ElementTree | None
@@ -34,7 +41,7 @@ def _check_plp(path: Path, tree: _Tree) -> tuple[PLP | None, list[Diagnostic]]:
     sink = DiagnosticSink(path)
     document = read_document(path, sink, tree)
     if document is not None and document.kind == GLUE_ROOT:
-        sink.error(document.root.sourceline or 0, "this is a glue file, not a PLP")
+        sink.error(line_of(document.root), "this is a glue file, not a PLP")
         document = None
     if document is None:
         return None, sorted(sink.diagnostics)
@@ -56,7 +63,7 @@ def _check_glue(
     sink = DiagnosticSink(path)
     document = read_document(path, sink, tree)
     if document is not None and document.kind != GLUE_ROOT:
-        sink.error(document.root.sourceline or 0, f"this is a {document.kind}, not a glue file")
+        sink.error(line_of(document.root), f"this is a {document.kind}, not a glue file")
         document = None
     if document is None:
         return None, sorted(sink.diagnostics)
@@ -151,15 +158,15 @@ def survey(paths: Iterable[str | Path], *, check_imports: bool = False) -> tuple
     Returns the library of what loaded and every diagnostic, sorted by file and line.  Folders are
     searched recursively for ``*.xml`` files whose root is a PLP or glue element.
     """
-    paths = [Path(p) for p in paths]
+    given = [Path(p) for p in paths]
     diagnostics: list[Diagnostic] = []
-    for missing in (p for p in paths if not p.exists()):
+    for missing in (p for p in given if not p.exists()):
         sink = DiagnosticSink(missing)
         sink.error(0, "no such file or folder")
         diagnostics += sink.diagnostics
     plps: dict[str, PLP] = {}
     glues: dict[str, Glue] = {}
-    files = _files(p for p in paths if p.exists())
+    files = _files(p for p in given if p.exists())
     trees = {resolved: tree for resolved, (_, _, tree) in files.items()}
     glue_files = [path for path, kind, _ in files.values() if kind == GLUE_ROOT]
     paired: set[Path] = set()

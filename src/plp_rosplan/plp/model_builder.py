@@ -7,7 +7,8 @@ wrong (an expression that does not parse, an operator with no type) goes into th
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import TypeVar
+from pathlib import Path
+from typing import TypedDict, TypeVar
 
 from lxml import etree
 
@@ -77,7 +78,7 @@ from plp_rosplan.plp.plp_model import (
     ValueType,
     Variable,
 )
-from plp_rosplan.plp.xmlio import Document
+from plp_rosplan.plp.xmlio import Document, attribute, child, children, line_of, required_child
 
 CONDITION_TAGS = frozenset(
     {
@@ -93,21 +94,6 @@ CONDITION_TAGS = frozenset(
 T = TypeVar("T")
 
 
-def children(element: etree._Element | None, tag: str | None = None) -> list[etree._Element]:
-    if element is None:
-        return []
-    return [c for c in element if isinstance(c.tag, str) and (tag is None or c.tag == tag)]
-
-
-def child(element: etree._Element | None, tag: str) -> etree._Element | None:
-    found = children(element, tag)
-    return found[0] if found else None
-
-
-def line_of(element: etree._Element) -> int:
-    return element.sourceline or 0
-
-
 def _float(element: etree._Element, attribute: str) -> float | None:
     text = element.get(attribute)
     return None if text is None else float(text)
@@ -115,6 +101,29 @@ def _float(element: etree._Element, attribute: str) -> float | None:
 
 def _bool(element: etree._Element, attribute: str) -> bool:
     return element.get(attribute, "false").strip() in ("true", "1")
+
+
+class CommonSections(TypedDict):
+    """The root attributes and sections every PLP kind has, as keyword arguments of its class."""
+
+    name: str
+    version: float | None
+    glue_file_location: str | None
+    source: Path
+    line: int
+    execution_parameters: tuple[Parameter, ...]
+    input_parameters: tuple[Parameter, ...]
+    output_parameters: tuple[Parameter, ...]
+    non_observable: tuple[Parameter, ...]
+    variables: tuple[Variable, ...]
+    constants: tuple[Constant, ...]
+    required_resources: tuple[Resource, ...]
+    preconditions: tuple[Condition, ...]
+    concurrency_conditions: tuple[Condition, ...]
+    concurrent_modules: tuple[ConcurrentModule, ...]
+    complete_mutex: bool
+    side_effects: tuple[Effect, ...]
+    progress_measures: tuple[ProgressMeasure, ...]
 
 
 class ExpressionReader:
@@ -166,9 +175,9 @@ class PLPReader(ExpressionReader):
         for element in children(document.root):
             self.sections.setdefault(element.tag, element)
         parameters = self.section("parameters")
-        declared = {p.get("name") for group in children(parameters) for p in children(group, "param")}
+        declared = {attribute(p, "name") for group in children(parameters) for p in children(group, "param")}
         for section, tag in (("variables", "var"), ("constants", "constant")):
-            declared |= {e.get("name") for e in children(self.section(section), tag)}
+            declared |= {attribute(e, "name") for e in children(self.section(section), tag)}
         super().__init__(sink, frozenset(declared))
 
     def section(self, tag: str) -> etree._Element | None:
@@ -178,13 +187,14 @@ class PLPReader(ExpressionReader):
 
     def quantified(self, element: etree._Element) -> tuple[QuantifiedVariable, ...]:
         return tuple(
-            QuantifiedVariable(p.get("name"), p.get("type"), line_of(p)) for p in children(element, "param")
+            QuantifiedVariable(attribute(p, "name"), p.get("type"), line_of(p))
+            for p in children(element, "param")
         )
 
     def condition(self, element: etree._Element) -> Condition:
         line, tag = line_of(element), element.tag
         if tag == "predicate_condition":
-            return PredicateCondition(element.get("name"), self.fields(element), line)
+            return PredicateCondition(attribute(element, "name"), self.fields(element), line)
         if tag == "formula_condition":
             return self.formula(element)
         if tag == "not_condition":
@@ -204,14 +214,14 @@ class PLPReader(ExpressionReader):
         return tuple(self.condition(c) for c in children(element) if c.tag in CONDITION_TAGS)
 
     def formula(self, element: etree._Element) -> FormulaCondition | RangeCondition:
-        key, line = element.get("key_description"), line_of(element)
+        key, line = attribute(element, "key_description"), line_of(element)
         expressions = children(element, "expression")
         inside = child(element, "inside_range")
         if inside is not None:
             return RangeCondition(
-                key, self.expression(expressions[0]), self.range(child(inside, "range")), line
+                key, self.expression(expressions[0]), self.range(required_child(inside, "range")), line
             )
-        operator_element = child(element, "operator")
+        operator_element = required_child(element, "operator")
         operator_text = operator_element.get("type")
         if operator_text is None:
             self.sink.warning(
@@ -238,32 +248,48 @@ class PLPReader(ExpressionReader):
 
     @staticmethod
     def fields(element: etree._Element) -> tuple[str, ...]:
-        return tuple(f.get("value").strip() for f in children(element, "field"))
+        return tuple(attribute(f, "value").strip() for f in children(element, "field"))
 
     def parameter_ref(self, element: etree._Element) -> ParameterRef:
-        return ParameterRef(element.get("name"), self.fields(element), line_of(element))
+        return ParameterRef(attribute(element, "name"), self.fields(element), line_of(element))
 
-    def effect(self, element: etree._Element) -> Effect:
+    # The schema nests effects in three levels: a conditional effect holds any but another
+    # conditional effect, a forall effect only the simple ones, a not effect only a predicate.
+
+    def predicate_effect(self, element: etree._Element) -> PredicateEffect:
+        return PredicateEffect(attribute(element, "name"), self.fields(element), line_of(element))
+
+    def simple_effect(self, element: etree._Element) -> PredicateEffect | NotEffect | AssignmentEffect:
         line, tag = line_of(element), element.tag
-        if tag == "predicate_effect":
-            return PredicateEffect(element.get("name"), self.fields(element), line)
         if tag == "not_effect":
-            return NotEffect(self.effect(child(element, "predicate_effect")), line)
+            return NotEffect(self.predicate_effect(required_child(element, "predicate_effect")), line)
         if tag == "assignment_effect":
             return AssignmentEffect(
-                element.get("key_description"),
-                self.parameter_ref(child(element, "param")),
-                self.expression(child(element, "expression"), is_value=True),
+                attribute(element, "key_description"),
+                self.parameter_ref(required_child(element, "param")),
+                self.expression(required_child(element, "expression"), is_value=True),
                 line,
             )
-        if tag == "forall_effect":
-            variables = self.quantified(element)
-            body = self.scoped(
-                variables, lambda: self.effect(next(c for c in children(element) if c.tag != "param"))
-            )
-            return ForallEffect(variables, body, line)
+        return self.predicate_effect(element)
+
+    def unconditional_effect(
+        self, element: etree._Element
+    ) -> PredicateEffect | NotEffect | AssignmentEffect | ForallEffect:
+        if element.tag != "forall_effect":
+            return self.simple_effect(element)
+        variables = self.quantified(element)
+        body = self.scoped(
+            variables, lambda: self.simple_effect(next(c for c in children(element) if c.tag != "param"))
+        )
+        return ForallEffect(variables, body, line_of(element))
+
+    def effect(self, element: etree._Element) -> Effect:
+        if element.tag != "conditional_effect":
+            return self.unconditional_effect(element)
         parts = children(element)
-        return ConditionalEffect(self.condition(parts[0]), self.effect(parts[1]), line)
+        return ConditionalEffect(
+            self.condition(parts[0]), self.unconditional_effect(parts[1]), line_of(element)
+        )
 
     # ------------------------------------------------------------ probabilities and runtimes
 
@@ -272,12 +298,15 @@ class PLPReader(ExpressionReader):
 
     def conditional_probability(self, element: etree._Element) -> ConditionalProbability:
         return ConditionalProbability(
-            self.only_condition(element), self.probability(child(element, "probability")), line_of(element)
+            self.only_condition(element),
+            self.probability(required_child(element, "probability")),
+            line_of(element),
         )
 
     def probability_table(self, element: etree._Element | None) -> ProbabilityTable | None:
-        if element is None:
-            return None
+        return None if element is None else self.probabilities(element)
+
+    def probabilities(self, element: etree._Element) -> ProbabilityTable:
         plain = child(element, "probability")
         return ProbabilityTable(
             self.probability(plain) if plain is not None else None,
@@ -294,7 +323,7 @@ class PLPReader(ExpressionReader):
                 FailureMode(
                     self.condition(recognised) if recognised is not None else None,
                     description.get("value") if description is not None else None,
-                    self.probability_table(mode),
+                    self.probabilities(mode),
                     line_of(mode),
                 )
             )
@@ -321,7 +350,7 @@ class PLPReader(ExpressionReader):
             self.distribution(plain) if plain is not None else None,
             tuple(
                 ConditionalDistribution(
-                    self.only_condition(c), self.distribution(child(c, "distribution")), line_of(c)
+                    self.only_condition(c), self.distribution(required_child(c, "distribution")), line_of(c)
                 )
                 for c in children(element, "conditional_distribution")
             ),
@@ -330,14 +359,14 @@ class PLPReader(ExpressionReader):
 
     # ------------------------------------------------------------ common sections
 
-    def common(self) -> dict[str, object]:
+    def common(self) -> CommonSections:
         root = self.document.root
         parameters = self.section("parameters")
         groups = {group: self.parameters(child(parameters, group.value), group) for group in ParameterGroup}
         modules = self.section("concurrent_modules")
         version = root.get("version")
         return {
-            "name": root.get("name"),
+            "name": attribute(root, "name"),
             "version": float(version) if version else None,
             "glue_file_location": root.get("glue_file_location"),
             "source": self.document.path,
@@ -354,13 +383,15 @@ class PLPReader(ExpressionReader):
             "preconditions": self.conditions(self.section("preconditions")),
             "concurrency_conditions": self.conditions(self.section("concurrency_conditions")),
             "concurrent_modules": tuple(
-                ConcurrentModule(m.get("name"), Concurrency(m.get("concurrency_type")), line_of(m))
+                ConcurrentModule(
+                    attribute(m, "name"), Concurrency(attribute(m, "concurrency_type")), line_of(m)
+                )
                 for m in children(modules, "module")
             ),
             "complete_mutex": child(modules, "complete_mutex") is not None,
             "side_effects": tuple(self.effect(e) for e in children(self.section("side_effects"))),
             "progress_measures": tuple(
-                ProgressMeasure(self.only_condition(m), float(m.get("frequency")), line_of(m))
+                ProgressMeasure(self.only_condition(m), float(attribute(m, "frequency")), line_of(m))
                 for m in children(self.section("progress_measures"), "progress_measure")
             ),
         }
@@ -368,7 +399,7 @@ class PLPReader(ExpressionReader):
     def parameters(self, element: etree._Element | None, group: ParameterGroup) -> tuple[Parameter, ...]:
         return tuple(
             Parameter(
-                p.get("name"),
+                attribute(p, "name"),
                 group,
                 self.fields(p),
                 _float(p, "read_frequency"),
@@ -382,7 +413,7 @@ class PLPReader(ExpressionReader):
     def variable(self, element: etree._Element) -> Variable:
         kind = element.get("type")
         return Variable(
-            element.get("name"),
+            attribute(element, "name"),
             ValueType(kind) if kind else None,
             tuple(self.range(r) for r in children(element, "possible_range")),
             tuple(self.expression(v, is_value=True) for v in children(element, "possible_value")),
@@ -392,14 +423,16 @@ class PLPReader(ExpressionReader):
     def constant(self, element: etree._Element) -> Constant:
         kind = element.get("type")
         value = self.expression(element, is_value=True) if element.get("value") is not None else None
-        return Constant(element.get("name"), ValueType(kind) if kind else None, value, line_of(element))
+        return Constant(
+            attribute(element, "name"), ValueType(kind) if kind else None, value, line_of(element)
+        )
 
     @staticmethod
     def resource(element: etree._Element) -> Resource:
-        status = child(element, "status")
+        status = required_child(element, "status")
         return Resource(
-            element.get("name"),
-            ResourceUse(status.get("type")),
+            attribute(element, "name"),
+            ResourceUse(attribute(status, "type")),
             _float(element, "quantity"),
             _float(status, "frequency"),
             _float(status, "duration"),
@@ -410,7 +443,7 @@ class PLPReader(ExpressionReader):
 
     def repeat(self) -> Repeat | None:
         element = self.section("repeat")
-        return None if element is None else Repeat(float(element.get("period")), line_of(element))
+        return None if element is None else Repeat(float(attribute(element, "period")), line_of(element))
 
     def goal(self, tag: str) -> Condition | None:
         element = self.section(tag)
@@ -447,19 +480,19 @@ class PLPReader(ExpressionReader):
             failure_termination_conditions=self.conditions(self.section("failure_termination_condition")),
         )
 
-    def observe(self, common: dict[str, object]) -> ObservePLP:
+    def observe(self, common: CommonSections) -> ObservePLP:
         by_condition = self.section("observation_goal_condition")
         by_parameter = self.section("observation_goal_parameter")
         goal: ConditionObservation | ParameterObservation | None = None
         if by_condition is not None:
             goal = ConditionObservation(
                 self.only_condition(by_condition),
-                by_condition.get("result_parameter_name"),
+                attribute(by_condition, "result_parameter_name"),
                 line_of(by_condition),
             )
         elif by_parameter is not None:
             goal = ParameterObservation(
-                self.parameter_ref(child(by_parameter, "param")), line_of(by_parameter)
+                self.parameter_ref(required_child(by_parameter, "param")), line_of(by_parameter)
             )
         return ObservePLP(
             **common,
@@ -489,9 +522,9 @@ class PLPReader(ExpressionReader):
         return CorrectParameterObservation(
             self.probability_table(child(element, "probability_given_observed_value")),
             ConfidenceInterval(
-                float(bounds[0].get("value")),
+                float(attribute(bounds[0], "value")),
                 _bool(bounds[0], "inclusive"),
-                float(bounds[1].get("value")),
+                float(attribute(bounds[1], "value")),
                 _bool(bounds[1], "inclusive"),
                 line_of(interval),
             )
@@ -506,7 +539,7 @@ class PLPReader(ExpressionReader):
             return TimeException(self.expression(element), line_of(element))
         return self.condition(element)
 
-    def maintain(self, common: dict[str, object]) -> MaintainPLP:
+    def maintain(self, common: CommonSections) -> MaintainPLP:
         maintained = self.section("maintained_condition")
         success = self.section("success_termination_condition")
         return MaintainPLP(

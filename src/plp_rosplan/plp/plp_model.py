@@ -299,9 +299,14 @@ class PLP:
         return next((c for c in self.constants if c.name == name), None)
 
     @property
+    def declarations(self) -> tuple[Parameter | Variable | Constant, ...]:
+        """Every parameter, variable and constant, in that order."""
+        return (*self.parameters, *self.variables, *self.constants)
+
+    @property
     def declared_names(self) -> frozenset[str]:
         """Every parameter, variable and constant name."""
-        return frozenset(d.name for d in (*self.parameters, *self.variables, *self.constants))
+        return frozenset(d.name for d in self.declarations)
 
 
 @dataclass(frozen=True, kw_only=True)

@@ -7,9 +7,11 @@ children) are rewritten in memory to the ``PLP-schemas`` form before validation,
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
 from functools import cache
 from pathlib import Path
+from typing import Protocol, cast
 
 from lxml import etree
 
@@ -37,6 +39,13 @@ class Document:
     kind: str
 
 
+class _LogEntry(Protocol):
+    """What a schema validation error tells."""
+
+    line: int
+    message: str
+
+
 @cache
 def _schema(file_name: str) -> etree.XMLSchema:
     return etree.XMLSchema(etree.parse(str(SCHEMA_DIR / file_name)))
@@ -62,6 +71,52 @@ def local_name(element: etree._Element) -> str:
     return etree.QName(element).localname
 
 
+def line_of(element: etree._Element) -> int:
+    """The element's 1-based source line, 0 when unknown (an element built in code)."""
+    # lxml's type stubs leave ``sourceline`` untyped; it is an int or None.
+    line: object = element.sourceline
+    return line if isinstance(line, int) else 0
+
+
+def children(element: etree._Element | None, tag: str | None = None) -> list[etree._Element]:
+    """The child elements (all, or those named ``tag``), without comments; none of no element."""
+    if element is None:
+        return []
+    return [c for c in element if isinstance(c.tag, str) and (tag is None or c.tag == tag)]
+
+
+def child(element: etree._Element | None, tag: str) -> etree._Element | None:
+    """The first child named ``tag``, None when there is none."""
+    found = children(element, tag)
+    return found[0] if found else None
+
+
+class SchemaMismatch(LookupError):
+    """A document that lacks what its schema requires: it was read without being validated."""
+
+
+def required_child(element: etree._Element, tag: str) -> etree._Element:
+    """The first child named ``tag``, which the schema requires of ``element``."""
+    found = child(element, tag)
+    if found is None:
+        raise SchemaMismatch(
+            f"line {line_of(element)}: <{element.tag}> has no <{tag}>, which the schema requires; "
+            "read only schema-valid documents"
+        )
+    return found
+
+
+def attribute(element: etree._Element, name: str) -> str:
+    """The attribute ``name``, which the schema requires of ``element``."""
+    value = element.get(name)
+    if value is None:
+        raise SchemaMismatch(
+            f"line {line_of(element)}: <{element.tag}> has no {name}, which the schema requires; "
+            "read only schema-valid documents"
+        )
+    return value
+
+
 def _drop_legacy_namespace(root: etree._Element) -> None:
     for element in root.iter(f"{{{LEGACY_DETECT_NAMESPACE}}}*"):
         element.tag = local_name(element)
@@ -85,7 +140,7 @@ def parse_root(path: Path, sink: DiagnosticSink, tree: etree._ElementTree | None
     name, namespace = local_name(root), etree.QName(root).namespace
     if name not in SCHEMA_OF_ROOT:
         sink.error(
-            root.sourceline or 0,
+            line_of(root),
             f"root element <{name}> is not a PLP or glue file; expected one of {', '.join(SCHEMA_OF_ROOT)}",
         )
         return None
@@ -93,7 +148,7 @@ def parse_root(path: Path, sink: DiagnosticSink, tree: etree._ElementTree | None
         _drop_legacy_namespace(root)
     elif namespace != PLP_NAMESPACE:
         sink.error(
-            root.sourceline or 0,
+            line_of(root),
             f"root element <{name}> must be in namespace '{PLP_NAMESPACE}' (write "
             f'<plps:{name} xmlns:plps="{PLP_NAMESPACE}" ...>), found '
             f"{repr(namespace) if namespace else 'no namespace'}",
@@ -111,11 +166,12 @@ def validate(document: Document, sink: DiagnosticSink) -> bool:
     except etree.XMLSchemaValidateError as error:
         # libxml2 gives up on unresolved entity references (entities are never expanded here).
         sink.error(
-            document.root.sourceline or 1,
+            line_of(document.root) or 1,
             f"schema validation impossible: {error}; PLP and glue files must not use DOCTYPE entities",
         )
         return False
-    for entry in schema.error_log:
+    # lxml's type stubs give the error log no members; it iterates over its entries.
+    for entry in cast(Iterable[_LogEntry], schema.error_log):
         sink.error(entry.line, f"schema: {entry.message}")
     return False
 

@@ -285,3 +285,15 @@ def test_conditions_evaluate_over_facts_and_values():
         format_condition(ExistsCondition((a,), AndCondition((at_a, slow))))
         == "exists a - area: ((at(a)) and (speed < limit))"
     )
+
+
+def test_a_bound_name_hides_the_outer_one_and_leaves_the_others_visible():
+    outer = Environment({"a": 1, "b": 2}, at_start=Environment({"a": 0, "b": 0}))
+    inner = outer.bind("a", 3)
+    assert dict(inner.values) == {"a": 3, "b": 2} and len(inner.values) == 2
+    assert evaluate(parse_expression("a + b"), inner) == 5
+    assert evaluate(parse_expression("a@pre"), inner) == 3  # a quantified variable has one value
+    assert dict(outer.bind("c", 4).bind("a", 5).values) == {"a": 5, "c": 4, "b": 2}
+    assert dict(outer.values) == {"a": 1, "b": 2}
+    with pytest.raises(UnboundName, match="'d' has no value"):
+        inner.lookup("d")

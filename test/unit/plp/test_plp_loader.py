@@ -8,6 +8,7 @@ from lxml import etree
 
 from plp_rosplan.plp.conditions import (
     AssignmentEffect,
+    ConditionalEffect,
     ExistsCondition,
     ForallEffect,
     FormulaCondition,
@@ -16,11 +17,14 @@ from plp_rosplan.plp.conditions import (
     OrCondition,
     ParameterRef,
     PredicateCondition,
+    PredicateEffect,
+    QuantifiedVariable,
     RangeCondition,
 )
-from plp_rosplan.plp.diagnostics import PLPError, Severity
+from plp_rosplan.plp.diagnostics import DiagnosticSink, PLPError, Severity
 from plp_rosplan.plp.expressions import Comparison, Name, Null, Number, String, Unparsed
 from plp_rosplan.plp.library_loader import check_plp, load_library, load_plp, survey
+from plp_rosplan.plp.model_builder import read_plp
 from plp_rosplan.plp.plp_model import (
     AchievePLP,
     Concurrency,
@@ -40,6 +44,7 @@ from plp_rosplan.plp.plp_model import (
     ValueType,
 )
 from plp_rosplan.plp.validate_command import validate_paths
+from plp_rosplan.plp.xmlio import SchemaMismatch, parse_root
 
 ORIGINAL_SCHEMA = {
     "achieve_plp": "AchievePLP_schema.xsd",
@@ -203,6 +208,53 @@ def test_achieve_fixture(fixtures):
     assert plp.side_effects[1].variables[0].type == "area"
     assert plp.failure_modes[1].condition is None
     assert plp.runtime_given_failure.unconditional == Gamma(Number(2), Number(3))
+
+
+def test_effects_nest_as_the_schema_allows(tmp_path):
+    path = tmp_path / "close_doors.xml"
+    path.write_text(
+        '<plps:achieve_plp xmlns:plps="PLP-schemas" name="close_doors">\n'
+        "  <side_effects>\n"
+        '    <conditional_effect><predicate_condition name="alarm"/>\n'
+        '      <forall_effect><param name="d" type="door"/>\n'
+        '        <not_effect><predicate_effect name="open"><field value="d"/></predicate_effect>'
+        "</not_effect>\n"
+        "      </forall_effect>\n"
+        "    </conditional_effect>\n"
+        '    <forall_effect><param name="d"/><assignment_effect key_description="reset">'
+        '<param name="count"/><expression value="0"/></assignment_effect></forall_effect>\n'
+        "  </side_effects>\n"
+        "</plps:achieve_plp>\n"
+    )
+    plp, _ = check_plp(path)
+    door = QuantifiedVariable("d", "door")
+    assert plp.side_effects == (
+        ConditionalEffect(
+            PredicateCondition("alarm"),
+            ForallEffect((door,), NotEffect(PredicateEffect("open", ("d",)))),
+        ),
+        ForallEffect(
+            (QuantifiedVariable("d"),),
+            AssignmentEffect("reset", ParameterRef("count"), Number(0)),
+        ),
+    )
+    assert [e.line for e in plp.side_effects] == [3, 8]
+
+
+def test_reading_a_document_without_its_schema_check_names_what_it_lacks(tmp_path):
+    path = tmp_path / "unchecked.xml"
+    path.write_text(
+        '<plps:achieve_plp xmlns:plps="PLP-schemas" name="unchecked">\n'
+        "  <preconditions>\n"
+        "    <predicate_condition/>\n"
+        "  </preconditions>\n"
+        "</plps:achieve_plp>\n"
+    )
+    sink = DiagnosticSink(path)
+    document = parse_root(path, sink)
+    assert document is not None and not sink.diagnostics
+    with pytest.raises(SchemaMismatch, match="line 3: <predicate_condition> has no name, which the schema"):
+        read_plp(document, sink)
 
 
 def test_maintain_fixture(fixtures):
