@@ -20,7 +20,7 @@ from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 import rostest
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-REFERENCE = os.path.join(HERE, "..", "fixtures", "dispatch", "reference")
+REFERENCE = os.path.join(HERE, "..", "fixtures", "reference", "plp-examples")
 FAILED = 10
 
 

@@ -23,13 +23,18 @@ from plp_rosplan.plp.glue import ChannelKind
 from plp_rosplan.plp.library_loader import load_library
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "dispatch"
+REFERENCE = FIXTURES.parent / "reference" / "plp-examples"  # the rigs' folder "reference"
 FETCH = ("locate_cup", "goto_cup", "grasp_cup")
+
+
+def fixture_folder(folder: str) -> Path:
+    return REFERENCE if folder == "reference" else FIXTURES / folder
 
 
 @cache
 def compiled(folder: str, mode: Mode):
     """The library in ``folder`` and the domain ``plp compile`` makes of it."""
-    library = load_library(FIXTURES / folder)
+    library = load_library(fixture_folder(folder))
     return library, compile_library(library, CompileOptions(mode)).domain
 
 
@@ -191,7 +196,7 @@ def make_rig(
     library, domain = compiled(folder, mode)
     config = configure(
         DispatcherSettings(
-            str(FIXTURES / folder), plp_name, plp_name, CompileOptions(mode), timeouts=timeouts
+            str(fixture_folder(folder)), plp_name, plp_name, CompileOptions(mode), timeouts=timeouts
         ),
         library,
     )

@@ -16,7 +16,7 @@ from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.plp.library_loader import load_library
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "dispatch"
-REFERENCE = FIXTURES / "reference"  # the 2017 examples, unchanged
+REFERENCE = FIXTURES.parent / "reference" / "plp-examples"  # the 2017 examples, unchanged
 
 
 def test_one_short_valid_dispatcher_per_plp_and_a_launch_file(tmp_path):

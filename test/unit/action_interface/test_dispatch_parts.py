@@ -84,7 +84,7 @@ def test_channel_types_of_a_topic_a_service_and_an_action():
 
 
 def test_legacy_glue_triggers_on_the_execution_parameters_topic():
-    library = load_library(FIXTURES / "reference")
+    library = load_library(FIXTURES.parent / "reference" / "plp-examples")
     wiring = wire(library.plps["observe_gateway"], library.glue_for("observe_gateway"))
     [trigger] = wiring.triggers
     assert (trigger.channel.name, trigger.part) == ("/observe_gateway_cmd", MessagePart.MESSAGE)
