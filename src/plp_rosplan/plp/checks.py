@@ -113,21 +113,20 @@ _TOLERANCE = 1e-9
 T = TypeVar("T")
 
 
-def _per_class(compute: Callable[[type], T]) -> Callable[[type], T]:
-    """``compute`` remembered per class (``functools.cache`` would do, but its type declares a class
-    an unusable key)."""
-    known: dict[type, T] = {}
+class _PerClass(dict[type, T]):
+    """``compute(kind)``, computed once per class and then looked up: the model walk asks for every
+    node (``functools.cache`` would do, but its type declares a class an unusable key)."""
 
-    def lookup(kind: type) -> T:
-        if kind not in known:
-            known[kind] = compute(kind)
-        return known[kind]
+    def __init__(self, compute: Callable[[type], T]):
+        super().__init__()
+        self.compute = compute
 
-    return lookup
+    def __missing__(self, kind: type) -> T:
+        value = self[kind] = self.compute(kind)
+        return value
 
 
-@_per_class
-def _node_fields(kind: type) -> tuple[str, ...] | None:
+def _fields_of_node(kind: type) -> tuple[str, ...] | None:
     """The fields of a model class, None for what is not a model node (expressions included).
 
     Per class, because ``dataclasses.fields`` on every node made the checks the slowest part of
@@ -137,16 +136,19 @@ def _node_fields(kind: type) -> tuple[str, ...] | None:
     return tuple(f.name for f in fields(kind))
 
 
-@_per_class
-def _name_use_fields(kind: type) -> tuple[str, ...] | None:
-    names = _node_fields(kind)
+def _name_use_fields_of(kind: type) -> tuple[str, ...] | None:
+    names = _node_fields[kind]
     return None if names is None else tuple(n for n in names if n not in ("name", "source"))
 
 
-@_per_class
-def _may_use_names(kind: type) -> bool:
+def _may_hold_names(kind: type) -> bool:
     """False for the plain values (text, numbers, None) that :func:`_name_uses` has nothing in."""
     return issubclass(kind, tuple) or is_dataclass(kind)
+
+
+_node_fields = _PerClass(_fields_of_node)
+_name_use_fields = _PerClass(_name_use_fields_of)
+_may_use_names = _PerClass(_may_hold_names)
 
 
 def _nodes(root: object) -> list[object]:
@@ -158,7 +160,7 @@ def _nodes(root: object) -> list[object]:
         if isinstance(node, tuple):
             pending.extend(reversed(node))
             continue
-        names = _node_fields(type(node))
+        names = _node_fields[type(node)]
         if names is not None:
             found.append(node)
             pending.extend(getattr(node, name) for name in reversed(names))
@@ -183,12 +185,12 @@ def _name_uses(node: object, line: int = 0) -> Iterator[NameUse]:
         yield NameUse(node.result_parameter_name, node.line)
         yield from condition_names(node.condition)
     else:
-        names = _name_use_fields(type(node))
+        names = _name_use_fields[type(node)]
         if names is not None:
             here = getattr(node, "line", 0) or line
             for name in names:
                 value = getattr(node, name)
-                if _may_use_names(type(value)):
+                if _may_use_names[type(value)]:
                     yield from _name_uses(value, here)
 
 

@@ -82,7 +82,8 @@ def children(element: etree._Element | None, tag: str | None = None) -> list[etr
     """The child elements (all, or those named ``tag``), without comments; none of no element."""
     if element is None:
         return []
-    return [c for c in element if isinstance(c.tag, str) and (tag is None or c.tag == tag)]
+    # Filtered inside lxml: no Python object is made for a child that is not wanted.
+    return list(element.iterchildren(tag if tag is not None else etree.Element))
 
 
 def child(element: etree._Element | None, tag: str) -> etree._Element | None:
