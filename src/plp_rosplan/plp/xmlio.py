@@ -79,7 +79,7 @@ def line_of(element: etree._Element) -> int:
 
 
 def children(element: etree._Element | None, tag: str | None = None) -> list[etree._Element]:
-    """The child elements (all, or those named ``tag``), without comments; none of no element."""
+    """The child elements (all, or those named ``tag``), without comments; none for no element."""
     if element is None:
         return []
     # Filtered inside lxml: no Python object is made for a child that is not wanted.
