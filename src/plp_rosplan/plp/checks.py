@@ -14,10 +14,9 @@ one outcome for *different* conditions are not summed: P(s | c1) = 0.9 and P(s |
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import fields, is_dataclass
-from functools import cache
-from typing import Any
+from typing import TypeVar
 
 from plp_rosplan.plp.conditions import (
     AndCondition,
@@ -111,10 +110,23 @@ _CONDITIONS = (
 )
 _EFFECTS = (PredicateEffect, NotEffect, AssignmentEffect, ForallEffect, ConditionalEffect)
 _TOLERANCE = 1e-9
+T = TypeVar("T")
 
 
-@cache
-def _node_fields(kind: type) -> tuple[str, ...] | None:
+class _PerClass(dict[type, T]):
+    """``compute(kind)``, computed once per class and then looked up: the model walk asks for every
+    node (``functools.cache`` would do, but its type declares a class an unusable key)."""
+
+    def __init__(self, compute: Callable[[type], T]):
+        super().__init__()
+        self.compute = compute
+
+    def __missing__(self, kind: type) -> T:
+        value = self[kind] = self.compute(kind)
+        return value
+
+
+def _fields_of_node(kind: type) -> tuple[str, ...] | None:
     """The fields of a model class, None for what is not a model node (expressions included).
 
     Per class, because ``dataclasses.fields`` on every node made the checks the slowest part of
@@ -124,35 +136,38 @@ def _node_fields(kind: type) -> tuple[str, ...] | None:
     return tuple(f.name for f in fields(kind))
 
 
-@cache
-def _name_use_fields(kind: type) -> tuple[str, ...] | None:
-    names = _node_fields(kind)
+def _name_use_fields_of(kind: type) -> tuple[str, ...] | None:
+    names = _node_fields[kind]
     return None if names is None else tuple(n for n in names if n not in ("name", "source"))
 
 
-@cache
-def _may_use_names(kind: type) -> bool:
+def _may_hold_names(kind: type) -> bool:
     """False for the plain values (text, numbers, None) that :func:`_name_uses` has nothing in."""
     return issubclass(kind, tuple) or is_dataclass(kind)
 
 
-def _nodes(root: Any) -> list[Any]:
+_node_fields = _PerClass(_fields_of_node)
+_name_use_fields = _PerClass(_name_use_fields_of)
+_may_use_names = _PerClass(_may_hold_names)
+
+
+def _nodes(root: object) -> list[object]:
     """Every model node under ``root`` (pre-order), not descending into expressions."""
-    found = []
-    pending = [root]
+    found: list[object] = []
+    pending: list[object] = [root]
     while pending:
         node = pending.pop()
         if isinstance(node, tuple):
             pending.extend(reversed(node))
             continue
-        names = _node_fields(type(node))
+        names = _node_fields[type(node)]
         if names is not None:
             found.append(node)
             pending.extend(getattr(node, name) for name in reversed(names))
     return found
 
 
-def _name_uses(node: Any, line: int = 0) -> Iterator[NameUse]:
+def _name_uses(node: object, line: int = 0) -> Iterator[NameUse]:
     if isinstance(node, tuple):
         for item in node:
             yield from _name_uses(item, line)
@@ -170,18 +185,18 @@ def _name_uses(node: Any, line: int = 0) -> Iterator[NameUse]:
         yield NameUse(node.result_parameter_name, node.line)
         yield from condition_names(node.condition)
     else:
-        names = _name_use_fields(type(node))
+        names = _name_use_fields[type(node)]
         if names is not None:
             here = getattr(node, "line", 0) or line
             for name in names:
                 value = getattr(node, name)
-                if _may_use_names(type(value)):
+                if _may_use_names[type(value)]:
                     yield from _name_uses(value, here)
 
 
 def check_declarations(plp: PLP, sink: DiagnosticSink) -> None:
     first_line: dict[str, int] = {}
-    for declaration in (*plp.parameters, *plp.variables, *plp.constants):
+    for declaration in plp.declarations:
         if declaration.name in first_line:
             sink.error(
                 declaration.line,
@@ -209,7 +224,7 @@ def check_names(plp: PLP, sink: DiagnosticSink) -> None:
             )
 
 
-def check_probabilities(plp: PLP, nodes: Sequence[Any], sink: DiagnosticSink) -> None:
+def check_probabilities(plp: PLP, nodes: Sequence[object], sink: DiagnosticSink) -> None:
     for node in nodes:
         if isinstance(node, Probability):
             value = constant_number(node.value)
@@ -225,7 +240,9 @@ def check_probabilities(plp: PLP, nodes: Sequence[Any], sink: DiagnosticSink) ->
 def _check_outcome_sums(outcomes: list[tuple[str, ProbabilityTable]], sink: DiagnosticSink) -> None:
     by_condition: dict[str | None, list[tuple[str, float, int]]] = {}
     for outcome, table in outcomes:
-        entries = [(None, table.unconditional)] if table.unconditional else []
+        entries: list[tuple[str | None, Probability]] = (
+            [(None, table.unconditional)] if table.unconditional else []
+        )
         entries += [(format_condition(c.condition), c.probability) for c in table.conditional]
         for condition, probability in entries:
             value = constant_number(probability.value)
@@ -245,7 +262,7 @@ def _check_outcome_sums(outcomes: list[tuple[str, ProbabilityTable]], sink: Diag
             )
 
 
-def check_distributions(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
+def check_distributions(nodes: Sequence[object], sink: DiagnosticSink) -> None:
     for node in nodes:
         if isinstance(node, Uniform):
             low, high = constant_number(node.lower_bound), constant_number(node.upper_bound)
@@ -270,7 +287,7 @@ def check_distributions(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
                     sink.error(node.line, f"{kind} distribution with {name} {value:g}; it must be positive")
 
 
-def check_frequencies(nodes: Sequence[Any], sink: DiagnosticSink) -> None:
+def check_frequencies(nodes: Sequence[object], sink: DiagnosticSink) -> None:
     for node in nodes:
         if isinstance(node, ProgressMeasure) and node.frequency <= 0:
             sink.error(
