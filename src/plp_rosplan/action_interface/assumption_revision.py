@@ -1,4 +1,4 @@
-"""PO mode: the plan's assumptions about facts nobody has observed, and their revision (job 5).
+"""PO mode: the plan's assumptions about facts nobody has observed, and their revision.
 
 The compiler lists, for a PO problem, each fact it assumed (true or false) without knowing it, and
 how (:mod:`plp_rosplan.compiler.assumption_file`): STRONG (treated as known), WEAK (an action can

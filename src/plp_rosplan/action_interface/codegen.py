@@ -34,10 +34,7 @@ from pathlib import Path
 import jinja2
 
 from plp_rosplan.action_interface.configure import import_types
-from plp_rosplan.action_interface.message_types import MessageTypeError, field_type
 from plp_rosplan.action_interface.templates import TEMPLATE_DIR
-from plp_rosplan.action_interface.timeouts import TimeoutPolicy
-from plp_rosplan.action_interface.wiring import Trigger, Wiring, wire
 from plp_rosplan.compiler.compilation import ASSUMPTIONS_FILE, Compilation, compile_library
 from plp_rosplan.compiler.mapping import ActionMapping, mappings
 from plp_rosplan.compiler.options import CompileOptions
@@ -45,6 +42,9 @@ from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, has_errors
 from plp_rosplan.plp.glue import ChannelKind, Glue
 from plp_rosplan.plp.library_loader import Library, survey
 from plp_rosplan.plp.plp_model import PLP, ParameterGroup
+from plp_rosplan.runs.message_types import MessageTypeError, field_type
+from plp_rosplan.runs.timeouts import TimeoutPolicy
+from plp_rosplan.runs.wiring import Trigger, Wiring, wire
 
 LAUNCH_FILE = "dispatchers.launch"
 RUNNER = "plp_dispatcher"  # the plp_rosplan script that runs a generated file outside a package

@@ -17,16 +17,16 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from plp_rosplan.action_interface.assumption_revision import AssumptionBook
-from plp_rosplan.action_interface.message_types import ChannelTypes, MessageTypeError, channel_types
 from plp_rosplan.action_interface.runtime import ActionBinding, Options
-from plp_rosplan.action_interface.timeouts import TimeoutPolicy
-from plp_rosplan.action_interface.wiring import Wiring, wire
 from plp_rosplan.compiler.assumption_file import read_assumptions
 from plp_rosplan.compiler.mapping import action_mapping
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.plp.glue import Channel, Glue
 from plp_rosplan.plp.library_loader import Library, load_library
 from plp_rosplan.plp.plp_model import PLP
+from plp_rosplan.runs.message_types import ChannelTypes, MessageTypeError, channel_types
+from plp_rosplan.runs.timeouts import TimeoutPolicy
+from plp_rosplan.runs.wiring import Wiring, wire
 
 
 class ConfigurationError(ValueError):

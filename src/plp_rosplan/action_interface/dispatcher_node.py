@@ -50,10 +50,7 @@ from plp_rosplan.action_interface.configure import (
 )
 from plp_rosplan.action_interface.goal_gate import GoalGate
 from plp_rosplan.action_interface.kb_facts import KnowledgeBaseError
-from plp_rosplan.action_interface.message_types import BUILTIN_TYPES, ChannelTypes
 from plp_rosplan.action_interface.runtime import DispatcherRuntime
-from plp_rosplan.action_interface.termination import ModuleEnd
-from plp_rosplan.action_interface.timeouts import TimeoutPolicy
 from plp_rosplan.compiler.assumption_file import AssumptionFileError
 from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.kb.convert import (
@@ -69,6 +66,9 @@ from plp_rosplan.planning.nodes.message_conversion import action_of, esterel_of
 from plp_rosplan.planning.plan import PlanAction
 from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.glue import Channel, ChannelKind, MessagePart
+from plp_rosplan.runs.message_types import BUILTIN_TYPES, ChannelTypes
+from plp_rosplan.runs.termination import ModuleEnd
+from plp_rosplan.runs.timeouts import TimeoutPolicy
 
 DEFAULT_KNOWLEDGE_BASE = "rosplan_knowledge_base"
 DEFAULT_DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"

@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import argparse
 
-from plp_rosplan.action_interface.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
 from plp_rosplan.compiler.options import CompileOptions, Mode
+from plp_rosplan.runs.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
 
 
 def run(arguments: argparse.Namespace) -> int:

@@ -12,10 +12,10 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
-from plp_rosplan.action_interface.termination import truthy
-from plp_rosplan.action_interface.values import ParameterValues
 from plp_rosplan.compiler.mapping import FactPattern
 from plp_rosplan.plp.plp_model import PLP, ConditionObservation, DetectPLP, ObservePLP
+from plp_rosplan.runs.termination import truthy
+from plp_rosplan.runs.values import ParameterValues
 
 
 @dataclass(frozen=True)

@@ -1,4 +1,4 @@
-"""Where each execution parameter's value comes from when an action is dispatched (job 1).
+"""Where each execution parameter's value comes from when an action is dispatched.
 
 In this order:
 1. the dispatched PDDL argument, when the PLP parameter is an action parameter and the module wants
@@ -20,8 +20,8 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any, Protocol
 
-from plp_rosplan.action_interface.message_types import BUILTIN_TYPES
 from plp_rosplan.plp.plp_model import PLP, Parameter
+from plp_rosplan.runs.message_types import BUILTIN_TYPES
 
 
 class MessageStore(Protocol):

@@ -6,7 +6,7 @@ Per dispatched action (``ActionDispatch`` named like the compiled action):
    ``ACTION_ENABLED``, apply the at-start effects, and trigger the module (topic message, service
    call or actionlib goal, fields filled from the parameters and the glue's constants);
 2. watch the module's topics, service response, action result and feedback, and end the run as the
-   PLP says (:mod:`~plp_rosplan.action_interface.termination`): failure modes, termination conditions,
+   PLP says (:mod:`~plp_rosplan.runs.termination`): failure modes, termination conditions,
    goals, timeouts, progress measures;
 3. on success store the output parameters in the message store, apply the at-end effects and the
    observed values, send ``ACTION_SUCCEEDED_TO_GOAL_STATE``; on failure stop the module, undo the
@@ -34,20 +34,20 @@ from typing import Any, Protocol
 from plp_rosplan.action_interface.assumption_revision import AssumptionBook, plan_relies_on
 from plp_rosplan.action_interface.kb_facts import KnowledgeBase, KnowledgeBaseError, KnowledgeWorld
 from plp_rosplan.action_interface.kb_writes import ActionEffects, Atom, observed_updates, undo
-from plp_rosplan.action_interface.message_types import ChannelTypes
 from plp_rosplan.action_interface.observation import ObservedFact, observed_facts
 from plp_rosplan.action_interface.resolution import MessageStore, output_keys, resolve
-from plp_rosplan.action_interface.termination import ModuleEnd, RunMonitor, Verdict
-from plp_rosplan.action_interface.timeouts import TimeoutPolicy
 from plp_rosplan.action_interface.triggering import ModuleDriver, ModulePort, TriggerError
-from plp_rosplan.action_interface.values import ParameterValues
-from plp_rosplan.action_interface.wiring import Wiring
 from plp_rosplan.compiler.mapping import ActionMapping, FactPattern
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.action_effects import FactUpdate
 from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus, PlanAction
 from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
 from plp_rosplan.plp.plp_model import PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP
+from plp_rosplan.runs.message_types import ChannelTypes
+from plp_rosplan.runs.termination import ModuleEnd, RunMonitor, Verdict
+from plp_rosplan.runs.timeouts import TimeoutPolicy
+from plp_rosplan.runs.values import ParameterValues
+from plp_rosplan.runs.wiring import Wiring
 
 
 class PlannerPort(Protocol):

@@ -12,17 +12,17 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any, Protocol
 
-from plp_rosplan.action_interface.message_types import (
+from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, write_path
+from plp_rosplan.plp.glue import Channel, ChannelKind
+from plp_rosplan.plp.plp_model import Parameter
+from plp_rosplan.runs.message_types import (
     ChannelTypes,
     MessageTypeError,
     convert_value,
     field_type,
 )
-from plp_rosplan.action_interface.values import ParameterValues
-from plp_rosplan.action_interface.wiring import Trigger, Wiring
-from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, write_path
-from plp_rosplan.plp.glue import Channel, ChannelKind
-from plp_rosplan.plp.plp_model import Parameter
+from plp_rosplan.runs.values import ParameterValues
+from plp_rosplan.runs.wiring import Trigger, Wiring
 
 
 class ModulePort(Protocol):

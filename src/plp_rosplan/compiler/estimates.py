@@ -2,9 +2,9 @@
 
 **Duration** = the expected runtime given success, in whole seconds (at least 1; the embedded
 temporal engine, aries, takes integer durations only): the mean of ``uniform`` ((a+b)/2),
-``normal`` (its mean), ``gamma`` (k * theta) or ``exp`` (1 / lambda), as
-:mod:`plp_rosplan.monitor.distributions` computes it.  A conditional table uses the
-mean of its entries' means (the planner cannot tell which condition will hold).  A distribution
+``normal`` (its mean), ``gamma`` (k * theta) or ``exp`` (1 / lambda), by the closed forms of
+the PLP model (``mean_of`` of its distribution classes).  A conditional table uses the mean of its
+entries' means (the planner cannot tell which condition will hold).  A distribution
 that depends on run-time values (``gateway_location(gateway).distance``), ``other_dist``, or no
 runtime at all gives :data:`DEFAULT_DURATION` seconds.  Maintain PLPs use ``runtime_given_success``,
 else ``time_until_true``; detect PLPs have no runtime in their schema.
@@ -27,8 +27,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from plp_rosplan.monitor.distributions import DistributionError, concrete, parameter_expressions
-from plp_rosplan.plp.evaluation import Environment, constant_number
+from plp_rosplan.plp.evaluation import constant_number
 from plp_rosplan.plp.expressions import Expr, Unparsed, format_expression, names_used
 from plp_rosplan.plp.plp_model import (
     PLP,
@@ -37,6 +36,7 @@ from plp_rosplan.plp.plp_model import (
     Distribution,
     MaintainPLP,
     ObservePLP,
+    OtherDistribution,
     ProbabilityTable,
     RuntimeTable,
 )
@@ -70,15 +70,21 @@ def _number(expr: Expr) -> float:
 
 
 def distribution_mean(distribution: Distribution) -> float:
-    """The mean (by :mod:`plp_rosplan.monitor.distributions`, the one place distributions become
-    numbers); raises :class:`_NotConstant` with the reason when it is not a number here."""
-    try:
-        _, expressions = parameter_expressions(distribution)
-        for expression in expressions:
-            _number(expression)
-        return concrete(distribution, Environment()).mean()
-    except DistributionError as error:
-        raise _NotConstant(str(error)) from None
+    """The closed-form mean; raises :class:`_NotConstant` with the reason when it is not a number
+    here (the reasons the run-time distributions give too)."""
+    if isinstance(distribution, OtherDistribution):
+        raise _NotConstant(distribution.unusable)
+    values = tuple(_number(expression) for expression in distribution.parameters)
+    where = f"line {distribution.line}" if distribution.line else "distribution"
+    shown = f"{distribution.family}({', '.join(f'{v:g}' for v in values)})"
+    problem = (
+        distribution.impossible(values)
+        if all(math.isfinite(v) for v in values)
+        else "parameters must be finite numbers"
+    )
+    if problem:
+        raise _NotConstant(f"{where}: {shown}: {problem}")
+    return distribution.mean_of(values)
 
 
 def expected_runtime(table: RuntimeTable | None, what: str) -> Estimate:

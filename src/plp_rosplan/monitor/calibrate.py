@@ -23,9 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import stats
 
-from plp_rosplan.monitor.estimate import ProbabilityEstimate, RuntimeEstimate
 from plp_rosplan.monitor.log import ExecutionRecord
 from plp_rosplan.monitor.tracker import Outcome
+from plp_rosplan.runs.run_estimate import ProbabilityEstimate, RuntimeEstimate
 
 ENDED = (Outcome.SUCCESS, Outcome.FAILURE, Outcome.TIMEOUT)
 

@@ -29,8 +29,8 @@ def calibrate_library(
 ) -> tuple[list[ModuleCalibration], list[str]]:
     """The calibration of every PLP that has runs in ``records``, and notes about the others."""
     from plp_rosplan.monitor.calibrate import calibrate_module
-    from plp_rosplan.monitor.estimate import failure_mode_names
     from plp_rosplan.monitor.monitor import file_digest
+    from plp_rosplan.runs.run_estimate import failure_mode_names
 
     by_plp: dict[str, list[ExecutionRecord]] = defaultdict(list)
     for record in records:

@@ -8,8 +8,13 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-from plp_rosplan.monitor.estimate import QUANTILE_LEVELS, ProbabilityEstimate, RunEstimate, unknown_conditions
 from plp_rosplan.monitor.tracker import Alert, Ending
+from plp_rosplan.runs.run_estimate import (
+    QUANTILE_LEVELS,
+    ProbabilityEstimate,
+    RunEstimate,
+    unknown_conditions,
+)
 
 
 class ReportEvent:

@@ -22,9 +22,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from plp_rosplan.monitor.distributions import DistributionError
-from plp_rosplan.monitor.estimate import RunEstimate
 from plp_rosplan.monitor.tracker import Outcome, WarningKind
+from plp_rosplan.runs.distributions import DistributionError
+from plp_rosplan.runs.run_estimate import RunEstimate
 
 FORMAT = "plp_rosplan.monitor/1"
 _REQUIRED = ("plp", "execution", "triggered_at", "outcome", "runtime", "estimate")

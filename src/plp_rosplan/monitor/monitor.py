@@ -6,7 +6,7 @@ publishes the :class:`Report` objects they return.  One :class:`ExecutionTracker
 running execution; this class adds what needs several of them: a module triggered while a module it
 is mutex with (``concurrent_modules``, ``complete_mutex``) is running, or while another module holds
 one of its exclusive resources, gets a warning naming that module.  Each module's parameter values
-(:class:`~plp_rosplan.action_interface.values.ParameterValues`) live across its runs, so the estimate at a
+(:class:`~plp_rosplan.runs.values.ParameterValues`) live across its runs, so the estimate at a
 trigger sees the latest inputs.
 """
 
@@ -17,14 +17,14 @@ from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from plp_rosplan.action_interface.values import ParameterValues
-from plp_rosplan.action_interface.wiring import Route
 from plp_rosplan.monitor.execution_report import Report, ReportEvent, show
 from plp_rosplan.monitor.log import ExecutionRecord, LoggedWarning
 from plp_rosplan.monitor.tracker import Alert, Ending, ExecutionTracker, Outcome, TrackerSettings, WarningKind
 from plp_rosplan.plp.conditions import World
 from plp_rosplan.plp.library_loader import Library
 from plp_rosplan.plp.plp_model import PLP, Concurrency, Parameter, ResourceUse
+from plp_rosplan.runs.values import ParameterValues
+from plp_rosplan.runs.wiring import Route
 
 
 @dataclass

@@ -30,16 +30,12 @@ from actionlib_msgs.msg import GoalID, GoalStatus
 from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 
-from plp_rosplan.action_interface.message_types import MessageTypeError, channel_types
-from plp_rosplan.action_interface.termination import TimeoutPolicy
-from plp_rosplan.action_interface.timeouts import ROS_LATENCY_MARGIN
 from plp_rosplan.compiler.compilation import compile_library
 from plp_rosplan.compiler.mapping import mappings
 from plp_rosplan.monitor.execution_report import Report, ReportEvent, report_fields
 from plp_rosplan.monitor.log import ExecutionLog, ExecutionRecord
 from plp_rosplan.monitor.monitor import Monitor
 from plp_rosplan.monitor.tracker import Outcome, TrackerSettings
-from plp_rosplan.monitor.truth import NoFacts
 from plp_rosplan.monitor.watch import Watch, arguments, dispatched_arguments, is_stop, watch
 from plp_rosplan.msg import PLPExecutionReport
 from plp_rosplan.planning.nodes.common import param, private_name
@@ -47,6 +43,10 @@ from plp_rosplan.planning.plan import FAILURE_MODE, FAILURE_REASON
 from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.glue import Channel, MessagePart
 from plp_rosplan.plp.library_loader import Library, load_library
+from plp_rosplan.runs.message_types import MessageTypeError, channel_types
+from plp_rosplan.runs.termination import TimeoutPolicy
+from plp_rosplan.runs.timeouts import ROS_LATENCY_MARGIN
+from plp_rosplan.runs.truth import NoFacts
 
 _DISPATCHES_KEPT = 1000
 _PREEMPTED_STATES = (GoalStatus.PREEMPTED, GoalStatus.RECALLED)

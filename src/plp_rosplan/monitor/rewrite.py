@@ -9,7 +9,7 @@ What changes, for a PLP whose calibration flags something (the others are copied
   decided to be under that row alone at their trigger.  A row with fewer than ``min_runs`` such
   runs keeps its number (rows whose condition reads a non-observable parameter never have any).
 - **A runtime distribution**, if its check is flagged, unconditional and with constant parameters:
-  refitted, same kind, to the observed runtimes (:func:`plp_rosplan.monitor.distributions.fit`).
+  refitted, same kind, to the observed runtimes (:func:`plp_rosplan.runs.distributions.fit`).
   Distributions that depend on run parameters or conditions are left, with a note.
 
 Elements are found by tag and source line (the model keeps both); only their ``value`` attributes
@@ -29,8 +29,6 @@ from pathlib import Path
 from lxml import etree
 
 from plp_rosplan.monitor.calibrate import ENDED, ModuleCalibration, RuntimeCheck, Settings
-from plp_rosplan.monitor.distributions import XML_ELEMENTS, DistributionError, fit, parameter_expressions
-from plp_rosplan.monitor.estimate import ProbabilityEstimate, failure_mode_name
 from plp_rosplan.monitor.log import ExecutionRecord
 from plp_rosplan.monitor.tracker import Outcome
 from plp_rosplan.plp.evaluation import constant_number
@@ -44,6 +42,8 @@ from plp_rosplan.plp.plp_model import (
     ProbabilityTable,
     RuntimeTable,
 )
+from plp_rosplan.runs.distributions import XML_ELEMENTS, DistributionError, fit, parameter_expressions
+from plp_rosplan.runs.run_estimate import ProbabilityEstimate, failure_mode_name
 
 
 class RewriteError(ValueError):

@@ -1,16 +1,16 @@
 """Watching one execution of one PLP module, from its trigger to its end, without ROS.
 
 When and how a run ends is decided by the dispatcher's own rules,
-:class:`plp_rosplan.action_interface.termination.RunMonitor` (failure modes, termination conditions, goals,
+:class:`plp_rosplan.runs.termination.RunMonitor` (failure modes, termination conditions, goals,
 module results, timeouts, progress measures, the maintained condition), so the monitor judges every
 run the way a dispatcher would.  This class adds what only a monitor reports:
 
-- the PLP's estimate for the run (:func:`plp_rosplan.monitor.estimate.estimate_run`) at the trigger;
+- the PLP's estimate for the run (:func:`plp_rosplan.runs.run_estimate.estimate_run`) at the trigger;
 - a warning each time the elapsed time passes one of ``warn_quantiles`` of the runtime given success;
 - a warning when a concurrency condition starts to be violated (again only after it held once more);
 - for a failed progress measure or maintained condition, a warning of that kind before the end.
 
-Values are kept by a :class:`plp_rosplan.action_interface.values.ParameterValues` shared by the runs of one
+Values are kept by a :class:`plp_rosplan.runs.values.ParameterValues` shared by the runs of one
 module (so the latest sensor inputs are known at the trigger); set them, then call
 :meth:`ExecutionTracker.changed`.  A failure names a failure mode only if it is one of the PLP's (the
 mode whose condition ended the run, or else the first whose condition holds at the end).
@@ -21,12 +21,12 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from plp_rosplan.action_interface.termination import ModuleEnd, RunMonitor, TimeoutPolicy, Verdict
-from plp_rosplan.action_interface.values import ParameterValues
-from plp_rosplan.monitor.estimate import RunEstimate, estimate_run, failure_mode_name, failure_mode_names
-from plp_rosplan.monitor.truth import decide
 from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
 from plp_rosplan.plp.plp_model import PLP
+from plp_rosplan.runs.run_estimate import RunEstimate, estimate_run, failure_mode_name, failure_mode_names
+from plp_rosplan.runs.termination import ModuleEnd, RunMonitor, TimeoutPolicy, Verdict
+from plp_rosplan.runs.truth import decide
+from plp_rosplan.runs.values import ParameterValues
 
 
 class Outcome(str, Enum):

@@ -1,5 +1,5 @@
 """What the monitor listens to for each PLP, derived from its glue through the dispatcher's wiring
-(:func:`plp_rosplan.action_interface.wiring.wire`), so monitor and dispatcher read a glue file alike.
+(:func:`plp_rosplan.runs.wiring.wire`), so monitor and dispatcher read a glue file alike.
 
 A module starts when a message arrives on its trigger topic, or an actionlib goal on
 ``<action>/goal``; the actionlib result (``<action>/result``) ends it, ``<action>/cancel`` and the
@@ -16,10 +16,10 @@ from collections.abc import Mapping
 from dataclasses import dataclass
 from typing import Any
 
-from plp_rosplan.action_interface.wiring import Route, Trigger, Wiring, wire
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, read_path
 from plp_rosplan.plp.glue import Channel, ChannelCall, ChannelKind, Glue
 from plp_rosplan.plp.plp_model import PLP, Parameter
+from plp_rosplan.runs.wiring import Route, Trigger, Wiring, wire
 
 
 @dataclass(frozen=True)

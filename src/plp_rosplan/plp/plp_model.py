@@ -172,6 +172,23 @@ class Uniform:
     upper_bound: Expr
     line: int = field(default=0, compare=False)
 
+    family: ClassVar[str] = "uniform"
+    parameter_names: ClassVar[tuple[str, ...]] = ("lower_bound", "upper_bound")
+
+    @property
+    def parameters(self) -> tuple[Expr, ...]:
+        return (self.lower_bound, self.upper_bound)
+
+    @staticmethod
+    def impossible(values: tuple[float, ...]) -> str | None:
+        """Why these parameter values make no distribution (None when they do)."""
+        return None if values[1] > values[0] else "the upper bound must be greater than the lower bound"
+
+    @staticmethod
+    def mean_of(values: tuple[float, ...]) -> float:
+        # Written as scipy computes it (standard mean * scale + loc), so both give the same float.
+        return float(0.5 * (values[1] - values[0]) + values[0])
+
 
 @dataclass(frozen=True)
 class Normal:
@@ -180,6 +197,21 @@ class Normal:
     mean: Expr
     variance: Expr
     line: int = field(default=0, compare=False)
+
+    family: ClassVar[str] = "normal"
+    parameter_names: ClassVar[tuple[str, ...]] = ("mean", "variance")
+
+    @property
+    def parameters(self) -> tuple[Expr, ...]:
+        return (self.mean, self.variance)
+
+    @staticmethod
+    def impossible(values: tuple[float, ...]) -> str | None:
+        return None if values[1] > 0 else "the variance must be positive"
+
+    @staticmethod
+    def mean_of(values: tuple[float, ...]) -> float:
+        return float(0.0 + values[0])  # as scipy: a mean of -0.0 comes out as 0.0
 
 
 @dataclass(frozen=True)
@@ -191,6 +223,21 @@ class Gamma:
     scale: Expr
     line: int = field(default=0, compare=False)
 
+    family: ClassVar[str] = "gamma"
+    parameter_names: ClassVar[tuple[str, ...]] = ("shape", "scale")
+
+    @property
+    def parameters(self) -> tuple[Expr, ...]:
+        return (self.shape, self.scale)
+
+    @staticmethod
+    def impossible(values: tuple[float, ...]) -> str | None:
+        return None if values[0] > 0 and values[1] > 0 else "shape and scale must be positive"
+
+    @staticmethod
+    def mean_of(values: tuple[float, ...]) -> float:
+        return float(values[0] * values[1])
+
 
 @dataclass(frozen=True)
 class Exponential:
@@ -198,6 +245,21 @@ class Exponential:
 
     rate: Expr
     line: int = field(default=0, compare=False)
+
+    family: ClassVar[str] = "exponential"
+    parameter_names: ClassVar[tuple[str, ...]] = ("rate",)
+
+    @property
+    def parameters(self) -> tuple[Expr, ...]:
+        return (self.rate,)
+
+    @staticmethod
+    def impossible(values: tuple[float, ...]) -> str | None:
+        return None if values[0] > 0 else "the rate must be positive"
+
+    @staticmethod
+    def mean_of(values: tuple[float, ...]) -> float:
+        return float(1.0 * (1.0 / values[0]))
 
 
 @dataclass(frozen=True)
@@ -207,6 +269,17 @@ class OtherDistribution:
     description: str | None
     line: int = field(default=0, compare=False)
 
+    @property
+    def unusable(self) -> str:
+        """Why the distribution cannot be computed with, for messages."""
+        where = f"line {self.line}: " if self.line else ""
+        return f"{where}other_dist ({self.description or 'no description'}) has no numbers to compute with"
+
+
+NumericDistribution = Uniform | Normal | Gamma | Exponential
+"""The distributions with parameters to compute with (``other_dist`` has none)."""
+
+NUMERIC_DISTRIBUTIONS: tuple[type[NumericDistribution], ...] = (Uniform, Normal, Gamma, Exponential)
 
 Distribution = Uniform | Normal | Gamma | Exponential | OtherDistribution
 

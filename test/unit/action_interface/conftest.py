@@ -13,7 +13,6 @@ import pytest
 from plp_rosplan.action_interface.configure import DispatcherSettings, configure
 from plp_rosplan.action_interface.kb_facts import KnowledgeBaseError
 from plp_rosplan.action_interface.runtime import DispatcherRuntime
-from plp_rosplan.action_interface.termination import TimeoutPolicy
 from plp_rosplan.compiler.compilation import compile_library
 from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE
@@ -21,6 +20,7 @@ from plp_rosplan.pddl.details import operator_details
 from plp_rosplan.planning.plan import PlanAction
 from plp_rosplan.plp.glue import ChannelKind
 from plp_rosplan.plp.library_loader import load_library
+from plp_rosplan.runs.termination import TimeoutPolicy
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "dispatch"
 FETCH = ("locate_cup", "goto_cup", "grasp_cup")

@@ -6,11 +6,11 @@ from diagnostic_msgs.srv import AddDiagnosticsResponse
 from std_msgs.msg import Bool
 
 from plp_rosplan.action_interface.assumption_revision import AssumptionBook
-from plp_rosplan.action_interface.termination import ModuleEnd
 from plp_rosplan.compiler.assumption_file import Assumption, Strength
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE
 from plp_rosplan.planning.plan import FeedbackStatus, PlanAction
 from plp_rosplan.plp.glue import MessagePart
+from plp_rosplan.runs.termination import ModuleEnd
 
 STRONG, WEAK, WEAKNC = Strength.STRONG, Strength.WEAK, Strength.WEAKNC
 

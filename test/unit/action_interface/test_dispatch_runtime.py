@@ -9,10 +9,10 @@ from nav_msgs.msg import Odometry
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import SetBoolResponse, TriggerResponse
 
-from plp_rosplan.action_interface.termination import ModuleEnd, TimeoutPolicy
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE
 from plp_rosplan.planning.plan import FeedbackStatus, PlanAction
 from plp_rosplan.plp.glue import MessagePart
+from plp_rosplan.runs.termination import ModuleEnd, TimeoutPolicy
 
 ENABLED, SUCCEEDED, FAILED = FeedbackStatus.ENABLED, FeedbackStatus.SUCCEEDED, FeedbackStatus.FAILED
 
@@ -395,7 +395,7 @@ def test_a_progress_measure_that_stops_holding_fails_the_run(rig_factory):
 def test_time_spent_working_out_the_budgets_is_not_counted_against_the_module(rig_factory, monkeypatch):
     # The first quantile a dispatcher computes loads scipy, which may take a second or more: the
     # progress periods and the timeout start when the module is triggered, after that.
-    from plp_rosplan.action_interface import termination
+    from plp_rosplan.runs import termination
 
     rig = rig_factory("walk_to", facts={("idle_walk_to", ())})
     computed = termination.timeout

@@ -12,8 +12,8 @@ import pytest
 
 from plp_rosplan.monitor.log import ExecutionLog
 from plp_rosplan.monitor.monitor import Monitor
-from plp_rosplan.monitor.truth import NoFacts
 from plp_rosplan.plp.library_loader import Library, load_library
+from plp_rosplan.runs.truth import NoFacts
 
 PLP_DIR = Path(__file__).resolve().parents[2] / "fixtures" / "monitor" / "plps"
 

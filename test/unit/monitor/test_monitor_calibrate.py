@@ -4,10 +4,15 @@ than its PLP (and none for one that behaves as declared), declared ranges, per-r
 import pytest
 
 from plp_rosplan.monitor.calibrate import Settings, calibrate_module, format_table, wilson_interval
-from plp_rosplan.monitor.distributions import Mixture, RuntimeDistribution
-from plp_rosplan.monitor.estimate import ProbabilityEstimate, RunEstimate, RuntimeEstimate, failure_mode_names
 from plp_rosplan.monitor.log import ExecutionRecord, read_log
 from plp_rosplan.monitor.tracker import Outcome
+from plp_rosplan.runs.distributions import Mixture, RuntimeDistribution
+from plp_rosplan.runs.run_estimate import (
+    ProbabilityEstimate,
+    RunEstimate,
+    RuntimeEstimate,
+    failure_mode_names,
+)
 
 
 def calibrate(library, log, name):

@@ -5,9 +5,9 @@ import json
 
 import pytest
 
-from plp_rosplan.monitor.estimate import ProbabilityEstimate, RunEstimate
 from plp_rosplan.monitor.log import FORMAT, ExecutionLog, ExecutionRecord, LogError, LoggedWarning, read_log
 from plp_rosplan.monitor.tracker import Outcome, WarningKind
+from plp_rosplan.runs.run_estimate import ProbabilityEstimate, RunEstimate
 
 
 def record(number: int, outcome: Outcome = Outcome.SUCCESS) -> ExecutionRecord:

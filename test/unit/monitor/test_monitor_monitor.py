@@ -8,7 +8,7 @@ import pytest
 from plp_rosplan.monitor.execution_report import ReportEvent, report_fields
 from plp_rosplan.monitor.monitor import Monitor, mutex, shared_exclusive_resources
 from plp_rosplan.monitor.tracker import Outcome, WarningKind
-from plp_rosplan.monitor.truth import NoFacts
+from plp_rosplan.runs.truth import NoFacts
 
 
 @pytest.fixture

@@ -4,13 +4,13 @@ changed), everything else copied, the input never touched, and the output still 
 import pytest
 
 from plp_rosplan.monitor.calibrate import Settings, calibrate_module
-from plp_rosplan.monitor.estimate import failure_mode_names
 from plp_rosplan.monitor.log import read_log
 from plp_rosplan.monitor.rewrite import RewriteError, prepare_output, rewrite_library
 from plp_rosplan.monitor.tracker import Outcome
 from plp_rosplan.plp.evaluation import constant_number
 from plp_rosplan.plp.library_loader import load_plp
 from plp_rosplan.plp.validate_command import validate_paths
+from plp_rosplan.runs.run_estimate import failure_mode_names
 
 
 def calibrations(library, log):
@@ -95,8 +95,8 @@ def test_conditional_rows_get_the_rate_of_the_runs_decided_under_them(library, s
 
 def test_rows_never_decided_are_left_with_a_note(library, plp_dir, tmp_path):
     # toy_look's rows read a non-observable parameter: no run is ever decided under one of them.
-    from plp_rosplan.monitor.estimate import ProbabilityEstimate, RunEstimate
     from plp_rosplan.monitor.log import ExecutionRecord
+    from plp_rosplan.runs.run_estimate import ProbabilityEstimate, RunEstimate
 
     declared = RunEstimate(success=ProbabilityEstimate(0.3, 0.9, 0.6, False, (0, 1)))
     records = [

@@ -3,10 +3,10 @@ the monitor gives (late, concurrency), plus progress and maintained-condition wa
 
 import pytest
 
-from plp_rosplan.action_interface.termination import TimeoutPolicy
-from plp_rosplan.action_interface.values import ParameterValues
 from plp_rosplan.monitor.tracker import Alert, Ending, ExecutionTracker, Outcome, TrackerSettings, WarningKind
-from plp_rosplan.monitor.truth import NoFacts
+from plp_rosplan.runs.termination import TimeoutPolicy
+from plp_rosplan.runs.truth import NoFacts
+from plp_rosplan.runs.values import ParameterValues
 
 
 def start(library, name, settings=TrackerSettings(), at=100.0, **values):

@@ -13,10 +13,10 @@ from __future__ import annotations
 from collections.abc import Iterable, Mapping
 from typing import Any
 
-from plp_rosplan.action_interface.wiring import Route
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, UnboundName, evaluate, read_path
 from plp_rosplan.plp.glue import VariableBinding
 from plp_rosplan.plp.plp_model import PLP, Parameter
+from plp_rosplan.runs.wiring import Route
 
 
 class ParameterValues:

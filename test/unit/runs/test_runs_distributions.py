@@ -6,7 +6,10 @@ import math
 import numpy as np
 import pytest
 
-from plp_rosplan.monitor.distributions import (
+from plp_rosplan.plp.evaluation import Environment
+from plp_rosplan.plp.expressions import parse_expression
+from plp_rosplan.plp.plp_model import Exponential, Gamma, Normal, OtherDistribution, Uniform
+from plp_rosplan.runs.distributions import (
     DistributionError,
     Mixture,
     RuntimeDistribution,
@@ -14,9 +17,6 @@ from plp_rosplan.monitor.distributions import (
     fit,
     parameter_expressions,
 )
-from plp_rosplan.plp.evaluation import Environment
-from plp_rosplan.plp.expressions import parse_expression
-from plp_rosplan.plp.plp_model import Exponential, Gamma, Normal, OtherDistribution, Uniform
 
 
 def test_uniform_mean_quantiles_and_cdf():

@@ -8,8 +8,9 @@ exponential (rate lambda); scipy wants a standard deviation and a scale of 1/rat
 When a conditional runtime table leaves several rows possible (a condition that cannot be decided),
 the runtime is the equal-weight :class:`Mixture` of those rows' distributions.
 
-numpy and scipy are imported by the methods that need them: the compiler only takes means, which
-are closed-form, and must not pay a second for loading scipy.
+The closed-form means and the limits of each family's parameters are the PLP model's own
+(:data:`plp_rosplan.plp.plp_model.NUMERIC_DISTRIBUTIONS`), so the compiler, which only needs means,
+computes them without this module.
 """
 
 from __future__ import annotations
@@ -21,18 +22,14 @@ from typing import TYPE_CHECKING, Any
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
 from plp_rosplan.plp.expressions import Expr
-from plp_rosplan.plp.plp_model import Distribution, Exponential, Gamma, Normal, OtherDistribution, Uniform
+from plp_rosplan.plp.plp_model import NUMERIC_DISTRIBUTIONS, Distribution, OtherDistribution
 
 if TYPE_CHECKING:
     import numpy as np
 
-KINDS = ("uniform", "normal", "gamma", "exponential")
-PARAMETER_NAMES = {
-    "uniform": ("lower_bound", "upper_bound"),
-    "normal": ("mean", "variance"),
-    "gamma": ("shape", "scale"),
-    "exponential": ("rate",),
-}
+FAMILIES = {d.family: d for d in NUMERIC_DISTRIBUTIONS}
+KINDS = tuple(FAMILIES)
+PARAMETER_NAMES = {kind: d.parameter_names for kind, d in FAMILIES.items()}
 XML_ELEMENTS = {"uniform": "uniform", "normal": "normal", "gamma": "gamma", "exponential": "exp"}
 """The element of each kind inside a PLP ``<distribution>``."""
 
@@ -64,16 +61,7 @@ class RuntimeDistribution:
             raise DistributionError(f"{self.describe()}: {problem}")
 
     def _invalid(self) -> str | None:
-        p = self.parameters
-        if self.kind == "uniform" and not p[1] > p[0]:
-            return "the upper bound must be greater than the lower bound"
-        if self.kind == "normal" and not p[1] > 0:
-            return "the variance must be positive"
-        if self.kind == "gamma" and not (p[0] > 0 and p[1] > 0):
-            return "shape and scale must be positive"
-        if self.kind == "exponential" and not p[0] > 0:
-            return "the rate must be positive"
-        return None
+        return FAMILIES[self.kind].impossible(self.parameters)
 
     def _family(self) -> tuple[Any, dict[str, float]]:
         # scipy's generic distribution and its arguments: freezing one costs milliseconds (it
@@ -96,15 +84,7 @@ class RuntimeDistribution:
         return family(**arguments)
 
     def mean(self) -> float:
-        # scipy's own formula (standard mean * scale + loc), so the result is the same float.
-        p = self.parameters
-        if self.kind == "uniform":
-            return float(0.5 * (p[1] - p[0]) + p[0])
-        if self.kind == "normal":
-            return float(0.0 * math.sqrt(p[1]) + p[0])
-        if self.kind == "gamma":
-            return float(p[0] * p[1])
-        return float(1.0 * (1.0 / p[0]))
+        return FAMILIES[self.kind].mean_of(self.parameters)
 
     def quantile(self, level: float) -> float:
         family, arguments = self._family()
@@ -201,21 +181,9 @@ def _number(expr: Any, what: str, env: Environment) -> float:
 def parameter_expressions(distribution: Distribution) -> tuple[str, tuple[Expr, ...]]:
     """The kind of a PLP distribution and its parameter expressions, in :data:`PARAMETER_NAMES`
     order; :class:`DistributionError` for ``other_dist``, which has no numbers."""
-    match distribution:
-        case Uniform(lower_bound=low, upper_bound=high):
-            return "uniform", (low, high)
-        case Normal(mean=mean, variance=variance):
-            return "normal", (mean, variance)
-        case Gamma(shape=shape, scale=scale):
-            return "gamma", (shape, scale)
-        case Exponential(rate=rate):
-            return "exponential", (rate,)
-        case OtherDistribution(description=description):
-            where = f"line {distribution.line}: " if distribution.line else ""
-            raise DistributionError(
-                f"{where}other_dist ({description or 'no description'}) has no numbers to compute with"
-            )
-    raise TypeError(f"not a distribution: {distribution!r}")
+    if isinstance(distribution, OtherDistribution):
+        raise DistributionError(distribution.unusable)
+    return distribution.family, distribution.parameters
 
 
 def concrete(distribution: Distribution, env: Environment) -> RuntimeDistribution:

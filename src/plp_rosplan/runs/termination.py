@@ -1,6 +1,6 @@
 """When a running module is done, and how: the PLP's own termination semantics, per kind.
 
-Every check is three-valued (:mod:`plp_rosplan.monitor.truth`): a condition that reads a value not
+Every check is three-valued (:mod:`plp_rosplan.runs.truth`): a condition that reads a value not
 received yet, a non-observable parameter, or a fact the knowledge base cannot witness is undecided
 and ends nothing.  Failures are checked before successes, so a run that satisfies a failure mode and
 its goal in the same instant is reported failed, naming the mode.
@@ -31,10 +31,6 @@ from collections.abc import Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
-from plp_rosplan.action_interface.timeouts import TimeoutPolicy
-from plp_rosplan.action_interface.values import ParameterValues
-from plp_rosplan.monitor.estimate import failure_mode_name, runtime
-from plp_rosplan.monitor.truth import Truth, decide, decide_all
 from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
 from plp_rosplan.plp.plp_model import (
@@ -48,6 +44,10 @@ from plp_rosplan.plp.plp_model import (
     ProgressMeasure,
     TimeException,
 )
+from plp_rosplan.runs.run_estimate import failure_mode_name, runtime
+from plp_rosplan.runs.timeouts import TimeoutPolicy
+from plp_rosplan.runs.truth import Truth, decide, decide_all
+from plp_rosplan.runs.values import ParameterValues
 
 
 @dataclass(frozen=True)

@@ -3,11 +3,11 @@ range, complements for observe PLPs and general failure, runtimes and their quan
 
 import pytest
 
-from plp_rosplan.action_interface.values import ParameterValues
-from plp_rosplan.monitor.distributions import RuntimeDistribution
-from plp_rosplan.monitor.estimate import RunEstimate, estimate_run, failure_mode_names, unknown_conditions
-from plp_rosplan.monitor.truth import NoFacts
 from plp_rosplan.plp.library_loader import load_plp
+from plp_rosplan.runs.distributions import RuntimeDistribution
+from plp_rosplan.runs.run_estimate import RunEstimate, estimate_run, failure_mode_names, unknown_conditions
+from plp_rosplan.runs.truth import NoFacts
+from plp_rosplan.runs.values import ParameterValues
 
 ROAD = """<?xml version="1.0" encoding="utf-8"?>
 <plps:achieve_plp name="road" xmlns:plps="PLP-schemas">

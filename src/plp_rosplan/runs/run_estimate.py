@@ -1,7 +1,7 @@
 """What a PLP promises for one run, given what is known when the module is triggered.
 
 Tables of conditional probabilities (and of conditional runtime distributions) are read row by row:
-each row's condition is decided with :func:`plp_rosplan.monitor.truth.decide`.
+each row's condition is decided with :func:`plp_rosplan.runs.truth.decide`.
 
 - Rows whose condition holds apply.  If none holds, the rows whose condition is **undecided** (a
   non-observable parameter, a value not received yet) may apply; if none of those either, the table
@@ -20,8 +20,6 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
-from plp_rosplan.monitor.distributions import DistributionError, Mixture, concrete
-from plp_rosplan.monitor.truth import Truth, decide
 from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
 from plp_rosplan.plp.plp_model import (
@@ -34,6 +32,8 @@ from plp_rosplan.plp.plp_model import (
     ProbabilityTable,
     RuntimeTable,
 )
+from plp_rosplan.runs.distributions import DistributionError, Mixture, concrete
+from plp_rosplan.runs.truth import Truth, decide
 
 QUANTILE_LEVELS = (0.5, 0.9, 0.95, 0.99)
 

@@ -1,5 +1,5 @@
 """How long a run may take before the dispatcher ends it as failed (the policy only; the quantile
-itself is computed by :func:`plp_rosplan.action_interface.termination.timeout`)."""
+itself is computed by :func:`plp_rosplan.runs.termination.timeout`)."""
 
 from __future__ import annotations
 

@@ -1,0 +1,17 @@
+"""What a PLP run means, without ROS: the rules the dispatchers and the monitor share.
+
+Layer 2: imports only ``plp``, ``pddl`` and itself; ``action_interface`` and ``monitor`` sit above
+it, and the compiler needs nothing from it (a PLP's numbers for planning are in the PLP model and
+its kind profiles, :mod:`plp_rosplan.plp.kinds`).
+
+* ``wiring.wire(plp, glue) -> Wiring``: which channels trigger, stop and feed a module;
+* ``message_types``: the genpy classes behind glue channels, field types, value conversion;
+* ``values.ParameterValues``: the parameter, constant and variable values a run's conditions see;
+* ``truth``: three-valued conditions (holds, fails, undecided with the reason), ``NoFacts``;
+* ``termination.RunMonitor``: when and how a run ends, per PLP kind (failure modes, termination
+  conditions, goals, module answers, timeouts, progress measures, the maintained condition);
+* ``timeouts.TimeoutPolicy``: how long a run may take (the quantile, margin, floor, default);
+* ``distributions``: runtime distributions as numbers (scipy, loaded when first needed), mixtures,
+  fitting;
+* ``run_estimate.estimate_run(plp, env, world) -> RunEstimate``: what a PLP promises for one run.
+"""
