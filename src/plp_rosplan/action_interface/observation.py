@@ -13,7 +13,8 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from plp_rosplan.compiler.mapping import FactPattern
-from plp_rosplan.plp.plp_model import PLP, ConditionObservation, DetectPLP, ObservePLP
+from plp_rosplan.plp.kinds import profile
+from plp_rosplan.plp.plp_model import PLP
 from plp_rosplan.runs.termination import truthy
 from plp_rosplan.runs.values import ParameterValues
 
@@ -31,12 +32,14 @@ class ObservedFact:
 def condition_observed(plp: PLP, values: ParameterValues) -> bool | None:
     """The truth a successful run observed: the result parameter of a condition observation, True
     for a detection, None for PLPs that observe no condition."""
-    if isinstance(plp, ObservePLP) and isinstance(plp.observation_goal, ConditionObservation):
-        result = plp.parameter(plp.observation_goal.result_parameter_name)
-        if result is None or not values.has_fresh(result):
-            return None
-        return truthy(values.value(result))
-    return True if isinstance(plp, DetectPLP) else None
+    kind = profile(plp)
+    if kind.senses_truth(plp):
+        return True
+    name = kind.sensed_value_name(plp)
+    result = plp.parameter(name) if name is not None else None
+    if result is None or not values.has_fresh(result):
+        return None
+    return truthy(values.value(result))
 
 
 def observed_facts(

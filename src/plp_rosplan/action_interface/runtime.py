@@ -42,7 +42,8 @@ from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.action_effects import FactUpdate
 from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus, PlanAction
 from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
-from plp_rosplan.plp.plp_model import PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP
+from plp_rosplan.plp.kinds import profile
+from plp_rosplan.plp.plp_model import PLP
 from plp_rosplan.runs.message_types import ChannelTypes
 from plp_rosplan.runs.termination import ModuleEnd, RunMonitor, Verdict
 from plp_rosplan.runs.timeouts import TimeoutPolicy
@@ -125,6 +126,7 @@ class DispatcherRuntime:
         assumptions: AssumptionBook | None = None,
     ):
         self.plp, self.glue, self.wiring, self.binding = plp, glue, wiring, binding
+        self.repeat = profile(plp).repeat(plp)  # the module keeps running and updating its outputs
         self.driver = ModuleDriver(wiring, types, unavailable, module)
         self.planner, self.kb, self.store = planner, kb, store
         self.clock, self.log, self.options = clock, log, options
@@ -192,11 +194,7 @@ class DispatcherRuntime:
                         f"failed: {end.description}"
                     )
                 return
-            if (
-                end.succeeded
-                and channel.kind is ChannelKind.SERVICE
-                and isinstance(self.plp, (MaintainPLP, DetectPLP))
-            ):
+            if end.succeeded and channel.kind is ChannelKind.SERVICE and profile(self.plp).runs_on:
                 return  # the service started a module that runs on: its answer ends nothing
             self._conclude(run, run.monitor.check(self._world(run), self.clock.now(), end))
 
@@ -210,7 +208,7 @@ class DispatcherRuntime:
             if run.repeating:
                 self._store_outputs(run)
                 if now >= run.next_repeat and not run.module_busy:
-                    run.next_repeat = now + self.plp.repeat.period
+                    run.next_repeat = now + self.repeat.period
                     try:
                         self._send(run, self.driver.messages(self.values))
                     except TriggerError as error:
@@ -333,11 +331,11 @@ class DispatcherRuntime:
         self._update_kb(run.end_updates, f"at-end effects of {action}")
         seen = self._observed(run)
         self._record_observation(seen)
-        if isinstance(self.plp, (MaintainPLP, DetectPLP)):
+        if profile(self.plp).runs_on:
             self._stop(run)
-        if isinstance(self.plp, (AchievePLP, ObservePLP)) and self.plp.repeat is not None:
+        if self.repeat is not None:
             run.repeating = True
-            run.next_repeat = self.clock.now() + self.plp.repeat.period
+            run.next_repeat = self.clock.now() + self.repeat.period
         else:
             self._run = None
         self.log.info(f"{self.plp.name}: action {action.action_id} {action} succeeded: {verdict.reason}")

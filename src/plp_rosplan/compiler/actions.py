@@ -49,14 +49,11 @@ from plp_rosplan.compiler.formulas import (
 )
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.compiler.scope import Declarations, Scope
-from plp_rosplan.compiler.vocabulary import Vocabulary, produced_value, sensed_condition
+from plp_rosplan.compiler.vocabulary import Vocabulary, produced_value
 from plp_rosplan.pddl.model import Atom, Effect, ForallEffect, Formula, Not, TypedName, When
+from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import (
     PLP,
-    AchievePLP,
-    DetectPLP,
-    MaintainPLP,
-    ObservePLP,
     Parameter,
     ResourceUse,
 )
@@ -213,36 +210,38 @@ def _forgets(effect: Effect) -> bool:
 
 
 def _kind_parts(plp: PLP, schema: ActionSchema, scope: Scope) -> None:
-    report = scope.report
-    if isinstance(plp, AchievePLP):
-        if plp.achievement_goal is None:
-            report.warning(plp, plp.line, "no achievement_goal: the action has only its side effects")
-        else:
-            schema.end_effects += goal_effects(plp.achievement_goal, scope)
-    elif isinstance(plp, MaintainPLP):
-        condition = plp.maintained_condition
+    """What the PLP's kind makes of the action: a goal made true at the end, a condition held
+    over the action (given back at its end), or a condition sensed."""
+    report, kind = scope.report, profile(plp)
+    if kind.holds_while_running:
+        condition = kind.held_condition(plp)
         if condition is None:
             report.warning(plp, plp.line, "no maintained_condition: the action has only its side effects")
             return
+        initially_true = kind.initially_true(plp)
         formula = translate_condition(condition, scope)
-        if formula is not None and plp.initially_true:
+        if formula is not None and initially_true:
             schema.start_conditions.append(formula)
         schema.maintained = formula
         schema.start_effects += goal_effects(condition, scope)
-        if not plp.initially_true:
+        if not initially_true:
             schema.released = [u for u in map(_undo, schema.start_effects) if u is not None]
-    elif isinstance(plp, (ObservePLP, DetectPLP)):
+    elif kind.senses:
         if produced_value(plp) is None:
             report.warning(plp, plp.line, "nothing to observe is given: the action has only its side effects")
-        condition = sensed_condition(plp)
+        condition = kind.sensed_condition(plp)
         if condition is not None:
             schema.sensed = translate_condition(condition, scope)
+    elif kind.made_true(plp) is None:
+        report.warning(plp, plp.line, "no achievement_goal: the action has only its side effects")
+    else:
+        schema.end_effects += goal_effects(kind.made_true(plp), scope)
 
 
 def _locks(
     plp: PLP, schema: ActionSchema, mutex_partners: tuple[str, ...], scope: Scope, options: CompileOptions
 ) -> None:
-    repeat = getattr(plp, "repeat", None)
+    repeat = profile(plp).repeat(plp)
     if repeat is not None:
         scope.report.warning(
             plp,

@@ -29,13 +29,10 @@ from dataclasses import dataclass
 
 from plp_rosplan.plp.evaluation import constant_number
 from plp_rosplan.plp.expressions import Expr, Unparsed, format_expression, names_used
+from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import (
     PLP,
-    AchievePLP,
-    DetectPLP,
     Distribution,
-    MaintainPLP,
-    ObservePLP,
     OtherDistribution,
     ProbabilityTable,
     RuntimeTable,
@@ -144,31 +141,22 @@ class _Probabilities:
 
 
 def _success_factors(plp: PLP, read: _Probabilities) -> list[float | None]:
-    """The factors whose product is p, each None when the PLP does not give it."""
-    if isinstance(plp, (AchievePLP, MaintainPLP)):
-        direct = read.table(plp.success_probability, "success_probability")
-        if direct is not None:
-            return [direct]
-        general = read.complement(plp.general_failure_probability, "general_failure_probability")
-        if general is not None:
-            return [general]
-        modes = [read.table(m.probability, "a failure mode's probability") for m in plp.failure_modes]
-        modes = [m for m in modes if m is not None]
-        return [1 - sum(modes)] if modes else []
-    if isinstance(plp, ObservePLP):
-        observed = read.complement(plp.failure_to_observe_probability, "failure_to_observe_probability")
-        correct = read.table(
-            plp.correct_condition_observation_probability, "correct_condition_observation_probability"
-        )
-        given = plp.correct_param_observation_probability
-        if given is not None:
-            correct = read.table(given.probability_given_observed_value, "probability_given_observed_value")
-            if correct is None:
-                correct = given.confidence_level
-        return [observed, correct]
-    if isinstance(plp, DetectPLP):
-        return [read.table(plp.success_prob_given_condition, "success_prob_given_condition")]
-    return []
+    """The factors whose product is p, each None when the PLP does not give it (the rule and why
+    it differs from the monitor's: :mod:`plp_rosplan.plp.kinds`)."""
+    tables = profile(plp).success_tables(plp)
+    factors: list[float | None] = []
+    success = read.table(tables.success, tables.success_label)
+    if success is None:
+        success = read.complement(tables.failure, tables.failure_label)
+    if success is None and tables.failure_modes:
+        modes = [read.table(m.probability, "a failure mode's probability") for m in tables.failure_modes]
+        known = [m for m in modes if m is not None]
+        success = 1 - sum(known) if known else None
+    factors.append(success)
+    if tables.correctness is not None or tables.confidence_level is not None:
+        correct = read.table(tables.correctness, tables.correctness_label)
+        factors.append(correct if correct is not None else tables.confidence_level)
+    return factors
 
 
 def success_probability(plp: PLP) -> tuple[float, list[Estimate]]:
@@ -181,13 +169,13 @@ def success_probability(plp: PLP) -> tuple[float, list[Estimate]]:
 
 
 def duration_estimate(plp: PLP) -> Estimate:
-    if isinstance(plp, MaintainPLP) and plp.runtime_given_success is None and plp.time_until_true is not None:
-        return expected_runtime(plp.time_until_true, "time_until_true")
-    if isinstance(plp, DetectPLP):
+    planned = profile(plp).planned_runtime(plp)
+    if planned is None:
         return Estimate(
-            DEFAULT_DURATION, f"detect PLPs give no runtime; the default {DEFAULT_DURATION} s is used"
+            DEFAULT_DURATION,
+            f"{plp.kind.value} PLPs give no runtime; the default {DEFAULT_DURATION} s is used",
         )
-    return expected_runtime(getattr(plp, "runtime_given_success", None), "runtime_given_success")
+    return expected_runtime(*planned)
 
 
 def whole_seconds(seconds: float) -> int:

@@ -28,14 +28,9 @@ from plp_rosplan.plp.conditions import (
     condition_names,
 )
 from plp_rosplan.plp.expressions import Boolean, Comparison, Expr, Indexed, Name, Null, String
+from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import (
     PLP,
-    AchievePLP,
-    ConditionObservation,
-    DetectPLP,
-    MaintainPLP,
-    ObservePLP,
-    ParameterObservation,
 )
 
 
@@ -58,21 +53,13 @@ class Vocabulary:
 
 def sensed_condition(plp: PLP) -> Condition | None:
     """The condition an observe-condition or detect PLP senses."""
-    if isinstance(plp, ObservePLP) and isinstance(plp.observation_goal, ConditionObservation):
-        return plp.observation_goal.condition
-    if isinstance(plp, DetectPLP):
-        return plp.detection_goal
-    return None
+    return profile(plp).sensed_condition(plp)
 
 
 def sensed_value_name(plp: PLP) -> str | None:
     """The value a sensing PLP makes known: its result parameter (a detect PLP without one: its
     own name)."""
-    if isinstance(plp, ObservePLP) and isinstance(plp.observation_goal, ConditionObservation):
-        return plp.observation_goal.result_parameter_name
-    if isinstance(plp, DetectPLP):
-        return plp.result_parameter_name or plp.name
-    return None
+    return profile(plp).sensed_value_name(plp)
 
 
 def produced_value(plp: PLP) -> ParameterRef | None:
@@ -81,8 +68,9 @@ def produced_value(plp: PLP) -> ParameterRef | None:
     A sensing PLP's result indexes by the fields it is declared with, or else by the execution
     parameters its condition reads (in their declaration order).
     """
-    if isinstance(plp, ObservePLP) and isinstance(plp.observation_goal, ParameterObservation):
-        return plp.observation_goal.parameter
+    observed = profile(plp).observed_parameter(plp)
+    if observed is not None:
+        return observed
     name = sensed_value_name(plp)
     if name is None:
         return None
@@ -96,11 +84,8 @@ def produced_value(plp: PLP) -> ParameterRef | None:
 
 def conditions_made_true(plp: PLP) -> tuple[Condition, ...]:
     """Conditions the module makes hold, read as effects: an achieve goal, a maintained condition."""
-    if isinstance(plp, AchievePLP) and plp.achievement_goal is not None:
-        return (plp.achievement_goal,)
-    if isinstance(plp, MaintainPLP) and plp.maintained_condition is not None:
-        return (plp.maintained_condition,)
-    return ()
+    made_true = profile(plp).made_true(plp)
+    return () if made_true is None else (made_true,)
 
 
 def _assignments(effect: Effect) -> Iterator[tuple[str, Expr]]:

@@ -32,13 +32,10 @@ from plp_rosplan.monitor.calibrate import ENDED, ModuleCalibration, RuntimeCheck
 from plp_rosplan.monitor.log import ExecutionRecord
 from plp_rosplan.monitor.tracker import Outcome
 from plp_rosplan.plp.evaluation import constant_number
+from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.library_loader import Library, check_plp
 from plp_rosplan.plp.plp_model import (
     PLP,
-    AchievePLP,
-    DetectPLP,
-    MaintainPLP,
-    ObservePLP,
     ProbabilityTable,
     RuntimeTable,
 )
@@ -96,37 +93,26 @@ def _no_estimate(record: ExecutionRecord) -> None:
 def _outcome_tables(plp: PLP) -> list[tuple[str, ProbabilityTable | None, Hit, Declared, bool]]:
     """(label, table, what counts as a hit, the logged estimate the rows refer to, complement)."""
     succeeded, success = _succeeded, _success_estimate
-    if isinstance(plp, (AchievePLP, MaintainPLP)):
-        tables = [("success probability", plp.success_probability, succeeded, success, False)]
-        general_complements_success = plp.success_probability is None
-        tables.append(
+    tables = profile(plp).success_tables(plp)
+    # The failure table's complement is the logged success estimate only when no success table
+    # is given (the success rule of plp_rosplan.plp.kinds).
+    failure_estimate = success if tables.success is None else _no_estimate
+    outcomes: list[tuple[str, ProbabilityTable | None, Hit, Declared, bool]] = [
+        ("success probability", tables.success, succeeded, success, False),
+        (tables.failure_label.replace("_", " "), tables.failure, succeeded, failure_estimate, True),
+    ]
+    for index, mode in enumerate(tables.failure_modes):
+        name = failure_mode_name(mode, index)
+        outcomes.append(
             (
-                "general failure probability",
-                plp.general_failure_probability,
-                succeeded,
-                success if general_complements_success else _no_estimate,
-                True,
+                f"failure mode {name}",
+                mode.probability,
+                lambda r, n=name: r.failure_mode == n,
+                lambda r, n=name: r.estimate.failure_modes.get(n),
+                False,
             )
         )
-        for index, mode in enumerate(plp.failure_modes):
-            name = failure_mode_name(mode, index)
-            tables.append(
-                (
-                    f"failure mode {name}",
-                    mode.probability,
-                    lambda r, n=name: r.failure_mode == n,
-                    lambda r, n=name: r.estimate.failure_modes.get(n),
-                    False,
-                )
-            )
-        return tables
-    if isinstance(plp, ObservePLP):
-        return [
-            ("failure to observe probability", plp.failure_to_observe_probability, succeeded, success, True)
-        ]
-    if isinstance(plp, DetectPLP):
-        return [("success probability", plp.success_prob_given_condition, succeeded, success, False)]
-    return []
+    return outcomes
 
 
 def _table_edits(

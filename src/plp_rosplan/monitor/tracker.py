@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from enum import Enum
 
 from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
+from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import PLP
 from plp_rosplan.runs.run_estimate import RunEstimate, estimate_run, failure_mode_name, failure_mode_names
 from plp_rosplan.runs.termination import ModuleEnd, RunMonitor, TimeoutPolicy, Verdict
@@ -179,7 +180,7 @@ class ExecutionTracker:
     def recognise_failure_mode(self) -> str | None:
         """The first failure mode whose condition holds now."""
         env = self.values.environment(self.run.start_env)
-        for index, mode in enumerate(getattr(self.plp, "failure_modes", ())):
+        for index, mode in enumerate(profile(self.plp).failure_modes(self.plp)):
             if mode.condition is not None and decide(mode.condition, env, self.world).value is True:
                 return failure_mode_name(mode, index)
         return None

@@ -10,8 +10,10 @@ each row's condition is decided with :func:`plp_rosplan.runs.truth.decide`.
   mean (``point``: a uniform prior over the undecided rows); ``exact`` is True only when the rows that
   apply were decided and agree.  A runtime is the equal-weight mixture of the rows that may apply.
 
-Observe PLPs give a failure-to-observe probability, so success is its complement; an Achieve or
-Maintain PLP with only a general failure probability likewise.  Detect PLPs have no runtimes.
+Which tables give the success probability and the runtimes is the PLP kind's
+(:mod:`plp_rosplan.plp.kinds`): an observe PLP's success is the complement of its failure-to-observe
+probability, an achieve or maintain PLP with only a general failure probability likewise; detect
+PLPs have no runtimes.
 """
 
 from __future__ import annotations
@@ -22,16 +24,8 @@ from typing import Any
 
 from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
-from plp_rosplan.plp.plp_model import (
-    PLP,
-    AchievePLP,
-    DetectPLP,
-    FailureMode,
-    MaintainPLP,
-    ObservePLP,
-    ProbabilityTable,
-    RuntimeTable,
-)
+from plp_rosplan.plp.kinds import profile
+from plp_rosplan.plp.plp_model import PLP, FailureMode, ProbabilityTable, RuntimeTable
 from plp_rosplan.runs.distributions import DistributionError, Mixture, concrete
 from plp_rosplan.runs.truth import Truth, decide
 
@@ -173,7 +167,7 @@ def failure_mode_name(mode: FailureMode, index: int) -> str:
 
 
 def failure_mode_names(plp: PLP) -> tuple[str, ...]:
-    return tuple(failure_mode_name(m, i) for i, m in enumerate(getattr(plp, "failure_modes", ())))
+    return tuple(failure_mode_name(m, i) for i, m in enumerate(profile(plp).failure_modes(plp)))
 
 
 def _applying_rows(
@@ -248,39 +242,26 @@ def runtime(table: RuntimeTable | None, env: Environment, world: World) -> Runti
 
 
 def estimate_run(plp: PLP, env: Environment, world: World) -> RunEstimate:
-    """Everything the PLP says about a run that starts in ``env``."""
-    if isinstance(plp, (AchievePLP, MaintainPLP)):
-        modes = {
-            failure_mode_name(m, i): p
-            for i, m in enumerate(plp.failure_modes)
-            if (p := probability(m.probability, env, world)) is not None
-        }
-        success = probability(plp.success_probability, env, world)
-        if success is None:
-            general = probability(plp.general_failure_probability, env, world)
-            success = general.complement() if general is not None else None
-        return RunEstimate(
-            success,
-            modes,
-            None,
-            runtime(plp.runtime_given_success, env, world),
-            runtime(plp.runtime_given_failure, env, world),
-        )
-    if isinstance(plp, ObservePLP):
-        failure = probability(plp.failure_to_observe_probability, env, world)
-        correct_table = plp.correct_condition_observation_probability
-        if correct_table is None and plp.correct_param_observation_probability is not None:
-            correct_table = plp.correct_param_observation_probability.probability_given_observed_value
-        return RunEstimate(
-            failure.complement() if failure is not None else None,
-            {},
-            probability(correct_table, env, world),
-            runtime(plp.runtime_given_success, env, world),
-            runtime(plp.runtime_given_failure, env, world),
-        )
-    if isinstance(plp, DetectPLP):
-        return RunEstimate(probability(plp.success_prob_given_condition, env, world))
-    raise TypeError(f"not a PLP: {plp!r}")
+    """Everything the PLP says about a run that starts in ``env`` (the success rule, and why it
+    is not quite the compiler's: :mod:`plp_rosplan.plp.kinds`)."""
+    kind = profile(plp)
+    tables = kind.success_tables(plp)
+    modes = {
+        failure_mode_name(m, i): p
+        for i, m in enumerate(tables.failure_modes)
+        if (p := probability(m.probability, env, world)) is not None
+    }
+    success = probability(tables.success, env, world)
+    if success is None:
+        failure = probability(tables.failure, env, world)
+        success = failure.complement() if failure is not None else None
+    return RunEstimate(
+        success,
+        modes,
+        probability(tables.correctness, env, world),
+        runtime(kind.runtime_given_success(plp), env, world),
+        runtime(kind.runtime_given_failure(plp), env, world),
+    )
 
 
 def unknown_conditions(estimate: RunEstimate) -> tuple[str, ...]:

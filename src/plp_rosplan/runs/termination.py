@@ -27,12 +27,13 @@ conditions checked ``frequency`` times per second against the values one period 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from typing import Any
 
 from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
+from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import (
     PLP,
     AchievePLP,
@@ -41,6 +42,7 @@ from plp_rosplan.plp.plp_model import (
     MaintainPLP,
     ObservePLP,
     ParameterObservation,
+    PLPKind,
     ProgressMeasure,
     TimeException,
 )
@@ -83,8 +85,13 @@ def timeout(plp: PLP, env: Environment, world: World, policy: TimeoutPolicy) -> 
     neither a success nor a failure of the module would take so long."""
     found: list[tuple[float, str]] = []
     notes = []
-    for name in ("runtime_given_success", "runtime_given_failure"):
-        estimate = runtime(getattr(plp, name, None), env, world)
+    kind = profile(plp)
+    tables = {
+        "runtime_given_success": kind.runtime_given_success(plp),
+        "runtime_given_failure": kind.runtime_given_failure(plp),
+    }
+    for name, table in tables.items():
+        estimate = runtime(table, env, world)
         if estimate is None:
             continue
         if estimate.distribution is None:
@@ -138,22 +145,19 @@ class RunMonitor:
     ) -> RunMonitor:
         start_env = values.environment()
         seconds, why = timeout(plp, start_env, world, policy)
-        if isinstance(plp, MaintainPLP):
-            times = [
-                _seconds(t, start_env)
-                for t in (plp.success_termination_condition, *plp.failure_termination_conditions)
-                if isinstance(t, TimeException)
-            ]
-            longest = max((t for t in times if t is not None), default=None)
-            if longest is not None and longest + policy.floor > seconds:
-                seconds, why = longest + policy.floor, f"a time exception ends the run at {longest:g} s"
+        kind = profile(plp)
+        times = [_seconds(t, start_env) for t in kind.time_exceptions(plp)]
+        longest = max((t for t in times if t is not None), default=None)
+        if longest is not None and longest + policy.floor > seconds:
+            seconds, why = longest + policy.floor, f"a time exception ends the run at {longest:g} s"
         progress = [
             _Progress(m, now + 1.0 / m.frequency, start_env) for m in plp.progress_measures if m.frequency > 0
         ]
         monitor = cls(plp, values, start_env, now, now + seconds, f"{seconds:.3g} s ({why})", progress)
-        monitor.established = isinstance(plp, MaintainPLP) and plp.initially_true is not False
-        if isinstance(plp, MaintainPLP) and not monitor.established:
-            estimate = runtime(plp.time_until_true, start_env, world)
+        holds = kind.holds_while_running
+        monitor.established = holds and kind.initially_true(plp) is not False
+        if holds and not monitor.established:
+            estimate = runtime(kind.time_until_true(plp), start_env, world)
             if estimate is not None and estimate.distribution is not None:
                 value = estimate.distribution.quantile(policy.quantile)
                 if math.isfinite(value):
@@ -190,7 +194,7 @@ class RunMonitor:
         if success.value is True:
             return Verdict(True, success.reason)
         if module_end is not None:
-            if isinstance(self.plp, (AchievePLP, ObservePLP, DetectPLP)) and (
+            if profile(self.plp).answer_awaits_evidence and (
                 success.value is False or self._contradicted(env, world)
             ):
                 # A module may answer before what it did shows in the values the PLP reads (a
@@ -207,39 +211,21 @@ class RunMonitor:
         return self._progress(world, now)
 
     def _failure(self, env: Environment, world: World, now: float) -> Verdict | None:
-        plp = self.plp
-        for index, mode in enumerate(getattr(plp, "failure_modes", ())):
+        plp, kind = self.plp, profile(self.plp)
+        for index, mode in enumerate(kind.failure_modes(plp)):
             if mode.condition is not None and decide(mode.condition, env, world).value is True:
                 name = failure_mode_name(mode, index)
                 return Verdict(False, f"failure mode '{name}': {format_condition(mode.condition)}", name)
-        if isinstance(plp, MaintainPLP):
-            for termination in plp.failure_termination_conditions:
+        conditions = kind.failure_terminations(plp)
+        if not kind.all_failure_terminations:
+            for termination in conditions:
                 if self._terminates(termination, env, world, now):
                     return Verdict(
                         False,
                         f"failure termination condition {_describe_termination(termination)}",
                         "failure_termination_condition",
                     )
-            if plp.maintained_condition is not None:
-                held = decide(plp.maintained_condition, env, world).value
-                if held is True:
-                    self.established = True
-                elif held is False and self.established:
-                    return Verdict(
-                        False,
-                        f"the maintained condition no longer holds: {_named(plp.maintained_condition)}",
-                        "maintained_condition",
-                    )
-            if not self.established and self.establish_by is not None and now >= self.establish_by:
-                return Verdict(
-                    False,
-                    "the maintained condition "
-                    f"{_named(plp.maintained_condition)} did not become true "
-                    f"within {self.establish_budget}",
-                    "maintained_condition",
-                )
-            return None
-        conditions = getattr(plp, "failure_termination_conditions", ())
+            return self._held(kind.held_condition(plp), env, world, now)
         if conditions and decide_all(conditions, env, world).value is True:
             return Verdict(
                 False,
@@ -248,76 +234,38 @@ class RunMonitor:
             )
         return None
 
-    def _success(self, env: Environment, world: World, now: float) -> Truth:
-        plp = self.plp
-        if isinstance(plp, AchievePLP):
-            return _first_true(
-                [
-                    (plp.achievement_goal, "the achievement goal"),
-                    (plp.success_termination_conditions, "the success termination condition"),
-                ],
-                env,
-                world,
-            )
-        if isinstance(plp, MaintainPLP):
-            goal = plp.success_termination_condition
-            if isinstance(goal, TimeException):
-                limit = _seconds(goal, self.start_env)
-                done = limit is not None and now - self.started >= limit
-                return Truth(
-                    done,
-                    f"the time exception of {limit:g} s passed"
-                    if done
-                    else "the time exception has not passed",
+    def _held(
+        self, condition: Condition | None, env: Environment, world: World, now: float
+    ) -> Verdict | None:
+        """The held condition turning false once it held, or not holding in time."""
+        if condition is not None:
+            held = decide(condition, env, world).value
+            if held is True:
+                self.established = True
+            elif held is False and self.established:
+                return Verdict(
+                    False,
+                    f"the maintained condition no longer holds: {_named(condition)}",
+                    "maintained_condition",
                 )
-            if goal is None:
-                return Truth(None, "the PLP gives no success termination condition")
-            return _first_true([(goal, "the success termination condition")], env, world)
-        if isinstance(plp, ObservePLP):
-            return self._observed(plp)
-        if isinstance(plp, DetectPLP):
-            return self._detected(plp, env, world)
-        return Truth(None, f"{type(plp).__name__} has no termination rule")
+        if not self.established and self.establish_by is not None and now >= self.establish_by:
+            return Verdict(
+                False,
+                "the maintained condition "
+                f"{_named(condition) if condition is not None else ''} did not become true "
+                f"within {self.establish_budget}",
+                "maintained_condition",
+            )
+        return None
+
+    def _success(self, env: Environment, world: World, now: float) -> Truth:
+        return _SUCCESS_RULES[self.plp.kind](self, self.plp, env, world, now)
 
     def _contradicted(self, env: Environment, world: World) -> bool:
         """Whether an achieve PLP's success termination conditions are decidably false (its goal
         may still be undecided: an own effect of the action says nothing of what the module did)."""
-        conditions = getattr(self.plp, "success_termination_conditions", ())
+        conditions = profile(self.plp).success_terminations(self.plp)
         return bool(conditions) and decide_all(conditions, env, world).value is False
-
-    def _observed(self, plp: ObservePLP) -> Truth:
-        goal = plp.observation_goal
-        if isinstance(goal, ParameterObservation):
-            parameter = plp.parameter(goal.parameter.name)
-            if parameter is not None and self.values.has_fresh(parameter):
-                return Truth(True, f"{goal.parameter} was observed")
-            return Truth(False, f"{goal.parameter} was not observed")
-        if isinstance(goal, ConditionObservation):
-            parameter = plp.parameter(goal.result_parameter_name)
-            if parameter is not None and self.values.has_fresh(parameter):
-                return Truth(
-                    True,
-                    f"{format_condition(goal.condition)} was observed "
-                    f"({goal.result_parameter_name} received)",
-                )
-            return Truth(False, f"{goal.result_parameter_name} was not received")
-        return Truth(None, "the PLP gives no observation goal")
-
-    def _detected(self, plp: DetectPLP, env: Environment, world: World) -> Truth:
-        if plp.result_parameter_name:
-            parameter = plp.parameter(plp.result_parameter_name)
-            if parameter is not None and self.values.has_fresh(parameter):
-                if truthy(self.values.value(parameter)):
-                    return Truth(True, f"{plp.result_parameter_name} reports the detection")
-                return Truth(False, f"{plp.result_parameter_name} reports no detection")
-        if plp.detection_goal is None:
-            return Truth(None, "the PLP gives no detection goal")
-        truth = decide(plp.detection_goal, env, world)
-        if truth.value is True:
-            return Truth(True, f"the detection goal holds: {_named(plp.detection_goal)}")
-        return Truth(
-            truth.value, truth.reason or f"the detection goal {_named(plp.detection_goal)} does not hold"
-        )
 
     def _terminates(self, termination: Any, env: Environment, world: World, now: float) -> bool:
         if isinstance(termination, TimeException):
@@ -341,6 +289,75 @@ class RunMonitor:
                     "progress_measure",
                 )
         return None
+
+
+def _achieved(run: RunMonitor, plp: AchievePLP, env: Environment, world: World, now: float) -> Truth:
+    return _first_true(
+        [
+            (plp.achievement_goal, "the achievement goal"),
+            (plp.success_termination_conditions, "the success termination condition"),
+        ],
+        env,
+        world,
+    )
+
+
+def _maintained(run: RunMonitor, plp: MaintainPLP, env: Environment, world: World, now: float) -> Truth:
+    goal = plp.success_termination_condition
+    if isinstance(goal, TimeException):
+        limit = _seconds(goal, run.start_env)
+        done = limit is not None and now - run.started >= limit
+        return Truth(
+            done,
+            f"the time exception of {limit:g} s passed" if done else "the time exception has not passed",
+        )
+    if goal is None:
+        return Truth(None, "the PLP gives no success termination condition")
+    return _first_true([(goal, "the success termination condition")], env, world)
+
+
+def _observed(run: RunMonitor, plp: ObservePLP, env: Environment, world: World, now: float) -> Truth:
+    goal = plp.observation_goal
+    if isinstance(goal, ParameterObservation):
+        parameter = plp.parameter(goal.parameter.name)
+        if parameter is not None and run.values.has_fresh(parameter):
+            return Truth(True, f"{goal.parameter} was observed")
+        return Truth(False, f"{goal.parameter} was not observed")
+    if isinstance(goal, ConditionObservation):
+        parameter = plp.parameter(goal.result_parameter_name)
+        if parameter is not None and run.values.has_fresh(parameter):
+            return Truth(
+                True,
+                f"{format_condition(goal.condition)} was observed ({goal.result_parameter_name} received)",
+            )
+        return Truth(False, f"{goal.result_parameter_name} was not received")
+    return Truth(None, "the PLP gives no observation goal")
+
+
+def _detected(run: RunMonitor, plp: DetectPLP, env: Environment, world: World, now: float) -> Truth:
+    if plp.result_parameter_name:
+        parameter = plp.parameter(plp.result_parameter_name)
+        if parameter is not None and run.values.has_fresh(parameter):
+            if truthy(run.values.value(parameter)):
+                return Truth(True, f"{plp.result_parameter_name} reports the detection")
+            return Truth(False, f"{plp.result_parameter_name} reports no detection")
+    if plp.detection_goal is None:
+        return Truth(None, "the PLP gives no detection goal")
+    truth = decide(plp.detection_goal, env, world)
+    if truth.value is True:
+        return Truth(True, f"the detection goal holds: {_named(plp.detection_goal)}")
+    return Truth(
+        truth.value, truth.reason or f"the detection goal {_named(plp.detection_goal)} does not hold"
+    )
+
+
+_SUCCESS_RULES: dict[PLPKind, Callable[[RunMonitor, Any, Environment, World, float], Truth]] = {
+    PLPKind.ACHIEVE: _achieved,
+    PLPKind.MAINTAIN: _maintained,
+    PLPKind.OBSERVE: _observed,
+    PLPKind.DETECT: _detected,
+}
+"""When a run of each kind has succeeded (the kind's termination semantics, in the module docstring)."""
 
 
 def _first_true(candidates: list[tuple[Any, str]], env: Environment, world: World) -> Truth:
