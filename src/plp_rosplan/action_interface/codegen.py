@@ -39,11 +39,12 @@ from plp_rosplan.compiler.compilation import ASSUMPTIONS_FILE, Compilation, comp
 from plp_rosplan.compiler.mapping import ActionMapping, mappings
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, has_errors
-from plp_rosplan.plp.glue import ChannelKind, Glue
+from plp_rosplan.plp.glue import Glue
 from plp_rosplan.plp.library_loader import Library, survey
 from plp_rosplan.plp.plp_model import PLP, ParameterGroup
 from plp_rosplan.runs.message_types import MessageTypeError, field_type
 from plp_rosplan.runs.timeouts import TimeoutPolicy
+from plp_rosplan.runs.transports import transport
 from plp_rosplan.runs.wiring import Trigger, Wiring, wire
 
 LAUNCH_FILE = "dispatchers.launch"
@@ -121,7 +122,7 @@ def _check_types(glue: Glue, wiring: Wiring, sink: DiagnosticSink, allow_missing
             for constant in trigger.constants:
                 _check_path(types[trigger.channel], trigger.part, constant.path, constant.line, sink)
     stop = wiring.stop
-    if stop is not None and stop.channel in types and stop.channel.kind is not ChannelKind.ACTION:
+    if stop is not None and stop.channel in types and not transport(stop.channel).stopped_by_cancelling:
         sent = Trigger(stop.channel).part  # what the dispatcher sends: a message or a request
         for constant in stop.field_values:
             _check_path(types[stop.channel], sent, constant.path, constant.line, sink)

@@ -24,8 +24,9 @@ from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.plp.glue import Channel, Glue
 from plp_rosplan.plp.library_loader import Library, load_library
 from plp_rosplan.plp.plp_model import PLP
-from plp_rosplan.runs.message_types import ChannelTypes, MessageTypeError, channel_types
+from plp_rosplan.runs.message_types import ChannelTypes, MessageTypeError
 from plp_rosplan.runs.timeouts import TimeoutPolicy
+from plp_rosplan.runs.transports import channel_types
 from plp_rosplan.runs.wiring import Wiring, wire
 
 

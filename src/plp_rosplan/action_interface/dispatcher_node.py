@@ -210,20 +210,18 @@ class RosModule:
         """``sent``: the channels the dispatcher starts and stops the module on."""
         self.types, self.events, self.service_wait = types, events, service_wait
         self.runtime: DispatcherRuntime | None = None
-        self._publishers: dict[Channel, rospy.Publisher] = {}
-        self._clients: dict[Channel, actionlib.SimpleActionClient] = {}
+        self._endpoints: dict[Channel, Any] = {}
         self._goals = GoalGate()
         for channel in sent:
             channel_types = types.get(channel)
             if channel_types is None:
                 continue  # unavailable: the runtime fails the actions that need it
-            if channel.kind is ChannelKind.TOPIC:
-                self._publishers[channel] = rospy.Publisher(channel.name, channel_types.handle, queue_size=10)
-            elif channel.kind is ChannelKind.ACTION:
-                self._clients[channel] = actionlib.SimpleActionClient(channel.name, channel_types.handle)
+            opened = _SENDING_ENDPOINTS.get(channel.kind)
+            if opened is not None:
+                self._endpoints[channel] = opened(channel.name, channel_types.handle)
 
     def publish(self, channel: Channel, message: Any) -> None:
-        self._publishers[channel].publish(message)
+        self._endpoints[channel].publish(message)
 
     def call(self, channel: Channel, request: Any, ticket: int) -> None:
         threading.Thread(target=self._call, args=(channel, request, ticket), daemon=True).start()
@@ -242,7 +240,7 @@ class RosModule:
         threading.Thread(target=self._send_goal, args=(channel, goal, ticket), daemon=True).start()
 
     def _send_goal(self, channel: Channel, goal: Any, ticket: int) -> None:
-        client = self._clients[channel]
+        client = self._endpoints[channel]
         if not client.wait_for_server(rospy.Duration(self.service_wait)):
             end = ModuleEnd(
                 False, f"action server {channel.name} is not available after {self.service_wait:g} s"
@@ -265,8 +263,15 @@ class RosModule:
         self._goals.send(channel, ticket, lambda: client.send_goal(goal, done_cb=done, feedback_cb=feedback))
 
     def cancel_goal(self, channel: Channel) -> None:
-        self._goals.cancel(channel, self._clients[channel].cancel_goal)
+        self._goals.cancel(channel, self._endpoints[channel].cancel_goal)
 
+
+# What the dispatcher keeps open on a channel it sends on, per channel kind (a service is looked up
+# at each call); the rest of what a kind means is its transport, plp_rosplan.runs.transports.
+_SENDING_ENDPOINTS: dict[ChannelKind, Callable[[str, type], Any]] = {
+    ChannelKind.TOPIC: lambda name, handle: rospy.Publisher(name, handle, queue_size=10),
+    ChannelKind.ACTION: actionlib.SimpleActionClient,
+}
 
 _STATE_NAMES = {
     getattr(GoalStatus, n): n

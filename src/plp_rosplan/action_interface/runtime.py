@@ -41,14 +41,15 @@ from plp_rosplan.compiler.mapping import ActionMapping, FactPattern
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.action_effects import FactUpdate
 from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus, PlanAction
-from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
+from plp_rosplan.plp.glue import Channel, Glue, MessagePart
 from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import PLP
 from plp_rosplan.runs.message_types import ChannelTypes
 from plp_rosplan.runs.termination import ModuleEnd, RunMonitor, Verdict
 from plp_rosplan.runs.timeouts import TimeoutPolicy
+from plp_rosplan.runs.transports import transport
 from plp_rosplan.runs.values import ParameterValues
-from plp_rosplan.runs.wiring import Wiring
+from plp_rosplan.runs.wiring import Route, Wiring
 
 
 class PlannerPort(Protocol):
@@ -183,8 +184,7 @@ class DispatcherRuntime:
                 return
             run.module_busy = False
             if answer is not None:
-                part = MessagePart.RESPONSE if channel.kind is ChannelKind.SERVICE else MessagePart.RESULT
-                self._read(self.wiring.readings_from(channel, part), answer)
+                self._read(self._answer_readings(channel), answer)
             if run.repeating:
                 if end.succeeded:
                     self._store_outputs(run)
@@ -194,8 +194,8 @@ class DispatcherRuntime:
                         f"failed: {end.description}"
                     )
                 return
-            if end.succeeded and channel.kind is ChannelKind.SERVICE and profile(self.plp).runs_on:
-                return  # the service started a module that runs on: its answer ends nothing
+            if end.succeeded and not transport(channel).answer_ends_work and profile(self.plp).runs_on:
+                return  # the call started a module that runs on: its answer ends nothing
             self._conclude(run, run.monitor.check(self._world(run), self.clock.now(), end))
 
     def tick(self) -> None:
@@ -351,8 +351,7 @@ class DispatcherRuntime:
     def _answered_late(self, run: _Run, channel: Channel, end: ModuleEnd, answer: Any) -> None:
         values = self.values.copy()  # the answer is of the ended run, not of the one going on
         if answer is not None:
-            part = MessagePart.RESPONSE if channel.kind is ChannelKind.SERVICE else MessagePart.RESULT
-            values.read(self.wiring.readings_from(channel, part), answer)
+            values.read(self._answer_readings(channel), answer)
         verdict = replace(run.monitor, values=values).check(self._world(run), self.clock.now(), end)
         if verdict is None or not verdict.succeeded:
             return
@@ -447,6 +446,10 @@ class DispatcherRuntime:
         )
 
     # ------------------------------------------------------------ helpers
+
+    def _answer_readings(self, channel: Channel) -> tuple[Route, ...]:
+        answer = transport(channel).answer_part
+        return self.wiring.readings_from(channel, answer) if answer is not None else ()
 
     def _read(self, routes: Sequence[Any], message: Any) -> None:
         for problem in self.values.read(routes, message):

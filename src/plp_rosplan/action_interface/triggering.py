@@ -10,11 +10,15 @@ action trigger is stopped by cancelling its goal.
 from __future__ import annotations
 
 from collections.abc import Mapping
-from typing import Any, Protocol
+from typing import Any
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, write_path
-from plp_rosplan.plp.glue import Channel, ChannelKind
+from plp_rosplan.plp.glue import Channel
 from plp_rosplan.plp.plp_model import Parameter
+from plp_rosplan.runs.channel_transport import ModulePort
+from plp_rosplan.runs.transports import transport
+
+__all__ = ["ModuleDriver", "ModulePort", "TriggerError"]
 from plp_rosplan.runs.message_types import (
     ChannelTypes,
     MessageTypeError,
@@ -23,20 +27,6 @@ from plp_rosplan.runs.message_types import (
 )
 from plp_rosplan.runs.values import ParameterValues
 from plp_rosplan.runs.wiring import Trigger, Wiring
-
-
-class ModulePort(Protocol):
-    """The module's channels.  ``call`` and ``send_goal`` return at once; the answer comes back
-    through :meth:`DispatcherRuntime.on_module_end` with the same ``ticket`` (and action feedback
-    through ``on_message``), so a late answer to an earlier run is recognised and ignored."""
-
-    def publish(self, channel: Channel, message: Any) -> None: ...
-
-    def call(self, channel: Channel, request: Any, ticket: int) -> None: ...
-
-    def send_goal(self, channel: Channel, goal: Any, ticket: int) -> None: ...
-
-    def cancel_goal(self, channel: Channel) -> None: ...
 
 
 class TriggerError(ValueError):
@@ -130,16 +120,11 @@ class ModuleDriver:
         (None when the module is only sent topic messages)."""
         ticket = None
         for trigger, message in messages:
-            kind = trigger.channel.kind
-            if kind is ChannelKind.TOPIC:
-                self.port.publish(trigger.channel, message)
-                continue
-            self._tickets += 1
-            ticket = self._tickets
-            if kind is ChannelKind.SERVICE:
-                self.port.call(trigger.channel, message, ticket)
-            else:
-                self.port.send_goal(trigger.channel, message, ticket)
+            sending = transport(trigger.channel)
+            if sending.answer_part is not None:
+                self._tickets += 1
+                ticket = self._tickets
+            sending.send(self.port, trigger.channel, message, self._tickets)
         return ticket
 
     # ------------------------------------------------------------ stopping
@@ -147,19 +132,20 @@ class ModuleDriver:
     def stop(self, goal_active: bool) -> str:
         """Stops the module; returns "" or why it could not be stopped."""
         call = self.wiring.stop
-        if call is not None and call.channel.kind is not ChannelKind.ACTION:
+        if call is not None and not transport(call.channel).stopped_by_cancelling:
             if call.channel in self.unavailable:
                 return f"cannot stop the module: {self.unavailable[call.channel]}"
             try:
                 message = self._build(Trigger(call.channel, call.field_values), Environment(), None)
             except (ValueError, MessageTypeError, EvaluationError) as error:
                 return f"cannot build the stop message: {error}"
-            if call.channel.kind is ChannelKind.TOPIC:
-                self.port.publish(call.channel, message)
-            else:
+            stopping = transport(call.channel)
+            if stopping.answer_part is not None:
                 self._tickets += 1  # nobody waits for the stop call's answer
-                self.port.call(call.channel, message, self._tickets)
+            stopping.send(self.port, call.channel, message, self._tickets)
         elif self.wiring.cancels_action and goal_active:
-            channel = call.channel if call is not None else self.wiring.trigger_on(ChannelKind.ACTION).channel
-            self.port.cancel_goal(channel)
+            cancelled = self.wiring.cancellable_trigger
+            channel = call.channel if call is not None else cancelled.channel if cancelled else None
+            if channel is not None:
+                self.port.cancel_goal(channel)
         return ""

@@ -41,12 +41,14 @@ from plp_rosplan.msg import PLPExecutionReport
 from plp_rosplan.planning.nodes.common import param, private_name
 from plp_rosplan.planning.plan import FAILURE_MODE, FAILURE_REASON
 from plp_rosplan.plp.diagnostics import PLPError
-from plp_rosplan.plp.glue import Channel, MessagePart
+from plp_rosplan.plp.glue import Channel, ChannelKind, MessagePart
 from plp_rosplan.plp.library_loader import Library, load_library
-from plp_rosplan.runs.message_types import MessageTypeError, channel_types
+from plp_rosplan.runs.message_types import MessageTypeError
 from plp_rosplan.runs.termination import TimeoutPolicy
 from plp_rosplan.runs.timeouts import ROS_LATENCY_MARGIN
+from plp_rosplan.runs.transports import channel_types
 from plp_rosplan.runs.truth import NoFacts
+from plp_rosplan.runs.wiring import Trigger
 
 _DISPATCHES_KEPT = 1000
 _PREEMPTED_STATES = (GoalStatus.PREEMPTED, GoalStatus.RECALLED)
@@ -118,23 +120,15 @@ class MonitorNode:
 
     def _subscribe(self, name: str, watched: Watch) -> None:
         wiring = watched.wiring
-        for trigger in watched.topic_triggers:
+        watchers = {ChannelKind.TOPIC: self._subscribe_topic, ChannelKind.ACTION: self._subscribe_action}
+        for trigger in watched.seen_triggers:
             types = self._types(name, trigger.channel)
             if types is not None:
-                self._listen(
-                    trigger.channel.name,
-                    types.handle,
-                    f"{name} trigger",
-                    lambda m, t=trigger: self._on_trigger(name, t, m, f"topic {t.channel.name}"),
-                )
-        for trigger in watched.action_triggers:
-            types = self._types(name, trigger.channel)
-            if types is not None:
-                self._subscribe_action(name, trigger, types.handle())
+                watchers[trigger.channel.kind](name, trigger, types.handle)
         if watched.seen_only_through_dispatcher:
             rospy.loginfo(
                 f"plp_monitor: {name} is started by the service "
-                f"{watched.service_triggers[0].channel.name}; ROS 1 shows no service call "
+                f"{watched.unseen_triggers[0].channel.name}; ROS 1 shows no service call "
                 "to a third node, so its runs are seen only when a dispatcher drives it"
             )
         for channel in wiring.subscriptions:
@@ -148,7 +142,7 @@ class MonitorNode:
                     lambda m, r=routes: self._on_reading(name, r, m),
                 )
         stop = watched.stop
-        if stop is not None and stop.channel not in [t.channel for t in watched.topic_triggers]:
+        if stop is not None and stop.channel not in [t.channel for t in watched.seen_triggers]:
             types = self._types(name, stop.channel)
             if types is not None:
                 self._listen(
@@ -158,8 +152,16 @@ class MonitorNode:
                     lambda m: self._on_stop(name, stop.channel, m),
                 )
 
-    def _subscribe_action(self, name: str, trigger, action: Any) -> None:
-        channel, wiring = trigger.channel, self.watches[name].wiring
+    def _subscribe_topic(self, name: str, trigger: Trigger, handle: type) -> None:
+        self._listen(
+            trigger.channel.name,
+            handle,
+            f"{name} trigger",
+            lambda m: self._on_trigger(name, trigger, m, f"topic {trigger.channel.name}"),
+        )
+
+    def _subscribe_action(self, name: str, trigger: Trigger, handle: type) -> None:
+        channel, wiring, action = trigger.channel, self.watches[name].wiring, handle()
         base = channel.name.rstrip("/")
         self._listen(
             f"{base}/goal",

@@ -17,8 +17,9 @@ from dataclasses import dataclass
 from typing import Any
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, read_path
-from plp_rosplan.plp.glue import Channel, ChannelCall, ChannelKind, Glue
+from plp_rosplan.plp.glue import Channel, ChannelCall, Glue
 from plp_rosplan.plp.plp_model import PLP, Parameter
+from plp_rosplan.runs.transports import transport
 from plp_rosplan.runs.wiring import Route, Trigger, Wiring, wire
 
 
@@ -28,36 +29,33 @@ class Watch:
 
     plp: PLP
     wiring: Wiring
-    topic_triggers: tuple[Trigger, ...]
-    action_triggers: tuple[Trigger, ...]
-    service_triggers: tuple[Trigger, ...]
+    seen_triggers: tuple[Trigger, ...]
+    """Triggers on channels where the monitor sees a start (topics, actions)."""
+    unseen_triggers: tuple[Trigger, ...]
+    """Triggers it cannot see (service calls)."""
     stop: ChannelCall | None
-    """The glue's stop, when it is a message on a topic (one the monitor can see)."""
+    """The glue's stop, when it is a message the monitor can see (on a topic)."""
 
     @property
     def seen_only_through_dispatcher(self) -> bool:
         """Whether the module's start cannot be observed on ROS (it is started by a service)."""
-        return bool(self.service_triggers) and not (self.topic_triggers or self.action_triggers)
+        return bool(self.unseen_triggers) and not self.seen_triggers
 
     @property
     def triggered_parameters(self) -> frozenset[Parameter]:
-        return frozenset(
-            r.parameter for t in (*self.topic_triggers, *self.action_triggers) for r in t.writings
-        )
+        return frozenset(r.parameter for t in self.seen_triggers for r in t.writings)
 
 
 def watch(plp: PLP, glue: Glue | None) -> Watch:
     wiring = wire(plp, glue)
-    by_kind = {kind: tuple(t for t in wiring.triggers if t.channel.kind is kind) for kind in ChannelKind}
-    stop = wiring.stop if wiring.stop is not None and wiring.stop.channel.kind is ChannelKind.TOPIC else None
-    return Watch(
-        plp,
-        wiring,
-        by_kind[ChannelKind.TOPIC],
-        by_kind[ChannelKind.ACTION],
-        by_kind[ChannelKind.SERVICE],
-        stop,
-    )
+    seen = tuple(t for t in wiring.triggers if transport(t.channel).seen_by_monitor)
+    unseen = tuple(t for t in wiring.triggers if not transport(t.channel).seen_by_monitor)
+    stop = wiring.stop
+    if stop is not None and not (
+        transport(stop.channel).seen_by_monitor and transport(stop.channel).streamed
+    ):
+        stop = None
+    return Watch(plp, wiring, seen, unseen, stop)
 
 
 def is_stop(stop: ChannelCall | None, channel: Channel, message: Any) -> bool:

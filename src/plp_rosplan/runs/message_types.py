@@ -1,7 +1,8 @@
 """The ROS types behind glue channels: which genpy classes they are, what their fields hold.
 
 A glue file names a channel's type loosely (an imported class, ``pkg/Type``, ``pkg.msg.Type`` or a
-std_msgs name); :meth:`Glue.resolve_type` says where the class should be, this module imports it and
+std_msgs name); :meth:`Glue.resolve_type` says where the class should be, the channel's transport
+(:mod:`plp_rosplan.runs.transports`) imports it, and this module
 reads the generated classes' own description of their fields (``__slots__`` and ``_slot_types``), so
 that a field path is checked against the message definition, not guessed.  genpy classes are plain
 Python: nothing here needs a ROS master or rospy.
@@ -16,7 +17,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from plp_rosplan.plp.expressions import FieldPath
-from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
+from plp_rosplan.plp.glue import Channel, MessagePart
 
 NUMERIC_TYPES = frozenset(
     {
@@ -65,7 +66,8 @@ class ChannelTypes:
         return self.part_class(part)()
 
 
-def _import_class(module: str, name: str) -> type:
+def import_class(module: str, name: str) -> type:
+    """The class ``name`` of ``module``; :class:`MessageTypeError` says why it cannot be had."""
     try:
         imported = importlib.import_module(module)
     except Exception as error:  # a broken third-party package is reported, not raised through
@@ -78,46 +80,6 @@ def _import_class(module: str, name: str) -> type:
     return found
 
 
-def channel_types(glue: Glue, channel: Channel) -> ChannelTypes:
-    """Imports the classes of ``channel``; :class:`MessageTypeError` says what is missing."""
-    type_name = glue.resolve_type(channel)
-    if type_name is None:
-        raise MessageTypeError(
-            f"type '{channel.type_name}' of {channel.name} is not imported: add "
-            f'<import from="package.msg"><python_class>{channel.type_name}'
-            "</python_class></import> or write it as package/Type"
-        )
-    if channel.kind is ChannelKind.TOPIC:
-        cls = _import_class(type_name.module, type_name.name)
-        if not hasattr(cls, "_slot_types"):
-            raise MessageTypeError(f"{type_name} is not a ROS message class")
-        return ChannelTypes(channel, cls, {MessagePart.MESSAGE: cls})
-    if channel.kind is ChannelKind.SERVICE:
-        module = (
-            type_name.module.replace(".msg", ".srv")
-            if type_name.module.endswith(".msg")
-            else type_name.module
-        )
-        cls = _import_class(module, type_name.name)
-        if not hasattr(cls, "_request_class"):
-            raise MessageTypeError(f"{module}.{type_name.name} is not a ROS service class")
-        return ChannelTypes(
-            channel, cls, {MessagePart.REQUEST: cls._request_class, MessagePart.RESPONSE: cls._response_class}
-        )
-    base = type_name.name[: -len("Action")] if type_name.name.endswith("Action") else type_name.name
-    module = type_name.module.replace(".srv", ".msg")
-    action = _import_class(module, f"{base}Action")
-    return ChannelTypes(
-        channel,
-        action,
-        {
-            MessagePart.GOAL: _import_class(module, f"{base}Goal"),
-            MessagePart.RESULT: _import_class(module, f"{base}Result"),
-            MessagePart.FEEDBACK: _import_class(module, f"{base}Feedback"),
-        },
-    )
-
-
 def message_class(ros_type: str) -> type:
     """The class of a ROS message type written ``pkg/Type`` (``Header`` is std_msgs')."""
     if ros_type == "Header":
@@ -125,7 +87,7 @@ def message_class(ros_type: str) -> type:
     package, _, name = ros_type.partition("/")
     if not name:
         raise MessageTypeError(f"'{ros_type}' is not a message type (pkg/Type)")
-    return _import_class(f"{package}.msg", name)
+    return import_class(f"{package}.msg", name)
 
 
 def field_type(cls: type, path: FieldPath) -> str:

@@ -18,19 +18,13 @@ from dataclasses import dataclass
 from plp_rosplan.plp.glue import (
     Channel,
     ChannelCall,
-    ChannelKind,
     FieldValue,
     Glue,
     MessagePart,
     ParameterLocation,
 )
 from plp_rosplan.plp.plp_model import PLP, Parameter, ParameterGroup
-
-_SENT = {
-    ChannelKind.TOPIC: MessagePart.MESSAGE,
-    ChannelKind.SERVICE: MessagePart.REQUEST,
-    ChannelKind.ACTION: MessagePart.GOAL,
-}
+from plp_rosplan.runs.transports import transport
 
 
 @dataclass(frozen=True)
@@ -56,7 +50,7 @@ class Trigger:
 
     @property
     def part(self) -> MessagePart:
-        return _SENT[self.channel.kind]
+        return transport(self.channel).sent_part
 
 
 @dataclass(frozen=True)
@@ -68,14 +62,16 @@ class Wiring:
 
     @property
     def subscriptions(self) -> tuple[Channel, ...]:
-        """Topics to subscribe to, each once."""
-        return tuple(dict.fromkeys(r.channel for r in self.readings if r.channel.kind is ChannelKind.TOPIC))
+        """Channels to subscribe to (topics), each once."""
+        return tuple(dict.fromkeys(r.channel for r in self.readings if transport(r.channel).streamed))
 
     def readings_from(self, channel: Channel, part: MessagePart) -> tuple[Route, ...]:
         return tuple(r for r in self.readings if r.channel == channel and r.part is part)
 
-    def trigger_on(self, kind: ChannelKind) -> Trigger | None:
-        return next((t for t in self.triggers if t.channel.kind is kind), None)
+    @property
+    def cancellable_trigger(self) -> Trigger | None:
+        """The trigger whose sending is withdrawn to stop the module (an action goal)."""
+        return next((t for t in self.triggers if transport(t.channel).stopped_by_cancelling), None)
 
     def routes_of(self, parameter: Parameter) -> tuple[Route, ...]:
         return tuple(r for t in self.triggers for r in t.writings if r.parameter == parameter)
@@ -84,8 +80,8 @@ class Wiring:
     def cancels_action(self) -> bool:
         """Whether stopping means cancelling the trigger action's goal."""
         if self.stop is not None:
-            return self.stop.channel.kind is ChannelKind.ACTION
-        return self.trigger_on(ChannelKind.ACTION) is not None
+            return transport(self.stop.channel).stopped_by_cancelling
+        return self.cancellable_trigger is not None
 
 
 def wire(plp: PLP, glue: Glue | None) -> Wiring:
@@ -101,15 +97,15 @@ def wire(plp: PLP, glue: Glue | None) -> Wiring:
     triggers = []
     for channel in trigger_channels:
         constants = glue.trigger.field_values if glue.trigger is not None else ()
-        writings = tuple(r for r in routes if r.channel == channel and r.part is _SENT[channel.kind])
+        writings = tuple(r for r in routes if r.channel == channel and r.part is transport(channel).sent_part)
         triggers.append(Trigger(channel, constants, writings))
     readings, unrouted = [], []
     for route in routes:
-        sent = route.part is _SENT[route.channel.kind]
+        sent = route.part is transport(route.channel).sent_part
         if route.parameter.group is ParameterGroup.EXECUTION:
             if not (sent and route.channel in trigger_channels):
                 unrouted.append(route)
-        elif route.channel.kind is ChannelKind.TOPIC or (route.channel in trigger_channels and not sent):
+        elif transport(route.channel).streamed or (route.channel in trigger_channels and not sent):
             readings.append(route)
         else:
             unrouted.append(route)

@@ -25,7 +25,7 @@ GLUE = """<plps:code_generator_glue xmlns:plps="PLP-schemas">
 
 def test_topic_triggers_carry_the_execution_parameters(library):
     watched = watch(library.plps["toy_fetch"], library.glue_for("toy_fetch"))
-    [trigger] = watched.topic_triggers
+    [trigger] = watched.seen_triggers
     assert trigger.channel.name == "/toy_fetch/cmd"
     assert not watched.seen_only_through_dispatcher
     values, problems = arguments(trigger.writings, String("cup"))
@@ -38,7 +38,7 @@ def test_topic_triggers_carry_the_execution_parameters(library):
 
 def test_an_explicit_trigger_without_parameters(library):
     watched = watch(library.plps["toy_guard"], library.glue_for("toy_guard"))
-    assert [t.channel.name for t in watched.topic_triggers] == ["/toy_guard/start"]
+    assert [t.channel.name for t in watched.seen_triggers] == ["/toy_guard/start"]
     assert watched.triggered_parameters == frozenset()
 
 
@@ -48,7 +48,7 @@ def test_a_service_trigger_is_seen_only_through_the_dispatcher(library, plp_dir,
     plp = load_plp(plp_dir / "toy_place.xml")
     watched = watch(plp, load_glue(glue_path, plp))
     assert watched.seen_only_through_dispatcher
-    assert [t.channel.name for t in watched.service_triggers] == ["/place"]
+    assert [t.channel.name for t in watched.unseen_triggers] == ["/place"]
     spot = plp.parameter("spot")
     assert dispatched_arguments(plp, {"s": "spot"}, {"s": "table", "x": "y"}) == {spot: "table"}
     stop = watched.stop

@@ -13,11 +13,11 @@ from plp_rosplan.plp.glue import ChannelKind, MessagePart
 from plp_rosplan.plp.library_loader import load_library
 from plp_rosplan.runs.message_types import (
     MessageTypeError,
-    channel_types,
     convert_value,
     field_type,
 )
 from plp_rosplan.runs.termination import RunMonitor, TimeoutPolicy
+from plp_rosplan.runs.transports import channel_types
 from plp_rosplan.runs.truth import NoFacts
 from plp_rosplan.runs.values import ParameterValues
 from plp_rosplan.runs.wiring import wire
