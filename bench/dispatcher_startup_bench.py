@@ -1,0 +1,130 @@
+#!/usr/bin/env python3
+"""Dispatcher start-up: from starting a generated dispatcher's process to its subscription to
+``action_dispatch`` (when a plan dispatcher's first action would reach it).
+
+Generates the dispatchers of the demo PLPs (``plps/``) into a temporary folder, starts a master of
+its own and then, one at a time, each dispatcher several times, polling the master for its
+subscription.  Prints, per run, the wall time and the process's CPU time at that moment (CPU time
+says what the start-up costs even on a loaded machine), then where the time goes inside one
+process (imports, loading the PLP library, compiling it, importing the channel classes), and the
+ratio to the 1 s budget.  It never passes or fails.
+"""
+
+from __future__ import annotations
+
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import xmlrpc.client
+from pathlib import Path
+
+from processes import Processes
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "src"))
+
+BUDGET = 1.0
+RUNS = 3
+DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"
+TICKS = os.sysconf("SC_CLK_TCK")
+
+
+def _cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / TICKS  # utime + stime
+
+
+def _subscribed(master: xmlrpc.client.ServerProxy, node: str) -> bool:
+    _, _, (_, subscribers, _) = master.getSystemState("/bench")
+    return any(topic == DISPATCH_TOPIC and node in nodes for topic, nodes in subscribers)
+
+
+def _ready(processes: Processes, script: Path, node: str) -> tuple[float, float]:
+    master = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"])
+    started = time.perf_counter()
+    child = processes.start([sys.executable, str(script), f"__name:={node.lstrip('/')}"])
+    try:
+        while not _subscribed(master, node):
+            if child.poll() is not None:
+                raise RuntimeError(f"{script.name} exited with status {child.returncode}")
+            time.sleep(0.02)
+        return time.perf_counter() - started, _cpu_seconds(child.pid)
+    finally:
+        processes.stop(child)
+
+
+def _wait_for_master() -> None:
+    master = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"])
+    for _ in range(500):
+        try:
+            master.getSystemState("/bench")
+            return
+        except OSError:
+            time.sleep(0.05)
+    raise RuntimeError("the ROS master did not start")
+
+
+def _phases(plp_dir: Path, plp: str) -> list[tuple[str, float]]:
+    """Where one process's start-up goes, measured in a fresh interpreter."""
+    probe = f"""
+import time
+t = [time.perf_counter()]
+import rospy
+t.append(time.perf_counter())
+from plp_rosplan.action_interface import dispatcher_node
+from plp_rosplan.action_interface.configure import import_types
+from plp_rosplan.compiler.mapping import action_mapping
+from plp_rosplan.plp.library_loader import load_library
+t.append(time.perf_counter())
+library = load_library({str(plp_dir)!r})
+t.append(time.perf_counter())
+action_mapping(library.plps[{plp!r}], library)
+t.append(time.perf_counter())
+import_types(library.glue_for({plp!r}))
+t.append(time.perf_counter())
+print(" ".join(f"{{b - a:.3f}}" for a, b in zip(t, t[1:])))
+"""
+    out = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, check=True).stdout
+    names = ("import rospy", "import the dispatcher", "load the PLP library", "compile it", "channel classes")
+    return list(zip(names, (float(v) for v in out.split())))
+
+
+def main() -> None:
+    processes = Processes()
+    with tempfile.TemporaryDirectory() as folder:
+        out = Path(folder) / "dispatchers"
+        subprocess.run(
+            [sys.executable, "-m", "plp_rosplan.cli", "generate", str(ROOT / "plps"), "-o", str(out)],
+            check=True,
+            stdout=subprocess.DEVNULL,
+        )
+        scripts = sorted(out.glob("plp_*_dispatcher.py"))
+        try:
+            processes.start_master()
+            _wait_for_master()
+            print(f"{'dispatcher':<34} {'wall s':>8} {'cpu s':>8}")
+            walls, cpus = [], []
+            for script in scripts[:4]:
+                for run in range(RUNS):
+                    # A name of its own per run: a stopped node may stay registered for a while.
+                    wall, cpu = _ready(processes, script, f"/bench_{script.stem}_{run}")
+                    walls.append(wall)
+                    cpus.append(cpu)
+                    print(f"{script.stem:<34} {wall:>8.2f} {cpu:>8.2f}")
+            print(
+                f"median: wall {statistics.median(walls):.2f} s, cpu {statistics.median(cpus):.2f} s; "
+                f"cpu / budget {statistics.median(cpus) / BUDGET:.2f}"
+            )
+        finally:
+            processes.stop_all()
+        plp = scripts[0].stem[len("plp_") : -len("_dispatcher")]
+        print(f"where one start-up goes ({plp}, wall s):")
+        for name, seconds in _phases(ROOT / "plps", plp):
+            print(f"  {name:<24} {seconds:>6.3f}")
+
+
+if __name__ == "__main__":
+    main()
