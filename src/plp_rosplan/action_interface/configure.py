@@ -95,7 +95,11 @@ def configure(settings: DispatcherSettings, library: Library | None = None) -> C
         )
     glue = library.glue_for(plp.name)
     types, missing = import_types(glue)
-    unavailable = {channel: channel_problem(glue, channel, reason) for channel, reason in missing.items()}
+    unavailable = (
+        {channel: channel_problem(glue, channel, reason) for channel, reason in missing.items()}
+        if glue is not None
+        else {}
+    )
     assumptions = None
     if settings.compile_options.po and settings.assumptions_file:
         assumptions = AssumptionBook(read_assumptions(settings.assumptions_file).assumptions)

@@ -220,6 +220,12 @@ class RosModule:
             if opened is not None:
                 self._endpoints[channel] = opened(channel.name, channel_types.handle)
 
+    def _deliver(self, event: Callable[[DispatcherRuntime], None]) -> None:
+        """Queues a module's answer for the runtime (set right after this port is made)."""
+        runtime = self.runtime
+        if runtime is not None:
+            self.events.put(lambda: event(runtime))
+
     def publish(self, channel: Channel, message: Any) -> None:
         self._endpoints[channel].publish(message)
 
@@ -233,7 +239,7 @@ class RosModule:
             end, answer = ModuleEnd(True, f"service {channel.name} answered"), response
         except (rospy.ROSException, rospy.ServiceException) as error:
             end, answer = ModuleEnd(False, f"service {channel.name} failed: {error}"), None
-        self.events.put(lambda: self.runtime.on_module_end(channel, end, answer, ticket))
+        self._deliver(lambda runtime: runtime.on_module_end(channel, end, answer, ticket))
 
     def send_goal(self, channel: Channel, goal: Any, ticket: int) -> None:
         self._goals.hand_over(channel, ticket)
@@ -245,7 +251,7 @@ class RosModule:
             end = ModuleEnd(
                 False, f"action server {channel.name} is not available after {self.service_wait:g} s"
             )
-            self.events.put(lambda: self.runtime.on_module_end(channel, end, None, ticket))
+            self._deliver(lambda runtime: runtime.on_module_end(channel, end, None, ticket))
             return
 
         def done(state: int, result: Any) -> None:
@@ -255,10 +261,10 @@ class RosModule:
                 state == GoalStatus.SUCCEEDED,
                 f"action {channel.name} ended {name}{': ' + text if text else ''}",
             )
-            self.events.put(lambda: self.runtime.on_module_end(channel, end, result, ticket))
+            self._deliver(lambda runtime: runtime.on_module_end(channel, end, result, ticket))
 
         def feedback(message: Any) -> None:
-            self.events.put(lambda: self.runtime.on_message(channel, MessagePart.FEEDBACK, message))
+            self._deliver(lambda runtime: runtime.on_message(channel, MessagePart.FEEDBACK, message))
 
         self._goals.send(channel, ticket, lambda: client.send_goal(goal, done_cb=done, feedback_cb=feedback))
 

@@ -207,7 +207,7 @@ class DispatcherRuntime:
             now = self.clock.now()
             if run.repeating:
                 self._store_outputs(run)
-                if now >= run.next_repeat and not run.module_busy:
+                if self.repeat is not None and now >= run.next_repeat and not run.module_busy:
                     run.next_repeat = now + self.repeat.period
                     try:
                         self._send(run, self.driver.messages(self.values))

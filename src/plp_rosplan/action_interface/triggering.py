@@ -97,7 +97,9 @@ class ModuleDriver:
                 constant.path,
                 convert_value(evaluate(constant.value, env), field_type(cls, constant.path)),
             )
-        for route in trigger.writings if values is not None else ():
+        for route in trigger.writings:
+            if values is None:
+                break  # a stop message: constants only
             try:
                 value = values.value(route.parameter)
             except EvaluationError:

@@ -104,11 +104,15 @@ class ModuleCalibration:
         return sum(1 for r in self.records if r.outcome is Outcome.PREEMPTED)
 
     @property
+    def checks(self) -> tuple[ProbabilityCheck | RuntimeCheck, ...]:
+        return (*self.probabilities, *self.runtimes)
+
+    @property
     def flags(self) -> tuple[str, ...]:
-        return tuple(c.name for c in (*self.probabilities, *self.runtimes) if c.flagged)
+        return tuple(c.name for c in self.checks if c.flagged)
 
     def check(self, name: str) -> ProbabilityCheck | RuntimeCheck | None:
-        return next((c for c in (*self.probabilities, *self.runtimes) if c.name == name), None)
+        return next((c for c in self.checks if c.name == name), None)
 
 
 def check_probability(
@@ -257,16 +261,16 @@ def format_table(calibration: ModuleCalibration, source: str, settings: Settings
                 _verdict(check.flagged, check.trials >= settings.min_runs),
             )
         )
-    for check in calibration.runtimes:
+    for timing in calibration.runtimes:
         declared = (
-            f"mean {_number(check.declared_mean, 2)} {check.declared}"
-            if check.declared != "not declared"
+            f"mean {_number(timing.declared_mean, 2)} {timing.declared}"
+            if timing.declared != "not declared"
             else "not declared"
         )
-        observed = f"mean {_number(check.observed_mean, 2)} (n={len(check.runtimes)})"
-        if check.p_value is not None:
-            observed += f" KS D={check.statistic:.2f} p={check.p_value:.2g}"
-        rows.append((check.name, declared, observed, _verdict(check.flagged, check.p_value is not None)))
+        observed = f"mean {_number(timing.observed_mean, 2)} (n={len(timing.runtimes)})"
+        if timing.p_value is not None:
+            observed += f" KS D={timing.statistic:.2f} p={timing.p_value:.2g}"
+        rows.append((timing.name, declared, observed, _verdict(timing.flagged, timing.p_value is not None)))
     widths = [max(len(row[i]) for row in rows) for i in range(4)]
     lines = [f"{calibration.plp}: {len(ended)} ended run(s), {calibration.preempted} preempted ({source})"]
     lines += [

@@ -48,7 +48,7 @@ from plp_rosplan.runs.termination import TimeoutPolicy
 from plp_rosplan.runs.timeouts import ROS_LATENCY_MARGIN
 from plp_rosplan.runs.transports import channel_types
 from plp_rosplan.runs.truth import NoFacts
-from plp_rosplan.runs.wiring import Trigger
+from plp_rosplan.runs.wiring import Route, Trigger
 
 _DISPATCHES_KEPT = 1000
 _PREEMPTED_STATES = (GoalStatus.PREEMPTED, GoalStatus.RECALLED)
@@ -96,7 +96,7 @@ class MonitorNode:
             m.action_name: (m.plp_name, {p.name: p.plp_name for p in m.parameters}) for m in compiled.values()
         }
 
-    def _guarded(self, what: str, handle: Callable[[Any], None]) -> Callable[[Any], None]:
+    def _guarded(self, what: str, handle: Callable[[Any], object]) -> Callable[[Any], None]:
         def callback(message: Any) -> None:
             with self.lock:
                 try:
@@ -106,14 +106,15 @@ class MonitorNode:
 
         return callback
 
-    def _listen(self, topic: str, message_type: type, what: str, handle: Callable[[Any], None]) -> None:
+    def _listen(self, topic: str, message_type: type, what: str, handle: Callable[[Any], object]) -> None:
         self.subscribers.append(
             rospy.Subscriber(topic, message_type, self._guarded(f"{what} on {topic}", handle), queue_size=100)
         )
 
     def _types(self, name: str, channel: Channel):
         try:
-            return channel_types(self.monitor.library.glue_for(name), channel)
+            glue = self.monitor.library.glue_for(name)
+            return channel_types(glue, channel) if glue is not None else None
         except MessageTypeError as error:
             rospy.logwarn(f"plp_monitor: {name}: {channel.name} is not watched: {error}")
             return None
@@ -134,12 +135,8 @@ class MonitorNode:
         for channel in wiring.subscriptions:
             types = self._types(name, channel)
             if types is not None:
-                routes = wiring.readings_from(channel, MessagePart.MESSAGE)
-                self._listen(
-                    channel.name,
-                    types.handle,
-                    f"{name} input",
-                    lambda m, r=routes: self._on_reading(name, r, m),
+                self._listen_readings(
+                    name, channel, types.handle, wiring.readings_from(channel, MessagePart.MESSAGE)
                 )
         stop = watched.stop
         if stop is not None and stop.channel not in [t.channel for t in watched.seen_triggers]:
@@ -151,6 +148,9 @@ class MonitorNode:
                     f"{name} stop",
                     lambda m: self._on_stop(name, stop.channel, m),
                 )
+
+    def _listen_readings(self, name: str, channel: Channel, handle: type, routes: tuple[Route, ...]) -> None:
+        self._listen(channel.name, handle, f"{name} input", lambda m: self._on_reading(name, routes, m))
 
     def _subscribe_topic(self, name: str, trigger: Trigger, handle: type) -> None:
         self._listen(

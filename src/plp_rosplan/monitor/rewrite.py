@@ -25,6 +25,7 @@ import shutil
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 from lxml import etree
 
@@ -32,6 +33,7 @@ from plp_rosplan.monitor.calibrate import ENDED, ModuleCalibration, RuntimeCheck
 from plp_rosplan.monitor.log import ExecutionRecord
 from plp_rosplan.monitor.tracker import Outcome
 from plp_rosplan.plp.evaluation import constant_number
+from plp_rosplan.plp.expressions import Expr
 from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.library_loader import Library, check_plp
 from plp_rosplan.plp.plp_model import (
@@ -107,8 +109,8 @@ def _outcome_tables(plp: PLP) -> list[tuple[str, ProbabilityTable | None, Hit, D
             (
                 f"failure mode {name}",
                 mode.probability,
-                lambda r, n=name: r.failure_mode == n,
-                lambda r, n=name: r.estimate.failure_modes.get(n),
+                _mode_hit(name),
+                _mode_estimate(name),
                 False,
             )
         )
@@ -155,7 +157,15 @@ def _table_edits(
     return edits, notes
 
 
-def _old(expr: object) -> str:
+def _mode_hit(name: str) -> Hit:
+    return lambda record: record.failure_mode == name
+
+
+def _mode_estimate(name: str) -> Declared:
+    return lambda record: record.estimate.failure_modes.get(name)
+
+
+def _old(expr: Expr) -> str:
     value = constant_number(expr)
     return _format(value) if value is not None else "an expression"
 
@@ -177,7 +187,7 @@ def _runtime_edit(
         fitted = fit(kind, check.runtimes)
     except DistributionError as error:
         return [], [f"{label}: {error}; not rewritten"]
-    old = ", ".join(_format(c) for c in constants)
+    old = ", ".join(_format(c) for c in constants if c is not None)
     return [
         Edit(
             distribution.line,
@@ -203,12 +213,13 @@ def plan_edits(
             notes += why
     for check in calibration.runtimes:
         if check.flagged:
-            table = (
-                plp.runtime_given_success
+            kind = profile(plp)
+            runtimes = (
+                kind.runtime_given_success(plp)
                 if check.name == "runtime given success"
-                else plp.runtime_given_failure
+                else kind.runtime_given_failure(plp)
             )
-            more, why = _runtime_edit(check.name, table, check, log_name)
+            more, why = _runtime_edit(check.name, runtimes, check, log_name)
             edits += more
             notes += why
     return edits, [f"{plp.name}: {n}" for n in notes]
@@ -252,10 +263,11 @@ def apply_edits(path: Path, edits: Sequence[Edit]) -> list[str]:
         )
         changed = list(lines)
         for target, value in zip(targets, edit.values):
-            new = _set_value(changed[target.sourceline - 1], target.tag, value)
+            at = cast(int, target.sourceline) - 1  # lxml's stubs leave the line number untyped
+            new = _set_value(changed[at], target.tag, value)
             if new is None:
                 break
-            changed[target.sourceline - 1] = new
+            changed[at] = new
         else:
             if targets:
                 lines = changed
@@ -263,7 +275,8 @@ def apply_edits(path: Path, edits: Sequence[Edit]) -> list[str]:
                 continue
         missing.append(f"{path}:{edit.line}: cannot locate the <{edit.tag}> values; not changed")
     for line in sorted(comments, reverse=True):
-        indent = re.match(r"\s*", lines[line - 1].lstrip("\ufeff")).group(0)
+        text = lines[line - 1].lstrip("\ufeff")
+        indent = text[: len(text) - len(text.lstrip())]
         ending = "\r\n" if lines[line - 1].endswith("\r\n") else "\n"
         lines[line - 1 : line - 1] = [
             f"{indent}<!-- {c.replace('--', '- -')} -->{ending}" for c in comments[line]

@@ -148,14 +148,15 @@ class ExecutionTracker:
         if self.ended is not None:
             return []
         elapsed, events = self.elapsed(now), []
-        while self._late and elapsed >= self._late[0][1]:
+        runtime = self.estimate.runtime_given_success
+        while self._late and runtime is not None and elapsed >= self._late[0][1]:
             level, at = self._late.pop(0)
             events.append(
                 Alert(
                     WarningKind.LATE,
                     f"{self.plp.name} has run {elapsed:.2f} s, past the {level:.0%} "
                     f"quantile ({at:.2f} s) of its runtime given success "
-                    f"({self.estimate.runtime_given_success.describe()})",
+                    f"({runtime.describe()})",
                     elapsed,
                 )
             )

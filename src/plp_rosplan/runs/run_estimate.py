@@ -230,8 +230,11 @@ def runtime(table: RuntimeTable | None, env: Environment, world: World) -> Runti
     """The runtime distribution a table gives now; None when the PLP gives none."""
     if table is None or (table.unconditional is None and not table.conditional):
         return None
+    rows: tuple[int, ...] = ()
+    unknown: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
     if table.unconditional is not None:
-        candidates, rows, unknown, notes = [table.unconditional], (), (), ()
+        candidates = [table.unconditional]
     else:
         rows, _, unknown, notes = _applying_rows([r.condition for r in table.conditional], env, world)
         candidates = [table.conditional[i].distribution for i in rows]

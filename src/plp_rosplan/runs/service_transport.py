@@ -21,7 +21,7 @@ class ServiceTransport(Transport):
             if type_name.module.endswith(".msg")
             else type_name.module
         )
-        cls = import_class(module, type_name.name)
+        cls: Any = import_class(module, type_name.name)  # genpy's generated classes are untyped
         if not hasattr(cls, "_request_class"):
             raise MessageTypeError(f"{module}.{type_name.name} is not a ROS service class")
         return ChannelTypes(

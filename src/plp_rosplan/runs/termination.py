@@ -226,10 +226,11 @@ class RunMonitor:
                         "failure_termination_condition",
                     )
             return self._held(kind.held_condition(plp), env, world, now)
-        if conditions and decide_all(conditions, env, world).value is True:
+        together = [c for c in conditions if not isinstance(c, TimeException)]
+        if together and decide_all(together, env, world).value is True:
             return Verdict(
                 False,
-                f"failure termination condition {_all_named(conditions)} holds",
+                f"failure termination condition {_all_named(together)} holds",
                 "failure_termination_condition",
             )
         return None
