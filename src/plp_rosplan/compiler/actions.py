@@ -232,10 +232,12 @@ def _kind_parts(plp: PLP, schema: ActionSchema, scope: Scope) -> None:
         condition = kind.sensed_condition(plp)
         if condition is not None:
             schema.sensed = translate_condition(condition, scope)
-    elif kind.made_true(plp) is None:
-        report.warning(plp, plp.line, "no achievement_goal: the action has only its side effects")
     else:
-        schema.end_effects += goal_effects(kind.made_true(plp), scope)
+        goal = kind.made_true(plp)
+        if goal is None:
+            report.warning(plp, plp.line, "no achievement_goal: the action has only its side effects")
+        else:
+            schema.end_effects += goal_effects(goal, scope)
 
 
 def _locks(

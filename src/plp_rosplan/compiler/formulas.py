@@ -100,11 +100,12 @@ def _named_value(expr: Expr) -> tuple[str, tuple[str, ...]] | None:
     return None
 
 
-def _split(left: Expr, right: Expr) -> tuple[tuple[str, tuple[str, ...]], Expr] | None:
+def _split(left: Expr, right: Expr) -> tuple[tuple[str, tuple[str, ...]], Boolean | Null] | None:
     """``X op literal`` in either order, when one side is TRUE, FALSE or NULL."""
     for named, other in ((left, right), (right, left)):
-        if isinstance(other, (Boolean, Null)) and _named_value(named) is not None:
-            return _named_value(named), other
+        value = _named_value(named)
+        if isinstance(other, (Boolean, Null)) and value is not None:
+            return value, other
     return None
 
 
@@ -194,8 +195,9 @@ def translate_condition(condition: Condition, scope: Scope) -> Formula | None:
                 [f for f in (translate_condition(o, scope) for o in operands) if f is not None]
             )
         case OrCondition(operands=operands, line=line):
-            parts = [translate_condition(o, scope) for o in operands]
-            if any(p is None for p in parts):
+            translated = [translate_condition(o, scope) for o in operands]
+            parts = [p for p in translated if p is not None]
+            if len(parts) < len(translated):
                 scope.report.warning(
                     scope.plp,
                     line,

@@ -45,9 +45,10 @@ def fluent_term(name: str, fields: tuple[str, ...], scope: Scope, line: int) -> 
 
 
 def index_names(name: str, args: tuple[Expr, ...]) -> tuple[str, ...]:
-    if not all(isinstance(a, Name) for a in args):
+    names = [a.name for a in args if isinstance(a, Name)]
+    if len(names) < len(args):
         raise Unplanned(f"an index of '{name}' is an expression, not a name")
-    return tuple(a.name for a in args)
+    return tuple(names)
 
 
 def numeric_expression(expr: Expr, scope: Scope, line: int) -> NumericExpr:
@@ -65,8 +66,9 @@ def numeric_expression(expr: Expr, scope: Scope, line: int) -> NumericExpr:
         case Name(name=name) if name in scope.vocabulary.fluents:
             return fluent_term(name, (), scope, line)
         case Name(name=name) if scope.plp.constant(name) is not None:
-            value = scope.plp.constant(name).value
-            number = constant_number(value) if value is not None else None
+            declared = scope.plp.constant(name)
+            given = declared.value if declared is not None else None
+            number = constant_number(given) if given is not None else None
             if number is None:
                 raise Unplanned(f"constant '{name}' has no numeric value")
             return Number(float(number))

@@ -72,7 +72,7 @@ class Pattern:
     types: tuple[tuple[str, str], ...]
 
     def matches(self, args: tuple[str, ...], object_types: Mapping[str, str]) -> bool:
-        types, bound = dict(self.types), {}
+        types, bound = dict(self.types), dict[str, str]()
         for term, obj in zip(self.atom.args, args):
             if isinstance(term, Constant):
                 if term.name != obj:

@@ -175,7 +175,8 @@ class Scope:
         return Constant(pddl)
 
     def terms(self, names: tuple[str, ...], line: int) -> tuple[tuple[Term, ...], tuple[str, ...]] | None:
-        resolved = [self.term(n, line) for n in names]
-        if any(r is None for r in resolved):
+        found = [self.term(n, line) for n in names]
+        resolved = [r for r in found if r is not None]
+        if len(resolved) < len(found):
             return None
         return tuple(r[0] for r in resolved), tuple(r[1] for r in resolved)
