@@ -146,25 +146,33 @@ class KindProfile(Generic[P]):
         return None
 
 
-class AchieveProfile(KindProfile[AchievePLP]):
-    model = AchievePLP
-    kind = PLPKind.ACHIEVE
+E = TypeVar("E", AchievePLP, MaintainPLP)
 
-    def success_tables(self, plp: AchievePLP) -> SuccessTables:
+
+class _ChangingProfile(KindProfile[E]):
+    """What achieve and maintain PLPs share: they change the world, and state their success, a
+    general failure and failure modes, and runtimes given success and given failure."""
+
+    def success_tables(self, plp: E) -> SuccessTables:
         return SuccessTables(
             success=plp.success_probability,
             failure=plp.general_failure_probability,
             failure_modes=plp.failure_modes,
         )
 
-    def runtime_given_success(self, plp: AchievePLP) -> RuntimeTable | None:
+    def runtime_given_success(self, plp: E) -> RuntimeTable | None:
         return plp.runtime_given_success
 
-    def runtime_given_failure(self, plp: AchievePLP) -> RuntimeTable | None:
+    def runtime_given_failure(self, plp: E) -> RuntimeTable | None:
         return plp.runtime_given_failure
 
-    def failure_modes(self, plp: AchievePLP) -> tuple[FailureMode, ...]:
+    def failure_modes(self, plp: E) -> tuple[FailureMode, ...]:
         return plp.failure_modes
+
+
+class AchieveProfile(_ChangingProfile[AchievePLP]):
+    model = AchievePLP
+    kind = PLPKind.ACHIEVE
 
     def failure_terminations(self, plp: AchievePLP) -> tuple[Termination, ...]:
         return plp.failure_termination_conditions
@@ -179,7 +187,7 @@ class AchieveProfile(KindProfile[AchievePLP]):
         return plp.repeat
 
 
-class MaintainProfile(KindProfile[MaintainPLP]):
+class MaintainProfile(_ChangingProfile[MaintainPLP]):
     model = MaintainPLP
     kind = PLPKind.MAINTAIN
     holds_while_running = True
@@ -187,26 +195,10 @@ class MaintainProfile(KindProfile[MaintainPLP]):
     answer_awaits_evidence = False
     all_failure_terminations = False
 
-    def success_tables(self, plp: MaintainPLP) -> SuccessTables:
-        return SuccessTables(
-            success=plp.success_probability,
-            failure=plp.general_failure_probability,
-            failure_modes=plp.failure_modes,
-        )
-
-    def runtime_given_success(self, plp: MaintainPLP) -> RuntimeTable | None:
-        return plp.runtime_given_success
-
-    def runtime_given_failure(self, plp: MaintainPLP) -> RuntimeTable | None:
-        return plp.runtime_given_failure
-
     def planned_runtime(self, plp: MaintainPLP) -> tuple[RuntimeTable | None, str] | None:
         if plp.runtime_given_success is None and plp.time_until_true is not None:
             return plp.time_until_true, "time_until_true"
         return plp.runtime_given_success, "runtime_given_success"
-
-    def failure_modes(self, plp: MaintainPLP) -> tuple[FailureMode, ...]:
-        return plp.failure_modes
 
     def failure_terminations(self, plp: MaintainPLP) -> tuple[Termination, ...]:
         return plp.failure_termination_conditions
