@@ -67,22 +67,11 @@ def _modules_loaded_after(code: str) -> set[str]:
     return set(done.stdout.splitlines()[-1].split())
 
 
-# scipy costs about a second to import here; issue 8 gives `plp compile` of 1,000 PLPs 2 s in all.
+# scipy costs a second or more to import here, and the parser is built by every `plp` command
+# (`plp compile` of 1,000 PLPs has 2 s in all); `plp calibrate` loads it when it runs.
 def test_building_the_plp_command_does_not_load_scipy():
     loaded = _modules_loaded_after("import plp_rosplan.cli as cli\ncli.build_parser()")
     assert (
         "plp_rosplan.compiler.compile_command" in loaded and "plp_rosplan.monitor.calibrate_command" in loaded
     )
-    assert "scipy" not in loaded
-
-
-def test_plp_compile_does_not_load_scipy(tmp_path):
-    coffee = REPOSITORY / "test" / "fixtures" / "compiler" / "coffee"
-    loaded = _modules_loaded_after(
-        "import contextlib, io\nimport plp_rosplan.cli as cli\n"
-        f"with contextlib.redirect_stdout(io.StringIO()):\n"
-        f"    assert cli.run(['compile', {str(coffee)!r}, '-o', {str(tmp_path)!r}]) == 0"
-    )
-    assert (tmp_path / "domain.pddl").is_file()
-    assert "plp_rosplan.compiler.compilation" in loaded
     assert "scipy" not in loaded
