@@ -7,14 +7,16 @@ Public API:
 * ``options.CompileOptions(mode=Mode.NFO|PO, temporal=True, numeric=True, domain_name=...)``;
 * ``mapping.action_mapping(plp, library, options) -> ActionMapping`` and
   ``mapping.mappings(compilation)``: what was compiled per PLP, for dispatchers;
-* ``assumptions.read_assumptions(path) -> AssumptionSet`` (and ``write_assumptions``);
+* ``assumption_file.read_assumptions(path) -> AssumptionSet`` (and ``write_assumptions``);
 * ``po_problem.po_problem(domain, schemas, problem, assume)``: a user problem at knowledge level;
 * ``check.check_written(domain, problems, classical)``: re-reading with independent readers;
-* ``command``: the ``plp compile`` subcommand.
+* ``compile_command``: the ``plp compile`` subcommand.
 
-The rules live with the code that applies them: ``naming`` (PDDL names, made-up predicates),
-``formulas``/``effects``/``numeric`` (translation tables), ``actions`` (semantics per PLP kind),
-``estimates`` (durations and costs), ``emit`` (durative/classical form, requirements, template),
-``knowledge`` (PO knowledge translation), ``po_problem`` (assumption policy), ``assumptions`` (file
-format), ``vocabulary`` and ``scope`` (library-wide facts, PLP names as PDDL terms).
+Layer 2: imports only ``plp``, ``pddl`` and itself.  The rules live with the code that applies
+them: ``naming`` (PDDL names, made-up predicates), ``formulas``/``effect_translation``/``numeric``
+(translation tables), ``actions`` (what each PLP kind's profile, :mod:`plp_rosplan.plp.kinds`, makes
+of an action), ``estimates`` (durations and costs), ``emit`` (durative/classical form,
+requirements, template), ``knowledge`` (PO knowledge translation), ``po_problem`` (assumption
+policy), ``assumption_file`` (file format), ``findings`` (the report), ``vocabulary`` and ``scope``
+(library-wide facts, PLP names as PDDL terms).
 """

@@ -10,7 +10,9 @@ the runtime is the equal-weight :class:`Mixture` of those rows' distributions.
 
 The closed-form means and the limits of each family's parameters are the PLP model's own
 (:data:`plp_rosplan.plp.plp_model.NUMERIC_DISTRIBUTIONS`), so the compiler, which only needs means,
-computes them without this module.
+computes them without this module.  numpy and scipy are imported by the methods that need them:
+a dispatcher imports this module at start-up, and loading scipy would cost it a second or more
+before it is ready (the first quantile of a run loads it, and the run's clock starts after that).
 """
 
 from __future__ import annotations
