@@ -41,10 +41,7 @@ from plp_rosplan.action_interface.configure import (
     configure,
 )
 from plp_rosplan.action_interface.goal_gate import GoalGate
-from plp_rosplan.action_interface.message_types import BUILTIN_TYPES, ChannelTypes
 from plp_rosplan.action_interface.runtime import DispatcherRuntime
-from plp_rosplan.action_interface.termination import ModuleEnd
-from plp_rosplan.action_interface.timeouts import TimeoutPolicy
 from plp_rosplan.compiler.assumption_file import AssumptionFileError
 from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.kb.items import KnowledgeItem, fact
@@ -63,6 +60,9 @@ from plp_rosplan.ros_node_support import (
     param,
     private_name,
 )
+from plp_rosplan.runs.message_types import BUILTIN_TYPES, ChannelTypes
+from plp_rosplan.runs.termination import ModuleEnd
+from plp_rosplan.runs.timeouts import TimeoutPolicy
 
 _WRAPPERS = {bool: Bool, int: Int64, float: Float64, str: String}
 
@@ -205,20 +205,24 @@ class RosModule:
         """``sent``: the channels the dispatcher starts and stops the module on."""
         self.types, self.events, self.service_wait = types, events, service_wait
         self.runtime: DispatcherRuntime | None = None
-        self._publishers: dict[Channel, rospy.Publisher] = {}
-        self._clients: dict[Channel, actionlib.SimpleActionClient] = {}
+        self._endpoints: dict[Channel, Any] = {}
         self._goals = GoalGate()
         for channel in sent:
             channel_types = types.get(channel)
             if channel_types is None:
                 continue  # unavailable: the runtime fails the actions that need it
-            if channel.kind is ChannelKind.TOPIC:
-                self._publishers[channel] = rospy.Publisher(channel.name, channel_types.handle, queue_size=10)
-            elif channel.kind is ChannelKind.ACTION:
-                self._clients[channel] = actionlib.SimpleActionClient(channel.name, channel_types.handle)
+            opened = _SENDING_ENDPOINTS.get(channel.kind)
+            if opened is not None:
+                self._endpoints[channel] = opened(channel.name, channel_types.handle)
+
+    def _deliver(self, event: Callable[[DispatcherRuntime], None]) -> None:
+        """Queues a module's answer for the runtime (set right after this port is made)."""
+        runtime = self.runtime
+        if runtime is not None:
+            self.events.put(lambda: event(runtime))
 
     def publish(self, channel: Channel, message: Any) -> None:
-        self._publishers[channel].publish(message)
+        self._endpoints[channel].publish(message)
 
     def call(self, channel: Channel, request: Any, ticket: int) -> None:
         threading.Thread(target=self._call, args=(channel, request, ticket), daemon=True).start()
@@ -230,19 +234,19 @@ class RosModule:
             end, answer = ModuleEnd(True, f"service {channel.name} answered"), response
         except (rospy.ROSException, rospy.ServiceException) as error:
             end, answer = ModuleEnd(False, f"service {channel.name} failed: {error}"), None
-        self.events.put(lambda: self.runtime.on_module_end(channel, end, answer, ticket))
+        self._deliver(lambda runtime: runtime.on_module_end(channel, end, answer, ticket))
 
     def send_goal(self, channel: Channel, goal: Any, ticket: int) -> None:
         self._goals.hand_over(channel, ticket)
         threading.Thread(target=self._send_goal, args=(channel, goal, ticket), daemon=True).start()
 
     def _send_goal(self, channel: Channel, goal: Any, ticket: int) -> None:
-        client = self._clients[channel]
+        client = self._endpoints[channel]
         if not client.wait_for_server(rospy.Duration(self.service_wait)):
             end = ModuleEnd(
                 False, f"action server {channel.name} is not available after {self.service_wait:g} s"
             )
-            self.events.put(lambda: self.runtime.on_module_end(channel, end, None, ticket))
+            self._deliver(lambda runtime: runtime.on_module_end(channel, end, None, ticket))
             return
 
         def done(state: int, result: Any) -> None:
@@ -252,16 +256,23 @@ class RosModule:
                 state == GoalStatus.SUCCEEDED,
                 f"action {channel.name} ended {name}{': ' + text if text else ''}",
             )
-            self.events.put(lambda: self.runtime.on_module_end(channel, end, result, ticket))
+            self._deliver(lambda runtime: runtime.on_module_end(channel, end, result, ticket))
 
         def feedback(message: Any) -> None:
-            self.events.put(lambda: self.runtime.on_message(channel, MessagePart.FEEDBACK, message))
+            self._deliver(lambda runtime: runtime.on_message(channel, MessagePart.FEEDBACK, message))
 
         self._goals.send(channel, ticket, lambda: client.send_goal(goal, done_cb=done, feedback_cb=feedback))
 
     def cancel_goal(self, channel: Channel) -> None:
-        self._goals.cancel(channel, self._clients[channel].cancel_goal)
+        self._goals.cancel(channel, self._endpoints[channel].cancel_goal)
 
+
+# What the dispatcher keeps open on a channel it sends on, per channel kind (a service is looked up
+# at each call); the rest of what a kind means is its transport, plp_rosplan.runs.transports.
+_SENDING_ENDPOINTS: dict[ChannelKind, Callable[[str, type], Any]] = {
+    ChannelKind.TOPIC: lambda name, handle: rospy.Publisher(name, handle, queue_size=10),
+    ChannelKind.ACTION: actionlib.SimpleActionClient,
+}
 
 _STATE_NAMES = {
     getattr(GoalStatus, n): n

@@ -14,8 +14,8 @@ import sys
 from pathlib import Path
 
 from plp_rosplan.action_interface.problem_validate_command import add_problem_arguments
-from plp_rosplan.action_interface.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
 from plp_rosplan.compiler.options import CompileOptions, Mode
+from plp_rosplan.runs.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
 
 
 def run(arguments: argparse.Namespace) -> int:

@@ -8,15 +8,15 @@ from __future__ import annotations
 import argparse
 import sys
 
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE
+
 
 def run(arguments: argparse.Namespace) -> int:
     # Imported here: rospy and the message classes are only needed by this subcommand.
-    import rospy
-
-    from plp_rosplan.action_interface.table_loader_client import LoadError, load_tables
+    from plp_rosplan.action_interface.table_loader_client import LoadError, load_tables, start_loader_node
     from plp_rosplan.plp.message_table import TableError
 
-    rospy.init_node("plp_load_table", anonymous=True, disable_signals=True)
+    start_loader_node()
     try:
         lines = load_tables(arguments.tables, arguments.knowledge_base, arguments.wait)
     except (TableError, LoadError, OSError) as error:
@@ -36,7 +36,7 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("tables", nargs="+", metavar="FILE", help="table files (YAML or JSON)")
     parser.add_argument(
-        "--knowledge-base", default="rosplan_knowledge_base", metavar="NAME", help="(default: %(default)s)"
+        "--knowledge-base", default=KNOWLEDGE_BASE_NODE, metavar="NAME", help="(default: %(default)s)"
     )
     parser.add_argument(
         "--wait",

@@ -6,7 +6,7 @@ Per dispatched action (``ActionDispatch`` named like the compiled action):
    ``ACTION_ENABLED``, apply the at-start effects, and trigger the module (topic message, service
    call or actionlib goal, fields filled from the parameters and the glue's constants);
 2. watch the module's topics, service response, action result and feedback, and end the run as the
-   PLP says (:mod:`~plp_rosplan.action_interface.termination`): failure modes, termination conditions,
+   PLP says (:mod:`~plp_rosplan.runs.termination`): failure modes, termination conditions,
    goals, timeouts, progress measures;
 3. on success store the output parameters in the message store, apply the at-end effects and the
    observed values, send ``ACTION_SUCCEEDED_TO_GOAL_STATE``; on failure stop the module, undo the
@@ -34,21 +34,23 @@ from typing import Any, Protocol
 from plp_rosplan.action_interface.assumption_revision import AssumptionBook, plan_relies_on
 from plp_rosplan.action_interface.kb_facts import KnowledgeBase, KnowledgeBaseError, KnowledgeWorld
 from plp_rosplan.action_interface.kb_writes import ActionEffects, Atom, observed_updates, undo
-from plp_rosplan.action_interface.message_types import ChannelTypes
 from plp_rosplan.action_interface.observation import ObservedFact, observed_facts
 from plp_rosplan.action_interface.resolution import MessageStore, output_keys, resolve
-from plp_rosplan.action_interface.termination import ModuleEnd, RunMonitor, Verdict
-from plp_rosplan.action_interface.timeouts import TimeoutPolicy
 from plp_rosplan.action_interface.triggering import ModuleDriver, ModulePort, TriggerError
-from plp_rosplan.action_interface.values import ParameterValues
-from plp_rosplan.action_interface.wiring import Wiring
 from plp_rosplan.compiler.mapping import ActionMapping, FactPattern
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.action_effects import FactUpdate
 from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus, PlanAction
-from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart
-from plp_rosplan.plp.plp_model import PLP, AchievePLP, DetectPLP, MaintainPLP, ObservePLP
+from plp_rosplan.plp.glue import Channel, Glue, MessagePart
+from plp_rosplan.plp.kinds import profile
+from plp_rosplan.plp.plp_model import PLP
 from plp_rosplan.plp.value_sources import Lookups
+from plp_rosplan.runs.message_types import ChannelTypes
+from plp_rosplan.runs.termination import ModuleEnd, RunMonitor, Verdict
+from plp_rosplan.runs.timeouts import TimeoutPolicy
+from plp_rosplan.runs.transports import transport
+from plp_rosplan.runs.values import ParameterValues
+from plp_rosplan.runs.wiring import Route, Wiring
 
 
 class PlannerPort(Protocol):
@@ -127,6 +129,7 @@ class DispatcherRuntime:
         lookups: Lookups | None = None,
     ):
         self.plp, self.glue, self.wiring, self.binding = plp, glue, wiring, binding
+        self.repeat = profile(plp).repeat(plp)  # the module keeps running and updating its outputs
         self.driver = ModuleDriver(wiring, types, unavailable, module)
         self.planner, self.kb, self.store = planner, kb, store
         self.clock, self.log, self.options = clock, log, options
@@ -184,8 +187,7 @@ class DispatcherRuntime:
                 return
             run.module_busy = False
             if answer is not None:
-                part = MessagePart.RESPONSE if channel.kind is ChannelKind.SERVICE else MessagePart.RESULT
-                self._read(self.wiring.readings_from(channel, part), answer)
+                self._read(self._answer_readings(channel), answer)
             if run.repeating:
                 if end.succeeded:
                     self._store_outputs(run)
@@ -195,12 +197,8 @@ class DispatcherRuntime:
                         f"failed: {end.description}"
                     )
                 return
-            if (
-                end.succeeded
-                and channel.kind is ChannelKind.SERVICE
-                and isinstance(self.plp, (MaintainPLP, DetectPLP))
-            ):
-                return  # the service started a module that runs on: its answer ends nothing
+            if end.succeeded and not transport(channel).answer_ends_work and profile(self.plp).runs_on:
+                return  # the call started a module that runs on: its answer ends nothing
             self._conclude(run, run.monitor.check(self._world(run), self.clock.now(), end))
 
     def tick(self) -> None:
@@ -212,8 +210,8 @@ class DispatcherRuntime:
             now = self.clock.now()
             if run.repeating:
                 self._store_outputs(run)
-                if now >= run.next_repeat and not run.module_busy:
-                    run.next_repeat = now + self.plp.repeat.period
+                if self.repeat is not None and now >= run.next_repeat and not run.module_busy:
+                    run.next_repeat = now + self.repeat.period
                     try:
                         self._send(run, self.driver.messages(self.values))
                     except TriggerError as error:
@@ -336,11 +334,11 @@ class DispatcherRuntime:
         self._update_kb(run.end_updates, f"at-end effects of {action}")
         seen = self._observed(run)
         self._record_observation(seen)
-        if isinstance(self.plp, (MaintainPLP, DetectPLP)):
+        if profile(self.plp).runs_on:
             self._stop(run)
-        if isinstance(self.plp, (AchievePLP, ObservePLP)) and self.plp.repeat is not None:
+        if self.repeat is not None:
             run.repeating = True
-            run.next_repeat = self.clock.now() + self.plp.repeat.period
+            run.next_repeat = self.clock.now() + self.repeat.period
         else:
             self._run = None
         self.log.info(f"{self.plp.name}: action {action.action_id} {action} succeeded: {verdict.reason}")
@@ -356,8 +354,7 @@ class DispatcherRuntime:
     def _answered_late(self, run: _Run, channel: Channel, end: ModuleEnd, answer: Any) -> None:
         values = self.values.copy()  # the answer is of the ended run, not of the one going on
         if answer is not None:
-            part = MessagePart.RESPONSE if channel.kind is ChannelKind.SERVICE else MessagePart.RESULT
-            values.read(self.wiring.readings_from(channel, part), answer)
+            values.read(self._answer_readings(channel), answer)
         verdict = replace(run.monitor, values=values).check(self._world(run), self.clock.now(), end)
         if verdict is None or not verdict.succeeded:
             return
@@ -452,6 +449,10 @@ class DispatcherRuntime:
         )
 
     # ------------------------------------------------------------ helpers
+
+    def _answer_readings(self, channel: Channel) -> tuple[Route, ...]:
+        answer = transport(channel).answer_part
+        return self.wiring.readings_from(channel, answer) if answer is not None else ()
 
     def _read(self, routes: Sequence[Any], message: Any) -> None:
         for problem in self.values.read(routes, message):

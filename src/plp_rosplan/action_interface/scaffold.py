@@ -16,8 +16,8 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from plp_rosplan.action_interface.message_types import channel_types
 from plp_rosplan.plp.glue import TYPE_ATTRIBUTE, Channel, ChannelKind, Glue, MessagePart
+from plp_rosplan.runs.transports import channel_types
 
 CHOICE_BEGIN = "<!-- CHOICE:"
 CHOICE_END = "<!-- END CHOICE -->"

@@ -12,8 +12,8 @@ from plp_rosplan.plp.glue import ChannelKind
 
 
 def run(arguments: argparse.Namespace) -> int:
-    from plp_rosplan.action_interface.message_types import MessageTypeError
     from plp_rosplan.action_interface.scaffold import channel_fields, skeleton, write_skeleton
+    from plp_rosplan.runs.message_types import MessageTypeError
 
     kind, name = next(
         (k, n)

@@ -18,6 +18,11 @@ class LoadError(RuntimeError):
     """The store refused an entry or could not be reached (the message says which and why)."""
 
 
+def start_loader_node() -> None:
+    """Makes this process a ROS node, which service calls need (anonymous: several loaders may run)."""
+    rospy.init_node("plp_load_table", anonymous=True, disable_signals=True)
+
+
 def load_tables(paths: Sequence[str], knowledge_base: str, wait: float) -> list[str]:
     """Loads every table (all are read and checked before the first is stored); returns one line
     per table saying what was stored.  Raises TableError, OSError or :class:`LoadError`."""

@@ -2,9 +2,9 @@
 
 **Duration** = the expected runtime given success, in whole seconds (at least 1; the embedded
 temporal engine, aries, takes integer durations only): the mean of ``uniform`` ((a+b)/2),
-``normal`` (its mean), ``gamma`` (k * theta) or ``exp`` (1 / lambda), as
-:mod:`plp_rosplan.monitor.distributions` computes it.  A conditional table uses the
-mean of its entries' means (the planner cannot tell which condition will hold).  A distribution
+``normal`` (its mean), ``gamma`` (k * theta) or ``exp`` (1 / lambda), by the closed forms of
+the PLP model (``mean_of`` of its distribution classes).  A conditional table uses the mean of its
+entries' means (the planner cannot tell which condition will hold).  A distribution
 that depends on run-time values (``gateway_location(gateway).distance``), ``other_dist``, or no
 runtime at all gives :data:`DEFAULT_DURATION` seconds.  Maintain PLPs use ``runtime_given_success``,
 else ``time_until_true``; detect PLPs have no runtime in their schema.
@@ -27,16 +27,13 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from plp_rosplan.monitor.distributions import DistributionError, concrete, parameter_expressions
-from plp_rosplan.plp.evaluation import Environment, constant_number
+from plp_rosplan.plp.evaluation import constant_number
 from plp_rosplan.plp.expressions import Expr, Unparsed, format_expression, names_used
+from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import (
     PLP,
-    AchievePLP,
-    DetectPLP,
     Distribution,
-    MaintainPLP,
-    ObservePLP,
+    OtherDistribution,
     ProbabilityTable,
     RuntimeTable,
 )
@@ -70,15 +67,21 @@ def _number(expr: Expr) -> float:
 
 
 def distribution_mean(distribution: Distribution) -> float:
-    """The mean (by :mod:`plp_rosplan.monitor.distributions`, the one place distributions become
-    numbers); raises :class:`_NotConstant` with the reason when it is not a number here."""
-    try:
-        _, expressions = parameter_expressions(distribution)
-        for expression in expressions:
-            _number(expression)
-        return concrete(distribution, Environment()).mean()
-    except DistributionError as error:
-        raise _NotConstant(str(error)) from None
+    """The closed-form mean; raises :class:`_NotConstant` with the reason when it is not a number
+    here (the reasons the run-time distributions give too)."""
+    if isinstance(distribution, OtherDistribution):
+        raise _NotConstant(distribution.unusable)
+    values = tuple(_number(expression) for expression in distribution.parameters)
+    where = f"line {distribution.line}" if distribution.line else "distribution"
+    shown = f"{distribution.family}({', '.join(f'{v:g}' for v in values)})"
+    problem = (
+        distribution.impossible(values)
+        if all(math.isfinite(v) for v in values)
+        else "parameters must be finite numbers"
+    )
+    if problem:
+        raise _NotConstant(f"{where}: {shown}: {problem}")
+    return distribution.mean_of(values)
 
 
 def expected_runtime(table: RuntimeTable | None, what: str) -> Estimate:
@@ -138,31 +141,22 @@ class _Probabilities:
 
 
 def _success_factors(plp: PLP, read: _Probabilities) -> list[float | None]:
-    """The factors whose product is p, each None when the PLP does not give it."""
-    if isinstance(plp, (AchievePLP, MaintainPLP)):
-        direct = read.table(plp.success_probability, "success_probability")
-        if direct is not None:
-            return [direct]
-        general = read.complement(plp.general_failure_probability, "general_failure_probability")
-        if general is not None:
-            return [general]
-        modes = [read.table(m.probability, "a failure mode's probability") for m in plp.failure_modes]
-        modes = [m for m in modes if m is not None]
-        return [1 - sum(modes)] if modes else []
-    if isinstance(plp, ObservePLP):
-        observed = read.complement(plp.failure_to_observe_probability, "failure_to_observe_probability")
-        correct = read.table(
-            plp.correct_condition_observation_probability, "correct_condition_observation_probability"
-        )
-        given = plp.correct_param_observation_probability
-        if given is not None:
-            correct = read.table(given.probability_given_observed_value, "probability_given_observed_value")
-            if correct is None:
-                correct = given.confidence_level
-        return [observed, correct]
-    if isinstance(plp, DetectPLP):
-        return [read.table(plp.success_prob_given_condition, "success_prob_given_condition")]
-    return []
+    """The factors whose product is p, each None when the PLP does not give it (the rule and why
+    it differs from the monitor's: :mod:`plp_rosplan.plp.kinds`)."""
+    tables = profile(plp).success_tables(plp)
+    factors: list[float | None] = []
+    success = read.table(tables.success, tables.success_label)
+    if success is None:
+        success = read.complement(tables.failure, tables.failure_label)
+    if success is None and tables.failure_modes:
+        modes = [read.table(m.probability, "a failure mode's probability") for m in tables.failure_modes]
+        known = [m for m in modes if m is not None]
+        success = 1 - sum(known) if known else None
+    factors.append(success)
+    if tables.correctness is not None or tables.confidence_level is not None:
+        correct = read.table(tables.correctness, tables.correctness_label)
+        factors.append(correct if correct is not None else tables.confidence_level)
+    return factors
 
 
 def success_probability(plp: PLP) -> tuple[float, list[Estimate]]:
@@ -175,13 +169,13 @@ def success_probability(plp: PLP) -> tuple[float, list[Estimate]]:
 
 
 def duration_estimate(plp: PLP) -> Estimate:
-    if isinstance(plp, MaintainPLP) and plp.runtime_given_success is None and plp.time_until_true is not None:
-        return expected_runtime(plp.time_until_true, "time_until_true")
-    if isinstance(plp, DetectPLP):
+    planned = profile(plp).planned_runtime(plp)
+    if planned is None:
         return Estimate(
-            DEFAULT_DURATION, f"detect PLPs give no runtime; the default {DEFAULT_DURATION} s is used"
+            DEFAULT_DURATION,
+            f"{plp.kind.value} PLPs give no runtime; the default {DEFAULT_DURATION} s is used",
         )
-    return expected_runtime(getattr(plp, "runtime_given_success", None), "runtime_given_success")
+    return expected_runtime(*planned)
 
 
 def whole_seconds(seconds: float) -> int:

@@ -30,23 +30,25 @@ from actionlib_msgs.msg import GoalID, GoalStatus
 from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 
-from plp_rosplan.action_interface.message_types import MessageTypeError, channel_types
-from plp_rosplan.action_interface.termination import TimeoutPolicy
-from plp_rosplan.action_interface.timeouts import ROS_LATENCY_MARGIN
 from plp_rosplan.compiler.compilation import compile_library
 from plp_rosplan.compiler.mapping import mappings
 from plp_rosplan.monitor.execution_report import Report, ReportEvent, report_fields
 from plp_rosplan.monitor.log import ExecutionLog, ExecutionRecord
 from plp_rosplan.monitor.monitor import Monitor
 from plp_rosplan.monitor.tracker import Outcome, TrackerSettings
-from plp_rosplan.monitor.truth import NoFacts
 from plp_rosplan.monitor.watch import Watch, arguments, dispatched_arguments, is_stop, watch
 from plp_rosplan.msg import PLPExecutionReport
 from plp_rosplan.planning.plan import FAILURE_MODE, FAILURE_REASON
 from plp_rosplan.plp.diagnostics import PLPError
-from plp_rosplan.plp.glue import Channel, MessagePart
+from plp_rosplan.plp.glue import Channel, ChannelKind, MessagePart
 from plp_rosplan.plp.library_loader import Library, load_library
 from plp_rosplan.ros_node_support import ACTION_DISPATCH_TOPIC, ACTION_FEEDBACK_TOPIC, param, private_name
+from plp_rosplan.runs.message_types import MessageTypeError
+from plp_rosplan.runs.termination import TimeoutPolicy
+from plp_rosplan.runs.timeouts import ROS_LATENCY_MARGIN
+from plp_rosplan.runs.transports import channel_types
+from plp_rosplan.runs.truth import NoFacts
+from plp_rosplan.runs.wiring import Route, Trigger
 
 _DISPATCHES_KEPT = 1000
 _PREEMPTED_STATES = (GoalStatus.PREEMPTED, GoalStatus.RECALLED)
@@ -94,7 +96,7 @@ class MonitorNode:
             m.action_name: (m.plp_name, {p.name: p.plp_name for p in m.parameters}) for m in compiled.values()
         }
 
-    def _guarded(self, what: str, handle: Callable[[Any], None]) -> Callable[[Any], None]:
+    def _guarded(self, what: str, handle: Callable[[Any], object]) -> Callable[[Any], None]:
         def callback(message: Any) -> None:
             with self.lock:
                 try:
@@ -104,51 +106,40 @@ class MonitorNode:
 
         return callback
 
-    def _listen(self, topic: str, message_type: type, what: str, handle: Callable[[Any], None]) -> None:
+    def _listen(self, topic: str, message_type: type, what: str, handle: Callable[[Any], object]) -> None:
         self.subscribers.append(
             rospy.Subscriber(topic, message_type, self._guarded(f"{what} on {topic}", handle), queue_size=100)
         )
 
     def _types(self, name: str, channel: Channel):
         try:
-            return channel_types(self.monitor.library.glue_for(name), channel)
+            glue = self.monitor.library.glue_for(name)
+            return channel_types(glue, channel) if glue is not None else None
         except MessageTypeError as error:
             rospy.logwarn(f"plp_monitor: {name}: {channel.name} is not watched: {error}")
             return None
 
     def _subscribe(self, name: str, watched: Watch) -> None:
         wiring = watched.wiring
-        for trigger in watched.topic_triggers:
+        watchers = {ChannelKind.TOPIC: self._subscribe_topic, ChannelKind.ACTION: self._subscribe_action}
+        for trigger in watched.seen_triggers:
             types = self._types(name, trigger.channel)
             if types is not None:
-                self._listen(
-                    trigger.channel.name,
-                    types.handle,
-                    f"{name} trigger",
-                    lambda m, t=trigger: self._on_trigger(name, t, m, f"topic {t.channel.name}"),
-                )
-        for trigger in watched.action_triggers:
-            types = self._types(name, trigger.channel)
-            if types is not None:
-                self._subscribe_action(name, trigger, types.handle())
+                watchers[trigger.channel.kind](name, trigger, types.handle)
         if watched.seen_only_through_dispatcher:
             rospy.loginfo(
                 f"plp_monitor: {name} is started by the service "
-                f"{watched.service_triggers[0].channel.name}; ROS 1 shows no service call "
+                f"{watched.unseen_triggers[0].channel.name}; ROS 1 shows no service call "
                 "to a third node, so its runs are seen only when a dispatcher drives it"
             )
         for channel in wiring.subscriptions:
             types = self._types(name, channel)
             if types is not None:
-                routes = wiring.readings_from(channel, MessagePart.MESSAGE)
-                self._listen(
-                    channel.name,
-                    types.handle,
-                    f"{name} input",
-                    lambda m, r=routes: self._on_reading(name, r, m),
+                self._listen_readings(
+                    name, channel, types.handle, wiring.readings_from(channel, MessagePart.MESSAGE)
                 )
         stop = watched.stop
-        if stop is not None and stop.channel not in [t.channel for t in watched.topic_triggers]:
+        if stop is not None and stop.channel not in [t.channel for t in watched.seen_triggers]:
             types = self._types(name, stop.channel)
             if types is not None:
                 self._listen(
@@ -158,8 +149,19 @@ class MonitorNode:
                     lambda m: self._on_stop(name, stop.channel, m),
                 )
 
-    def _subscribe_action(self, name: str, trigger, action: Any) -> None:
-        channel, wiring = trigger.channel, self.watches[name].wiring
+    def _listen_readings(self, name: str, channel: Channel, handle: type, routes: tuple[Route, ...]) -> None:
+        self._listen(channel.name, handle, f"{name} input", lambda m: self._on_reading(name, routes, m))
+
+    def _subscribe_topic(self, name: str, trigger: Trigger, handle: type) -> None:
+        self._listen(
+            trigger.channel.name,
+            handle,
+            f"{name} trigger",
+            lambda m: self._on_trigger(name, trigger, m, f"topic {trigger.channel.name}"),
+        )
+
+    def _subscribe_action(self, name: str, trigger: Trigger, handle: type) -> None:
+        channel, wiring, action = trigger.channel, self.watches[name].wiring, handle()
         base = channel.name.rstrip("/")
         self._listen(
             f"{base}/goal",

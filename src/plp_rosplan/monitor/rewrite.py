@@ -9,7 +9,7 @@ What changes, for a PLP whose calibration flags something (the others are copied
   decided to be under that row alone at their trigger.  A row with fewer than ``min_runs`` such
   runs keeps its number (rows whose condition reads a non-observable parameter never have any).
 - **A runtime distribution**, if its check is flagged, unconditional and with constant parameters:
-  refitted, same kind, to the observed runtimes (:func:`plp_rosplan.monitor.distributions.fit`).
+  refitted, same kind, to the observed runtimes (:func:`plp_rosplan.runs.distributions.fit`).
   Distributions that depend on run parameters or conditions are left, with a note.
 
 Elements are found by tag and source line (the model keeps both); only their ``value`` attributes
@@ -25,25 +25,24 @@ import shutil
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import cast
 
 from lxml import etree
 
 from plp_rosplan.monitor.calibrate import ENDED, ModuleCalibration, RuntimeCheck, Settings
-from plp_rosplan.monitor.distributions import XML_ELEMENTS, DistributionError, fit, parameter_expressions
-from plp_rosplan.monitor.estimate import ProbabilityEstimate, failure_mode_name
 from plp_rosplan.monitor.log import ExecutionRecord
 from plp_rosplan.monitor.tracker import Outcome
 from plp_rosplan.plp.evaluation import constant_number
+from plp_rosplan.plp.expressions import Expr
+from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.library_loader import Library, check_plp
 from plp_rosplan.plp.plp_model import (
     PLP,
-    AchievePLP,
-    DetectPLP,
-    MaintainPLP,
-    ObservePLP,
     ProbabilityTable,
     RuntimeTable,
 )
+from plp_rosplan.runs.distributions import XML_ELEMENTS, DistributionError, fit, parameter_expressions
+from plp_rosplan.runs.run_estimate import ProbabilityEstimate, failure_mode_name
 
 
 class RewriteError(ValueError):
@@ -96,37 +95,26 @@ def _no_estimate(record: ExecutionRecord) -> None:
 def _outcome_tables(plp: PLP) -> list[tuple[str, ProbabilityTable | None, Hit, Declared, bool]]:
     """(label, table, what counts as a hit, the logged estimate the rows refer to, complement)."""
     succeeded, success = _succeeded, _success_estimate
-    if isinstance(plp, (AchievePLP, MaintainPLP)):
-        tables = [("success probability", plp.success_probability, succeeded, success, False)]
-        general_complements_success = plp.success_probability is None
-        tables.append(
+    tables = profile(plp).success_tables(plp)
+    # The failure table's complement is the logged success estimate only when no success table
+    # is given (the success rule of plp_rosplan.plp.kinds).
+    failure_estimate = success if tables.success is None else _no_estimate
+    outcomes: list[tuple[str, ProbabilityTable | None, Hit, Declared, bool]] = [
+        ("success probability", tables.success, succeeded, success, False),
+        (tables.failure_label.replace("_", " "), tables.failure, succeeded, failure_estimate, True),
+    ]
+    for index, mode in enumerate(tables.failure_modes):
+        name = failure_mode_name(mode, index)
+        outcomes.append(
             (
-                "general failure probability",
-                plp.general_failure_probability,
-                succeeded,
-                success if general_complements_success else _no_estimate,
-                True,
+                f"failure mode {name}",
+                mode.probability,
+                _mode_hit(name),
+                _mode_estimate(name),
+                False,
             )
         )
-        for index, mode in enumerate(plp.failure_modes):
-            name = failure_mode_name(mode, index)
-            tables.append(
-                (
-                    f"failure mode {name}",
-                    mode.probability,
-                    lambda r, n=name: r.failure_mode == n,
-                    lambda r, n=name: r.estimate.failure_modes.get(n),
-                    False,
-                )
-            )
-        return tables
-    if isinstance(plp, ObservePLP):
-        return [
-            ("failure to observe probability", plp.failure_to_observe_probability, succeeded, success, True)
-        ]
-    if isinstance(plp, DetectPLP):
-        return [("success probability", plp.success_prob_given_condition, succeeded, success, False)]
-    return []
+    return outcomes
 
 
 def _table_edits(
@@ -169,7 +157,15 @@ def _table_edits(
     return edits, notes
 
 
-def _old(expr: object) -> str:
+def _mode_hit(name: str) -> Hit:
+    return lambda record: record.failure_mode == name
+
+
+def _mode_estimate(name: str) -> Declared:
+    return lambda record: record.estimate.failure_modes.get(name)
+
+
+def _old(expr: Expr) -> str:
     value = constant_number(expr)
     return _format(value) if value is not None else "an expression"
 
@@ -191,7 +187,7 @@ def _runtime_edit(
         fitted = fit(kind, check.runtimes)
     except DistributionError as error:
         return [], [f"{label}: {error}; not rewritten"]
-    old = ", ".join(_format(c) for c in constants)
+    old = ", ".join(_format(c) for c in constants if c is not None)
     return [
         Edit(
             distribution.line,
@@ -217,12 +213,13 @@ def plan_edits(
             notes += why
     for check in calibration.runtimes:
         if check.flagged:
-            table = (
-                plp.runtime_given_success
+            kind = profile(plp)
+            runtimes = (
+                kind.runtime_given_success(plp)
                 if check.name == "runtime given success"
-                else plp.runtime_given_failure
+                else kind.runtime_given_failure(plp)
             )
-            more, why = _runtime_edit(check.name, table, check, log_name)
+            more, why = _runtime_edit(check.name, runtimes, check, log_name)
             edits += more
             notes += why
     return edits, [f"{plp.name}: {n}" for n in notes]
@@ -266,10 +263,11 @@ def apply_edits(path: Path, edits: Sequence[Edit]) -> list[str]:
         )
         changed = list(lines)
         for target, value in zip(targets, edit.values):
-            new = _set_value(changed[target.sourceline - 1], target.tag, value)
+            at = cast(int, target.sourceline) - 1  # lxml's stubs leave the line number untyped
+            new = _set_value(changed[at], target.tag, value)
             if new is None:
                 break
-            changed[target.sourceline - 1] = new
+            changed[at] = new
         else:
             if targets:
                 lines = changed
@@ -277,7 +275,8 @@ def apply_edits(path: Path, edits: Sequence[Edit]) -> list[str]:
                 continue
         missing.append(f"{path}:{edit.line}: cannot locate the <{edit.tag}> values; not changed")
     for line in sorted(comments, reverse=True):
-        indent = re.match(r"\s*", lines[line - 1].lstrip("\ufeff")).group(0)
+        text = lines[line - 1].lstrip("\ufeff")
+        indent = text[: len(text) - len(text.lstrip())]
         ending = "\r\n" if lines[line - 1].endswith("\r\n") else "\n"
         lines[line - 1 : line - 1] = [
             f"{indent}<!-- {c.replace('--', '- -')} -->{ending}" for c in comments[line]

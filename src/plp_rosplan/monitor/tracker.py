@@ -1,16 +1,16 @@
 """Watching one execution of one PLP module, from its trigger to its end, without ROS.
 
 When and how a run ends is decided by the dispatcher's own rules,
-:class:`plp_rosplan.action_interface.termination.RunMonitor` (failure modes, termination conditions, goals,
+:class:`plp_rosplan.runs.termination.RunMonitor` (failure modes, termination conditions, goals,
 module results, timeouts, progress measures, the maintained condition), so the monitor judges every
 run the way a dispatcher would.  This class adds what only a monitor reports:
 
-- the PLP's estimate for the run (:func:`plp_rosplan.monitor.estimate.estimate_run`) at the trigger;
+- the PLP's estimate for the run (:func:`plp_rosplan.runs.run_estimate.estimate_run`) at the trigger;
 - a warning each time the elapsed time passes one of ``warn_quantiles`` of the runtime given success;
 - a warning when a concurrency condition starts to be violated (again only after it held once more);
 - for a failed progress measure or maintained condition, a warning of that kind before the end.
 
-Values are kept by a :class:`plp_rosplan.action_interface.values.ParameterValues` shared by the runs of one
+Values are kept by a :class:`plp_rosplan.runs.values.ParameterValues` shared by the runs of one
 module (so the latest sensor inputs are known at the trigger); set them, then call
 :meth:`ExecutionTracker.changed`.  A failure names a failure mode only if it is one of the PLP's (the
 mode whose condition ended the run, or else the first whose condition holds at the end).
@@ -21,12 +21,13 @@ from __future__ import annotations
 from dataclasses import dataclass
 from enum import Enum
 
-from plp_rosplan.action_interface.termination import ModuleEnd, RunMonitor, TimeoutPolicy, Verdict
-from plp_rosplan.action_interface.values import ParameterValues
-from plp_rosplan.monitor.estimate import RunEstimate, estimate_run, failure_mode_name, failure_mode_names
-from plp_rosplan.monitor.truth import decide
 from plp_rosplan.plp.conditions import Condition, FormulaCondition, RangeCondition, World, format_condition
+from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import PLP
+from plp_rosplan.runs.run_estimate import RunEstimate, estimate_run, failure_mode_name, failure_mode_names
+from plp_rosplan.runs.termination import ModuleEnd, RunMonitor, TimeoutPolicy, Verdict
+from plp_rosplan.runs.truth import decide
+from plp_rosplan.runs.values import ParameterValues
 
 
 class Outcome(str, Enum):
@@ -147,14 +148,15 @@ class ExecutionTracker:
         if self.ended is not None:
             return []
         elapsed, events = self.elapsed(now), []
-        while self._late and elapsed >= self._late[0][1]:
+        runtime = self.estimate.runtime_given_success
+        while self._late and runtime is not None and elapsed >= self._late[0][1]:
             level, at = self._late.pop(0)
             events.append(
                 Alert(
                     WarningKind.LATE,
                     f"{self.plp.name} has run {elapsed:.2f} s, past the {level:.0%} "
                     f"quantile ({at:.2f} s) of its runtime given success "
-                    f"({self.estimate.runtime_given_success.describe()})",
+                    f"({runtime.describe()})",
                     elapsed,
                 )
             )
@@ -179,7 +181,7 @@ class ExecutionTracker:
     def recognise_failure_mode(self) -> str | None:
         """The first failure mode whose condition holds now."""
         env = self.values.environment(self.run.start_env)
-        for index, mode in enumerate(getattr(self.plp, "failure_modes", ())):
+        for index, mode in enumerate(profile(self.plp).failure_modes(self.plp)):
             if mode.condition is not None and decide(mode.condition, env, self.world).value is True:
                 return failure_mode_name(mode, index)
         return None
