@@ -45,6 +45,7 @@ from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, has_errors
 from plp_rosplan.plp.glue import ChannelKind, Glue
 from plp_rosplan.plp.library_loader import Library, survey
 from plp_rosplan.plp.plp_model import PLP, ParameterGroup
+from plp_rosplan.plp.robot_scope import is_templated
 
 LAUNCH_FILE = "dispatchers.launch"
 RUNNER = "plp_dispatcher"  # the plp_rosplan script that runs a generated file outside a package
@@ -369,6 +370,7 @@ def _write(
                 "pkg": package or "plp_rosplan",
                 "type": file_name if package else RUNNER,
                 "args": "" if package else f' args="{_from_launch(path, launch_dir)}"',
+                "per_robot": is_templated(library.glue_for(name)),
             }
         )
     environment = _environment()

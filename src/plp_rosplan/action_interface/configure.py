@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from plp_rosplan.action_interface.assumption_revision import AssumptionBook
+from plp_rosplan.action_interface.fleet_dispatch import RobotSettingError, robot_glue
 from plp_rosplan.action_interface.message_types import ChannelTypes, MessageTypeError, channel_types
 from plp_rosplan.action_interface.runtime import ActionBinding, Options
 from plp_rosplan.action_interface.timeouts import TimeoutPolicy
@@ -43,6 +44,7 @@ class DispatcherSettings:
     compile_options: CompileOptions = CompileOptions()
     assumptions_file: str = ""  # PO mode: the compiler's assumptions.json
     timeouts: TimeoutPolicy = TimeoutPolicy()
+    robot: str = ""  # a per-robot PLP: the robot this dispatcher drives (action_interface.fleet_dispatch)
 
 
 @dataclass(frozen=True)
@@ -55,6 +57,7 @@ class Configuration:
     assumptions: AssumptionBook | None = None
     types: Mapping[Channel, ChannelTypes] = field(default_factory=dict)
     unavailable: Mapping[Channel, str] = field(default_factory=dict)
+    robot: str = ""
 
 
 def channel_problem(glue: Glue, channel: Channel, reason: str) -> str:
@@ -92,7 +95,10 @@ def configure(settings: DispatcherSettings, library: Library | None = None) -> C
             f"{plp.name} now compiles to action '{mapping.action_name}', not "
             f"'{settings.action}': run plp generate again"
         )
-    glue = library.glue_for(plp.name)
+    try:
+        glue = robot_glue(plp, library.glue_for(plp.name), settings.robot)
+    except RobotSettingError as error:
+        raise ConfigurationError(str(error)) from None
     types, missing = import_types(glue)
     unavailable = {channel: channel_problem(glue, channel, reason) for channel, reason in missing.items()}
     assumptions = None
@@ -107,6 +113,7 @@ def configure(settings: DispatcherSettings, library: Library | None = None) -> C
         assumptions,
         types,
         unavailable,
+        settings.robot,
     )
 
 

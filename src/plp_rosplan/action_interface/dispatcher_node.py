@@ -48,6 +48,7 @@ from plp_rosplan.action_interface.configure import (
     beside,
     configure,
 )
+from plp_rosplan.action_interface.fleet_dispatch import OutOfServiceOnTimeout, serves
 from plp_rosplan.action_interface.goal_gate import GoalGate
 from plp_rosplan.action_interface.kb_facts import KnowledgeBaseError
 from plp_rosplan.action_interface.message_types import BUILTIN_TYPES, ChannelTypes
@@ -348,6 +349,9 @@ def _start(config: Configuration) -> DispatcherRuntime:
         private_name(str(param("action_feedback_topic", DEFAULT_FEEDBACK_TOPIC))),
         str(param("replan_service", DEFAULT_REPLAN_SERVICE)),
     )
+    robot = config.robot
+    if robot:
+        planner = OutOfServiceOnTimeout(planner, kb, config.plp, robot, rospy.logwarn)
     runtime = DispatcherRuntime(
         config.plp,
         config.glue,
@@ -367,7 +371,9 @@ def _start(config: Configuration) -> DispatcherRuntime:
     module.runtime = runtime
 
     def dispatched(message: ActionDispatch) -> None:
-        events.put(lambda: runtime.on_dispatch(action_of(message)))
+        action = action_of(message)
+        if serves(config.plp, config.binding.action, config.binding.pddl_keys, robot, action):
+            events.put(lambda: runtime.on_dispatch(action))
 
     rospy.Subscriber(
         private_name(str(param("action_dispatch_topic", DEFAULT_DISPATCH_TOPIC))),
@@ -433,6 +439,7 @@ def main(
             float(param("default_timeout", default_timeout)),
             float(param("timeout_margin", timeout_margin)),
         ),
+        robot=str(param("robot", "")),
     )
     try:
         config = configure(settings)

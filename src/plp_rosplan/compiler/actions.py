@@ -48,6 +48,7 @@ from plp_rosplan.compiler.formulas import (
     translate_conditions,
 )
 from plp_rosplan.compiler.options import CompileOptions
+from plp_rosplan.compiler.robot_resources import hold_per_robot, lock_per_robot, robot_term
 from plp_rosplan.compiler.scope import Declarations, Scope
 from plp_rosplan.compiler.vocabulary import Vocabulary, produced_value, sensed_condition
 from plp_rosplan.pddl.model import Atom, Effect, ForallEffect, Formula, Not, TypedName, When
@@ -253,6 +254,7 @@ def _locks(
         )
     if not options.temporal:
         return
+    robot = robot_term(plp, scope)
     for resource in plp.required_resources:
         if resource.status is not ResourceUse.EXCLUSIVE:
             scope.report.warning(
@@ -270,9 +272,15 @@ def _locks(
                 "module runs",
             )
         predicate = naming.free_resource(resource.name)
+        if robot is not None:
+            hold_per_robot(schema, predicate, robot, scope, resource.line)
+            continue
         if predicate not in schema.resources:
             declared_atom(predicate, (), scope, resource.line)
             schema.resources.append(predicate)
+    if robot is not None:
+        lock_per_robot(schema, mutex_partners, robot, scope)
+        return
     schema.lock = naming.idle_module(plp.name)
     declared_atom(schema.lock, (), scope, plp.line)
     schema.mutex_locks = [naming.idle_module(p) for p in mutex_partners]

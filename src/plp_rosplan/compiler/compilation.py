@@ -17,6 +17,7 @@ from plp_rosplan.compiler.findings import Report
 from plp_rosplan.compiler.knowledge import is_world_predicate, know_schema
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.compiler.po_problem import po_problem
+from plp_rosplan.compiler.robot_resources import with_robot_locks
 from plp_rosplan.compiler.scope import Declarations
 from plp_rosplan.compiler.vocabulary import build_vocabulary
 from plp_rosplan.pddl.model import Domain, Problem, Signature
@@ -160,6 +161,8 @@ def write_outputs(
         TEMPLATE_FILE: write_problem(compilation.template),
     }
     completed = complete_problem(compilation.template, problem) if problem is not None else None
+    if completed is not None:
+        completed = with_robot_locks(compilation.domain, completed)
     if compilation.options.po:
         knowledge_problem, assumptions = po_problem(
             compilation.domain, list(compilation.schemas), completed or compilation.template, assume

@@ -37,6 +37,7 @@ from plp_rosplan.plp.plp_model import (
     ObservePLP,
     ParameterObservation,
 )
+from plp_rosplan.plp.robot_scope import robot_parameter
 
 
 @dataclass(frozen=True)
@@ -54,6 +55,7 @@ class Vocabulary:
     fluents: frozenset[str] = frozenset()
     booleans: frozenset[str] = frozenset()
     plp_names: tuple[str, ...] = ()
+    robot_scoped: frozenset[str] = frozenset()  # PLPs whose module is per robot (plp.robot_scope)
 
 
 def sensed_condition(plp: PLP) -> Condition | None:
@@ -142,4 +144,5 @@ def build_vocabulary(plps: Mapping[str, PLP]) -> Vocabulary:
             elif not isinstance(value, (Null, String)):
                 fluents.add(target)
     observed = {n: ObservedValue(n, arity[n], tuple(p)) for n, p in producers.items()}
-    return Vocabulary(observed, frozenset(fluents), frozenset(booleans), tuple(sorted(plps)))
+    robot_scoped = frozenset(name for name, plp in plps.items() if robot_parameter(plp) is not None)
+    return Vocabulary(observed, frozenset(fluents), frozenset(booleans), tuple(sorted(plps)), robot_scoped)

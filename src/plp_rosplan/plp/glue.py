@@ -235,6 +235,8 @@ class Glue:
     variable_bindings: tuple[VariableBinding, ...] = ()
     trigger: ChannelCall | None = None
     stop: ChannelCall | None = None
+    # the root's namespace attribute: a prefix of every channel name (plp.robot_scope)
+    namespace: str | None = None
 
     def location(self, parameter: ParameterRef) -> ParameterLocation | None:
         return next((p for p in self.parameter_locations if p.parameter == parameter), None)
@@ -368,6 +370,7 @@ class GlueReader(ExpressionReader):
             variable_bindings=bindings,
             trigger=self.single_call("trigger"),
             stop=self.single_call("stop"),
+            namespace=root.get("namespace"),
         )
 
 

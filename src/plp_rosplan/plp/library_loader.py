@@ -19,6 +19,7 @@ from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, PLPError, ha
 from plp_rosplan.plp.glue import Glue, check_against_plp, read_glue
 from plp_rosplan.plp.model_builder import read_plp
 from plp_rosplan.plp.plp_model import PLP
+from plp_rosplan.plp.robot_scope import check_templates
 from plp_rosplan.plp.xmlio import GLUE_ROOT, SCHEMA_OF_ROOT, local_name, parse_file, read_document
 
 # A tree the library scan parsed already, handed on so that every file is parsed once.
@@ -63,6 +64,7 @@ def _check_glue(
     glue = read_glue(document, sink, check_imports=check_imports)
     if plp is not None:
         check_against_plp(glue, plp, sink)
+        check_templates(glue, plp, sink)
     return (None if sink.has_errors else glue), sorted(sink.diagnostics)
 
 

@@ -1,0 +1,87 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!-- Find the cup in the room with the camera and observe its exact pose (sim_cup_detector: service
+     /cup_detector/detect, result topic /cup_detector/cup_pose). The grasp needs this pose. -->
+<plps:observe_plp name="observe_cup" version="1.0" glue_file_location="observe_cup_glue.xml"
+                  xmlns:plps="PLP-schemas">
+  <parameters>
+    <execution_parameters>
+      <param name="robot" type="robot" />
+      <param name="cup" type="cup" />
+      <param name="room" type="room" />
+    </execution_parameters>
+    <output_parameters>
+      <param name="cup_pose">
+        <field value="cup" />
+      </param>
+      <param name="detection_succeeded" />
+      <param name="detection_message" />
+    </output_parameters>
+  </parameters>
+
+  <required_resources>
+    <!-- the base stands still while the arm or the camera works -->
+    <resource name="robot_base">
+      <status type="exclusive" />
+    </resource>
+    <resource name="camera">
+      <status type="exclusive" />
+    </resource>
+  </required_resources>
+
+  <preconditions>
+    <predicate_condition name="robot_at">
+      <field value="robot" />
+      <field value="room" />
+    </predicate_condition>
+    <predicate_condition name="cup_in">
+      <field value="cup" />
+      <field value="room" />
+    </predicate_condition>
+  </preconditions>
+
+  <observation_goal_parameter>
+    <param name="cup_pose">
+      <field value="cup" />
+    </param>
+  </observation_goal_parameter>
+
+  <failure_to_observe_probability>
+    <!-- the cup is hidden behind something on the counter, or the light is poor -->
+    <probability value="0.1" />
+  </failure_to_observe_probability>
+
+  <failure_termination_condition>
+    <formula_condition key_description="not_found">
+      <expression value="detection_succeeded" />
+      <operator type="=" />
+      <expression value="FALSE" />
+    </formula_condition>
+  </failure_termination_condition>
+
+  <correct_param_observation_probability>
+    <!-- position error of the detector: sigma 5 mm per axis, well inside the 3 cm grip tolerance -->
+    <confidence_interval>
+      <lower_bound value="-0.015" inclusive="true" />
+      <upper_bound value="0.015" inclusive="true" />
+    </confidence_interval>
+    <confidence_level value="0.997" />
+  </correct_param_observation_probability>
+
+  <runtime_given_success>
+    <distribution>
+      <uniform>
+        <lower_bound value="0.5" />
+        <upper_bound value="1.5" />
+      </uniform>
+    </distribution>
+  </runtime_given_success>
+
+  <runtime_given_failure>
+    <distribution>
+      <uniform>
+        <lower_bound value="0.5" />
+        <upper_bound value="1.5" />
+      </uniform>
+    </distribution>
+  </runtime_given_failure>
+</plps:observe_plp>

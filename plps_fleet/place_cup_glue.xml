@@ -1,0 +1,32 @@
+<?xml version="1.0" encoding="utf-8"?>
+<!-- sim_place: a service taking the surface's name; gripper sensor and stabiliser tilt as topics. -->
+<plps:code_generator_glue xmlns:plps="PLP-schemas" namespace="/${robot}">
+  <parameter_location>
+    <param name="surface" />
+    <ROS_service name="/arm/place_cup" service_type="plp_rosplan/PlaceCup">
+      <field_in_message field_name="surface" field_type="string" part="request" />
+    </ROS_service>
+  </parameter_location>
+
+  <parameter_location>
+    <param name="object_detected" />
+    <ROS_topic name="/gripper/object_detected" message_type="std_msgs/Bool">
+      <field_in_message field_name="data" field_type="bool" />
+    </ROS_topic>
+  </parameter_location>
+
+  <parameter_location>
+    <param name="place_succeeded" />
+    <ROS_service name="/arm/place_cup" service_type="plp_rosplan/PlaceCup">
+      <field_in_message field_name="success" part="response" />
+    </ROS_service>
+  </parameter_location>
+
+  <parameter_location>
+    <param name="place_message" />
+    <ROS_service name="/arm/place_cup" service_type="plp_rosplan/PlaceCup">
+      <field_in_message field_name="message" part="response" />
+    </ROS_service>
+  </parameter_location>
+
+</plps:code_generator_glue>
