@@ -56,11 +56,11 @@ class WorldArm:
     """The arm hardware as sim_world simulates it."""
 
     def __init__(self) -> None:
-        for name in ("/sim_world/close_gripper", "/sim_world/open_gripper", "/sim_world/push_at"):
+        for name in ("sim_world/close_gripper", "sim_world/open_gripper", "sim_world/push_at"):
             rospy.wait_for_service(name)
-        self._close = rospy.ServiceProxy("/sim_world/close_gripper", CloseGripper)
-        self._open = rospy.ServiceProxy("/sim_world/open_gripper", OpenGripper)
-        self._push = rospy.ServiceProxy("/sim_world/push_at", PushAt)
+        self._close = rospy.ServiceProxy("sim_world/close_gripper", CloseGripper)
+        self._open = rospy.ServiceProxy("sim_world/open_gripper", OpenGripper)
+        self._push = rospy.ServiceProxy("sim_world/push_at", PushAt)
 
     def wait(self, seconds: float) -> None:
         rospy.sleep(seconds)
@@ -110,7 +110,7 @@ def grasp_main() -> None:
         result = node.perform(lambda base, holding: node.arm.grasp(base, holding, target, slip))
         return GraspCupResponse(result.success, result.message)
 
-    rospy.Service("/arm/grasp_cup", GraspCup, on_grasp)
+    rospy.Service("arm/grasp_cup", GraspCup, on_grasp)
     rospy.spin()
 
 
@@ -126,7 +126,7 @@ def place_main() -> None:
         )
         return PlaceCupResponse(result.success, result.message)
 
-    rospy.Service("/arm/place_cup", PlaceCup, on_place)
+    rospy.Service("arm/place_cup", PlaceCup, on_place)
     rospy.spin()
 
 
@@ -140,7 +140,7 @@ def press_button_main() -> None:
         result = node.perform(lambda base, _holding: node.arm.press(base, target, miss))
         return PressButtonResponse(result.success, result.message)
 
-    rospy.Service("/arm/press_button", PressButton, on_press)
+    rospy.Service("arm/press_button", PressButton, on_press)
     rospy.spin()
 
 
@@ -148,7 +148,7 @@ def cup_stabiliser_main() -> None:
     rospy.init_node("sim_cup_stabiliser")
     leveller = CupLeveller(node_random("cup_stabiliser"), noise=node_random("cup_stabiliser/noise"))
     odom = Odom()
-    tilt = rospy.Publisher("/cup_stabiliser/tilt", Float64, queue_size=10)
+    tilt = rospy.Publisher("cup_stabiliser/tilt", Float64, queue_size=10)
 
     def on_enable(request) -> SetBoolResponse:
         if request.data:
@@ -161,6 +161,6 @@ def cup_stabiliser_main() -> None:
     def on_tick(_event) -> None:
         tilt.publish(Float64(leveller.tilt(rospy.get_time(), odom.acceleration)))
 
-    rospy.Service("/cup_stabiliser/enable", SetBool, on_enable)
+    rospy.Service("cup_stabiliser/enable", SetBool, on_enable)
     rospy.Timer(rospy.Duration(1.0 / TILT_RATE), on_tick)
     rospy.spin()

@@ -24,6 +24,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import Bool, String
 from std_srvs.srv import Trigger, TriggerResponse
 
+from plp_rosplan.mock.fleet_faults import Stall
 from plp_rosplan.mock.ros_io import (
     Odom,
     building_parameter,
@@ -50,10 +51,13 @@ class ObjectDetectorNode:
         self.detector = ObjectDetector(node_random(f"{kind}_detector"), default_miss)
         self.odom = Odom()
         self.lock = threading.Lock()
-        self.result = rospy.Publisher(f"/{kind}_detector/{kind}_pose", PoseStamped, queue_size=1)
-        rospy.Service(f"/{kind}_detector/detect", Trigger, self.on_detect)
+        self.result = rospy.Publisher(f"{kind}_detector/{kind}_pose", PoseStamped, queue_size=1)
+        rospy.Service(f"{kind}_detector/detect", Trigger, self.on_detect)
+        self.stall = Stall()
 
     def on_detect(self, _request) -> TriggerResponse:
+        if self.stall.hold():
+            return TriggerResponse(False, f"{self.kind} detector stalled")
         with self.lock:
             self.detector.miss_probability = probability_parameter("~miss_probability", self.default_miss)
             rospy.sleep(self.detector.duration())
@@ -81,7 +85,7 @@ class ObjectStatesCache:
 
     def __init__(self) -> None:
         self.latest: list[Candidate] = []
-        rospy.Subscriber("/sim_world/objects", ObjectStates, self.on_objects, queue_size=1)
+        rospy.Subscriber("sim_world/objects", ObjectStates, self.on_objects, queue_size=1)
 
     def on_objects(self, message: ObjectStates) -> None:
         self.latest = [
@@ -102,9 +106,9 @@ class DoorDetectorNode:
         self.odom = Odom()
         self.watched = ""
         self.door_angles: dict[str, float] = {}
-        self.reading = rospy.Publisher("/door_detector/door_open", Bool, queue_size=10)
-        rospy.Subscriber("/door_states", JointState, self.on_doors, queue_size=1)
-        rospy.Subscriber("/door_detector/watch", String, self.on_watch, queue_size=10)
+        self.reading = rospy.Publisher("door_detector/door_open", Bool, queue_size=10)
+        rospy.Subscriber("door_states", JointState, self.on_doors, queue_size=1)
+        rospy.Subscriber("door_detector/watch", String, self.on_watch, queue_size=10)
         rospy.Timer(rospy.Duration(1.0 / DOOR_READING_RATE), self.on_tick)
 
     def on_doors(self, message: JointState) -> None:

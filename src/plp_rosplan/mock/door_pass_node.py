@@ -33,10 +33,10 @@ class DoorPassNode:
         self.door_angles: dict[str, float] = {}
         self.busy = threading.Lock()
         self.stop_requested = threading.Event()
-        self.cmd_vel = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
-        self.result = rospy.Publisher("/pass_door/result", String, queue_size=10)
-        rospy.Subscriber("/door_states", JointState, self.on_doors, queue_size=1)
-        rospy.Subscriber("/pass_door/cmd", String, self.on_command, queue_size=10)
+        self.cmd_vel = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.result = rospy.Publisher("pass_door/result", String, queue_size=10)
+        rospy.Subscriber("door_states", JointState, self.on_doors, queue_size=1)
+        rospy.Subscriber("pass_door/cmd", String, self.on_command, queue_size=10)
 
     def on_doors(self, message: JointState) -> None:
         self.door_angles = dict(zip(message.name, message.position))

@@ -20,8 +20,8 @@ class LocaliserNode:
     def __init__(self) -> None:
         self.localiser = Localiser(node_random("localiser"), noise=node_random("localiser/noise"))
         self.odom = Odom()
-        self.estimate = rospy.Publisher("/amcl_pose", PoseWithCovarianceStamped, queue_size=10)
-        rospy.Service("/global_localization", Empty, self.on_global_localization)
+        self.estimate = rospy.Publisher("amcl_pose", PoseWithCovarianceStamped, queue_size=10)
+        rospy.Service("global_localization", Empty, self.on_global_localization)
         rospy.Timer(rospy.Duration(float(rospy.get_param("~period", 0.5))), self.on_tick)
 
     def on_global_localization(self, _request) -> EmptyResponse:

@@ -37,9 +37,9 @@ class NavigationNode:
         self.limits = RobotLimits()
         self.rng = node_random("navigation")
         self.odom = Odom()
-        self.cmd_vel = rospy.Publisher("/cmd_vel", Twist, queue_size=1)
+        self.cmd_vel = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.server = actionlib.SimpleActionServer(
-            "/move_base", MoveBaseAction, self.execute, auto_start=False
+            "move_base", MoveBaseAction, self.execute, auto_start=False
         )
         self.server.start()
 

@@ -81,7 +81,7 @@ def to_pose2d(pose: Pose) -> Pose2D:
 class Odom:
     """The latest odometry (exact in the simulation, in the map frame) with the base acceleration."""
 
-    def __init__(self, topic: str = "/odom"):
+    def __init__(self, topic: str = "odom"):
         self._lock = threading.Lock()
         self._pose: Pose2D | None = None
         self._speed = 0.0
@@ -112,7 +112,7 @@ class Odom:
 class GripperSensor:
     """Whether the gripper holds an object, from /gripper/object_detected."""
 
-    def __init__(self, topic: str = "/gripper/object_detected"):
+    def __init__(self, topic: str = "gripper/object_detected"):
         self.holding: bool | None = None
         rospy.Subscriber(topic, Bool, self._on_state, queue_size=1)
 

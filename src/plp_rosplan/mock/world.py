@@ -63,6 +63,8 @@ class World:
     building: Building
     limits: RobotLimits = field(default_factory=RobotLimits)
     start_room: str | None = None
+    # False for every robot of a fleet but one, which swings the doors they share (mock.fleet_world)
+    moves_doors: bool = True
 
     def __post_init__(self) -> None:
         room = (
@@ -125,7 +127,7 @@ class World:
     def step(self, dt: float) -> None:
         """Advance time by ``dt`` seconds: doors swing, the base follows its last command."""
         self.time += dt
-        for door in self.doors.values():
+        for door in self.doors.values() if self.moves_doors else ():
             self._swing(door, dt)
         linear, angular = self._command
         if self.time - self._command_time > self.limits.command_timeout:

@@ -31,23 +31,27 @@ from plp_rosplan.srv import (
 
 
 class WorldNode:
-    def __init__(self) -> None:
+    def __init__(
+        self, fleet_world: World | None = None, namespace: str = "", lock: threading.Lock | None = None
+    ) -> None:
+        """One robot of ``fleet_world`` under ``namespace`` (mock.fleet_world_node), else the one robot."""
         building = building_parameter()
-        start_room = rospy.get_param("~start_room", "lab")
+        start_room = fleet_world.robot_room if fleet_world else rospy.get_param("~start_room", "lab")
         if start_room not in building.rooms:
             raise ValueError(
                 f"~start_room {start_room!r} is not a room of the map (rooms: {', '.join(building.rooms)})"
             )
-        self.world = World(building, start_room=start_room)
-        self.lock = threading.Lock()
-        self.odom = rospy.Publisher("/odom", Odometry, queue_size=10)
-        self.doors = rospy.Publisher("/door_states", JointState, queue_size=10)
-        self.gripper = rospy.Publisher("/gripper/object_detected", Bool, queue_size=10)
-        self.objects = rospy.Publisher("/sim_world/objects", ObjectStates, queue_size=10)
-        rospy.Subscriber("/cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
-        rospy.Service("/sim_world/close_gripper", CloseGripper, self.on_close_gripper)
-        rospy.Service("/sim_world/open_gripper", OpenGripper, self.on_open_gripper)
-        rospy.Service("/sim_world/push_at", PushAt, self.on_push)
+        self.world = fleet_world or World(building, start_room=start_room)
+        self.lock = lock or threading.Lock()
+        ns = namespace.rstrip("/") + "/" if namespace else "/"
+        self.odom = rospy.Publisher(ns + "odom", Odometry, queue_size=10)
+        self.doors = rospy.Publisher(ns + "door_states", JointState, queue_size=10)
+        self.gripper = rospy.Publisher(ns + "gripper/object_detected", Bool, queue_size=10)
+        self.objects = rospy.Publisher(ns + "sim_world/objects", ObjectStates, queue_size=10)
+        rospy.Subscriber(ns + "cmd_vel", Twist, self.on_cmd_vel, queue_size=1)
+        rospy.Service(ns + "sim_world/close_gripper", CloseGripper, self.on_close_gripper)
+        rospy.Service(ns + "sim_world/open_gripper", OpenGripper, self.on_open_gripper)
+        rospy.Service(ns + "sim_world/push_at", PushAt, self.on_push)
         self.period = 1.0 / float(rospy.get_param("~rate", 20.0))
         self.last_step = rospy.get_time()
         rospy.Timer(rospy.Duration(self.period), self.on_tick)
