@@ -8,8 +8,13 @@
   <!-- 39: the first grasp slips, the supervisor replans, the coffee is delivered (plps/README.md
        lists the seeds and what they do; 0 runs without a failure). -->
   <arg name="seed" default="39"/>
-  <arg name="plp_dir" default="$(find plp_rosplan)/plps"/>
-  <arg name="problem_path" default="$(find plp_rosplan)/plps/problem_goal.pddl"/>
+  <!-- 2: two robots, two cups, two destinations (plps_fleet/; README: fleets) -->
+  <arg name="robots" default="1"/>
+  <arg name="library" value="$(eval 'plps' if int(arg('robots')) == 1 else 'plps_fleet')"/>
+  <!-- robots:=2: robot1's cup detector stalls this many first requests (its module times out) -->
+  <arg name="stall_robot1" default="0"/>
+  <arg name="plp_dir" default="$(find plp_rosplan)/$(arg library)"/>
+  <arg name="problem_path" default="$(find plp_rosplan)/$(arg library)/problem_goal.pddl"/>
   <arg name="out_dir" default="$(env HOME)/.ros/plp_rosplan_demo"/>
   <arg name="timeout" default="150"/>
   <!-- false keeps the demo node up after the run (a rostest reads its result), true ends the launch. -->
@@ -21,6 +26,8 @@
     <param name="problem_path" value="$(arg problem_path)"/>
     <param name="out_dir" value="$(arg out_dir)"/>
     <param name="timeout" value="$(arg timeout)"/>
+    <param name="robots" value="$(arg robots)"/>
+    <param name="stall_robot1" value="$(arg stall_robot1)"/>
     <param name="stay_up" value="$(eval not arg('exit_when_done'))"/>
   </node>
 </launch>

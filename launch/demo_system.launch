@@ -13,6 +13,10 @@
   <arg name="monitor_log"/>
   <arg name="seed" default="1"/>
   <arg name="start_room" default="lab"/>
+  <!-- 2: the fleet demo (fleet_world.launch: two robots, each with its modules and dispatchers) -->
+  <arg name="robots" default="1"/>
+  <arg name="stall_robot1" default="0"/>
+  <arg name="planner_timeout" default="$(eval 10 if int(arg('robots')) == 1 else 120)"/>
 
   <!-- The cost search stops once no cheaper plan came for this long: the corridor route is found
        at a deeper depth than the door route, so that a PLP made less reliable changes the plan
@@ -30,18 +34,26 @@
     <arg name="max_attempts" value="8"/>
     <!-- a plan for this building is found in about 2 s; a problem without a plan must not cost
          the demo a minute -->
-    <arg name="planner_timeout" value="10"/>
+    <arg name="planner_timeout" value="$(arg planner_timeout)"/>
     <!-- the planner reads the problem file the problem interface has written when its service
          answers; the problem topic may still carry the previous problem when planning starts -->
     <arg name="use_problem_topic" value="false"/>
   </include>
 
+  <!-- the fleet's per-robot dispatchers are started with each robot's modules (fleet_world.launch);
+       the monitor watches the one-robot library's channels only -->
   <include file="$(arg dispatchers_launch)">
-    <arg name="monitor" value="true"/>
+    <arg name="monitor" value="$(eval int(arg('robots')) == 1)"/>
     <arg name="monitor_log" value="$(arg monitor_log)"/>
   </include>
 
-  <include file="$(find plp_rosplan)/launch/sim_world.launch">
+  <include if="$(eval int(arg('robots')) > 1)" file="$(find plp_rosplan)/launch/fleet_world.launch">
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="dispatchers_launch" value="$(arg dispatchers_launch)"/>
+    <arg name="stall_robot1" value="$(arg stall_robot1)"/>
+  </include>
+
+  <include if="$(eval int(arg('robots')) == 1)" file="$(find plp_rosplan)/launch/sim_world.launch">
     <arg name="seed" value="$(arg seed)"/>
     <arg name="start_room" value="$(arg start_room)"/>
   </include>

@@ -21,6 +21,7 @@ from rosplan_dispatch_msgs.srv import DispatchService
 from rosplan_knowledge_msgs.msg import StatusUpdate
 from std_msgs.msg import String
 
+from plp_rosplan.demo.fleet_demo import fleet_arguments
 from plp_rosplan.demo.steps import DemoFiles, StepError, prepare
 from plp_rosplan.report.journal import Journal
 from plp_rosplan.report.timeline import draw_timeline
@@ -100,6 +101,7 @@ def start_system(files: DemoFiles, seed: int) -> subprocess.Popen:
         f"data_path:={files.domain.parent}/",
         f"monitor_log:={files.monitor_log}",
         f"seed:={seed}",
+        *fleet_arguments(),
     ]
     # The launched system writes this file for as long as it runs, past this function.
     log = open(files.out_dir / "system.log", "w")  # noqa: SIM115

@@ -1,0 +1,102 @@
+#!/usr/bin/env python3
+"""Checks one run of the two-robot coffee demo (demo.launch robots:=2 stall_robot1:=1): both cups
+are delivered, the two robots' actions overlap in time, robot1's cup detector times out, the
+supervisor replans, and robot2 does the observation robot1 could not.
+
+Private parameter: ~result_timeout (s to wait for the demo's result).
+"""
+
+import json
+import sys
+import unittest
+from pathlib import Path
+
+import rospy
+from demo_client import FAILED, SUCCEEDED, attempts, wait_for_result
+
+import rostest
+
+
+def runs(events: list[dict]) -> list[dict]:
+    """Every dispatched action with its robot, start, end and outcome, over all attempts."""
+    found = []
+    for number, attempt in enumerate(attempts(events), 1):
+        started = {
+            e["action_id"]: e for e in attempt if e["event"] == "dispatch" and e["name"] != "cancel_action"
+        }
+        for event in attempt:
+            dispatch = started.get(event.get("action_id"))
+            if event["event"] != "feedback" or dispatch is None or event["status"] not in (SUCCEEDED, FAILED):
+                continue
+            found.append(
+                {
+                    "attempt": number,
+                    "name": dispatch["name"],
+                    "arguments": dispatch["arguments"],
+                    "robot": dispatch["arguments"][0],
+                    "start": dispatch["t"],
+                    "end": event["t"],
+                    "succeeded": event["status"] == SUCCEEDED,
+                    "reason": event["reason"],
+                }
+            )
+    return found
+
+
+class FleetDelivery(unittest.TestCase):
+    result: dict | None = None
+    runs: list[dict] = []
+    events: list[dict] = []
+
+    @classmethod
+    def setUpClass(cls) -> None:
+        rospy.init_node("demo_fleet_client")
+        cls.result = wait_for_result(float(rospy.get_param("~result_timeout", 400.0)))
+        journal = Path(rospy.get_param("/plp_demo/out_dir")) / "execution_log.jsonl"
+        if journal.exists():
+            cls.events = [json.loads(line) for line in journal.read_text().splitlines() if line.strip()]
+        cls.runs = runs(cls.events)
+
+    def setUp(self) -> None:
+        self.assertIsNotNone(self.result, "/plp_demo/result was not published in time")
+
+    def test_1_both_cups_are_delivered(self) -> None:
+        self.assertTrue(self.result["delivered"], self.result.get("description"))
+        placed = {
+            tuple(r["arguments"][1:3]) for r in self.runs if r["name"] == "place_cup" and r["succeeded"]
+        }
+        self.assertEqual(placed, {("cup_1", "office_desk"), ("cup_2", "hall_table")})
+
+    def test_2_the_two_robots_work_at_the_same_time(self) -> None:
+        first = [r for r in self.runs if r["robot"] == "robot1"]
+        second = [r for r in self.runs if r["robot"] == "robot2"]
+        overlapping = [
+            (a["name"], b["name"])
+            for a in first
+            for b in second
+            if a["start"] < b["end"] and b["start"] < a["end"]
+        ]
+        self.assertTrue(overlapping, f"no action of robot1 overlaps one of robot2: {self.runs}")
+
+    def test_3_robot1_times_out_and_robot2_recovers_after_a_replan(self) -> None:
+        [timeout] = [
+            r
+            for r in self.runs
+            if r["robot"] == "robot1" and not r["succeeded"] and "failure_mode: timeout" in r["reason"]
+        ]
+        self.assertEqual(timeout["name"], "observe_cup")
+        cup = timeout["arguments"][1]
+        later = [r for r in self.runs if r["attempt"] > timeout["attempt"]]
+        self.assertTrue(later, "no attempt came after the timeout")
+        self.assertTrue(
+            any(
+                r["robot"] == "robot2" and r["name"] == "observe_cup" and r["arguments"][1] == cup
+                for r in later
+            ),
+            f"robot2 did not observe {cup} after robot1's detector timed out: {later}",
+        )
+        self.assertFalse(any(r["robot"] == "robot1" and r["name"] == "observe_cup" for r in later))
+
+
+if __name__ == "__main__":
+    rostest.rosrun("plp_rosplan", "demo_fleet", FleetDelivery, sys.argv)
