@@ -4,10 +4,13 @@
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 seed="${SEED:-39}"
+# ROBOTS=2: two robots, two cups (plps_fleet/); STALL=1 makes robot1's cup detector time out once
+robots="${ROBOTS:-1}"
 out="${DEMO_OUT:-$root/out/demo}"
 # shellcheck disable=SC1091
 source "$root/env.sh"
-roslaunch plp_rosplan demo.launch seed:="$seed" out_dir:="$out" 2>&1 \
+roslaunch plp_rosplan demo.launch seed:="$seed" out_dir:="$out" robots:="$robots" stall_robot1:="${STALL:-0}" \
+  timeout:="$([ "$robots" = 1 ] && echo 150 || echo 400)" 2>&1 \
   | grep --line-buffered -v -E '^(\[plp_demo-[0-9]+\]|process has died|log file:|Initiating shutdown|\[(rosout|master)-?[0-9]*\] killing|shutting down processing monitor|\.\.\. shutting down|.*REQUIRED process)' \
   || true
 grep -qx "coffee delivered" "$out/summary.txt"
