@@ -16,7 +16,7 @@
   <!-- 2: the fleet demo (fleet_world.launch: two robots, each with its modules and dispatchers) -->
   <arg name="robots" default="1"/>
   <arg name="stall_robot1" default="0"/>
-  <arg name="planner_timeout" default="$(eval 10 if int(arg('robots')) == 1 else 120)"/>
+  <arg name="planner_timeout" default="$(eval 10 if int(arg('robots')) == 1 else 240)"/>
 
   <!-- The cost search stops once no cheaper plan came for this long: the corridor route is found
        at a deeper depth than the door route, so that a PLP made less reliable changes the plan

@@ -1,5 +1,5 @@
-# The building of the two-robot coffee demo: plps/building.yaml with a bench in the lab, a table
-# in the hall and two cups (cup_1 on the kitchen counter, cup_2 on the lab bench).  Every robot's
+# The building of the two-robot coffee demo: plps/building.yaml with a bench in the lab, a shelf in
+# the corridor, a table in the hall and two cups (cup_1 on the kitchen counter, cup_2 on the lab bench).  Every robot's
 # modules read it as the ROS parameter /building; sim_fleet_world holds the robots in it.
 frame: map
 rooms:
@@ -21,6 +21,7 @@ surfaces:
   kitchen_counter: {room: kitchen, min: [0.3, 5.4], max: [2.8, 6.0], height: 0.9}
   office_desk:     {room: office, min: [3.4, 5.2], max: [5.0, 5.9], height: 0.75}
   lab_bench:       {room: lab, min: [8.2, 0.2], max: [8.9, 1.3], height: 0.8}
+  corridor_shelf:  {room: corridor, min: [4.0, 1.55], max: [5.0, 1.9], height: 0.9}
   hall_table:      {room: hall, min: [7.0, 5.4], max: [8.2, 5.95], height: 0.75}
 objects:
   cup_1: {position: [2.2, 5.7], surface: kitchen_counter}

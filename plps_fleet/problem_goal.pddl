@@ -7,7 +7,7 @@
     robot1 robot2 - robot
     lab corridor kitchen office hall - room
     cup_1 cup_2 - cup
-    kitchen_counter office_desk lab_bench hall_table - surface
+    kitchen_counter office_desk lab_bench corridor_shelf hall_table - surface
   )
   (:init
     (robot_at robot1 lab) (hand_empty robot1)
@@ -18,10 +18,10 @@
     (connected hall office) (connected office hall)
     (cup_in cup_1 kitchen) (cup_in cup_2 lab)
     (surface_in kitchen_counter kitchen) (surface_in office_desk office)
-    (surface_in lab_bench lab) (surface_in hall_table hall)
+    (surface_in lab_bench lab) (surface_in corridor_shelf corridor) (surface_in hall_table hall)
   )
   (:goal (and
-    (cup_on cup_1 office_desk)
+    (cup_on cup_1 corridor_shelf)
     (cup_on cup_2 hall_table)
   ))
 )

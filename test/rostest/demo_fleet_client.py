@@ -51,7 +51,7 @@ class FleetDelivery(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
         rospy.init_node("demo_fleet_client")
-        cls.result = wait_for_result(float(rospy.get_param("~result_timeout", 400.0)))
+        cls.result = wait_for_result(float(rospy.get_param("~result_timeout", 950.0)))
         journal = Path(rospy.get_param("/plp_demo/out_dir")) / "execution_log.jsonl"
         if journal.exists():
             cls.events = [json.loads(line) for line in journal.read_text().splitlines() if line.strip()]
@@ -65,7 +65,7 @@ class FleetDelivery(unittest.TestCase):
         placed = {
             tuple(r["arguments"][1:3]) for r in self.runs if r["name"] == "place_cup" and r["succeeded"]
         }
-        self.assertEqual(placed, {("cup_1", "office_desk"), ("cup_2", "hall_table")})
+        self.assertEqual(placed, {("cup_1", "corridor_shelf"), ("cup_2", "hall_table")})
 
     def test_2_the_two_robots_work_at_the_same_time(self) -> None:
         first = [r for r in self.runs if r["robot"] == "robot1"]
