@@ -5,7 +5,7 @@ For each fleet size the PLPs are compiled once (per-robot locks for every robot 
 and the embedded planner plans the two deliveries; the table shows the planning time, the plan's
 length, its makespan (the end of its last action, in the compiled durations) and the makespan as a
 ratio to the one-robot plan.  More robots share the work, so the makespan falls.  Prints numbers
-only; it never passes or fails.
+only; it never passes or fails (a size the planner does not solve in time says so).
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ ROOT = Path(__file__).resolve().parents[1]
 FLEET = ROOT / "plps_fleet"
 START_ROOMS = ("lab", "kitchen", "office", "hall")
 QUIET_WINDOW = 2.0  # s the cost search waits for a cheaper plan
+PLANNING_TIMEOUT = 300.0  # s per fleet size; a size without a plan in time is shown as such
 
 
 def problem_text(robots: int) -> str:
@@ -54,7 +55,7 @@ def main() -> None:
     if not compilation.ok:
         sys.exit(f"fleet_bench: {FLEET} does not compile")
     planner = EmbeddedPlanner()
-    rows = []
+    rows: list[tuple[int, float, int, float | None]] = []
     try:
         for robots in (1, 2, 4):
             work = Path(tempfile.mkdtemp(prefix=f"fleet_bench_{robots}_"))
@@ -63,22 +64,27 @@ def main() -> None:
                 str(work / "domain.pddl"),
                 str(work / "problem.pddl"),
                 str(work),
-                timeout=600,
+                timeout=PLANNING_TIMEOUT,
                 quiet_window=QUIET_WINDOW,
             )
             result = planner.plan(request)
-            if not result.found:
-                sys.exit(f"fleet_bench: {robots} robot(s): {result.describe()}")
-            rows.append((robots, result.seconds, len(result.plan.splitlines()), makespan(result.plan)))
+            if result.found:
+                rows.append((robots, result.seconds, len(result.plan.splitlines()), makespan(result.plan)))
+            else:
+                rows.append((robots, result.seconds, 0, None))
+                print(f"  {robots} robot(s): {result.describe()}", flush=True)
     finally:
         planner.close()
     single = rows[0][3]
+    none = "-"
     print(
         f"fleet: plps_fleet/ building, 2 cups, embedded planner (cost search quiet window {QUIET_WINDOW:g} s)"
     )
     print(f"  {'robots':>6}  {'planning (s)':>12}  {'actions':>7}  {'makespan (s)':>12}  {'vs 1 robot':>10}")
     for robots, seconds, actions, span in rows:
-        print(f"  {robots:>6}  {seconds:>12.2f}  {actions:>7}  {span:>12.1f}  {span / single:>10.2f}")
+        shown = f"{span:>12.1f}" if span is not None else f"{'no plan':>12}"
+        ratio = f"{span / single:>10.2f}" if span is not None and single else f"{none:>10}"
+        print(f"  {robots:>6}  {seconds:>12.2f}  {actions:>7}  {shown}  {ratio}")
 
 
 if __name__ == "__main__":
