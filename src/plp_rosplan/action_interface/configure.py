@@ -18,6 +18,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from plp_rosplan.action_interface.assumption_revision import AssumptionBook
+from plp_rosplan.action_interface.fleet_dispatch import RobotSettingError, robot_glue
 from plp_rosplan.action_interface.runtime import ActionBinding, Options
 from plp_rosplan.compiler.assumption_file import read_assumptions
 from plp_rosplan.compiler.mapping import action_mapping
@@ -45,6 +46,7 @@ class DispatcherSettings:
     compile_options: CompileOptions = CompileOptions()
     assumptions_file: str = ""  # PO mode: the compiler's assumptions.json
     timeouts: TimeoutPolicy = TimeoutPolicy()
+    robot: str = ""  # a per-robot PLP: the robot this dispatcher drives (action_interface.fleet_dispatch)
 
 
 @dataclass(frozen=True)
@@ -57,6 +59,7 @@ class Configuration:
     assumptions: AssumptionBook | None = None
     types: Mapping[Channel, ChannelTypes] = field(default_factory=dict)
     unavailable: Mapping[Channel, str] = field(default_factory=dict)
+    robot: str = ""
 
 
 def channel_problem(glue: Glue, channel: Channel, reason: str) -> str:
@@ -94,7 +97,10 @@ def configure(settings: DispatcherSettings, library: Library | None = None) -> C
             f"{plp.name} now compiles to action '{mapping.action_name}', not "
             f"'{settings.action}': run plp generate again"
         )
-    glue = library.glue_for(plp.name)
+    try:
+        glue = robot_glue(plp, library.glue_for(plp.name), settings.robot)
+    except RobotSettingError as error:
+        raise ConfigurationError(str(error)) from None
     types, missing = import_types(glue)
     unavailable = (
         {channel: channel_problem(glue, channel, reason) for channel, reason in missing.items()}
@@ -113,6 +119,7 @@ def configure(settings: DispatcherSettings, library: Library | None = None) -> C
         assumptions,
         types,
         unavailable,
+        settings.robot,
     )
 
 

@@ -40,6 +40,7 @@ from plp_rosplan.action_interface.configure import (
     beside,
     configure,
 )
+from plp_rosplan.action_interface.fleet_dispatch import OutOfServiceOnTimeout, serves
 from plp_rosplan.action_interface.goal_gate import GoalGate
 from plp_rosplan.action_interface.runtime import DispatcherRuntime
 from plp_rosplan.compiler.assumption_file import AssumptionFileError
@@ -355,6 +356,9 @@ def _start(config: Configuration) -> DispatcherRuntime:
         str(param("replan_service", REQUEST_REPLAN_SERVICE)),
     )
     kb, store = RosKnowledgeBase(client), RosMessageStore(client)
+    robot = config.robot
+    if robot:
+        planner = OutOfServiceOnTimeout(planner, kb, config.plp, robot, rospy.logwarn)
     runtime = DispatcherRuntime(
         config.plp,
         config.glue,
@@ -375,7 +379,9 @@ def _start(config: Configuration) -> DispatcherRuntime:
     module.runtime = runtime
 
     def dispatched(message: ActionDispatch) -> None:
-        events.put(lambda: runtime.on_dispatch(action_of(message)))
+        action = action_of(message)
+        if serves(config.plp, config.binding.action, config.binding.pddl_keys, robot, action):
+            events.put(lambda: runtime.on_dispatch(action))
 
     rospy.Subscriber(
         private_name(str(param("action_dispatch_topic", ACTION_DISPATCH_TOPIC))),
@@ -439,6 +445,7 @@ def main(
             float(param("default_timeout", default_timeout)),
             float(param("timeout_margin", timeout_margin)),
         ),
+        robot=str(param("robot", "")),
     )
     try:
         config = configure(settings)

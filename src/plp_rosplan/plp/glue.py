@@ -262,6 +262,8 @@ class Glue:
     stop: ChannelCall | None = None
     message_tables: tuple[MessageTable, ...] = ()
     planning_only: tuple[ParameterRef, ...] = ()
+    # the root's namespace attribute: a prefix of every channel name (plp.robot_scope)
+    namespace: str | None = None
 
     def is_planning_only(self, parameter: ParameterRef) -> bool:
         return any(p.name == parameter.name for p in self.planning_only)
@@ -416,6 +418,7 @@ class GlueReader(ExpressionReader):
             variable_bindings=bindings,
             trigger=self.single_call("trigger"),
             stop=self.single_call("stop"),
+            namespace=root.get("namespace"),
         )
 
 
