@@ -17,9 +17,10 @@ import subprocess
 import sys
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields, replace
 from enum import Enum
 from pathlib import Path
+from typing import Protocol
 
 import plp_rosplan
 from plp_rosplan.planning.plan_text import read_planner_output
@@ -51,13 +52,15 @@ class PlanningResult:
     seconds: float = 0.0
     warnings: tuple[str, ...] = ()  # e.g. the metric was ignored: worth a warning even with a plan
     quality: str = ""  # with a metric: the plan's cost, the improvements seen and why the search stopped
+    notes: tuple[str, ...] = ()  # the engines not used, and why
+    route: str = ""  # how a temporal problem was planned: scheduled from a classical plan, or in time
 
     @property
     def found(self) -> bool:
         return self.outcome is Outcome.PLAN_FOUND
 
     def describe(self) -> str:
-        """One log line: which planner, what happened, and why."""
+        """One log line: which planner, what happened, in how long, and why no other engine."""
         actions = len(self.plan.splitlines())
         quality = f"; {self.quality}" if self.quality else ""
         what = {
@@ -68,7 +71,29 @@ class PlanningResult:
             Outcome.INVALID_INPUT: "planner rejected its input",
         }[self.outcome]
         detail = f": {self.message}" if self.message and not self.found else ""
-        return f"{self.planner or 'planner'}: {what} after {self.seconds:.2f} s{detail}"
+        route = f" [{self.route}]" if self.route else ""
+        others = f" | {'; '.join(self.notes)}" if self.notes else ""
+        return f"{self.planner or 'planner'}{route}: {what} after {self.seconds:.2f} s{detail}{others}"
+
+    def to_json(self) -> dict:
+        return {**asdict(self), "outcome": self.outcome.value}
+
+    @classmethod
+    def from_json(cls, reply: dict) -> PlanningResult:
+        known = {f.name for f in fields(cls)}
+        values = {k: v for k, v in reply.items() if k in known}
+        values["outcome"] = Outcome(values.get("outcome", Outcome.CRASHED.value))
+        for name in ("warnings", "notes"):
+            values[name] = tuple(values.get(name, ()))
+        return cls(**values)
+
+
+class Planner(Protocol):
+    """What ``Planners`` asks of a planner: a result for a request, and closing down."""
+
+    def plan(self, request: PlanningRequest) -> PlanningResult: ...
+
+    def close(self) -> None: ...
 
 
 @dataclass(frozen=True)
@@ -79,6 +104,7 @@ class PlanningRequest:
     planner_command: str = EMBEDDED
     timeout: float = 60.0
     quiet_window: float = DEFAULT_QUIET_WINDOW  # embedded planner, problems with a metric
+    engine: str = ""  # embedded planner: one engine of ``engine_registry`` instead of the portfolio
 
     @property
     def plan_file(self) -> Path:
@@ -143,20 +169,13 @@ class EmbeddedPlanner:
                     "problem": request.problem_path,
                     "timeout": request.timeout,
                     "quiet_window": request.quiet_window,
+                    "engine": request.engine,
                 },
                 request.timeout,
             )
-        outcome = Outcome(reply.get("outcome", Outcome.CRASHED.value))
-        planner = "embedded " + reply["engine"] if reply.get("engine") else "embedded planner"
-        result = PlanningResult(
-            outcome,
-            reply.get("plan", ""),
-            reply.get("message", ""),
-            planner,
-            time.monotonic() - started,
-            tuple(reply.get("warnings", ())),
-            reply.get("quality", ""),
-        )
+        answer = PlanningResult.from_json(reply)
+        planner = f"embedded {answer.planner}" if answer.planner else "embedded planner"
+        result = replace(answer, planner=planner, seconds=time.monotonic() - started)
         _write_plan_file(request.plan_file, result)
         return result
 
@@ -284,14 +303,29 @@ def _write_plan_file(path: Path, result: PlanningResult) -> None:
         path.write_text(f"; {result.describe()}\n")
 
 
+class CommandPlanner:
+    """Any planner run as a shell command (ROSPlan's ``planner_command``)."""
+
+    def plan(self, request: PlanningRequest) -> PlanningResult:
+        return plan_with_command(request)
+
+    def close(self) -> None:
+        """Each command is its own process: nothing stays running."""
+
+
 class Planners:
-    """Chooses the embedded planner or the external command for each request."""
+    """The planner for each request: the embedded one, or the request's external command."""
 
     def __init__(self, embedded: EmbeddedPlanner | None = None):
         self.embedded = embedded or EmbeddedPlanner()
+        self.command = CommandPlanner()
+
+    def planner_for(self, request: PlanningRequest) -> Planner:
+        return self.embedded if request.embedded else self.command
 
     def plan(self, request: PlanningRequest) -> PlanningResult:
-        return self.embedded.plan(request) if request.embedded else plan_with_command(request)
+        return self.planner_for(request).plan(request)
 
     def close(self) -> None:
         self.embedded.close()
+        self.command.close()

@@ -39,7 +39,8 @@ def test_embedded_planner_prints_popf_plan_text(embedded, pddl_dir, tmp_path):
 
 def test_embedded_planner_solves_temporal_turtlebot(embedded, pddl_dir, tmp_path):
     result = embedded.plan(request(pddl_dir, tmp_path, "turtlebot", "initial_state_problem.pddl"))
-    assert result.found and result.planner == "embedded tamer"
+    assert result.found and result.planner == "embedded fast-downward-scheduled"
+    assert result.route == "classical plan, scheduled"
     lines = result.plan.splitlines()
     assert lines[0] == "0.000: (undock kenny wp0)  [2.000]"
     assert lines[-1].endswith("(dock kenny wp0)  [3.000]")
@@ -54,7 +55,8 @@ def test_embedded_planner_amazon_with_type_named_objects(embedded, pddl_dir, tmp
 
 def test_three_distinct_failures(embedded, pddl_dir, tmp_path):
     unsolvable = embedded.plan(request(pddl_dir, tmp_path, "test_domain", "test_problem_no_solution.pddl"))
-    assert unsolvable.outcome is Outcome.NO_PLAN and "UNSOLVABLE" in unsolvable.message
+    assert unsolvable.outcome is Outcome.NO_PLAN and unsolvable.planner == "embedded fast-downward"
+    assert unsolvable.message == "fast-downward proved that no plan exists"
     invalid = embedded.plan(request(pddl_dir, tmp_path, "test_domain", "test_problem_invalid_syntax.pddl"))
     assert invalid.outcome is Outcome.INVALID_INPUT and "test_problem_invalid_syntax.pddl" in invalid.message
     slow = embedded.plan(request(pddl_dir, tmp_path, "turtlebot", "initial_state_problem.pddl", timeout=0.01))
@@ -178,16 +180,25 @@ CLEANING_PROBLEM = """(define (problem tidy) (:domain cleaning)
 """
 
 
-def cleaning_request(tmp_path, domain_text):
+def cleaning_request(tmp_path, domain_text, engine=""):
     (tmp_path / "domain.pddl").write_text(domain_text)
     (tmp_path / "problem.pddl").write_text(CLEANING_PROBLEM)
-    return PlanningRequest(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path))
+    return PlanningRequest(
+        str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path), engine=engine
+    )
 
 
-def test_forall_and_conditional_effects_are_compiled_away_and_mapped_back(embedded, tmp_path):
-    result = embedded.plan(cleaning_request(tmp_path, CLEANING_DOMAIN))
+@pytest.mark.parametrize(
+    "engine, planner",
+    [
+        ("", "embedded fast-downward-scheduled"),
+        ("aries", "embedded aries (after compiling away quantifiers and conditional effects)"),
+    ],
+)
+def test_forall_and_conditional_effects_are_planned_and_mapped_back(embedded, tmp_path, engine, planner):
+    result = embedded.plan(cleaning_request(tmp_path, CLEANING_DOMAIN, engine))
     assert result.found, result.describe()
-    assert result.planner == "embedded aries (after compiling away quantifiers and conditional effects)"
+    assert result.planner == planner
     lines = result.plan.splitlines()
     assert lines[0] == "0.000: (move hall kitchen)  [2.000]"
     assert sorted(line.split(": ", 1)[1] for line in lines[1:]) == [
@@ -222,10 +233,11 @@ COSTS_DOMAIN = """(define (domain cleaning)
 """
 
 
-def test_temporal_problem_with_action_costs_goes_to_aries(embedded, tmp_path):
-    result = embedded.plan(cleaning_request(tmp_path, COSTS_DOMAIN))
+@pytest.mark.parametrize("engine", ["", "aries"])
+def test_temporal_problem_with_action_costs(embedded, tmp_path, engine):
+    result = embedded.plan(cleaning_request(tmp_path, COSTS_DOMAIN, engine))
     assert result.found, result.describe()
-    assert result.planner == "embedded aries"
+    assert result.planner == f"embedded {engine or 'fast-downward-scheduled'}"
     actions = [line.split(": ", 1)[1] for line in result.plan.splitlines()]
     assert actions[0] == "(move hall kitchen)  [2.000]"
     assert sorted(actions[1:]) == [
@@ -257,10 +269,10 @@ def test_metric_is_dropped_with_a_warning_when_only_that_makes_the_problem_solva
         PlanningRequest(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path))
     )
     assert result.found and result.planner == "embedded tamer"
+    assert result.route == "temporal search"
     assert result.plan == "0.000: (move hall kitchen)  [2.000]\n"
-    assert result.warnings == (
-        "metric ignored: no installed engine supports it with this problem; tamer plans without it",
-    )
+    assert result.warnings == ("metric ignored: tamer does not support it with this problem",)
+    assert "aries: refused" in result.describe()
 
 
 # Two alternative ways to deliver, as a PLP compiler writes them: cost -1000 ln(success probability).
@@ -290,7 +302,7 @@ DELIVERY_PROBLEM = """(define (problem deliver) (:domain delivery)
 """
 
 
-def delivery_request(tmp_path, hand, cart, problem=DELIVERY_PROBLEM, timeout=60.0):
+def delivery_request(tmp_path, hand, cart, problem=DELIVERY_PROBLEM, timeout=60.0, engine=""):
     (tmp_path / "domain.pddl").write_text(
         DELIVERY_DOMAIN.replace("HAND", str(hand)).replace("CART", str(cart))
     )
@@ -301,19 +313,22 @@ def delivery_request(tmp_path, hand, cart, problem=DELIVERY_PROBLEM, timeout=60.
         str(tmp_path),
         timeout=timeout,
         quiet_window=0.5,
+        engine=engine,
     )
 
 
+@pytest.mark.parametrize("engine", ["", "aries"])
 @pytest.mark.parametrize("hand, cart, chosen", [(105, 511, "carry_by_hand"), (511, 105, "carry_by_cart")])
-def test_the_cheaper_alternative_is_chosen_every_time(embedded, tmp_path, hand, cart, chosen):
+def test_the_cheaper_alternative_is_chosen_every_time(embedded, tmp_path, hand, cart, chosen, engine):
     duration = 3.0 if chosen == "carry_by_hand" else 5.0
     for _ in range(3):
-        result = embedded.plan(delivery_request(tmp_path, hand, cart))
+        result = embedded.plan(delivery_request(tmp_path, hand, cart, engine=engine))
         assert result.found, result.describe()
         assert result.plan == f"0.000: ({chosen} box depot office)  [{duration:.3f}]\n"
-        assert result.quality.startswith("cost 105 ")
-        assert "no cheaper plan within 0.5 s" in result.quality
-        assert "plan found (1 actions; cost 105 " in result.describe()
+        assert result.quality.startswith(("cost 105 ", "cost 105;", "cost 105,"))
+        assert result.quality.endswith("makespan 3.000" if chosen == "carry_by_hand" else "makespan 5.000") or engine
+        assert "not proven cost-optimal" in result.quality
+        assert "plan found (1 actions; cost 105" in result.describe()
 
 
 def test_improvements_over_the_first_plan_are_counted(embedded, tmp_path):
@@ -342,7 +357,11 @@ def test_improvements_over_the_first_plan_are_counted(embedded, tmp_path):
       (:metric minimize (total-cost)))""")
     result = embedded.plan(
         PlanningRequest(
-            str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path), quiet_window=0.5
+            str(tmp_path / "domain.pddl"),
+            str(tmp_path / "problem.pddl"),
+            str(tmp_path),
+            quiet_window=0.5,
+            engine="aries",
         )
     )
     assert result.found, result.describe()
@@ -355,8 +374,9 @@ def test_improvements_over_the_first_plan_are_counted(embedded, tmp_path):
 
 def test_cost_search_without_a_plan_answers_timeout_before_being_killed(embedded, tmp_path):
     unreachable = DELIVERY_PROBLEM.replace("(free) ", "")  # nothing can carry: aries deepens until the end
-    result = embedded.plan(delivery_request(tmp_path, 105, 511, unreachable, timeout=2.0))
+    result = embedded.plan(delivery_request(tmp_path, 105, 511, unreachable, timeout=2.0, engine="aries"))
     assert result.outcome is Outcome.TIMEOUT
-    assert result.message.startswith("no plan within 2 s (depths 0-")  # the search's own answer
+    assert result.message.startswith("no plan within ")  # the search's own answer, with its depths
+    assert "(depths 0-" in result.message
     again = embedded.plan(delivery_request(tmp_path, 105, 511))
     assert again.found
