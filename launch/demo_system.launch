@@ -14,10 +14,9 @@
   <arg name="seed" default="1"/>
   <arg name="start_room" default="lab"/>
 
-  <!-- The cost search stops once no cheaper plan came for this long: the corridor route is found
-       at a deeper depth than the door route, so that a PLP made less reliable changes the plan
-       also on a busy machine. -->
-  <param name="/rosplan_planner_interface/planner_quiet_window" value="3"/>
+  <!-- The cost search stops once no cheaper plan came for this long (Fast Downward's anytime
+       search improves within tenths of a second; every second here delays each replan). -->
+  <param name="/rosplan_planner_interface/planner_quiet_window" value="0.5"/>
 
   <include file="$(find plp_rosplan)/launch/interfaced_planning_system.launch">
     <arg name="domain_path" value="$(arg domain_path)"/>

@@ -26,6 +26,7 @@ from plp_rosplan.report.journal import Journal
 from plp_rosplan.report.timeline import draw_timeline
 
 SUPERVISOR = "/rosplan_plan_supervisor"
+PLANNER = "/rosplan_planner_interface"
 
 
 class Recorder:
@@ -46,6 +47,7 @@ class Recorder:
                 "/rosplan_knowledge_base/status/update", StatusUpdate, self._on_kb_change, queue_size=100
             ),
             rospy.Subscriber(SUPERVISOR + "/attempts", String, self._on_attempt, queue_size=10),
+            rospy.Subscriber(PLANNER + "/planning_outcome", String, self._on_planning, queue_size=10),
             rospy.Subscriber(SUPERVISOR + "/result", String, self._on_result, queue_size=1),
         ]
 
@@ -84,6 +86,11 @@ class Recorder:
         number = int(text.split()[1].split("/")[0]) if text.startswith("attempt ") else 0
         self.journal.record(self.now(), "attempt", attempt=number, reason=text)
         print(f"[{self.now():7.2f} s] {text}", flush=True)
+
+    def _on_planning(self, msg: String) -> None:
+        """The planner's line for each attempt: which engine answered, and in how long."""
+        self.journal.record(self.now(), "planning", outcome=msg.data)
+        print(f"[{self.now():7.2f} s]   planner: {msg.data}", flush=True)
 
     def _on_result(self, msg: String) -> None:
         self.result = json.loads(msg.data)

@@ -1,4 +1,4 @@
-"""Planners behind ``planning_server``: the embedded unified-planning engines, or any external command.
+"""Planners behind ``planning_server``: the embedded planner (``portfolio``), or any external command.
 
 Both give a ``PlanningResult`` whose ``outcome`` tells apart a plan, "no plan exists", a timeout, a
 crashed planner and a rejected input, so that the node can say which one happened instead of
@@ -31,8 +31,9 @@ _PLACEHOLDERS = re.compile(r"DOMAIN|PROBLEM")
 _TIMEOUT_EXIT = 124  # exit status of coreutils timeout(1), as in ROSPlan's "timeout 10 popf ..." commands
 # The worker loads unified-planning before its first answer; its start-up is not the request's fault.
 _WORKER_START_ALLOWANCE = 60.0
-# With a metric, the embedded planner returns its cheapest plan once no cheaper one came for this long.
-DEFAULT_QUIET_WINDOW = 1.5
+# With a metric, the embedded planner returns its cheapest plan once no cheaper one came for this long
+# (Fast Downward improves within tenths of a second; a replan should take about one).
+DEFAULT_QUIET_WINDOW = 0.5
 
 
 class Outcome(str, Enum):

@@ -221,7 +221,8 @@ def _short(result: PlanningResult) -> str:
 def _no_engine_planned(search: _Search, last: PlanningResult | None) -> PlanningResult:
     if last is not None and len(search.outcomes) == 1:
         search.notes.pop()  # the answer itself says it
-        return last
+        # an engine refusing the problem is the planner's failure, not the user's invalid input
+        return replace(last, outcome=Outcome.CRASHED) if last.outcome is Outcome.INVALID_INPUT else last
     if Outcome.TIMEOUT in search.outcomes:
         return PlanningResult(Outcome.TIMEOUT, message="no engine found a plan in time")
     if Outcome.NO_PLAN in search.outcomes:

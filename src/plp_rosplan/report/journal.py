@@ -1,7 +1,8 @@
 """The execution journal: every dispatch, feedback, knowledge-base change and replan, in order.
 
 Events are plain dicts with a time ``t`` (seconds since the journal started) and a kind ``event``
-(``attempt``, ``dispatch``, ``feedback``, ``kb_change``, ``goal``);
+(``attempt``, ``planning`` (the planner's line: engine, time), ``dispatch``, ``feedback``, ``kb_change``,
+``goal``);
 they are written as JSON lines the moment they arrive, so a crashed run still leaves its story.
 From the events the journal derives one record per executed action, the progress lines and the
 summary table the demo prints.

@@ -1,11 +1,13 @@
 """``rosplan_planner_interface``: runs the planner on the problem (ROSPlan's ``popf_planner_interface``).
 
-The default planner is the embedded one (unified-planning, no binary needed); a ``planner_command``
-with ``DOMAIN`` and ``PROBLEM`` runs any external planner whose output is in POPF or FF format.
+The default planner is the embedded one (``planning.portfolio``: Fast Downward, tamer, aries, ENHSP
+chosen from the problem's features; no binary to install), the same code as ``rosrun plp_rosplan
+plan``; a ``planner_command`` with ``DOMAIN`` and ``PROBLEM`` runs any external planner whose output
+is in POPF or FF format.
 Beyond ROSPlan: ``~planner_timeout`` bounds every run, and ``~planning_outcome`` (latched String)
 says what the last run gave: a plan, no plan, a timeout, a crash or a rejected input.  For a problem
 with a metric (PLP-compiled domains minimise ``total-cost``) the embedded planner returns the
-cheapest plan it finds, once no cheaper one came within ``~planner_quiet_window`` seconds (1.5).
+cheapest plan it finds, once no cheaper one came within ``~planner_quiet_window`` seconds (0.5).
 """
 
 from __future__ import annotations
