@@ -1,5 +1,15 @@
 #!/usr/bin/env python3
-"""Planning-system benchmark: dispatch overhead per action, and the embedded planner's time.
+"""Planning-system benchmark: the embedded planner's scale, coverage and demo latency; dispatch overhead.
+
+``python bench/planning_bench.py [--quick]`` (``make bench`` runs the full tables; ``--quick`` is
+CI-sized).  Prints tables only; it never passes or fails.
+
+Planning scale: the coffee PLPs of plps/ (compiled as the demo compiles them) on buildings of 5, 10,
+25 and 50 rooms with 1, 3, 6 and 10 cups (``coffee_buildings``): time, actions, summed cost, the best
+cost any installed engine finds in 60 s, makespan of the scheduled plan, engine.  Coverage: the pairs
+of test/fixtures (ROSPlan's test domains, IPC-style domains written for it, the demo) solved by
+``plan`` and by each engine alone.  Demo latency: the demo launched as ``make demo`` does, from its
+execution log: launch -> first attempt, first plan, first dispatched action; failure -> next dispatch.
 
 Dispatch: a plan of 50 zero-duration actions, each dispatched by the real dispatcher node over the
 real topics to a simulated action node, which applies its effects in the real KB.  For every action,
@@ -8,23 +18,29 @@ this process; it is printed as a ratio to one bare rospy publish/subscribe round
 → an echo process → back) measured in the same run.  Target: median under 5x (ROSPlan's 10 Hz
 dispatch loop costs about 100-200 ms per action).
 
-Planner: the embedded planner (unified-planning worker process) on ROSPlan's turtlebot problem:
-worker start-up once, then the time per request.  Prints numbers only; it never passes or fails.
+Planner worker: the planner node's worker process on ROSPlan's turtlebot problem: start-up once,
+then the time per request.
 """
 
 from __future__ import annotations
 
+import argparse
+import json
+import resource
 import statistics
+import subprocess
 import sys
 import tempfile
 import threading
 import time
 from pathlib import Path
 
+from coffee_buildings import coffee_problem, template_facts
 from processes import Processes
 
 ROOT = Path(__file__).resolve().parents[1]
 FIXTURES = ROOT / "test" / "fixtures" / "pddl"
+CORPUS = ROOT / "test" / "fixtures" / "planning_corpus"
 ACTIONS = 50
 ROUND_TRIPS = 500
 ECHO = """
@@ -155,6 +171,7 @@ def dispatch_overheads(procs: Processes, kind: str, work: Path) -> list[float]:
 
 
 def planner_times() -> tuple[float, float, list[float]]:
+    """The worker's start-up (paid once per planner node) and the time per request after it."""
     from plp_rosplan.planning.planners import EmbeddedPlanner, PlanningRequest
 
     work = tempfile.mkdtemp(prefix="planning_bench_")
@@ -187,7 +204,204 @@ def planner_times() -> tuple[float, float, list[float]]:
         planner.close()
 
 
+# ---------------------------------------------------------------- planning scale
+
+
+def compiled_coffee(work: Path) -> tuple[Path, str]:
+    """The coffee PLPs compiled as the demo compiles them: the domain and the template's facts."""
+    out = work / "coffee_pddl"
+    subprocess.run(
+        [sys.executable, "-m", "plp_rosplan.cli", "compile", str(ROOT / "plps"), "-o", str(out)],
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
+    return out / "domain.pddl", template_facts((out / "problem_template.pddl").read_text())
+
+
+def reference_cost(domain: Path, problem: Path, seconds: float) -> tuple[float | None, str]:
+    """The cheapest plan any installed engine finds within ``seconds`` each: Fast Downward's optimal
+    search (A* with LM-cut) and its anytime search run to the end, on the classical form; aries'
+    cost search on the temporal problem itself."""
+    from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
+    from plp_rosplan.pddl.writer import write_domain
+    from plp_rosplan.planning import fast_downward
+    from plp_rosplan.planning.plan_command import plan_files
+    from plp_rosplan.planning.sequential_form import sequential_domain
+
+    parsed = read_domain_file(str(domain))
+    form = sequential_domain(parsed, read_problem_file(str(problem), parsed))
+    classical = problem.parent / "sequential_domain.pddl"
+    classical.write_text(write_domain(form.domain))
+    found: list[tuple[float, str]] = []
+    for alias, label in (("seq-opt-lmcut", "fast-downward A*"), (fast_downward.ANYTIME_ALIAS, "lama")):
+        result = fast_downward.search(classical, problem, True, seconds, seconds, alias=alias)
+        if result.status == "solved" and result.cost is not None:
+            found.append((result.cost, label))
+    aries = plan_files(str(domain), str(problem), seconds, "aries", quiet_window=seconds / 4)
+    cost = _cost(aries.quality) if aries.found else None
+    if cost is not None:
+        found.append((cost, "aries"))
+    return min(found) if found else (None, "none")
+
+
+def _cost(quality: str) -> float | None:
+    words = quality.split()
+    return float(words[1].rstrip(";,")) if len(words) > 1 and words[0] == "cost" else None
+
+
+def scale_table(quick: bool) -> None:
+    from plp_rosplan.planning.plan_command import plan_files
+
+    work = Path(tempfile.mkdtemp(prefix="planning_scale_"))
+    domain, facts = compiled_coffee(work)
+    rooms_list, cups_list = ((5, 10, 50), (1, 10)) if quick else ((5, 10, 25, 50), (1, 3, 6, 10))
+    reference_seconds = 10.0 if quick else 60.0
+    print(
+        f"\nplanning scale: coffee PLPs of plps/, rooms in a chain behind the hall, cups spread over them "
+        f"(target <= 2 s at 50/10, cost <= 1.1 x the best any engine finds in {reference_seconds:g} s)"
+    )
+    print(
+        f"  {'rooms':>5} {'cups':>4} {'time s':>7} {'cpu s':>6} {'actions':>7} {'cost':>7} {'best':>7} "
+        f"{'ratio':>6} {'makespan':>9}  engine (route)"
+    )
+    for rooms in rooms_list:
+        for cups in cups_list:
+            problem = work / f"coffee_{rooms}_{cups}.pddl"
+            problem.write_text(coffee_problem(rooms, cups, facts))
+            cpu = _children_cpu() + time.process_time()
+            started = time.perf_counter()
+            result = plan_files(str(domain), str(problem), 60.0)
+            seconds = time.perf_counter() - started
+            cpu = _children_cpu() + time.process_time() - cpu  # this process and Fast Downward's
+            cost = _cost(result.quality)
+            best, _ = reference_cost(domain, problem, reference_seconds)
+            best = min(b for b in (best, cost) if b is not None) if (best or cost) else None
+            ratio = f"{cost / best:.3f}" if cost and best else "-"
+            makespan = result.quality.rsplit("makespan ", 1)[-1] if "makespan" in result.quality else "-"
+            engine = f"{result.planner} ({result.route})" if result.found else result.outcome.value
+            print(
+                f"  {rooms:>5} {cups:>4} {seconds:7.2f} {cpu:6.2f} {len(result.plan.splitlines()):>7} "
+                f"{_number(cost):>7} {_number(best):>7} {ratio:>6} {makespan:>9}  {engine}"
+            )
+
+
+def _children_cpu() -> float:
+    usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+    return usage.ru_utime + usage.ru_stime
+
+
+def _number(value: float | None) -> str:
+    return "-" if value is None else f"{value:g}"
+
+
+# ---------------------------------------------------------------- coverage
+
+
+def corpus(work: Path) -> list[tuple[str, Path, Path]]:
+    coffee_domain, facts = compiled_coffee(work)
+    coffee_problem_file = work / "coffee_demo.pddl"
+    coffee_problem_file.write_text(coffee_problem(5, 1, facts))
+    pairs = [
+        ("rosplan test_domain", FIXTURES / "test_domain" / "domain.pddl", FIXTURES / "test_domain" / "test_problem.pddl"),
+        ("rosplan turtlebot", FIXTURES / "turtlebot" / "domain.pddl", FIXTURES / "turtlebot" / "initial_state_problem.pddl"),
+        ("rosplan amazon", FIXTURES / "amazon" / "domain.pddl", FIXTURES / "amazon" / "problem.pddl"),
+        ("coffee demo (PLPs)", coffee_domain, coffee_problem_file),
+    ]
+    for folder in sorted(CORPUS.iterdir()):
+        pairs.append((folder.name, folder / "domain.pddl", folder / "problem.pddl"))
+    return pairs
+
+
+def coverage_table(quick: bool) -> None:
+    from plp_rosplan.planning.engine_registry import ENGINES
+    from plp_rosplan.planning.plan_command import plan_files
+
+    seconds = 10.0 if quick else 30.0
+    work = Path(tempfile.mkdtemp(prefix="planning_coverage_"))
+    engines = list(ENGINES)
+    print(f"\ncoverage: solved by plan vs by each engine alone ({seconds:g} s each; target: plan solves every pair")
+    print("  any single engine solves); s = solved (time s), - = not solved, n = proven unsolvable")
+    print(f"  {'pair':<22} {'plan':>12} " + " ".join(f"{e:>14}" for e in engines))
+    solved_by = {name: 0 for name in ["plan", *engines]}
+    missed = []
+    for name, domain, problem in corpus(work):
+        cells = []
+        any_engine = False
+        for engine in ["", *engines]:
+            result = plan_files(str(domain), str(problem), seconds, engine)
+            mark = f"s {result.seconds:.1f}" if result.found else ("n" if result.outcome.value == "no_plan" else "-")
+            cells.append(mark)
+            if result.found:
+                solved_by[engine or "plan"] += 1
+                any_engine = any_engine or bool(engine)
+        if any_engine and not cells[0].startswith("s"):
+            missed.append(name)
+        print(f"  {name:<22} {cells[0]:>12} " + " ".join(f"{c:>14}" for c in cells[1:]))
+    print("  solved: " + ", ".join(f"{k} {v}" for k, v in solved_by.items()))
+    print(f"  pairs some engine solves but plan does not: {', '.join(missed) or 'none'}")
+
+
+# ---------------------------------------------------------------- demo latency
+
+
+def demo_latency(quick: bool) -> None:
+    """The demo as ``make demo`` runs it: launch -> first attempt, plan, first dispatch; failure ->
+    next dispatch (targets <= 3 s and <= 1 s)."""
+    print("\ndemo latency (roslaunch plp_rosplan demo.launch; t = 0 when the demo launches the system)")
+    print(
+        f"  {'seed':>4} {'attempt 1':>9} {'1st plan':>8} {'1st dispatch':>12} {'failure->next dispatch':>24}"
+        f"  planner lines"
+    )
+    for seed in (39,) if quick else (39, 0):
+        out = Path(tempfile.mkdtemp(prefix=f"planning_demo_{seed}_"))
+        subprocess.run(
+            ["roslaunch", "plp_rosplan", "demo.launch", f"seed:={seed}", f"out_dir:={out}"],
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+            timeout=400,
+            check=False,
+        )
+        events = [json.loads(line) for line in (out / "execution_log.jsonl").read_text().splitlines()]
+        attempts = [e["t"] for e in events if e["event"] == "attempt"]
+        plans = [e for e in events if e["event"] == "planning"]
+        dispatches = [e["t"] for e in events if e["event"] == "dispatch"]
+        failures = [e["t"] for e in events if e["event"] == "feedback" and e.get("status") == 3]
+        gaps = [min((d for d in dispatches if d > f), default=float("nan")) - f for f in failures]
+        print(
+            f"  {seed:>4} {_seconds(attempts):>9} {_seconds([p['t'] for p in plans]):>8} "
+            f"{_seconds(dispatches):>12} {', '.join(f'{g:.2f}' for g in gaps) or 'no failure':>24}  "
+            + " | ".join(_engine_and_time(p["outcome"]) for p in plans)
+        )
+
+
+def _seconds(times: list[float]) -> str:
+    return f"{times[0]:.2f}" if times else "-"
+
+
+def _engine_and_time(line: str) -> str:
+    head = line.split(":", 1)[0]
+    after = line.split(" after ", 1)[-1].split(" s", 1)[0]
+    return f"{head} {after} s"
+
+
 def main() -> None:
+    arguments = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    arguments.add_argument("--quick", action="store_true", help="CI-sized: fewer sizes, shorter references")
+    quick = arguments.parse_args().quick
+    startup, tiny, turtlebot = planner_times()
+    print(
+        f"planning_bench: embedded planner worker start-up {startup:.2f} s (paid once per planner node); "
+        f"per request: test_domain {tiny * 1e3:.0f} ms, "
+        f"turtlebot median {statistics.median(turtlebot):.2f} s "
+        f"(min {min(turtlebot):.2f} s over {len(turtlebot)})"
+    )
+    scale_table(quick)
+    coverage_table(quick)
+    demo_latency(quick)
+    dispatch_table()
+
+
+def dispatch_table() -> None:
     procs = Processes()
     procs.start_master()
     try:
@@ -216,14 +430,6 @@ def main() -> None:
             )
     finally:
         procs.stop_all()
-    startup, tiny, turtlebot = planner_times()
-    print(
-        f"  embedded planner: worker start-up {startup:.2f} s (paid once per planner node); "
-        f"per request: test_domain {tiny * 1e3:.0f} ms, "
-        f"turtlebot median {statistics.median(turtlebot):.2f} s "
-        f"(min {min(turtlebot):.2f} s over {len(turtlebot)}); a fresh interpreter per request would add "
-        f"{startup:.2f} s each"
-    )
 
 
 if __name__ == "__main__":

@@ -1,10 +1,13 @@
 """The embedded planner's worker process: unified-planning loaded once, one forked child per request.
 
 Importing unified-planning and its engines takes seconds, and its engines cannot be interrupted from
-inside the process.  So this worker imports everything once and then, per request, forks a child
-(``forked``) that runs the portfolio (``portfolio.solve``); the worker kills the child's whole
-process group when the time is up.  A request costs a fork instead of an interpreter start, and a
-timeout really stops the search.
+inside the process.  So, per request, this worker forks a child (``forked``) that runs the portfolio
+(``portfolio.solve``), and kills the child's whole process group when the time is up: a timeout
+really stops the search.  The worker is ready at once: Fast Downward, which answers most problems,
+needs no unified-planning.  unified-planning and its engines are loaded at the first moment no
+request waits, after the first answer or after ``_IDLE_BEFORE_LOADING`` seconds without one (a
+request arriving meanwhile waits), so that later children get them with the fork instead of
+importing them.
 
 Protocol (one JSON object per line): the worker prints ``{"ready": true}`` once loaded; each request
 ``{"domain": path, "problem": path, "timeout": seconds, "quiet_window": seconds, "engine": name}``
@@ -15,12 +18,13 @@ its ``outcome`` one of the ``Outcome`` values.
 from __future__ import annotations
 
 import json
+import select
 import signal
 import sys
-from collections.abc import Iterable
+from collections.abc import Callable
 from typing import TextIO
 
-from plp_rosplan.planning import portfolio, up_engines
+from plp_rosplan.planning import portfolio
 from plp_rosplan.planning.engine_registry import ENGINES
 from plp_rosplan.planning.forked import run_forked
 from plp_rosplan.planning.planners import PlanningResult
@@ -28,6 +32,8 @@ from plp_rosplan.planning.planners import PlanningResult
 # The child answers a little before this process would kill it, so its answer says which engines
 # it tried instead of a bare timeout.
 _CHILD_MARGIN = 0.3
+# A planner node sends its first request soon after it starts: it is answered before the engines load.
+_IDLE_BEFORE_LOADING = 1.0
 
 
 def answer(request: dict) -> PlanningResult:
@@ -45,8 +51,26 @@ def answer(request: dict) -> PlanningResult:
     )
 
 
-def serve(requests: Iterable[str], replies: TextIO) -> None:
-    for line in requests:
+def load_engines() -> None:
+    """unified-planning and its engines, once: every child forked afterwards has them."""
+    from plp_rosplan.planning import up_engines
+
+    up_engines.configure_environment()
+    up_engines.preload(engine.up_name for engine in ENGINES.values() if engine.up_name)
+
+
+def serve(requests: TextIO, replies: TextIO, when_idle: Callable[[], None] = load_engines) -> None:
+    """Answers each request line; ``when_idle`` runs once, when no request came for a while."""
+    idle_work: Callable[[], None] | None = when_idle
+    wait = _IDLE_BEFORE_LOADING
+    while True:
+        if idle_work is not None and not select.select([requests], [], [], wait)[0]:
+            idle_work()
+            idle_work = None
+        wait = 0.0
+        line = requests.readline()
+        if not line:
+            return
         if not line.strip():
             continue
         replies.write(json.dumps(answer(json.loads(line)).to_json()) + "\n")
@@ -56,12 +80,9 @@ def serve(requests: Iterable[str], replies: TextIO) -> None:
 def main() -> None:
     # Ctrl-C and roslaunch's SIGINT go to the whole process group: the node closes our stdin instead.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    up_engines.configure_environment()
-    # Loading the engines here, once, is what makes every forked request cheap.
-    up_engines.preload(engine.up_name for engine in ENGINES.values() if engine.up_name)
     sys.stdout.write(json.dumps({"ready": True}) + "\n")
     sys.stdout.flush()
-    serve(iter(sys.stdin.readline, ""), sys.stdout)
+    serve(sys.stdin, sys.stdout)
 
 
 if __name__ == "__main__":

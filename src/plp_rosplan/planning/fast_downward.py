@@ -69,12 +69,16 @@ def read_plan(text: str) -> tuple[list[tuple[str, tuple[str, ...]]], float | Non
     return steps, cost
 
 
-def search(domain: Path, problem: Path, metric: bool, timeout: float, quiet_window: float) -> SearchResult:
+def search(
+    domain: Path, problem: Path, metric: bool, timeout: float, quiet_window: float, alias: str = ""
+) -> SearchResult:
+    """Fast Downward's plan; ``alias`` another of its configurations (anytime ones write numbered
+    plans: name them with ``metric``)."""
     script = driver()
     if script is None:
         return SearchResult("unsupported", message="up-fast-downward is not installed")
     with tempfile.TemporaryDirectory(prefix="plp_fd_") as work:
-        alias = ANYTIME_ALIAS if metric else FIRST_PLAN_ALIAS
+        alias = alias or (ANYTIME_ALIAS if metric else FIRST_PLAN_ALIAS)
         command = [sys.executable, str(script), "--alias", alias, str(domain.resolve()), str(problem.resolve())]
         with open(Path(work) / "log", "w") as log:
             process = subprocess.Popen(
@@ -92,7 +96,7 @@ def _watch(process: subprocess.Popen, work: Path, anytime: bool, deadline: float
     last_improvement = 0.0
     while True:
         code = process.poll()
-        plans = _plans(work, anytime)
+        plans = _plans(work)
         if len(plans) > seen:
             for path in plans[seen:]:
                 steps, cost = read_plan(path.read_text())
@@ -132,12 +136,14 @@ def _finish(result: SearchResult, status: str) -> SearchResult:
     return result
 
 
-def _plans(work: Path, anytime: bool) -> list[Path]:
-    if not anytime:
-        single = work / "sas_plan"
-        return [single] if single.exists() and _complete(single) else []
-    numbered = sorted(work.glob("sas_plan.*"), key=lambda p: int(p.suffix[1:]) if p.suffix[1:].isdigit() else 0)
-    return [p for p in numbered if _complete(p)]
+def _plans(work: Path) -> list[Path]:
+    """The plans written so far: ``sas_plan``, or an anytime search's ``sas_plan.1``, ``.2``, ..."""
+    numbered = sorted(
+        (p for p in work.glob("sas_plan.*") if p.suffix[1:].isdigit()), key=lambda p: int(p.suffix[1:])
+    )
+    plans = [p for p in numbered if _complete(p)]
+    single = work / "sas_plan"
+    return plans or ([single] if single.exists() and _complete(single) else [])
 
 
 def _complete(path: Path) -> bool:

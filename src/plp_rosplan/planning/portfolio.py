@@ -82,6 +82,13 @@ def features_of(domain: Domain, problem: Problem) -> Features:
 
 def _numeric(action) -> bool:
     """Conditions comparing numbers, or effects changing a number other than the plan's cost."""
+    try:
+        return _numeric_parts(action)
+    except RouteUnavailable:  # times where the classical route does not look for them
+        return action.condition is not None and _has_comparison(action.condition)
+
+
+def _numeric_parts(action) -> bool:
     parts = list(timed_parts(action, action.condition)) if action.durative else []
     conditions: list[Formula] = [c for _, c in parts] or list(conjuncts(action.condition))
     if any(_has_comparison(c) for c in conditions):
@@ -192,6 +199,7 @@ def _ask_in_order(search: _Search, order: tuple[Engine, ...], features: Features
         remaining = search.remaining()
         if remaining <= 0:
             search.notes.append(f"{', '.join(e.name for e in order[position:])}: no time left")
+            search.outcomes.append(Outcome.TIMEOUT)
             break
         share = remaining if position == len(order) - 1 else remaining * TIME_SHARE
         result = _ask(search, engine, features, share)

@@ -84,6 +84,11 @@ def conjuncts(formula: Formula | Effect | None) -> Iterator[Formula | Effect]:
 def timed_parts(action: Action, part: Formula | Effect | None) -> Iterator[tuple[str, Formula | Effect]]:
     """(``start``/``all``/``end``, formula) for each conjunct of a durative action's part."""
     for item in conjuncts(part):
+        if isinstance(item, ForallEffect) and not isinstance(item.effect, ForallEffect):
+            # (forall (?v) (at start e)): the time inside the quantifier
+            for when, inner in timed_parts(action, item.effect):
+                yield when, ForallEffect(item.variables, inner)
+            continue
         if not isinstance(item, Timed):
             raise RouteUnavailable(f"'{action.name}' has a condition or effect without a time")
         for inner in conjuncts(item.formula):

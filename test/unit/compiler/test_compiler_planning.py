@@ -151,9 +151,10 @@ def plan_satisficing(domain: Path, problem: Path) -> list[Step]:
     from unified_planning.io import PDDLReader
     from unified_planning.shortcuts import OneshotPlanner
 
-    from plp_rosplan.planning.embedded_worker import choose_engine, plan_text
+    from plp_rosplan.planning.up_engines import choose_engine, configure_environment, plan_text
 
-    choice = choose_engine(PDDLReader().parse_problem(str(domain), str(problem)))
+    configure_environment()
+    choice = choose_engine(PDDLReader().parse_problem(str(domain), str(problem)), "aries")
     with OneshotPlanner(name=choice.engine) as planner:
         plan = planner.solve(choice.problem).plan
     assert plan is not None, "no plan"
