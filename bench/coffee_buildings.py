@@ -7,6 +7,8 @@ kitchen and the extra rooms in turn, and every cup must end on the office desk.
 
 from __future__ import annotations
 
+import itertools
+
 DEMO_ROOMS = ("lab", "corridor", "kitchen", "office", "hall")
 
 
@@ -25,7 +27,7 @@ def coffee_problem(rooms: int, cups: int, bookkeeping: str) -> str:
     tables = [f"table_{room}" for room in extra]
     links = [("lab", "corridor"), ("kitchen", "corridor"), ("corridor", "hall"), ("hall", "office")]
     chain = ["hall", *extra]
-    links += list(zip(chain, chain[1:]))
+    links += list(itertools.pairwise(chain))
     init = ["(robot_at lab)", "(hand_empty)"]
     init += [f"(connected {a} {b}) (connected {b} {a})" for a, b in links]
     init += [

@@ -218,7 +218,7 @@ def compiled_coffee(work: Path) -> tuple[Path, str]:
     return out / "domain.pddl", template_facts((out / "problem_template.pddl").read_text())
 
 
-def reference_cost(domain: Path, problem: Path, seconds: float) -> tuple[float | None, str]:
+def reference_cost(domain: Path, problem: Path, seconds: float, with_aries: bool) -> tuple[float | None, str]:
     """The cheapest plan any installed engine finds within ``seconds`` each: Fast Downward's optimal
     search (A* with LM-cut) and its anytime search run to the end, on the classical form; aries'
     cost search on the temporal problem itself."""
@@ -237,10 +237,11 @@ def reference_cost(domain: Path, problem: Path, seconds: float) -> tuple[float |
         result = fast_downward.search(classical, problem, True, seconds, seconds, alias=alias)
         if result.status == "solved" and result.cost is not None:
             found.append((result.cost, label))
-    aries = plan_files(str(domain), str(problem), seconds, "aries", quiet_window=seconds / 4)
-    cost = _cost(aries.quality) if aries.found else None
-    if cost is not None:
-        found.append((cost, "aries"))
+    if with_aries:  # beyond 10 rooms aries finds no plan within a minute
+        aries = plan_files(str(domain), str(problem), seconds, "aries", quiet_window=seconds / 4)
+        cost = _cost(aries.quality) if aries.found else None
+        if cost is not None:
+            found.append((cost, "aries"))
     return min(found) if found else (None, "none")
 
 
@@ -274,7 +275,7 @@ def scale_table(quick: bool) -> None:
             seconds = time.perf_counter() - started
             cpu = _children_cpu() + time.process_time() - cpu  # this process and Fast Downward's
             cost = _cost(result.quality)
-            best, _ = reference_cost(domain, problem, reference_seconds)
+            best, _ = reference_cost(domain, problem, reference_seconds, rooms <= 10)
             best = min(b for b in (best, cost) if b is not None) if (best or cost) else None
             ratio = f"{cost / best:.3f}" if cost and best else "-"
             makespan = result.quality.rsplit("makespan ", 1)[-1] if "makespan" in result.quality else "-"
@@ -302,8 +303,16 @@ def corpus(work: Path) -> list[tuple[str, Path, Path]]:
     coffee_problem_file = work / "coffee_demo.pddl"
     coffee_problem_file.write_text(coffee_problem(5, 1, facts))
     pairs = [
-        ("rosplan test_domain", FIXTURES / "test_domain" / "domain.pddl", FIXTURES / "test_domain" / "test_problem.pddl"),
-        ("rosplan turtlebot", FIXTURES / "turtlebot" / "domain.pddl", FIXTURES / "turtlebot" / "initial_state_problem.pddl"),
+        (
+            "rosplan test_domain",
+            FIXTURES / "test_domain" / "domain.pddl",
+            FIXTURES / "test_domain" / "test_problem.pddl",
+        ),
+        (
+            "rosplan turtlebot",
+            FIXTURES / "turtlebot" / "domain.pddl",
+            FIXTURES / "turtlebot" / "initial_state_problem.pddl",
+        ),
         ("rosplan amazon", FIXTURES / "amazon" / "domain.pddl", FIXTURES / "amazon" / "problem.pddl"),
         ("coffee demo (PLPs)", coffee_domain, coffee_problem_file),
     ]
@@ -319,7 +328,10 @@ def coverage_table(quick: bool) -> None:
     seconds = 10.0 if quick else 30.0
     work = Path(tempfile.mkdtemp(prefix="planning_coverage_"))
     engines = list(ENGINES)
-    print(f"\ncoverage: solved by plan vs by each engine alone ({seconds:g} s each; target: plan solves every pair")
+    print(
+        f"\ncoverage: solved by plan vs by each engine alone ({seconds:g} s each; target: plan solves "
+        "every pair"
+    )
     print("  any single engine solves); s = solved (time s), - = not solved, n = proven unsolvable")
     print(f"  {'pair':<22} {'plan':>12} " + " ".join(f"{e:>14}" for e in engines))
     solved_by = {name: 0 for name in ["plan", *engines]}
@@ -329,7 +341,11 @@ def coverage_table(quick: bool) -> None:
         any_engine = False
         for engine in ["", *engines]:
             result = plan_files(str(domain), str(problem), seconds, engine)
-            mark = f"s {result.seconds:.1f}" if result.found else ("n" if result.outcome.value == "no_plan" else "-")
+            mark = (
+                f"s {result.seconds:.1f}"
+                if result.found
+                else ("n" if result.outcome.value == "no_plan" else "-")
+            )
             cells.append(mark)
             if result.found:
                 solved_by[engine or "plan"] += 1
@@ -387,18 +403,26 @@ def _engine_and_time(line: str) -> str:
 def main() -> None:
     arguments = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     arguments.add_argument("--quick", action="store_true", help="CI-sized: fewer sizes, shorter references")
-    quick = arguments.parse_args().quick
-    startup, tiny, turtlebot = planner_times()
-    print(
-        f"planning_bench: embedded planner worker start-up {startup:.2f} s (paid once per planner node); "
-        f"per request: test_domain {tiny * 1e3:.0f} ms, "
-        f"turtlebot median {statistics.median(turtlebot):.2f} s "
-        f"(min {min(turtlebot):.2f} s over {len(turtlebot)})"
-    )
-    scale_table(quick)
-    coverage_table(quick)
-    demo_latency(quick)
-    dispatch_table()
+    tables = ("worker", "scale", "coverage", "demo", "dispatch")
+    arguments.add_argument("--only", choices=tables, action="append", help="these tables only")
+    chosen = arguments.parse_args()
+    quick, only = chosen.quick, chosen.only or tables
+    if "worker" in only:
+        startup, tiny, turtlebot = planner_times()
+        print(
+            f"planning_bench: embedded planner worker start-up {startup:.2f} s (paid once per planner node); "
+            f"per request: test_domain {tiny * 1e3:.0f} ms, "
+            f"turtlebot median {statistics.median(turtlebot):.2f} s "
+            f"(min {min(turtlebot):.2f} s over {len(turtlebot)})"
+        )
+    if "scale" in only:
+        scale_table(quick)
+    if "coverage" in only:
+        coverage_table(quick)
+    if "demo" in only:
+        demo_latency(quick)
+    if "dispatch" in only:
+        dispatch_table()
 
 
 def dispatch_table() -> None:

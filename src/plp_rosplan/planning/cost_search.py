@@ -115,7 +115,7 @@ class CostSearch:
         elif self.status is Status.TIMEOUT or self.status in _DEEPER:
             stop = "stopped by the request timeout"
         else:
-            stop = f"stopped as aries reported {self.status.name}"
+            stop = f"stopped as aries reported {self.status.name if self.status else 'nothing'}"
         return f"{found}; {stop}; {depths}"
 
 

@@ -262,7 +262,7 @@ class Dispatch(ABC):
             if self.result is None and self._blocked and not self.running:
                 action_id, unmet = next(iter(self._blocked.items()))
                 action = self._action(action_id)
-                if self.reports_feedback:
+                if self.reports_feedback and action is not None:
                     self._port.feedback(action, FeedbackStatus.PRECONDITION_FALSE)
                 self._finish(
                     False, f"preconditions of action {action_id} {action} do not hold: " + ", ".join(unmet)
@@ -279,7 +279,9 @@ class Dispatch(ABC):
         self._timers.clear()
         self._precondition_timer = None
         for action_id in sorted(self.running):
-            self._port.dispatch(self._action(action_id).as_cancel())
+            running = self._action(action_id)
+            if running is not None:  # a running id is always one of the plan's
+                self._port.dispatch(running.as_cancel())
         self.result = DispatchResult(success, reason)
         self._port.changed()
         self._done.set()
@@ -371,13 +373,13 @@ class EsterelDispatch(Dispatch):
                 if node.node_id in self.state.fired_nodes or not self._enabled(node):
                     continue
                 if node.node_type == NodeType.ACTION_END:
-                    if node.action.action_id in self.completed:
+                    if node.plan_action.action_id in self.completed:
                         self._fire(node)
                         progress = True
                 elif (
                     node.node_type == NodeType.ACTION_START
                     and self._in_window(node)
-                    and self._try_dispatch(node.action)
+                    and self._try_dispatch(node.plan_action)
                 ):
                     self._fire(node)
                     progress = True

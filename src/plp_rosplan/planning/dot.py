@@ -40,8 +40,8 @@ def plan_graph_dot(
                 f'{node.node_id}[ label="{node.name}",style=filled,fillcolor=black,fontcolor=white];\n'
             )
             continue
-        action_id = node.action.action_id
-        label = f'{node.node_id}[ label="{node.name}\n(' + ",".join(node.action.argument_values) + ")"
+        action_id = node.plan_action.action_id
+        label = f'{node.node_id}[ label="{node.name}\n(' + ",".join(node.plan_action.argument_values) + ")"
         finished = action_id in (view.received if node.node_type == NodeType.ACTION_START else view.completed)
         suffix = _DONE if finished else _GOING if action_id in view.dispatched else _IDLE
         out.append(label + suffix)

@@ -44,6 +44,13 @@ class EsterelNode:
     edges_out: list[int] = field(default_factory=list)
     edges_in: list[int] = field(default_factory=list)
 
+    @property
+    def plan_action(self) -> PlanAction:
+        """The action of a start or end node (only the plan-start node has none)."""
+        if self.action is None:
+            raise ValueError(f"node {self.node_id} ({self.name}) has no action")
+        return self.action
+
 
 @dataclass
 class EsterelEdge:
@@ -78,7 +85,7 @@ class EsterelPlan:
 
     @property
     def actions(self) -> list[PlanAction]:
-        return [node.action for node in self.nodes if node.node_type == NodeType.ACTION_START]
+        return [node.plan_action for node in self.nodes if node.node_type == NodeType.ACTION_START]
 
 
 def _atoms(refs: Iterable) -> tuple[GroundAtom, ...]:
@@ -168,7 +175,7 @@ def build_esterel_plan(
         earlier = order[:position][::-1]  # latest first
         if node.node_type == NodeType.ACTION_END:
             plan.add_edge(
-                EdgeType.START_END, node_id - 1, node_id, node.action.duration, node.action.duration
+                EdgeType.START_END, node_id - 1, node_id, node.plan_action.duration, node.plan_action.duration
             )
         supported = _add_causal_edges(plan, node, earlier, details, times, tils, epsilon)
         interfered = _add_interference_edges(plan, node, earlier, details)

@@ -79,7 +79,14 @@ def search(
         return SearchResult("unsupported", message="up-fast-downward is not installed")
     with tempfile.TemporaryDirectory(prefix="plp_fd_") as work:
         alias = alias or (ANYTIME_ALIAS if metric else FIRST_PLAN_ALIAS)
-        command = [sys.executable, str(script), "--alias", alias, str(domain.resolve()), str(problem.resolve())]
+        command = [
+            sys.executable,
+            str(script),
+            "--alias",
+            alias,
+            str(domain.resolve()),
+            str(problem.resolve()),
+        ]
         with open(Path(work) / "log", "w") as log:
             process = subprocess.Popen(
                 command, cwd=work, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
@@ -90,7 +97,9 @@ def search(
         return result
 
 
-def _watch(process: subprocess.Popen, work: Path, anytime: bool, deadline: float, quiet_window: float) -> SearchResult:
+def _watch(
+    process: subprocess.Popen, work: Path, anytime: bool, deadline: float, quiet_window: float
+) -> SearchResult:
     result = SearchResult("failed")
     seen = 0
     last_improvement = 0.0

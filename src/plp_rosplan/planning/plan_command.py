@@ -68,7 +68,9 @@ def _arguments(argv: list[str] | None) -> argparse.Namespace:
 def main(argv: list[str] | None = None) -> int:
     arguments = _arguments(argv)
     try:
-        result = plan_files(arguments.domain, arguments.problem, arguments.timeout, arguments.engine, arguments.quiet_window)
+        result = plan_files(
+            arguments.domain, arguments.problem, arguments.timeout, arguments.engine, arguments.quiet_window
+        )
     except KeyboardInterrupt:
         return 130
     except Exception as error:  # a planner bug must still end in one line, not a traceback
@@ -77,5 +79,7 @@ def main(argv: list[str] | None = None) -> int:
     sys.stdout.write(result.plan)
     for warning in result.warnings:
         print(f"plan: warning: {warning}", file=sys.stderr)
-    print(result.describe() if result.outcome is not Outcome.INVALID_INPUT else result.message, file=sys.stderr)
+    print(
+        result.describe() if result.outcome is not Outcome.INVALID_INPUT else result.message, file=sys.stderr
+    )
     return EXIT_STATUS[result.outcome]

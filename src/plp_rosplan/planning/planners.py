@@ -152,7 +152,7 @@ class EmbeddedPlanner:
 
     def close(self) -> None:
         with self._lock:
-            if self._worker is not None and self._worker.poll() is None:
+            if self._worker is not None and self._worker.poll() is None and self._worker.stdin is not None:
                 self._worker.stdin.close()
                 try:
                     self._worker.wait(timeout=5)
@@ -180,9 +180,9 @@ class EmbeddedPlanner:
         _write_plan_file(request.plan_file, result)
         return result
 
-    def _ensure_worker(self) -> None:
+    def _ensure_worker(self) -> subprocess.Popen:
         if self._worker is not None and self._worker.poll() is None:
-            return
+            return self._worker
         package_root = str(Path(plp_rosplan.__file__).resolve().parents[1])
         environment = dict(os.environ)
         environment["PYTHONPATH"] = os.pathsep.join(
@@ -197,13 +197,15 @@ class EmbeddedPlanner:
         )
         self._ready = False
         self._received = b""
+        return self._worker
 
     def _ask(self, request: dict, timeout: float) -> dict:
-        self._ensure_worker()
-        worker = self._worker
+        worker = self._ensure_worker()
         allowance = timeout + 5.0 + (0.0 if self._ready else _WORKER_START_ALLOWANCE)
         deadline = time.monotonic() + allowance
         try:
+            if worker.stdin is None or worker.stdout is None:
+                raise BrokenPipeError
             worker.stdin.write((json.dumps(request) + "\n").encode())
             while True:
                 message = json.loads(self._next_line(worker.stdout.fileno(), deadline))

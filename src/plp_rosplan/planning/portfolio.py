@@ -51,10 +51,12 @@ from plp_rosplan.planning.schedule import ScheduleError, schedule
 from plp_rosplan.planning.sequential_form import (
     RouteUnavailable,
     classical_requirements,
-    conjuncts,
+    condition_conjuncts,
+    effect_conjuncts,
     plan_steps,
     sequential_domain,
-    timed_parts,
+    timed_conditions,
+    timed_effects,
 )
 
 # An engine that is not the last may use this share of the time left, so that the next ones get
@@ -89,11 +91,13 @@ def _numeric(action) -> bool:
 
 
 def _numeric_parts(action) -> bool:
-    parts = list(timed_parts(action, action.condition)) if action.durative else []
-    conditions: list[Formula] = [c for _, c in parts] or list(conjuncts(action.condition))
+    parts = list(timed_conditions(action)) if action.durative else []
+    conditions: list[Formula] = [c for _, c in parts] or list(condition_conjuncts(action.condition))
     if any(_has_comparison(c) for c in conditions):
         return True
-    effects = [e for _, e in timed_parts(action, action.effect)] if action.durative else list(conjuncts(action.effect))
+    effects = (
+        [e for _, e in timed_effects(action)] if action.durative else list(effect_conjuncts(action.effect))
+    )
     return any(isinstance(e, Assign) and e.target.name != "total-cost" for e in _flat_effects(effects))
 
 
@@ -116,9 +120,9 @@ def _has_comparison(formula: Formula) -> bool:
 def _flat_effects(effects: Iterable[Effect]) -> Iterator[Effect]:
     for effect in effects:
         if isinstance(effect, When | ForallEffect):
-            yield from _flat_effects(conjuncts(effect.effect))
+            yield from _flat_effects(effect_conjuncts(effect.effect))
         elif isinstance(effect, And):
-            yield from _flat_effects(effect.operands)
+            yield from _flat_effects(effect_conjuncts(effect))
         else:
             yield effect
 
@@ -161,7 +165,9 @@ class _Search:
         return self._up_problem
 
 
-def solve(domain_path: str, problem_path: str, timeout: float, quiet_window: float, engine: str = "") -> PlanningResult:
+def solve(
+    domain_path: str, problem_path: str, timeout: float, quiet_window: float, engine: str = ""
+) -> PlanningResult:
     """A plan, or the reason there is none; never raises for bad input."""
     started = time.monotonic()
     search = _Search(domain_path, problem_path, timeout, quiet_window)
@@ -234,7 +240,9 @@ def _no_engine_planned(search: _Search, last: PlanningResult | None) -> Planning
     if Outcome.TIMEOUT in search.outcomes:
         return PlanningResult(Outcome.TIMEOUT, message="no engine found a plan in time")
     if Outcome.NO_PLAN in search.outcomes:
-        return PlanningResult(Outcome.NO_PLAN, message="no engine found a plan (none proved that none exists)")
+        return PlanningResult(
+            Outcome.NO_PLAN, message="no engine found a plan (none proved that none exists)"
+        )
     return PlanningResult(
         Outcome.CRASHED,
         message="no installed engine could plan this problem" + (f"; last: {last.message}" if last else ""),
@@ -274,7 +282,12 @@ def _fast_downward(search: _Search, engine: Engine, features: Features, seconds:
 
 
 def _from_search(
-    engine: Engine, found: fast_downward.SearchResult, plan: str, metric: bool, seconds: float, route: str = ""
+    engine: Engine,
+    found: fast_downward.SearchResult,
+    plan: str,
+    metric: bool,
+    seconds: float,
+    route: str = "",
 ) -> PlanningResult:
     if found.status == "solved":
         return PlanningResult(
@@ -318,7 +331,9 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
         domain_file = Path(work) / "domain.pddl"
         domain_file.write_text(write_domain(form.domain))
         metric = features.metric and search.problem.metric is not None
-        found = fast_downward.search(domain_file, Path(search.problem_path), metric, seconds, search.quiet_window)
+        found = fast_downward.search(
+            domain_file, Path(search.problem_path), metric, seconds, search.quiet_window
+        )
     if found.status != "solved":
         result = _from_search(engine, found, "", metric, seconds, SCHEDULED_ROUTE)
         if result.outcome is Outcome.NO_PLAN:
@@ -335,7 +350,9 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
         for (name, arguments), start, duration in zip(found.plan, timing.starts, timing.durations)
     )
     quality = "; ".join(q for q in (_quality(found, metric), f"makespan {timing.makespan:.3f}") if q)
-    return PlanningResult(Outcome.PLAN_FOUND, plan, planner=engine.name, quality=quality, route=SCHEDULED_ROUTE)
+    return PlanningResult(
+        Outcome.PLAN_FOUND, plan, planner=engine.name, quality=quality, route=SCHEDULED_ROUTE
+    )
 
 
 def _unified_planning(search: _Search, engine: Engine, seconds: float) -> PlanningResult:
@@ -348,6 +365,11 @@ def _unified_planning(search: _Search, engine: Engine, seconds: float) -> Planni
     if problem is None:
         return _unavailable(engine, search._up_error)
     temporal = "CONTINUOUS_TIME" in problem.kind.features
+    seconds = min(seconds, search.remaining())  # reading the problem took some of it
+    if seconds <= 0:
+        return PlanningResult(
+            Outcome.TIMEOUT, message="no time left after reading the problem", planner=engine.name
+        )
     limit = max(seconds - _ANSWER_MARGIN, 0.05)
     result = run_forked(
         lambda: up_engines.solve(problem, engine.up_name, limit, search.quiet_window), seconds, engine.name

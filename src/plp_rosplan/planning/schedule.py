@@ -189,7 +189,9 @@ def _interfering_pairs(steps: Sequence[Step], order: list[tuple[int, bool]]) -> 
     return pairs
 
 
-def _earliest_times(forward: list[list[tuple[int, float]]], backward: list[tuple[int, int, float]]) -> list[float]:
+def _earliest_times(
+    forward: list[list[tuple[int, float]]], backward: list[tuple[int, int, float]]
+) -> list[float]:
     """Earliest times from 0: forward edges in sequence order, then the duration edges back, until
     nothing moves; a duration that keeps pushing its start (a positive cycle) means no schedule."""
     times = [0.0] * len(forward)
@@ -220,6 +222,4 @@ def _check_invariants(steps: Sequence[Step], order: list[tuple[int, bool]]) -> N
         for other, other_end in order[begin + 1 : position]:
             writer = steps[other].end if other_end else steps[other].start
             if other != index and _overlaps(held, writer.writes):
-                raise ScheduleError(
-                    f"step {other + 1} changes what step {index + 1} needs while it runs"
-                )
+                raise ScheduleError(f"step {other + 1} changes what step {index + 1} needs while it runs")

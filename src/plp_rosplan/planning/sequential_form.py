@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, replace
+from typing import cast
 
 from plp_rosplan.pddl.model import (
     Action,
@@ -53,11 +54,23 @@ from plp_rosplan.pddl.model import (
 from plp_rosplan.planning.schedule import FactKey, Point, Step
 
 # The requirements Fast Downward's translator accepts; it refuses a domain naming any other.
-_CLASSICAL_REQUIREMENTS = (
-    ":strips :adl :typing :negation :equality :negative-preconditions :disjunctive-preconditions "
-    ":existential-preconditions :universal-preconditions :quantified-preconditions "
-    ":conditional-effects :derived-predicates :action-costs"
-).split()
+_CLASSICAL_REQUIREMENTS = frozenset(
+    [
+        ":strips",
+        ":adl",
+        ":typing",
+        ":negation",
+        ":equality",
+        ":negative-preconditions",
+        ":disjunctive-preconditions",
+        ":existential-preconditions",
+        ":universal-preconditions",
+        ":quantified-preconditions",
+        ":conditional-effects",
+        ":derived-predicates",
+        ":action-costs",
+    ]
+)
 
 
 class RouteUnavailable(Exception):
@@ -71,27 +84,47 @@ class SequentialDomain:
     envelopes: dict[str, frozenset[str]]  # action -> predicates it holds only while it runs
 
 
-def conjuncts(formula: Formula | Effect | None) -> Iterator[Formula | Effect]:
+def condition_conjuncts(formula: Formula | None) -> Iterator[Formula]:
     if formula is None:
         return
     if isinstance(formula, And):
         for operand in formula.operands:
-            yield from conjuncts(operand)
+            yield from condition_conjuncts(operand)
     else:
         yield formula
 
 
-def timed_parts(action: Action, part: Formula | Effect | None) -> Iterator[tuple[str, Formula | Effect]]:
-    """(``start``/``all``/``end``, formula) for each conjunct of a durative action's part."""
-    for item in conjuncts(part):
+def effect_conjuncts(effect: Effect | None) -> Iterator[Effect]:
+    if effect is None:
+        return
+    if isinstance(effect, And):
+        # the model's And holds formulas; inside an effect they are effects
+        for operand in effect.operands:
+            yield from effect_conjuncts(cast(Effect, operand))
+    else:
+        yield effect
+
+
+def timed_conditions(action: Action) -> Iterator[tuple[str, Formula]]:
+    """(``start``/``all``/``end``, condition) for each conjunct of a durative action's condition."""
+    for item in condition_conjuncts(action.condition):
+        if not isinstance(item, Timed):
+            raise RouteUnavailable(f"'{action.name}' has a condition without a time")
+        for inner in condition_conjuncts(item.formula):
+            yield item.when, inner
+
+
+def timed_effects(action: Action, effect: Effect | None = None) -> Iterator[tuple[str, Effect]]:
+    """(``start``/``end``, effect) for each conjunct of a durative action's effect."""
+    for item in effect_conjuncts(action.effect if effect is None else effect):
         if isinstance(item, ForallEffect) and not isinstance(item.effect, ForallEffect):
             # (forall (?v) (at start e)): the time inside the quantifier
-            for when, inner in timed_parts(action, item.effect):
+            for when, inner in timed_effects(action, item.effect):
                 yield when, ForallEffect(item.variables, inner)
             continue
         if not isinstance(item, Timed):
-            raise RouteUnavailable(f"'{action.name}' has a condition or effect without a time")
-        for inner in conjuncts(item.formula):
+            raise RouteUnavailable(f"'{action.name}' has an effect without a time")
+        for inner in effect_conjuncts(cast(Effect, item.formula)):
             yield item.when, inner
 
 
@@ -118,7 +151,9 @@ def sequential_domain(domain: Domain, problem: Problem) -> SequentialDomain:
             actions.append(action)
             continue
         _check_duration(action, changing)
-        actions.append(_instantaneous(action, envelopes[action.name], every_envelope - envelopes[action.name]))
+        actions.append(
+            _instantaneous(action, envelopes[action.name], every_envelope - envelopes[action.name])
+        )
     return SequentialDomain(
         classical_requirements(replace(domain, actions=actions)),
         domain,
@@ -135,13 +170,10 @@ def classical_requirements(domain: Domain) -> Domain:
     return replace(domain, requirements=tuple(requirements))
 
 
-
 def _envelope(action: Action) -> frozenset[str]:
     """Predicates of facts set true at start and false at end, unconditionally, by ``action``."""
-    added = {e for when, e in timed_parts(action, action.effect) if when == "start" and isinstance(e, Atom)}
-    deleted = {
-        e.operand for when, e in timed_parts(action, action.effect) if when == "end" and isinstance(e, Not)
-    }
+    added = {e for when, e in timed_effects(action) if when == "start" and isinstance(e, Atom)}
+    deleted = {e.operand for when, e in timed_effects(action) if when == "end" and isinstance(e, Not)}
     return frozenset(atom.predicate for atom in added & deleted)
 
 
@@ -157,18 +189,19 @@ def _check_duration(action: Action, changing: set[str]) -> None:
     read = {node.name for node in _numeric_nodes(duration.rhs) if isinstance(node, FunctionTerm)}
     if read & changing:
         raise RouteUnavailable(
-            f"the duration of '{action.name}' reads {', '.join(sorted(read & changing))}, which actions change"
+            f"the duration of '{action.name}' reads {', '.join(sorted(read & changing))}, "
+            "which actions change"
         )
 
 
 def _instantaneous(action: Action, own_envelope: frozenset[str], used_up: frozenset[str]) -> Action:
     """``action`` as one instantaneous step; a condition on another action's envelope uses it up."""
-    start_effects = [e for when, e in timed_parts(action, action.effect) if when == "start"]
-    end_effects = [e for when, e in timed_parts(action, action.effect) if when == "end"]
+    start_effects = [e for when, e in timed_effects(action) if when == "start"]
+    end_effects = [e for when, e in timed_effects(action) if when == "end"]
     made_at_start = {e for e in start_effects if isinstance(e, Atom)}
     conditions: list[Formula] = []
     consumed: list[Atom] = []
-    for _, condition in timed_parts(action, action.condition):
+    for _, condition in timed_conditions(action):
         if condition in made_at_start:
             continue
         conditions.append(condition)
@@ -186,12 +219,18 @@ def _instantaneous(action: Action, own_envelope: frozenset[str], used_up: frozen
     }
     effects: list[Effect] = [e for e in start_effects if _target(e) is None or _target(e) not in ended]
     for effect in end_effects:
-        if isinstance(effect, Not) and isinstance(effect.operand, Atom) and effect.operand.predicate in own_envelope:
+        if (
+            isinstance(effect, Not)
+            and isinstance(effect.operand, Atom)
+            and effect.operand.predicate in own_envelope
+        ):
             continue  # the envelope's fact stays made: its users are scheduled inside the run
         effects.append(effect)
     written = {_target(e) for e in effects}
     effects.extend(Not(atom) for atom in consumed if atom not in written)
-    return Action(action.name, action.params, And(tuple(conditions)), And(tuple(effects)), None, action.line)
+    # the model's And holds formulas; as an action's effect it holds effects
+    effect = cast(Effect, And(tuple(cast(list[Formula], effects))))
+    return Action(action.name, action.params, And(tuple(conditions)), effect, None, action.line)
 
 
 def _target(effect: Effect) -> Atom | FunctionTerm | None:
@@ -249,22 +288,20 @@ def _effect_nodes(effect: Effect | None) -> Iterator[Atom | FunctionTerm]:
     elif isinstance(effect, Not) and isinstance(effect.operand, Atom):
         yield effect.operand
     elif isinstance(effect, And):
-        for operand in effect.operands:
+        for operand in effect_conjuncts(effect):
             yield from _effect_nodes(operand)
     elif isinstance(effect, Assign):
         yield effect.target
-    elif isinstance(effect, When):
-        yield from _effect_nodes(effect.effect)
-    elif isinstance(effect, ForallEffect):
+    elif isinstance(effect, (When, ForallEffect)):
         yield from _effect_nodes(effect.effect)
     elif isinstance(effect, Timed):
-        yield from _effect_nodes(effect.formula)
+        yield from _effect_nodes(cast(Effect, effect.formula))
 
 
 def _effect_reads(effect: Effect) -> Iterator[Atom | FunctionTerm]:
     """What an effect reads: conditions of ``when``, values and arguments of assignments."""
     if isinstance(effect, And):
-        for operand in effect.operands:
+        for operand in effect_conjuncts(effect):
             yield from _effect_reads(operand)
     elif isinstance(effect, Assign):
         yield from (n for n in _numeric_nodes(effect.value) if isinstance(n, FunctionTerm))
@@ -298,10 +335,8 @@ def _template(node: Atom | FunctionTerm, index: dict[str, int]) -> _Template:
 def _ground(templates: Iterable[_Template], values: Sequence[str]) -> frozenset[FactKey]:
     keys: set[FactKey] = set()
     for name, arguments in templates:
-        if any(a is None for a in arguments):
-            keys.add((name, None))
-        else:
-            keys.add((name, tuple(values[a] if isinstance(a, int) else a for a in arguments)))
+        ground = tuple(values[a] if isinstance(a, int) else a for a in arguments)
+        keys.add((name, None) if None in ground else (name, cast(tuple[str, ...], ground)))
     return frozenset(keys)
 
 
@@ -312,10 +347,14 @@ class _PointTemplate:
     increases: frozenset[_Template]
 
     def ground(self, values: Sequence[str]) -> Point:
-        return Point(_ground(self.reads, values), _ground(self.writes, values), _ground(self.increases, values))
+        return Point(
+            _ground(self.reads, values), _ground(self.writes, values), _ground(self.increases, values)
+        )
 
 
-def _point_template(conditions: list[Formula], effects: list[Effect], index: dict[str, int]) -> _PointTemplate:
+def _point_template(
+    conditions: list[Formula], effects: list[Effect], index: dict[str, int]
+) -> _PointTemplate:
     reads = {_template(n, index) for c in conditions for n in _formula_nodes(c)}
     reads |= {_template(n, index) for e in effects for n in _effect_reads(e)}
     writes: set[_Template] = set()
@@ -340,14 +379,16 @@ def _step_template(action: Action, envelope: frozenset[str]) -> _StepTemplate:
     index = {p.name: i for i, p in enumerate(action.params)}
     names = tuple(p.name for p in action.params)
     if not action.durative:
-        point = _point_template(list(conjuncts(action.condition)), list(conjuncts(action.effect)), index)
+        point = _point_template(
+            list(condition_conjuncts(action.condition)), list(effect_conjuncts(action.effect)), index
+        )
         empty = _PointTemplate(frozenset(), frozenset(), frozenset())
         return _StepTemplate(point, empty, frozenset(), frozenset(), names)
     conditions: dict[str, list] = {"start": [], "all": [], "end": []}
-    for when, condition in timed_parts(action, action.condition):
+    for when, condition in timed_conditions(action):
         conditions[when].append(condition)
     effects: dict[str, list] = {"start": [], "end": []}
-    for when, effect in timed_parts(action, action.effect):
+    for when, effect in timed_effects(action):
         effects[when].append(effect)
     start = _point_template(conditions["start"], effects["start"], index)
     end = _point_template(conditions["end"], effects["end"], index)
@@ -378,7 +419,9 @@ def _bound(term: Term, bindings: dict[str, str]) -> str:
     return bindings.get(term.name, term.name) if isinstance(term, Variable) else term.name
 
 
-def plan_steps(form: SequentialDomain, problem: Problem, plan: Sequence[tuple[str, tuple[str, ...]]]) -> list[Step]:
+def plan_steps(
+    form: SequentialDomain, problem: Problem, plan: Sequence[tuple[str, tuple[str, ...]]]
+) -> list[Step]:
     """What each step of the sequential plan (``(action, arguments)``) touches, and how long it runs."""
     functions = {(f.term.name, tuple(a.name for a in f.term.args)): f.value for f in problem.functions}
     templates: dict[str, _StepTemplate] = {}

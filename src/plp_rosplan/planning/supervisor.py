@@ -151,8 +151,8 @@ class Supervision:
             self._pipeline.generate_problem()
             self._pipeline.plan()
             self._pipeline.parse()
-        except StepFailed as failure:
-            return _Failure(str(failure))
+        except StepFailed as error:
+            return _Failure(str(error))
         with self._lock:
             requested, self._requested = self._requested, None
             if requested is None:

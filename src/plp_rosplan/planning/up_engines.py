@@ -16,6 +16,7 @@ import time
 import traceback
 import warnings
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 from unified_planning.engines import CompilationKind
 from unified_planning.engines import PlanGenerationResultStatus as Status
@@ -75,7 +76,7 @@ def read_problem(domain_path: str, problem_path: str):
 @dataclass
 class EngineChoice:
     engine: str
-    problem: object  # what the engine is given
+    problem: Any  # the unified-planning Problem the engine is given
     compilations: list = field(default_factory=list)  # CompilerResults, in the order applied
     removed: list[str] = field(default_factory=list)  # what they removed, for the log
     warnings: list[str] = field(default_factory=list)
@@ -123,7 +124,8 @@ def choose_engine(problem, name: str) -> EngineChoice:
             return choice
     compiled = f" after compiling away {' and '.join(choice.removed)}" if choice.removed else ""
     raise UnsupportedProblem(
-        f"does not support this problem{compiled} (features: {', '.join(sorted(choice.problem.kind.features))})"
+        f"does not support this problem{compiled} "
+        f"(features: {', '.join(sorted(choice.problem.kind.features))})"
     )
 
 
@@ -188,10 +190,14 @@ def _first(choice: EngineChoice, engine_output) -> PlanningResult:
     """The engine's first plan."""
     with OneshotPlanner(name=choice.engine) as planner:
         # the worker kills the search at the timeout: the engine is not given one
-        result = planner.solve(choice.problem, output_stream=engine_output if choice.engine == "aries" else None)
+        result = planner.solve(
+            choice.problem, output_stream=engine_output if choice.engine == "aries" else None
+        )
     plan = choice.original_plan(result.plan) if result.status in _SOLVED else None
     logs = "; ".join(str(m.message) for m in result.log_messages or ())
-    base = PlanningResult(Outcome.CRASHED, planner=choice.label, warnings=tuple(choice.warnings), message=logs)
+    base = PlanningResult(
+        Outcome.CRASHED, planner=choice.label, warnings=tuple(choice.warnings), message=logs
+    )
     if plan is not None:
         return _with(base, Outcome.PLAN_FOUND, plan=plan_text(plan), message="")
     if result.status in _UNSOLVABLE:
@@ -226,7 +232,7 @@ def _cheapest(
             quality=search.describe() + "; not proven cost-optimal",
         )
     if search.proven_unsolvable:
-        return _with(base, Outcome.NO_PLAN, message=f"aries reports {search.status.name}")
+        return _with(base, Outcome.NO_PLAN, message="aries reports UNSOLVABLE_PROVEN")
     if search.ran_out_of_time:
         return _with(base, Outcome.TIMEOUT, message=f"no plan within {timeout:g} s ({search.describe()})")
     status = search.status.name if search.status else "no answer"

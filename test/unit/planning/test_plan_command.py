@@ -18,7 +18,9 @@ def run(capsys, *arguments):
 
 
 def test_a_plan_exits_0_with_popf_lines_and_says_which_engine(capsys):
-    status, out, err = run(capsys, PDDL / "test_domain" / "domain.pddl", PDDL / "test_domain" / "test_problem.pddl")
+    status, out, err = run(
+        capsys, PDDL / "test_domain" / "domain.pddl", PDDL / "test_domain" / "test_problem.pddl"
+    )
     assert status == 0
     assert out == "0.000: (movetob ball)  [0.001]\n"
     assert err.startswith("fast-downward: plan found (1 actions) after ")
@@ -58,7 +60,13 @@ def test_an_engine_that_cannot_plan_the_problem_is_a_planner_failure(capsys):
 def test_a_timeout_exits_124(capsys):
     domain = PDDL / "turtlebot" / "domain.pddl"
     status, out, err = run(
-        capsys, domain, domain.with_name("initial_state_problem.pddl"), "--engine", "tamer", "--timeout", "0.05"
+        capsys,
+        domain,
+        domain.with_name("initial_state_problem.pddl"),
+        "--engine",
+        "tamer",
+        "--timeout",
+        "0.05",
     )
     assert (status, out) == (124, "")
     assert "tamer [temporal search]: planner timed out" in err or "tamer: planner timed out" in err
@@ -67,7 +75,9 @@ def test_a_timeout_exits_124(capsys):
 def test_a_type_and_an_object_may_share_a_name(capsys):
     domain = CORPUS / "shared_names" / "domain.pddl"
     for engine in ("", "aries"):  # tamer itself refuses the shared name: the portfolio moves on
-        status, out, _ = run(capsys, domain, domain.with_name("problem.pddl"), *(["--engine", engine] * bool(engine)))
+        status, out, _ = run(
+            capsys, domain, domain.with_name("problem.pddl"), *(["--engine", engine] * bool(engine))
+        )
         assert status == 0
         assert "(ask hero oracle temple)" in out
 

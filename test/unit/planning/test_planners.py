@@ -326,7 +326,10 @@ def test_the_cheaper_alternative_is_chosen_every_time(embedded, tmp_path, hand, 
         assert result.found, result.describe()
         assert result.plan == f"0.000: ({chosen} box depot office)  [{duration:.3f}]\n"
         assert result.quality.startswith(("cost 105 ", "cost 105;", "cost 105,"))
-        assert result.quality.endswith("makespan 3.000" if chosen == "carry_by_hand" else "makespan 5.000") or engine
+        assert (
+            result.quality.endswith("makespan 3.000" if chosen == "carry_by_hand" else "makespan 5.000")
+            or engine
+        )
         assert "not proven cost-optimal" in result.quality
         assert "plan found (1 actions; cost 105" in result.describe()
 

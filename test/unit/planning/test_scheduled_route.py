@@ -43,7 +43,10 @@ def test_independent_robots_work_at_the_same_time():
     domain = CORPUS / "durative_logistics" / "domain.pddl"
     result = solve(str(domain), str(domain.with_name("problem.pddl")), 30.0, 0.3)
     lines = read_plan_lines(result.plan)
-    first = {robot: min(line.dispatch_time for line in lines if line.arguments[0] == robot) for robot in ("r1", "r2")}
+    first = {
+        robot: min(line.dispatch_time for line in lines if line.arguments[0] == robot)
+        for robot in ("r1", "r2")
+    }
     assert first == {"r1": 0.0, "r2": 0.0}
 
 
