@@ -128,7 +128,9 @@ class PlannerInterfaceTests(unittest.TestCase):
                 rospy.wait_for_message(NODE + "/planner_output", String, 10).data, f"0.000: {chosen}\n"
             )
             outcome = rospy.wait_for_message(NODE + "/planning_outcome", String, 10).data
-            self.assertIn("embedded fast-downward-scheduled [classical plan, scheduled]: plan found ", outcome)
+            self.assertIn(
+                "embedded fast-downward-scheduled [classical plan, scheduled]: plan found ", outcome
+            )
             self.assertIn("(1 actions; cost 105", outcome)
             self.assertIn("not proven cost-optimal", outcome)
 
