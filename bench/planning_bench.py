@@ -250,13 +250,12 @@ def _cost(quality: str) -> float | None:
     return float(words[1].rstrip(";,")) if len(words) > 1 and words[0] == "cost" else None
 
 
-def scale_table(quick: bool) -> None:
+def scale_table(quick: bool, reference_seconds: float) -> None:
     from plp_rosplan.planning.plan_command import plan_files
 
     work = Path(tempfile.mkdtemp(prefix="planning_scale_"))
     domain, facts = compiled_coffee(work)
     rooms_list, cups_list = ((5, 10, 50), (1, 10)) if quick else ((5, 10, 25, 50), (1, 3, 6, 10))
-    reference_seconds = 10.0 if quick else 60.0
     print(
         f"\nplanning scale: coffee PLPs of plps/, rooms in a chain behind the hall, cups spread over them "
         f"(target <= 2 s at 50/10, cost <= 1.1 x the best any engine finds in {reference_seconds:g} s)"
@@ -363,6 +362,8 @@ def coverage_table(quick: bool) -> None:
 def demo_latency(quick: bool) -> None:
     """The demo as ``make demo`` runs it: launch -> first attempt, plan, first dispatch; failure ->
     next dispatch (targets <= 3 s and <= 1 s)."""
+    from plp_rosplan.planning.plan import FeedbackStatus
+
     print("\ndemo latency (roslaunch plp_rosplan demo.launch; t = 0 when the demo launches the system)")
     print(
         f"  {'seed':>4} {'attempt 1':>9} {'1st plan':>8} {'1st dispatch':>12} {'failure->next dispatch':>24}"
@@ -381,7 +382,9 @@ def demo_latency(quick: bool) -> None:
         attempts = [e["t"] for e in events if e["event"] == "attempt"]
         plans = [e for e in events if e["event"] == "planning"]
         dispatches = [e["t"] for e in events if e["event"] == "dispatch"]
-        failures = [e["t"] for e in events if e["event"] == "feedback" and e.get("status") == 3]
+        failures = [
+            e["t"] for e in events if e["event"] == "feedback" and e.get("status") == FeedbackStatus.FAILED
+        ]
         gaps = [min((d for d in dispatches if d > f), default=float("nan")) - f for f in failures]
         print(
             f"  {seed:>4} {_seconds(attempts):>9} {_seconds([p['t'] for p in plans]):>8} "
@@ -405,6 +408,9 @@ def main() -> None:
     arguments.add_argument("--quick", action="store_true", help="CI-sized: fewer sizes, shorter references")
     tables = ("worker", "scale", "coverage", "demo", "dispatch")
     arguments.add_argument("--only", choices=tables, action="append", help="these tables only")
+    arguments.add_argument(
+        "--reference-seconds", type=float, help="each reference engine's time (60, --quick 10)"
+    )
     chosen = arguments.parse_args()
     quick, only = chosen.quick, chosen.only or tables
     if "worker" in only:
@@ -416,7 +422,7 @@ def main() -> None:
             f"(min {min(turtlebot):.2f} s over {len(turtlebot)})"
         )
     if "scale" in only:
-        scale_table(quick)
+        scale_table(quick, chosen.reference_seconds or (10.0 if quick else 60.0))
     if "coverage" in only:
         coverage_table(quick)
     if "demo" in only:

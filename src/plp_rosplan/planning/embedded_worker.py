@@ -4,10 +4,10 @@ Importing unified-planning and its engines takes seconds, and its engines cannot
 inside the process.  So, per request, this worker forks a child (``forked``) that runs the portfolio
 (``portfolio.solve``), and kills the child's whole process group when the time is up: a timeout
 really stops the search.  The worker is ready at once: Fast Downward, which answers most problems,
-needs no unified-planning.  unified-planning and its engines are loaded at the first moment no
-request waits, after the first answer or after ``_IDLE_BEFORE_LOADING`` seconds without one (a
-request arriving meanwhile waits), so that later children get them with the fork instead of
-importing them.
+needs no unified-planning.  unified-planning and its engines are loaded once the first request is
+answered, at a moment no request waits (a planner node's first plan is being dispatched then), so
+that later children get them with the fork instead of importing them; a child that needs them
+before imports them itself.
 
 Protocol (one JSON object per line): the worker prints ``{"ready": true}`` once loaded; each request
 ``{"domain": path, "problem": path, "timeout": seconds, "quiet_window": seconds, "engine": name}``
@@ -32,8 +32,6 @@ from plp_rosplan.planning.planners import PlanningResult
 # The child answers a little before this process would kill it, so its answer says which engines
 # it tried instead of a bare timeout.
 _CHILD_MARGIN = 0.3
-# A planner node sends its first request soon after it starts: it is answered before the engines load.
-_IDLE_BEFORE_LOADING = 1.0
 
 
 def answer(request: dict) -> PlanningResult:
@@ -60,14 +58,14 @@ def load_engines() -> None:
 
 
 def serve(requests: TextIO, replies: TextIO, when_idle: Callable[[], None] = load_engines) -> None:
-    """Answers each request line; ``when_idle`` runs once, when no request came for a while."""
+    """Answers each request line; ``when_idle`` runs once, after the first answer, when no request
+    waits."""
     idle_work: Callable[[], None] | None = when_idle
-    wait = _IDLE_BEFORE_LOADING
+    answered = False
     while True:
-        if idle_work is not None and not select.select([requests], [], [], wait)[0]:
+        if idle_work is not None and answered and not select.select([requests], [], [], 0.0)[0]:
             idle_work()
             idle_work = None
-        wait = 0.0
         line = requests.readline()
         if not line:
             return
@@ -75,6 +73,7 @@ def serve(requests: TextIO, replies: TextIO, when_idle: Callable[[], None] = loa
             continue
         replies.write(json.dumps(answer(json.loads(line)).to_json()) + "\n")
         replies.flush()
+        answered = True
 
 
 def main() -> None:

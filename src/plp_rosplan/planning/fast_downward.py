@@ -7,7 +7,9 @@ where the translator and the search take a fraction of one.
 Without a metric the first plan of ``lama-first`` is returned.  With one, the anytime
 ``seq-sat-lama-2011`` search writes ever cheaper plans (``sas_plan.1``, ``sas_plan.2``, ...); the
 run is stopped once no cheaper plan came within the quiet window, or at the deadline, and the last
-plan is returned.  Neither search proves its plan cost-optimal (their heuristics are inadmissible).
+plan is returned.  The window counts the search's processor time, not the clock's, so that a busy
+machine does not cut the search short.  Neither search proves its plan cost-optimal (their
+heuristics are inadmissible).
 """
 
 from __future__ import annotations
@@ -102,7 +104,7 @@ def _watch(
 ) -> SearchResult:
     result = SearchResult("failed")
     seen = 0
-    last_improvement = 0.0
+    last_improvement = 0.0  # processor seconds of the search when the last plan came
     while True:
         code = process.poll()
         plans = _plans(work)
@@ -115,11 +117,11 @@ def _watch(
                     result.improvements += 1
                 result.plan, result.cost = steps, cost
             seen = len(plans)
-            last_improvement = time.monotonic()
+            last_improvement = _group_cpu(process.pid)
         if code is not None:
             break
         now = time.monotonic()
-        if seen and anytime and now - last_improvement >= quiet_window:
+        if seen and anytime and _group_cpu(process.pid) - last_improvement >= quiet_window:
             result.stopped_by_window = True
             _stop(process)
             break
@@ -160,6 +162,23 @@ def _complete(path: Path) -> bool:
     with contextlib.suppress(OSError):
         return "; cost" in path.read_text()
     return False
+
+
+_TICKS = os.sysconf("SC_CLK_TCK")
+
+
+def _group_cpu(group: int) -> float:
+    """Processor seconds used so far by the living processes of a process group."""
+    total = 0
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit():
+            continue
+        with contextlib.suppress(OSError, IndexError, ValueError):
+            with open(f"/proc/{entry.name}/stat") as stat:
+                fields = stat.read().rsplit(")", 1)[1].split()
+            if int(fields[2]) == group:  # pgrp; then utime and stime, 14th and 15th of the line
+                total += int(fields[11]) + int(fields[12])
+    return total / _TICKS
 
 
 def _stop(process: subprocess.Popen) -> None:
