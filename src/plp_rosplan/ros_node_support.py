@@ -23,6 +23,8 @@ ACTION_FEEDBACK_TOPIC = "/rosplan_plan_dispatcher/action_feedback"
 PLAN_TOPIC = "/rosplan_parsing_interface/complete_plan"
 # The plan supervisor node, and its service that asks for a new plan.
 PLAN_SUPERVISOR = "/rosplan_plan_supervisor"
+# The planner interface as ROSPlan's launch files name it; it publishes ~planning_outcome.
+PLANNER_INTERFACE = "/rosplan_planner_interface"
 REQUEST_REPLAN_SERVICE = PLAN_SUPERVISOR + "/request_replan"
 
 

@@ -13,10 +13,10 @@ from __future__ import annotations
 import os
 import re
 import sys
-import tempfile
 
+from plp_rosplan.planning import plan_command
 from plp_rosplan.planning.planner_commands import CommandLineError, split_files
-from plp_rosplan.planning.planners import EMBEDDED, EmbeddedPlanner, PlanningRequest, PlanningResult
+from plp_rosplan.planning.planners import PlanningResult
 
 STANDALONE_TIME_LIMIT = 60.0  # s; a caller's ``timeout`` ends the process earlier
 _POPF_LINE = re.compile(r"^\s*([0-9.]+)\s*:\s*\(([^)]*)\)\s*(?:\[([0-9.]+)\])?")
@@ -24,13 +24,8 @@ _PROGRAMS = {"popf": "popf", "metric-ff": "Metric-FF", "ff": "ff"}
 
 
 def plan_files(domain_path: str, problem_path: str, time_limit: float) -> PlanningResult:
-    """Plans for two PDDL files with the embedded planner; the one call into the planning package."""
-    with tempfile.TemporaryDirectory(prefix="plp_rosplan_wrapper_") as data_path:
-        planner = EmbeddedPlanner()
-        try:
-            return planner.plan(PlanningRequest(domain_path, problem_path, data_path, EMBEDDED, time_limit))
-        finally:
-            planner.close()
+    """Plans for two PDDL files with the embedded portfolio, in this process (no worker to start)."""
+    return plan_command.plan_files(domain_path, problem_path, time_limit)
 
 
 def popf_output(result: PlanningResult) -> str:

@@ -30,6 +30,7 @@ from plp_rosplan.ros_node_support import (
     ACTION_DISPATCH_TOPIC,
     ACTION_FEEDBACK_TOPIC,
     PLAN_SUPERVISOR,
+    PLANNER_INTERFACE,
     param,
     required_param,
 )
@@ -52,6 +53,9 @@ class Recorder:
                 queue_size=100,
             ),
             rospy.Subscriber(PLAN_SUPERVISOR + "/attempts", String, self._on_attempt, queue_size=10),
+            rospy.Subscriber(
+                PLANNER_INTERFACE + "/planning_outcome", String, self._on_planning, queue_size=10
+            ),
             rospy.Subscriber(PLAN_SUPERVISOR + "/result", String, self._on_result, queue_size=1),
         ]
 
@@ -90,6 +94,11 @@ class Recorder:
         number = int(text.split()[1].split("/")[0]) if text.startswith("attempt ") else 0
         self.journal.record(self.now(), "attempt", attempt=number, reason=text)
         print(f"[{self.now():7.2f} s] {text}", flush=True)
+
+    def _on_planning(self, msg: String) -> None:
+        """The planner's line for each attempt: which engine answered, and in how long."""
+        self.journal.record(self.now(), "planning", outcome=msg.data)
+        print(f"[{self.now():7.2f} s]   planner: {msg.data}", flush=True)
 
     def _on_result(self, msg: String) -> None:
         self.result = json.loads(msg.data)

@@ -1,4 +1,4 @@
-"""Planners behind ``planning_server``: the embedded unified-planning engines, or any external command.
+"""Planners behind ``planning_server``: the embedded planner (``portfolio``), or any external command.
 
 Both give a ``PlanningResult`` whose ``outcome`` tells apart a plan, "no plan exists", a timeout, a
 crashed planner and a rejected input, so that the node can say which one happened instead of
@@ -17,9 +17,10 @@ import subprocess
 import sys
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields, replace
 from enum import Enum
 from pathlib import Path
+from typing import Protocol
 
 import plp_rosplan
 from plp_rosplan.planning.plan_text import read_planner_output
@@ -30,8 +31,9 @@ _PLACEHOLDERS = re.compile(r"DOMAIN|PROBLEM")
 _TIMEOUT_EXIT = 124  # exit status of coreutils timeout(1), as in ROSPlan's "timeout 10 popf ..." commands
 # The worker loads unified-planning before its first answer; its start-up is not the request's fault.
 _WORKER_START_ALLOWANCE = 60.0
-# With a metric, the embedded planner returns its cheapest plan once no cheaper one came for this long.
-DEFAULT_QUIET_WINDOW = 1.5
+# With a metric, the embedded planner returns its cheapest plan once no cheaper one came for this long
+# (Fast Downward improves within tenths of a second; a replan should take about one).
+DEFAULT_QUIET_WINDOW = 0.5
 
 
 class Outcome(str, Enum):
@@ -51,13 +53,15 @@ class PlanningResult:
     seconds: float = 0.0
     warnings: tuple[str, ...] = ()  # e.g. the metric was ignored: worth a warning even with a plan
     quality: str = ""  # with a metric: the plan's cost, the improvements seen and why the search stopped
+    notes: tuple[str, ...] = ()  # the engines not used, and why
+    route: str = ""  # how a temporal problem was planned: scheduled from a classical plan, or in time
 
     @property
     def found(self) -> bool:
         return self.outcome is Outcome.PLAN_FOUND
 
     def describe(self) -> str:
-        """One log line: which planner, what happened, and why."""
+        """One log line: which planner, what happened, in how long, and why no other engine."""
         actions = len(self.plan.splitlines())
         quality = f"; {self.quality}" if self.quality else ""
         what = {
@@ -68,7 +72,29 @@ class PlanningResult:
             Outcome.INVALID_INPUT: "planner rejected its input",
         }[self.outcome]
         detail = f": {self.message}" if self.message and not self.found else ""
-        return f"{self.planner or 'planner'}: {what} after {self.seconds:.2f} s{detail}"
+        route = f" [{self.route}]" if self.route else ""
+        others = f" | {'; '.join(self.notes)}" if self.notes else ""
+        return f"{self.planner or 'planner'}{route}: {what} after {self.seconds:.2f} s{detail}{others}"
+
+    def to_json(self) -> dict:
+        return {**asdict(self), "outcome": self.outcome.value}
+
+    @classmethod
+    def from_json(cls, reply: dict) -> PlanningResult:
+        known = {f.name for f in fields(cls)}
+        values = {k: v for k, v in reply.items() if k in known}
+        values["outcome"] = Outcome(values.get("outcome", Outcome.CRASHED.value))
+        for name in ("warnings", "notes"):
+            values[name] = tuple(values.get(name, ()))
+        return cls(**values)
+
+
+class Planner(Protocol):
+    """What ``Planners`` asks of a planner: a result for a request, and closing down."""
+
+    def plan(self, request: PlanningRequest) -> PlanningResult: ...
+
+    def close(self) -> None: ...
 
 
 @dataclass(frozen=True)
@@ -79,6 +105,7 @@ class PlanningRequest:
     planner_command: str = EMBEDDED
     timeout: float = 60.0
     quiet_window: float = DEFAULT_QUIET_WINDOW  # embedded planner, problems with a metric
+    engine: str = ""  # embedded planner: one engine of ``engine_registry`` instead of the portfolio
 
     @property
     def plan_file(self) -> Path:
@@ -125,7 +152,7 @@ class EmbeddedPlanner:
 
     def close(self) -> None:
         with self._lock:
-            if self._worker is not None and self._worker.poll() is None:
+            if self._worker is not None and self._worker.poll() is None and self._worker.stdin is not None:
                 self._worker.stdin.close()
                 try:
                     self._worker.wait(timeout=5)
@@ -143,26 +170,19 @@ class EmbeddedPlanner:
                     "problem": request.problem_path,
                     "timeout": request.timeout,
                     "quiet_window": request.quiet_window,
+                    "engine": request.engine,
                 },
                 request.timeout,
             )
-        outcome = Outcome(reply.get("outcome", Outcome.CRASHED.value))
-        planner = "embedded " + reply["engine"] if reply.get("engine") else "embedded planner"
-        result = PlanningResult(
-            outcome,
-            reply.get("plan", ""),
-            reply.get("message", ""),
-            planner,
-            time.monotonic() - started,
-            tuple(reply.get("warnings", ())),
-            reply.get("quality", ""),
-        )
+        answer = PlanningResult.from_json(reply)
+        planner = f"embedded {answer.planner}" if answer.planner else "embedded planner"
+        result = replace(answer, planner=planner, seconds=time.monotonic() - started)
         _write_plan_file(request.plan_file, result)
         return result
 
-    def _ensure_worker(self) -> None:
+    def _ensure_worker(self) -> subprocess.Popen:
         if self._worker is not None and self._worker.poll() is None:
-            return
+            return self._worker
         package_root = str(Path(plp_rosplan.__file__).resolve().parents[1])
         environment = dict(os.environ)
         environment["PYTHONPATH"] = os.pathsep.join(
@@ -177,13 +197,15 @@ class EmbeddedPlanner:
         )
         self._ready = False
         self._received = b""
+        return self._worker
 
     def _ask(self, request: dict, timeout: float) -> dict:
-        self._ensure_worker()
-        worker = self._worker
+        worker = self._ensure_worker()
         allowance = timeout + 5.0 + (0.0 if self._ready else _WORKER_START_ALLOWANCE)
         deadline = time.monotonic() + allowance
         try:
+            if worker.stdin is None or worker.stdout is None:
+                raise BrokenPipeError
             worker.stdin.write((json.dumps(request) + "\n").encode())
             while True:
                 message = json.loads(self._next_line(worker.stdout.fileno(), deadline))
@@ -284,14 +306,29 @@ def _write_plan_file(path: Path, result: PlanningResult) -> None:
         path.write_text(f"; {result.describe()}\n")
 
 
+class CommandPlanner:
+    """Any planner run as a shell command (ROSPlan's ``planner_command``)."""
+
+    def plan(self, request: PlanningRequest) -> PlanningResult:
+        return plan_with_command(request)
+
+    def close(self) -> None:
+        """Each command is its own process: nothing stays running."""
+
+
 class Planners:
-    """Chooses the embedded planner or the external command for each request."""
+    """The planner for each request: the embedded one, or the request's external command."""
 
     def __init__(self, embedded: EmbeddedPlanner | None = None):
         self.embedded = embedded or EmbeddedPlanner()
+        self.command = CommandPlanner()
+
+    def planner_for(self, request: PlanningRequest) -> Planner:
+        return self.embedded if request.embedded else self.command
 
     def plan(self, request: PlanningRequest) -> PlanningResult:
-        return self.embedded.plan(request) if request.embedded else plan_with_command(request)
+        return self.planner_for(request).plan(request)
 
     def close(self) -> None:
         self.embedded.close()
+        self.command.close()
