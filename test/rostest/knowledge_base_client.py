@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""ROSPlan's KnowledgeBaseTests (KnowledgeBaseTests.cpp, reference 7.1), assertion for assertion.
+"""ROSPlan's KnowledgeBaseTests (ROSPlan's own knowledge-base test suite), assertion for assertion.
 
 The tests run in order and share the KB's state, as the original gtest suite does.
 """

@@ -22,7 +22,7 @@ Atom = tuple[str, tuple[str, ...]]
 
 
 def atom_key(name: str, args: Iterable[str]) -> Atom:
-    """Facts compare case-insensitively in the KB (ROSPlan §6.2), so keys are lower-cased."""
+    """Facts compare case-insensitively in the KB (ROSPlan's matching rule), so keys are lower-cased."""
     return name.lower(), tuple(str(a).lower() for a in args)
 
 

@@ -1,4 +1,4 @@
-"""Turns a parsed PDDL problem into KB items, as ROSPlan's problem loading does (reference 3.1.1).
+"""Turns a parsed PDDL problem into KB items, as ROSPlan's problem loading does.
 
 * ``:objects`` become instances of their declared type, in file order;
 * ``:init`` atoms become FACTs (``(not p)`` negative), ``(= (f a) v)`` FUNCTIONs, all stamped ``now``;

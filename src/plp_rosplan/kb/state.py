@@ -173,7 +173,7 @@ class KnowledgeState:
             return
         stored = entry.item
         op = item.assign_op
-        # ROSPlan treats scale-up/down as increase/decrease (reference 6.3): reproduced on purpose.
+        # ROSPlan treats scale-up/down as increase/decrease: reproduced on purpose, clients rely on it.
         if op == AP_ASSIGN:
             stored.function_value = item.function_value
         elif op in (AP_INCREASE, AP_SCALE_UP):
@@ -430,7 +430,7 @@ class KnowledgeState:
         return list(self.goals.values())
 
     def instance_names(self, type_name: str, include_constants: bool, include_subtypes: bool) -> list[str]:
-        """``state/instances`` (reference 6.5); subtypes are all descendants, each once."""
+        """``state/instances``; subtypes are all descendants, each once."""
         if not type_name:
             names = [n for t in sorted(self.instances) for n in self.instances[t]]
             if include_constants:

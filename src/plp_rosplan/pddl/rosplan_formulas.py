@@ -275,7 +275,7 @@ def substitute_ref(
     A variable takes ``bindings[key]`` (``""`` when unbound, as in ROSPlan); a constant stays its own
     name.  Which keys are constants comes from ``ref.terms``, or, for a reference received over ROS
     (no terms), from ``parameters``: a key that is not an operator parameter is a constant.  ROSPlan
-    instead turns constants into ``""`` wildcards (its quirk 9.3.6), which is not reproduced.
+    instead turns constants into ``""`` wildcards when it grounds operators, which is not reproduced.
     """
     if ref.terms:
         constants = [isinstance(t, Constant) for t in ref.terms]

@@ -1,7 +1,7 @@
 """The knowledge-base updates an action interface writes for the effects of one dispatched action.
 
 Shared by the simulated action and the PLP dispatchers, so that every action interface writes the
-same facts (ROSPlan reference §4.1):
+same facts, as ROSPlan's action interfaces write them:
 
 - the effects are the operator's ``at start`` or ``at end`` lists, grounded with the dispatched
   parameters; deletes come before adds, as in the C++ action interface, so an action that deletes

@@ -1,4 +1,4 @@
-"""Graphviz DOT of an Esterel plan and its dispatch state, as ROSPlan publishes on ``plan_graph`` (§3.5.3).
+"""Graphviz DOT of an Esterel plan and its dispatch state, as ROSPlan publishes on ``plan_graph``.
 
 The text is ROSPlan's byte for byte (viewers and tests compare it), except that an action without
 parameters is labelled ``name()`` where ROSPlan prints an unbalanced ``name(``.

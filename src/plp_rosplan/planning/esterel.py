@@ -1,4 +1,4 @@
-"""ROSPlan's Esterel plan: a temporal partial order of action start/end nodes (reference §3.4.2).
+"""ROSPlan's Esterel plan: a temporal partial order of action start/end nodes.
 
 The construction follows the C++ ``PDDLEsterelPlanParser`` rule for rule, so the graph has the same
 nodes, edges, ids and bounds (the amazon test plan gives 13 nodes and 21 edges): nodes are visited

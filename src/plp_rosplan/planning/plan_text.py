@@ -4,7 +4,7 @@ Plan line format (what every ROSPlan planner interface publishes on ``planner_ou
 
     0.000: (movetob ball)  [0.001]
 
-The reading rules are ROSPlan's (reference §3.4), quirks included, so that a plan read here gives the
+The reading rules are ROSPlan's POPF plan reading, quirks included, so that a plan read here gives the
 same actions, ids and times as the C++ parsers: reading stops at the first line shorter than two
 characters, lines lacking any of ``[ ] ( ) :`` are skipped, numbers are read like C ``atof``.
 """

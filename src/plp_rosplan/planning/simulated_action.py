@@ -1,4 +1,4 @@
-"""What ROSPlan's ``simulatedAction`` does for one dispatched action, without the ROS plumbing (§3.6, §4.1).
+"""What ROSPlan's ``simulatedAction`` does for one dispatched action, without the ROS plumbing.
 
 An action is "executed" by applying its at-start effects, waiting its duration, and applying its
 at-end effects on success.  A simulated failure rolls the at-start effects back (``effects.undo``;

@@ -1,4 +1,4 @@
-"""Problem loading (reference 3.1.1) on ROSPlan's amazon test problem and the rich fixture."""
+"""Problem loading on ROSPlan's amazon test problem and the rich fixture."""
 
 from kb_fixtures import NOW, described, load
 

@@ -1,4 +1,4 @@
-"""ROSPlan's matching rule (reference 6.2)."""
+"""ROSPlan's matching rule: case-insensitive names, "" values as wildcards."""
 
 import pytest
 

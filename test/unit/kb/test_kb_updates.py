@@ -1,4 +1,4 @@
-"""Update semantics of reference 6.3, queries of 6.4 and listings of 3.1 / 6.5."""
+"""Update semantics, queries and listings of ROSPlan's knowledge base."""
 
 import random
 

@@ -1,4 +1,4 @@
-"""ROSPlan's operator-details split (reference 3.1.2) and grounding."""
+"""ROSPlan's operator-details split (conditions and effects by time) and grounding."""
 
 from plp_rosplan.pddl.details import FormulaRef, grounded, operator_details
 from plp_rosplan.pddl.model import Atom, Constant, Imply, Or, Timed, Variable

@@ -5,7 +5,7 @@ from pathlib import Path
 import pytest
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "plp"
-# Copies of the original PLP schemas and examples (shared/reference), so the suite is self-contained.
+# Copies of the original 2017 PLP schemas and examples, so the suite is self-contained.
 REFERENCE = Path(__file__).resolve().parents[2] / "fixtures" / "reference"
 
 
