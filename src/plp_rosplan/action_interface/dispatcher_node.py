@@ -42,7 +42,7 @@ from plp_rosplan.action_interface.configure import (
 )
 from plp_rosplan.action_interface.fleet_dispatch import OutOfServiceOnTimeout, serves
 from plp_rosplan.action_interface.goal_gate import GoalGate
-from plp_rosplan.action_interface.runtime import DispatcherRuntime
+from plp_rosplan.action_interface.runtime import DispatcherRuntime, PlannerPort
 from plp_rosplan.compiler.assumption_file import AssumptionFileError
 from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.kb.items import KnowledgeItem, fact
@@ -351,7 +351,7 @@ def _start(config: Configuration) -> DispatcherRuntime:
         [config.wiring.stop.channel] if config.wiring.stop is not None else []
     )
     module = RosModule(sent, dict(config.types), events, float(param("service_wait", 5.0)))
-    planner = RosPlanner(
+    planner: PlannerPort = RosPlanner(
         private_name(str(param("action_feedback_topic", ACTION_FEEDBACK_TOPIC))),
         str(param("replan_service", REQUEST_REPLAN_SERVICE)),
     )

@@ -99,7 +99,9 @@ class ModuleDriver:
             except EvaluationError as error:
                 raise EvaluationError(f"{constant.path}: {error}") from None
             write_path(message, constant.path, convert_value(value, field_type(cls, constant.path)))
-        for route in trigger.writings if values is not None else ():
+        if values is None:
+            return message
+        for route in trigger.writings:
             try:
                 value = values.value(route.parameter)
             except EvaluationError:

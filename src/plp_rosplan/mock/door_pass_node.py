@@ -81,7 +81,7 @@ class DoorPassNode:
             if self.stop_requested.is_set():
                 self.cmd_vel.publish(Twist())
                 return "stopped"
-            step = run.step(self.odom.pose, rospy.get_time())
+            step = run.step(self.odom.pose_since(start), rospy.get_time())
             command = Twist()
             command.linear.x, command.angular.z = step.linear, step.angular
             self.cmd_vel.publish(command)

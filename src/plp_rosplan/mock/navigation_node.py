@@ -78,7 +78,7 @@ class NavigationNode:
                 self.cmd_vel.publish(Twist())
                 self.server.set_preempted(MoveBaseResult(), "goal cancelled")
                 return None
-            pose = self.odom.pose
+            pose = self.odom.pose_since(start)
             step = run.step(pose, rospy.get_time())
             command = Twist()
             command.linear.x, command.angular.z = step.linear, step.angular

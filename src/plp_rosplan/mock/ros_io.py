@@ -108,6 +108,12 @@ class Odom:
             rospy.sleep(0.05)
         return self.pose
 
+    def pose_since(self, first: Pose2D) -> Pose2D:
+        """The latest pose once :meth:`wait_for_pose` has given ``first``: a received pose is only
+        ever replaced by a newer one, so from then on there always is one."""
+        latest = self.pose
+        return first if latest is None else latest
+
 
 class GripperSensor:
     """Whether the gripper holds an object, from /gripper/object_detected."""

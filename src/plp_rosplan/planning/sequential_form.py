@@ -98,9 +98,8 @@ def effect_conjuncts(effect: Effect | None) -> Iterator[Effect]:
     if effect is None:
         return
     if isinstance(effect, And):
-        # the model's And holds formulas; inside an effect they are effects
         for operand in effect.operands:
-            yield from effect_conjuncts(cast(Effect, operand))
+            yield from effect_conjuncts(operand)
     else:
         yield effect
 
@@ -124,7 +123,7 @@ def timed_effects(action: Action, effect: Effect | None = None) -> Iterator[tupl
             continue
         if not isinstance(item, Timed):
             raise RouteUnavailable(f"'{action.name}' has an effect without a time")
-        for inner in effect_conjuncts(cast(Effect, item.formula)):
+        for inner in effect_conjuncts(item.formula):
             yield item.when, inner
 
 
@@ -228,9 +227,7 @@ def _instantaneous(action: Action, own_envelope: frozenset[str], used_up: frozen
         effects.append(effect)
     written = {_target(e) for e in effects}
     effects.extend(Not(atom) for atom in consumed if atom not in written)
-    # the model's And holds formulas; as an action's effect it holds effects
-    effect = cast(Effect, And(tuple(cast(list[Formula], effects))))
-    return Action(action.name, action.params, And(tuple(conditions)), effect, None, action.line)
+    return Action(action.name, action.params, And(tuple(conditions)), And(tuple(effects)), None, action.line)
 
 
 def _target(effect: Effect) -> Atom | FunctionTerm | None:
@@ -295,7 +292,7 @@ def _effect_nodes(effect: Effect | None) -> Iterator[Atom | FunctionTerm]:
     elif isinstance(effect, (When, ForallEffect)):
         yield from _effect_nodes(effect.effect)
     elif isinstance(effect, Timed):
-        yield from _effect_nodes(cast(Effect, effect.formula))
+        yield from _effect_nodes(effect.formula)
 
 
 def _effect_reads(effect: Effect) -> Iterator[Atom | FunctionTerm]:
