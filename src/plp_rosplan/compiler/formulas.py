@@ -18,10 +18,13 @@ is optimistic, the dispatcher checks it), and it drops the ``OR``, ``not``, ``fo
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import overload
+
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.numeric import Unplanned, index_names, numeric_expression
 from plp_rosplan.compiler.scope import Scope
-from plp_rosplan.pddl.model import And, Atom, Comparison, Exists, Forall, Formula, Not, Or
+from plp_rosplan.pddl.model import And, Atom, Comparison, Exists, Forall, Formula, Literal, Not, Or
 from plp_rosplan.plp.conditions import (
     AndCondition,
     Condition,
@@ -77,11 +80,19 @@ def known_value_atom(name: str, fields: tuple[str, ...], scope: Scope, line: int
     return declared_atom(naming.known_value(name), fields, scope, line)
 
 
+@overload
+def negate(formula: Literal) -> Literal: ...
+
+
+@overload
+def negate(formula: Formula) -> Formula: ...
+
+
 def negate(formula: Formula) -> Formula:
     return formula.operand if isinstance(formula, Not) else Not(formula)
 
 
-def conjunction(parts: list) -> Formula | None:
+def conjunction(parts: Sequence[Formula]) -> Formula | None:
     """``(and ...)`` of the distinct parts, the part itself if one, None if none."""
     unique = list(dict.fromkeys(parts))
     if not unique:
@@ -123,7 +134,7 @@ def _monitored_kind(name: str, scope: Scope) -> str | None:
 
 def boolean_literal(
     name: str, fields: tuple[str, ...], positive: bool, scope: Scope, line: int
-) -> Formula | None:
+) -> Literal | None:
     atom = predicate_atom(name, fields, scope, line)
     if atom is None:
         return None

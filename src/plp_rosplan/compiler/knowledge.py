@@ -28,7 +28,7 @@ from collections.abc import Callable
 from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.actions import ActionSchema
 from plp_rosplan.compiler.findings import Report
-from plp_rosplan.compiler.formulas import negate
+from plp_rosplan.compiler.formulas import conjunction, negate
 from plp_rosplan.pddl.model import (
     And,
     Assign,
@@ -39,10 +39,13 @@ from plp_rosplan.pddl.model import (
     ForallEffect,
     Formula,
     Imply,
+    Literal,
     Not,
     Or,
     Timed,
     When,
+    as_literal,
+    literal_atom,
 )
 
 IsWorld = Callable[[str], bool]
@@ -52,13 +55,24 @@ def is_world_predicate(predicate: str) -> bool:
     return naming.reserved_prefix(predicate) is None
 
 
+def _world_literal(item: Formula | Effect, world: IsWorld) -> Literal | None:
+    literal = as_literal(item)
+    return literal if literal is not None and world(literal_atom(literal).predicate) else None
+
+
+def _known_atom(literal: Literal) -> Atom:
+    """K(literal) of a world literal: ``know_p`` for p, ``know_not_p`` for (not p)."""
+    atom = literal_atom(literal)
+    known = naming.know_false if isinstance(literal, Not) else naming.know_true
+    return Atom(known(atom.predicate), atom.args)
+
+
 def know(formula: Formula, world: IsWorld = is_world_predicate) -> Formula:
     """K(formula): the formula holds and is known to hold."""
+    literal = _world_literal(formula, world)
+    if literal is not None:
+        return _known_atom(literal)
     match formula:
-        case Atom(predicate=predicate, args=args) if world(predicate):
-            return Atom(naming.know_true(predicate), args)
-        case Not(operand=Atom(predicate=predicate, args=args)) if world(predicate):
-            return Atom(naming.know_false(predicate), args)
         case Not(operand=Not(operand=inner)):
             return know(inner, world)
         case Not(operand=And(operands=operands)):
@@ -91,12 +105,12 @@ def known_conditions(conditions: list[Formula], world: IsWorld = is_world_predic
     return list(dict.fromkeys(part for c in conditions for part in (c, know(c, world))))
 
 
-def _literal_knowledge(literal: Formula, world: IsWorld) -> tuple[list[Effect], list[Effect]]:
+def _literal_knowledge(item: Formula | Effect, world: IsWorld) -> tuple[list[Effect], list[Effect]]:
     """(K(literal) made true, K(not literal) made false) for a world literal, else empty lists."""
-    atom = literal.operand if isinstance(literal, Not) else literal
-    if not isinstance(atom, Atom) or not world(atom.predicate):
+    literal = _world_literal(item, world)
+    if literal is None:
         return [], []
-    return [know(literal, world)], [Not(know(negate(literal), world))]
+    return [_known_atom(literal)], [Not(_known_atom(negate(literal)))]
 
 
 def _effect_literals(effect: Effect) -> list[Effect]:
@@ -173,7 +187,7 @@ def know_schema(schema: ActionSchema, report: Report) -> ActionSchema:
     translated.start_conditions = known_conditions(schema.start_conditions)
     translated.invariants = known_conditions(schema.invariants)
     if schema.maintained is not None:
-        translated.maintained = _one(known_conditions([schema.maintained]))
+        translated.maintained = conjunction(known_conditions([schema.maintained]))
     translated.start_effects = effects(schema.start_effects)
     translated.end_effects = effects(schema.end_effects)
     translated.released = effects(schema.released)
@@ -186,5 +200,5 @@ def lift_goal(goal: Formula | None) -> Formula | None:
     """A goal as a K-goal: every part must hold and be known."""
     if goal is None:
         return None
-    parts = list(goal.operands) if isinstance(goal, And) else [goal]
+    parts: list[Formula] = list(goal.operands) if isinstance(goal, And) else [goal]
     return And(tuple(known_conditions(parts)))

@@ -27,7 +27,7 @@ from dataclasses import dataclass
 from plp_rosplan.compiler.actions import ActionSchema, KnownValue
 from plp_rosplan.compiler.compilation import Compilation, compile_library
 from plp_rosplan.compiler.options import CompileOptions
-from plp_rosplan.pddl.model import And, Atom, Domain, Not
+from plp_rosplan.pddl.model import And, Atom, Domain, Not, as_literal, literal_atom
 from plp_rosplan.plp.library_loader import Library
 from plp_rosplan.plp.plp_model import PLP, PLPKind
 
@@ -116,11 +116,11 @@ def _sensed_literals(schema: ActionSchema, domain: Domain) -> tuple[FactPattern,
     sensed = schema.sensed
     literals = list(sensed.operands) if isinstance(sensed, And) else [sensed] if sensed else []
     patterns = []
-    for literal in literals:
-        atom = literal.operand if isinstance(literal, Not) else literal
-        if not isinstance(atom, Atom):
+    for part in literals:
+        literal = as_literal(part)
+        if literal is None:
             return ()
-        patterns.append(_pattern(atom, domain, not isinstance(literal, Not)))
+        patterns.append(_pattern(literal_atom(literal), domain, not isinstance(literal, Not)))
     return tuple(patterns)
 
 

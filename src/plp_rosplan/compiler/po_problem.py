@@ -54,6 +54,8 @@ from plp_rosplan.pddl.model import (
     Timed,
     TypedName,
     When,
+    as_literal,
+    literal_atom,
 )
 
 MAX_GROUND_FACTS = 200_000
@@ -117,9 +119,10 @@ def _patterns(schemas: Iterable[ActionSchema]) -> tuple[PatternsByPredicate, Pat
                         Pattern(schema.name, atom, tuple(sorted(scope.items())))
                     )
         sensed = schema.sensed
-        for literal in sensed.operands if isinstance(sensed, And) else (sensed,) if sensed else ():
-            atom = literal.operand if isinstance(literal, Not) else literal
-            if isinstance(atom, Atom):
+        for part in sensed.operands if isinstance(sensed, And) else (sensed,) if sensed else ():
+            literal = as_literal(part)
+            if literal is not None:
+                atom = literal_atom(literal)
                 senses.setdefault(atom.predicate, []).append(
                     Pattern(schema.name, atom, tuple(sorted(types.items())))
                 )

@@ -9,7 +9,8 @@ Conditions and effects share three connectives, ``Not``, ``And`` and ``Timed``, 
 what they hold: a condition is made of ``Not[Formula]``, ``And[Formula]`` and ``Timed[Formula]``, an
 effect of ``Not[Atom]`` (a delete), ``And[Effect]`` and ``Timed[Effect]``.  The two are therefore
 distinct types for the type checker (an ``Or`` inside an effect, or a delete of a conjunction, is a
-type error) while ``(not (p))`` is one value wherever it is written.
+type error) while ``(not (p))`` is one value wherever it is written.  A ``Literal``, an atom or a
+negated atom, is both; ``as_literal`` checks whether a condition or an effect is one.
 
 A type is a name, or ``(either a b)`` written with single spaces (``either_type``); ``type_members``
 gives the names it stands for.
@@ -163,6 +164,24 @@ class ForallEffect:
 # An effect is a conjunction (And) of: Atom (add), Not(Atom) (delete), Assign, When, ForallEffect,
 # each possibly wrapped in Timed for durative actions.
 Effect = Atom | Not[Atom] | And["Effect"] | Assign | When | ForallEffect | Timed["Effect"]
+
+# An add or a delete as an effect, a fact that holds or does not as a condition.
+Literal = Atom | Not[Atom]
+
+
+def as_literal(item: Formula | Effect) -> Literal | None:
+    """The condition or effect as a literal when it is one, else None."""
+    match item:
+        case Atom():
+            return item
+        case Not(operand=Atom() as atom):
+            return Not(atom)
+    return None
+
+
+def literal_atom(literal: Literal) -> Atom:
+    return literal.operand if isinstance(literal, Not) else literal
+
 
 # ---------------------------------------------------------------- declarations
 
