@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
-# Runs the unit tests (pytest, no ROS master) and the integration tests (each rostest file starts its
-# own master). Exit status is non-zero if anything failed or if no test ran at all.
+# Runs the lint (tools/lint.sh: ruff and mypy), the unit tests (pytest, no ROS master) and the
+# integration tests (each rostest file starts its own master); `unit` or `rostest` runs only those.
+# The lint comes first so that the run ends with the tests' summaries. Exit status is non-zero on any
+# lint finding, if any test failed or if no test ran at all.
 set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 what="${1:-all}"
@@ -8,6 +10,10 @@ what="${1:-all}"
 source "$root/env.sh"
 cd "$root"
 status=0
+
+if [ "$what" = all ]; then
+  bash "$root/tools/lint.sh" || status=1
+fi
 
 if [ "$what" = unit ] || [ "$what" = all ]; then
   echo "== unit tests (pytest)"
