@@ -13,6 +13,9 @@
   <arg name="library" value="$(eval 'plps' if int(arg('robots')) == 1 else 'plps_fleet')"/>
   <!-- robots:=2: robot1's cup detector stalls this many first requests (its module times out) -->
   <arg name="stall_robot1" default="0"/>
+  <!-- robots:=2, false: start no robot's modules and dispatchers here; they run elsewhere (each
+       robot's robot_modules.launch, e.g. on its own computer) and the demo waits for them -->
+  <arg name="robot_modules" default="true"/>
   <arg name="plp_dir" default="$(find plp_rosplan)/$(arg library)"/>
   <arg name="problem_path" default="$(find plp_rosplan)/$(arg library)/problem_goal.pddl"/>
   <arg name="out_dir" default="$(env HOME)/.ros/plp_rosplan_demo"/>
@@ -28,6 +31,7 @@
     <param name="timeout" value="$(arg timeout)"/>
     <param name="robots" value="$(arg robots)"/>
     <param name="stall_robot1" value="$(arg stall_robot1)"/>
+    <param name="robot_modules" value="$(arg robot_modules)"/>
     <param name="stay_up" value="$(eval not arg('exit_when_done'))"/>
   </node>
 </launch>

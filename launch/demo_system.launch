@@ -16,7 +16,9 @@
   <!-- 2: the fleet demo (fleet_world.launch: two robots, each with its modules and dispatchers) -->
   <arg name="robots" default="1"/>
   <arg name="stall_robot1" default="0"/>
-  <arg name="planner_timeout" default="$(eval 10 if int(arg('robots')) == 1 else 240)"/>
+  <arg name="robot_modules" default="true"/>
+  <!-- the portfolio plans either building in about 2 s -->
+  <arg name="planner_timeout" default="$(eval 10 if int(arg('robots')) == 1 else 30)"/>
 
   <!-- The cost search stops once no cheaper plan came for this long (Fast Downward's anytime
        search improves within tenths of a second; every second here delays each replan). -->
@@ -50,6 +52,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="dispatchers_launch" value="$(arg dispatchers_launch)"/>
     <arg name="stall_robot1" value="$(arg stall_robot1)"/>
+    <arg name="robot_modules" value="$(arg robot_modules)"/>
   </include>
 
   <include if="$(eval int(arg('robots')) == 1)" file="$(find plp_rosplan)/launch/sim_world.launch">

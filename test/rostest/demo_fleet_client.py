@@ -51,7 +51,7 @@ class FleetDelivery(unittest.TestCase):
     @classmethod
     def setUpClass(cls) -> None:
         rospy.init_node("demo_fleet_client")
-        cls.result = wait_for_result(float(rospy.get_param("~result_timeout", 950.0)))
+        cls.result = wait_for_result(float(rospy.get_param("~result_timeout", 360.0)))
         journal = Path(rospy.get_param("/plp_demo/out_dir")) / "execution_log.jsonl"
         if journal.exists():
             cls.events = [json.loads(line) for line in journal.read_text().splitlines() if line.strip()]
@@ -74,9 +74,15 @@ class FleetDelivery(unittest.TestCase):
             (a["name"], b["name"])
             for a in first
             for b in second
-            if a["start"] < b["end"] and b["start"] < a["end"]
+            if a["attempt"] == b["attempt"]
+            and a["start"] < b["end"]
+            and b["start"] < a["end"]
+            and b["succeeded"]
         ]
-        self.assertTrue(overlapping, f"no action of robot1 overlaps one of robot2: {self.runs}")
+        self.assertTrue(
+            overlapping,
+            f"no action of robot1 overlaps one that robot2 finished in the same plan: {self.runs}",
+        )
 
     def test_3_robot1_times_out_and_robot2_recovers_after_a_replan(self) -> None:
         [timeout] = [

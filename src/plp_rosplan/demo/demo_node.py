@@ -21,8 +21,8 @@ from rosplan_dispatch_msgs.srv import DispatchService
 from rosplan_knowledge_msgs.msg import StatusUpdate
 from std_msgs.msg import String
 
-from plp_rosplan.demo.fleet_demo import fleet_arguments
-from plp_rosplan.demo.steps import DemoFiles, StepError, prepare
+from plp_rosplan.demo.fleet_demo import fleet_arguments, fleet_robots, missing_dispatchers
+from plp_rosplan.demo.steps import DemoFiles, StepError, dispatcher_nodes, prepare
 from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, kb_path
 from plp_rosplan.report.journal import Journal
 from plp_rosplan.report.timeline import draw_timeline
@@ -163,6 +163,10 @@ def main() -> None:
     print(f"coffee delivery, seed {seed}: system starting (log {files.out_dir / 'system.log'})", flush=True)
     try:
         rospy.wait_for_service(PLAN_SUPERVISOR + "/supervise", timeout=60)
+        dispatchers = dispatcher_nodes(plp_dir, files.dispatchers, fleet_robots())
+        missing = missing_dispatchers(dispatchers, float(param("dispatcher_wait", 60.0)))
+        if missing:
+            raise rospy.ROSException(f"these dispatchers do not listen for actions: {', '.join(missing)}")
         rospy.ServiceProxy(PLAN_SUPERVISOR + "/supervise", DispatchService)()
         deadline = time.monotonic() + timeout
         while recorder.result is None and time.monotonic() < deadline and not rospy.is_shutdown():

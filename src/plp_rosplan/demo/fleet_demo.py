@@ -1,12 +1,19 @@
 """The two-robot coffee demo's settings, passed from ``demo.launch robots:=2`` to the system launch.
 
-``~robots`` (1: the one-robot demo; 2: plps_fleet/, fleet_world.launch) and ``~stall_robot1`` (how
-many first requests robot1's cup detector stalls: a seeded module timeout that robot2 recovers).
+``~robots`` (1: the one-robot demo; 2: plps_fleet/, fleet_world.launch), ``~stall_robot1`` (how
+many first requests robot1's cup detector stalls: a seeded module timeout that robot2 recovers) and
+``~robot_modules`` (false: the robots' modules and dispatchers are started elsewhere, e.g. on the
+robots' own computers, and the demo waits for them).
 """
 
 from __future__ import annotations
 
+import time
+
+import rosgraph
 import rospy
+
+from plp_rosplan.ros_node_support import ACTION_DISPATCH_TOPIC
 
 SUPPORTED_ROBOTS = (1, 2)
 
@@ -21,4 +28,31 @@ def fleet_arguments() -> list[str]:
         )
     if robots == 1:
         return []
-    return [f"robots:={robots}", f"stall_robot1:={int(rospy.get_param('~stall_robot1', 0))}"]
+    return [
+        f"robots:={robots}",
+        f"stall_robot1:={int(rospy.get_param('~stall_robot1', 0))}",
+        f"robot_modules:={str(bool(rospy.get_param('~robot_modules', True))).lower()}",
+    ]
+
+
+def fleet_robots() -> list[str]:
+    """The robots' PDDL objects and namespaces (none for the one-robot demo)."""
+    robots = int(rospy.get_param("~robots", 1))
+    return [f"robot{number}" for number in range(1, robots + 1)] if robots > 1 else []
+
+
+def missing_dispatchers(nodes: list[str], timeout: float) -> list[str]:
+    """Waits until every node of ``nodes`` subscribes to the action dispatch topic; returns those
+    that did not within ``timeout`` s.  An action dispatched before its dispatcher listens is lost,
+    and a plan is found in about two seconds, sooner than a robot's dispatchers come up."""
+    master = rosgraph.Master(rospy.get_name())
+    deadline = time.monotonic() + timeout
+    while True:
+        _, subscriptions, _ = master.getSystemState()
+        listening = {
+            node for topic, nodes in subscriptions if topic == ACTION_DISPATCH_TOPIC for node in nodes
+        }
+        missing = [node for node in nodes if node not in listening]
+        if not missing or time.monotonic() > deadline or rospy.is_shutdown():
+            return missing
+        rospy.sleep(0.2)

@@ -12,6 +12,9 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
+from plp_rosplan.plp.library_loader import load_library
+from plp_rosplan.plp.robot_scope import robot_parameter
+
 
 class StepError(RuntimeError):
     """A preparation step failed; the message holds the command's own output."""
@@ -89,3 +92,19 @@ def prepare(plp_dir: Path, problem: Path, files: DemoFiles) -> list[str]:
     compiled = run_plp("compile", str(plp_dir), "-o", str(files.domain.parent), "--problem", str(problem))
     generated = run_plp("generate", str(plp_dir), "-o", str(files.dispatchers))
     return [compiled, generated]
+
+
+def dispatcher_nodes(plp_dir: Path, dispatchers: Path, robots: list[str]) -> list[str]:
+    """The ROS names of the generated dispatchers once they run: one per PLP of ``dispatchers``
+    (``plp_<name>_dispatcher.py``), under each robot's namespace for a per-robot PLP of ``plp_dir``.
+    """
+    library = load_library(plp_dir)
+    names = []
+    for script in sorted(dispatchers.glob("plp_*_dispatcher.py")):
+        node = script.stem
+        plp = library.plps.get(node.removeprefix("plp_").removesuffix("_dispatcher"))
+        if plp is not None and robot_parameter(plp) is not None:
+            names.extend(f"/{robot}/{node}" for robot in robots)
+        else:
+            names.append(f"/{node}")
+    return names
