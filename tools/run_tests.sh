@@ -35,5 +35,15 @@ if [ "$what" = rostest ] || [ "$what" = all ]; then
   done
   echo "rostest: $passed passed, $failed failed"
   [ $failed -eq 0 ] || status=1
+  # scripts that start their own master and several roslaunch sessions (exit 77: skipped here)
+  for script in test/machines/*.py; do
+    name="$(basename "$script")"
+    log="$PLP_ROSPLAN_WS/machines-${name%.py}.log"
+    python "$script" >"$log" 2>&1
+    rc=$?
+    if [ $rc -eq 0 ]; then echo "  PASS $name"
+    elif [ $rc -eq 77 ]; then echo "  SKIP $name: $(tail -n 1 "$log")"
+    else echo "  FAIL $name (log: $log)"; grep -E 'FAIL' "$log" | head -n 20 | sed 's/^/      /'; status=1; fi
+  done
 fi
 exit $status
