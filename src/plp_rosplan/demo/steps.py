@@ -99,7 +99,7 @@ def dispatcher_nodes(plp_dir: Path, dispatchers: Path, robots: list[str]) -> lis
     (``plp_<name>_dispatcher.py``), under each robot's namespace for a per-robot PLP of ``plp_dir``.
     """
     library = load_library(plp_dir)
-    names = []
+    names: list[str] = []
     for script in sorted(dispatchers.glob("plp_*_dispatcher.py")):
         node = script.stem
         plp = library.plps.get(node.removeprefix("plp_").removesuffix("_dispatcher"))

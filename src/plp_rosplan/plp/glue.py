@@ -476,8 +476,11 @@ def _import_problem(type_name: TypeName) -> str | None:
     return None if hasattr(module, type_name.name) else f"{type_name.module} has no {type_name.name}"
 
 
-def check_against_plp(glue: Glue, plp: PLP, sink: DiagnosticSink) -> None:
-    """Cross-checks a glue file with its PLP; ``sink`` belongs to the glue file."""
+def check_against_plp(
+    glue: Glue, plp: PLP, sink: DiagnosticSink, *, sourced: frozenset[str] = frozenset()
+) -> None:
+    """Cross-checks a glue file with its PLP; ``sink`` belongs to the glue file.  ``sourced``: the
+    execution parameters the module gets another way (a per-robot PLP's robot is its namespace)."""
     for location in glue.parameter_locations:
         _check_location(location, plp, sink)
     for binding in glue.variable_bindings:
@@ -509,6 +512,7 @@ def check_against_plp(glue: Glue, plp: PLP, sink: DiagnosticSink) -> None:
         if (
             glue.location(parameter.ref) is None
             and parameter.name not in read_by_trigger
+            and parameter.name not in sourced
             and not glue.is_planning_only(parameter.ref)
         ):
             sink.warning(

@@ -19,7 +19,7 @@ from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, PLPError, ha
 from plp_rosplan.plp.glue import Glue, check_against_plp, read_glue
 from plp_rosplan.plp.model_builder import read_plp
 from plp_rosplan.plp.plp_model import PLP
-from plp_rosplan.plp.robot_scope import check_templates
+from plp_rosplan.plp.robot_scope import check_templates, sourced_by_namespace
 from plp_rosplan.plp.xmlio import (
     GLUE_ROOT,
     SCHEMA_OF_ROOT,
@@ -70,7 +70,7 @@ def _check_glue(
         return None, sorted(sink.diagnostics)
     glue = read_glue(document, sink, check_imports=check_imports)
     if plp is not None:
-        check_against_plp(glue, plp, sink)
+        check_against_plp(glue, plp, sink, sourced=sourced_by_namespace(glue, plp))
         check_templates(glue, plp, sink)
     return (None if sink.has_errors else glue), sorted(sink.diagnostics)
 

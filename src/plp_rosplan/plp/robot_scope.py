@@ -52,6 +52,13 @@ def is_templated(glue: Glue | None) -> bool:
     return bool(glue.namespace) or any("$" in c.name for c in glue.channels())
 
 
+def sourced_by_namespace(glue: Glue, plp: PLP) -> frozenset[str]:
+    """The robot parameter of ``plp`` when ``glue``'s templates place the module under the robot's
+    namespace: the module learns its robot from where it runs, not from a parameter_location."""
+    robot = robot_parameter(plp)
+    return frozenset({robot.name}) if robot is not None and is_templated(glue) else frozenset()
+
+
 def _named_texts(glue: Glue) -> list[tuple[str, str, int]]:
     """Every text that may hold templates: (what, text, line), each written occurrence once."""
     texts = [("namespace", glue.namespace, glue.line)] if glue.namespace is not None else []

@@ -87,3 +87,16 @@ def test_validate_refuses_a_stray_dollar(library_copy, capsys):
     glue.write_text(glue.read_text().replace('namespace="/${robot}"', 'namespace="/$robot"', 1))
     assert run(["validate", str(library_copy)]) == 1
     assert 'has a "$" outside a template: write ${parameter}' in capsys.readouterr().out
+
+
+def test_the_namespace_is_the_source_of_the_robot_parameter(library_copy, capsys):
+    assert run(["validate", str(FLEET)]) == 0
+    assert "'robot'" not in capsys.readouterr().out
+    glue = library_copy / "navigate_glue.xml"
+    glue.write_text(glue.read_text().replace(' namespace="/${robot}"', "", 1))
+    assert run(["validate", str(library_copy)]) == 0
+    assert (
+        f"{glue}:4: warning: execution parameter 'robot' of navigate (line 9) has no source: no "
+        "parameter_location sends it and no trigger field_value reads it; if only the planner needs it, "
+        'add <planning_only><param name="robot"/></planning_only>'
+    ) in capsys.readouterr().out.splitlines()
