@@ -24,7 +24,7 @@ if [ "$what" = unit ] || [ "$what" = all ]; then
 fi
 
 if [ "$what" = rostest ] || [ "$what" = all ]; then
-  echo "== integration tests (rostest)"
+  echo "== integration tests (rostest files, then multi-machine scripts)"
   passed=0; failed=0; failed_names=()
   shopt -s nullglob
   files=(test/rostest/*.test)
@@ -39,17 +39,18 @@ if [ "$what" = rostest ] || [ "$what" = all ]; then
       grep -E 'FAIL|ERROR|Error|assert' "$log" | head -n 20 | sed 's/^/      /'
     fi
   done
-  echo "rostest: $passed passed, $failed failed"
-  [ $failed -eq 0 ] || status=1
   # scripts that start their own master and several roslaunch sessions (exit 77: skipped here)
+  skipped=0
   for script in test/machines/*.py; do
     name="$(basename "$script")"
     log="$PLP_ROSPLAN_WS/machines-${name%.py}.log"
     python "$script" >"$log" 2>&1
     rc=$?
-    if [ $rc -eq 0 ]; then echo "  PASS $name"
-    elif [ $rc -eq 77 ]; then echo "  SKIP $name: $(tail -n 1 "$log")"
-    else echo "  FAIL $name (log: $log)"; grep -E 'FAIL' "$log" | head -n 20 | sed 's/^/      /'; status=1; fi
+    if [ $rc -eq 0 ]; then passed=$((passed + 1)); echo "  PASS $name"
+    elif [ $rc -eq 77 ]; then skipped=$((skipped + 1)); echo "  SKIP $name: $(tail -n 1 "$log")"
+    else failed=$((failed + 1)); echo "  FAIL $name (log: $log)"; grep -E 'FAIL' "$log" | head -n 20 | sed 's/^/      /'; fi
   done
+  echo "integration: $passed passed, $failed failed, $skipped skipped"
+  [ $failed -eq 0 ] || status=1
 fi
 exit $status
