@@ -11,6 +11,7 @@ anything.  Exit status 0 when written,
 from __future__ import annotations
 
 import argparse
+import gc
 from pathlib import Path
 
 from plp_rosplan.compiler.check import check_written
@@ -54,6 +55,10 @@ def run(arguments: argparse.Namespace) -> int:
     if arguments.assume and arguments.mode != Mode.PO.value:
         print("plp compile: --assume is for --mode po")
         return 1
+    # Loading and compiling a library makes many long-lived objects and no garbage cycles worth
+    # collecting before this one-shot command ends: the cyclic collector's rescans of them cost
+    # about a third of compiling.
+    gc.disable()
     library, diagnostics = survey([arguments.plp_dir])
     errors = [d for d in diagnostics if d.is_error]
     for diagnostic in errors:

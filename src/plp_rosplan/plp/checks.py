@@ -155,15 +155,19 @@ def _nodes(root: object) -> list[object]:
     """Every model node under ``root`` (pre-order), not descending into expressions."""
     found: list[object] = []
     pending: list[object] = [root]
+    pop, push, fields_of = pending.pop, pending.append, _node_fields
     while pending:
-        node = pending.pop()
+        node = pop()
         if isinstance(node, tuple):
-            pending.extend(reversed(node))
+            pending.extend(node[::-1])
             continue
-        names = _node_fields[type(node)]
+        names = fields_of[type(node)]
         if names is not None:
             found.append(node)
-            pending.extend(getattr(node, name) for name in reversed(names))
+            for name in names[::-1]:
+                value = getattr(node, name)
+                if _may_use_names[type(value)]:
+                    push(value)
     return found
 
 

@@ -636,12 +636,24 @@ def _iter_names(expr: Expr) -> Iterator[str]:
         yield from _iter_names(child)
 
 
+# By identity, holding the expression so that its id is not reused: parsed expressions are shared
+# by every PLP with the same text, and the checks and the compiler ask for their names many times.
+_names_by_identity: dict[int, tuple[Expr, tuple[str, ...]]] = {}
+
+
 def names_used(expr: Expr) -> tuple[str, ...]:
     """The parameter, variable and constant names an expression reads, once each, in order.
 
     Function names and field names are not names: ``min(scan.ranges)`` uses only ``scan``.
     """
-    return tuple(dict.fromkeys(_iter_names(expr)))
+    kept = _names_by_identity.get(id(expr))
+    if kept is not None:
+        return kept[1]
+    names = tuple(dict.fromkeys(_iter_names(expr)))
+    if len(_names_by_identity) >= _TEXTS_KEPT:
+        _names_by_identity.clear()
+    _names_by_identity[id(expr)] = (expr, names)
+    return names
 
 
 def bare_words_as_strings(expr: Expr, declared: Container[str], *, is_value: bool = False) -> Expr:

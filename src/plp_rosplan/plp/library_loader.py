@@ -137,20 +137,33 @@ def _scan(path: Path) -> tuple[str | None, _Tree]:
     return (kind, tree) if kind in SCHEMA_OF_ROOT else (None, None)
 
 
-def _files(paths: Iterable[str | Path]) -> dict[Path, tuple[Path, str | None, _Tree]]:
+class _Resolved(dict[Path, Path]):
+    """``path.resolve()`` per path, each folder resolved once: resolving every file of a big library
+    anew walks its whole folder chain again for each file."""
+
+    def __missing__(self, path: Path) -> Path:
+        if path.parent == path or path.name == ".." or path.is_symlink():
+            resolved = path.resolve()
+        else:
+            resolved = self[path.parent] / path.name
+        self[path] = resolved
+        return resolved
+
+
+def _files(paths: Iterable[str | Path], resolved_of: _Resolved) -> dict[Path, tuple[Path, str | None, _Tree]]:
     """Each file to check once (by resolved path), as given, with its root kind and tree; folders
     keep only PLP and glue files."""
     found: dict[Path, tuple[Path, str | None, _Tree]] = {}
     for given in map(Path, paths):
         if given.is_dir():
             for candidate in sorted(given.rglob("*.xml")):
-                resolved = candidate.resolve()
+                resolved = resolved_of[candidate]
                 if resolved not in found:
                     kind, tree = _scan(candidate)
                     if kind is not None:
                         found[resolved] = (candidate, kind, tree)
-        elif given.resolve() not in found:
-            found[given.resolve()] = (given, *(_scan(given) if given.is_file() else (None, None)))
+        elif resolved_of[given] not in found:
+            found[resolved_of[given]] = (given, *(_scan(given) if given.is_file() else (None, None)))
     return found
 
 
@@ -168,7 +181,8 @@ def survey(paths: Iterable[str | Path], *, check_imports: bool = False) -> tuple
         diagnostics += sink.diagnostics
     plps: dict[str, PLP] = {}
     glues: dict[str, Glue] = {}
-    files = _files(p for p in given if p.exists())
+    resolved_of = _Resolved()
+    files = _files((p for p in given if p.exists()), resolved_of)
     trees = {resolved: tree for resolved, (_, _, tree) in files.items()}
     glue_files = [path for path, kind, _ in files.values() if kind == GLUE_ROOT]
     paired: set[Path] = set()
@@ -192,14 +206,14 @@ def survey(paths: Iterable[str | Path], *, check_imports: bool = False) -> tuple
         glue_path = find_glue(plp)
         diagnostics += _glue_location_warnings(plp, glue_path)
         if glue_path is not None:
-            paired.add(glue_path.resolve())
-            glue, found = _check_glue(glue_path, trees.pop(glue_path.resolve(), None), plp, check_imports)
+            paired.add(resolved_of[glue_path])
+            glue, found = _check_glue(glue_path, trees.pop(resolved_of[glue_path], None), plp, check_imports)
             diagnostics += found
             if glue is not None:
                 glues[plp.name] = glue
     for path in glue_files:
-        if path.resolve() not in paired:
-            diagnostics += _check_glue(path, trees.pop(path.resolve(), None), None, check_imports)[1]
+        if resolved_of[path] not in paired:
+            diagnostics += _check_glue(path, trees.pop(resolved_of[path], None), None, check_imports)[1]
     unique = sorted(set(diagnostics))
     return Library(plps, glues, tuple(d for d in unique if not d.is_error)), unique
 
