@@ -31,4 +31,8 @@
       <field_in_message field_name="message" part="response" />
     </ROS_service>
   </parameter_location>
+  <planning_only>
+    <param name="cup" />
+    <param name="room" />
+  </planning_only>
 </plps:code_generator_glue>

@@ -45,4 +45,7 @@
   <stop>
     <ROS_action name="/move_base" action_type="move_base_msgs/MoveBaseAction" />
   </stop>
+  <planning_only>
+    <param name="origin" />
+  </planning_only>
 </plps:code_generator_glue>

@@ -26,4 +26,8 @@
   <trigger>
     <ROS_service name="/cup_detector/detect" service_type="std_srvs/Trigger" />
   </trigger>
+  <planning_only>
+    <param name="cup" />
+    <param name="room" />
+  </planning_only>
 </plps:code_generator_glue>

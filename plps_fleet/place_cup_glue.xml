@@ -29,4 +29,8 @@
     </ROS_service>
   </parameter_location>
 
+  <planning_only>
+    <param name="cup" />
+    <param name="room" />
+  </planning_only>
 </plps:code_generator_glue>
