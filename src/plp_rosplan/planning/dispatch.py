@@ -356,7 +356,10 @@ class EsterelDispatch(Dispatch):
         return self._by_id.get(action_id)
 
     def _begin(self) -> None:
-        self._fire(self.plan.nodes[0])
+        # A dispatcher that has not received a plan yet holds one without nodes: nothing to start,
+        # so the dispatch ends at once, as the simple dispatcher's does on an empty plan.
+        if self.plan.nodes:
+            self._fire(self.plan.nodes[0])
 
     def _fire(self, node) -> None:
         self.state.fired_nodes.add(node.node_id)

@@ -252,6 +252,13 @@ def test_empty_esterel_plan_succeeds_at_once():
     assert dispatch.result.success
 
 
+def test_a_plan_without_nodes_ends_at_once_instead_of_crashing_the_dispatcher():
+    port = RecordingPort()
+    dispatch = EsterelDispatch(EsterelPlan(), port, ManualClock())
+    dispatch.start()
+    assert dispatch.result.success and port.sent == []
+
+
 def test_feedback_for_unknown_ids_is_ignored():
     port, clock = RecordingPort(), ManualClock()
     dispatch = SimpleDispatch(plan_of("a"), port, clock)
