@@ -1,8 +1,10 @@
 """``rosplan_parsing_interface``: planner output → CompletePlan (simple) or EsterelPlan (ROSPlan's parsers).
 
-Difference from ROSPlan: a plan line naming an unknown operator or lacking arguments is refused with
+Differences from ROSPlan: a plan line naming an unknown operator or lacking arguments is refused with
 its line number (``parse_plan_from_file`` answers ``plan_parsed: false``) instead of producing an
-action without parameters.
+action without parameters.  ``parse_plan`` called before the planner's output has arrived (clients call
+it right after ``planning_server`` returns, and the output is a topic message that may still be on its
+way) waits up to ``~planner_output_wait`` seconds (2) for it instead of parsing nothing.
 """
 
 from __future__ import annotations
@@ -33,7 +35,8 @@ class ParsingInterface:
         self.kind = kind
         self.kb = KnowledgeBaseClient(param("knowledge_base", ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT))
         self.epsilon = float(param("epsilon_time", 0.1))
-        self._lock = threading.Lock()
+        self._lock = threading.Condition()
+        self._output_wait = float(param("planner_output_wait", 2.0))
         self._planner_output = ""
         self._received = False
         rospy.Subscriber(
@@ -55,10 +58,11 @@ class ParsingInterface:
         with self._lock:
             self._planner_output = message.data
             self._received = True
+            self._lock.notify_all()
 
     def _parse_received(self, _request) -> EmptyResponse:
         with self._lock:
-            if not self._received:
+            if not self._lock.wait_for(lambda: self._received, timeout=self._output_wait):
                 rospy.loginfo("parse_plan: no planner output received since the last parse; nothing to parse")
                 return EmptyResponse()
             self._received = False
