@@ -7,7 +7,7 @@ Findings are :class:`~plp_rosplan.plp.diagnostics.Diagnostic` values, printed as
 
 from __future__ import annotations
 
-from plp_rosplan.plp.diagnostics import Diagnostic, Severity
+from plp_rosplan.plp.diagnostics import Diagnostic, Severity, in_order
 from plp_rosplan.plp.plp_model import PLP
 
 
@@ -41,7 +41,7 @@ class Report:
 
     @property
     def diagnostics(self) -> tuple[Diagnostic, ...]:
-        return tuple(sorted(self._findings))
+        return tuple(in_order(self._findings))
 
     @property
     def has_errors(self) -> bool:

@@ -14,7 +14,7 @@ one outcome for *different* conditions are not summed: P(s | c1) = 0.9 and P(s |
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import fields, is_dataclass
 from typing import TypeVar
 
@@ -33,6 +33,8 @@ from plp_rosplan.plp.conditions import (
     ParameterRef,
     PredicateCondition,
     PredicateEffect,
+    QuantifiedVariable,
+    Range,
     RangeCondition,
     condition_names,
     effect_names,
@@ -109,6 +111,9 @@ _CONDITIONS = (
     OrCondition,
 )
 _EFFECTS = (PredicateEffect, NotEffect, AssignmentEffect, ForallEffect, ConditionalEffect)
+# What holds no probability, distribution, progress measure or parameter: the checks that look
+# for those need not walk into conditions and effects, the bulk of a PLP's model.
+_WITHOUT_CHECKED_NODES = (*_EXPRESSIONS, *_CONDITIONS, *_EFFECTS, ParameterRef, QuantifiedVariable, Range)
 _TOLERANCE = 1e-9
 T = TypeVar("T")
 
@@ -136,6 +141,11 @@ def _fields_of_node(kind: type) -> tuple[str, ...] | None:
     return tuple(f.name for f in fields(kind))
 
 
+def _checked_fields_of(kind: type) -> tuple[str, ...] | None:
+    """The fields of a model class that may hold what :func:`_nodes` is for, None for the rest."""
+    return None if issubclass(kind, _WITHOUT_CHECKED_NODES) else _node_fields[kind]
+
+
 def _name_use_fields_of(kind: type) -> tuple[str, ...] | None:
     names = _node_fields[kind]
     return None if names is None else tuple(n for n in names if n not in ("name", "source"))
@@ -147,15 +157,17 @@ def _may_hold_names(kind: type) -> bool:
 
 
 _node_fields = _PerClass(_fields_of_node)
+_checked_fields = _PerClass(_checked_fields_of)
 _name_use_fields = _PerClass(_name_use_fields_of)
 _may_use_names = _PerClass(_may_hold_names)
 
 
 def _nodes(root: object) -> list[object]:
-    """Every model node under ``root`` (pre-order), not descending into expressions."""
+    """Every model node under ``root`` (pre-order) that may be or hold a probability, distribution,
+    progress measure or parameter: conditions, effects and expressions are left out."""
     found: list[object] = []
     pending: list[object] = [root]
-    pop, push, fields_of = pending.pop, pending.append, _node_fields
+    pop, push, fields_of = pending.pop, pending.append, _checked_fields
     while pending:
         node = pop()
         if isinstance(node, tuple):
@@ -171,23 +183,25 @@ def _nodes(root: object) -> list[object]:
     return found
 
 
-def _name_uses(node: object, line: int = 0) -> Iterator[NameUse]:
+def _name_uses(node: object, line: int, uses: list[NameUse]) -> None:
+    """Appends the names used under ``node`` to ``uses``, in document order (appending rather than
+    yielding: a generator per model node made this walk a large part of loading a library)."""
     if isinstance(node, tuple):
         for item in node:
-            yield from _name_uses(item, line)
+            _name_uses(item, line, uses)
     elif isinstance(node, _CONDITIONS):
-        yield from condition_names(node)
+        uses.extend(condition_names(node))
     elif isinstance(node, _EFFECTS):
-        yield from effect_names(node)
+        uses.extend(effect_names(node))
     elif isinstance(node, _EXPRESSIONS):
-        yield from (NameUse(n, line) for n in names_used(node))
+        uses.extend(NameUse(n, line) for n in names_used(node))
     elif isinstance(node, Parameter):
-        yield from (NameUse(f, node.line) for f in node.fields)
+        uses.extend(NameUse(f, node.line) for f in node.fields)
     elif isinstance(node, ParameterRef):
-        yield from (NameUse(n, node.line or line) for n in (node.name, *node.fields))
+        uses.extend(NameUse(n, node.line or line) for n in (node.name, *node.fields))
     elif isinstance(node, ConditionObservation):
-        yield NameUse(node.result_parameter_name, node.line)
-        yield from condition_names(node.condition)
+        uses.append(NameUse(node.result_parameter_name, node.line))
+        uses.extend(condition_names(node.condition))
     else:
         names = _name_use_fields[type(node)]
         if names is not None:
@@ -195,7 +209,7 @@ def _name_uses(node: object, line: int = 0) -> Iterator[NameUse]:
             for name in names:
                 value = getattr(node, name)
                 if _may_use_names[type(value)]:
-                    yield from _name_uses(value, here)
+                    _name_uses(value, here, uses)
 
 
 def check_declarations(plp: PLP, sink: DiagnosticSink) -> None:
@@ -217,8 +231,9 @@ def check_names(plp: PLP, sink: DiagnosticSink) -> None:
         uses = [NameUse(plp.result_parameter_name, plp.line)]
     else:
         uses = []
+    _name_uses(plp, 0, uses)
     seen: set[NameUse] = set()
-    for use in [*uses, *_name_uses(plp)]:
+    for use in uses:
         if use.name not in declared and use not in seen:
             seen.add(use)
             sink.warning(

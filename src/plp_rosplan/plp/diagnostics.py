@@ -10,6 +10,7 @@ from __future__ import annotations
 from collections.abc import Iterable
 from dataclasses import dataclass, replace
 from enum import Enum
+from operator import attrgetter
 from pathlib import Path
 
 
@@ -38,11 +39,21 @@ class Diagnostic:
         return self.severity is Severity.ERROR
 
 
+_ORDER = attrgetter("file", "line", "severity", "message")
+
+
+def in_order(diagnostics: Iterable[Diagnostic]) -> list[Diagnostic]:
+    """The diagnostics in their class's order (file, line, severity, message), compared as one
+    tuple each: a library's tens of thousands of warnings sort several times faster so than by the
+    generated comparison methods."""
+    return sorted(diagnostics, key=_ORDER)
+
+
 class PLPError(Exception):
     """A PLP or glue file (or a library of them) that cannot be used; lists every problem found."""
 
     def __init__(self, diagnostics: Iterable[Diagnostic]):
-        self.diagnostics: tuple[Diagnostic, ...] = tuple(sorted(diagnostics))
+        self.diagnostics: tuple[Diagnostic, ...] = tuple(in_order(diagnostics))
         super().__init__("\n".join(str(d) for d in self.diagnostics))
 
 

@@ -15,7 +15,7 @@ from pathlib import Path
 from lxml import etree
 
 from plp_rosplan.plp.checks import check_plp_model
-from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, PLPError, has_errors
+from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, PLPError, has_errors, in_order
 from plp_rosplan.plp.glue import Glue, check_against_plp, read_glue
 from plp_rosplan.plp.model_builder import read_plp
 from plp_rosplan.plp.plp_model import PLP
@@ -45,10 +45,10 @@ def _check_plp(path: Path, tree: _Tree) -> tuple[PLP | None, list[Diagnostic]]:
         sink.error(line_of(document.root), "this is a glue file, not a PLP")
         document = None
     if document is None:
-        return None, sorted(sink.diagnostics)
+        return None, in_order(sink.diagnostics)
     plp = read_plp(document, sink)
     check_plp_model(plp, sink)
-    return (None if sink.has_errors else plp), sorted(sink.diagnostics)
+    return (None if sink.has_errors else plp), in_order(sink.diagnostics)
 
 
 def check_glue(
@@ -67,12 +67,12 @@ def _check_glue(
         sink.error(line_of(document.root), f"this is a {document.kind}, not a glue file")
         document = None
     if document is None:
-        return None, sorted(sink.diagnostics)
+        return None, in_order(sink.diagnostics)
     glue = read_glue(document, sink, check_imports=check_imports)
     if plp is not None:
         check_against_plp(glue, plp, sink, sourced=sourced_by_namespace(glue, plp))
         check_templates(glue, plp, sink)
-    return (None if sink.has_errors else glue), sorted(sink.diagnostics)
+    return (None if sink.has_errors else glue), in_order(sink.diagnostics)
 
 
 def load_plp(path: str | Path) -> PLP:
@@ -214,7 +214,7 @@ def survey(paths: Iterable[str | Path], *, check_imports: bool = False) -> tuple
     for path in glue_files:
         if resolved_of[path] not in paired:
             diagnostics += _check_glue(path, trees.pop(resolved_of[path], None), None, check_imports)[1]
-    unique = sorted(set(diagnostics))
+    unique = in_order(set(diagnostics))
     return Library(plps, glues, tuple(d for d in unique if not d.is_error)), unique
 
 
