@@ -215,13 +215,22 @@ class PLPReader(ExpressionReader):
 
     def formula(self, element: etree._Element) -> FormulaCondition | RangeCondition:
         key, line = attribute(element, "key_description"), line_of(element)
-        expressions = children(element, "expression")
-        inside = child(element, "inside_range")
+        # One pass over the children: a library has tens of thousands of formulas.
+        expressions: list[etree._Element] = []
+        inside = operator_element = None
+        for part in children(element):
+            if part.tag == "expression":
+                expressions.append(part)
+            elif part.tag == "inside_range" and inside is None:
+                inside = part
+            elif part.tag == "operator" and operator_element is None:
+                operator_element = part
         if inside is not None:
             return RangeCondition(
                 key, self.expression(expressions[0]), self.range(required_child(inside, "range")), line
             )
-        operator_element = required_child(element, "operator")
+        if operator_element is None:
+            operator_element = required_child(element, "operator")
         operator_text = operator_element.get("type")
         if operator_text is None:
             self.sink.warning(
