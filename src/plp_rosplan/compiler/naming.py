@@ -20,6 +20,7 @@ PLP predicates may not start with these prefixes, and PLP names may not be PDDL 
 from __future__ import annotations
 
 import re
+from functools import lru_cache
 
 KNOWN_VALUE_PREFIX = "kv_"
 FREE_RESOURCE_PREFIX = "free_"
@@ -61,8 +62,10 @@ _IDENTIFIER = re.compile(r"[a-z][a-z0-9_-]*")
 _NOT_IDENTIFIER_CHARACTER = re.compile(r"[^a-z0-9_-]")
 
 
+@lru_cache(maxsize=16_384)
 def pddl_name(name: str) -> str:
-    """``name`` lower-cased and made a PDDL identifier."""
+    """``name`` lower-cased and made a PDDL identifier (kept per text: a library's actions ask for
+    the same few names thousands of times)."""
     lowered = name.strip().lower()
     if _IDENTIFIER.fullmatch(lowered):
         return lowered
