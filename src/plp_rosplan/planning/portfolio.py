@@ -43,6 +43,7 @@ from plp_rosplan.pddl.model import (
 from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
 from plp_rosplan.pddl.writer import write_domain
 from plp_rosplan.planning import fast_downward
+from plp_rosplan.planning.canonical_pddl import canonical_files
 from plp_rosplan.planning.engine_registry import Engine, engine_named, engine_order
 from plp_rosplan.planning.forked import run_forked
 from plp_rosplan.planning.plan_text import format_plan_line
@@ -169,12 +170,22 @@ def solve(
     domain_path: str, problem_path: str, timeout: float, quiet_window: float, engine: str = ""
 ) -> PlanningResult:
     """A plan, or the reason there is none; never raises for bad input."""
+    with tempfile.TemporaryDirectory(prefix="plp_rosplan_plain_pddl_") as folder:
+        return _solve(domain_path, problem_path, timeout, quiet_window, engine, Path(folder))
+
+
+def _solve(
+    domain_path: str, problem_path: str, timeout: float, quiet_window: float, engine: str, folder: Path
+) -> PlanningResult:
     started = time.monotonic()
     search = _Search(domain_path, problem_path, timeout, quiet_window)
     try:
         search.domain = read_domain_file(domain_path)
         search.problem = read_problem_file(problem_path, search.domain)
         features = features_of(search.domain, search.problem)
+        plain = canonical_files(search.domain, search.problem, folder)
+        if plain is not None:
+            search.domain_path, search.problem_path = plain
     except (PDDLError, OSError) as error:
         invalid = _reader_error(error, domain_path, problem_path)
         up_problem = search.up_problem()
