@@ -25,7 +25,7 @@ fi
 
 if [ "$what" = rostest ] || [ "$what" = all ]; then
   echo "== integration tests (rostest files, then multi-machine scripts)"
-  passed=0; failed=0; failed_names=()
+  passed=0; failed=0
   shopt -s nullglob
   files=(test/rostest/*.test)
   [ ${#files[@]} -gt 0 ] || echo "no rostest files in test/rostest"
@@ -35,7 +35,7 @@ if [ "$what" = rostest ] || [ "$what" = all ]; then
     if rostest --text plp_rosplan "$name" >"$log" 2>&1; then
       passed=$((passed + 1)); echo "  PASS $name"
     else
-      failed=$((failed + 1)); failed_names+=("$name"); echo "  FAIL $name (log: $log)"
+      failed=$((failed + 1)); echo "  FAIL $name (log: $log)"
       grep -E 'FAIL|ERROR|Error|assert' "$log" | head -n 20 | sed 's/^/      /'
     fi
   done
