@@ -39,6 +39,11 @@ if ! (cd "$ws" && catkin_make "${force[@]}" -DPYTHON_EXECUTABLE=/usr/bin/python3
 fi
 echo "$interface_list" >"$ws/.interfaces"
 
+# Every ROS node is its own Python process: without byte code on disk each one compiles our modules
+# and the generated messages again (about 0.4 s of CPU a node), and the environment may forbid
+# Python to write it on import (PYTHONDONTWRITEBYTECODE).
+/usr/bin/python3 -m compileall -q -j 0 "$root/src" "$ws/devel/lib/python3/dist-packages" >/dev/null
+
 cat >"$root/env.sh" <<ENV
 # Made by 'make build'. 'source env.sh' gives ROS 1, the built workspace and the virtualenv.
 # catkin's setup script reads unset variables, so 'set -u' callers are let through it.
