@@ -9,9 +9,10 @@ import time
 import traceback
 import unittest
 
-import rosgraph
 import roslaunch
 import rospy
+
+from plp_rosplan.action_interface.dispatchers_client import listening_dispatchers
 
 DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"
 PLANNING_LAUNCH = os.path.join(
@@ -82,18 +83,17 @@ class GeneratedSystemTestCase(unittest.TestCase):
 
     @classmethod
     def wait_for_dispatchers(cls, publisher, count, caller, timeout=60.0):
-        """``count`` generated dispatchers (``/plp_<name>_dispatcher``) listen to action_dispatch,
-        and ``publisher`` (if any) reaches them."""
-        master = rosgraph.Master(caller)
+        """``count`` generated dispatchers (``/plp_<name>_dispatcher``, each alone or in one
+        host node) listen to action_dispatch, and ``publisher`` (if any) reaches their nodes."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            _, subscribers, _ = master.getSystemState()
-            listening = [
-                n
-                for n in dict(subscribers).get(DISPATCH_TOPIC, [])
-                if n.startswith("/plp_") and n.endswith("_dispatcher")
-            ]
-            if len(listening) >= count and (publisher is None or publisher.get_num_connections() >= count):
+            listening = {
+                name: node
+                for name, node in listening_dispatchers(DISPATCH_TOPIC, caller).items()
+                if name.startswith("/plp_") and name.endswith("_dispatcher")
+            }
+            nodes = len(set(listening.values()))
+            if len(listening) >= count and (publisher is None or publisher.get_num_connections() >= nodes):
                 return
             time.sleep(0.5)
         raise AssertionError(f"{count} generated dispatchers did not start within {timeout:g} s")

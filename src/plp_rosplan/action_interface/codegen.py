@@ -1,4 +1,5 @@
-"""``plp generate``: one short dispatcher node per PLP and a launch file starting them all.
+"""``plp generate``: one short dispatcher file per PLP and a launch file starting them all (in one
+process by default).
 
 Before anything is written, every PLP and glue file is checked and *all* problems are reported,
 each with its file and line (``file:line: error: ...``):
@@ -373,7 +374,9 @@ def _write(
     script_dir.mkdir(parents=True, exist_ok=True)
     launch_dir.mkdir(parents=True, exist_ok=True)
     assumptions = _assumptions_path(out_dir, options)
-    written, nodes = [], []
+    written: list[Path] = []
+    nodes: list[dict[str, object]] = []
+    files_by_scope: dict[bool, list[str]] = {}  # per robot or not: the files a host node runs
     for name in sorted(library.plps):
         plp = library.plps[name]
         file_name = dispatcher_file_name(name)
@@ -402,10 +405,18 @@ def _write(
                 "per_robot": is_templated(library.glue_for(name)),
             }
         )
+        files_by_scope.setdefault(is_templated(library.glue_for(name)), []).append(
+            _from_launch(path, launch_dir)
+        )
+    hosts = [
+        {"per_robot": per_robot, "args": "\n              ".join(files)}
+        for per_robot, files in sorted(files_by_scope.items())
+    ]
     environment = _environment()
     launch = environment.get_template("dispatchers.launch.j2").render(
         plp_dir=plp_dir,
         nodes=nodes,
+        hosts=hosts,
         launch_hint=f"{package} {LAUNCH_FILE}" if package else str(out_dir / LAUNCH_FILE),
         monitor_plp_dir=_from_launch(plp_dir, launch_dir),
         tables=" ".join(

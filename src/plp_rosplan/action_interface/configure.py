@@ -13,16 +13,20 @@ that reason instead of hanging.
 from __future__ import annotations
 
 import re
-from collections.abc import Mapping
+import runpy
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 from plp_rosplan.action_interface.assumption_revision import AssumptionBook
 from plp_rosplan.action_interface.fleet_dispatch import RobotSettingError, robot_glue
 from plp_rosplan.action_interface.runtime import ActionBinding, Options
-from plp_rosplan.compiler.assumption_file import read_assumptions
-from plp_rosplan.compiler.mapping import action_mapping
-from plp_rosplan.compiler.options import CompileOptions
+from plp_rosplan.compiler.assumption_file import AssumptionFileError, read_assumptions
+from plp_rosplan.compiler.compilation import compile_library
+from plp_rosplan.compiler.mapping import ActionMapping, action_mapping, mappings
+from plp_rosplan.compiler.options import CompileOptions, Mode
+from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.glue import Channel, Glue
 from plp_rosplan.plp.library_loader import Library, load_library
 from plp_rosplan.plp.plp_model import PLP
@@ -47,6 +51,70 @@ class DispatcherSettings:
     assumptions_file: str = ""  # PO mode: the compiler's assumptions.json
     timeouts: TimeoutPolicy = TimeoutPolicy()
     robot: str = ""  # a per-robot PLP: the robot this dispatcher drives (action_interface.fleet_dispatch)
+
+
+# The name a generated file gives what it says, so that a process hosting several dispatchers can
+# read it without running the file as a node.
+DISPATCHER_VARIABLE = "DISPATCHER"
+
+
+@dataclass(frozen=True)
+class DispatcherFile:
+    """What ``plp generate`` writes into a dispatcher file: the PLP library (relative to the file,
+    or ``$(find pkg)/...``), the PLP and its compiled action, the compile options and the timeout
+    defaults."""
+
+    generated_file: str
+    plp_dir: str
+    plp: str
+    action: str
+    mode: str = Mode.NFO.value
+    temporal: bool = True
+    numeric: bool = True
+    domain_name: str = CompileOptions().domain_name
+    assumptions: str = ""
+    timeout_quantile: float = TimeoutPolicy().quantile
+    timeout_floor: float = TimeoutPolicy().floor
+    default_timeout: float = TimeoutPolicy().default
+    timeout_margin: float = TimeoutPolicy().margin
+
+    @property
+    def node_name(self) -> str:
+        """The node's name when the file runs alone (and its name in a host's logs)."""
+        return f"plp_{self.plp}_dispatcher"
+
+    def settings(self, override: Callable[[str, Any], Any], robot: str = "") -> DispatcherSettings:
+        """The settings, each timeout default replaced by ``override(name, default)`` (the node's
+        parameters)."""
+        return DispatcherSettings(
+            beside(self.generated_file, self.plp_dir),
+            self.plp,
+            self.action,
+            CompileOptions(Mode(self.mode), self.temporal, self.numeric, self.domain_name),
+            beside(self.generated_file, self.assumptions),
+            TimeoutPolicy(
+                float(override("timeout_quantile", self.timeout_quantile)),
+                float(override("timeout_floor", self.timeout_floor)),
+                float(override("default_timeout", self.default_timeout)),
+                float(override("timeout_margin", self.timeout_margin)),
+            ),
+            robot=robot,
+        )
+
+
+def read_dispatcher_file(path: str) -> DispatcherFile:
+    """The settings of a generated dispatcher file, read without starting it."""
+    try:
+        variables = runpy.run_path(path, run_name="plp_dispatcher_file")
+    except (OSError, SyntaxError) as error:
+        raise ConfigurationError(f"{path}: cannot read this dispatcher file: {error}") from None
+    found = variables.get(DISPATCHER_VARIABLE)
+    if not isinstance(found, DispatcherFile):
+        raise ConfigurationError(
+            f"{path}: not a dispatcher file of this plp_rosplan (no {DISPATCHER_VARIABLE} = "
+            "DispatcherFile(...)): run plp generate again"
+        )
+    return found
 
 
 @dataclass(frozen=True)
@@ -81,9 +149,12 @@ def import_types(glue: Glue | None) -> tuple[dict[Channel, ChannelTypes], dict[C
     return types, unavailable
 
 
-def configure(settings: DispatcherSettings, library: Library | None = None) -> Configuration:
+def configure(
+    settings: DispatcherSettings, library: Library | None = None, mapping: ActionMapping | None = None
+) -> Configuration:
     """Raises :class:`~plp_rosplan.plp.diagnostics.PLPError` for PLP or glue files with errors,
-    :class:`ConfigurationError` when the settings no longer match them."""
+    :class:`ConfigurationError` when the settings no longer match them.  ``mapping``: the PLP's
+    action as the library compiles with the settings' options, when the caller has it."""
     library = library or load_library(settings.plp_dir)
     plp = library.plps.get(settings.plp_name)
     if plp is None:
@@ -91,7 +162,7 @@ def configure(settings: DispatcherSettings, library: Library | None = None) -> C
             f"{settings.plp_dir} has no PLP named '{settings.plp_name}' "
             "(was it renamed? run plp generate again)"
         )
-    mapping = action_mapping(plp, library, settings.compile_options)
+    mapping = mapping or action_mapping(plp, library, settings.compile_options)
     if mapping.action_name != settings.action:
         raise ConfigurationError(
             f"{plp.name} now compiles to action '{mapping.action_name}', not "
@@ -121,6 +192,41 @@ def configure(settings: DispatcherSettings, library: Library | None = None) -> C
         unavailable,
         settings.robot,
     )
+
+
+# What stops one dispatcher from starting; the others of the same process go on.
+CONFIGURATION_ERRORS = (PLPError, ConfigurationError, AssumptionFileError, ValueError, OSError)
+
+
+def configure_all(settings: Sequence[DispatcherSettings]) -> list[Configuration | Exception]:
+    """The configuration of each dispatcher, or the error that stops it, in order.  Each PLP
+    library is loaded, and compiled per set of options, once for all the dispatchers that use it."""
+    libraries: dict[str, Library | Exception] = {}
+    compiled: dict[tuple[str, CompileOptions], dict[str, ActionMapping] | Exception] = {}
+    results: list[Configuration | Exception] = []
+    for one in settings:
+        try:
+            if one.plp_dir not in libraries:
+                try:
+                    libraries[one.plp_dir] = load_library(one.plp_dir)
+                except CONFIGURATION_ERRORS as error:
+                    libraries[one.plp_dir] = error
+            library = libraries[one.plp_dir]
+            if isinstance(library, Exception):
+                raise library
+            key = (one.plp_dir, one.compile_options)
+            if key not in compiled:
+                try:
+                    compiled[key] = mappings(compile_library(library, one.compile_options))
+                except CONFIGURATION_ERRORS as error:
+                    compiled[key] = error
+            found = compiled[key]
+            if isinstance(found, Exception):
+                raise found
+            results.append(configure(one, library, found.get(one.plp_name)))
+        except CONFIGURATION_ERRORS as error:
+            results.append(error)
+    return results
 
 
 _FIND = re.compile(r"^\$\(find ([^)\s]+)\)(/.*)?$")

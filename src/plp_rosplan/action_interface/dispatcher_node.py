@@ -1,6 +1,11 @@
 """The ROS edges of a PLP dispatcher: the runtime's ports over rospy, actionlib and the KB services.
 
-Every ROS callback (a dispatch, a subscribed message, a service answer, an action result or
+A generated file runs as one node (``plp_dispatcher FILE.py``), or several run in one node
+(``plp_dispatchers FILE.py...``, what the generated launch file starts): every node is a Python
+process paying about a second of CPU to import rospy and the library, which on a small computer
+delays the first plan by seconds when each dispatcher is its own process.
+
+Every ROS callback of a dispatcher (a dispatch, a subscribed message, a service answer, an action result or
 feedback, the timer) is put on one queue and handled by one worker thread, in arrival order.  The
 runtime never runs inside an actionlib or rospy callback thread, so it may cancel a goal or call a
 service without deadlocking on their internal locks, and a slow KB call delays, but never loses, the
@@ -12,7 +17,8 @@ Node parameters (private; the launch file of ``plp generate`` sets them):
 ``~replan_service`` (/rosplan_plan_supervisor/request_replan), ``~plan_topic``
 (/rosplan_parsing_interface/complete_plan, EsterelPlan or CompletePlan), ``~tick_rate`` (10 Hz),
 ``~service_wait`` (5 s to wait for a module's service or action server before failing),
-``~timeout_quantile``, ``~timeout_floor``, ``~default_timeout`` (override the generated file).
+``~timeout_quantile``, ``~timeout_floor``, ``~default_timeout`` (override the generated file),
+``~robot`` (the robot whose per-robot PLPs the dispatchers drive).
 """
 
 from __future__ import annotations
@@ -34,24 +40,23 @@ from std_msgs.msg import Bool, Float64, Int64, String
 
 from plp_rosplan import srv as plp_srv
 from plp_rosplan.action_interface.configure import (
+    CONFIGURATION_ERRORS,
     Configuration,
     ConfigurationError,
-    DispatcherSettings,
-    beside,
+    DispatcherFile,
     configure,
+    configure_all,
+    read_dispatcher_file,
 )
 from plp_rosplan.action_interface.fleet_dispatch import OutOfServiceOnTimeout, serves
 from plp_rosplan.action_interface.goal_gate import GoalGate
 from plp_rosplan.action_interface.runtime import DispatcherRuntime, PlannerPort
-from plp_rosplan.compiler.assumption_file import AssumptionFileError
-from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.kb.items import KnowledgeItem, fact
 from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, KnowledgeBaseError
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.nodes.message_conversion import action_of, esterel_of
 from plp_rosplan.planning.plan import PlanAction
-from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.glue import Channel, ChannelKind, MessagePart
 from plp_rosplan.ros_node_support import (
     ACTION_DISPATCH_TOPIC,
@@ -63,7 +68,6 @@ from plp_rosplan.ros_node_support import (
 )
 from plp_rosplan.runs.message_types import BUILTIN_TYPES, ChannelTypes
 from plp_rosplan.runs.termination import ModuleEnd
-from plp_rosplan.runs.timeouts import TimeoutPolicy
 
 _WRAPPERS = {bool: Bool, int: Int64, float: Float64, str: String}
 
@@ -412,53 +416,27 @@ def _start(config: Configuration) -> DispatcherRuntime:
     return runtime
 
 
-def main(
-    generated_file: str,
-    *,
-    plp_dir: str,
-    plp: str,
-    action: str,
-    mode: str = "nfo",
-    temporal: bool = True,
-    numeric: bool = True,
-    domain_name: str = CompileOptions().domain_name,
-    assumptions: str = "",
-    timeout_quantile: float = TimeoutPolicy().quantile,
-    timeout_floor: float = TimeoutPolicy().floor,
-    default_timeout: float = TimeoutPolicy().default,
-    timeout_margin: float = TimeoutPolicy().margin,
-) -> None:
-    """The main of a generated dispatcher: configure, connect, spin.  Paths are relative to the
-    generated file; the node's private parameters override the timeout settings.  Exits with
-    status 1 and the reason when the PLP library or the settings cannot be used."""
-    rospy.init_node(f"plp_{plp}_dispatcher")
-    node = rospy.get_name()
-    settings = DispatcherSettings(
-        beside(generated_file, plp_dir),
-        plp,
-        action,
-        CompileOptions(Mode(mode), temporal, numeric, domain_name),
-        beside(generated_file, assumptions),
-        TimeoutPolicy(
-            float(param("timeout_quantile", timeout_quantile)),
-            float(param("timeout_floor", timeout_floor)),
-            float(param("default_timeout", default_timeout)),
-            float(param("timeout_margin", timeout_margin)),
-        ),
-        robot=str(param("robot", "")),
-    )
-    try:
-        config = configure(settings)
-    except (PLPError, ConfigurationError, AssumptionFileError, ValueError, OSError) as error:
-        rospy.logfatal(f"{node}: cannot start the dispatcher of {plp}:\n{error}")
-        sys.exit(1)
+def _announce(label: str, config: Configuration) -> None:
     for reason in config.unavailable.values():
-        rospy.logerr(f"{node}: {reason}; actions that need it fail with this reason")
-    _start(config)
+        rospy.logerr(f"{label}: {reason}; actions that need it fail with this reason")
     rospy.loginfo(
-        f"{node}: dispatching action '{config.binding.action}' to the module of "
+        f"{label}: dispatching action '{config.binding.action}' to the module of "
         f"{config.plp.name} ({config.plp.kind.value} PLP)"
     )
+
+
+def run_dispatcher(dispatcher: DispatcherFile) -> None:
+    """A generated file run alone: one node, ``plp_<plp>_dispatcher``.  Exits with status 1 and
+    the reason when the PLP library or the settings cannot be used."""
+    rospy.init_node(dispatcher.node_name)
+    node = rospy.get_name()
+    try:
+        config = configure(dispatcher.settings(param, str(param("robot", ""))))
+    except CONFIGURATION_ERRORS as error:
+        rospy.logfatal(f"{node}: cannot start the dispatcher of {dispatcher.plp}:\n{error}")
+        sys.exit(1)
+    _start(config)
+    _announce(node, config)
     rospy.spin()
 
 
@@ -470,3 +448,39 @@ def run_generated_file() -> None:
         sys.stderr.write("usage: plp_dispatcher GENERATED_DISPATCHER.py\n")
         sys.exit(2)
     runpy.run_path(arguments[0], run_name="__main__")
+
+
+def run_hosted_files() -> None:
+    """``plp_dispatchers FILE.py...``: the dispatchers of several generated files in one node
+    (``plp_dispatchers``).  Each PLP library is loaded and compiled once; each dispatcher keeps
+    its own event queue, so a slow module or KB call of one never delays another.  The node's
+    parameters apply to every dispatcher it hosts.  A dispatcher that cannot start is logged with
+    its reason and left out; ``~dispatchers`` lists the ones running once all of them listen.
+    Exits with status 1 when none can start."""
+    rospy.init_node("plp_dispatchers")
+    node = rospy.get_name()
+    paths = rospy.myargv(sys.argv)[1:]
+    if not paths:
+        rospy.logfatal(f"{node}: usage: plp_dispatchers GENERATED_DISPATCHER.py...")
+        sys.exit(2)
+    robot = str(param("robot", ""))
+    files: list[DispatcherFile] = []
+    for path in paths:
+        try:
+            files.append(read_dispatcher_file(path))
+        except ConfigurationError as error:
+            rospy.logfatal(f"{node}: {error}")
+    configurations = configure_all([f.settings(param, robot) for f in files])
+    running: list[str] = []
+    for dispatcher, config in zip(files, configurations):
+        label = f"{node}/{dispatcher.node_name}"
+        if isinstance(config, Exception):
+            rospy.logfatal(f"{label}: cannot start the dispatcher of {dispatcher.plp}:\n{config}")
+            continue
+        _start(config)
+        _announce(label, config)
+        running.append(dispatcher.node_name)
+    if not running:
+        sys.exit(1)
+    rospy.set_param("~dispatchers", running)
+    rospy.spin()

@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import time
 
-import rosgraph
 import rospy
 
+from plp_rosplan.action_interface.dispatchers_client import listening_dispatchers
 from plp_rosplan.ros_node_support import ACTION_DISPATCH_TOPIC
 
 SUPPORTED_ROBOTS = (1, 2)
@@ -42,16 +42,12 @@ def fleet_robots() -> list[str]:
 
 
 def missing_dispatchers(nodes: list[str], timeout: float) -> list[str]:
-    """Waits until every node of ``nodes`` subscribes to the action dispatch topic; returns those
+    """Waits until every dispatcher of ``nodes`` listens to the action dispatch topic; returns those
     that did not within ``timeout`` s.  An action dispatched before its dispatcher listens is lost,
     and a plan is found in about two seconds, sooner than a robot's dispatchers come up."""
-    master = rosgraph.Master(rospy.get_name())
     deadline = time.monotonic() + timeout
     while True:
-        _, subscriptions, _ = master.getSystemState()
-        listening = {
-            node for topic, nodes in subscriptions if topic == ACTION_DISPATCH_TOPIC for node in nodes
-        }
+        listening = listening_dispatchers(ACTION_DISPATCH_TOPIC, rospy.get_name())
         missing = [node for node in nodes if node not in listening]
         if not missing or time.monotonic() > deadline or rospy.is_shutdown():
             return missing

@@ -69,17 +69,27 @@ def test_the_launch_file_starts_every_dispatcher_with_rosplan_defaults(tmp_path)
     assert arguments["action_feedback_topic"] == "/rosplan_plan_dispatcher/action_feedback"
     assert arguments["replan_service"] == "/rosplan_plan_supervisor/request_replan"
     assert arguments["monitor"] == "false"
+    assert arguments["one_process"] == "true"
     nodes = {n.get("name"): n for n in root.findall("node")}
     assert set(nodes) == {
+        "plp_dispatchers",
         "plp_goto_cup_dispatcher",
         "plp_grasp_cup_dispatcher",
         "plp_locate_cup_dispatcher",
         "plp_load_tables",
         "plp_monitor",
     }
+    host = nodes["plp_dispatchers"]
+    assert (host.get("pkg"), host.get("type")) == ("plp_rosplan", "plp_dispatchers")
+    assert host.get("args").split() == [
+        f"$(dirname)/plp_{name}_dispatcher.py" for name in ("goto_cup", "grasp_cup", "locate_cup")
+    ]
+    assert host.get("if") == "$(eval arg('one_process') and arg('robot') == '')"
+    assert {p.get("name"): p.get("value") for p in host.findall("param")}["tick_rate"] == "$(arg tick_rate)"
     locate = nodes["plp_locate_cup_dispatcher"]
     assert (locate.get("pkg"), locate.get("type")) == ("plp_rosplan", "plp_dispatcher")
     assert locate.get("args") == "$(dirname)/plp_locate_cup_dispatcher.py"
+    assert locate.get("if") == "$(eval not arg('one_process') and arg('robot') == '')"
     assert {p.get("name"): p.get("value") for p in locate.findall("param")}[
         "knowledge_base"
     ] == "$(arg knowledge_base)"

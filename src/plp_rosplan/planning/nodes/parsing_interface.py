@@ -9,8 +9,6 @@ way) waits up to ``~planner_output_wait`` seconds (2) for it instead of parsing 
 
 from __future__ import annotations
 
-import threading
-
 import rospy
 from rosplan_dispatch_msgs.msg import CompletePlan, EsterelPlan
 from rosplan_dispatch_msgs.srv import ParsingService, ParsingServiceResponse
@@ -22,6 +20,7 @@ from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT, KnowledgeBaseError
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.esterel import build_esterel_plan
+from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.message_conversion import complete_plan_msg, esterel_msg
 from plp_rosplan.planning.plan_text import PlanTextError, bind_plan, read_plan_lines
 from plp_rosplan.ros_node_support import param, private_name
@@ -35,14 +34,12 @@ class ParsingInterface:
         self.kind = kind
         self.kb = KnowledgeBaseClient(param("knowledge_base", ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT))
         self.epsilon = float(param("epsilon_time", 0.1))
-        self._lock = threading.Condition()
         self._output_wait = float(param("planner_output_wait", 2.0))
-        self._planner_output = ""
-        self._received = False
+        self._planner_output: Inbox[str] = Inbox()
         rospy.Subscriber(
             private_name(param("planner_topic", "planner_output")),
             String,
-            self._output_callback,
+            lambda message: self._planner_output.put(message.data),
             queue_size=1,
         )
         self.publisher = rospy.Publisher(
@@ -54,19 +51,11 @@ class ParsingInterface:
         rospy.Service(private_name("parse_plan"), Empty, self._parse_received)
         rospy.Service(private_name("parse_plan_from_file"), ParsingService, self._parse_file)
 
-    def _output_callback(self, message: String) -> None:
-        with self._lock:
-            self._planner_output = message.data
-            self._received = True
-            self._lock.notify_all()
-
     def _parse_received(self, _request) -> EmptyResponse:
-        with self._lock:
-            if not self._lock.wait_for(lambda: self._received, timeout=self._output_wait):
-                rospy.loginfo("parse_plan: no planner output received since the last parse; nothing to parse")
-                return EmptyResponse()
-            self._received = False
-            text = self._planner_output
+        text, new = self._planner_output.take(self._output_wait)
+        if not new or text is None:
+            rospy.loginfo("parse_plan: no planner output received since the last parse; nothing to parse")
+            return EmptyResponse()
         self.parse(text, "planner output")
         return EmptyResponse()
 

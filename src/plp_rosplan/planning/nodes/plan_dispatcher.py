@@ -3,6 +3,9 @@
 Beyond ROSPlan: ``~dispatch_outcome`` (latched String) says how the last dispatch ended and why (with
 the ``reason`` and ``failure_mode`` a failed action's feedback carries in ``information``);
 ``~precondition_wait`` and ``~action_timeout_margin`` tune the waits of ``planning.dispatch``.
+``dispatch_plan`` called before a plan arrived since the last dispatch (clients call it right after
+``parse_plan`` returns, while the parser's message may still be on its way) waits up to
+``~plan_wait`` seconds (2) for it, then dispatches the last plan again, as ROSPlan does.
 """
 
 from __future__ import annotations
@@ -39,6 +42,7 @@ from plp_rosplan.planning.dispatch import (
 )
 from plp_rosplan.planning.dot import DispatchView, plan_graph_dot
 from plp_rosplan.planning.esterel import EsterelPlan
+from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.message_conversion import action_of, dispatch_msg, esterel_of
 from plp_rosplan.planning.plan import PlanAction
 from plp_rosplan.ros_node_support import fail_service, param, private_name
@@ -81,6 +85,8 @@ class PlanDispatcher:
         self.display_edge_type = bool(param("display_edge_type", False))
         self.conditions = AtStartConditions(self._operator_details, self.kb.query)
         self.plan: list[PlanAction] | EsterelPlan = [] if kind == SIMPLE else EsterelPlan()
+        self._plans: Inbox[list[PlanAction] | EsterelPlan] = Inbox()
+        self._plan_wait = float(param("plan_wait", 2.0))
         self.current: Dispatch | None = None
         self._busy = threading.Lock()
         feedback_topic = private_name(param("action_feedback_topic", "action_feedback"))
@@ -167,6 +173,7 @@ class PlanDispatcher:
             rospy.logerr(f"plan refused: {error}")
             return
         self.plan = plan
+        self._plans.put(plan)
         if self.current is None or self.current.result is not None:
             self.changed()
         count = len(plan) if isinstance(plan, list) else len(plan.actions)
@@ -197,10 +204,17 @@ class PlanDispatcher:
         if not self._busy.acquire(blocking=False):
             return None
         try:
-            if isinstance(self.plan, list):
-                dispatch: Dispatch = SimpleDispatch(self.plan, self, RealClock(), self.options)
+            _, new = self._plans.take(self._plan_wait)
+            if not new:
+                rospy.loginfo(
+                    f"dispatch_plan: no plan received since the last dispatch within {self._plan_wait:g} s; "
+                    "dispatching the last plan again"
+                )
+            plan = self.plan
+            if isinstance(plan, list):
+                dispatch: Dispatch = SimpleDispatch(plan, self, RealClock(), self.options)
             else:
-                dispatch = EsterelDispatch(self.plan, self, RealClock(), self.options)
+                dispatch = EsterelDispatch(plan, self, RealClock(), self.options)
             self.current = dispatch
             dispatch.start()
             result = dispatch.wait()

@@ -53,7 +53,7 @@ class PlannerInterface:
         if command.strip() in ("", EMBEDDED) or wrapper_call(command, "", "") is not None:
             self.planners.embedded.start()
         self._lock = threading.Lock()
-        self._problem = Inbox()
+        self._problem: Inbox[str] = Inbox()
         problem_topic = private_name(param("problem_topic", "problem_instance"))
         rospy.Subscriber(problem_topic, String, self._problem_callback, queue_size=1)
         self._problem_topic = problem_topic
