@@ -1,9 +1,10 @@
 <launch>
-  <!-- The simulated service robot: the building world and one module node per capability.
+  <!-- The simulated service robot: the building world and its modules, one per capability.
        seed: replays the modules' chance (grasp slips, missed buttons, blocked paths ...).
        start_room: where the robot starts (a room of plps/building.yaml). -->
   <arg name="seed" default="0" />
   <arg name="start_room" default="lab" />
+  <arg name="one_process" default="true" />
   <arg name="building" default="$(find plp_rosplan)/plps/building.yaml" />
 
   <rosparam command="load" param="/building" file="$(arg building)" />
@@ -12,14 +13,18 @@
   <node pkg="plp_rosplan" type="sim_world" name="sim_world" output="log">
     <param name="start_room" value="$(arg start_room)" />
   </node>
-  <node pkg="plp_rosplan" type="sim_localiser" name="sim_localiser" output="log" />
-  <node pkg="plp_rosplan" type="sim_navigation" name="sim_navigation" output="log" />
-  <node pkg="plp_rosplan" type="sim_door_pass" name="sim_door_pass" output="log" />
-  <node pkg="plp_rosplan" type="sim_cup_detector" name="sim_cup_detector" output="log" />
-  <node pkg="plp_rosplan" type="sim_button_detector" name="sim_button_detector" output="log" />
-  <node pkg="plp_rosplan" type="sim_door_detector" name="sim_door_detector" output="log" />
-  <node pkg="plp_rosplan" type="sim_grasp" name="sim_grasp" output="log" />
-  <node pkg="plp_rosplan" type="sim_place" name="sim_place" output="log" />
-  <node pkg="plp_rosplan" type="sim_press_button" name="sim_press_button" output="log" />
-  <node pkg="plp_rosplan" type="sim_cup_stabiliser" name="sim_cup_stabiliser" output="log" />
+  <!-- true: the ten modules in one process (sim_modules), which starts them in a fraction of the
+       CPU time; false: one node each, as on a robot. Their parameters have the same names either
+       way (/sim_grasp/slip_probability). -->
+  <node if="$(arg one_process)" pkg="plp_rosplan" type="sim_modules" name="sim_modules" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_localiser" name="sim_localiser" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_navigation" name="sim_navigation" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_door_pass" name="sim_door_pass" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_cup_detector" name="sim_cup_detector" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_button_detector" name="sim_button_detector" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_door_detector" name="sim_door_detector" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_grasp" name="sim_grasp" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_place" name="sim_place" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_press_button" name="sim_press_button" output="log" />
+  <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_cup_stabiliser" name="sim_cup_stabiliser" output="log" />
 </launch>

@@ -30,10 +30,9 @@ from plp_rosplan.mock.arm import Arm, ArmResult, CupLeveller
 from plp_rosplan.mock.geometry import Point
 from plp_rosplan.mock.ros_io import (
     GripperSensor,
+    ModuleParams,
     Odom,
     building_parameter,
-    node_random,
-    probability_parameter,
     to_point,
     to_point_msg,
 )
@@ -79,9 +78,9 @@ class WorldArm:
 class ArmBehaviourNode:
     """One arm service; requests are served one at a time, as the arm can do one thing at once."""
 
-    def __init__(self, module: str) -> None:
+    def __init__(self, params: ModuleParams, module: str) -> None:
         self.module = module
-        self.arm = Arm(WorldArm(), node_random(module))
+        self.arm = Arm(WorldArm(), params.random(module))
         self.odom = Odom()
         self.gripper = GripperSensor()
         self.lock = threading.Lock()
@@ -100,59 +99,52 @@ class ArmBehaviourNode:
         return result
 
 
-def grasp_main() -> None:
-    rospy.init_node("sim_grasp")
-    node = ArmBehaviourNode("grasp")
+def start_grasp(params: ModuleParams) -> None:
+    node = ArmBehaviourNode(params, "grasp")
 
     def on_grasp(request) -> GraspCupResponse:
         target = to_point(request.cup_pose.pose.position)
-        slip = probability_parameter("~slip_probability", 0.13)
+        slip = params.probability("slip_probability", 0.13)
         result = node.perform(lambda base, holding: node.arm.grasp(base, holding, target, slip))
         return GraspCupResponse(result.success, result.message)
 
     rospy.Service("arm/grasp_cup", GraspCup, on_grasp)
-    rospy.spin()
 
 
-def place_main() -> None:
-    rospy.init_node("sim_place")
-    node = ArmBehaviourNode("place")
+def start_place(params: ModuleParams) -> None:
+    node = ArmBehaviourNode(params, "place")
     building = building_parameter()
 
     def on_place(request) -> PlaceCupResponse:
-        failure = probability_parameter("~failure_probability", 0.03)
+        failure = params.probability("failure_probability", 0.03)
         result = node.perform(
             lambda base, holding: node.arm.place(base, holding, building, request.surface, failure)
         )
         return PlaceCupResponse(result.success, result.message)
 
     rospy.Service("arm/place_cup", PlaceCup, on_place)
-    rospy.spin()
 
 
-def press_button_main() -> None:
-    rospy.init_node("sim_press_button")
-    node = ArmBehaviourNode("press_button")
+def start_press_button(params: ModuleParams) -> None:
+    node = ArmBehaviourNode(params, "press_button")
 
     def on_press(request) -> PressButtonResponse:
         target = to_point(request.button_pose.pose.position)
-        miss = probability_parameter("~miss_probability", 0.1)
+        miss = params.probability("miss_probability", 0.1)
         result = node.perform(lambda base, _holding: node.arm.press(base, target, miss))
         return PressButtonResponse(result.success, result.message)
 
     rospy.Service("arm/press_button", PressButton, on_press)
-    rospy.spin()
 
 
-def cup_stabiliser_main() -> None:
-    rospy.init_node("sim_cup_stabiliser")
-    leveller = CupLeveller(node_random("cup_stabiliser"), noise=node_random("cup_stabiliser/noise"))
+def start_cup_stabiliser(params: ModuleParams) -> None:
+    leveller = CupLeveller(params.random("cup_stabiliser"), noise=params.random("cup_stabiliser/noise"))
     odom = Odom()
     tilt = rospy.Publisher("cup_stabiliser/tilt", Float64, queue_size=10)
 
     def on_enable(request) -> SetBoolResponse:
         if request.data:
-            leveller.disturbance_probability = probability_parameter("~disturbance_probability", 0.03)
+            leveller.disturbance_probability = params.probability("disturbance_probability", 0.03)
             leveller.start(rospy.get_time())
             return SetBoolResponse(True, "levelling the cup")
         leveller.stop()
@@ -163,4 +155,3 @@ def cup_stabiliser_main() -> None:
 
     rospy.Service("cup_stabiliser/enable", SetBool, on_enable)
     rospy.Timer(rospy.Duration(1.0 / TILT_RATE), on_tick)
-    rospy.spin()

@@ -26,11 +26,10 @@ from std_srvs.srv import Trigger, TriggerResponse
 
 from plp_rosplan.mock.fleet_faults import Stall
 from plp_rosplan.mock.ros_io import (
+    ModuleParams,
     Odom,
     building_parameter,
-    node_random,
     pose_msg,
-    probability_parameter,
     stamped,
     to_point,
 )
@@ -43,23 +42,24 @@ DOOR_READING_RATE = 5.0  # Hz
 class ObjectDetectorNode:
     """A Trigger service that looks once and publishes the pose of what it saw."""
 
-    def __init__(self, kind: str, default_miss: float, candidates) -> None:
+    def __init__(self, params: ModuleParams, kind: str, default_miss: float, candidates) -> None:
+        self.params = params
         self.kind = kind
         self.building = building_parameter()
         self.candidates = candidates
         self.default_miss = default_miss
-        self.detector = ObjectDetector(node_random(f"{kind}_detector"), default_miss)
+        self.detector = ObjectDetector(params.random(f"{kind}_detector"), default_miss)
         self.odom = Odom()
         self.lock = threading.Lock()
         self.result = rospy.Publisher(f"{kind}_detector/{kind}_pose", PoseStamped, queue_size=1)
         rospy.Service(f"{kind}_detector/detect", Trigger, self.on_detect)
-        self.stall = Stall()
+        self.stall = Stall(params)
 
     def on_detect(self, _request) -> TriggerResponse:
         if self.stall.hold():
             return TriggerResponse(False, f"{self.kind} detector stalled")
         with self.lock:
-            self.detector.miss_probability = probability_parameter("~miss_probability", self.default_miss)
+            self.detector.miss_probability = self.params.probability("miss_probability", self.default_miss)
             rospy.sleep(self.detector.duration())
             robot = self.odom.wait_for_pose()
             if robot is None:
@@ -98,10 +98,10 @@ class ObjectStatesCache:
 
 
 class DoorDetectorNode:
-    def __init__(self) -> None:
+    def __init__(self, params: ModuleParams) -> None:
         self.building = building_parameter()
         self.detector = DoorDetector(
-            node_random("door_detector"), probability_parameter("~false_negative", 0.02)
+            params.random("door_detector"), params.probability("false_negative", 0.02)
         )
         self.odom = Odom()
         self.watched = ""
@@ -129,20 +129,10 @@ class DoorDetectorNode:
             self.reading.publish(Bool(value))
 
 
-def cup_detector_main() -> None:
-    rospy.init_node("sim_cup_detector")
-    ObjectDetectorNode("cup", 0.1, ObjectStatesCache())
-    rospy.spin()
+def start_cup_detector(params: ModuleParams) -> None:
+    ObjectDetectorNode(params, "cup", 0.1, ObjectStatesCache())
 
 
-def button_detector_main() -> None:
-    rospy.init_node("sim_button_detector")
+def start_button_detector(params: ModuleParams) -> None:
     buttons = [Candidate(b.name, b.position) for b in building_parameter().buttons.values()]
-    ObjectDetectorNode("button", 0.05, lambda: buttons)
-    rospy.spin()
-
-
-def door_detector_main() -> None:
-    rospy.init_node("sim_door_detector")
-    DoorDetectorNode()
-    rospy.spin()
+    ObjectDetectorNode(params, "button", 0.05, lambda: buttons)

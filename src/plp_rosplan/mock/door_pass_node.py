@@ -17,7 +17,7 @@ from sensor_msgs.msg import JointState
 from std_msgs.msg import String
 
 from plp_rosplan.mock.driving import Outcome, door_pass_run
-from plp_rosplan.mock.ros_io import Odom, building_parameter, node_random, probability_parameter
+from plp_rosplan.mock.ros_io import ModuleParams, Odom, building_parameter
 from plp_rosplan.mock.world import PASSABLE_ANGLE, RobotLimits
 
 CONTROL_RATE = 20.0  # Hz
@@ -25,10 +25,11 @@ STOP = "stop"
 
 
 class DoorPassNode:
-    def __init__(self) -> None:
+    def __init__(self, params: ModuleParams) -> None:
         self.building = building_parameter()
         self.limits = RobotLimits()
-        self.rng = node_random("door_pass")
+        self.params = params
+        self.rng = params.random("door_pass")
         self.odom = Odom()
         self.door_angles: dict[str, float] = {}
         self.busy = threading.Lock()
@@ -72,7 +73,7 @@ class DoorPassNode:
             passable,
             self.limits,
             self.rng,
-            probability_parameter("~collision_probability", 0.03),
+            self.params.probability("collision_probability", 0.03),
         )
         if isinstance(run, str):
             return run
@@ -91,9 +92,3 @@ class DoorPassNode:
                 return step.reason
             rate.sleep()
         return "shutting down"
-
-
-def main() -> None:
-    rospy.init_node("sim_door_pass")
-    DoorPassNode()
-    rospy.spin()

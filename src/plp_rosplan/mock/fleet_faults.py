@@ -10,17 +10,20 @@ from __future__ import annotations
 
 import rospy
 
+from plp_rosplan.mock.ros_io import ModuleParams
+
 
 class Stall:
-    def __init__(self) -> None:
+    def __init__(self, params: ModuleParams) -> None:
+        self.params = params
         self.stalled = 0
 
     def hold(self) -> bool:
         """True (after the hold) when this request was one of the stalled ones."""
-        if self.stalled >= int(rospy.get_param("~stall_first", 0)):
+        if self.stalled >= int(self.params.get("stall_first", 0)):
             return False
         self.stalled += 1
-        seconds = float(rospy.get_param("~stall_seconds", 60.0))
-        rospy.logwarn("%s: stalling request %d for %.0f s", rospy.get_name(), self.stalled, seconds)
+        seconds = float(self.params.get("stall_seconds", 60.0))
+        rospy.logwarn("%s: stalling request %d for %.0f s", self.params.node, self.stalled, seconds)
         rospy.sleep(seconds)
         return True

@@ -12,20 +12,21 @@ import rospy
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from std_srvs.srv import Empty, EmptyResponse
 
-from plp_rosplan.mock.ros_io import Odom, node_random, pose_msg, probability_parameter
+from plp_rosplan.mock.ros_io import ModuleParams, Odom, pose_msg
 from plp_rosplan.mock.sensing import Localiser
 
 
 class LocaliserNode:
-    def __init__(self) -> None:
-        self.localiser = Localiser(node_random("localiser"), noise=node_random("localiser/noise"))
+    def __init__(self, params: ModuleParams) -> None:
+        self.params = params
+        self.localiser = Localiser(params.random("localiser"), noise=params.random("localiser/noise"))
         self.odom = Odom()
         self.estimate = rospy.Publisher("amcl_pose", PoseWithCovarianceStamped, queue_size=10)
         rospy.Service("global_localization", Empty, self.on_global_localization)
-        rospy.Timer(rospy.Duration(float(rospy.get_param("~period", 0.5))), self.on_tick)
+        rospy.Timer(rospy.Duration(float(params.get("period", 0.5))), self.on_tick)
 
     def on_global_localization(self, _request) -> EmptyResponse:
-        self.localiser.failure_probability = probability_parameter("~failure_probability", 0.05)
+        self.localiser.failure_probability = self.params.probability("failure_probability", 0.05)
         self.localiser.relocalise(rospy.get_time())
         rospy.loginfo("sim_localiser: global localisation started")
         return EmptyResponse()
@@ -45,9 +46,3 @@ class LocaliserNode:
         covariance[0] = covariance[7] = covariance[35] = variance
         message.pose.covariance = covariance
         self.estimate.publish(message)
-
-
-def main() -> None:
-    rospy.init_node("sim_localiser")
-    LocaliserNode()
-    rospy.spin()

@@ -18,11 +18,10 @@ from move_base_msgs.msg import MoveBaseAction, MoveBaseFeedback, MoveBaseResult
 
 from plp_rosplan.mock.driving import Outcome, navigation_run
 from plp_rosplan.mock.ros_io import (
+    ModuleParams,
     Odom,
     building_parameter,
-    node_random,
     pose_msg,
-    probability_parameter,
     stamped,
     to_pose2d,
 )
@@ -32,10 +31,11 @@ CONTROL_RATE = 20.0  # Hz
 
 
 class NavigationNode:
-    def __init__(self) -> None:
+    def __init__(self, params: ModuleParams) -> None:
         self.building = building_parameter()
         self.limits = RobotLimits()
-        self.rng = node_random("navigation")
+        self.params = params
+        self.rng = params.random("navigation")
         self.odom = Odom()
         self.cmd_vel = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.server = actionlib.SimpleActionServer(
@@ -62,7 +62,7 @@ class NavigationNode:
             target.point,
             self.limits,
             self.rng,
-            probability_parameter("~block_probability", 0.08),
+            self.params.probability("block_probability", 0.08),
         )
         if isinstance(run, str):
             return self.abort(run)
@@ -93,9 +93,3 @@ class NavigationNode:
                 return self.abort(step.reason)
             rate.sleep()
         return None
-
-
-def main() -> None:
-    rospy.init_node("sim_navigation")
-    NavigationNode()
-    rospy.spin()

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import threading
+from typing import Any
 
 import rospy
 from geometry_msgs.msg import Point as PointMsg
@@ -26,25 +27,37 @@ def building_parameter() -> Building:
     return load_building(data, source="ROS parameter /building")
 
 
-def node_random(module: str):
-    """The module's random stream, seeded by ``~seed`` or, failing that, the run's ``/sim_seed``."""
-    return module_random(rospy.get_param("~seed", rospy.get_param("/sim_seed", 0)), module)
+class ModuleParams:
+    """A simulated module's private parameters, named after its node: ``~name`` when the module
+    runs as its own node, ``<namespace>/<its node name>/name`` when it shares a process with the
+    others (sim_modules), so launch files and tests set the same names either way."""
 
+    def __init__(self, node: str | None = None) -> None:
+        """``node``: the module's node name (relative to the namespace); default this node's."""
+        self.node = rospy.get_name() if node is None else str(rospy.resolve_name(node))
 
-def probability_parameter(name: str, default: float) -> float:
-    """A probability parameter, read when needed so that it can be changed while the node runs;
-    a value that is not a probability is logged and the default used."""
-    value = rospy.get_param(name, default)
-    try:
-        probability = float(value)
-    except (TypeError, ValueError):
-        probability = -1.0
-    if not 0.0 <= probability <= 1.0:
-        rospy.logerr(
-            "%s must be a probability in [0, 1], got %r; using %g", rospy.resolve_name(name), value, default
-        )
-        return default
-    return probability
+    def get(self, name: str, default: Any) -> Any:
+        return rospy.get_param(f"{self.node}/{name}", default)
+
+    def random(self, module: str):
+        """The module's random stream, seeded by its ``seed`` or, failing that, the run's
+        ``/sim_seed``."""
+        return module_random(self.get("seed", rospy.get_param("/sim_seed", 0)), module)
+
+    def probability(self, name: str, default: float) -> float:
+        """A probability, read when needed so that it can be changed while the module runs; a
+        value that is not a probability is logged and the default used."""
+        value = self.get(name, default)
+        try:
+            probability = float(value)
+        except (TypeError, ValueError):
+            probability = -1.0
+        if not 0.0 <= probability <= 1.0:
+            rospy.logerr(
+                "%s/%s must be a probability in [0, 1], got %r; using %g", self.node, name, value, default
+            )
+            return default
+        return probability
 
 
 def yaw_quaternion(yaw: float) -> Quaternion:

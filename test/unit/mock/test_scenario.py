@@ -167,7 +167,7 @@ def test_module_defaults_match_the_plp_probabilities(library):
     sources = Path(__file__).resolve().parents[3] / "src" / "plp_rosplan" / "mock"
     defaults = {}
     for source in sources.glob("*_node*.py"):
-        for name, value in re.findall(r'probability_parameter\("~(\w+)", ([\d.]+)\)', source.read_text()):
+        for name, value in re.findall(r'params.probability\("(\w+)", ([\d.]+)\)', source.read_text()):
             defaults.setdefault(source.stem, {})[name] = float(value)
     plps = library.plps
     assert defaults["navigation_node"]["block_probability"] == pytest.approx(
