@@ -4,7 +4,8 @@ plain module nodes -> goal.
 
 The client `plp compile`s and `plp generate`s the untyped PLPs of test/fixtures/dispatch/untyped/,
 roslaunches the planning system with the untyped domain and its problem (objects without types) and
-the generated dispatchers.launch as written, and asks the supervisor to reach (holding bottle).  The
+the generated dispatchers.launch with one node per PLP (one_process:=false), and asks the
+supervisor to reach (holding bottle).  The
 generated problem must declare the untyped objects (ROSPlan's writes an empty objects section, which
 every planner refuses), and the module nodes must have been driven with the planned arguments.
 """
@@ -15,7 +16,7 @@ import threading
 import roslaunch
 import rospy
 from diagnostic_msgs.msg import KeyValue
-from generated_system import GeneratedSystemTestCase, plp
+from generated_system import DISPATCH_TOPIC, GeneratedSystemTestCase, plp
 from move_base_msgs.msg import MoveBaseActionGoal
 from rosplan_dispatch_msgs.srv import DispatchService
 from rosplan_knowledge_msgs.msg import KnowledgeItem
@@ -23,6 +24,7 @@ from rosplan_knowledge_msgs.srv import KnowledgeQueryService
 from std_msgs.msg import String
 
 import rostest
+from plp_rosplan.action_interface.dispatchers_client import listening_dispatchers
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIXTURES = os.path.join(HERE, "..", "fixtures", "dispatch")
@@ -50,7 +52,8 @@ class UntypedPLPTests(GeneratedSystemTestCase):
             f"autom_gen_problem_path:={os.path.join(cls.work, 'problem.pddl')}",
             f"data_path:={cls.work}/",
         ]
-        dispatchers = os.path.join(generated, "dispatchers.launch")
+        # one node per PLP here (the other generated-system tests run them in one process)
+        dispatchers = (os.path.join(generated, "dispatchers.launch"), ["one_process:=false"])
         roslaunch.configure_logging(rospy.get_param("/run_id"))
         cls.launch = roslaunch.parent.ROSLaunchParent(
             rospy.get_param("/run_id"), [(planning[0], planning[1:]), dispatchers], is_core=False
@@ -70,6 +73,9 @@ class UntypedPLPTests(GeneratedSystemTestCase):
             cls.destinations.append(message.goal.target_pose.header.frame_id)
 
     def test_untyped_plps_reach_the_goal(self):
+        nodes = set(listening_dispatchers(DISPATCH_TOPIC, "/untyped_plps_client").values())
+        self.assertEqual(len(nodes), 2, f"not one node per PLP: {nodes}")
+        self.assertTrue(all(n.startswith("/plp_") and n.endswith("_dispatcher") for n in nodes), nodes)
         reply = rospy.ServiceProxy("/rosplan_plan_supervisor/supervise", DispatchService)()
         result = rospy.wait_for_message("/rosplan_plan_supervisor/result", String, 10).data
         self.assertTrue(reply.success and reply.goal_achieved, result)

@@ -12,6 +12,7 @@ that reason instead of hanging.
 
 from __future__ import annotations
 
+import functools
 import re
 import runpy
 from collections.abc import Callable, Mapping, Sequence
@@ -232,8 +233,11 @@ def configure_all(settings: Sequence[DispatcherSettings]) -> list[Configuration 
 _FIND = re.compile(r"^\$\(find ([^)\s]+)\)(/.*)?$")
 
 
+@functools.cache
 def find_package(name: str) -> str:
-    """The folder of catkin package ``name`` (rospkg reads ROS_PACKAGE_PATH; no master needed)."""
+    """The folder of catkin package ``name`` (rospkg reads ROS_PACKAGE_PATH; no master needed).
+    Kept per process: each lookup walks the package path, and a process hosting several
+    dispatchers asks for the same package once per dispatcher."""
     import rospkg  # only when a path names a package
 
     try:
