@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import resource
 import statistics
 import subprocess
@@ -33,6 +34,7 @@ import sys
 import tempfile
 import threading
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 from coffee_buildings import coffee_problem, template_facts
@@ -233,10 +235,17 @@ def reference_cost(domain: Path, problem: Path, seconds: float, with_aries: bool
     classical = problem.parent / "sequential_domain.pddl"
     classical.write_text(write_domain(form.domain))
     found: list[tuple[float, str]] = []
-    for alias, label in (("seq-opt-lmcut", "fast-downward A*"), (fast_downward.ANYTIME_ALIAS, "lama")):
-        result = fast_downward.search(classical, problem, True, seconds, seconds, alias=alias)
-        if result.status == "solved" and result.cost is not None:
-            found.append((result.cost, label))
+    searches = (("seq-opt-lmcut", "fast-downward A*"), (fast_downward.ANYTIME_ALIAS, "lama"))
+    # Side by side, a core each (each search is one process), so a table costs half the time; no
+    # more at once than there are cores, or each reference would search less than its seconds.
+    with ThreadPoolExecutor(max_workers=max(1, min(len(searches), os.cpu_count() or 1))) as pool:
+        results = pool.map(
+            lambda alias: fast_downward.search(classical, problem, True, seconds, seconds, alias=alias),
+            [alias for alias, _ in searches],
+        )
+        for (_, label), result in zip(searches, results):
+            if result.status == "solved" and result.cost is not None:
+                found.append((result.cost, label))
     if with_aries:  # beyond 10 rooms aries finds no plan within a minute
         aries = plan_files(str(domain), str(problem), seconds, "aries", quiet_window=seconds / 4)
         cost = _cost(aries.quality) if aries.found else None
