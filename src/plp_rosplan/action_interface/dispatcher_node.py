@@ -5,11 +5,12 @@ A generated file runs as one node (``plp_dispatcher FILE.py``), or several run i
 process paying about a second of CPU to import rospy and the library, which on a small computer
 delays the first plan by seconds when each dispatcher is its own process.
 
-Every ROS callback of a dispatcher (a dispatch, a subscribed message, a service answer, an action result or
-feedback, the timer) is put on one queue and handled by one worker thread, in arrival order.  The
-runtime never runs inside an actionlib or rospy callback thread, so it may cancel a goal or call a
-service without deadlocking on their internal locks, and a slow KB call delays, but never loses, the
-messages behind it.  A bad message is logged and skipped; the node goes on.
+Every ROS callback of a dispatcher (a dispatch, a subscribed message, a service answer, an action
+result or feedback, the timer) is put on its one queue and handled by its one worker thread, in
+arrival order.  The runtime never runs inside an actionlib or rospy callback thread, so it may
+cancel a goal or call a service without deadlocking on their internal locks, and a slow KB call
+delays, but never loses, the messages behind it.  A bad message is logged and skipped; the node
+goes on.
 
 Node parameters (private; the launch file of ``plp generate`` sets them):
 ``~knowledge_base`` (rosplan_knowledge_base), ``~action_dispatch_topic`` and
