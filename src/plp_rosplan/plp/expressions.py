@@ -36,10 +36,11 @@ import re
 from collections.abc import Container, Iterator
 from dataclasses import dataclass
 from enum import Enum
-from functools import lru_cache
+from functools import cache, lru_cache
+from typing import TYPE_CHECKING
 
-from lark import Lark, Token, Transformer, Tree, v_args
-from lark.exceptions import LarkError, UnexpectedInput
+if TYPE_CHECKING:
+    from lark import Lark, Token, Transformer, Tree
 
 # Functions an expression may call; the interpreter implements exactly these.
 FUNCTION_NAMES = frozenset(
@@ -347,70 +348,86 @@ def _number(text: str) -> Number:
     return Number(float(text) if any(c in text for c in ".eE") else int(text))
 
 
-@v_args(inline=True)
-class _ToAst(Transformer[Token, Expr]):
-    """Turns lark parse trees into expression nodes."""
+class _Grammar:
+    """The lark parser and the transformer of its trees into expression nodes."""
 
-    def number(self, token: Token) -> Number:
-        return _number(str(token))
-
-    def string(self, token: Token) -> String:
-        return String(_unquote(str(token)))
-
-    def true(self, _token: Token) -> Boolean:
-        return Boolean(True)
-
-    def false(self, _token: Token) -> Boolean:
-        return Boolean(False)
-
-    def null(self, _token: Token) -> Null:
-        return Null()
-
-    def pi(self, _token: Token) -> Pi:
-        return Pi()
-
-    def name(self, token: Token) -> Name:
-        return Name(str(token))
-
-    def apply(self, token: Token, *args: Expr | None) -> Expr:
-        arguments = tuple(a for a in args if a is not None)
-        if str(token) in FUNCTION_NAMES:
-            return Call(str(token), arguments)
-        return Indexed(str(token), arguments)
-
-    def field(self, target: Expr, token: Token) -> Field:
-        return Field(target, str(token))
-
-    def index(self, target: Expr, index: Expr) -> Index:
-        return Index(target, index)
-
-    def previous(self, target: Expr) -> Previous:
-        return Previous(target)
-
-    def negate(self, operand: Expr) -> Negate:
-        return Negate(operand)
-
-    def not_(self, _token: Token, operand: Expr) -> Not:
-        return Not(operand)
-
-    def absolute(self, operand: Expr) -> Absolute:
-        return Absolute(operand)
-
-    def arithmetic(self, left: Expr, token: Token, right: Expr) -> Arithmetic:
-        return Arithmetic(ArithmeticOperator(str(token)), left, right)
-
-    def logical(self, left: Expr, token: Token, right: Expr) -> Logical:
-        return Logical(LogicalOperator(str(token).lower()), left, right)
-
-    def comparator(self, token: Token) -> Comparison:
-        return Comparison.from_text(str(token))
-
-    def compare(self, left: Expr, operator: Comparison, right: Expr) -> Compare:
-        return Compare(operator, left, right)
+    def __init__(self, parser: Lark, to_ast: Transformer[Token, Expr]):
+        self.parser = parser
+        self.to_ast = to_ast
 
 
-_PARSER = Lark(_GRAMMAR, parser="lalr", start=["expression", "field_path"], maybe_placeholders=True)
-_TO_AST = _ToAst()
+@cache
+def _grammar() -> _Grammar:
+    """Made on first use: importing lark and building the parser cost about a tenth of a second,
+    which every dispatcher and monitor would pay at start-up for expressions most never parse (a
+    lone number or word is read without it)."""
+    from lark import Lark, Token, Transformer, v_args
+
+    @v_args(inline=True)
+    class ToAst(Transformer[Token, Expr]):
+        """Turns lark parse trees into expression nodes."""
+
+        def number(self, token: Token) -> Number:
+            return _number(str(token))
+
+        def string(self, token: Token) -> String:
+            return String(_unquote(str(token)))
+
+        def true(self, _token: Token) -> Boolean:
+            return Boolean(True)
+
+        def false(self, _token: Token) -> Boolean:
+            return Boolean(False)
+
+        def null(self, _token: Token) -> Null:
+            return Null()
+
+        def pi(self, _token: Token) -> Pi:
+            return Pi()
+
+        def name(self, token: Token) -> Name:
+            return Name(str(token))
+
+        def apply(self, token: Token, *args: Expr | None) -> Expr:
+            arguments = tuple(a for a in args if a is not None)
+            if str(token) in FUNCTION_NAMES:
+                return Call(str(token), arguments)
+            return Indexed(str(token), arguments)
+
+        def field(self, target: Expr, token: Token) -> Field:
+            return Field(target, str(token))
+
+        def index(self, target: Expr, index: Expr) -> Index:
+            return Index(target, index)
+
+        def previous(self, target: Expr) -> Previous:
+            return Previous(target)
+
+        def negate(self, operand: Expr) -> Negate:
+            return Negate(operand)
+
+        def not_(self, _token: Token, operand: Expr) -> Not:
+            return Not(operand)
+
+        def absolute(self, operand: Expr) -> Absolute:
+            return Absolute(operand)
+
+        def arithmetic(self, left: Expr, token: Token, right: Expr) -> Arithmetic:
+            return Arithmetic(ArithmeticOperator(str(token)), left, right)
+
+        def logical(self, left: Expr, token: Token, right: Expr) -> Logical:
+            return Logical(LogicalOperator(str(token).lower()), left, right)
+
+        def comparator(self, token: Token) -> Comparison:
+            return Comparison.from_text(str(token))
+
+        def compare(self, left: Expr, operator: Comparison, right: Expr) -> Compare:
+            return Compare(operator, left, right)
+
+    parser = Lark(_GRAMMAR, parser="lalr", start=["expression", "field_path"], maybe_placeholders=True)
+    return _Grammar(parser, ToAst())
+
+
 # Distinct texts kept parsed: far more than a library of PLPs and glue files holds, few enough that a
 # long-running node reading new texts does not grow without bound.
 _TEXTS_KEPT = 16_384
@@ -424,8 +441,11 @@ class _Failure:
 
 
 def _grammar_tree(text: str, start: str) -> Tree[Token] | _Failure:
+    grammar = _grammar()
+    from lark.exceptions import LarkError, UnexpectedInput
+
     try:
-        return _PARSER.parse(text, start=start)
+        return grammar.parser.parse(text, start=start)
     except UnexpectedInput as error:
         column = getattr(error, "column", None)
         where = f" at column {column}" if isinstance(column, int) and column > 0 else ""
@@ -440,8 +460,11 @@ def _expression_by_grammar(text: str) -> Expr | _Failure:
     tree = _grammar_tree(text, "expression")
     if isinstance(tree, _Failure):
         return tree
+    from lark.exceptions import LarkError
+
     try:
-        return _TO_AST.transform(tree)
+        expr: Expr = _grammar().to_ast.transform(tree)
+        return expr
     except (LarkError, RecursionError) as error:
         return _Failure(f"cannot be read ({type(error).__name__})")
 
@@ -503,6 +526,8 @@ def _field_path(text: str) -> FieldPath | _Failure:
     if isinstance(tree, _Failure):
         return tree
     # The rule keeps only NAME and INDEX tokens (the punctuation between them is anonymous).
+    from lark import Token
+
     return FieldPath(
         tuple(int(t) if t.type == "INDEX" else str(t) for t in tree.children if isinstance(t, Token))
     )
