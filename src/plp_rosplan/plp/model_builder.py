@@ -6,9 +6,9 @@ wrong (an expression that does not parse, an operator with no type) goes into th
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Hashable
 from pathlib import Path
-from typing import TypedDict, TypeVar
+from typing import TypedDict, TypeVar, cast
 
 from lxml import etree
 
@@ -32,7 +32,7 @@ from plp_rosplan.plp.conditions import (
     Range,
     RangeCondition,
 )
-from plp_rosplan.plp.diagnostics import DiagnosticSink
+from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, Severity
 from plp_rosplan.plp.expressions import (
     Comparison,
     Expr,
@@ -92,6 +92,15 @@ CONDITION_TAGS = frozenset(
     }
 )
 T = TypeVar("T")
+
+# What an element was built into, by what was built, the element's XML and the source line of each
+# of its elements, the declared names and the names bound around it: its value and the diagnostics
+# building it reported.  The sections of a library's PLPs and its glue files repeat (copied from one
+# module to the next, or read again by the dispatchers of one process), and the nodes are immutable.
+_BuiltKey = tuple[Hashable, bytes, tuple[object, ...], frozenset[str] | None, frozenset[str]]
+_built: dict[_BuiltKey, tuple[object, tuple[tuple[int, Severity, str], ...]]] = {}
+# Few enough that a long-running node reading new files does not grow without bound.
+_BUILT_KEPT = 8_192
 
 
 def _float(element: etree._Element, attribute: str) -> float | None:
@@ -155,6 +164,25 @@ class ExpressionReader:
         names = self.declared | self.bound if self.bound else self.declared
         return bare_words_as_strings(expr, names, is_value=is_value)
 
+    def built(self, what: Hashable, element: etree._Element, build: Callable[[etree._Element], T]) -> T:
+        """``build(element)``, or what it gave for an element of the same XML at the same lines, with
+        the same names in scope (``what`` names the build); its diagnostics are reported again."""
+        lines = tuple(e.sourceline for e in element.iter())
+        key = (what, etree.tostring(element, with_tail=False), lines, self.declared, self.bound)
+        found = _built.get(key)
+        diagnostics = self.sink.diagnostics
+        if found is not None:
+            value, reported = found
+            file = self.sink.file
+            diagnostics += [Diagnostic(file, line, severity, message) for line, severity, message in reported]
+            return cast(T, value)
+        first = len(diagnostics)
+        made = build(element)
+        if len(_built) >= _BUILT_KEPT:
+            _built.clear()
+        _built[key] = (made, tuple((d.line, d.severity, d.message) for d in diagnostics[first:]))
+        return made
+
     def scoped(self, variables: tuple[QuantifiedVariable, ...], read: Callable[[], T]) -> T:
         outer = self.bound
         self.bound = outer | {v.name for v in variables}
@@ -182,6 +210,13 @@ class PLPReader(ExpressionReader):
 
     def section(self, tag: str) -> etree._Element | None:
         return self.sections.get(tag)
+
+    def from_section(self, tag: str, build: Callable[[etree._Element | None], T]) -> T:
+        """``build`` of the section ``tag`` (None when the PLP has none); one build per tag and kind."""
+        element = self.sections.get(tag)
+        if element is None:
+            return build(None)
+        return self.built((self.document.kind, tag), element, build)
 
     # ------------------------------------------------------------ conditions and effects
 
@@ -370,9 +405,8 @@ class PLPReader(ExpressionReader):
 
     def common(self) -> CommonSections:
         root = self.document.root
-        parameters = self.section("parameters")
-        groups = {group: self.parameters(child(parameters, group.value), group) for group in ParameterGroup}
-        modules = self.section("concurrent_modules")
+        groups = self.from_section("parameters", self.parameter_groups)
+        modules, complete_mutex = self.from_section("concurrent_modules", self.concurrent_modules)
         version = root.get("version")
         return {
             "name": attribute(root, "name"),
@@ -384,26 +418,41 @@ class PLPReader(ExpressionReader):
             "input_parameters": groups[ParameterGroup.INPUT],
             "output_parameters": groups[ParameterGroup.OUTPUT],
             "non_observable": groups[ParameterGroup.NON_OBSERVABLE],
-            "variables": tuple(self.variable(v) for v in children(self.section("variables"), "var")),
-            "constants": tuple(self.constant(c) for c in children(self.section("constants"), "constant")),
-            "required_resources": tuple(
-                self.resource(r) for r in children(self.section("required_resources"), "resource")
+            "variables": self.from_section(
+                "variables", lambda e: tuple(self.variable(v) for v in children(e, "var"))
             ),
-            "preconditions": self.conditions(self.section("preconditions")),
-            "concurrency_conditions": self.conditions(self.section("concurrency_conditions")),
-            "concurrent_modules": tuple(
-                ConcurrentModule(
-                    attribute(m, "name"), Concurrency(attribute(m, "concurrency_type")), line_of(m)
-                )
-                for m in children(modules, "module")
+            "constants": self.from_section(
+                "constants", lambda e: tuple(self.constant(c) for c in children(e, "constant"))
             ),
-            "complete_mutex": child(modules, "complete_mutex") is not None,
-            "side_effects": tuple(self.effect(e) for e in children(self.section("side_effects"))),
-            "progress_measures": tuple(
-                ProgressMeasure(self.only_condition(m), float(attribute(m, "frequency")), line_of(m))
-                for m in children(self.section("progress_measures"), "progress_measure")
+            "required_resources": self.from_section(
+                "required_resources", lambda e: tuple(self.resource(r) for r in children(e, "resource"))
+            ),
+            "preconditions": self.from_section("preconditions", self.conditions),
+            "concurrency_conditions": self.from_section("concurrency_conditions", self.conditions),
+            "concurrent_modules": modules,
+            "complete_mutex": complete_mutex,
+            "side_effects": self.from_section(
+                "side_effects", lambda e: tuple(self.effect(c) for c in children(e))
+            ),
+            "progress_measures": self.from_section(
+                "progress_measures",
+                lambda e: tuple(
+                    ProgressMeasure(self.only_condition(m), float(attribute(m, "frequency")), line_of(m))
+                    for m in children(e, "progress_measure")
+                ),
             ),
         }
+
+    def parameter_groups(self, element: etree._Element | None) -> dict[ParameterGroup, tuple[Parameter, ...]]:
+        return {group: self.parameters(child(element, group.value), group) for group in ParameterGroup}
+
+    @staticmethod
+    def concurrent_modules(element: etree._Element | None) -> tuple[tuple[ConcurrentModule, ...], bool]:
+        modules = tuple(
+            ConcurrentModule(attribute(m, "name"), Concurrency(attribute(m, "concurrency_type")), line_of(m))
+            for m in children(element, "module")
+        )
+        return modules, child(element, "complete_mutex") is not None
 
     def parameters(self, element: etree._Element | None, group: ParameterGroup) -> tuple[Parameter, ...]:
         return tuple(
@@ -455,8 +504,16 @@ class PLPReader(ExpressionReader):
         return None if element is None else Repeat(float(attribute(element, "period")), line_of(element))
 
     def goal(self, tag: str) -> Condition | None:
-        element = self.section(tag)
-        return None if element is None else self.only_condition(element)
+        return self.from_section(tag, lambda e: None if e is None else self.only_condition(e))
+
+    def table(self, tag: str) -> ProbabilityTable | None:
+        return self.from_section(tag, self.probability_table)
+
+    def runtime_of(self, tag: str) -> RuntimeTable | None:
+        return self.from_section(tag, self.runtime)
+
+    def conditions_of(self, tag: str) -> tuple[Condition, ...]:
+        return self.from_section(tag, self.conditions)
 
     def read(self) -> PLP:
         kind = PLP_CLASSES[self.document.kind]
@@ -466,15 +523,13 @@ class PLPReader(ExpressionReader):
                 **common,
                 repeat=self.repeat(),
                 achievement_goal=self.goal("achievement_goal"),
-                success_termination_conditions=self.conditions(self.section("success_termination_condition")),
-                success_probability=self.probability_table(self.section("success_probability")),
-                runtime_given_success=self.runtime(self.section("runtime_given_success")),
-                failure_modes=self.failure_modes(self.section("failure_modes")),
-                general_failure_probability=self.probability_table(
-                    self.section("general_failure_probability")
-                ),
-                failure_termination_conditions=self.conditions(self.section("failure_termination_condition")),
-                runtime_given_failure=self.runtime(self.section("runtime_given_failure")),
+                success_termination_conditions=self.conditions_of("success_termination_condition"),
+                success_probability=self.table("success_probability"),
+                runtime_given_success=self.runtime_of("runtime_given_success"),
+                failure_modes=self.from_section("failure_modes", self.failure_modes),
+                general_failure_probability=self.table("general_failure_probability"),
+                failure_termination_conditions=self.conditions_of("failure_termination_condition"),
+                runtime_given_failure=self.runtime_of("runtime_given_failure"),
             )
         if kind is ObservePLP:
             return self.observe(common)
@@ -485,41 +540,41 @@ class PLPReader(ExpressionReader):
             **common,
             detection_goal=self.goal("detection_goal"),
             result_parameter_name=goal.get("result_parameter_name") if goal is not None else None,
-            success_prob_given_condition=self.probability_table(self.section("success_prob_given_condition")),
-            failure_termination_conditions=self.conditions(self.section("failure_termination_condition")),
+            success_prob_given_condition=self.table("success_prob_given_condition"),
+            failure_termination_conditions=self.conditions_of("failure_termination_condition"),
         )
 
     def observe(self, common: CommonSections) -> ObservePLP:
-        by_condition = self.section("observation_goal_condition")
-        by_parameter = self.section("observation_goal_parameter")
-        goal: ConditionObservation | ParameterObservation | None = None
-        if by_condition is not None:
-            goal = ConditionObservation(
-                self.only_condition(by_condition),
-                attribute(by_condition, "result_parameter_name"),
-                line_of(by_condition),
-            )
-        elif by_parameter is not None:
-            goal = ParameterObservation(
-                self.parameter_ref(required_child(by_parameter, "param")), line_of(by_parameter)
-            )
+        goal: ConditionObservation | ParameterObservation | None = self.from_section(
+            "observation_goal_condition", self.condition_observation
+        )
+        if goal is None:
+            goal = self.from_section("observation_goal_parameter", self.parameter_observation)
         return ObservePLP(
             **common,
             repeat=self.repeat(),
             observation_goal=goal,
-            failure_to_observe_probability=self.probability_table(
-                self.section("failure_to_observe_probability")
+            failure_to_observe_probability=self.table("failure_to_observe_probability"),
+            failure_termination_conditions=self.conditions_of("failure_termination_condition"),
+            correct_condition_observation_probability=self.table("correct_condition_observation_probability"),
+            correct_param_observation_probability=self.from_section(
+                "correct_param_observation_probability", self.correct_parameter_observation
             ),
-            failure_termination_conditions=self.conditions(self.section("failure_termination_condition")),
-            correct_condition_observation_probability=self.probability_table(
-                self.section("correct_condition_observation_probability")
-            ),
-            correct_param_observation_probability=self.correct_parameter_observation(
-                self.section("correct_param_observation_probability")
-            ),
-            runtime_given_success=self.runtime(self.section("runtime_given_success")),
-            runtime_given_failure=self.runtime(self.section("runtime_given_failure")),
+            runtime_given_success=self.runtime_of("runtime_given_success"),
+            runtime_given_failure=self.runtime_of("runtime_given_failure"),
         )
+
+    def condition_observation(self, element: etree._Element | None) -> ConditionObservation | None:
+        if element is None:
+            return None
+        return ConditionObservation(
+            self.only_condition(element), attribute(element, "result_parameter_name"), line_of(element)
+        )
+
+    def parameter_observation(self, element: etree._Element | None) -> ParameterObservation | None:
+        if element is None:
+            return None
+        return ParameterObservation(self.parameter_ref(required_child(element, "param")), line_of(element))
 
     def correct_parameter_observation(
         self, element: etree._Element | None
@@ -548,27 +603,38 @@ class PLPReader(ExpressionReader):
             return TimeException(self.expression(element), line_of(element))
         return self.condition(element)
 
+    def maintained(
+        self, element: etree._Element | None
+    ) -> tuple[Condition | None, bool | None, RuntimeTable | None]:
+        if element is None:
+            return None, None, self.runtime(None)
+        return (
+            self.only_condition(element),
+            child(element, "initially_true") is not None,
+            self.runtime(child(element, "time_until_true")),
+        )
+
     def maintain(self, common: CommonSections) -> MaintainPLP:
-        maintained = self.section("maintained_condition")
-        success = self.section("success_termination_condition")
+        maintained_condition, initially_true, time_until_true = self.from_section(
+            "maintained_condition", self.maintained
+        )
         return MaintainPLP(
             **common,
-            maintained_condition=self.only_condition(maintained) if maintained is not None else None,
-            initially_true=child(maintained, "initially_true") is not None
-            if maintained is not None
-            else None,
-            time_until_true=self.runtime(child(maintained, "time_until_true")),
-            success_termination_condition=self.termination(children(success)[0])
-            if success is not None
-            else None,
-            failure_termination_conditions=tuple(
-                self.termination(c) for c in children(self.section("failure_termination_conditions"))
+            maintained_condition=maintained_condition,
+            initially_true=initially_true,
+            time_until_true=time_until_true,
+            success_termination_condition=self.from_section(
+                "success_termination_condition",
+                lambda e: self.termination(children(e)[0]) if e is not None else None,
             ),
-            success_probability=self.probability_table(self.section("success_probability")),
-            runtime_given_success=self.runtime(self.section("runtime_given_success")),
-            failure_modes=self.failure_modes(self.section("failure_modes")),
-            general_failure_probability=self.probability_table(self.section("general_failure_probability")),
-            runtime_given_failure=self.runtime(self.section("runtime_given_failure")),
+            failure_termination_conditions=self.from_section(
+                "failure_termination_conditions", lambda e: tuple(self.termination(c) for c in children(e))
+            ),
+            success_probability=self.table("success_probability"),
+            runtime_given_success=self.runtime_of("runtime_given_success"),
+            failure_modes=self.from_section("failure_modes", self.failure_modes),
+            general_failure_probability=self.table("general_failure_probability"),
+            runtime_given_failure=self.runtime_of("runtime_given_failure"),
         )
 
 
