@@ -183,6 +183,29 @@ def _nodes(root: object) -> list[object]:
     return found
 
 
+class _PerSection(dict[tuple[int, int], tuple[object, tuple[T, ...]]]):
+    """``compute(section, line)`` per section object of a PLP (held, so that its id is not reused):
+    the reader shares the sections that PLPs repeat, so a library's checks walk each one once."""
+
+    def __init__(self, compute: Callable[[object, int], tuple[T, ...]]):
+        super().__init__()
+        self.compute = compute
+
+    def of(self, section: object, line: int) -> tuple[T, ...]:
+        found = self.get((id(section), line))
+        if found is not None:
+            return found[1]
+        if len(self) >= _SECTIONS_KEPT:
+            self.clear()
+        computed = self.compute(section, line)
+        self[id(section), line] = (section, computed)
+        return computed
+
+
+# Few enough that a long-running node checking new files does not grow without bound.
+_SECTIONS_KEPT = 8_192
+
+
 def _name_uses(node: object, line: int, uses: list[NameUse]) -> None:
     """Appends the names used under ``node`` to ``uses``, in document order (appending rather than
     yielding: a generator per model node made this walk a large part of loading a library)."""
@@ -225,13 +248,31 @@ def check_declarations(plp: PLP, sink: DiagnosticSink) -> None:
             first_line[declaration.name] = declaration.line
 
 
+def _uses_in(section: object, line: int) -> tuple[NameUse, ...]:
+    uses: list[NameUse] = []
+    _name_uses(section, line, uses)
+    return tuple(uses)
+
+
+_section_uses = _PerSection(_uses_in)
+
+
+def _plp_name_uses(plp: PLP, uses: list[NameUse]) -> None:
+    """:func:`_name_uses` of a PLP, from those of its sections."""
+    here = plp.line
+    for name in _name_use_fields[type(plp)] or ():
+        value = getattr(plp, name)
+        if _may_use_names[type(value)]:
+            uses += _section_uses.of(value, here)
+
+
 def check_names(plp: PLP, sink: DiagnosticSink) -> None:
     declared = plp.declared_names
     if isinstance(plp, DetectPLP) and plp.result_parameter_name:
         uses = [NameUse(plp.result_parameter_name, plp.line)]
     else:
         uses = []
-    _name_uses(plp, 0, uses)
+    _plp_name_uses(plp, uses)
     seen: set[NameUse] = set()
     for use in uses:
         if use.name not in declared and use not in seen:
@@ -243,17 +284,40 @@ def check_names(plp: PLP, sink: DiagnosticSink) -> None:
             )
 
 
-def check_probabilities(plp: PLP, nodes: Sequence[object], sink: DiagnosticSink) -> None:
+def check_probabilities(nodes: Sequence[object], sink: DiagnosticSink) -> None:
     for node in nodes:
         if isinstance(node, Probability):
             value = constant_number(node.value)
             if value is not None and not 0 <= value <= 1:
                 sink.error(node.line, f"probability {value:g} is outside [0, 1]")
-    if isinstance(plp, (AchievePLP, MaintainPLP)):
-        outcomes = [("success", plp.success_probability)]
-        outcomes += [(f"failure mode at line {m.line}", m.probability) for m in plp.failure_modes]
-        outcomes.append(("general failure", plp.general_failure_probability))
-        _check_outcome_sums([(name, t) for name, t in outcomes if t is not None], sink)
+
+
+def _outcome_errors(plp: AchievePLP | MaintainPLP) -> tuple[tuple[int, str], ...]:
+    outcomes = [("success", plp.success_probability)]
+    outcomes += [(f"failure mode at line {m.line}", m.probability) for m in plp.failure_modes]
+    outcomes.append(("general failure", plp.general_failure_probability))
+    sink = DiagnosticSink("")
+    _check_outcome_sums([(name, t) for name, t in outcomes if t is not None], sink)
+    return tuple((d.line, d.message) for d in sink.diagnostics)
+
+
+def check_outcomes(plp: PLP, sink: DiagnosticSink) -> None:
+    """The outcome sums of an achieve or maintain PLP, computed once per distinct set of its
+    probability sections (held in the key's place, so that their ids are not reused)."""
+    if not isinstance(plp, (AchievePLP, MaintainPLP)):
+        return
+    sections = (plp.success_probability, plp.failure_modes, plp.general_failure_probability)
+    key = tuple(map(id, sections))
+    found = _outcomes_checked.get(key)
+    if found is None:
+        if len(_outcomes_checked) >= _SECTIONS_KEPT:
+            _outcomes_checked.clear()
+        found = _outcomes_checked[key] = (sections, _outcome_errors(plp))
+    for line, message in found[1]:
+        sink.error(line, message)
+
+
+_outcomes_checked: dict[tuple[int, ...], tuple[object, tuple[tuple[int, str], ...]]] = {}
 
 
 def _check_outcome_sums(outcomes: list[tuple[str, ProbabilityTable]], sink: DiagnosticSink) -> None:
@@ -339,12 +403,28 @@ def check_goal(plp: PLP, sink: DiagnosticSink) -> None:
         )
 
 
+def _node_errors(section: object, _line: int) -> tuple[tuple[int, str], ...]:
+    """The errors of the probabilities, distributions, progress measures and parameters in a
+    section: none depends on anything outside it."""
+    nodes = _nodes(section)
+    sink = DiagnosticSink("")
+    check_probabilities(nodes, sink)
+    check_distributions(nodes, sink)
+    check_frequencies(nodes, sink)
+    return tuple((d.line, d.message) for d in sink.diagnostics)
+
+
+_section_errors = _PerSection(_node_errors)
+
+
 def check_plp_model(plp: PLP, sink: DiagnosticSink) -> None:
     """Runs every semantic check of one PLP, reporting into ``sink``."""
     check_declarations(plp, sink)
     check_names(plp, sink)
-    nodes = _nodes(plp)
-    check_probabilities(plp, nodes, sink)
-    check_distributions(nodes, sink)
-    check_frequencies(nodes, sink)
+    for name in _checked_fields[type(plp)] or ():
+        value = getattr(plp, name)
+        if _may_use_names[type(value)]:
+            for line, message in _section_errors.of(value, 0):
+                sink.error(line, message)
+    check_outcomes(plp, sink)
     check_goal(plp, sink)
