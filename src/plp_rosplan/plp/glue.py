@@ -366,8 +366,8 @@ class GlueReader(ExpressionReader):
             line_of(element),
         )
 
-    def single_call(self, tag: str) -> ChannelCall | None:
-        elements = children(self.document.root, tag)
+    def single_call(self, root: etree._Element, tag: str) -> ChannelCall | None:
+        elements = children(root, tag)
         for extra in elements[1:]:
             self.sink.error(
                 line_of(extra),
@@ -377,7 +377,12 @@ class GlueReader(ExpressionReader):
         return self.call(elements[0]) if elements else None
 
     def read(self) -> Glue:
-        root = self.document.root
+        base = self.document.path.parent if self.document.path is not None else Path()
+        # Built once per distinct file content and folder (message tables are found from it).
+        glue = self.built(("glue", base), self.document.root, lambda root: self.content(root, base))
+        return dataclasses.replace(glue, source=self.document.path)
+
+    def content(self, root: etree._Element, base: Path) -> Glue:
         locations = tuple(self.location(e) for e in children(root, "parameter_location"))
         bindings = tuple(
             VariableBinding(
@@ -389,9 +394,7 @@ class GlueReader(ExpressionReader):
             ((str(loc.parameter), loc.line) for loc in locations), "parameter_location for", self.sink
         )
         _report_repeats(((b.variable, b.line) for b in bindings), "variable_binding for", self.sink)
-        base = self.document.path.parent if self.document.path is not None else Path()
         return Glue(
-            source=self.document.path,
             message_tables=tuple(
                 MessageTable(base / e.get("file", "").strip(), line_of(e))
                 for e in children(root, "message_table")
@@ -416,8 +419,8 @@ class GlueReader(ExpressionReader):
             ),
             parameter_locations=locations,
             variable_bindings=bindings,
-            trigger=self.single_call("trigger"),
-            stop=self.single_call("stop"),
+            trigger=self.single_call(root, "trigger"),
+            stop=self.single_call(root, "stop"),
             namespace=root.get("namespace"),
         )
 
