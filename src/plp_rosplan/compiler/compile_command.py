@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import gc
+import os
 from pathlib import Path
 
 from plp_rosplan.compiler.check import check_written
@@ -59,7 +60,7 @@ def run(arguments: argparse.Namespace) -> int:
     # collecting before this one-shot command ends: the cyclic collector's rescans of them cost
     # about a third of compiling.
     gc.disable()
-    library, diagnostics = survey([arguments.plp_dir])
+    library, diagnostics = survey([arguments.plp_dir], workers=_cores())
     errors = [d for d in diagnostics if d.is_error]
     for diagnostic in errors:
         print(diagnostic)
@@ -90,6 +91,15 @@ def run(arguments: argparse.Namespace) -> int:
     if arguments.check:
         return _check(written, options)
     return 0
+
+
+def _cores() -> int:
+    """The processor cores this process may run on: a big library is read by that many processes
+    (this command starts no threads, so it may fork)."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
 
 
 def _check(written: list[Path], options: CompileOptions) -> int:

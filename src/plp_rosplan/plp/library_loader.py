@@ -8,9 +8,13 @@ every problem, so a PLP is never half-loaded.  A PLP's glue file is its ``glue_f
 
 from __future__ import annotations
 
+import os
+import pickle
+import signal
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NoReturn
 
 from lxml import etree
 
@@ -150,28 +154,144 @@ class _Resolved(dict[Path, Path]):
         return resolved
 
 
-def _files(paths: Iterable[str | Path], resolved_of: _Resolved) -> dict[Path, tuple[Path, str | None, _Tree]]:
-    """Each file to check once (by resolved path), as given, with its root kind and tree; folders
-    keep only PLP and glue files."""
-    found: dict[Path, tuple[Path, str | None, _Tree]] = {}
-    for given in map(Path, paths):
+@dataclass(frozen=True)
+class _Candidate:
+    """A file that may be checked: as given, or found in a given folder."""
+
+    path: Path
+    given: bool  # named itself, not found in a folder: checked whatever its root is
+
+
+def _candidates(paths: Iterable[Path]) -> list[_Candidate]:
+    """Every file given and every ``*.xml`` file under a folder given, in order, repeats included."""
+    found = []
+    for given in paths:
         if given.is_dir():
-            for candidate in sorted(given.rglob("*.xml")):
-                resolved = resolved_of[candidate]
-                if resolved not in found:
-                    kind, tree = _scan(candidate)
-                    if kind is not None:
-                        found[resolved] = (candidate, kind, tree)
-        elif resolved_of[given] not in found:
-            found[resolved_of[given]] = (given, *(_scan(given) if given.is_file() else (None, None)))
+            found += [_Candidate(c, False) for c in sorted(given.rglob("*.xml"))]
+        else:
+            found.append(_Candidate(given, True))
     return found
 
 
-def survey(paths: Iterable[str | Path], *, check_imports: bool = False) -> tuple[Library, list[Diagnostic]]:
+@dataclass(frozen=True)
+class _Loaded:
+    """What checking one PLP file gave: the PLP (None when it has an error) and its diagnostics,
+    and where its glue is, with the glue's model and diagnostics."""
+
+    plp: PLP | None
+    diagnostics: list[Diagnostic]
+    glue_path: Path | None = None
+    glue_resolved: Path | None = None
+    glue_location_warnings: list[Diagnostic] = field(default_factory=list)
+    glue: Glue | None = None
+    glue_diagnostics: list[Diagnostic] = field(default_factory=list)
+
+
+@dataclass
+class _Checked:
+    """Where each candidate of a share of the library really is, its root kind (None: not a PLP or
+    glue file), and what checking each PLP file among them gave, by position in the share."""
+
+    resolved: list[Path]
+    kinds: list[str | None]
+    loaded: dict[int, _Loaded]
+    # Trees not used yet, by resolved path: kept only where the share was checked.
+    trees: dict[Path, etree._ElementTree] = field(default_factory=dict)
+
+
+def _check_share(candidates: list[_Candidate], check_imports: bool) -> _Checked:
+    """Parses every candidate once and checks each PLP file with its glue.  A PLP file that turns
+    out to repeat another, or to name a PLP already loaded, is checked all the same: the caller
+    keeps only what the order of the whole library makes it keep."""
+    resolved_of = _Resolved()
+    resolved = [resolved_of[c.path] for c in candidates]
+    kinds: list[str | None] = []
+    trees: dict[Path, etree._ElementTree] = {}
+    for candidate, where in zip(candidates, resolved):
+        if candidate.given and not candidate.path.is_file():
+            kinds.append(None)
+            continue
+        kind, tree = _scan(candidate.path)
+        kinds.append(kind)
+        if tree is not None:
+            trees.setdefault(where, tree)
+    loaded: dict[int, _Loaded] = {}
+    for index, (candidate, where, kind) in enumerate(zip(candidates, resolved, kinds)):
+        if kind == GLUE_ROOT or (kind is None and not candidate.given):
+            continue
+        plp, found = _check_plp(candidate.path, trees.pop(where, None))
+        if plp is None:
+            loaded[index] = _Loaded(None, found)
+            continue
+        glue_path = find_glue(plp)
+        warnings = _glue_location_warnings(plp, glue_path)
+        if glue_path is None:
+            loaded[index] = _Loaded(plp, found, glue_location_warnings=warnings)
+            continue
+        glue_resolved = resolved_of[glue_path]
+        glue, glue_found = _check_glue(glue_path, trees.pop(glue_resolved, None), plp, check_imports)
+        loaded[index] = _Loaded(plp, found, glue_path, glue_resolved, warnings, glue, glue_found)
+    return _Checked(resolved, kinds, loaded, trees)
+
+
+def _shares(candidates: list[_Candidate], workers: int) -> list[list[_Candidate]]:
+    """The candidates in ``workers`` runs of consecutive files (a PLP file and its glue file are
+    mostly neighbours, so mostly in one share)."""
+    size = max(1, -(-len(candidates) // workers))
+    return [candidates[i : i + size] for i in range(0, len(candidates), size)] or [[]]
+
+
+def _check_in_processes(shares: list[list[_Candidate]], check_imports: bool) -> list[_Checked]:
+    """:func:`_check_share` of each share, the first here and each other in a forked process; a
+    share whose process fails is checked here, so the result never depends on how it was made."""
+    children: list[tuple[int, int, list[_Candidate]]] = []
+    try:
+        for share in shares[1:]:
+            read_end, write_end = os.pipe()
+            pid = os.fork()
+            if pid == 0:
+                _check_in_child(read_end, write_end, share, check_imports)
+            os.close(write_end)
+            children.append((pid, read_end, share))
+        checked = [_check_share(shares[0], check_imports)]
+        for pid, read_end, share in children:
+            with os.fdopen(read_end, "rb") as pipe:
+                data = pipe.read()
+            _, status = os.waitpid(pid, 0)
+            checked.append(pickle.loads(data) if status == 0 and data else _check_share(share, check_imports))
+        children.clear()
+        return checked
+    finally:
+        for pid, read_end, _ in children:
+            os.close(read_end)
+            os.kill(pid, signal.SIGKILL)
+            os.waitpid(pid, 0)
+
+
+def _check_in_child(read_end: int, write_end: int, share: list[_Candidate], check_imports: bool) -> NoReturn:
+    """A forked process's whole life: check the share, send it (without its parse trees) and end
+    without running the parent's exit handlers or flushing its copy of the parent's output."""
+    status = 1
+    try:
+        os.close(read_end)
+        checked = _check_share(share, check_imports)
+        checked.trees = {}
+        with os.fdopen(write_end, "wb") as pipe:
+            pipe.write(pickle.dumps(checked, pickle.HIGHEST_PROTOCOL))
+        status = 0
+    finally:
+        os._exit(status)
+
+
+def survey(
+    paths: Iterable[str | Path], *, check_imports: bool = False, workers: int = 1
+) -> tuple[Library, list[Diagnostic]]:
     """Checks every PLP and glue file in ``paths`` (files or folders), pairing PLPs with their glue.
 
     Returns the library of what loaded and every diagnostic, sorted by file and line.  Folders are
-    searched recursively for ``*.xml`` files whose root is a PLP or glue element.
+    searched recursively for ``*.xml`` files whose root is a PLP or glue element.  With ``workers``
+    above 1, a big library is read by that many processes (forked: only for a process without
+    threads); the result is the same.
     """
     given = [Path(p) for p in paths]
     diagnostics: list[Diagnostic] = []
@@ -179,18 +299,29 @@ def survey(paths: Iterable[str | Path], *, check_imports: bool = False) -> tuple
         sink = DiagnosticSink(missing)
         sink.error(0, "no such file or folder")
         diagnostics += sink.diagnostics
+    candidates = _candidates([p for p in given if p.exists()])
+    workers = min(workers, len(candidates) // _FILES_PER_PROCESS) if hasattr(os, "fork") else 1
+    if workers > 1:
+        checked = _check_in_processes(_shares(candidates, workers), check_imports)
+    else:
+        checked = [_check_share(candidates, check_imports)]
+    resolved = [where for share in checked for where in share.resolved]
+    kinds = [kind for share in checked for kind in share.kinds]
+    loaded = [share.loaded.get(i) for share in checked for i in range(len(share.kinds))]
+    trees = {path: tree for share in checked for path, tree in share.trees.items()}
+    # Each file once (by resolved path), in order; folders keep only PLP and glue files.
+    files: dict[Path, tuple[Path, str | None, _Loaded | None]] = {}
+    for candidate, where, kind, result in zip(candidates, resolved, kinds, loaded):
+        if where not in files and (kind is not None or candidate.given):
+            files[where] = (candidate.path, kind, result)
     plps: dict[str, PLP] = {}
     glues: dict[str, Glue] = {}
-    resolved_of = _Resolved()
-    files = _files((p for p in given if p.exists()), resolved_of)
-    trees = {resolved: tree for resolved, (_, _, tree) in files.items()}
-    glue_files = [path for path, kind, _ in files.values() if kind == GLUE_ROOT]
     paired: set[Path] = set()
-    for resolved, (path, kind, _) in files.items():
-        if kind == GLUE_ROOT:
+    for path, kind, result in files.values():
+        if kind == GLUE_ROOT or result is None:
             continue
-        plp, found = _check_plp(path, trees.pop(resolved, None))
-        diagnostics += found
+        diagnostics += result.diagnostics
+        plp = result.plp
         if plp is None:
             continue
         if plp.name in plps:
@@ -203,19 +334,21 @@ def survey(paths: Iterable[str | Path], *, check_imports: bool = False) -> tuple
             diagnostics += duplicate.diagnostics
             continue
         plps[plp.name] = plp
-        glue_path = find_glue(plp)
-        diagnostics += _glue_location_warnings(plp, glue_path)
-        if glue_path is not None:
-            paired.add(resolved_of[glue_path])
-            glue, found = _check_glue(glue_path, trees.pop(resolved_of[glue_path], None), plp, check_imports)
-            diagnostics += found
-            if glue is not None:
-                glues[plp.name] = glue
-    for path in glue_files:
-        if resolved_of[path] not in paired:
-            diagnostics += _check_glue(path, trees.pop(resolved_of[path], None), None, check_imports)[1]
+        diagnostics += result.glue_location_warnings
+        if result.glue_resolved is not None:
+            paired.add(result.glue_resolved)
+            diagnostics += result.glue_diagnostics
+            if result.glue is not None:
+                glues[plp.name] = result.glue
+    for where, (path, kind, _) in files.items():
+        if kind == GLUE_ROOT and where not in paired:
+            diagnostics += _check_glue(path, trees.pop(where, None), None, check_imports)[1]
     unique = in_order(set(diagnostics))
     return Library(plps, glues, tuple(d for d in unique if not d.is_error)), unique
+
+
+# Below this many files per process, forking and sending the models back cost more than they save.
+_FILES_PER_PROCESS = 200
 
 
 def _glue_location_warnings(plp: PLP, glue_path: Path | None) -> list[Diagnostic]:
