@@ -8,7 +8,9 @@ append its module to :data:`COMMAND_MODULES`.
 from __future__ import annotations
 
 import argparse
+import atexit
 import importlib
+import os
 import sys
 
 COMMAND_MODULES: tuple[str, ...] = (
@@ -29,15 +31,38 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def run(argv: list[str] | None = None) -> int:
+def _arguments(argv: list[str] | None) -> argparse.Namespace:
     # roslaunch appends remappings (__name:=..., __log:=...) when it starts a command as a node.
     argv = [a for a in (sys.argv[1:] if argv is None else argv) if ":=" not in a]
-    arguments = build_parser().parse_args(argv)
-    return arguments.run(arguments)
+    return build_parser().parse_args(argv)
+
+
+def run(argv: list[str] | None = None) -> int:
+    arguments = _arguments(argv)
+    status: int = arguments.run(arguments)
+    return status
 
 
 def main(argv: list[str] | None = None) -> None:
-    sys.exit(run(argv))
+    arguments = _arguments(argv)
+    status: int = arguments.run(arguments)
+    if getattr(arguments, "quick_exit", False):
+        _exit_without_teardown(status)
+    sys.exit(status)
+
+
+def _exit_without_teardown(status: int) -> None:
+    """Ends the process once its output is out and its exit handlers have run, without the
+    interpreter freeing every object one by one: a command that sets ``quick_exit`` (``plp
+    compile``) leaves a library's models, millions of objects, whose freeing costs a tenth of a
+    second and changes nothing."""
+    try:
+        sys.stdout.flush()
+        sys.stderr.flush()
+    except OSError:
+        return  # the output cannot be written: the interpreter's exit reports it as it always has
+    atexit._run_exitfuncs()
+    os._exit(status)
 
 
 if __name__ == "__main__":

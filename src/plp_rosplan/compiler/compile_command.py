@@ -167,4 +167,4 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
         metavar="NAME",
         help="the domain's name (default: %(default)s)",
     )
-    parser.set_defaults(run=run)
+    parser.set_defaults(run=run, quick_exit=True)

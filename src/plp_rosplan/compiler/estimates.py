@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TypeVar
 
 from plp_rosplan.plp.evaluation import constant_number
 from plp_rosplan.plp.expressions import Expr, Unparsed, format_expression, names_used
@@ -54,6 +55,27 @@ class Estimate:
 
 class _NotConstant(Exception):
     pass
+
+
+K = TypeVar("K")
+V = TypeVar("V")
+
+
+class _Kept(dict[K, V]):
+    """What was computed per table object (the key holds its id, the value the table itself, so
+    that the id is not reused): PLPs that repeat a section share its object."""
+
+    def keep(self, key: K, value: V) -> V:
+        if len(self) >= _KEPT:
+            self.clear()
+        self[key] = value
+        return value
+
+
+# Few enough that a long-running process compiling new libraries does not grow without bound.
+_KEPT = 8_192
+_runtimes: _Kept[tuple[int, str], tuple[object, Estimate]] = _Kept()
+_probabilities: _Kept[tuple[int, str], tuple[object, float | None, tuple[Estimate, ...]]] = _Kept()
 
 
 def _number(expr: Expr) -> float:
@@ -86,6 +108,13 @@ def distribution_mean(distribution: Distribution) -> float:
 
 def expected_runtime(table: RuntimeTable | None, what: str) -> Estimate:
     """The expected runtime of ``table`` in seconds (not rounded), or the default (noted)."""
+    found = _runtimes.get((id(table), what))
+    if found is None:
+        found = _runtimes.keep((id(table), what), (table, _expected_runtime(table, what)))
+    return found[1]
+
+
+def _expected_runtime(table: RuntimeTable | None, what: str) -> Estimate:
     if table is None or (table.unconditional is None and not table.conditional):
         return Estimate(DEFAULT_DURATION, f"no {what} is given; the default {DEFAULT_DURATION} s is used")
     try:
@@ -114,6 +143,14 @@ class _Probabilities:
 
     def table(self, table: ProbabilityTable | None, what: str) -> float | None:
         """The probability (the mean of a conditional table), None when empty or not a constant."""
+        found = _probabilities.get((id(table), what))
+        if found is None:
+            read = _Probabilities()
+            found = _probabilities.keep((id(table), what), (table, read.read(table, what), tuple(read.notes)))
+        self.notes += found[2]
+        return found[1]
+
+    def read(self, table: ProbabilityTable | None, what: str) -> float | None:
         if table is None or (table.unconditional is None and not table.conditional):
             return None
         try:
