@@ -1,6 +1,10 @@
 """`plp compile`: files written, the report, exit statuses, --check."""
 
+import os
 import re
+import subprocess
+import sys
+from pathlib import Path
 
 from compiler_support import COFFEE, REFERENCE
 
@@ -150,3 +154,22 @@ def test_a_problem_for_another_domain_is_refused(tmp_path, capsys):
     )
     assert "the problem is for domain 'other' but the domain read is 'plp_domain'" in capsys.readouterr().out
     assert not (tmp_path / "out").exists()
+
+
+def _program(*arguments):
+    """``plp`` as a program (its own process, as users run it), with what it printed and its status."""
+    env = dict(os.environ, PYTHONPATH=str(Path(__file__).resolve().parents[3] / "src"))
+    return subprocess.run(
+        [sys.executable, "-m", "plp_rosplan.cli", *arguments], capture_output=True, text=True, env=env
+    )
+
+
+def test_the_program_prints_its_whole_report_and_exits_with_its_status(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert run(["compile", str(REFERENCE), "-o", str(out)]) == 0
+    in_process = capsys.readouterr().out
+    done = _program("compile", str(REFERENCE), "-o", str(out))
+    assert (done.returncode, done.stdout, done.stderr) == (0, in_process, "")
+    assert done.stdout.endswith(f"(6 loader warning(s): 'plp validate {REFERENCE}' lists them)\n")
+    refused = _program("compile", str(REFERENCE), "-o", str(out), "--assume", "p=true")
+    assert (refused.returncode, refused.stdout) == (1, "plp compile: --assume is for --mode po\n")
