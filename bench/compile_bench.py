@@ -11,12 +11,16 @@ Two libraries of 1,000 PLPs each are written into a temporary folder:
 
 For each, the whole command (a fresh ``python -m plp_rosplan.cli compile`` process: start-up, loading
 and checking, compiling, writing) is timed for temporal NFO, classical NFO and temporal PO output,
-without ``--check``.  Loading and compiling are also timed in this process, to show where the time
-goes.  Prints a table of the times and their ratio to the 2 s target; it never passes or fails.
+without ``--check``.  To show where the time goes, the command's steps (imports, loading and
+checking with one process and with one per core, compiling, writing) are also timed one by one in
+a fresh process.  Prints a table of the times and their ratio to the 2 s target; it never passes or
+fails.
 """
 
 from __future__ import annotations
 
+import json
+import os
 import resource
 import statistics
 import subprocess
@@ -191,21 +195,52 @@ OUTPUTS = (
 )
 
 
-def time_in_process(label: str, library: Path) -> None:
-    from plp_rosplan.compiler.compilation import compile_library
-    from plp_rosplan.plp.library_loader import survey
+# One run of the command's steps in a fresh process, each timed: what the table's times are made of.
+BREAKDOWN = """
+import gc, json, sys, time
+clock = time.perf_counter
+started = clock()
+gc.disable()  # as the command runs
+from plp_rosplan.cli import build_parser
+build_parser()
+from plp_rosplan.compiler.compilation import compile_library, write_outputs
+from plp_rosplan.compiler.compile_command import summary
+from plp_rosplan.plp.library_loader import survey
+library_folder, out, workers = sys.argv[1], sys.argv[2], int(sys.argv[3])
+imported = clock()
+library, diagnostics = survey([library_folder], workers=workers)
+loaded = clock()
+compilation = compile_library(library)
+compiled = clock()
+report = summary(compilation)
+write_outputs(compilation, out)
+written = clock()
+print(json.dumps({
+    "plps": len(library.plps), "findings": len(compilation.report.diagnostics) + len(diagnostics),
+    "imports": imported - started, "loading": loaded - imported, "compiling": compiled - loaded,
+    "writing": written - compiled,
+}))
+"""
 
-    started = time.perf_counter()
-    loaded, _ = survey([library])
-    loading = time.perf_counter() - started
-    started = time.perf_counter()
-    compilation = compile_library(loaded)
-    compiling = time.perf_counter() - started
-    print(
-        f"{label}: {len(loaded.plps)} PLPs, {len(compilation.domain.actions)} actions, "
-        f"{len(compilation.report.diagnostics)} findings; in process: loading and checking "
-        f"{loading:.2f} s, compiling {compiling:.2f} s"
-    )
+
+def breakdown(label: str, library: Path, out: Path) -> None:
+    """Where the time of a temporal NFO run goes, loading with one process and with as many as
+    the command uses (one per core)."""
+    cores = len(os.sched_getaffinity(0))
+    for workers in sorted({1, cores}):
+        done = subprocess.run(
+            [sys.executable, "-c", BREAKDOWN, str(library), str(out), str(workers)],
+            check=True,
+            capture_output=True,
+            text=True,
+            env={"PYTHONPATH": str(ROOT / "src"), "PATH": "/usr/bin:/bin"},
+        )
+        times = json.loads(done.stdout)
+        print(
+            f"{label}: {times['plps']} PLPs, {times['findings']} findings; loading with {workers} "
+            f"process(es): imports {times['imports']:.2f} s, loading and checking {times['loading']:.2f} s, "
+            f"compiling {times['compiling']:.2f} s, report and writing {times['writing']:.2f} s"
+        )
 
 
 def main() -> None:
@@ -220,7 +255,7 @@ def main() -> None:
         write_library(libraries["generated"])
         write_reference_copies(libraries[f"{REFERENCE_PLP} x{PLPS}"])
         for label, library in libraries.items():
-            time_in_process(label, library)
+            breakdown(label, library, out)
         rows = [
             (label, output, *time_command(library, out, *flags))
             for label, library in libraries.items()
