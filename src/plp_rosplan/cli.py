@@ -2,7 +2,7 @@
 
 Each subcommand lives in its own package as a module with ``add_command(subcommands)``, which adds
 its parser and sets ``run`` (a function from the parsed arguments to an exit status).  To add one,
-append its module to :data:`COMMAND_MODULES`.
+add its name and module to :data:`COMMAND_MODULES`.
 """
 
 from __future__ import annotations
@@ -13,28 +13,31 @@ import importlib
 import os
 import sys
 
-COMMAND_MODULES: tuple[str, ...] = (
-    "plp_rosplan.action_interface.problem_validate_command",  # plp validate, and --problem
-    "plp_rosplan.compiler.compile_command",
-    "plp_rosplan.action_interface.generate_command",
-    "plp_rosplan.action_interface.load_table_command",
-    "plp_rosplan.action_interface.scaffold_command",
-    "plp_rosplan.monitor.calibrate_command",
-)
+COMMAND_MODULES: dict[str, str] = {
+    "validate": "plp_rosplan.action_interface.problem_validate_command",  # and --problem
+    "compile": "plp_rosplan.compiler.compile_command",
+    "generate": "plp_rosplan.action_interface.generate_command",
+    "load-table": "plp_rosplan.action_interface.load_table_command",
+    "scaffold": "plp_rosplan.action_interface.scaffold_command",
+    "calibrate": "plp_rosplan.monitor.calibrate_command",
+}
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser of every command, or of ``command`` alone when it is one: then only its module
+    is imported (the others cost ``plp compile`` a fiftieth of a second)."""
     parser = argparse.ArgumentParser(prog="plp", description="PLP toolchain for plp_rosplan")
     subcommands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module_name in COMMAND_MODULES:
-        importlib.import_module(module_name).add_command(subcommands)
+    names = [command] if command in COMMAND_MODULES else list(COMMAND_MODULES)
+    for name in names:
+        importlib.import_module(COMMAND_MODULES[name]).add_command(subcommands)
     return parser
 
 
 def _arguments(argv: list[str] | None) -> argparse.Namespace:
     # roslaunch appends remappings (__name:=..., __log:=...) when it starts a command as a node.
     argv = [a for a in (sys.argv[1:] if argv is None else argv) if ":=" not in a]
-    return build_parser().parse_args(argv)
+    return build_parser(argv[0] if argv else None).parse_args(argv)
 
 
 def run(argv: list[str] | None = None) -> int:

@@ -6,6 +6,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+from plp_rosplan import cli
 from plp_rosplan.cli import run
 
 LINE = re.compile(r"^(?P<file>[^:]+):(?P<line>\d+): (?P<severity>error|warning): .+$")
@@ -75,3 +76,12 @@ def test_building_the_plp_command_does_not_load_scipy():
         "plp_rosplan.compiler.compile_command" in loaded and "plp_rosplan.monitor.calibrate_command" in loaded
     )
     assert "scipy" not in loaded
+
+
+def test_each_command_is_named_by_its_module():
+    every = cli.build_parser()._subparsers._group_actions[0].choices
+    assert sorted(every) == sorted(cli.COMMAND_MODULES)
+    for name in cli.COMMAND_MODULES:
+        alone = cli.build_parser(name)._subparsers._group_actions[0].choices
+        assert list(alone) == [name]
+        assert alone[name].format_help() == every[name].format_help()
