@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import gc
 import os
+import threading
 from pathlib import Path
 
 from plp_rosplan.compiler.check import check_written
@@ -60,7 +61,7 @@ def run(arguments: argparse.Namespace) -> int:
     # collecting before this one-shot command ends: the cyclic collector's rescans of them cost
     # about a third of compiling.
     gc.disable()
-    library, diagnostics = survey([arguments.plp_dir], workers=_cores())
+    library, diagnostics = survey([arguments.plp_dir], workers=_processes())
     errors = [d for d in diagnostics if d.is_error]
     for diagnostic in errors:
         print(diagnostic)
@@ -93,9 +94,12 @@ def run(arguments: argparse.Namespace) -> int:
     return 0
 
 
-def _cores() -> int:
-    """The processor cores this process may run on: a big library is read by that many processes
-    (this command starts no threads, so it may fork)."""
+def _processes() -> int:
+    """How many processes read the library: one per processor core this process may run on, or
+    only this one when it runs threads (``run`` called inside a node), as a forked copy of a
+    threaded process may hang on a lock another thread held."""
+    if threading.active_count() > 1:
+        return 1
     try:
         return len(os.sched_getaffinity(0))
     except AttributeError:

@@ -254,18 +254,32 @@ def _check_in_processes(shares: list[list[_Candidate]], check_imports: bool) -> 
             os.close(write_end)
             children.append((pid, read_end, share))
         checked = [_check_share(shares[0], check_imports)]
-        for pid, read_end, share in children:
-            with os.fdopen(read_end, "rb") as pipe:
-                data = pipe.read()
-            _, status = os.waitpid(pid, 0)
-            checked.append(pickle.loads(data) if status == 0 and data else _check_share(share, check_imports))
-        children.clear()
+        while children:
+            pid, read_end, share = children.pop(0)
+            received = _received(pid, read_end)
+            checked.append(received if received is not None else _check_share(share, check_imports))
         return checked
     finally:
         for pid, read_end, _ in children:
             os.close(read_end)
             os.kill(pid, signal.SIGKILL)
             os.waitpid(pid, 0)
+
+
+def _received(pid: int, read_end: int) -> _Checked | None:
+    """What the process ``pid`` sent through ``read_end``, None when it failed."""
+    try:
+        with os.fdopen(read_end, "rb") as pipe:
+            data = pipe.read()
+    finally:
+        _, status = os.waitpid(pid, 0)
+    if status != 0 or not data:
+        return None
+    try:
+        received = pickle.loads(data)
+    except Exception:  # a share that arrives broken is read again rather than lost
+        return None
+    return received if isinstance(received, _Checked) else None
 
 
 def _check_in_child(read_end: int, write_end: int, share: list[_Candidate], check_imports: bool) -> NoReturn:
