@@ -234,62 +234,83 @@ def _check_share(candidates: list[_Candidate], check_imports: bool) -> _Checked:
     return _Checked(resolved, kinds, loaded, trees)
 
 
-def _shares(candidates: list[_Candidate], workers: int) -> list[list[_Candidate]]:
-    """The candidates in ``workers`` runs of consecutive files (a PLP file and its glue file are
+def _shares(candidates: list[_Candidate], count: int) -> list[list[_Candidate]]:
+    """The candidates in ``count`` runs of consecutive files (a PLP file and its glue file are
     mostly neighbours, so mostly in one share)."""
-    size = max(1, -(-len(candidates) // workers))
+    size = max(1, -(-len(candidates) // count))
     return [candidates[i : i + size] for i in range(0, len(candidates), size)] or [[]]
 
 
-def _check_in_processes(shares: list[list[_Candidate]], check_imports: bool) -> list[_Checked]:
-    """:func:`_check_share` of each share, the first here and each other in a forked process; a
-    share whose process fails is checked here, so the result never depends on how it was made."""
-    children: list[tuple[int, int, list[_Candidate]]] = []
+def _take_shares(queue: int, shares: list[list[_Candidate]], check_imports: bool) -> dict[int, _Checked]:
+    """Checks the shares whose numbers this process reads from ``queue`` (one byte each: every
+    process reading it takes the next share not taken), until none is left."""
+    checked: dict[int, _Checked] = {}
+    while taken := os.read(queue, 1):
+        checked[taken[0]] = _check_share(shares[taken[0]], check_imports)
+    return checked
+
+
+def _check_in_processes(candidates: list[_Candidate], workers: int, check_imports: bool) -> list[_Checked]:
+    """:func:`_check_share` of every share of the candidates, in order; this process and
+    ``workers - 1`` forked ones take the shares one at a time (several per process, so that one
+    slowed down by other work on the machine takes fewer).  A share that a process fails to send
+    back is checked here, so the result never depends on how it was made."""
+    shares = _shares(candidates, min(workers * _SHARES_PER_PROCESS, 255))
+    queue, queued = os.pipe()
+    os.write(queued, bytes(range(len(shares))))
+    os.close(queued)  # an empty queue then reads as its end
+    children: list[tuple[int, int]] = []
     try:
-        for share in shares[1:]:
+        for _ in range(workers - 1):
             read_end, write_end = os.pipe()
             pid = os.fork()
             if pid == 0:
-                _check_in_child(read_end, write_end, share, check_imports)
+                _check_in_child(queue, read_end, write_end, shares, check_imports)
             os.close(write_end)
-            children.append((pid, read_end, share))
-        checked = [_check_share(shares[0], check_imports)]
+            children.append((pid, read_end))
+        checked = _take_shares(queue, shares, check_imports)
         while children:
-            pid, read_end, share = children.pop(0)
-            received = _received(pid, read_end)
-            checked.append(received if received is not None else _check_share(share, check_imports))
-        return checked
+            checked.update(_received(*children.pop(0)))
+        return [
+            checked[i] if i in checked else _check_share(share, check_imports)
+            for i, share in enumerate(shares)
+        ]
     finally:
-        for pid, read_end, _ in children:
+        os.close(queue)
+        for pid, read_end in children:
             os.close(read_end)
             os.kill(pid, signal.SIGKILL)
             os.waitpid(pid, 0)
 
 
-def _received(pid: int, read_end: int) -> _Checked | None:
-    """What the process ``pid`` sent through ``read_end``, None when it failed."""
+def _received(pid: int, read_end: int) -> dict[int, _Checked]:
+    """The shares the process ``pid`` sent through ``read_end``; none when it failed."""
     try:
         with os.fdopen(read_end, "rb") as pipe:
             data = pipe.read()
     finally:
         _, status = os.waitpid(pid, 0)
     if status != 0 or not data:
-        return None
+        return {}
     try:
         received = pickle.loads(data)
-    except Exception:  # a share that arrives broken is read again rather than lost
-        return None
-    return received if isinstance(received, _Checked) else None
+    except Exception:  # shares that arrive broken are checked again rather than lost
+        return {}
+    return received if isinstance(received, dict) else {}
 
 
-def _check_in_child(read_end: int, write_end: int, share: list[_Candidate], check_imports: bool) -> NoReturn:
-    """A forked process's whole life: check the share, send it (without its parse trees) and end
-    without running the parent's exit handlers or flushing its copy of the parent's output."""
+def _check_in_child(
+    queue: int, read_end: int, write_end: int, shares: list[list[_Candidate]], check_imports: bool
+) -> NoReturn:
+    """A forked process's whole life: check the shares it takes, send them (without their parse
+    trees) and end without running the parent's exit handlers or flushing its copy of the
+    parent's output."""
     status = 1
     try:
         os.close(read_end)
-        checked = _check_share(share, check_imports)
-        checked.trees = {}
+        checked = _take_shares(queue, shares, check_imports)
+        for share in checked.values():
+            share.trees = {}
         with os.fdopen(write_end, "wb") as pipe:
             pipe.write(pickle.dumps(checked, pickle.HIGHEST_PROTOCOL))
         status = 0
@@ -316,7 +337,7 @@ def survey(
     candidates = _candidates([p for p in given if p.exists()])
     workers = min(workers, len(candidates) // _FILES_PER_PROCESS) if hasattr(os, "fork") else 1
     if workers > 1:
-        checked = _check_in_processes(_shares(candidates, workers), check_imports)
+        checked = _check_in_processes(candidates, workers, check_imports)
     else:
         checked = [_check_share(candidates, check_imports)]
     resolved = [where for share in checked for where in share.resolved]
@@ -363,6 +384,7 @@ def survey(
 
 # Below this many files per process, forking and sending the models back cost more than they save.
 _FILES_PER_PROCESS = 200
+_SHARES_PER_PROCESS = 8
 
 
 def _glue_location_warnings(plp: PLP, glue_path: Path | None) -> list[Diagnostic]:

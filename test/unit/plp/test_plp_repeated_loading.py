@@ -93,7 +93,9 @@ def test_several_processes_read_a_library_as_one_does(fixtures, tmp_path, monkey
     monkeypatch.setattr(
         library_loader,
         "_check_in_processes",
-        lambda shares, check_imports: forked.append(len(shares)) or check_in_processes(shares, check_imports),
+        lambda candidates, workers, check_imports: (
+            forked.append(workers) or check_in_processes(candidates, workers, check_imports)
+        ),
     )
     if child_fails:
         # A process that cannot send its share back: the share is read again here.
