@@ -12,6 +12,8 @@ from __future__ import annotations
 
 import argparse
 import gc
+import os
+import threading
 from pathlib import Path
 
 from plp_rosplan.compiler.check import check_written
@@ -59,7 +61,7 @@ def run(arguments: argparse.Namespace) -> int:
     # collecting before this one-shot command ends: the cyclic collector's rescans of them cost
     # about a third of compiling.
     gc.disable()
-    library, diagnostics = survey([arguments.plp_dir])
+    library, diagnostics = survey([arguments.plp_dir], workers=_processes())
     errors = [d for d in diagnostics if d.is_error]
     for diagnostic in errors:
         print(diagnostic)
@@ -90,6 +92,18 @@ def run(arguments: argparse.Namespace) -> int:
     if arguments.check:
         return _check(written, options)
     return 0
+
+
+def _processes() -> int:
+    """How many processes read the library: one per processor core this process may run on, or
+    only this one when it runs threads (``run`` called inside a node), as a forked copy of a
+    threaded process may hang on a lock another thread held."""
+    if threading.active_count() > 1:
+        return 1
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:
+        return os.cpu_count() or 1
 
 
 def _check(written: list[Path], options: CompileOptions) -> int:
@@ -157,4 +171,4 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
         metavar="NAME",
         help="the domain's name (default: %(default)s)",
     )
-    parser.set_defaults(run=run)
+    parser.set_defaults(run=run, quick_exit=True)
