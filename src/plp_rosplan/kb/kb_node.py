@@ -25,6 +25,7 @@ from plp_rosplan.kb.base import KnowledgeBase
 from plp_rosplan.kb.convert import details_to_msg, formula_to_msg, item_to_msg
 from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE
 from plp_rosplan.kb.store import StoreError
+from plp_rosplan.kb.timed_firing import TimedFiring
 from plp_rosplan.kb.wire import (
     UPDATE_ARRAY_RESPONSES,
     UPDATE_RESPONSES,
@@ -43,20 +44,35 @@ from plp_rosplan.ros_node_support import param
 _UPDATE = fast_service(ks.KnowledgeUpdateService, UpdateRequest)
 _UPDATE_ARRAY = fast_service(ks.KnowledgeUpdateServiceArray, ItemsRequest)
 _QUERY = fast_service(ks.KnowledgeQueryService, QueryRequest)
+# Seconds timed knowledge waits at most before it looks at the clock again (a wall clock set forward).
+_LONGEST_WAIT = 1.0
 
 
 class KnowledgeBaseNode:
     def __init__(self, kb: KnowledgeBase, kb_rate: float) -> None:
         self.kb = kb
-        self.lock = threading.Lock()
+        self.lock = threading.Condition()
+        # ROS time in ns; on the wall clock (no /use_sim_time) without building rospy.Time objects.
+        wallclock = rospy.rostime.is_wallclock()
+        self._now = time.time_ns if wallclock else (lambda: rospy.get_rostime().to_nsec())
+        # Timed knowledge fires when due, with no timer ticking while none is pending; with simulated
+        # time, whose clock a wall-clock wait does not follow, it is looked at kb_rate times a second.
+        period = 1.0 / kb_rate
+        self.firing = TimedFiring(
+            self.lock,
+            lambda: self.kb.state.next_due,
+            self._fire_due,
+            self._now,
+            longest_wait=_LONGEST_WAIT if wallclock else period,
+            retry=period,
+        )
         self.status = rospy.Publisher("~status/update", StatusUpdate, queue_size=100)
         self.services = [
             rospy.Service("~" + name, srv_type, self._guard(name, handler))
             for name, srv_type, handler in self._table()
         ]
-        self.timer = rospy.Timer(rospy.Duration(1.0 / kb_rate), self._fire_due)
-        # ROS time in ns; on the wall clock (no /use_sim_time) without building rospy.Time objects.
-        self._now = time.time_ns if rospy.rostime.is_wallclock() else (lambda: rospy.get_rostime().to_nsec())
+        self.firing.start()
+        rospy.on_shutdown(self.firing.stop)
 
     def _table(self) -> list[tuple[str, Any, Callable[[Any], Any]]]:
         return [
@@ -121,12 +137,17 @@ class KnowledgeBaseNode:
 
     def _guard(self, name: str, handler: Callable[[Any], Any]) -> Callable[[Any], Any]:
         """Serialise on the lock; an unexpected exception becomes a logged, failed call."""
-        lock = self.lock
+        lock, kb, firing = self.lock, self.kb, self.firing
 
         def guarded(request: Any) -> Any:
             try:
                 with lock:
-                    return handler(request)
+                    pending = kb.state.next_due
+                    try:
+                        return handler(request)
+                    finally:
+                        if kb.state.next_due != pending:
+                            firing.changed()
             except Exception as exc:  # the KB must outlive any single bad call
                 rospy.logerr("knowledge base: %s failed: %s: %s", name, type(exc).__name__, exc)
                 return None
@@ -213,17 +234,12 @@ class KnowledgeBaseNode:
             self.kb.state.instance_names(req.type_name, req.include_constants, req.include_subtypes)
         )
 
-    def _fire_due(self, _event: rospy.timer.TimerEvent) -> None:
-        due = self.kb.state.next_due  # read without the lock: a stale value only delays a tick
-        if due is None:
-            return
-        now = self._now()
-        if due > now:
-            return
-        with self.lock:
-            _, error = self.kb.fire_due(now)
+    def _fire_due(self, now: int) -> str | None:
+        """Called by ``self.firing`` with the lock held."""
+        _, error = self.kb.fire_due(now)
         if error is not None:
             rospy.logerr_throttle(10, f"knowledge base: timed knowledge: {error}")
+        return error
 
     # ------------------------------------------------------------ message store
 
