@@ -4,10 +4,11 @@ Importing unified-planning and its engines takes seconds, and its engines cannot
 inside the process.  So, per request, this worker forks a child (``forked``) that runs the portfolio
 (``portfolio.solve``), and kills the child's whole process group when the time is up: a timeout
 really stops the search.  The worker is ready at once: Fast Downward, which answers most problems,
-needs no unified-planning.  unified-planning and its engines are loaded once the first request is
-answered, at a moment no request waits (a planner node's first plan is being dispatched then), so
-that later children get them with the fork instead of importing them; a child that needs them
-before imports them itself.
+needs no unified-planning.  A child whose search needs unified-planning imports it itself; once a
+request was answered other than by a Fast Downward engine (so that unified-planning may have been
+needed), the worker loads unified-planning and its engines, at a moment no request waits, so that
+later children get them with the fork instead of importing them.  A system whose problems Fast
+Downward answers (the demo's) never pays the seconds of processor time they take.
 
 Protocol (one JSON object per line): the worker prints ``{"ready": true}`` once loaded; each request
 ``{"domain": path, "problem": path, "timeout": seconds, "quiet_window": seconds, "engine": name}``
@@ -57,13 +58,20 @@ def load_engines() -> None:
     up_engines.preload(engine.up_name for engine in ENGINES.values() if engine.up_name)
 
 
+def may_have_needed_engines(result: PlanningResult) -> bool:
+    """Whether answering may have taken unified-planning: every answer but a Fast Downward
+    engine's (a bare timeout or crash names no engine)."""
+    engine = ENGINES.get(result.planner)
+    return engine is None or bool(engine.up_name)
+
+
 def serve(requests: TextIO, replies: TextIO, when_idle: Callable[[], None] = load_engines) -> None:
-    """Answers each request line; ``when_idle`` runs once, after the first answer, when no request
-    waits."""
+    """Answers each request line; ``when_idle`` runs once, after the first answer that may have
+    needed unified-planning, when no request waits."""
     idle_work: Callable[[], None] | None = when_idle
-    answered = False
+    engines_wanted = False
     while True:
-        if idle_work is not None and answered and not select.select([requests], [], [], 0.0)[0]:
+        if idle_work is not None and engines_wanted and not select.select([requests], [], [], 0.0)[0]:
             idle_work()
             idle_work = None
         line = requests.readline()
@@ -71,9 +79,10 @@ def serve(requests: TextIO, replies: TextIO, when_idle: Callable[[], None] = loa
             return
         if not line.strip():
             continue
-        replies.write(json.dumps(answer(json.loads(line)).to_json()) + "\n")
+        result = answer(json.loads(line))
+        replies.write(json.dumps(result.to_json()) + "\n")
         replies.flush()
-        answered = True
+        engines_wanted = engines_wanted or may_have_needed_engines(result)
 
 
 def main() -> None:

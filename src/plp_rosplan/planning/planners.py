@@ -29,7 +29,7 @@ EMBEDDED = "embedded"  # planner_command value (or "") that selects the embedded
 PLAN_FILE = "plan.pddl"
 _PLACEHOLDERS = re.compile(r"DOMAIN|PROBLEM")
 _TIMEOUT_EXIT = 124  # exit status of coreutils timeout(1), as in ROSPlan's "timeout 10 popf ..." commands
-# The worker loads unified-planning before its first answer; its start-up is not the request's fault.
+# A request sent before the worker's ready line waits for its start-up, which is not the request's fault.
 _WORKER_START_ALLOWANCE = 60.0
 # With a metric, the embedded planner returns its cheapest plan once no cheaper one came for this long
 # (Fast Downward improves within tenths of a second; a replan should take about one).
