@@ -22,7 +22,6 @@ from rosplan_knowledge_msgs import srv as ks
 from rospy.exceptions import TransportException
 from std_srvs.srv import Empty
 
-from plp_rosplan import srv as ps
 from plp_rosplan.kb.convert import (
     deserialize_message,
     formula_from_msg,
@@ -50,6 +49,15 @@ ROS_RETRY = RetryPolicy(
     final=(rospy.ROSInterruptException,),
 )
 _CALL_ERRORS = (rospy.ServiceException, rospy.ROSException, TransportException)
+
+
+def _store_services() -> Any:
+    """The message store's service types, imported on first use: this package's services bring the
+    demo modules' types and geometry_msgs (about 10 ms of a node's start), which most clients of the
+    KB never need."""
+    from plp_rosplan import srv
+
+    return srv
 
 
 class PredicateDetails(NamedTuple):
@@ -195,23 +203,25 @@ class KnowledgeBaseClient:
 
     def put_message(self, name: str, message: genpy.Message) -> None:
         type_name, md5sum, data = serialize_message(message)
-        reply = self.call("message_store/put", ps.MessageStorePut, name, type_name, md5sum, data)
+        reply = self.call(
+            "message_store/put", _store_services().MessageStorePut, name, type_name, md5sum, data
+        )
         if not reply.success:
             raise self._refused("message_store/put", reply.message)
 
     def get_message(self, name: str, type_name: str = "") -> genpy.Message | None:
         """The message stored under ``name`` (of ``type_name`` unless empty); None when there is
         none; ValueError when it cannot be rebuilt here (unknown type, changed definition)."""
-        reply = self.call("message_store/get", ps.MessageStoreGet, name, type_name)
+        reply = self.call("message_store/get", _store_services().MessageStoreGet, name, type_name)
         if not reply.found:
             return None
         return deserialize_message(reply.type, reply.md5sum, reply.data)
 
     def list_messages(self, type_name: str = "") -> list[tuple[str, str]]:
         """``(name, type)`` of the stored messages (of ``type_name`` unless empty), oldest put first."""
-        reply = self.call("message_store/list", ps.MessageStoreList, type_name)
+        reply = self.call("message_store/list", _store_services().MessageStoreList, type_name)
         return list(zip(reply.names, reply.types))
 
     def delete_message(self, name: str) -> bool:
         """Whether something was stored under ``name``."""
-        return bool(self.call("message_store/delete", ps.MessageStoreDelete, name).success)
+        return bool(self.call("message_store/delete", _store_services().MessageStoreDelete, name).success)
