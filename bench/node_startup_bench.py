@@ -11,7 +11,8 @@ of the 3 s after that (what it takes from the nodes still starting).  The knowle
 prints the time it says it took to load the domain and problem.  Then the embedded planner's worker (``python -m
 plp_rosplan.planning.embedded_worker``, as the planner node starts it): CPU at its ready line, at its
 answer to the demo's first planning request (with the forked search child and Fast Downward's
-processes), and once the engines it loads when idle are in.  Last, where each node's imports go: the
+processes), once it has stood idle after that answer (the engines it may load then), and at its
+answer to a second request.  Last, where each node's imports go: the
 import time of the node module beyond ``import rospy``, in a fresh interpreter.
 
 CPU time says what a start-up costs even when the machine is busy; the wall time is the
@@ -310,7 +311,7 @@ def bench_worker(domain: Path, problem: Path) -> None:
             before = now
         rows.append(
             (
-                "engines preloaded",
+                "idle after it (engines it loads then)",
                 time.perf_counter() - idle - 0.5,
                 cpu_seconds(worker.pid),
                 cpu_seconds(worker.pid, children=True),
