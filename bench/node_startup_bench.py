@@ -8,12 +8,14 @@ starts each ROSPlan-named node alone, several times, and reads its CPU time (``/
 user + system) at the moment it is ready: its ready log line, or for the supervisor, which logs none,
 its last service registered with the master; and, on the first start, the CPU it uses per second
 of the 3 s after that (what it takes from the nodes still starting).  The knowledge base also
-prints the time it says it took to load the domain and problem.  Then the embedded planner's worker (``python -m
-plp_rosplan.planning.embedded_worker``, as the planner node starts it): CPU at its ready line, at its
-answer to the demo's first planning request (with the forked search child and Fast Downward's
-processes), once it has stood idle after that answer (the engines it may load then), and at its
-answer to a second request.  Last, where each node's imports go: the
-import time of the node module beyond ``import rospy``, in a fresh interpreter.
+prints the time it says it took to load the domain and problem.
+
+Then the embedded planner's worker (``python -m plp_rosplan.planning.embedded_worker``, as the
+planner node starts it): CPU at its ready line, at its answer to the demo's first planning request
+(with the forked search child and Fast Downward's processes), once it has stood idle after that
+answer (the engines it may load then), and at its answer to a second request.  Last, where each
+node's imports go: the import time of the node module beyond ``import rospy``, in a fresh
+interpreter.
 
 CPU time says what a start-up costs even when the machine is busy; the wall time is the
 uncontended delay only on a quiet machine, so the load average is printed first.  Prints tables
