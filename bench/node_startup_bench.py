@@ -25,6 +25,7 @@ only; it never passes or fails.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import re
@@ -172,14 +173,12 @@ class LineWatch:
 
 
 def stop(child: subprocess.Popen) -> None:
-    """SIGINT, as roslaunch does, so that rospy unregisters the node from the master."""
-    if child.poll() is None:
-        child.send_signal(signal.SIGINT)
-        try:
-            child.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            child.kill()
-            child.wait()
+    """SIGINT, as roslaunch does (rospy shuts down cleanly); SIGKILL if it is still there after 10 s."""
+    child.send_signal(signal.SIGINT)
+    with contextlib.suppress(subprocess.TimeoutExpired):
+        child.wait(timeout=10)
+    child.kill()  # does nothing to a process that has exited
+    child.wait()
 
 
 def start_node(
