@@ -103,6 +103,7 @@ def _watch(
     process: subprocess.Popen, work: Path, anytime: bool, deadline: float, quiet_window: float
 ) -> SearchResult:
     result = SearchResult("failed")
+    group_cpu = _GroupCpu(process.pid)
     seen = 0
     last_improvement = 0.0  # processor seconds of the search when the last plan came
     while True:
@@ -117,11 +118,11 @@ def _watch(
                     result.improvements += 1
                 result.plan, result.cost = steps, cost
             seen = len(plans)
-            last_improvement = _group_cpu(process.pid)
+            last_improvement = group_cpu.seconds()
         if code is not None:
             break
         now = time.monotonic()
-        if seen and anytime and _group_cpu(process.pid) - last_improvement >= quiet_window:
+        if seen and anytime and group_cpu.seconds() - last_improvement >= quiet_window:
             result.stopped_by_window = True
             _stop(process)
             break
@@ -165,20 +166,42 @@ def _complete(path: Path) -> bool:
 
 
 _TICKS = os.sysconf("SC_CLK_TCK")
+# Seconds after which /proc is read whole again for processes that joined the group.
+_RESCAN = 0.5
 
 
-def _group_cpu(group: int) -> float:
-    """Processor seconds used so far by the living processes of a process group."""
-    total = 0
-    for entry in os.scandir("/proc"):
-        if not entry.name.isdigit():
-            continue
-        with contextlib.suppress(OSError, IndexError, ValueError):
-            with open(f"/proc/{entry.name}/stat") as stat:
-                fields = stat.read().rsplit(")", 1)[1].split()
-            if int(fields[2]) == group:  # pgrp; then utime and stime, 14th and 15th of the line
-                total += int(fields[11]) + int(fields[12])
-    return total / _TICKS
+class _GroupCpu:
+    """Processor seconds used so far by the living processes of a process group.
+
+    Finding the members reads every process's stat file, a few milliseconds on a machine running a
+    hundred processes, which every poll of the quiet window would pay; so the members found are kept
+    and only theirs are read, and the whole of /proc again after ``_RESCAN`` seconds.  A process
+    that joined in between counts from the next scan on: the window can only come later, never
+    sooner (the anytime search runs in one process, which has written the first plan when the
+    window starts).
+    """
+
+    def __init__(self, group: int) -> None:
+        self.group = group
+        self._candidates: list[str] = []
+        self._scanned: float | None = None
+
+    def seconds(self) -> float:
+        now = time.monotonic()
+        if self._scanned is None or now - self._scanned >= _RESCAN:
+            self._candidates = [entry.name for entry in os.scandir("/proc") if entry.name.isdigit()]
+            self._scanned = now
+        total = 0
+        members = []
+        for pid in self._candidates:
+            with contextlib.suppress(OSError, IndexError, ValueError):
+                with open(f"/proc/{pid}/stat") as stat:
+                    fields = stat.read().rsplit(")", 1)[1].split()
+                if int(fields[2]) == self.group:  # pgrp; then utime and stime, 14th and 15th of the line
+                    total += int(fields[11]) + int(fields[12])
+                    members.append(pid)
+        self._candidates = members
+        return total / _TICKS
 
 
 def _stop(process: subprocess.Popen) -> None:
