@@ -9,7 +9,8 @@ Planning scale: the coffee PLPs of plps/ (compiled as the demo compiles them) on
 cost any installed engine finds in 60 s, makespan of the scheduled plan, engine.  Coverage: the pairs
 of test/fixtures (ROSPlan's test domains, IPC-style domains written for it, the demo) solved by
 ``plan`` and by each engine alone.  Demo latency: the demo launched as ``make demo`` does, from its
-execution log: launch -> first attempt, first plan, first dispatched action; failure -> next dispatch.
+execution log: launch of the system (the simulated robot already serving, as the demo starts it
+first) -> first attempt, first plan, first dispatched action; failure -> next dispatch.
 
 Dispatch: a plan of 50 zero-duration actions, each dispatched by the real dispatcher node over the
 real topics to a simulated action node, which applies its effects in the real KB.  For every action,
@@ -373,7 +374,10 @@ def demo_latency(quick: bool) -> None:
     next dispatch (targets <= 3 s and <= 1 s)."""
     from plp_rosplan.planning.plan import FeedbackStatus
 
-    print("\ndemo latency (roslaunch plp_rosplan demo.launch; t = 0 when the demo launches the system)")
+    print(
+        "\ndemo latency (roslaunch plp_rosplan demo.launch; t = 0 when the demo launches the system, "
+        "its simulated robot already up; targets <= 3 s and <= 1 s)"
+    )
     print(
         f"  {'seed':>4} {'attempt 1':>9} {'1st plan':>8} {'1st dispatch':>12} {'failure->next dispatch':>24}"
         f"  planner lines"

@@ -17,6 +17,9 @@
   <arg name="robots" default="1"/>
   <arg name="stall_robot1" default="0"/>
   <arg name="robot_modules" default="true"/>
+  <!-- false: the one-robot demo's simulated world and modules already run (plp_demo starts
+       sim_world.launch first, as a robot's modules are up before its planning system starts) -->
+  <arg name="world" default="true"/>
   <!-- the portfolio plans either building in about 2 s -->
   <arg name="planner_timeout" default="$(eval 10 if int(arg('robots')) == 1 else 30)"/>
 
@@ -55,7 +58,7 @@
     <arg name="robot_modules" value="$(arg robot_modules)"/>
   </include>
 
-  <include if="$(eval int(arg('robots')) == 1)" file="$(find plp_rosplan)/launch/sim_world.launch">
+  <include if="$(eval int(arg('robots')) == 1 and arg('world'))" file="$(find plp_rosplan)/launch/sim_world.launch">
     <arg name="seed" value="$(arg seed)"/>
     <arg name="start_room" value="$(arg start_room)"/>
   </include>

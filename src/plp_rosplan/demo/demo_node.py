@@ -1,10 +1,11 @@
 """``plp_demo``: runs the coffee delivery from PLP files to a delivered cup and tells the story.
 
-It compiles the PLPs and generates their dispatchers (demo/steps.py), starts the whole system
-(``demo_system.launch``: durable knowledge base, planning system with the plan supervisor, generated
-dispatchers, monitor, simulated world and modules), asks the supervisor to reach the goals, prints one
-line per finished action, and at the end a summary table and where its files are: the execution log
-(JSON lines), the timeline picture and the monitor's execution log.
+It compiles the PLPs and generates their dispatchers (demo/steps.py), starts the simulated robot
+(``sim_world.launch``: the world and the robot's modules, up before its planning system as on a
+robot), then the system (``demo_system.launch``: durable knowledge base, planning system with the
+plan supervisor, generated dispatchers, monitor; the fleet's robots too), asks the supervisor to
+reach the goals, prints one line per finished action, and at the end a summary table and where its
+files are: the execution log (JSON lines), the timeline picture and the monitor's execution log.
 """
 
 from __future__ import annotations
@@ -105,7 +106,36 @@ class Recorder:
         self.journal.record(self.now(), "goal", **self.result)
 
 
-def start_system(files: DemoFiles, seed: int) -> subprocess.Popen:
+# What the one-robot demo's simulated modules set once every one serves (sim_modules_node).
+SIMULATED_MODULES_RUNNING = "/sim_modules/running"
+
+
+def start_robot(files: DemoFiles, seed: int) -> subprocess.Popen | None:
+    """The one-robot demo's simulated robot (sim_world.launch), started before the planning system,
+    as a robot's drivers and modules are up before its planning system starts; None for the fleet
+    demo, whose robots' modules start with their dispatchers (fleet_world.launch)."""
+    if fleet_robots():
+        return None
+    # The launched world writes this file for as long as it runs, past this function.
+    log = open(files.out_dir / "robot.log", "w")  # noqa: SIM115
+    return subprocess.Popen(
+        ["roslaunch", "--skip-log-check", "plp_rosplan", "sim_world.launch", f"seed:={seed}"],
+        stdout=log,
+        stderr=subprocess.STDOUT,
+        start_new_session=True,
+    )
+
+
+def wait_for_robot(timeout: float) -> bool:
+    deadline = time.monotonic() + timeout
+    while not rospy.has_param(SIMULATED_MODULES_RUNNING):
+        if time.monotonic() > deadline or rospy.is_shutdown():
+            return False
+        rospy.sleep(0.1)
+    return True
+
+
+def start_system(files: DemoFiles, seed: int, world: bool) -> subprocess.Popen:
     arguments = [
         f"domain_path:={files.domain}",
         f"problem_path:={files.initial_problem}",
@@ -115,20 +145,21 @@ def start_system(files: DemoFiles, seed: int) -> subprocess.Popen:
         f"data_path:={files.domain.parent}/",
         f"monitor_log:={files.monitor_log}",
         f"seed:={seed}",
+        f"world:={str(world).lower()}",
         *fleet_arguments(),
     ]
     # The launched system writes this file for as long as it runs, past this function.
     log = open(files.out_dir / "system.log", "w")  # noqa: SIM115
     return subprocess.Popen(
-        ["roslaunch", "plp_rosplan", "demo_system.launch", *arguments],
+        ["roslaunch", "--skip-log-check", "plp_rosplan", "demo_system.launch", *arguments],
         stdout=log,
         stderr=subprocess.STDOUT,
         start_new_session=True,
     )
 
 
-def stop_system(process: subprocess.Popen) -> None:
-    if process.poll() is None:
+def stop_system(process: subprocess.Popen | None) -> None:
+    if process is not None and process.poll() is None:
         process.send_signal(signal.SIGINT)
         try:
             process.wait(timeout=20)
@@ -153,12 +184,26 @@ def main() -> None:
         result_publisher.publish(json.dumps({"delivered": False, "description": str(error)}))
         raise SystemExit(1) from error
 
+    robot_starting = time.monotonic()
+    robot = start_robot(files, seed)
+    rospy.on_shutdown(lambda: stop_system(robot))
+    if robot is not None:
+        if not wait_for_robot(float(param("robot_wait", 60.0))):
+            message = f"the simulated robot did not come up (log {files.out_dir / 'robot.log'})"
+            rospy.logfatal(message)
+            result_publisher.publish(json.dumps({"delivered": False, "description": message}))
+            raise SystemExit(1)
+        print(
+            f"coffee delivery, seed {seed}: simulated robot up after "
+            f"{time.monotonic() - robot_starting:.2f} s (log {files.out_dir / 'robot.log'})",
+            flush=True,
+        )
     started = time.monotonic()
     # Closed by the shutdown hook: the journal is written until the node stops.
     journal_file = open(files.journal, "w", encoding="utf-8")  # noqa: SIM115
     journal = Journal(journal_file)
     recorder = Recorder(journal, started)
-    system = start_system(files, seed)
+    system = start_system(files, seed, world=robot is None)
     rospy.on_shutdown(lambda: stop_system(system))
     print(f"coffee delivery, seed {seed}: system starting (log {files.out_dir / 'system.log'})", flush=True)
     try:
@@ -179,6 +224,7 @@ def main() -> None:
         outcome = {"goal_achieved": False, "description": f"the system did not come up: {error}"}
     total = time.monotonic() - started
     stop_system(system)
+    stop_system(robot)
     journal_file.close()
 
     delivered = bool(outcome.get("goal_achieved"))

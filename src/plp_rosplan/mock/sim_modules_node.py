@@ -43,7 +43,8 @@ def run_alone(node: str) -> None:
 
 
 def run_together() -> None:
-    """``sim_modules [NAME...]``: the named modules (default all) in this one node."""
+    """``sim_modules [NAME...]``: the named modules (default all) in this one node; ``~running``
+    lists them once every one serves."""
     rospy.init_node("sim_modules")
     names = rospy.myargv(sys.argv)[1:] or list(MODULES)
     unknown = [name for name in names if name not in MODULES]
@@ -52,7 +53,9 @@ def run_together() -> None:
             f"sim_modules: no simulated module {', '.join(unknown)} (modules: {', '.join(MODULES)})"
         )
         sys.exit(2)
-    for name in sorted(names, key=list(MODULES).index):
+    started = sorted(names, key=list(MODULES).index)
+    for name in started:
         MODULES[name](ModuleParams(name))
-    rospy.loginfo(f"sim_modules: running {', '.join(names)}")
+    rospy.set_param("~running", started)  # what a launcher waits for: every module serves
+    rospy.loginfo(f"sim_modules: running {', '.join(started)}")
     rospy.spin()
