@@ -1,13 +1,16 @@
 #!/usr/bin/env python3
 """Dispatcher start-up: from starting a generated dispatcher's process to its subscription to
-``action_dispatch`` (when a plan dispatcher's first action would reach it).
+``action_dispatch`` (when a plan dispatcher's first action would reach it), each alone and all of
+them in one process (``plp_dispatchers``, what the generated launch file starts).
 
 Generates the dispatchers of the demo PLPs (``plps/``) into a temporary folder, starts a master of
 its own and then, one at a time, each dispatcher several times, polling the master for its
 subscription.  Prints, per run, the wall time and the process's CPU time at that moment (CPU time
 says what the start-up costs even on a loaded machine), then where the time goes inside one
 process (imports, loading the PLP library, compiling it, importing the channel classes), and the
-ratio to the 1 s budget.  It never passes or fails.
+ratio to the 1 s budget.  Then the same for every dispatcher in one host process, ready when its
+``~dispatchers`` parameter lists them all, against the CPU the same dispatchers cost as separate
+processes.  It never passes or fails.
 """
 
 from __future__ import annotations
@@ -52,6 +55,23 @@ def _ready(processes: Processes, script: Path, node: str) -> tuple[float, float]
                 raise RuntimeError(f"{script.name} exited with status {child.returncode}")
             time.sleep(0.02)
         return time.perf_counter() - started, _cpu_seconds(child.pid)
+    finally:
+        processes.stop(child)
+
+
+def _host_ready(processes: Processes, scripts: list[Path], node: str) -> tuple[float, float]:
+    master = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"])
+    started = time.perf_counter()
+    host = ROOT / "scripts" / "plp_dispatchers"
+    child = processes.start([sys.executable, str(host), *map(str, scripts), f"__name:={node.lstrip('/')}"])
+    try:
+        while True:
+            code, _, hosted = master.getParam("/bench", f"{node}/dispatchers")
+            if code == 1 and len(hosted) == len(scripts) and _subscribed(master, node):
+                return time.perf_counter() - started, _cpu_seconds(child.pid)
+            if child.poll() is not None:
+                raise RuntimeError(f"plp_dispatchers exited with status {child.returncode}")
+            time.sleep(0.02)
     finally:
         processes.stop(child)
 
@@ -117,6 +137,15 @@ def main() -> None:
             print(
                 f"median: wall {statistics.median(walls):.2f} s, cpu {statistics.median(cpus):.2f} s; "
                 f"cpu / budget {statistics.median(cpus) / BUDGET:.2f}"
+            )
+            hosted = [_host_ready(processes, scripts, f"/bench_host_{run}") for run in range(RUNS)]
+            wall = statistics.median(w for w, _ in hosted)
+            cpu = statistics.median(c for _, c in hosted)
+            alone = statistics.median(cpus) * len(scripts)
+            print(
+                f"all {len(scripts)} in one process (plp_dispatchers): wall {wall:.2f} s, cpu {cpu:.2f} s "
+                f"(median of {RUNS}); as {len(scripts)} processes about {alone:.2f} s of cpu: "
+                f"ratio {cpu / alone:.2f}"
             )
         finally:
             processes.stop_all()
