@@ -1,10 +1,11 @@
 """``plp generate PLP_DIR -o OUT_DIR [--mode nfo|po] [--classical] [--package NAME] ...``.
 
-Writes one dispatcher node per PLP (``OUT_DIR/plp_<name>_dispatcher.py``) and
-``OUT_DIR/dispatchers.launch``; with ``--package NAME`` a catkin package in OUT_DIR (``scripts/``,
-``launch/``, package.xml, CMakeLists.txt).  The compile options must be those the domain loaded by
-the KB was compiled with.  Exit status 0 when written, 1 when any file has an error (all of them are
-printed, each with its file and line, and nothing is written).
+Writes one dispatcher per PLP (``OUT_DIR/plp_<name>_dispatcher.py``, a node of its own when run
+alone) and ``OUT_DIR/dispatchers.launch``, which runs them all in one process; with ``--package
+NAME`` a catkin package in OUT_DIR (``scripts/``, ``launch/``, package.xml, CMakeLists.txt).  The
+compile options must be those the domain loaded by the KB was compiled with.  Exit status 0 when
+written, 1 when any file has an error (all of them are printed, each with its file and line, and
+nothing is written).
 """
 
 from __future__ import annotations
@@ -55,9 +56,9 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
     defaults = TimeoutPolicy()
     parser = subcommands.add_parser(
         "generate",
-        help="generate a dispatcher node per PLP and a launch file",
+        help="generate a dispatcher per PLP and a launch file",
         description="Write OUT_DIR/plp_<name>_dispatcher.py for every PLP in PLP_DIR and "
-        "OUT_DIR/dispatchers.launch starting them all. Use the compile options the "
+        "OUT_DIR/dispatchers.launch starting them all in one process. Use the compile options the "
         "knowledge base's domain was compiled with.",
     )
     parser.add_argument("plp_dir", metavar="PLP_DIR", help="folder of PLP and glue files")
