@@ -28,7 +28,7 @@ import queue
 import runpy
 import sys
 import threading
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import actionlib
@@ -64,7 +64,6 @@ from plp_rosplan.ros_node_support import (
     ACTION_FEEDBACK_TOPIC,
     PLAN_TOPIC,
     REQUEST_REPLAN_SERVICE,
-    param,
     private_name,
 )
 from plp_rosplan.runs.message_types import BUILTIN_TYPES, ChannelTypes
@@ -349,16 +348,24 @@ class RosClock:
         return rospy.get_time()
 
 
-def _start(config: Configuration) -> DispatcherRuntime:
+def _node_parameters() -> dict[str, Any]:
+    """The node's private parameters, read in one call: a host asks for each of them once per
+    dispatcher it starts, which would be a master round trip each."""
+    found = rospy.get_param("~", {})
+    return found if isinstance(found, dict) else {}
+
+
+def _start(config: Configuration, parameters: Mapping[str, Any]) -> DispatcherRuntime:
+    """Connects one configured dispatcher; ``parameters``: the node's private parameters."""
     events = _Events()
-    client = KnowledgeBaseClient(str(param("knowledge_base", KNOWLEDGE_BASE_NODE)))
+    client = KnowledgeBaseClient(str(parameters.get("knowledge_base", KNOWLEDGE_BASE_NODE)))
     sent = [t.channel for t in config.wiring.triggers] + (
         [config.wiring.stop.channel] if config.wiring.stop is not None else []
     )
-    module = RosModule(sent, dict(config.types), events, float(param("service_wait", 5.0)))
+    module = RosModule(sent, dict(config.types), events, float(parameters.get("service_wait", 5.0)))
     planner: PlannerPort = RosPlanner(
-        private_name(str(param("action_feedback_topic", ACTION_FEEDBACK_TOPIC))),
-        str(param("replan_service", REQUEST_REPLAN_SERVICE)),
+        private_name(str(parameters.get("action_feedback_topic", ACTION_FEEDBACK_TOPIC))),
+        str(parameters.get("replan_service", REQUEST_REPLAN_SERVICE)),
     )
     kb, store = RosKnowledgeBase(client), RosMessageStore(client)
     robot = config.robot
@@ -389,7 +396,7 @@ def _start(config: Configuration) -> DispatcherRuntime:
             events.put(lambda: runtime.on_dispatch(action))
 
     rospy.Subscriber(
-        private_name(str(param("action_dispatch_topic", ACTION_DISPATCH_TOPIC))),
+        private_name(str(parameters.get("action_dispatch_topic", ACTION_DISPATCH_TOPIC))),
         ActionDispatch,
         dispatched,
         queue_size=1000,
@@ -403,7 +410,9 @@ def _start(config: Configuration) -> DispatcherRuntime:
             return
         events.put(lambda: runtime.on_plan(actions))
 
-    rospy.Subscriber(private_name(str(param("plan_topic", PLAN_TOPIC))), rospy.AnyMsg, planned, queue_size=2)
+    rospy.Subscriber(
+        private_name(str(parameters.get("plan_topic", PLAN_TOPIC))), rospy.AnyMsg, planned, queue_size=2
+    )
     for channel in config.wiring.subscriptions:
         if channel not in config.types:
             continue
@@ -412,7 +421,7 @@ def _start(config: Configuration) -> DispatcherRuntime:
             events.put(lambda: runtime.on_message(channel, MessagePart.MESSAGE, message))
 
         rospy.Subscriber(channel.name, config.types[channel].handle, received, queue_size=10)
-    rate = float(param("tick_rate", 10.0))
+    rate = float(parameters.get("tick_rate", 10.0))
     rospy.Timer(rospy.Duration(1.0 / rate), lambda _event: events.put(runtime.tick))
     return runtime
 
@@ -431,12 +440,13 @@ def run_dispatcher(dispatcher: DispatcherFile) -> None:
     the reason when the PLP library or the settings cannot be used."""
     rospy.init_node(dispatcher.node_name)
     node = rospy.get_name()
+    parameters = _node_parameters()
     try:
-        config = configure(dispatcher.settings(param, str(param("robot", ""))))
+        config = configure(dispatcher.settings(parameters.get, str(parameters.get("robot", ""))))
     except CONFIGURATION_ERRORS as error:
         rospy.logfatal(f"{node}: cannot start the dispatcher of {dispatcher.plp}:\n{error}")
         sys.exit(1)
-    _start(config)
+    _start(config, parameters)
     _announce(node, config)
     rospy.spin()
 
@@ -464,21 +474,22 @@ def run_hosted_files() -> None:
     if not paths:
         rospy.logfatal(f"{node}: usage: plp_dispatchers GENERATED_DISPATCHER.py...")
         sys.exit(2)
-    robot = str(param("robot", ""))
+    parameters = _node_parameters()
+    robot = str(parameters.get("robot", ""))
     files: list[DispatcherFile] = []
     for path in paths:
         try:
             files.append(read_dispatcher_file(path))
         except ConfigurationError as error:
             rospy.logfatal(f"{node}: {error}")
-    configurations = configure_all([f.settings(param, robot) for f in files])
+    configurations = configure_all([f.settings(parameters.get, robot) for f in files])
     running: list[str] = []
     for dispatcher, config in zip(files, configurations):
         label = f"{node}/{dispatcher.node_name}"
         if isinstance(config, Exception):
             rospy.logfatal(f"{label}: cannot start the dispatcher of {dispatcher.plp}:\n{config}")
             continue
-        _start(config)
+        _start(config, parameters)
         _announce(label, config)
         running.append(dispatcher.node_name)
     if not running:
