@@ -84,7 +84,6 @@ class PlanDispatcher:
         )
         self.display_edge_type = bool(param("display_edge_type", False))
         self.conditions = AtStartConditions(self._operator_details, self.kb.query)
-        self.plan: list[PlanAction] | EsterelPlan = [] if kind == SIMPLE else EsterelPlan()
         self._plans: Inbox[list[PlanAction] | EsterelPlan] = Inbox()
         self._plan_wait = float(param("plan_wait", 2.0))
         self.current: Dispatch | None = None
@@ -172,7 +171,6 @@ class PlanDispatcher:
         except ValueError as error:
             rospy.logerr(f"plan refused: {error}")
             return
-        self.plan = plan
         self._plans.put(plan)
         if self.current is None or self.current.result is not None:
             self.changed()
@@ -204,13 +202,14 @@ class PlanDispatcher:
         if not self._busy.acquire(blocking=False):
             return None
         try:
-            _, new = self._plans.take(self._plan_wait)
+            plan, new = self._plans.take(self._plan_wait)
             if not new:
                 rospy.loginfo(
                     f"dispatch_plan: no plan received since the last dispatch within {self._plan_wait:g} s; "
                     "dispatching the last plan again"
                 )
-            plan = self.plan
+            if plan is None:
+                plan = [] if self.kind == SIMPLE else EsterelPlan()
             if isinstance(plan, list):
                 dispatch: Dispatch = SimpleDispatch(plan, self, RealClock(), self.options)
             else:
@@ -240,7 +239,8 @@ class PlanDispatcher:
                 set(current.state.active_edges),
             )
             return plan_graph_dot(current.plan, view, self.display_edge_type)
-        plan = self.plan if isinstance(self.plan, EsterelPlan) else EsterelPlan()  # only Esterel has a graph
+        latest = self._plans.latest(0.0)
+        plan = latest if isinstance(latest, EsterelPlan) else EsterelPlan()  # only Esterel has a graph
         return plan_graph_dot(plan, DispatchView(), self.display_edge_type)
 
     def _dispatch_service(self, _request) -> DispatchServiceResponse:
