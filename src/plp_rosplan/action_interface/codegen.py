@@ -396,18 +396,18 @@ def _write(
         path.write_text(text, encoding="utf-8")
         path.chmod(path.stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
         written.append(path)
+        per_robot = is_templated(library.glue_for(name))
+        from_launch = _from_launch(path, launch_dir)
         nodes.append(
             {
                 "name": f"plp_{name}_dispatcher",
                 "pkg": package or "plp_rosplan",
                 "type": file_name if package else RUNNER,
-                "args": "" if package else f' args="{_from_launch(path, launch_dir)}"',
-                "per_robot": is_templated(library.glue_for(name)),
+                "args": "" if package else f' args="{from_launch}"',
+                "per_robot": per_robot,
             }
         )
-        files_by_scope.setdefault(is_templated(library.glue_for(name)), []).append(
-            _from_launch(path, launch_dir)
-        )
+        files_by_scope.setdefault(per_robot, []).append(from_launch)
     hosts = [
         {"per_robot": per_robot, "args": "\n              ".join(files)}
         for per_robot, files in sorted(files_by_scope.items())

@@ -18,7 +18,7 @@ import runpy
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from plp_rosplan.action_interface.assumption_revision import AssumptionBook
 from plp_rosplan.action_interface.fleet_dispatch import RobotSettingError, robot_glue
@@ -35,6 +35,9 @@ from plp_rosplan.runs.message_types import ChannelTypes, MessageTypeError
 from plp_rosplan.runs.timeouts import TimeoutPolicy
 from plp_rosplan.runs.transports import channel_types
 from plp_rosplan.runs.wiring import Wiring, wire
+
+K = TypeVar("K")
+V = TypeVar("V")
 
 
 class ConfigurationError(ValueError):
@@ -199,6 +202,23 @@ def configure(
 CONFIGURATION_ERRORS = (PLPError, ConfigurationError, AssumptionFileError, ValueError, OSError)
 
 
+def _once(made: dict[K, V | Exception], key: K, make: Callable[[], V]) -> V:
+    """``make()`` once per ``key``; the error it raised is raised again for every later caller."""
+    if key not in made:
+        try:
+            made[key] = make()
+        except CONFIGURATION_ERRORS as error:
+            made[key] = error
+    found = made[key]
+    if isinstance(found, Exception):
+        raise found
+    return found
+
+
+def _mappings(library: Library, options: CompileOptions) -> dict[str, ActionMapping]:
+    return mappings(compile_library(library, options))
+
+
 def configure_all(settings: Sequence[DispatcherSettings]) -> list[Configuration | Exception]:
     """The configuration of each dispatcher, or the error that stops it, in order.  Each PLP
     library is loaded, and compiled per set of options, once for all the dispatchers that use it."""
@@ -207,23 +227,9 @@ def configure_all(settings: Sequence[DispatcherSettings]) -> list[Configuration 
     results: list[Configuration | Exception] = []
     for one in settings:
         try:
-            if one.plp_dir not in libraries:
-                try:
-                    libraries[one.plp_dir] = load_library(one.plp_dir)
-                except CONFIGURATION_ERRORS as error:
-                    libraries[one.plp_dir] = error
-            library = libraries[one.plp_dir]
-            if isinstance(library, Exception):
-                raise library
-            key = (one.plp_dir, one.compile_options)
-            if key not in compiled:
-                try:
-                    compiled[key] = mappings(compile_library(library, one.compile_options))
-                except CONFIGURATION_ERRORS as error:
-                    compiled[key] = error
-            found = compiled[key]
-            if isinstance(found, Exception):
-                raise found
+            library = _once(libraries, one.plp_dir, functools.partial(load_library, one.plp_dir))
+            compile_once = functools.partial(_mappings, library, one.compile_options)
+            found = _once(compiled, (one.plp_dir, one.compile_options), compile_once)
             results.append(configure(one, library, found.get(one.plp_name)))
         except CONFIGURATION_ERRORS as error:
             results.append(error)
