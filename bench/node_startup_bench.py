@@ -4,8 +4,10 @@
 ``python bench/node_startup_bench.py [--runs N]`` (``make bench`` runs it).  Compiles the demo PLPs
 (``plps/``) as the demo does, reads the demo's launch files with roslaunch's own reader (so every node
 gets the parameters, names and remappings ``make demo`` gives it) and then, on a master of its own,
-starts each ROSPlan-named node alone, several times, and reads its CPU time (``/proc/<pid>/stat``,
-user + system) at the moment it is ready: its ready log line, or for the supervisor, which logs none,
+starts each ROSPlan-named node alone, several times, in a process of its own and forked by a warm
+fork server (as ``make demo`` starts it, its simulated robot having started the server), and reads
+its CPU time (``/proc/<pid>/stat``, user + system; forked: the node's plus its script's) at the
+moment it is ready: its ready log line, or for the supervisor, which logs none,
 its last service registered with the master; and, on the first start, the CPU it uses per second
 of the 3 s after that (what it takes from the nodes still starting).  The knowledge base also
 prints the time it says it took to load the domain and problem.
@@ -182,10 +184,16 @@ def stop(child: subprocess.Popen) -> None:
 
 
 def start_node(
-    spec: NodeSpec, node, master: xmlrpc.client.ServerProxy, run: int, idle_window: float = 0.0
+    spec: NodeSpec,
+    node,
+    master: xmlrpc.client.ServerProxy,
+    run: int,
+    server: str,
+    idle_window: float = 0.0,
 ) -> tuple[float, float, str, float]:
-    """(wall s, CPU s, the ready line, CPU s per s while idle after ready) of one start of ``node``;
-    the idle CPU is measured over ``idle_window`` seconds (none when 0)."""
+    """(wall s, CPU s, the ready line, CPU s per s while idle after ready) of one start of ``node``
+    by the fork server ``server`` ("off": in its own process); the idle CPU is measured over
+    ``idle_window`` seconds (none when 0)."""
     command = node_command(node)
     ready_service = ""
     if spec.ready_service:
@@ -196,17 +204,23 @@ def start_node(
             master.setParam("/bench", f"/{name}/{key}", value)
         command[-1] = f"__name:={name}"
         ready_service = f"/{name}/{spec.ready_service}"
-    environment = dict(os.environ, PYTHONUNBUFFERED="1")
+    environment = dict(os.environ, PYTHONUNBUFFERED="1", PLP_ROSPLAN_FORK_SERVER=server)
     started = time.perf_counter()
     child = subprocess.Popen(
         command, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=environment
     )
+
+    def cpu_now() -> float:
+        if server == "off":
+            return cpu_seconds(child.pid)
+        return cpu_seconds(child.pid) + sum(cpu_seconds(pid) for pid in forked_nodes(server))
+
     try:
         line = ""
         if spec.ready_line:
             watch = LineWatch(child)
             found = watch.wait(spec.ready_line, 60.0)
-            cpu, wall = cpu_seconds(child.pid), time.perf_counter() - started
+            cpu, wall = cpu_now(), time.perf_counter() - started
             if found is None:
                 raise RuntimeError(f"{spec.name} did not log '{spec.ready_line}'")
             line = found[1]
@@ -215,16 +229,41 @@ def start_node(
                 if child.poll() is not None:
                     raise RuntimeError(f"{spec.name} exited with status {child.returncode}")
                 time.sleep(0.005)
-            wall, cpu = time.perf_counter() - started, cpu_seconds(child.pid)
+            wall, cpu = time.perf_counter() - started, cpu_now()
         idle = 0.0
         if idle_window > 0:
             time.sleep(0.5)  # what follows the ready line (the first log messages to rosout)
-            before = cpu_seconds(child.pid)
+            before = cpu_now()
             time.sleep(idle_window)
-            idle = (cpu_seconds(child.pid) - before) / idle_window
+            idle = (cpu_now() - before) / idle_window
         return wall, cpu, line, idle
     finally:
         stop(child)
+
+
+def server_pids(server: str) -> list[int]:
+    """The fork server processes serving under the name ``server``."""
+    pids = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            with contextlib.suppress(OSError):
+                command = (entry / "cmdline").read_bytes().split(b"\0")
+                if server.encode() in command and b"plp_rosplan.node_start.fork_server" in command:
+                    pids.append(int(entry.name))
+    return pids
+
+
+def forked_nodes(server: str) -> list[int]:
+    """The nodes the fork server ``server`` has forked and that still run."""
+    servers = set(server_pids(server))
+    nodes = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            with contextlib.suppress(OSError):
+                parent = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+                if parent in servers:
+                    nodes.append(int(entry.name))
+    return nodes
 
 
 def wait_for_master() -> xmlrpc.client.ServerProxy:
@@ -248,26 +287,41 @@ def bench_nodes(config, runs: int) -> None:
     set_params(master, config)
     by_name = {node.name: node for node in config.nodes}
     persist = Path(str(config.params["/rosplan_knowledge_base/persist_path"].value))
-    print(f"{'node':<28} {'cpu s':>6} {'wall s':>6} {'idle':>6}  cpu s of each run")
+    server = f"plp_rosplan-node-startup-bench-{os.getpid()}"
+    print(f"{'':<28} {'own process':^20}  {'forked (warm server)':^20}")
+    print(f"{'node':<28} {'cpu s':>6} {'wall s':>6} {'idle':>6}  {'cpu s':>6} {'wall s':>6} {'idle':>6}")
+    warm_up, preload = True, 0.0
     for spec in NODES:
         node = by_name[spec.name]
-        cpus, walls, idle, kb_says = [], [], 0.0, []
-        for run in range(runs):
-            for path in persist.parent.glob(persist.name + "*"):
-                path.unlink()  # a fresh durable state each time: the demo starts from the problem file
-            wall, cpu, line, idle_cpu = start_node(spec, node, master, run, IDLE_WINDOW if run == 0 else 0.0)
-            cpus.append(cpu)
-            walls.append(wall)
-            idle = idle_cpu if run == 0 else idle
-            if (match := _KB_READY.search(line)) is not None:
-                kb_says.append(float(match.group(1)))
-        print(
-            f"{spec.name:<28} {statistics.median(cpus):>6.2f} {statistics.median(walls):>6.2f} "
-            f"{idle * 1000:>4.0f}ms  " + " ".join(f"{cpu:.2f}" for cpu in cpus)
-        )
+        row = []
+        kb_says = []
+        for how in ("off", server):
+            if how != "off" and warm_up:
+                # the first start starts the server; the demo's robot has done that before
+                start_node(spec, node, master, runs, how)
+                warm_up = False
+                preload = sum(cpu_seconds(pid) for pid in server_pids(server))
+            cpus, walls, idle = [], [], 0.0
+            for run in range(runs):
+                for path in persist.parent.glob(persist.name + "*"):
+                    path.unlink()  # a fresh durable state each time: the demo starts from the problem file
+                window = IDLE_WINDOW if run == 0 else 0.0
+                wall, cpu, line, idle_cpu = start_node(spec, node, master, run, how, window)
+                cpus.append(cpu)
+                walls.append(wall)
+                idle = idle_cpu if run == 0 else idle
+                if (match := _KB_READY.search(line)) is not None:
+                    kb_says.append(float(match.group(1)))
+            row.append(
+                f"{statistics.median(cpus):>6.2f} {statistics.median(walls):>6.2f} {idle * 1000:>4.0f}ms"
+            )
+        print(f"{spec.name:<28} {'  '.join(row)}")
         if kb_says:
             print(f"  its log line: domain ready in {statistics.median(kb_says):.2f} s (median)")
     print(f"(idle: CPU per second of wall time over {IDLE_WINDOW:g} s after ready, first run)")
+    print(f"(the fork server's own start, once for all nodes: {preload:.2f} s CPU)")
+    for pid in server_pids(server):
+        os.kill(pid, signal.SIGTERM)
 
 
 def bench_worker(domain: Path, problem: Path) -> None:

@@ -27,8 +27,8 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("action_interface", "monitor", "compat"),
     # What an execution tells a person.
     ("report",),
-    # Programs: the demo, the simulated building, the plp command.
-    ("demo", "mock", "cli"),
+    # Programs: the demo, the simulated building, the plp command, how node programs start.
+    ("demo", "mock", "cli", "node_start"),
 )
 
 LAYER_OF = {name: level for level, names in enumerate(LAYERS) for name in names}

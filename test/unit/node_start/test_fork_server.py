@@ -1,0 +1,278 @@
+"""Node scripts started through the fork server: the forked node is the script's node (its arguments,
+environment, folder, streams, remappings), signals and exit status pass through, the node ends with
+its script, a stale or broken server is never used, and the off switch runs the node in the script.
+
+Each test runs real scripts (``start_node``) as subprocesses against a fork server of its own name;
+the first script of a test starts that server, as the first node of a roslaunch does."""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import signal
+import socket
+import subprocess
+import sys
+import threading
+import time
+import uuid
+from pathlib import Path
+
+import pytest
+
+from plp_rosplan.node_start import fork_server, server_link
+
+NODE = """
+import json, os, sys, time
+
+VERSION = "{version}"
+
+
+def main(*args):
+    import rospy.names
+
+    # the test signals the node once it has read this line: the handler must already be in place
+    try:
+        print(json.dumps({{
+            "version": VERSION,
+            "pid": os.getpid(),
+            "ppid": os.getppid(),
+            "argv": sys.argv,
+            "args": list(args),
+            "cwd": os.getcwd(),
+            "colour": os.environ.get("COLOUR"),
+            "mappings": rospy.names.get_mappings(),
+            "namespace": rospy.names.get_namespace(),
+            "interpreter": sys.executable,
+        }}), flush=True)
+        if "wait" in args:
+            time.sleep(60)
+    except KeyboardInterrupt:
+        print("interrupted", flush=True)
+        sys.exit(3)
+    if "fail" in args:
+        raise RuntimeError("the node's own error")
+    if "kill_self" in args:
+        os.kill(os.getpid(), 9)
+    sys.exit(int(args[0]) if args and args[0].isdigit() else 0)
+"""
+
+SCRIPT = """
+import sys
+from plp_rosplan.node_start.starter import start_node
+
+start_node("example_node:main", *[a for a in sys.argv[1:] if ":=" not in a])
+"""
+
+
+class Folder:
+    """A folder with a node module and its script, and the fork server name the test owns."""
+
+    def __init__(self, path: Path, server: str) -> None:
+        self.path = path
+        self.server = server
+        (path / "script.py").write_text(SCRIPT)
+        self.write_node("1")
+        pythonpath = os.pathsep.join([str(path), os.environ.get("PYTHONPATH", "")])
+        self.env = {**os.environ, "PYTHONPATH": pythonpath, server_link.SERVER_VARIABLE: server}
+
+    def write_node(self, version: str) -> None:
+        node = self.path / "example_node.py"
+        node.write_text(NODE.format(version=version))
+        # a new modification time even within the file system's time resolution
+        stamp = time.time() + int(version)
+        os.utime(node, (stamp, stamp))
+
+    def start(self, *args: str, **env: str) -> subprocess.Popen[str]:
+        return subprocess.Popen(
+            [sys.executable, str(self.path / "script.py"), *args],
+            cwd=self.path,
+            env={**self.env, **env},
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+
+    def run(self, *args: str, **env: str) -> tuple[int, dict, str]:
+        script = self.start(*args, **env)
+        out, err = script.communicate(timeout=60)
+        first = out.splitlines()[0] if out else "{}"
+        return script.returncode, json.loads(first), err
+
+
+@pytest.fixture
+def folder(tmp_path: Path):
+    server = f"plp-rosplan-test-{uuid.uuid4().hex[:12]}"
+    yield Folder(tmp_path, server)
+    for pid in _server_pids(server):
+        os.kill(pid, signal.SIGTERM)
+
+
+def _server_pids(server: str) -> list[int]:
+    pids = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                command = (entry / "cmdline").read_bytes().split(b"\0")
+            except OSError:
+                continue
+            if server.encode() in command and b"plp_rosplan.node_start.fork_server" in command:
+                pids.append(int(entry.name))
+    return pids
+
+
+def _wait_until(condition, what: str, limit: float = 20.0) -> None:
+    deadline = time.monotonic() + limit
+    while not condition():
+        assert time.monotonic() < deadline, what
+        time.sleep(0.02)
+
+
+def _first_line(script: subprocess.Popen[str]) -> dict:
+    assert script.stdout is not None
+    return json.loads(script.stdout.readline())
+
+
+def test_the_forked_node_is_the_scripts_node(folder):
+    status, node, _ = folder.run("5", "__name:=kb", "__ns:=/robot1", COLOUR="blue")
+    assert status == 5
+    (server,) = _server_pids(folder.server)
+    assert node["ppid"] == server, "forked by the server, not run by the script"
+    assert node["argv"][1:] == ["5", "__name:=kb", "__ns:=/robot1"]
+    assert node["args"] == ["5"]
+    assert node["cwd"] == str(folder.path)
+    assert node["colour"] == "blue"
+    # rospy's remappings come from the node's own arguments, not from the server's
+    assert node["mappings"] == {"__name": "kb", "__ns": "/robot1"}
+    assert node["namespace"] == "/robot1/"
+    assert node["interpreter"] == sys.executable
+
+
+def test_every_node_gets_its_own_arguments_and_environment(folder):
+    first = folder.run("0", COLOUR="red")[1]
+    second = folder.run("0", ROS_NAMESPACE="/robot2")[1]
+    assert first["pid"] != second["pid"] and first["ppid"] == second["ppid"]
+    assert (first["colour"], second["colour"]) == ("red", None)
+    assert (first["namespace"], second["namespace"]) == ("/", "/robot2/")
+    assert second["mappings"] == {}
+
+
+def test_the_nodes_error_reaches_the_scripts_stderr_and_status(folder):
+    status, _, err = folder.run("fail")
+    assert status == 1
+    assert "RuntimeError: the node's own error" in err
+
+
+def test_sigint_to_the_script_interrupts_the_node(folder):
+    script = folder.start("wait")
+    node = _first_line(script)
+    script.send_signal(signal.SIGINT)
+    out, _ = script.communicate(timeout=30)
+    assert out.splitlines() == ["interrupted"]
+    assert script.returncode == 3
+    assert not Path(f"/proc/{node['pid']}").exists()
+
+
+def test_a_node_ended_by_a_signal_ends_its_script_by_that_signal(folder):
+    script = folder.start("wait")
+    _first_line(script)
+    script.send_signal(signal.SIGTERM)
+    script.communicate(timeout=30)
+    assert script.returncode == -signal.SIGTERM
+    status, _, _ = folder.run("kill_self")
+    assert status == -signal.SIGKILL
+
+
+def test_the_node_ends_when_its_script_is_killed(folder):
+    script = folder.start("wait")
+    node = _first_line(script)
+    script.kill()
+    script.communicate(timeout=30)
+    _wait_until(lambda: not Path(f"/proc/{node['pid']}").exists(), "the node outlived its killed script")
+
+
+def test_a_changed_module_is_never_served_stale(folder):
+    assert folder.run("0")[1]["version"] == "1"
+    (old_server,) = _server_pids(folder.server)
+    folder.write_node("2")
+    node = folder.run("0")[1]
+    assert node["version"] == "2"
+    assert node["ppid"] != old_server, "a fresh server forked the node"
+
+
+def test_the_off_switch_runs_the_node_in_the_script(folder):
+    script = folder.start("0", **{server_link.SERVER_VARIABLE: "off"})
+    node = _first_line(script)
+    script.communicate(timeout=30)
+    assert node["pid"] == script.pid
+    assert _server_pids(folder.server) == []
+
+
+def test_a_server_that_never_forks_leaves_the_node_to_the_script(folder):
+    """Something listens under the server's name but closes every connection unanswered."""
+    listener = server_link.new_socket()
+    listener.bind(server_link.address(folder.server))
+    listener.listen(8)
+    served: list[int] = []
+
+    def refuse() -> None:
+        while len(served) < 2:
+            link, _ = listener.accept()
+            link.recv(server_link.MAX_MESSAGE)
+            served.append(1)
+            link.close()
+
+    refusing = threading.Thread(target=refuse, daemon=True)
+    refusing.start()
+    script = folder.start("0")
+    node = _first_line(script)
+    script.communicate(timeout=30)
+    refusing.join(10)
+    listener.close()
+    assert node["pid"] == script.pid
+    assert len(served) == 2, "asked once, and once more in case the first server was stale"
+
+
+@pytest.mark.parametrize(
+    ("message", "fds", "reason"),
+    [
+        ({"streams": [1], "target": "m:f"}, [], "0 descriptors for the streams [1]"),
+        ({"streams": [], "target": "module_only"}, [], "target 'module_only' is not module:function"),
+        ({"streams": [], "target": "m:f"}, [], "'args'"),
+    ],
+)
+def test_a_malformed_request_is_refused_with_its_reason(message, fds, reason):
+    with socket.socket() as link, pytest.raises((KeyError, ValueError), match=re.escape(reason)):
+        fork_server._request_from(link, message, fds)
+
+
+def test_the_off_switch_and_the_server_name():
+    assert server_link.server_name() is not None
+    env = dict(os.environ)
+    try:
+        os.environ[server_link.SERVER_VARIABLE] = "off"
+        assert server_link.server_name() is None
+        os.environ[server_link.SERVER_VARIABLE] = "mine"
+        assert server_link.server_name() == "mine"
+        del os.environ[server_link.SERVER_VARIABLE]
+        name = server_link.server_name()
+        os.environ["PYTHONPATH"] = env.get("PYTHONPATH", "") + ":/elsewhere"
+        assert server_link.server_name() != name, "another workspace has a server of its own"
+    finally:
+        os.environ.clear()
+        os.environ.update(env)
+
+
+def test_the_scripts_pass_their_node_to_start_node():
+    """Every node script of the package starts through the fork server, with an importable target."""
+    scripts = Path(__file__).resolve().parents[3] / "scripts"
+    targets = {}
+    for script in sorted(scripts.iterdir()):
+        text = script.read_text()
+        if "start_node(" in text:
+            targets[script.name] = text.split('start_node("', 1)[1].split('"', 1)[0]
+    assert {"knowledgeBase", "plp_dispatchers", "plp_monitor", "sim_modules", "plp_demo"} <= targets.keys()
+    for name, target in targets.items():
+        module, function = target.split(":")
+        assert callable(getattr(__import__(module, fromlist=[function]), function)), name
