@@ -3,7 +3,8 @@
 ``python -m plp_rosplan.node_start.fork_server NAME MODULE...`` listens on the abstract socket
 ``NAME`` at once (so scripts can queue their requests while it imports), imports the modules, and
 forks one process per request.  The forked process becomes the script's node: it takes over the
-script's standard streams, environment, arguments, module path and working folder, resets what
+script's standard streams, environment, arguments, module path, working folder and process
+settings (:mod:`.process_settings`), resets what
 rospy worked out from the server's own arguments and environment at import, and runs the node's
 function; it dies if the script dies.  The server reports each node's exit status to its script.
 
@@ -29,7 +30,7 @@ import time
 from dataclasses import dataclass
 from typing import Any
 
-from plp_rosplan.node_start import server_link
+from plp_rosplan.node_start import process_settings, server_link
 
 IDLE_EXIT = 30.0
 # A script sends its request right after connecting; one that does not must not stall the others.
@@ -51,6 +52,7 @@ class NodeRequest:
     env: dict[str, str]
     cwd: str
     path: list[str]
+    process: dict[str, Any]  # the script's process settings (process_settings.read)
 
 
 class ForkServer:
@@ -204,12 +206,17 @@ def _request_from(link: socket.socket, message: dict[str, Any], fds: list[int]) 
         env={str(k): str(v) for k, v in dict(message["env"]).items()},
         cwd=str(message["cwd"]),
         path=[str(p) for p in message["path"]],
+        process=dict(message["process"]),
     )
 
 
 def become_node(request: NodeRequest) -> None:
     """Turn this forked process into the script's node and run it."""
     os.setsid()
+    unfit = process_settings.take(request.process)
+    if unfit is not None:
+        server_link.send(request.link, {"unfit": unfit})
+        os._exit(0)
     for stream, fd in request.streams.items():
         os.dup2(fd, stream)
         os.close(fd)

@@ -1,17 +1,20 @@
 """The link between a node script and the fork server: where the server listens, and its messages.
 
 One server serves every script that would import the same modules from the same files: its socket
-name is made from the user, the Python executable and version, and ``PYTHONPATH``, so two
-workspaces (or two virtual environments) never share one.  The socket is a Linux abstract socket,
-so no file is left behind, and a sequenced-packet one, so each message arrives whole, with the
-standard streams' file descriptors it carries.
+name is made from the user, the Python executable, version and flags, and the environment's
+``PYTHON*`` and ``LD_*`` settings, so two workspaces (or virtual environments, or library paths)
+never share one.  The socket is a Linux abstract socket, so no file is left behind, and a
+sequenced-packet one, so each message arrives whole, with the standard streams' file descriptors
+it carries.
 
 Messages are JSON objects:
-- script -> server: ``{"target", "args", "argv", "env", "cwd", "path", "streams"}`` with the file
-  descriptors of the standard streams listed in ``streams``;
+- script -> server: ``{"target", "args", "argv", "env", "cwd", "path", "process", "streams"}`` with
+  the file descriptors of the standard streams listed in ``streams``;
 - server -> script: ``{"pid"}`` once the node is forked, then ``{"exit"}`` (the status, negative for
   a signal, as :func:`os.waitstatus_to_exitcode` gives it); or ``{"stale": true}`` when the server's
-  modules changed on disk since it imported them, or ``{"error"}`` when it cannot fork the node.
+  modules changed on disk since it imported them, or ``{"error"}`` when it cannot fork the node;
+- forked node -> script: ``{"unfit"}`` (before the server's ``{"exit"}``) when it could not take
+  the script's process settings and ended without running.
 """
 
 from __future__ import annotations
@@ -37,7 +40,9 @@ def server_name() -> str | None:
         return None
     if chosen:
         return chosen
-    identity = "\n".join([sys.executable, sys.version, os.environ.get("PYTHONPATH", "")])
+    # What decides how the interpreter imports and loads: its own settings and those of the loader.
+    settings = sorted(f"{k}={v}" for k, v in os.environ.items() if k.startswith(("PYTHON", "LD_")))
+    identity = "\n".join([sys.executable, sys.version, repr(sys.flags), *settings])
     return f"plp_rosplan-fork-server-{os.getuid()}-{zlib.crc32(identity.encode()):08x}"
 
 

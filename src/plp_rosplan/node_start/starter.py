@@ -2,11 +2,14 @@
 
 Every node script of the package is two lines, ``start_node("module:function", *args)``.  The
 script connects to the fork server of its interpreter and workspace, starting one if none listens,
-hands over its standard streams, arguments, environment and working folder, and then stands in for
-the node: the signals it gets (roslaunch's SIGINT and SIGTERM, Ctrl-C) go to the node, and it exits
-with the node's status, or by the signal that ended it.  If the script is killed outright, the node
-ends too.  With ``PLP_ROSPLAN_FORK_SERVER=off``, or when no server can serve (it cannot start, or
-fails before forking), the script runs the node itself, as any rospy script does.
+hands over its standard streams, arguments, environment, working folder and process settings, and
+then stands in for the node: the signals it gets (roslaunch's SIGINT and SIGTERM, Ctrl-C) go to the
+node, and it exits with the node's status, or by the signal that ended it.  If the script is killed
+outright, the node ends too.
+
+The script runs the node itself, as any rospy script does, with ``PLP_ROSPLAN_FORK_SERVER=off``,
+under a debugger, profiler or coverage tool, and when no server can serve: it cannot start, it
+fails before forking, or its node cannot take the script's priority or limits.
 """
 
 from __future__ import annotations
@@ -20,7 +23,7 @@ import socket
 import sys
 from typing import Any
 
-from plp_rosplan.node_start import server_link
+from plp_rosplan.node_start import process_settings, server_link
 
 # What the fork server imports before it forks: rospy, actionlib and the modules of the nodes a
 # robot's system starts together (with everything they import), so that each node only
@@ -56,7 +59,9 @@ def start_node(target: str, *args: Any) -> None:
     """Run the node ``target`` ("module:function", called with ``args``), forked by the server
     when one can serve, else here; exits with the node's status."""
     name = server_link.server_name()
-    status = None if name is None else _run_forked(name, target, list(args))
+    # A debugger, profiler or coverage tool that watches the script must see the node run in it.
+    watched = sys.gettrace() is not None or sys.getprofile() is not None or "coverage" in sys.modules
+    status = None if name is None or watched else _run_forked(name, target, list(args))
     if status is None:
         _run_here(target, args)
     else:
@@ -117,7 +122,10 @@ def _run_forked(name: str, target: str, args: list[Any]) -> int | None:
         return None
     link, pid = forked
     forwarder.node_started(pid)
-    return _follow(link, pid)
+    status = _follow(link, pid)
+    if status is None:
+        forwarder.give_back()
+    return status
 
 
 def _fork_node(name: str, target: str, args: list[Any]) -> tuple[socket.socket, int] | None:
@@ -129,6 +137,7 @@ def _fork_node(name: str, target: str, args: list[Any]) -> tuple[socket.socket, 
         "env": dict(os.environ),
         "cwd": os.getcwd(),
         "path": sys.path,
+        "process": process_settings.read(),
     }
     modules = list(dict.fromkeys([*PRELOAD, target.split(":", 1)[0]]))
     # A stale server stops listening as it answers, so the second try starts a fresh one.
@@ -211,20 +220,28 @@ def _start_server(name: str, modules: list[str]) -> None:
         os._exit(0)
 
 
-def _follow(link: socket.socket, pid: int) -> int:
-    """Wait for the forked node to end; its status as the server reports it."""
+def _follow(link: socket.socket, pid: int) -> int | None:
+    """Wait for the forked node to end: its status as the server reports it, or None when the node
+    could not take the script's process settings and did not run."""
     try:
         watch: int | None = os.pidfd_open(pid)
     except OSError:
         watch = None  # it has already ended: the server's report follows
     waited_on: list[socket.socket | int] = [link] if watch is None else [link, watch]
     ready, _, _ = select.select(waited_on, [], [])
-    # Either the server speaks (a report, or its end) or the node ended and its report is due.
+    # Either the link speaks (a report, or the server's end) or the node ended and its report is due.
     if link in ready or select.select([link], [], [], STATUS_WAIT)[0]:
         try:
             report, _ = server_link.receive(link)
         except OSError:
             report = None
+        if report is not None and "unfit" in report:
+            print(
+                f"fork server: the node cannot take {report['unfit']}; starting it in this process",
+                file=sys.stderr,
+            )
+            link.close()
+            return None
         if report is not None:
             return int(report["exit"])
         if watch is not None:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import json
 import os
 import re
+import resource
 import signal
 import socket
 import subprocess
@@ -21,10 +22,10 @@ from pathlib import Path
 
 import pytest
 
-from plp_rosplan.node_start import fork_server, server_link
+from plp_rosplan.node_start import fork_server, process_settings, server_link
 
 NODE = """
-import json, os, sys, time
+import json, os, resource, sys, time
 
 VERSION = "{version}"
 
@@ -45,6 +46,10 @@ def main(*args):
             "mappings": rospy.names.get_mappings(),
             "namespace": rospy.names.get_namespace(),
             "interpreter": sys.executable,
+            "nice": os.getpriority(os.PRIO_PROCESS, 0),
+            "umask": os.umask(0o022),
+            "affinity": sorted(os.sched_getaffinity(0)),
+            "open_files": list(resource.getrlimit(resource.RLIMIT_NOFILE)),
         }}), flush=True)
         if "wait" in args:
             time.sleep(60)
@@ -84,9 +89,10 @@ class Folder:
         stamp = time.time() + int(version)
         os.utime(node, (stamp, stamp))
 
-    def start(self, *args: str, **env: str) -> subprocess.Popen[str]:
+    def start(self, *args: str, preexec=None, **env: str) -> subprocess.Popen[str]:
         return subprocess.Popen(
             [sys.executable, str(self.path / "script.py"), *args],
+            preexec_fn=preexec,
             cwd=self.path,
             env={**self.env, **env},
             stdout=subprocess.PIPE,
@@ -94,8 +100,8 @@ class Folder:
             text=True,
         )
 
-    def run(self, *args: str, **env: str) -> tuple[int, dict, str]:
-        script = self.start(*args, **env)
+    def run(self, *args: str, preexec=None, **env: str) -> tuple[int, dict, str]:
+        script = self.start(*args, preexec=preexec, **env)
         out, err = script.communicate(timeout=60)
         first = out.splitlines()[0] if out else "{}"
         return script.returncode, json.loads(first), err
@@ -156,6 +162,66 @@ def test_every_node_gets_its_own_arguments_and_environment(folder):
     assert (first["colour"], second["colour"]) == ("red", None)
     assert (first["namespace"], second["namespace"]) == ("/", "/robot2/")
     assert second["mappings"] == {}
+
+
+def test_the_node_takes_the_scripts_priority_mask_cpus_and_limits(folder):
+    server_node = folder.run("0")[1]
+    soft, hard = resource.getrlimit(resource.RLIMIT_NOFILE)
+    cpus = sorted(os.sched_getaffinity(0))
+
+    def as_launch_prefix_and_ulimit_would() -> None:
+        os.nice(5)
+        os.umask(0o027)
+        os.sched_setaffinity(0, cpus[:1])
+        resource.setrlimit(resource.RLIMIT_NOFILE, (soft // 2, hard))
+
+    node = folder.run("0", preexec=as_launch_prefix_and_ulimit_would)[1]
+    assert node["ppid"] == server_node["ppid"], "forked by the server the first script started"
+    assert (server_node["nice"], node["nice"]) == (
+        os.getpriority(os.PRIO_PROCESS, 0),
+        server_node["nice"] + 5,
+    )
+    assert node["umask"] == 0o027
+    assert node["affinity"] == cpus[:1]
+    assert node["open_files"] == [soft // 2, hard]
+    assert folder.run("0")[1]["open_files"] == [soft, hard], "the next node has its own script's limits"
+
+
+def test_settings_a_process_cannot_take_are_named():
+    settings = process_settings.read()
+    assert process_settings.take(settings) is None
+    impossible = {**settings, "affinity": [os.cpu_count() + 64]}
+    reason = process_settings.take(impossible)
+    assert reason is not None and reason.startswith("its priority, scheduling or CPU affinity")
+    assert sorted(os.sched_getaffinity(0)) == settings["affinity"]
+
+
+def test_a_node_that_cannot_take_the_scripts_settings_runs_in_the_script(folder):
+    """The node forked for the script reports it could not take the script's settings."""
+    listener = server_link.new_socket()
+    listener.bind(server_link.address(folder.server))
+    listener.listen(8)
+
+    def fork_an_unfit_node() -> None:
+        link, _ = listener.accept()
+        link.recv(server_link.MAX_MESSAGE)
+        server_link.send(link, {"pid": os.getpid()})
+        server_link.send(link, {"unfit": "its limit RLIMIT_NOFILE 10/10 (not permitted)"})
+        link.recv(16)  # until the script closes the link
+        link.close()
+
+    server = threading.Thread(target=fork_an_unfit_node, daemon=True)
+    server.start()
+    script = folder.start("0")
+    node = _first_line(script)
+    _, err = script.communicate(timeout=30)
+    server.join(10)
+    listener.close()
+    assert node["pid"] == script.pid
+    assert (
+        "the node cannot take its limit RLIMIT_NOFILE 10/10 (not permitted); starting it in this process"
+        in err
+    )
 
 
 def test_the_nodes_error_reaches_the_scripts_stderr_and_status(folder):
@@ -240,6 +306,11 @@ def test_a_server_that_never_forks_leaves_the_node_to_the_script(folder):
         ({"streams": [1], "target": "m:f"}, [], "0 descriptors for the streams [1]"),
         ({"streams": [], "target": "module_only"}, [], "target 'module_only' is not module:function"),
         ({"streams": [], "target": "m:f"}, [], "'args'"),
+        (
+            {"streams": [], "target": "m:f", "args": [], "argv": [], "env": {}, "cwd": "/", "path": []},
+            [],
+            "'process'",
+        ),
     ],
 )
 def test_a_malformed_request_is_refused_with_its_reason(message, fds, reason):
