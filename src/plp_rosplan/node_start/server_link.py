@@ -66,11 +66,14 @@ def send(link: socket.socket, message: dict[str, Any], fds: list[int] | None = N
 def receive(link: socket.socket) -> tuple[dict[str, Any] | None, list[int]]:
     """The next message and the file descriptors it carried; None when the other side closed."""
     data, fds, _flags, _address = socket.recv_fds(link, MAX_MESSAGE, len(STREAMS))
-    if not data:
+    try:
+        message = json.loads(data)
+    except ValueError:
+        message = None
+    if not isinstance(message, dict):
         for fd in fds:
             os.close(fd)
+        if data:
+            raise ValueError(f"fork server link: expected a JSON object, got {data[:80]!r}")
         return None, []
-    message = json.loads(data)
-    if not isinstance(message, dict):
-        raise ValueError(f"fork server link: expected a JSON object, got {data[:80]!r}")
     return message, fds

@@ -149,10 +149,16 @@ def _fork_node(name: str, target: str, args: list[Any]) -> tuple[socket.socket, 
         if reply is not None and "pid" in reply:
             return link, int(reply["pid"])
         link.close()
-        if reply is not None and "error" in reply:
-            print(f"fork server: {reply['error']}; starting the node in this process", file=sys.stderr)
+        # The node may say it cannot take the script's settings before the server says it forked it.
+        if reply is not None and ("error" in reply or "unfit" in reply):
+            _say_not_forked(reply)
             return None
     return None
+
+
+def _say_not_forked(reply: dict[str, Any]) -> None:
+    reason = reply["error"] if "error" in reply else f"the node cannot take {reply['unfit']}"
+    print(f"fork server: {reason}; starting the node in this process", file=sys.stderr)
 
 
 def _connect(name: str, modules: list[str]) -> socket.socket | None:

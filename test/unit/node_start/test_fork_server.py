@@ -347,3 +347,20 @@ def test_the_scripts_pass_their_node_to_start_node():
     for name, target in targets.items():
         module, function = target.split(":")
         assert callable(getattr(__import__(module, fromlist=[function]), function)), name
+
+
+def test_a_message_that_is_not_a_json_object_is_refused_and_its_descriptors_closed():
+    ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_SEQPACKET)
+    with ours, theirs:
+        read_end, write_end = os.pipe()
+        socket.send_fds(theirs, [b"[1, 2]"], [read_end])
+        os.close(read_end)
+        open_before = len(os.listdir("/proc/self/fd"))
+        with pytest.raises(ValueError, match=re.escape("expected a JSON object, got b'[1, 2]'")):
+            server_link.receive(ours)
+        assert len(os.listdir("/proc/self/fd")) == open_before, "the descriptor it carried is closed"
+        os.close(write_end)
+        server_link.send(theirs, {"pid": 7})
+        assert server_link.receive(ours) == ({"pid": 7}, [])
+        theirs.close()
+        assert server_link.receive(ours) == (None, [])
