@@ -1,6 +1,6 @@
 """What every rospy node of the package shares: ROSPlan's private naming, parameters, failing a
 service call, and the names of the ROSPlan pipeline's topics and services that nodes outside it
-(PLP dispatchers, the monitor, the demo) use by default.
+(PLP dispatchers, the monitor, the demo) use by default; waiting for services at start-up.
 
 ROSPlan's C++ nodes create their node handle as ``NodeHandle("~")``, so every relative name they
 use, and every relative name given to them as a parameter value, resolves under the node;
@@ -11,8 +11,11 @@ use, and every relative name given to them as a parameter value, resolves under 
 from __future__ import annotations
 
 import sys
+import time
+from collections.abc import Iterable
 from typing import Any, NoReturn
 
+import rosgraph
 import rospy
 
 # The plan dispatcher's topics, as the launch files name the dispatcher: where actions go out and
@@ -51,3 +54,33 @@ def fail_service(message: str) -> NoReturn:
     """Makes a rospy service handler fail the call (ROSPlan's "return false"), after logging why."""
     rospy.logerr(message)
     raise rospy.ServiceException(message)
+
+
+# How often :func:`wait_for_services` asks the master.  rospy.wait_for_service asks every 0.3 s, and
+# at start-up such waits follow one another: the first plan waited for them, not for the nodes.
+SERVICE_POLL = 0.02
+
+
+def wait_for_services(names: Iterable[str], timeout: float) -> None:
+    """Wait until the master knows every service of ``names``; a rospy.ROSException naming those it
+    does not know after ``timeout`` s (or at shutdown)."""
+    master = rosgraph.Master(rospy.get_name())
+    waiting = [rospy.resolve_name(name) for name in names]
+    deadline = time.monotonic() + timeout
+    while True:
+        waiting = [name for name in waiting if not _registered(master, name)]
+        if not waiting:
+            return
+        if time.monotonic() > deadline or rospy.is_shutdown():
+            raise rospy.ROSException(
+                f"timeout after {timeout:g} s waiting for the services {', '.join(waiting)}"
+            )
+        time.sleep(SERVICE_POLL)
+
+
+def _registered(master: rosgraph.Master, service: str) -> bool:
+    try:
+        master.lookupService(service)
+    except (rosgraph.MasterError, OSError):
+        return False  # not registered yet, or the master is not up yet
+    return True

@@ -34,6 +34,7 @@ from plp_rosplan.ros_node_support import (
     PLANNER_INTERFACE,
     param,
     required_param,
+    wait_for_services,
 )
 
 
@@ -207,7 +208,7 @@ def main() -> None:
     rospy.on_shutdown(lambda: stop_system(system))
     print(f"coffee delivery, seed {seed}: system starting (log {files.out_dir / 'system.log'})", flush=True)
     try:
-        rospy.wait_for_service(PLAN_SUPERVISOR + "/supervise", timeout=60)
+        wait_for_services([PLAN_SUPERVISOR + "/supervise"], 60.0)
         dispatchers = dispatcher_nodes(plp_dir, files.dispatchers, fleet_robots())
         missing = missing_dispatchers(dispatchers, float(param("dispatcher_wait", 60.0)))
         if missing:

@@ -51,4 +51,4 @@ def missing_dispatchers(nodes: list[str], timeout: float) -> list[str]:
         missing = [node for node in nodes if node not in listening]
         if not missing or time.monotonic() > deadline or rospy.is_shutdown():
             return missing
-        rospy.sleep(0.2)
+        rospy.sleep(0.05)

@@ -23,7 +23,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Empty
 
 from plp_rosplan.planning.supervisor import DispatchOutcome, StepFailed, Supervision, SupervisionResult
-from plp_rosplan.ros_node_support import fail_service, param, private_name
+from plp_rosplan.ros_node_support import fail_service, param, private_name, wait_for_services
 from plp_rosplan.srv import RequestReplan, RequestReplanResponse
 
 _SERVICE_WAIT = 30.0
@@ -78,8 +78,7 @@ class ServicePipeline:
         self.dispatch_outcome = OutcomeListener(f"/{names['plan_dispatcher']}/dispatch_outcome")
 
     def wait(self) -> None:
-        for service in self.services.values():
-            rospy.wait_for_service(service, _SERVICE_WAIT)
+        wait_for_services(self.services.values(), _SERVICE_WAIT)
 
     def _call(self, step: str, service_type, listener: OutcomeListener | None = None):
         before = listener.count if listener else 0
