@@ -10,7 +10,8 @@ cost any installed engine finds in 60 s, makespan of the scheduled plan, engine.
 of test/fixtures (ROSPlan's test domains, IPC-style domains written for it, the demo) solved by
 ``plan`` and by each engine alone.  Demo latency: the demo launched as ``make demo`` does, from its
 execution log: launch of the system (the simulated robot already serving, as the demo starts it
-first) -> first attempt, first plan, first dispatched action; failure -> next dispatch.
+first) -> first attempt, first plan, first dispatched action; failure -> next dispatch; the full run
+adds the demo with every node in a process of its own (``PLP_ROSPLAN_FORK_SERVER=off``).
 
 Dispatch: a plan of 50 zero-duration actions, each dispatched by the real dispatcher node over the
 real topics to a simulated action node, which applies its effects in the real KB.  For every action,
@@ -382,7 +383,8 @@ def demo_latency(quick: bool) -> None:
         f"  {'seed':>4} {'attempt 1':>9} {'1st plan':>8} {'1st dispatch':>12} {'failure->next dispatch':>24}"
         f"  planner lines"
     )
-    for seed in (39,) if quick else (39, 0):
+    # The last row starts every node in a process of its own (no fork server), for comparison.
+    for seed, fork_server in [(39, "")] if quick else [(39, ""), (0, ""), (39, "off")]:
         out = Path(tempfile.mkdtemp(prefix=f"planning_demo_{seed}_"))
         subprocess.run(
             ["roslaunch", "plp_rosplan", "demo.launch", f"seed:={seed}", f"out_dir:={out}"],
@@ -390,6 +392,7 @@ def demo_latency(quick: bool) -> None:
             stderr=subprocess.DEVNULL,
             timeout=400,
             check=False,
+            env={**os.environ, "PLP_ROSPLAN_FORK_SERVER": fork_server},
         )
         events = [json.loads(line) for line in (out / "execution_log.jsonl").read_text().splitlines()]
         attempts = [e["t"] for e in events if e["event"] == "attempt"]
@@ -403,6 +406,7 @@ def demo_latency(quick: bool) -> None:
             f"  {seed:>4} {_seconds(attempts):>9} {_seconds([p['t'] for p in plans]):>8} "
             f"{_seconds(dispatches):>12} {', '.join(f'{g:.2f}' for g in gaps) or 'no failure':>24}  "
             + " | ".join(_engine_and_time(p["outcome"]) for p in plans)
+            + ("  (PLP_ROSPLAN_FORK_SERVER=off: every node in a process of its own)" if fork_server else "")
         )
 
 
