@@ -13,6 +13,7 @@ The closed-form means and the limits of each family's parameters are the PLP mod
 computes them without this module.  numpy and scipy are imported by the methods that need them:
 a dispatcher imports this module at start-up, and loading scipy would cost it a second or more
 before it is ready (the first quantile of a run loads it, and the run's clock starts after that).
+A uniform distribution's quantile and cdf need no scipy at all.
 """
 
 from __future__ import annotations
@@ -89,10 +90,14 @@ class RuntimeDistribution:
         return FAMILIES[self.kind].mean_of(self.parameters)
 
     def quantile(self, level: float) -> float:
+        if self.kind == "uniform":
+            return _uniform_quantile(self.parameters, level)
         family, arguments = self._family()
         return float(family.ppf(level, **arguments))
 
     def cdf(self, value: float) -> float:
+        if self.kind == "uniform":
+            return _uniform_cdf(self.parameters, value)
         family, arguments = self._family()
         return float(family.cdf(value, **arguments))
 
@@ -116,6 +121,31 @@ class RuntimeDistribution:
             raise DistributionError(
                 f"not a distribution record: {dict(data)!r} (needs 'kind' and a list 'parameters')"
             ) from None
+
+
+# A uniform distribution's quantile and cdf are arithmetic, written as scipy computes them (on the
+# standard distribution, then scaled; NaN outside its domain) so that both give the same float:
+# the first run of a dispatcher or a monitor would otherwise wait for scipy to load, a second or
+# more of CPU, for a timeout or a warning time.
+
+
+def _uniform_quantile(parameters: tuple[float, ...], level: float) -> float:
+    loc, scale = parameters[0], parameters[1] - parameters[0]
+    if not (scale > 0 and 0.0 <= level <= 1.0):
+        return math.nan
+    return float(level * scale + loc)
+
+
+def _uniform_cdf(parameters: tuple[float, ...], value: float) -> float:
+    loc, scale = parameters[0], parameters[1] - parameters[0]
+    if not scale > 0:
+        return math.nan
+    standard = (value - loc) / scale
+    if math.isnan(standard):
+        return math.nan
+    if standard >= 1.0:
+        return 1.0
+    return float(standard) if standard > 0.0 else 0.0
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,8 @@
 fitting, and the errors for impossible parameters."""
 
 import math
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -146,3 +148,34 @@ def test_mean_without_scipy_is_exactly_scipys(kind, parameters):
     mean, by_scipy = d.mean(), float(d.scipy.mean())
     assert type(mean) is float
     assert (mean, math.copysign(1.0, mean)) == (by_scipy, math.copysign(1.0, by_scipy))
+
+
+_UNIFORMS = [(2.0, 5.0), (0.1, 0.7), (-2.5, 1e9), (3, 8), (-0.0, 1e-300), (-1e308, 1e308)]
+_LEVELS = [0.0, 1e-300, 0.1, 0.5, 0.9, 0.95, 0.99, 1.0 - 1e-16, 1.0, -0.1, 1.5, math.nan]
+
+
+def _same(a: float, b: float) -> bool:
+    return (math.isnan(a) and math.isnan(b)) or (a, math.copysign(1.0, a)) == (b, math.copysign(1.0, b))
+
+
+@pytest.mark.parametrize("parameters", _UNIFORMS)
+def test_uniform_quantile_and_cdf_without_scipy_are_exactly_scipys(parameters):
+    d = RuntimeDistribution("uniform", parameters)
+    frozen = d.scipy
+    for level in _LEVELS:
+        assert _same(d.quantile(level), float(frozen.ppf(level))), level
+    values = [parameters[0], parameters[1], -math.inf, math.inf, math.nan, 0.0, -0.0, 2.75, 4.999, 1e9]
+    values += [parameters[0] + (parameters[1] - parameters[0]) * f for f in (0.3, 0.7, 0.999)]
+    for value in values:
+        assert _same(d.cdf(value), float(frozen.cdf(value))), value
+
+
+def test_a_uniform_runtime_is_computed_without_loading_scipy():
+    code = (
+        "import sys\n"
+        "from plp_rosplan.runs.distributions import Mixture, RuntimeDistribution\n"
+        "d = Mixture((RuntimeDistribution('uniform', (2.0, 7.0)),))\n"
+        "print(d.quantile(0.99), d.cdf(3.0), 'scipy' in sys.modules)"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["6.95", "0.2", "False"]
