@@ -1,6 +1,10 @@
 """The expression grammar, AST, printer, name listing and bare-word rule."""
 
 import dataclasses
+import os
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -300,3 +304,37 @@ def test_a_text_that_does_not_parse_fails_every_time_with_the_same_message(text,
         messages.append(str(raised.value))
     assert messages[0] == messages[1]
     assert message in messages[0] and text in messages[0]
+
+
+_PARSED_IN_A_FRESH_PROCESS = """
+from plp_rosplan.plp.expressions import ParseError, parse_expression
+for text in ["a + 2 * b", "not (x.y[3] >= 1e-3) or |d - e| < PI", "f(a, 'b c')@pre", "a +", "(a", "1 ==== 2"]:
+    try:
+        print(repr(parse_expression(text)))
+    except ParseError as error:
+        print("error:", error)
+"""
+
+
+def _parse_in_a_fresh_process(cache_home: Path) -> str:
+    environment = {**os.environ, "XDG_CACHE_HOME": str(cache_home)}
+    code = [sys.executable, "-c", _PARSED_IN_A_FRESH_PROCESS]
+    done = subprocess.run(code, capture_output=True, text=True, check=True, env=environment)
+    assert done.stderr == ""  # nothing about the cache reaches a node's log
+    return done.stdout
+
+
+def test_the_analysed_grammar_kept_for_the_next_process_parses_the_same(tmp_path):
+    first = _parse_in_a_fresh_process(tmp_path)
+    kept = list((tmp_path / "plp_rosplan").glob("expression_grammar_*.lark"))
+    assert len(kept) == 1
+    assert _parse_in_a_fresh_process(tmp_path) == first
+    assert "error: unexpected end of text" in first and "Arithmetic(" in first
+    kept[0].write_bytes(b"not what lark wrote\n")  # a damaged file is analysed again
+    assert _parse_in_a_fresh_process(tmp_path) == first
+
+
+def test_expressions_parse_without_a_cache_folder_to_write(tmp_path):
+    not_a_folder = tmp_path / "file"
+    not_a_folder.write_text("")
+    assert "Arithmetic(" in _parse_in_a_fresh_process(not_a_folder)
