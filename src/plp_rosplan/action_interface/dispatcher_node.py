@@ -6,11 +6,11 @@ process paying about a second of CPU to import rospy and the library, which on a
 delays the first plan by seconds when each dispatcher is its own process.
 
 Every ROS callback of a dispatcher (a dispatch, a subscribed message, a service answer, an action
-result or feedback, the timer) is put on its one queue and handled by its one worker thread, in
-arrival order.  The runtime never runs inside an actionlib or rospy callback thread, so it may
-cancel a goal or call a service without deadlocking on their internal locks, and a slow KB call
-delays, but never loses, the messages behind it.  A bad message is logged and skipped; the node
-goes on.
+result or feedback, the node's timer while the dispatcher has a run) is put on its one queue and
+handled by its one worker thread, in arrival order.  The runtime never runs inside an actionlib or
+rospy callback thread, so it may cancel a goal or call a service without deadlocking on their
+internal locks, and a slow KB call delays, but never loses, the messages behind it.  A bad message
+is logged and skipped; the node goes on.
 
 Node parameters (private; the launch file of ``plp generate`` sets them):
 ``~knowledge_base`` (rosplan_knowledge_base), ``~action_dispatch_topic`` and
@@ -355,7 +355,26 @@ def _node_parameters() -> dict[str, Any]:
     return found if isinstance(found, dict) else {}
 
 
-def _start(config: Configuration, parameters: Mapping[str, Any]) -> DispatcherRuntime:
+class _Ticker:
+    """One timer (``~tick_rate``) for every dispatcher of the node, queueing a tick for each that
+    has a run: ten hosted dispatchers each with a timer at 10 Hz, their workers woken for ticks
+    that find nothing to do, cost a few percent of a core while the node waits for its first
+    action."""
+
+    def __init__(self, parameters: Mapping[str, Any]):
+        self._ticked: list[tuple[_Events, DispatcherRuntime]] = []
+        rospy.Timer(rospy.Duration(1.0 / float(parameters.get("tick_rate", 10.0))), self._tick)
+
+    def add(self, events: _Events, runtime: DispatcherRuntime) -> None:
+        self._ticked.append((events, runtime))
+
+    def _tick(self, _event: rospy.timer.TimerEvent) -> None:
+        for events, runtime in self._ticked:
+            if runtime.has_run:
+                events.put(runtime.tick)
+
+
+def _start(config: Configuration, parameters: Mapping[str, Any], ticker: _Ticker) -> DispatcherRuntime:
     """Connects one configured dispatcher; ``parameters``: the node's private parameters."""
     events = _Events()
     client = KnowledgeBaseClient(str(parameters.get("knowledge_base", KNOWLEDGE_BASE_NODE)))
@@ -421,8 +440,7 @@ def _start(config: Configuration, parameters: Mapping[str, Any]) -> DispatcherRu
             events.put(lambda: runtime.on_message(channel, MessagePart.MESSAGE, message))
 
         rospy.Subscriber(channel.name, config.types[channel].handle, received, queue_size=10)
-    rate = float(parameters.get("tick_rate", 10.0))
-    rospy.Timer(rospy.Duration(1.0 / rate), lambda _event: events.put(runtime.tick))
+    ticker.add(events, runtime)
     return runtime
 
 
@@ -446,7 +464,7 @@ def run_dispatcher(dispatcher: DispatcherFile) -> None:
     except CONFIGURATION_ERRORS as error:
         rospy.logfatal(f"{node}: cannot start the dispatcher of {dispatcher.plp}:\n{error}")
         sys.exit(1)
-    _start(config, parameters)
+    _start(config, parameters, _Ticker(parameters))
     _announce(node, config)
     rospy.spin()
 
@@ -484,12 +502,13 @@ def run_hosted_files() -> None:
             rospy.logfatal(f"{node}: {error}")
     configurations = configure_all([f.settings(parameters.get, robot) for f in files])
     running: list[str] = []
+    ticker = _Ticker(parameters)
     for dispatcher, config in zip(files, configurations):
         label = f"{node}/{dispatcher.node_name}"
         if isinstance(config, Exception):
             rospy.logfatal(f"{label}: cannot start the dispatcher of {dispatcher.plp}:\n{config}")
             continue
-        _start(config, parameters)
+        _start(config, parameters, ticker)
         _announce(label, config)
         running.append(dispatcher.node_name)
     if not running:

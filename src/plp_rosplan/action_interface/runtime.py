@@ -152,6 +152,12 @@ class DispatcherRuntime:
         with self._lock:
             return self._run.action if self._run is not None else None
 
+    @property
+    def has_run(self) -> bool:
+        """Whether a run is on, read without the lock (a timer asks it while a slow event may
+        hold the lock): without one, :meth:`tick` has nothing to do."""
+        return self._run is not None
+
     def on_dispatch(self, action: PlanAction) -> None:
         """Every ActionDispatch: this action's, ``cancel_action``, and the other interfaces' (which
         tell how far the plan is)."""

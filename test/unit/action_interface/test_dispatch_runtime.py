@@ -95,6 +95,17 @@ def test_a_module_that_never_answers_times_out_at_the_runtime_quantile(rig_facto
     assert "kv_cup_pose" not in {name for _, name, _ in rig.kb.updates}
 
 
+def test_a_dispatcher_has_a_run_from_its_dispatch_to_its_verdict(rig_factory):
+    # The node's timer queues ticks only for dispatchers with a run; this is what it asks.
+    rig = rig_factory("locate_cup")
+    assert not rig.runtime.has_run
+    rig.dispatch(3, "locate_cup", cup="cup1")
+    assert rig.runtime.has_run
+    rig.advance(1.1, ticks=11)
+    assert rig.planner.statuses[-1] == (3, FAILED)
+    assert not rig.runtime.has_run
+
+
 def test_the_timeout_is_the_longer_of_the_success_and_failure_quantiles(rig_factory):
     # success normal(5, 1): 7.33 s at 0.99; failure uniform(0, 12): 11.88 s.
     rig = rig_factory("walk_to", facts={("idle_walk_to", ())})
