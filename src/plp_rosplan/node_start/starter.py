@@ -25,12 +25,13 @@ from typing import Any
 
 from plp_rosplan.node_start import process_settings, server_link
 
-# What the fork server imports before it forks: rospy, actionlib and the modules of the nodes a
-# robot's system starts together (with everything they import), so that each node only
-# initialises itself.
+# What the fork server imports before it forks: rospy, actionlib, the modules of the nodes a
+# robot's system starts together (with everything they import), and lark, which the PLP
+# expressions import on first use, so that each node only initialises itself.
 PRELOAD = (
     "rospy",
     "actionlib",
+    "lark",
     "plp_rosplan.kb.kb_node",
     "plp_rosplan.planning.nodes.problem_interface",
     "plp_rosplan.planning.nodes.planner_interface",
