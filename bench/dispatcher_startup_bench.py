@@ -9,8 +9,9 @@ subscription.  Prints, per run, the wall time and the process's CPU time at that
 says what the start-up costs even on a loaded machine), then where the time goes inside one
 process (imports, loading the PLP library, compiling it, importing the channel classes), and the
 ratio to the 1 s budget.  Then the same for every dispatcher in one host process, ready when its
-``~dispatchers`` parameter lists them all, against the CPU the same dispatchers cost as separate
-processes.  It never passes or fails.
+``~dispatchers`` parameter lists them all, started in a process of its own and forked by a warm
+fork server (its CPU: the node's and its script's), against the CPU the same dispatchers cost as
+separate processes.  It never passes or fails.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ import time
 import xmlrpc.client
 from pathlib import Path
 
-from processes import Processes
+from processes import Processes, cpu_seconds, node_cpu_seconds, stop_fork_server
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
@@ -32,12 +33,6 @@ sys.path.insert(0, str(ROOT / "src"))
 BUDGET = 1.0
 RUNS = 3
 DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"
-TICKS = os.sysconf("SC_CLK_TCK")
-
-
-def _cpu_seconds(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / TICKS  # utime + stime
 
 
 def _subscribed(master: xmlrpc.client.ServerProxy, node: str) -> bool:
@@ -54,21 +49,28 @@ def _ready(processes: Processes, script: Path, node: str) -> tuple[float, float]
             if child.poll() is not None:
                 raise RuntimeError(f"{script.name} exited with status {child.returncode}")
             time.sleep(0.02)
-        return time.perf_counter() - started, _cpu_seconds(child.pid)
+        return time.perf_counter() - started, cpu_seconds(child.pid)
     finally:
         processes.stop(child)
 
 
-def _host_ready(processes: Processes, scripts: list[Path], node: str) -> tuple[float, float]:
+def _host_ready(
+    processes: Processes, scripts: list[Path], node: str, fork_server: str
+) -> tuple[float, float]:
+    """Wall and CPU time to ready of the host, forked by the fork server ``fork_server`` ("off": in
+    a process of its own)."""
     master = xmlrpc.client.ServerProxy(os.environ["ROS_MASTER_URI"])
     started = time.perf_counter()
     host = ROOT / "scripts" / "plp_dispatchers"
-    child = processes.start([sys.executable, str(host), *map(str, scripts), f"__name:={node.lstrip('/')}"])
+    child = processes.start(
+        [sys.executable, str(host), *map(str, scripts), f"__name:={node.lstrip('/')}"],
+        env={**os.environ, "PLP_ROSPLAN_FORK_SERVER": fork_server},
+    )
     try:
         while True:
             code, _, hosted = master.getParam("/bench", f"{node}/dispatchers")
             if code == 1 and len(hosted) == len(scripts) and _subscribed(master, node):
-                return time.perf_counter() - started, _cpu_seconds(child.pid)
+                return time.perf_counter() - started, node_cpu_seconds(child.pid, fork_server)
             if child.poll() is not None:
                 raise RuntimeError(f"plp_dispatchers exited with status {child.returncode}")
             time.sleep(0.02)
@@ -138,15 +140,22 @@ def main() -> None:
                 f"median: wall {statistics.median(walls):.2f} s, cpu {statistics.median(cpus):.2f} s; "
                 f"cpu / budget {statistics.median(cpus) / BUDGET:.2f}"
             )
-            hosted = [_host_ready(processes, scripts, f"/bench_host_{run}") for run in range(RUNS)]
-            wall = statistics.median(w for w, _ in hosted)
-            cpu = statistics.median(c for _, c in hosted)
             alone = statistics.median(cpus) * len(scripts)
-            print(
-                f"all {len(scripts)} in one process (plp_dispatchers): wall {wall:.2f} s, cpu {cpu:.2f} s "
-                f"(median of {RUNS}); as {len(scripts)} processes about {alone:.2f} s of cpu: "
-                f"ratio {cpu / alone:.2f}"
-            )
+            server = f"plp_rosplan-dispatcher-startup-bench-{os.getpid()}"
+            _host_ready(processes, scripts, "/bench_host_warm_up", server)  # starts the fork server
+            for how, fork_server in (("its own process", "off"), ("forked by a warm fork server", server)):
+                hosted = [
+                    _host_ready(processes, scripts, f"/bench_host_{fork_server}_{run}", fork_server)
+                    for run in range(RUNS)
+                ]
+                wall = statistics.median(w for w, _ in hosted)
+                cpu = statistics.median(c for _, c in hosted)
+                print(
+                    f"all {len(scripts)} in one process (plp_dispatchers), {how}: wall {wall:.2f} s, "
+                    f"cpu {cpu:.2f} s (median of {RUNS}); as {len(scripts)} processes about {alone:.2f} s "
+                    f"of cpu: ratio {cpu / alone:.2f}"
+                )
+            stop_fork_server(server)
         finally:
             processes.stop_all()
         plp = scripts[0].stem[len("plp_") : -len("_dispatcher")]

@@ -42,10 +42,9 @@ import xmlrpc.client
 from dataclasses import dataclass
 from pathlib import Path
 
-from processes import Processes
+from processes import Processes, cpu_seconds, fork_server_pids, node_cpu_seconds, stop_fork_server
 
 ROOT = Path(__file__).resolve().parents[1]
-TICKS = os.sysconf("SC_CLK_TCK")
 WORKER_TIMEOUT = 10.0  # the demo's planner_timeout
 QUIET_WINDOW = 0.5  # the demo's planner_quiet_window
 IDLE_WINDOW = 3.0
@@ -88,15 +87,6 @@ NODES = (
         ready_service="request_replan",
     ),
 )
-
-
-def cpu_seconds(pid: int, children: bool = False) -> float:
-    """user + system time of ``pid``; with ``children``, plus that of its children it has waited for."""
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    ticks = int(fields[11]) + int(fields[12])
-    if children:
-        ticks += int(fields[13]) + int(fields[14])
-    return ticks / TICKS
 
 
 def compile_demo(out: Path) -> tuple[Path, Path]:
@@ -211,9 +201,7 @@ def start_node(
     )
 
     def cpu_now() -> float:
-        if server == "off":
-            return cpu_seconds(child.pid)
-        return cpu_seconds(child.pid) + sum(cpu_seconds(pid) for pid in forked_nodes(server))
+        return node_cpu_seconds(child.pid, server)
 
     try:
         line = ""
@@ -239,31 +227,6 @@ def start_node(
         return wall, cpu, line, idle
     finally:
         stop(child)
-
-
-def server_pids(server: str) -> list[int]:
-    """The fork server processes serving under the name ``server``."""
-    pids = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            with contextlib.suppress(OSError):
-                command = (entry / "cmdline").read_bytes().split(b"\0")
-                if server.encode() in command and b"plp_rosplan.node_start.fork_server" in command:
-                    pids.append(int(entry.name))
-    return pids
-
-
-def forked_nodes(server: str) -> list[int]:
-    """The nodes the fork server ``server`` has forked and that still run."""
-    servers = set(server_pids(server))
-    nodes = []
-    for entry in Path("/proc").iterdir():
-        if entry.name.isdigit():
-            with contextlib.suppress(OSError):
-                parent = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
-                if parent in servers:
-                    nodes.append(int(entry.name))
-    return nodes
 
 
 def wait_for_master() -> xmlrpc.client.ServerProxy:
@@ -300,7 +263,7 @@ def bench_nodes(config, runs: int) -> None:
                 # the first start starts the server; the demo's robot has done that before
                 start_node(spec, node, master, runs, how)
                 warm_up = False
-                preload = sum(cpu_seconds(pid) for pid in server_pids(server))
+                preload = sum(cpu_seconds(pid) for pid in fork_server_pids(server))
             cpus, walls, idle = [], [], 0.0
             for run in range(runs):
                 for path in persist.parent.glob(persist.name + "*"):
@@ -320,8 +283,7 @@ def bench_nodes(config, runs: int) -> None:
             print(f"  its log line: domain ready in {statistics.median(kb_says):.2f} s (median)")
     print(f"(idle: CPU per second of wall time over {IDLE_WINDOW:g} s after ready, first run)")
     print(f"(the fork server's own start, once for all nodes: {preload:.2f} s CPU)")
-    for pid in server_pids(server):
-        os.kill(pid, signal.SIGTERM)
+    stop_fork_server(server)
 
 
 def bench_worker(domain: Path, problem: Path) -> None:
