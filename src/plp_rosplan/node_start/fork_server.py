@@ -312,7 +312,8 @@ def main(argv: list[str] | None = None) -> None:
     except OSError:
         return  # another server took the name first; the scripts use that one
     listener.listen(64)
-    del sys.path[0]  # the folder the server was started in is not the nodes' to import from
+    if sys.path and sys.path[0] in ("", os.getcwd()):
+        del sys.path[0]  # the folder the server was started in is not the nodes' to import from
     module_files = preload(modules)
     # Objects imported once are never collected: keep the collector from touching (and so
     # copying) their memory in every node.

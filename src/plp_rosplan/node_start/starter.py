@@ -21,6 +21,7 @@ import select
 import signal
 import socket
 import sys
+import time
 from typing import Any
 
 from plp_rosplan.node_start import process_settings, server_link
@@ -167,10 +168,9 @@ def _connect(name: str, modules: list[str]) -> socket.socket | None:
     if link is not None:
         return link
     _start_server(name, modules)
-    waited = 0.0
-    while waited < SERVER_START_WAIT:
-        select.select([], [], [], 0.005)
-        waited += 0.005
+    deadline = time.monotonic() + SERVER_START_WAIT
+    while time.monotonic() < deadline:
+        time.sleep(0.005)
         link = _try_connect(name)
         if link is not None:
             return link
@@ -192,7 +192,7 @@ def _ask(link: socket.socket, request: dict[str, Any]) -> dict[str, Any] | None:
     server_link.send(link, {**request, "streams": streams}, streams)
     try:
         reply, _ = server_link.receive(link)
-    except ConnectionResetError:
+    except (ConnectionResetError, ValueError):
         return None
     return reply
 
@@ -240,13 +240,10 @@ def _follow(link: socket.socket, pid: int) -> int | None:
     if link in ready or select.select([link], [], [], STATUS_WAIT)[0]:
         try:
             report, _ = server_link.receive(link)
-        except OSError:
+        except (OSError, ValueError):
             report = None
         if report is not None and "unfit" in report:
-            print(
-                f"fork server: the node cannot take {report['unfit']}; starting it in this process",
-                file=sys.stderr,
-            )
+            _say_not_forked(report)
             link.close()
             return None
         if report is not None:

@@ -219,7 +219,7 @@ def test_a_node_that_cannot_take_the_scripts_settings_runs_in_the_script(folder)
     listener.close()
     assert node["pid"] == script.pid
     assert (
-        "the node cannot take its limit RLIMIT_NOFILE 10/10 (not permitted); starting it in this process"
+        "the node cannot take its limit RLIMIT_NOFILE 10/10 (not permitted); starting the node in this process"
         in err
     )
 
