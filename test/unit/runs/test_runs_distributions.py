@@ -162,12 +162,14 @@ def _same(a: float, b: float) -> bool:
 def test_uniform_quantile_and_cdf_without_scipy_are_exactly_scipys(parameters):
     d = RuntimeDistribution("uniform", parameters)
     frozen = d.scipy
-    for level in _LEVELS:
-        assert _same(d.quantile(level), float(frozen.ppf(level))), level
-    values = [parameters[0], parameters[1], -math.inf, math.inf, math.nan, 0.0, -0.0, 2.75, 4.999, 1e9]
-    values += [parameters[0] + (parameters[1] - parameters[0]) * f for f in (0.3, 0.7, 0.999)]
-    for value in values:
-        assert _same(d.cdf(value), float(frozen.cdf(value))), value
+    # scipy's own arithmetic overflows on the widest ranges (its answer is still the reference)
+    with np.errstate(all="ignore"):
+        for level in _LEVELS:
+            assert _same(d.quantile(level), float(frozen.ppf(level))), level
+        values = [parameters[0], parameters[1], -math.inf, math.inf, math.nan, 0.0, -0.0, 2.75, 4.999, 1e9]
+        values += [parameters[0] + (parameters[1] - parameters[0]) * f for f in (0.3, 0.7, 0.999)]
+        for value in values:
+            assert _same(d.cdf(value), float(frozen.cdf(value))), value
 
 
 def test_a_uniform_runtime_is_computed_without_loading_scipy():
