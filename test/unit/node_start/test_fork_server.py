@@ -218,10 +218,8 @@ def test_a_node_that_cannot_take_the_scripts_settings_runs_in_the_script(folder)
     server.join(10)
     listener.close()
     assert node["pid"] == script.pid
-    assert (
-        "the node cannot take its limit RLIMIT_NOFILE 10/10 (not permitted); starting the node in this process"
-        in err
-    )
+    said = "the node cannot take its limit RLIMIT_NOFILE 10/10 (not permitted)"
+    assert f"fork server: {said}; starting the node in this process" in err
 
 
 def test_the_nodes_error_reaches_the_scripts_stderr_and_status(folder):
