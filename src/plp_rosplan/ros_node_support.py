@@ -81,6 +81,6 @@ def wait_for_services(names: Iterable[str], timeout: float) -> None:
 def _registered(master: rosgraph.Master, service: str) -> bool:
     try:
         master.lookupService(service)
-    except (rosgraph.MasterError, OSError):
+    except (rosgraph.MasterException, OSError):
         return False  # not registered yet, or the master is not up yet
     return True
