@@ -1,9 +1,9 @@
 """The ROS edges of a PLP dispatcher: the runtime's ports over rospy, actionlib and the KB services.
 
 A generated file runs as one node (``plp_dispatcher FILE.py``), or several run in one node
-(``plp_dispatchers FILE.py...``, what the generated launch file starts): every node is a Python
-process paying about a second of CPU to import rospy and the library, which on a small computer
-delays the first plan by seconds when each dispatcher is its own process.
+(``plp_dispatchers FILE.py...``, what the generated launch file starts): the host loads and
+compiles the PLP library once for all its dispatchers, where a node per dispatcher does it once
+each, which on a small computer delays the first plan.
 
 Every ROS callback of a dispatcher (a dispatch, a subscribed message, a service answer, an action
 result or feedback, the node's timer while the dispatcher has a run) is put on its one queue and

@@ -1,9 +1,9 @@
 """The simulated robot's module nodes, each alone (``sim_grasp``, ...) or all in one (``sim_modules``).
 
 On a robot each module is a node of its own, and ``rosrun plp_rosplan sim_grasp`` runs it so.  The
-demo starts them together in ``sim_modules`` (``sim_world.launch one_process:=true``): every node is
-a Python process costing about half a second of CPU to start, and ten of them would delay the
-planning system's start by seconds on a small computer.  A module's private parameters keep its own
+demo starts them together in ``sim_modules`` (``sim_world.launch one_process:=true``): one node
+starts and registers with the master once, where ten would each, and on a small computer what the
+robot's start costs delays its planning system's.  A module's private parameters keep its own
 node's name either way (``/sim_grasp/slip_probability``), so tests and launch files set them alike.
 """
 
