@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs the lint (tools/lint.sh: ruff and mypy), the unit tests (pytest, no ROS master) and the
+# Runs the lint (tools/lint.sh: ruff and mypy), the unit and security tests (pytest, no ROS master) and the
 # integration tests (each rostest file starts its own master); `unit` or `rostest` runs only those.
 # The lint comes first so that the run ends with the tests' summaries. Exit status is non-zero on any
 # lint finding, if any test failed or if no test ran at all.
@@ -16,8 +16,8 @@ if [ "$what" = all ]; then
 fi
 
 if [ "$what" = unit ] || [ "$what" = all ]; then
-  echo "== unit tests (pytest)"
-  python -m pytest test/unit -q -p no:cacheprovider
+  echo "== unit and security tests (pytest)"
+  python -m pytest test/unit test/security -q -p no:cacheprovider
   rc=$?
   if [ $rc -eq 5 ]; then echo "pytest collected no tests: that is a failure"; status=1
   elif [ $rc -ne 0 ]; then status=1; fi
