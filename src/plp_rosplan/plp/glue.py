@@ -58,12 +58,19 @@ PLP's declaration) with a ``ROS_topic`` and an optional ``field_in_message``.  E
 the others.  A message type is a class named by an ``import``, a ROS name (``pkg/Type``), a dotted
 Python name (``pkg.msg.Type``) or a std_msgs type (``String``, as the original toolchain assumed).
 Binding and ``field_value`` expressions use the PLP expression language; there, strings are quoted.
+
+Names are held to ROS's grammars when the file is read (:func:`check_names`), because they reach
+the files ``plp generate`` writes and the names the dispatcher registers: a channel name is a ROS
+graph resource name (``/move_base/result``, ``~cmd``, ``/${robot}/arm``), a type ``pkg/Type``, a
+dotted Python name or a class name, an import a dotted module name, a message table's file name has
+no ``$`` (roslaunch, which loads the table, would read ``$(...)`` as a substitution).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import importlib
+import re
 from collections.abc import Iterable
 from dataclasses import dataclass, field
 from enum import Enum
@@ -437,8 +444,101 @@ def _report_repeats(items: Iterable[tuple[str, int]], what: str, sink: Diagnosti
 def read_glue(document: Document, sink: DiagnosticSink, *, check_imports: bool = False) -> Glue:
     """The model of a schema-valid glue document, with the checks that need no PLP."""
     glue = GlueReader(document, sink).read()
+    check_names(glue, sink)
     check_types(glue, sink, check_imports=check_imports)
     return glue
+
+
+# ---------------------------------------------------------------- names
+
+ROS_NAME_RULE = (
+    'a ROS name starts with a letter, "/" or "~" and goes on with letters, digits, "_" and "/", '
+    'with no "//" and no "/" at its end (e.g. /move_base/result or ~cmd); ${robot} may stand for a part'
+)
+MESSAGE_TYPE_RULE = (
+    'write package/Type (a package of letters, digits and "_" starting with a letter, e.g. '
+    "geometry_msgs/PoseStamped), a Python name (geometry_msgs.msg.PoseStamped) or the name of a "
+    "class the glue imports"
+)
+_GRAPH_NAME = re.compile(r"[~/A-Za-z][A-Za-z0-9_/]*")
+_ROBOT_TEMPLATE = re.compile(r"\$\{\s*[A-Za-z_][A-Za-z0-9_]*\s*\}")
+_IDENTIFIER = r"[A-Za-z_][A-Za-z0-9_]*"
+_MESSAGE_TYPE = re.compile(rf"[A-Za-z][A-Za-z0-9_]*/[A-Za-z][A-Za-z0-9_]*|{_IDENTIFIER}(\.{_IDENTIFIER})*")
+_PYTHON_MODULE = re.compile(rf"{_IDENTIFIER}(\.{_IDENTIFIER})*")
+_FIELD_TYPE = re.compile(r"[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)?(\[[0-9]*\])?")
+
+
+def is_ros_name(text: str, *, namespace: bool = False) -> bool:
+    """Whether ``text`` is a ROS graph resource name (a namespace may end with ``/``); the robot
+    templates of :mod:`plp_rosplan.plp.robot_scope` count as a name's part."""
+    name = _ROBOT_TEMPLATE.sub("x", text)
+    if _GRAPH_NAME.fullmatch(name) is None or "//" in name:
+        return False
+    return namespace or not (name.endswith("/") or name == "~")
+
+
+def is_message_type(text: str) -> bool:
+    """Whether ``text`` (surrounding blanks aside) is ``pkg/Type``, ``pkg.msg.Type`` or ``Type``."""
+    return _MESSAGE_TYPE.fullmatch(text.strip()) is not None
+
+
+def shown(text: str) -> str:
+    """``text`` quoted for a one-line message: control and non-ASCII characters as escapes."""
+    return '"' + text.encode("unicode_escape").decode("ascii").replace('"', '\\"') + '"'
+
+
+def check_names(glue: Glue, sink: DiagnosticSink) -> None:
+    """Errors for every name that is not in its ROS or Python grammar, at the line it is written."""
+    if (
+        glue.namespace is not None
+        and glue.namespace.strip()
+        and not is_ros_name(glue.namespace, namespace=True)
+    ):
+        sink.error(glue.line, f"namespace {shown(glue.namespace)} is not a ROS namespace: {ROS_NAME_RULE}")
+    channels = [location.channel for location in glue.parameter_locations]
+    channels += [call.channel for call in (glue.trigger, glue.stop) if call is not None]
+    for channel in dict.fromkeys((c, c.line) for c in channels):
+        _check_channel(channel[0], sink)
+    for location in glue.parameter_locations:
+        written = location.field.field_type if location.field is not None else None
+        if written is not None and _FIELD_TYPE.fullmatch(written.strip()) is None:
+            sink.error(
+                location.field.line if location.field else location.line,
+                f"field_type {shown(written)} is not a type name such as float64, string or "
+                "geometry_msgs/Pose (with [] after it for an array)",
+            )
+    for imported in glue.imports:
+        if imported.module and _PYTHON_MODULE.fullmatch(imported.module.strip()) is None:
+            sink.error(
+                imported.line,
+                f"import from {shown(imported.module)} is not a Python module name such as geometry_msgs.msg",
+            )
+        for name in imported.classes:
+            if name and re.fullmatch(_IDENTIFIER, name) is None:
+                sink.error(
+                    imported.line, f"python_class {shown(name)} is not a Python class name such as Odometry"
+                )
+    for table in glue.message_tables:
+        if "$" in str(table.path):
+            sink.error(
+                table.line,
+                f'message_table file {shown(str(table.path))} holds a "$": roslaunch, which loads the '
+                "table, would read $(...) there as a substitution; rename the file",
+            )
+
+
+def _check_channel(channel: Channel, sink: DiagnosticSink) -> None:
+    if not is_ros_name(channel.name):
+        sink.error(
+            channel.line,
+            f"{channel.kind.value} name {shown(channel.name)} is not a ROS name: {ROS_NAME_RULE}",
+        )
+    if not is_message_type(channel.type_name):
+        sink.error(
+            channel.line,
+            f"{TYPE_ATTRIBUTE[channel.kind]} {shown(channel.type_name)} of {shown(channel.name)} is not a "
+            f"message type: {MESSAGE_TYPE_RULE}",
+        )
 
 
 # ---------------------------------------------------------------- checks

@@ -1,4 +1,5 @@
-"""Reading PLP and glue XML files safely and validating them against the shipped schemas.
+"""Reading PLP and glue XML files safely and validating them against the shipped schemas, and
+writing text into the XML files made from them so that it reads back as the same text.
 
 Files from someone else are parsed without entity expansion, DTD loading or network access.  Files
 written for the original Detect schema (namespace ``http://tempuri.org/XMLSchema.xsd`` with qualified
@@ -7,6 +8,7 @@ children) are rewritten in memory to the ``PLP-schemas`` form before validation,
 
 from __future__ import annotations
 
+import re
 import threading
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -195,3 +197,44 @@ def read_document(
     if document is None or not validate(document, sink):
         return None
     return document
+
+
+# ---------------------------------------------------------------- writing
+
+# XML 1.0 cannot carry these characters at all, not even as character references.
+_NOT_XML = re.compile("[\x00-\x08\x0b\x0c\x0e-\x1f\ud800-\udfff\ufffe\uffff]")
+# Whitespace other than a space is written as a reference: a parser turns a raw tab or line break
+# in an attribute value into a space, and a raw \r\n anywhere into \n.
+_REFERENCES = {
+    "&": "&amp;",
+    "<": "&lt;",
+    ">": "&gt;",
+    '"': "&quot;",
+    "'": "&apos;",
+    "\t": "&#9;",
+    "\n": "&#10;",
+    "\r": "&#13;",
+}
+
+
+class NotXMLText(ValueError):
+    """Text that no XML 1.0 document can hold."""
+
+
+def xml_escaped(text: str) -> str:
+    """``text`` for an XML attribute value (either quote) or element text, read back exactly."""
+    found = _NOT_XML.search(text)
+    if found is not None:
+        raise NotXMLText(f"{text!r} holds {found.group()!r}, which an XML file cannot hold")
+    return "".join(_REFERENCES.get(c, c) for c in text)
+
+
+def inert_line(text: str, unsafe: str = "") -> str:
+    """``text`` as one line of printable ASCII, every other character (and those of ``unsafe``)
+    replaced by ``?``: what may be shown in a comment or docstring, where no escape exists."""
+    return "".join(c if " " <= c <= "~" and c not in unsafe else "?" for c in text)
+
+
+def xml_comment_text(text: str, unsafe: str = "") -> str:
+    """:func:`inert_line` for the inside of an XML comment, which ``--`` would end or break."""
+    return re.sub(r"-(?=-|$)", "?", inert_line(text, unsafe))
