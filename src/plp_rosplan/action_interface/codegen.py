@@ -26,6 +26,9 @@ to hold no TODO before it is written.
 from __future__ import annotations
 
 import ast
+import functools
+import json
+import math
 import os
 import re
 import stat
@@ -34,6 +37,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import jinja2
+from markupsafe import Markup
 
 from plp_rosplan.action_interface.configure import import_types
 from plp_rosplan.action_interface.problem_checks import ParameterNames, problem_diagnostics
@@ -42,10 +46,11 @@ from plp_rosplan.compiler.compilation import ASSUMPTIONS_FILE, Compilation, comp
 from plp_rosplan.compiler.mapping import ActionMapping, mappings
 from plp_rosplan.compiler.options import CompileOptions
 from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, has_errors
-from plp_rosplan.plp.glue import Glue
+from plp_rosplan.plp.glue import Glue, shown
 from plp_rosplan.plp.library_loader import Library, survey
 from plp_rosplan.plp.plp_model import PLP, ParameterGroup
 from plp_rosplan.plp.robot_scope import is_templated
+from plp_rosplan.plp.xmlio import NotXMLText, inert_line, xml_comment_text, xml_escaped
 from plp_rosplan.runs.message_types import MessageTypeError, field_type
 from plp_rosplan.runs.timeouts import TimeoutPolicy
 from plp_rosplan.runs.transports import transport
@@ -76,6 +81,9 @@ class Generated:
         return not has_errors(self.diagnostics)
 
 
+_DISPATCHER_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
+
 def dispatcher_file_name(plp_name: str) -> str:
     return f"plp_{plp_name}_dispatcher.py"
 
@@ -87,6 +95,15 @@ def check_dispatcher(
     plp: PLP, glue: Glue | None, mapping: ActionMapping, library: Library, allow_missing_types: bool
 ) -> list[Diagnostic]:
     """Every problem that would keep ``plp``'s generated dispatcher from working."""
+    if _DISPATCHER_NAME.fullmatch(plp.name) is None:
+        sink = DiagnosticSink(plp.source or "PLP")
+        sink.error(
+            plp.line,
+            f"PLP name {shown(plp.name)} cannot name a dispatcher: its file "
+            "plp_<name>_dispatcher.py and its ROS node plp_<name>_dispatcher need a name of letters, "
+            'digits and "_", starting with a letter',
+        )
+        return sink.diagnostics
     if glue is None:
         sink = DiagnosticSink(plp.source or plp.name)
         sink.error(
@@ -201,15 +218,104 @@ def _check_routes(
 # ---------------------------------------------------------------- rendering
 
 
-def _environment() -> jinja2.Environment:
-    return jinja2.Environment(
+class UnrenderableText(ValueError):
+    """A value a generated file cannot hold as plain data."""
+
+
+# Every ``{{ }}`` of a template goes through its file kind's ``finalize``, which writes the value as
+# data of that language (or refuses it), so no slot can paste text in raw.  Text the generator
+# composed itself as code of that language (a roslaunch substitution, a comment made inert by a
+# filter) comes as Markup and is written as it is.  Docstrings and comments have no escapes: their
+# slots take the ``docstring``/``comment`` filter, a one-line printable rendition without the
+# characters that could end them.
+
+
+def _python_literal(value: object) -> Markup:
+    if isinstance(value, Markup):
+        return value
+    if isinstance(value, str):
+        return Markup(json.dumps(value))  # a valid Python literal: only \", \\, \n-style and \uXXXX escapes
+    if isinstance(value, bool) or (isinstance(value, (int, float)) and math.isfinite(value)):
+        return Markup(repr(value))
+    raise UnrenderableText(f"{value!r} is not a string, a boolean or a finite number")
+
+
+def _docstring_lines(value: object) -> Markup:
+    lines = [value] if isinstance(value, str) else list(value)  # type: ignore[call-overload]
+    return Markup("\n".join(inert_line(str(line), '"\\') for line in lines))
+
+
+def _xml_escaped(text: str) -> str:
+    try:
+        return xml_escaped(text)
+    except NotXMLText as error:
+        raise UnrenderableText(str(error)) from None
+
+
+def _launch_escaped(text: str) -> str:
+    """``text`` for roslaunch to read as it is: roslaunch resolves ``$(...)`` in every attribute and
+    has no escape for ``$``, so text holding one is refused."""
+    if "$" in text:
+        raise UnrenderableText(
+            f'{text!r} holds a "$", which roslaunch would read as a substitution such as $(eval ...)'
+        )
+    return _xml_escaped(text)
+
+
+def _text(value: object) -> str:
+    if not isinstance(value, (str, Path)):
+        raise UnrenderableText(f"{value!r} is not text")
+    return str(value)
+
+
+def _xml_text(value: object) -> Markup:
+    return value if isinstance(value, Markup) else Markup(_xml_escaped(_text(value)))
+
+
+def _launch_text(value: object) -> Markup:
+    return value if isinstance(value, Markup) else Markup(_launch_escaped(_text(value)))
+
+
+_CMAKE_WORD = re.compile(r"[A-Za-z0-9_.+/-]+")
+
+
+def _cmake_word(value: object) -> Markup:
+    if isinstance(value, Markup):
+        return value
+    if not isinstance(value, str) or _CMAKE_WORD.fullmatch(value) is None:
+        raise UnrenderableText(f"{value!r} is not a plain CMake word (letters, digits, _ . + / -)")
+    return Markup(value)
+
+
+_FILE_KINDS = {
+    ".py.j2": (_python_literal, {"docstring": _docstring_lines}),
+    ".launch.j2": (_launch_text, {"comment": lambda text: Markup(xml_comment_text(str(text), "$"))}),
+    ".xml.j2": (_xml_text, {"comment": lambda text: Markup(xml_comment_text(str(text)))}),
+    ".txt.j2": (_cmake_word, {"comment": lambda text: Markup(inert_line(str(text)))}),
+}
+
+
+@functools.cache
+def _environment(kind: str) -> jinja2.Environment:
+    finalize, filters = _FILE_KINDS[kind]
+    environment = jinja2.Environment(
         loader=jinja2.FileSystemLoader(str(TEMPLATE_DIR)),
         undefined=jinja2.StrictUndefined,
         keep_trailing_newline=True,
         trim_blocks=True,
         lstrip_blocks=True,
-        autoescape=False,
+        # Autoescape only so that macros and filters hand back Markup, which finalize keeps.
+        autoescape=True,
+        finalize=finalize,
     )
+    environment.filters.update(filters)
+    return environment
+
+
+def render_template(name: str, **slots: object) -> str:
+    """Renders the template ``name`` with the escaping of its file kind (its last two suffixes)."""
+    kind = next(k for k in _FILE_KINDS if name.endswith(k))
+    return _environment(kind).get_template(name).render(**slots)
 
 
 def _relative(target: Path, start: Path) -> str:
@@ -221,19 +327,32 @@ def _relative(target: Path, start: Path) -> str:
     return os.path.relpath(target, start)
 
 
-def package_location(target: Path) -> str | None:
-    """``$(find pkg)/sub/dir`` when ``target`` lies in a catkin package (the nearest folder above it
-    with a package.xml), so that the generated files keep finding it wherever they are moved."""
+_PACKAGE_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")  # what rospack finds, old upper-case names too
+CATKIN_PACKAGE_NAME = re.compile(r"[a-z][a-z0-9_]*")  # REP 144, for the package plp generate writes
+
+
+def _package_of(target: Path) -> tuple[str, str] | None:
+    """The catkin package ``target`` lies in (the nearest folder above it with a package.xml) and
+    the path inside it; None outside a package or when the manifest's name is not a package name."""
     target = target.resolve()
     for folder in (target, *target.parents):
         manifest = folder / "package.xml"
         if manifest.is_file():
             match = re.search(r"<name>\s*([^<\s]+)\s*</name>", manifest.read_text(encoding="utf-8"))
-            if match is None:
+            if match is None or _PACKAGE_NAME.fullmatch(match.group(1)) is None:
                 return None
-            inside = target.relative_to(folder).as_posix()
-            return f"$(find {match.group(1)})" + (f"/{inside}" if inside != "." else "")
+            return match.group(1), target.relative_to(folder).as_posix()
     return None
+
+
+def package_location(target: Path) -> str | None:
+    """``$(find pkg)/sub/dir`` when ``target`` lies in a catkin package, so that the generated files
+    keep finding it wherever they are moved."""
+    found = _package_of(target)
+    if found is None:
+        return None
+    package, inside = found
+    return f"$(find {package})" + (f"/{inside}" if inside != "." else "")
 
 
 def _location(target: Path, start: Path) -> str:
@@ -241,9 +360,15 @@ def _location(target: Path, start: Path) -> str:
     return package_location(target) or _relative(target, start)
 
 
-def _from_launch(target: Path, launch_dir: Path) -> str:
-    path = _location(target, launch_dir)
-    return path if os.path.isabs(path) or path.startswith("$(") else f"$(dirname)/{path}"
+def _from_launch(target: Path, launch_dir: Path) -> Markup:
+    """How the launch file names ``target``: after the generator's own substitution (``$(find
+    pkg)`` or ``$(dirname)``) unless absolute, the path escaped for roslaunch."""
+    found = _package_of(target)
+    if found is not None:
+        package, inside = found
+        return Markup(f"$(find {package})" + (_launch_escaped(f"/{inside}") if inside != "." else ""))
+    path = _relative(target, launch_dir)
+    return Markup(_launch_escaped(path) if os.path.isabs(path) else "$(dirname)/" + _launch_escaped(path))
 
 
 def _describe_trigger(wiring: Wiring) -> str:
@@ -275,33 +400,31 @@ def render_dispatcher(
 ) -> str:
     signature = " ".join([mapping.action_name, *(f"?{p.name}" for p in mapping.parameters)])
     compile_options = options.compile_options
-    summary = "\n".join(
-        textwrap.fill(text, 96, subsequent_indent="    ")
+    summary = [
+        line
         for text in (
             f"Dispatched action: ({signature})",
             f"Starts the module: {_describe_trigger(wiring)}",
             f"Reads: {_describe_readings(wiring)}",
         )
-    )
-    return (
-        _environment()
-        .get_template("dispatcher.py.j2")
-        .render(
-            kind=plp.kind.value,
-            plp=plp.name,
-            summary=summary,
-            plp_dir=_location(plp_dir, script_dir),
-            action=mapping.action_name,
-            mode=compile_options.mode.value,
-            temporal=compile_options.temporal,
-            numeric=compile_options.numeric,
-            domain_name=compile_options.domain_name,
-            assumptions=_location(assumptions, script_dir) if assumptions is not None else "",
-            timeout_quantile=options.timeouts.quantile,
-            timeout_floor=options.timeouts.floor,
-            default_timeout=options.timeouts.default,
-            timeout_margin=options.timeouts.margin,
-        )
+        for line in textwrap.wrap(text, 96, subsequent_indent="    ")
+    ]
+    return render_template(
+        "dispatcher.py.j2",
+        kind=plp.kind.value,
+        plp=plp.name,
+        summary=summary,
+        plp_dir=_location(plp_dir, script_dir),
+        action=mapping.action_name,
+        mode=compile_options.mode.value,
+        temporal=compile_options.temporal,
+        numeric=compile_options.numeric,
+        domain_name=compile_options.domain_name,
+        assumptions=_location(assumptions, script_dir) if assumptions is not None else "",
+        timeout_quantile=options.timeouts.quantile,
+        timeout_floor=options.timeouts.floor,
+        default_timeout=options.timeouts.default,
+        timeout_margin=options.timeouts.margin,
     )
 
 
@@ -331,15 +454,16 @@ def generate(
 ) -> Generated:
     """Checks the library, then writes the dispatchers and the launch file (nothing on errors)."""
     plp_dir, out_dir = Path(plp_dir), Path(out_dir)
+    refused = _option_diagnostics(options)
     library, diagnostics = survey([plp_dir])
     if has_errors(diagnostics) or not library.plps:
         if not library.plps and not has_errors(diagnostics):
             sink = DiagnosticSink(plp_dir)
             sink.error(0, "no PLP file in this folder")
             diagnostics = sink.diagnostics
-        return Generated((), tuple(diagnostics))
+        return Generated((), tuple(refused + list(diagnostics)))
     compilation: Compilation = compile_library(library, options.compile_options)
-    found = list(diagnostics) + [d for d in compilation.report.diagnostics if d.is_error]
+    found = refused + list(diagnostics) + [d for d in compilation.report.diagnostics if d.is_error]
     if not compilation.ok:
         return Generated((), tuple(sorted(set(found))))
     mapped = mappings(compilation)
@@ -354,7 +478,24 @@ def generate(
     found = sorted(set(found))
     if has_errors(found):
         return Generated((), tuple(found))
-    return Generated(tuple(_write(library, mapped, plp_dir, out_dir, options)), tuple(found))
+    try:
+        files = _render_files(library, mapped, plp_dir, out_dir, options)
+    except UnrenderableText as error:
+        sink = DiagnosticSink(out_dir)
+        sink.error(0, f"a generated file cannot hold a name or path: {error}")
+        return Generated((), tuple(found + sink.diagnostics))
+    return Generated(tuple(_write(files)), tuple(found))
+
+
+def _option_diagnostics(options: GenerateOptions) -> list[Diagnostic]:
+    sink = DiagnosticSink("--package")
+    if options.package and CATKIN_PACKAGE_NAME.fullmatch(options.package) is None:
+        sink.error(
+            0,
+            f"{shown(options.package)} is not a catkin package name: lower-case letters, digits "
+            'and "_", starting with a letter (e.g. my_robot_dispatchers)',
+        )
+    return sink.diagnostics
 
 
 def _assumptions_path(out_dir: Path, options: GenerateOptions) -> Path | None:
@@ -365,18 +506,25 @@ def _assumptions_path(out_dir: Path, options: GenerateOptions) -> Path | None:
     return out_dir / ASSUMPTIONS_FILE
 
 
-def _write(
+@dataclass(frozen=True)
+class _File:
+    path: Path
+    text: str
+    executable: bool = False
+
+
+def _render_files(
     library: Library, mapped: dict[str, ActionMapping], plp_dir: Path, out_dir: Path, options: GenerateOptions
-) -> list[Path]:
+) -> list[_File]:
+    """Every file to write, rendered before any is written, so a value no file can hold leaves
+    nothing half written."""
     package = options.package
     script_dir = out_dir / "scripts" if package else out_dir
     launch_dir = out_dir / "launch" if package else out_dir
-    script_dir.mkdir(parents=True, exist_ok=True)
-    launch_dir.mkdir(parents=True, exist_ok=True)
     assumptions = _assumptions_path(out_dir, options)
-    written: list[Path] = []
+    files: list[_File] = []
     nodes: list[dict[str, object]] = []
-    files_by_scope: dict[bool, list[str]] = {}  # per robot or not: the files a host node runs
+    files_by_scope: dict[bool, list[Markup]] = {}  # per robot or not: the files a host node runs
     for name in sorted(library.plps):
         plp = library.plps[name]
         file_name = dispatcher_file_name(name)
@@ -393,9 +541,7 @@ def _write(
             file_name,
         )
         path = script_dir / file_name
-        path.write_text(text, encoding="utf-8")
-        path.chmod(path.stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
-        written.append(path)
+        files.append(_File(path, text, executable=True))
         per_robot = is_templated(library.glue_for(name))
         from_launch = _from_launch(path, launch_dir)
         nodes.append(
@@ -403,23 +549,23 @@ def _write(
                 "name": f"plp_{name}_dispatcher",
                 "pkg": package or "plp_rosplan",
                 "type": file_name if package else RUNNER,
-                "args": "" if package else f' args="{from_launch}"',
+                "args": "" if package else from_launch,
                 "per_robot": per_robot,
             }
         )
         files_by_scope.setdefault(per_robot, []).append(from_launch)
     hosts = [
-        {"per_robot": per_robot, "args": "\n              ".join(files)}
-        for per_robot, files in sorted(files_by_scope.items())
+        {"per_robot": per_robot, "args": Markup("\n              ").join(scoped)}
+        for per_robot, scoped in sorted(files_by_scope.items())
     ]
-    environment = _environment()
-    launch = environment.get_template("dispatchers.launch.j2").render(
+    launch = render_template(
+        "dispatchers.launch.j2",
         plp_dir=plp_dir,
         nodes=nodes,
         hosts=hosts,
         launch_hint=f"{package} {LAUNCH_FILE}" if package else str(out_dir / LAUNCH_FILE),
         monitor_plp_dir=_from_launch(plp_dir, launch_dir),
-        tables=" ".join(
+        tables=Markup(" ").join(
             dict.fromkeys(
                 _from_launch(table.path, launch_dir)
                 for glue in library.glues.values()
@@ -427,23 +573,28 @@ def _write(
             )
         ),
     )
-    launch_path = launch_dir / LAUNCH_FILE
-    launch_path.write_text(launch, encoding="utf-8")
-    written.append(launch_path)
+    files.append(_File(launch_dir / LAUNCH_FILE, launch))
     if package:
+        scripts = [f.path.name for f in files if f.path.suffix == ".py"]
         for template, target in (("package.xml.j2", "package.xml"), ("CMakeLists.txt.j2", "CMakeLists.txt")):
-            path = out_dir / target
-            path.write_text(
-                environment.get_template(template).render(
-                    package=package,
-                    plp_dir=plp_dir,
-                    dependencies=_dependencies(library),
-                    scripts=[p.name for p in written if p.suffix == ".py"],
-                ),
-                encoding="utf-8",
+            text = render_template(
+                template,
+                package=package,
+                plp_dir=plp_dir,
+                dependencies=_dependencies(library),
+                scripts=scripts,
             )
-            written.append(path)
-    return written
+            files.append(_File(out_dir / target, text))
+    return files
+
+
+def _write(files: list[_File]) -> list[Path]:
+    for file in files:
+        file.path.parent.mkdir(parents=True, exist_ok=True)
+        file.path.write_text(file.text, encoding="utf-8")
+        if file.executable:
+            file.path.chmod(file.path.stat().st_mode | stat.S_IXUSR | stat.S_IXGRP | stat.S_IXOTH)
+    return [file.path for file in files]
 
 
 def describe(generated: Generated) -> list[str]:

@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from plp_rosplan.plp.glue import TYPE_ATTRIBUTE, Channel, ChannelKind, Glue, MessagePart
+from plp_rosplan.plp.xmlio import xml_comment_text, xml_escaped
 from plp_rosplan.runs.transports import channel_types
 
 CHOICE_BEGIN = "<!-- CHOICE:"
@@ -46,31 +47,36 @@ def channel_fields(kind: ChannelKind, name: str, type_name: str) -> dict[Message
 
 
 def plp_name_of(channel_name: str) -> str:
-    return re.sub(r"\W+", "_", channel_name.strip("/")).strip("_").lower() or "module"
+    return re.sub(r"[^A-Za-z0-9_]+", "_", channel_name.strip("/")).strip("_").lower() or "module"
 
 
 def skeleton(kind: ChannelKind, name: str, type_name: str, fields: dict[MessagePart, list[str]]) -> Skeleton:
+    """The PLP and glue texts; the channel's name and type are written as XML attribute values and,
+    in the comment that says where the skeleton comes from, as an inert one-line rendition."""
     plp = plp_name_of(name)
+    origin = xml_comment_text(f"{kind.value} {name} ({type_name})")
     sent = fields.get(_SENT[kind], [])
     answered = fields.get(MessagePart.RESULT, fields.get(MessagePart.RESPONSE, []))
     feedback = fields.get(MessagePart.FEEDBACK, [])
-    channel_open = f'<{kind.value} name="{name}" {TYPE_ATTRIBUTE[kind]}="{type_name}">'
+    channel_open = (
+        f'<{kind.value} name="{xml_escaped(name)}" {TYPE_ATTRIBUTE[kind]}="{xml_escaped(type_name)}">'
+    )
     part_attribute = (lambda p: "") if kind is ChannelKind.TOPIC else (lambda p: f' part="{p.value}"')
 
     def location(parameter: str, part: MessagePart) -> str:
         return (
-            f'  <parameter_location>\n    <param name="{parameter}" />\n    {channel_open}\n'
-            f'      <field_in_message field_name="{parameter}"{part_attribute(part)} />\n'
+            f'  <parameter_location>\n    <param name="{xml_escaped(parameter)}" />\n    {channel_open}\n'
+            f'      <field_in_message field_name="{xml_escaped(parameter)}"{part_attribute(part)} />\n'
             f"    </{kind.value}>\n  </parameter_location>\n"
         )
 
     def params(names: list[str], extra: str = "") -> str:
-        return "".join(f'      <param name="{n}"{extra} />\n' for n in names)
+        return "".join(f'      <param name="{xml_escaped(n)}"{extra} />\n' for n in names)
 
     answered_part = MessagePart.RESULT if kind is ChannelKind.ACTION else MessagePart.RESPONSE
     glue = (
         '<?xml version="1.0" encoding="utf-8"?>\n'
-        f"<!-- Written by plp scaffold from {kind.value} {name} ({type_name}). -->\n"
+        f"<!-- Written by plp scaffold from {origin}. -->\n"
         '<plps:code_generator_glue xmlns:plps="PLP-schemas">\n'
         f"  {CHOICE_BEGIN} how the module gets its goal: as written, each field is an execution parameter\n"
         "       the planner passes; for places, give the PLP a PDDL object parameter instead, mark it\n"
@@ -93,7 +99,7 @@ def skeleton(kind: ChannelKind, name: str, type_name: str, fields: dict[MessageP
     outputs = answered if kind is not ChannelKind.TOPIC else []
     plp_text = (
         '<?xml version="1.0" encoding="utf-8"?>\n'
-        f"<!-- Written by plp scaffold from {kind.value} {name} ({type_name}). -->\n"
+        f"<!-- Written by plp scaffold from {origin}. -->\n"
         f'<plps:achieve_plp name="{plp}" version="1.0" glue_file_location="{plp}_glue.xml"\n'
         '                  xmlns:plps="PLP-schemas">\n  <parameters>\n    <execution_parameters>\n'
         f'      {CHOICE_BEGIN} what the planner passes (a PDDL object: type="waypoint") -->\n'

@@ -8,7 +8,14 @@ import argparse
 import sys
 from pathlib import Path
 
-from plp_rosplan.plp.glue import ChannelKind
+from plp_rosplan.plp.glue import (
+    MESSAGE_TYPE_RULE,
+    ROS_NAME_RULE,
+    ChannelKind,
+    is_message_type,
+    is_ros_name,
+    shown,
+)
 
 
 def run(arguments: argparse.Namespace) -> int:
@@ -24,6 +31,11 @@ def run(arguments: argparse.Namespace) -> int:
         )
         if n
     )
+    if not is_ros_name(name):
+        sys.stderr.write(
+            f"plp scaffold: --{kind.name.lower()} {shown(name)} is not a ROS name: {ROS_NAME_RULE}\n"
+        )
+        return 1
     type_name = arguments.type
     try:
         if not type_name:
@@ -34,6 +46,11 @@ def run(arguments: argparse.Namespace) -> int:
             except ChannelNotFound as error:
                 sys.stderr.write(f"plp scaffold: {error}\n")
                 return 1
+        if not is_message_type(type_name):
+            sys.stderr.write(
+                f"plp scaffold: type {shown(type_name)} is not a message type: {MESSAGE_TYPE_RULE}\n"
+            )
+            return 1
         made = skeleton(kind, name, type_name, channel_fields(kind, name, type_name))
         written = write_skeleton(made, Path(arguments.out))
     except (MessageTypeError, FileExistsError, OSError) as error:
