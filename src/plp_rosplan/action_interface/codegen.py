@@ -20,19 +20,21 @@ dispatchers are written, and at run time they log that type and fail every actio
 with the same file:line reason, instead of refusing to start.
 
 Each generated file is rendered from ``templates/``, parsed back (:func:`ast.parse`) and checked
-to hold no TODO before it is written.
+to hold no TODO outside its string literals before it is written.
 """
 
 from __future__ import annotations
 
 import ast
 import functools
+import io
 import json
 import math
 import os
 import re
 import stat
 import textwrap
+import tokenize
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -429,10 +431,13 @@ def render_dispatcher(
 
 
 def _verified(text: str, name: str) -> str:
-    """Generated code must parse and hold no TODO, or it is a generator bug."""
+    """Generated code must parse and hold no TODO outside its string literals, or it is a generator
+    bug.  Literals hold the user's names and paths, which may say TODO; the templates' own text is
+    held to the same rule by the tests."""
     ast.parse(text, filename=name)
-    if "TODO" in text:
-        raise AssertionError(f"generated {name} contains TODO")
+    for token in tokenize.generate_tokens(io.StringIO(text).readline):
+        if token.type != tokenize.STRING and "TODO" in token.string:
+            raise AssertionError(f"generated {name} contains TODO at line {token.start[0]}")
     return text
 
 

@@ -11,6 +11,7 @@ from pathlib import Path
 from plp_rosplan import cli
 from plp_rosplan.action_interface.codegen import GenerateOptions, check_dispatcher, generate
 from plp_rosplan.action_interface.configure import beside
+from plp_rosplan.action_interface.templates import TEMPLATE_DIR
 from plp_rosplan.compiler.compilation import compile_library
 from plp_rosplan.compiler.mapping import mappings
 from plp_rosplan.compiler.options import CompileOptions, Mode
@@ -49,6 +50,19 @@ def test_the_generated_paths_resolve_to_the_plp_folder(tmp_path):
     assert written == "$(find plp_rosplan)/test/fixtures/dispatch/fetch"
     script = str(tmp_path / "elsewhere" / "plp_locate_cup_dispatcher.py")
     assert Path(beside(script, written)) == (FIXTURES / "fetch").resolve()
+
+
+def test_the_templates_hold_no_todo():
+    for template in TEMPLATE_DIR.glob("*.j2"):
+        assert "TODO" not in template.read_text(), template
+
+
+def test_a_todo_in_the_users_own_folder_name_is_only_a_name(tmp_path):
+    library = tmp_path / "TODO" / "plps"
+    shutil.copytree(FIXTURES / "fetch", library)
+    generated = generate(library, tmp_path / "out")
+    assert generated.ok, generated.diagnostics
+    assert "/TODO/plps" in (tmp_path / "out" / "plp_locate_cup_dispatcher.py").read_text()
 
 
 def test_outside_a_package_the_paths_are_relative_to_the_generated_files(tmp_path):
