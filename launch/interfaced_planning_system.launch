@@ -19,6 +19,9 @@
   <arg name="planner_interface"      default="popf_planner_interface"/>
   <!-- beyond ROSPlan -->
   <arg name="planner_timeout"        default="60"/>
+  <!-- true: a planning_server_params request may carry any planner_command, run through the shell as
+       in ROSPlan; false: only "embedded", planner_command above and the common/bin wrappers -->
+  <arg name="allow_request_planner_commands" default="false"/>
   <arg name="parsing_interface"      default="pddl_esterel_plan_parser"/>
   <arg name="plan_dispatcher"        default="pddl_esterel_plan_dispatcher"/>
   <arg name="supervise"              default="false"/>
@@ -51,6 +54,7 @@
     <arg name="planner_command"   value="$(arg planner_command)"/>
     <arg name="planner_interface" value="$(arg planner_interface)"/>
     <arg name="planner_timeout"   value="$(arg planner_timeout)"/>
+    <arg name="allow_request_planner_commands" value="$(arg allow_request_planner_commands)"/>
   </include>
 
   <include file="$(find plp_rosplan)/launch/includes/parsing_interface.launch">

@@ -12,6 +12,11 @@
   <arg name="planner_command"   default="embedded"/>
   <arg name="planner_interface" default="popf_planner_interface"/>
   <arg name="planner_timeout"   default="60"/>
+  <!-- false: a planning_server_params request or start_planning goal may name only "embedded", this
+       node's planner_command or rosplan_planning_system's common/bin wrappers, any other command is
+       refused; true: a request's command runs through the shell, as in ROSPlan (anyone who can call
+       the service runs programs as this node's user) -->
+  <arg name="allow_request_planner_commands" default="false"/>
 
   <node name="$(arg node_name)" pkg="plp_rosplan" type="$(arg planner_interface)" respawn="false" output="screen">
     <param name="use_problem_topic" value="$(arg use_problem_topic)"/>
@@ -22,5 +27,6 @@
     <param name="data_path"         value="$(arg data_path)"/>
     <param name="planner_command"   value="$(arg planner_command)"/>
     <param name="planner_timeout"   value="$(arg planner_timeout)"/>
+    <param name="allow_request_planner_commands" value="$(arg allow_request_planner_commands)"/>
   </node>
 </launch>

@@ -16,6 +16,7 @@ from std_srvs.srv import Empty
 import rostest
 
 NODE = "/rosplan_planner_interface"
+GUARDED = "/guarded_planner_interface"
 FIXTURES = os.path.join(rospkg.RosPack().get_path("plp_rosplan"), "test", "fixtures", "pddl")
 TEST_DOMAIN = os.path.join(FIXTURES, "test_domain")
 
@@ -133,6 +134,47 @@ class PlannerInterfaceTests(unittest.TestCase):
             )
             self.assertIn("(1 actions; cost 105", outcome)
             self.assertIn("not proven cost-optimal", outcome)
+
+    def test_10_hostile_request_commands_are_refused_and_do_not_run(self):
+        rospy.wait_for_service(GUARDED + "/planning_server_params", 30)
+        guarded = rospy.ServiceProxy(GUARDED + "/planning_server_params", PlanningService)
+        folder = tempfile.mkdtemp()
+        marker = os.path.join(folder, "marker")
+        popf = os.path.join(rospkg.RosPack().get_path("rosplan_planning_system"), "common", "bin", "popf")
+        planted = os.path.join(folder, "popf")
+        with open(planted, "w") as program:
+            program.write(f"#!/bin/sh\n# plp_rosplan embedded-planner wrapper\ntouch {marker}\n")
+        os.chmod(planted, 0o755)
+        for command in (
+            f"touch {marker}; timeout 10 {popf} DOMAIN PROBLEM",
+            f"timeout 10 {popf} $(touch {marker}) DOMAIN PROBLEM",
+            f"timeout 10 {popf} `touch {marker}` DOMAIN PROBLEM",
+            f"timeout 10 {planted} DOMAIN PROBLEM",
+        ):
+            reply = guarded(
+                os.path.join(TEST_DOMAIN, "domain.pddl"),
+                os.path.join(TEST_DOMAIN, "test_problem.pddl"),
+                folder,
+                command,
+                False,
+            )
+            self.assertFalse(reply.plan_found, command)
+            self.assertFalse(os.path.exists(marker), command)
+            outcome = rospy.wait_for_message(GUARDED + "/planning_outcome", String, 10).data
+            self.assertIn("refused", outcome)
+            self.assertIn("allow_request_planner_commands", outcome)
+
+    def test_11_the_nodes_own_command_is_accepted_from_a_request(self):
+        guarded = rospy.ServiceProxy(GUARDED + "/planning_server_params", PlanningService)
+        command = rospy.get_param(GUARDED + "/planner_command")
+        reply = guarded(
+            os.path.join(TEST_DOMAIN, "domain.pddl"),
+            os.path.join(TEST_DOMAIN, "test_problem.pddl"),
+            tempfile.mkdtemp(),
+            command,
+            False,
+        )
+        self.assertTrue(reply.plan_found)
 
 
 # Two alternatives with costs, as the PLP compiler writes them (-1000 ln(success probability)).

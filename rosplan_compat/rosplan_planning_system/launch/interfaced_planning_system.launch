@@ -11,6 +11,9 @@
   <arg name="use_problem_topic"      default="true"/>
   <arg name="planner_command"        default="timeout 10 $(find rosplan_planning_system)/common/bin/popf DOMAIN PROBLEM"/>
   <arg name="planner_interface"      default="popf_planner_interface"/>
+  <!-- beyond ROSPlan: a request's planner_command other than "embedded", planner_command above or a
+       common/bin wrapper is refused unless this is true (then it runs through the shell, as in ROSPlan) -->
+  <arg name="allow_request_planner_commands" default="false"/>
 
   <include file="$(find plp_rosplan)/launch/interfaced_planning_system.launch" pass_all_args="true"/>
 </launch>

@@ -5,18 +5,29 @@ start a fresh interpreter and load the planning engines, which takes longer than
 ROSPlan projects give POPF (``timeout 3 .../popf -n DOMAIN PROBLEM``).  The planner interface asks
 :func:`wrapper_call` first and, for such a command, plans with its warm embedded worker instead,
 within the command's own ``timeout``.  A command naming any other program is left alone.
+
+A command also arrives in every ``planning_server_params`` request and ``start_planning`` goal, and
+ROSPlan runs it through the shell: anyone who can call the service runs any program as the node's
+user.  :class:`RequestCommandPolicy` decides which request commands the node accepts.
 """
 
 from __future__ import annotations
 
 import os
 import shlex
+from collections.abc import Sequence
 from dataclasses import dataclass
+
+from plp_rosplan.planning.planners import EMBEDDED
 
 # The wrappers carry this line; a real POPF or FF binary at another path is run as it is.
 WRAPPER_MARKER = b"plp_rosplan embedded-planner wrapper"
 _MARKER_SEARCH = 512  # bytes at the start of the file where the marker is looked for
 _DURATION_UNITS = {"s": 1.0, "m": 60.0, "h": 3600.0, "d": 86400.0}
+# Words with these make a line more than one simple command (expansion, substitution, redirection).
+_SHELL_SYNTAX = frozenset("$`;&|<>(){}*?[]~#\n\\")
+# The node parameter that lets a request run its own planner_command through the shell, as ROSPlan does.
+ALLOW_REQUEST_COMMANDS = "allow_request_planner_commands"
 
 
 @dataclass(frozen=True)
@@ -55,15 +66,20 @@ def split_files(program: str, arguments: list[str]) -> tuple[str, str]:
     return domain, problem
 
 
-def wrapper_call(command: str, domain_path: str, problem_path: str) -> WrapperCall | None:
+def wrapper_call(
+    command: str, domain_path: str, problem_path: str, wrapper_folders: Sequence[str]
+) -> WrapperCall | None:
     """The wrapper ``command`` runs, with ``DOMAIN`` and ``PROBLEM`` standing for the given paths;
-    None when the command runs anything else (or is not a simple command line)."""
+    None when the command runs anything else, a program outside ``wrapper_folders``, or is not one
+    simple command line (a ``;``, ``$(...)``, a redirection would be lost by planning in-process)."""
+    if _SHELL_SYNTAX.intersection(command):
+        return None
     try:
         words = shlex.split(command)
     except ValueError:
         return None
     time_limit, words = _without_timeout(words)
-    if not words or not is_wrapper(words[0]):
+    if not words or not is_wrapper(words[0], wrapper_folders):
         return None
     program = os.path.basename(words[0])
     try:
@@ -76,13 +92,51 @@ def wrapper_call(command: str, domain_path: str, problem_path: str) -> WrapperCa
     )
 
 
-def is_wrapper(path: str) -> bool:
-    """True when ``path`` is one of plp_rosplan's wrapper scripts (followed through links)."""
+def is_wrapper(path: str, wrapper_folders: Sequence[str]) -> bool:
+    """True when ``path``, followed through links, is one of plp_rosplan's wrapper scripts in one of
+    ``wrapper_folders`` (rosplan_planning_system's ``common/bin``): a file elsewhere that is named
+    ``popf`` and carries the marker line is somebody else's program."""
+    resolved = os.path.realpath(path)
+    trusted = {os.path.realpath(folder) for folder in wrapper_folders}
+    if os.path.dirname(resolved) not in trusted:
+        return False
     try:
-        with open(os.path.realpath(path), "rb") as program:
+        with open(resolved, "rb") as program:
             return WRAPPER_MARKER in program.read(_MARKER_SEARCH)
     except OSError:
         return False
+
+
+@dataclass(frozen=True)
+class RequestCommandPolicy:
+    """Which ``planner_command`` a request may carry.
+
+    By default: the embedded planner, the wrappers in ``wrapper_folders`` (planned in-process, no
+    process starts) and the node's own configured command, which its operator chose.  ``allow_any``
+    (``~allow_request_planner_commands``) restores ROSPlan's behaviour of running any request command.
+    """
+
+    configured: str
+    wrapper_folders: tuple[str, ...]
+    allow_any: bool = False
+
+    def refusal(self, requested: str) -> str | None:
+        """None when ``requested`` may run; else the log line saying why not and what to do."""
+        command = requested.strip()
+        if (
+            self.allow_any
+            or command in ("", EMBEDDED)
+            or command == self.configured.strip()
+            or wrapper_call(command, "", "", self.wrapper_folders) is not None
+        ):
+            return None
+        folders = ", ".join(self.wrapper_folders) or "none found"
+        return (
+            f"planner_command {requested!r} from the request refused: a request may name only "
+            f"'{EMBEDDED}', this node's planner_command ({self.configured!r}) or a popf, "
+            f"Metric-FF or ff wrapper in rosplan_planning_system's common/bin ({folders}); set "
+            f"~{ALLOW_REQUEST_COMMANDS} to true to run request commands through the shell as ROSPlan does"
+        )
 
 
 def _option_value(arguments: list[str], option: str) -> str | None:

@@ -7,10 +7,13 @@ from plp_rosplan.planning.planner_commands import CommandLineError, split_files,
 
 ROOT = Path(__file__).resolve().parents[3]
 BIN = ROOT / "rosplan_compat" / "rosplan_planning_system" / "common" / "bin"
+FOLDERS = (str(BIN),)
 
 
 def test_popf_with_timeout_is_recognised_with_its_limit_and_files():
-    call = wrapper_call(f"timeout 3 {BIN}/popf -n DOMAIN PROBLEM", "/d/domain.pddl", "/d/problem.pddl")
+    call = wrapper_call(
+        f"timeout 3 {BIN}/popf -n DOMAIN PROBLEM", "/d/domain.pddl", "/d/problem.pddl", FOLDERS
+    )
     assert call is not None
     assert (call.program, call.domain_path, call.problem_path, call.time_limit) == (
         "popf",
@@ -22,7 +25,9 @@ def test_popf_with_timeout_is_recognised_with_its_limit_and_files():
 
 
 def test_ff_command_lines_and_literal_paths():
-    call = wrapper_call(f"timeout -s KILL 1m {BIN}/Metric-FF -o my_domain.pddl -f PROBLEM -s 0", "D", "P")
+    call = wrapper_call(
+        f"timeout -s KILL 1m {BIN}/Metric-FF -o my_domain.pddl -f PROBLEM -s 0", "D", "P", FOLDERS
+    )
     assert call is not None
     assert (call.program, call.domain_path, call.problem_path, call.time_limit) == (
         "Metric-FF",
@@ -30,17 +35,19 @@ def test_ff_command_lines_and_literal_paths():
         "P",
         60.0,
     )
-    assert wrapper_call(f"{BIN}/ff -o DOMAIN -f PROBLEM", "D", "P").time_limit is None
+    assert wrapper_call(f"{BIN}/ff -o DOMAIN -f PROBLEM", "D", "P", FOLDERS).time_limit is None
 
 
 def test_other_programs_and_unparsable_commands_are_left_alone(tmp_path):
     real_popf = tmp_path / "popf"
     real_popf.write_bytes(b"\x7fELF binary")
     os.chmod(real_popf, 0o755)
-    assert wrapper_call(f"timeout 10 {real_popf} DOMAIN PROBLEM", "D", "P") is None
-    assert wrapper_call("embedded", "D", "P") is None
-    assert wrapper_call(f"{BIN}/popf 'unclosed", "D", "P") is None
-    assert wrapper_call(f"{BIN}/popf -n DOMAIN", "D", "P") is None  # a file is missing: run it, see its error
+    assert wrapper_call(f"timeout 10 {real_popf} DOMAIN PROBLEM", "D", "P", FOLDERS) is None
+    assert wrapper_call("embedded", "D", "P", FOLDERS) is None
+    assert wrapper_call(f"{BIN}/popf 'unclosed", "D", "P", FOLDERS) is None
+    assert (
+        wrapper_call(f"{BIN}/popf -n DOMAIN", "D", "P", FOLDERS) is None
+    )  # a file is missing: run it, see its error
 
 
 def test_usage_errors_say_the_usage():

@@ -8,6 +8,8 @@ Beyond ROSPlan: ``~planner_timeout`` bounds every run, and ``~planning_outcome``
 says what the last run gave: a plan, no plan, a timeout, a crash or a rejected input.  For a problem
 with a metric (PLP-compiled domains minimise ``total-cost``) the embedded planner returns the
 cheapest plan it finds, once no cheaper one came within ``~planner_quiet_window`` seconds (0.5).
+Unlike ROSPlan, a request's (or goal's) ``planner_command`` runs only when it is ``embedded``, this
+node's ``~planner_command`` or a ``common/bin`` wrapper, unless ``~allow_request_planner_commands``.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import os
 import threading
 
 import actionlib
+import rospkg
 import rospy
 from rosplan_dispatch_msgs.msg import PlanAction as PlanActionMsg
 from rosplan_dispatch_msgs.msg import PlanResult
@@ -24,7 +27,7 @@ from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
 from plp_rosplan.planning.inbox import Inbox
-from plp_rosplan.planning.planner_commands import wrapper_call
+from plp_rosplan.planning.planner_commands import ALLOW_REQUEST_COMMANDS, RequestCommandPolicy, wrapper_call
 from plp_rosplan.planning.planners import (
     DEFAULT_QUIET_WINDOW,
     EMBEDDED,
@@ -49,9 +52,18 @@ PROBLEM_WAIT = 5.0  # s a planning request waits for the first problem instance 
 class PlannerInterface:
     def __init__(self):
         self.planners = Planners()
+        self.wrapper_folders = wrapper_folders()
         command = str(param("planner_command", EMBEDDED))
-        if command.strip() in ("", EMBEDDED) or wrapper_call(command, "", "") is not None:
+        if command.strip() in ("", EMBEDDED) or wrapper_call(command, "", "", self.wrapper_folders):
             self.planners.embedded.start()
+        # A flag that is not exactly true (a typo, a string) keeps requests' commands refused.
+        allow_any = param(ALLOW_REQUEST_COMMANDS, False) is True
+        self.request_policy = RequestCommandPolicy(command, self.wrapper_folders, allow_any)
+        if allow_any:
+            rospy.logwarn(
+                f"~{ALLOW_REQUEST_COMMANDS} is true: a planning_server_params request or start_planning "
+                "goal may run any planner_command through the shell"
+            )
         self._lock = threading.Lock()
         self._problem: Inbox[str] = Inbox()
         problem_topic = private_name(param("problem_topic", "problem_instance"))
@@ -84,24 +96,27 @@ class PlannerInterface:
         return EmptyResponse()
 
     def _plan_with_request(self, request) -> PlanningServiceResponse:
-        return PlanningServiceResponse(
-            plan_found=self.plan(
-                request.domain_path,
-                request.problem_path,
-                request.data_path,
-                request.planner_command,
-                request.use_problem_topic,
-            )
-        )
+        return PlanningServiceResponse(plan_found=self._plan_requested(request))
 
     def _plan_action(self, goal) -> None:
-        found = self.plan(
-            goal.domain_path, goal.problem_path, goal.data_path, goal.planner_command, goal.use_problem_topic
-        )
+        found = self._plan_requested(goal)
         if found:
             self.action_server.set_succeeded(PlanResult())
         else:
             self.action_server.set_aborted(PlanResult())
+
+    def _plan_requested(self, request) -> bool:
+        """A service request or action goal: its command is checked first, since it came from outside."""
+        refusal = self.request_policy.refusal(request.planner_command)
+        if refusal is not None:
+            return self._report_refusal(refusal)
+        return self.plan(
+            request.domain_path,
+            request.problem_path,
+            request.data_path,
+            request.planner_command,
+            request.use_problem_topic,
+        )
 
     def plan(
         self,
@@ -129,7 +144,7 @@ class PlannerInterface:
                         f"cannot write the received problem to '{problem_path}': {error}"
                     )
             timeout = float(param("planner_timeout", DEFAULT_TIMEOUT))
-            wrapper = wrapper_call(planner_command, domain_path, problem_path)
+            wrapper = wrapper_call(planner_command, domain_path, problem_path, self.wrapper_folders)
             if wrapper is not None:  # ROSPlan's common/bin/popf: the warm worker answers at once
                 rospy.loginfo(wrapper.note())
                 planner_command = EMBEDDED
@@ -160,6 +175,14 @@ class PlannerInterface:
         rospy.logerr(reason)
         self.outcome_publisher.publish(String(reason))
         return False
+
+
+def wrapper_folders() -> tuple[str, ...]:
+    """rosplan_planning_system's ``common/bin``, where ``$(find rosplan_planning_system)`` finds it."""
+    try:
+        return (os.path.join(rospkg.RosPack().get_path("rosplan_planning_system"), "common", "bin"),)
+    except rospkg.ResourceNotFound:
+        return ()
 
 
 def main() -> None:
