@@ -32,16 +32,14 @@ are immutable, and a text's tree depends on nothing but the text.  The interpret
 
 from __future__ import annotations
 
-import hashlib
-import os
 import re
-import sys
 from collections.abc import Container, Iterator
 from dataclasses import dataclass
 from enum import Enum
 from functools import cache, lru_cache
-from pathlib import Path
 from typing import TYPE_CHECKING
+
+from plp_rosplan.plp.grammar_cache import cached_parser
 
 if TYPE_CHECKING:
     from lark import Lark, Token, Transformer, Tree
@@ -360,23 +358,6 @@ class _Grammar:
         self.to_ast = to_ast
 
 
-def _parser_cache(lark_version: str) -> str | bool:
-    """Where lark keeps its analysis of the grammar for the next process (the user's cache
-    folder), False when there is none to write.  Analysing the grammar costs a dispatcher host or a
-    monitor some 50 ms of CPU at every start; reading it back, some 5 ms.  The name changes with
-    the grammar, lark and Python, so that checkouts and environments never overwrite each other's;
-    lark checks the file against the grammar and analyses it again when the file is stale or
-    unreadable."""
-    try:
-        home = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-        folder = Path(home) / "plp_rosplan"
-        folder.mkdir(parents=True, exist_ok=True)
-    except (OSError, RuntimeError):  # no home folder, or one this user cannot write
-        return False
-    key = f"{_GRAMMAR}{lark_version}{sys.version_info[:2]}".encode()
-    return str(folder / f"expression_grammar_{hashlib.sha256(key).hexdigest()[:16]}.lark")
-
-
 @cache
 def _grammar() -> _Grammar:
     """Made on first use: importing lark and building the parser cost about a tenth of a second,
@@ -445,14 +426,10 @@ def _grammar() -> _Grammar:
         def compare(self, left: Expr, operator: Comparison, right: Expr) -> Compare:
             return Compare(operator, left, right)
 
-    parser = Lark(
-        _GRAMMAR,
-        parser="lalr",
-        start=["expression", "field_path"],
-        maybe_placeholders=True,
-        cache=_parser_cache(__version__),
-    )
-    return _Grammar(parser, ToAst())
+    def build() -> Lark:
+        return Lark(_GRAMMAR, parser="lalr", start=["expression", "field_path"], maybe_placeholders=True)
+
+    return _Grammar(cached_parser(_GRAMMAR, __version__, build), ToAst())
 
 
 # Distinct texts kept parsed: far more than a library of PLPs and glue files holds, few enough that a

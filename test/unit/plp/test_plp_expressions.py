@@ -326,7 +326,7 @@ def _parse_in_a_fresh_process(cache_home: Path) -> str:
 
 def test_the_analysed_grammar_kept_for_the_next_process_parses_the_same(tmp_path):
     first = _parse_in_a_fresh_process(tmp_path)
-    kept = list((tmp_path / "plp_rosplan").glob("expression_grammar_*.lark"))
+    kept = list((tmp_path / "plp_rosplan").glob("expression_parser_*.pickle"))
     assert len(kept) == 1
     assert _parse_in_a_fresh_process(tmp_path) == first
     assert "error: unexpected end of text" in first and "Arithmetic(" in first
