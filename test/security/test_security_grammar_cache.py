@@ -30,7 +30,7 @@ class _Plant:
 
 def parse_in_fresh_process(cache_home: Path) -> str:
     environment = dict(os.environ, XDG_CACHE_HOME=str(cache_home))
-    environment["PYTHONPATH"] = os.pathsep.join(p for p in (SOURCE, environment.get("PYTHONPATH")) if p)
+    environment["PYTHONPATH"] = os.pathsep.join(p for p in (environment.get("PYTHONPATH"), SOURCE) if p)
     done = subprocess.run(
         [sys.executable, "-c", PARSE], env=environment, capture_output=True, text=True, timeout=60
     )
