@@ -27,6 +27,7 @@ from plp_rosplan.plp.robot_scope import check_templates, sourced_by_namespace
 from plp_rosplan.plp.xmlio import (
     GLUE_ROOT,
     SCHEMA_OF_ROOT,
+    FileTooLarge,
     line_of,
     local_name,
     parse_file,
@@ -134,7 +135,7 @@ def _scan(path: Path) -> tuple[str | None, _Tree]:
     """The root kind as :func:`_root_kind` says, and the tree of a well-formed PLP or glue file."""
     try:
         tree = parse_file(path)
-    except (OSError, etree.XMLSyntaxError):
+    except (OSError, etree.XMLSyntaxError, FileTooLarge):
         # Whether a broken file is a PLP or glue file to report depends on where it breaks.
         return _root_kind(path), None
     kind = local_name(tree.getroot())

@@ -1,12 +1,15 @@
 """Reading PLP and glue XML files safely and validating them against the shipped schemas.
 
-Files from someone else are parsed without entity expansion, DTD loading or network access.  Files
+Files from someone else are parsed without entity expansion, DTD loading or network access, and
+only up to :data:`MAX_PLP_FILE_BYTES` (a 56 MB file took 85 s and 2.6 GB to validate).  Files
 written for the original Detect schema (namespace ``http://tempuri.org/XMLSchema.xsd`` with qualified
 children) are rewritten in memory to the ``PLP-schemas`` form before validation, so they load too.
 """
 
 from __future__ import annotations
 
+import io
+import os
 import threading
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -22,6 +25,8 @@ from plp_rosplan.plp.schemas import SCHEMA_DIR
 PLP_NAMESPACE = "PLP-schemas"
 LEGACY_DETECT_NAMESPACE = "http://tempuri.org/XMLSchema.xsd"
 GLUE_ROOT = "code_generator_glue"
+# Real PLP and glue files are a few kB (the largest shipped, 8 kB); 1 MiB leaves a hundredfold room.
+MAX_PLP_FILE_BYTES = 1 << 20
 SCHEMA_OF_ROOT = {
     "achieve_plp": "achieve.xsd",
     "observe_plp": "observe.xsd",
@@ -71,9 +76,24 @@ def _parser() -> etree.XMLParser:
     return parser
 
 
+class FileTooLarge(ValueError):
+    """A file beyond :data:`MAX_PLP_FILE_BYTES`; the message says how large it is and the limit."""
+
+
 def parse_file(path: Path) -> etree._ElementTree:
-    """The file's XML tree; raises ``OSError`` or ``etree.XMLSyntaxError``."""
-    return etree.parse(str(path), _parser())
+    """The file's XML tree; raises ``OSError``, ``etree.XMLSyntaxError`` or :class:`FileTooLarge`.
+
+    The file is read through one descriptor and never beyond the bound, so a device or a file that
+    grows is bounded too."""
+    with open(path, "rb") as file:
+        data = file.read(MAX_PLP_FILE_BYTES + 1)
+        size = max(len(data), os.fstat(file.fileno()).st_size)
+    if len(data) > MAX_PLP_FILE_BYTES:
+        raise FileTooLarge(
+            f"PLP file is {size / 2**20:.1f} MB; the limit is {MAX_PLP_FILE_BYTES / 2**20:g} MB (real PLP "
+            "and glue files are a few kB): check that this is the right file"
+        )
+    return etree.parse(io.BytesIO(data), _parser(), base_url=str(path))
 
 
 def local_name(element: etree._Element) -> str:
@@ -140,6 +160,9 @@ def parse_root(path: Path, sink: DiagnosticSink, tree: etree._ElementTree | None
     if tree is None:
         try:
             tree = parse_file(path)
+        except FileTooLarge as error:
+            sink.error(1, str(error))
+            return None
         except OSError as error:
             sink.error(0, f"cannot read file: {error}")
             return None
