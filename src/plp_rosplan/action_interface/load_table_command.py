@@ -1,7 +1,9 @@
 """``plp load-table FILE... [--knowledge-base NAME]``: puts every message of the tables into the KB's
 message store under its object name (see :mod:`plp_rosplan.plp.message_table`).  All tables are
-checked before anything is stored; exit status 1 with ``file:line: reason`` for a bad table, or the
-reason when the store cannot be reached.  ``dispatchers.launch`` runs it as a node at launch."""
+checked before anything is stored, and before the command becomes a ROS node (so that a bad table
+is reported at once, master or not); exit status 1 with one ``file:line: error: reason`` line for a
+bad table, or the reason when the store cannot be reached.  ``dispatchers.launch`` runs it as a node
+at launch."""
 
 from __future__ import annotations
 
@@ -13,13 +15,20 @@ from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE
 
 def run(arguments: argparse.Namespace) -> int:
     # Imported here: rospy and the message classes are only needed by this subcommand.
-    from plp_rosplan.action_interface.table_loader_client import LoadError, load_tables, start_loader_node
-    from plp_rosplan.plp.message_table import TableError
+    from plp_rosplan.action_interface.table_messages import table_messages
+    from plp_rosplan.plp.message_table import TableError, read_table
+
+    try:
+        tables = [(path, table_messages(read_table(path))) for path in arguments.tables]
+    except TableError as error:
+        sys.stderr.write(f"{error.diagnostic}\n")
+        return 1
+    from plp_rosplan.action_interface.table_loader_client import LoadError, start_loader_node, store_tables
 
     start_loader_node()
     try:
-        lines = load_tables(arguments.tables, arguments.knowledge_base, arguments.wait)
-    except (TableError, LoadError, OSError) as error:
+        lines = store_tables(tables, arguments.knowledge_base, arguments.wait)
+    except (LoadError, OSError) as error:
         sys.stderr.write(f"plp load-table: {error}\n")
         return 1
     for line in lines:

@@ -8,9 +8,7 @@ from typing import Any
 
 import rospy
 
-from plp_rosplan.action_interface.table_messages import table_messages
 from plp_rosplan.kb.convert import serialize_message
-from plp_rosplan.plp.message_table import read_table
 from plp_rosplan.srv import MessageStorePut
 
 
@@ -23,10 +21,11 @@ def start_loader_node() -> None:
     rospy.init_node("plp_load_table", anonymous=True, disable_signals=True)
 
 
-def load_tables(paths: Sequence[str], knowledge_base: str, wait: float) -> list[str]:
-    """Loads every table (all are read and checked before the first is stored); returns one line
-    per table saying what was stored.  Raises TableError, OSError or :class:`LoadError`."""
-    tables = [(path, table_messages(read_table(path))) for path in paths]
+def store_tables(
+    tables: Sequence[tuple[str, Sequence[tuple[str, Any]]]], knowledge_base: str, wait: float
+) -> list[str]:
+    """Stores the ``(object name, message)`` pairs of each table (all read and checked before);
+    returns one line per table saying what was stored.  Raises :class:`LoadError`."""
     service = f"/{knowledge_base.strip('/')}/message_store/put"
     try:
         rospy.wait_for_service(service, wait)
