@@ -58,6 +58,22 @@ def test_the_default_planner_is_rosplans_popf_command():
     assert command == f"timeout 10 {RPS}/common/bin/popf DOMAIN PROBLEM"
 
 
+def test_request_planner_commands_are_refused_unless_the_launch_argument_allows_them():
+    plp_rosplan = rospkg.RosPack().get_path("plp_rosplan")
+    name = "/rosplan_planner_interface/allow_request_planner_commands"
+    for path in (
+        f"{RPS}/launch/interfaced_planning_system.launch",
+        f"{RPS}/launch/includes/planner_interface.launch",
+        f"{plp_rosplan}/launch/interfaced_planning_system.launch",
+        f"{plp_rosplan}/launch/includes/planner_interface.launch",
+    ):
+        assert load(path).params[name].value is False, path
+    allowing = load(
+        f"{plp_rosplan}/launch/interfaced_planning_system.launch", allow_request_planner_commands="true"
+    )
+    assert allowing.params[name].value is True
+
+
 def test_includes_take_rosplans_arguments():
     planner = load(
         f"{RPS}/launch/includes/planner_interface.launch", node_name="my_planner", data_path="/tmp/"

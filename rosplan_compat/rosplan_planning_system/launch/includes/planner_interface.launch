@@ -1,6 +1,9 @@
 <?xml version="1.0"?>
 <!-- ROSPlan's planner interface include (same arguments), run by plp_rosplan; ~planner_timeout and the
-     embedded planner are in $(find plp_rosplan)/launch/includes/planner_interface.launch. -->
+     embedded planner are in $(find plp_rosplan)/launch/includes/planner_interface.launch. Unlike
+     ROSPlan, a planning_server_params request or start_planning goal may name only "embedded", this
+     planner_command or a common/bin wrapper: other commands are refused, unless that file's
+     allow_request_planner_commands:=true runs them through the shell as ROSPlan does. -->
 <launch>
   <arg name="node_name"         default="rosplan_planner_interface"/>
   <arg name="use_problem_topic" default="true"/>
@@ -11,9 +14,6 @@
   <arg name="data_path"         default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/"/>
   <arg name="planner_command"   default="timeout 10 $(find rosplan_planning_system)/common/bin/popf DOMAIN PROBLEM"/>
   <arg name="planner_interface" default="popf_planner_interface"/>
-  <!-- beyond ROSPlan: a request's planner_command other than "embedded", planner_command above or a
-       common/bin wrapper is refused unless this is true (then it runs through the shell, as in ROSPlan) -->
-  <arg name="allow_request_planner_commands" default="false"/>
 
   <include file="$(find plp_rosplan)/launch/includes/planner_interface.launch" pass_all_args="true"/>
 </launch>
