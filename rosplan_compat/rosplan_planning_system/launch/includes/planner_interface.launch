@@ -1,6 +1,9 @@
 <?xml version="1.0"?>
 <!-- ROSPlan's planner interface include (same arguments), run by plp_rosplan; ~planner_timeout and the
-     embedded planner are in $(find plp_rosplan)/launch/includes/planner_interface.launch. -->
+     embedded planner are in $(find plp_rosplan)/launch/includes/planner_interface.launch. Unlike
+     ROSPlan, a planning_server_params request or start_planning goal may name only "embedded", this
+     planner_command or a common/bin wrapper: other commands are refused, unless that file's
+     allow_request_planner_commands:=true runs them through the shell as ROSPlan does. -->
 <launch>
   <arg name="node_name"         default="rosplan_planner_interface"/>
   <arg name="use_problem_topic" default="true"/>
