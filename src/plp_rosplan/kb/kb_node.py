@@ -37,7 +37,7 @@ from plp_rosplan.kb.wire import (
     fast_service,
 )
 from plp_rosplan.pddl.model import PDDLError
-from plp_rosplan.pddl.reader import read_domain, read_problem_file
+from plp_rosplan.pddl.reader import read_domain, read_pddl_file, read_problem_file
 from plp_rosplan.ros_node_support import param
 
 # The busy services decode requests and encode item lists with the wire codec (same types and md5s).
@@ -289,11 +289,7 @@ def open_knowledge_base() -> tuple[KnowledgeBase, float]:
             "only PDDL domains (.pddl) are supported "
             "(ROSPlan's PPDDL, RDDL and HDDL knowledge bases are not)",
         )
-    try:
-        with open(domain_path, encoding="utf-8") as handle:
-            text = handle.read()
-    except OSError as exc:
-        raise PDDLError(domain_path, 0, f"cannot read the domain file: {exc.strerror}") from exc
+    text = read_pddl_file(domain_path, "domain")
     domain = read_domain(text, domain_path)
     kb = KnowledgeBase(domain, persist_path, durable=persist_fsync, domain_text=text)
     if kb.resumed:

@@ -8,19 +8,29 @@ Tokens are produced one line at a time by a single regular expression over the l
 from __future__ import annotations
 
 import re
+import time
 from itertools import repeat
 
+from plp_rosplan.pddl.input_limits import ReadingTimedOut
 from plp_rosplan.pddl.model import PDDLError
 
 _TOKEN = re.compile(r"[()]|[^\s()]+")
+# Lines (and :init elements) read between two looks at the clock: often enough to stop within
+# milliseconds of a deadline, rarely enough to cost nothing measurable.
+CLOCK_STRIDE = 4096
 
 
-def tokenize(text: str) -> tuple[list[str], list[int]]:
-    """Tokens of a lower-cased PDDL text and, in parallel, the 1-based line of each."""
+def tokenize(text: str, deadline: float | None = None, source: str = "") -> tuple[list[str], list[int]]:
+    """Tokens of a lower-cased PDDL text and, in parallel, the 1-based line of each.
+
+    ``deadline`` (``time.monotonic()``): raise ``ReadingTimedOut`` once it has passed.
+    """
     tokens: list[str] = []
     lines: list[int] = []
     findall = _TOKEN.findall
     for number, line in enumerate(text.lower().split("\n"), 1):
+        if deadline is not None and number % CLOCK_STRIDE == 0 and time.monotonic() > deadline:
+            raise ReadingTimedOut(source)
         cut = line.find(";")
         if cut >= 0:
             line = line[:cut]
@@ -34,8 +44,9 @@ def tokenize(text: str) -> tuple[list[str], list[int]]:
 class TokenStream:
     """A position in the token array; reading past the end yields "" (a sentinel), never IndexError."""
 
-    def __init__(self, text: str, source: str):
-        self.toks, self.lines = tokenize(text)
+    def __init__(self, text: str, source: str, deadline: float | None = None):
+        self.toks, self.lines = tokenize(text, deadline, source)
+        self.deadline = deadline
         self.toks.append("")
         self.pos = 0
         self.source = source

@@ -314,3 +314,8 @@ class PDDLError(Exception):
 
     def __str__(self) -> str:
         return f"{self.source or '<string>'}:{self.line}: {self.message}"
+
+
+class PDDLLimitError(PDDLError):
+    """A PDDL text beyond a bound of ``input_limits`` (too large, nested too deep): no other reader
+    is tried on it, since the bound exists to keep such a text from costing time and memory."""

@@ -17,10 +17,14 @@ it does not know, which are kept and reported in ``warnings`` instead of refused
 
 from __future__ import annotations
 
+import math
+import os
 import re
+import time
 from typing import cast
 
-from plp_rosplan.pddl.lexer import TokenStream
+from plp_rosplan.pddl.input_limits import MAX_NESTING_DEPTH, ReadingTimedOut, size_error
+from plp_rosplan.pddl.lexer import CLOCK_STRIDE, TokenStream
 from plp_rosplan.pddl.model import (
     Action,
     And,
@@ -45,6 +49,7 @@ from plp_rosplan.pddl.model import (
     NumericExpr,
     Or,
     PDDLError,
+    PDDLLimitError,
     Problem,
     Signature,
     Special,
@@ -109,24 +114,39 @@ _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:e[+-]?\d+)?")
 Scope = dict[str, str]  # variable (with "?") -> type
 
 
-def read_domain(text: str, source: str = "") -> Domain:
-    return _Reader(text, source).domain()
+def read_domain(text: str, source: str = "", deadline: float | None = None) -> Domain:
+    """``deadline`` (``time.monotonic()``): raise ``ReadingTimedOut`` once it has passed."""
+    _check_size(text, source, "domain")
+    return _Reader(text, source, deadline=deadline).domain()
 
 
-def read_problem(text: str, source: str = "", domain: Domain | None = None) -> Problem:
-    return _Reader(text, source, domain).problem()
+def read_problem(
+    text: str, source: str = "", domain: Domain | None = None, deadline: float | None = None
+) -> Problem:
+    _check_size(text, source, "problem")
+    return _Reader(text, source, domain, deadline).problem()
 
 
-def read_domain_file(path: str) -> Domain:
-    return read_domain(_read_file(path), path)
+def read_domain_file(path: str, deadline: float | None = None) -> Domain:
+    return read_domain(read_pddl_file(path, "domain"), path, deadline)
 
 
-def read_problem_file(path: str, domain: Domain | None = None) -> Problem:
-    return read_problem(_read_file(path), path, domain)
+def read_problem_file(path: str, domain: Domain | None = None, deadline: float | None = None) -> Problem:
+    return read_problem(read_pddl_file(path, "problem"), path, domain, deadline)
 
 
-def _read_file(path: str) -> str:
+def _check_size(text: str, source: str, kind: str) -> None:
+    if size_error(kind, len(text)) is None:  # a character is at least a byte: within the bound
+        return
+    raise PDDLLimitError(source, 1, size_error(kind, len(text.encode("utf-8", "replace"))) or "")
+
+
+def read_pddl_file(path: str, kind: str) -> str:
+    """The text of a ``kind`` ("domain", "problem") file, refused before reading when too large."""
     try:
+        reason = size_error(kind, os.stat(path).st_size)
+        if reason is not None:
+            raise PDDLLimitError(path, 1, reason)
         # utf-8-sig: a byte-order mark, as some editors write one, is not part of the text.
         with open(path, encoding="utf-8-sig") as handle:
             return handle.read()
@@ -138,6 +158,10 @@ def _read_file(path: str) -> str:
 
 def _is_number(token: str) -> bool:
     return _NUMBER.fullmatch(token) is not None
+
+
+def _nesting_error(what: str) -> str:
+    return f"{what} nested more than {MAX_NESTING_DEPTH} levels deep (the limit is MAX_NESTING_DEPTH)"
 
 
 class _TypeTree:
@@ -172,9 +196,10 @@ class _TypeTree:
 
 
 class _Reader(TokenStream):
-    def __init__(self, text: str, source: str, domain: Domain | None = None):
-        super().__init__(text, source)
+    def __init__(self, text: str, source: str, domain: Domain | None = None, deadline: float | None = None):
+        super().__init__(text, source, deadline)
         self.dom = domain
+        self.depth = 0  # conditions, effects and numeric expressions being read, innermost last
         self.predicates: dict[str, Signature] = {}
         self.functions: dict[str, Signature] = {}
         self.constants: dict[str, str] = {}  # name -> type; domain constants, plus problem objects
@@ -521,7 +546,19 @@ class _Reader(TokenStream):
             raise self.error(f"undeclared function '{name}'", pos)
         return FunctionTerm(name, self.args(scope, sig, "function", name, pos))
 
+    def nest(self, pos: int, what: str, levels: int = 1) -> None:
+        """Enter ``levels`` more levels of nesting; refused past the bound, at the token ``pos``."""
+        self.depth += levels
+        if self.depth > MAX_NESTING_DEPTH:
+            raise PDDLLimitError(self.source, self.line(pos), _nesting_error(what))
+
     def numeric(self, scope: Scope) -> NumericExpr:
+        self.nest(self.pos, "a numeric expression")
+        expr = self._numeric(scope)
+        self.depth -= 1
+        return expr
+
+    def _numeric(self, scope: Scope) -> NumericExpr:
         pos = self.pos
         tok = self.next()
         if tok == "(":
@@ -540,6 +577,9 @@ class _Reader(TokenStream):
                         f"{len(operands)} given",
                         pos,
                     )
+                # n operands become n - 1 nested binary operations
+                self.nest(pos, f"'({head} ...)' with {len(operands)} operands", len(operands) - 2)
+                self.depth -= len(operands) - 2
                 expr = operands[0]
                 for operand in operands[1:]:
                     expr = BinaryOp(head, expr, operand)
@@ -558,8 +598,15 @@ class _Reader(TokenStream):
         if tok == "total-time":
             return Special(tok)
         if _is_number(tok):
-            return Number(float(tok))
+            return Number(self.finite(float(tok), pos))
         raise self.error(f"expected a number, a function term '(f ...)', ?duration or #t, found '{tok}'", pos)
+
+    def finite(self, value: float, pos: int) -> float:
+        """A number every later stage (the KB, the writer, the engines) can represent."""
+        if not math.isfinite(value):
+            message = f"the number '{self.toks[pos]}' is too large (beyond ±1.8e308)"
+            raise PDDLLimitError(self.source, self.line(pos), message)
+        return value
 
     def atom(self, scope: Scope) -> Atom:
         """Reads ``(p a b)`` after the '('."""
@@ -603,6 +650,12 @@ class _Reader(TokenStream):
         return self.effect(scope)
 
     def formula(self, scope: Scope) -> Formula:
+        self.nest(self.pos, "a condition")
+        formula = self._formula(scope)
+        self.depth -= 1
+        return formula
+
+    def _formula(self, scope: Scope) -> Formula:
         start = self.pos
         self.expect("(", "to open a condition")
         head = self.peek()
@@ -678,6 +731,12 @@ class _Reader(TokenStream):
         )
 
     def effect(self, scope: Scope) -> Effect:
+        self.nest(self.pos, "an effect")
+        effect = self._effect(scope)
+        self.depth -= 1
+        return effect
+
+    def _effect(self, scope: Scope) -> Effect:
         start = self.pos
         self.expect("(", "to open an effect")
         head = self.peek()
@@ -743,7 +802,12 @@ class _Reader(TokenStream):
         tree = self.type_tree
         interned: dict[str, Constant] = {}
         facts = prob.facts
+        deadline = self.deadline
+        read = 0
         while toks[self.pos] == "(":
+            read += 1
+            if deadline is not None and read % CLOCK_STRIDE == 0 and time.monotonic() > deadline:
+                raise ReadingTimedOut(self.source)
             pos = self.pos
             head = toks[pos + 1]
             if head in ("(", ")", ""):
@@ -782,12 +846,12 @@ class _Reader(TokenStream):
                 continue
             if head == "at" and _is_number(toks[pos + 2]) and toks[pos + 3] == "(":
                 self.pos = pos + 2
-                time = float(self.next())
+                at = self.finite(float(self.next()), pos + 2)
                 item = self.init_element(pos)
                 if isinstance(item, TimedLiteral):
                     raise self.error("nested timed literal", pos)
                 self.close("the timed literal (at T ...)")
-                prob.timed.append(TimedLiteral(time, item))
+                prob.timed.append(TimedLiteral(at, item))
                 continue
             item = self.init_element(pos)
             if isinstance(item, InitFact):
@@ -807,7 +871,11 @@ class _Reader(TokenStream):
             term = self.function_term({})
             value = self.numeric({})
             self.close("(=")
-            return InitFunction(term, self.constant_value(value, start))
+            number = self.constant_value(value, start)
+            if not math.isfinite(number):
+                message = "the value of this '(= ...)' is beyond ±1.8e308"
+                raise PDDLLimitError(self.source, self.line(start), message)
+            return InitFunction(term, number)
         if head == "not":
             self.pos += 2
             self.expect("(", "after 'not'")

@@ -11,7 +11,8 @@ engines were not used.
 
 A file that plp_rosplan's reader rejects but unified-planning's reads is planned by the
 unified-planning engines alone; one that both reject is the user's invalid input, reported with the
-reader's ``file:line: reason``.
+reader's ``file:line: reason``.  A file beyond a bound of ``input_limits`` (size, nesting) is invalid
+input at once, without asking unified-planning's reader, and reading counts against the timeout.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 from pathlib import Path
 
+from plp_rosplan.pddl.input_limits import ReadingTimedOut
 from plp_rosplan.pddl.model import (
     And,
     Assign,
@@ -36,6 +38,7 @@ from plp_rosplan.pddl.model import (
     Not,
     Or,
     PDDLError,
+    PDDLLimitError,
     Problem,
     Timed,
     When,
@@ -180,12 +183,18 @@ def _solve(
     started = time.monotonic()
     search = _Search(domain_path, problem_path, timeout, quiet_window)
     try:
-        search.domain = read_domain_file(domain_path)
-        search.problem = read_problem_file(problem_path, search.domain)
+        search.domain = read_domain_file(domain_path, search.deadline)
+        search.problem = read_problem_file(problem_path, search.domain, search.deadline)
+        if search.remaining() <= 0:
+            raise ReadingTimedOut(problem_path)
         features = features_of(search.domain, search.problem)
         plain = canonical_files(search.domain, search.problem, folder)
         if plain is not None:
             search.domain_path, search.problem_path = plain
+    except ReadingTimedOut as timed_out:
+        return PlanningResult(Outcome.TIMEOUT, message=str(timed_out), seconds=time.monotonic() - started)
+    except PDDLLimitError as error:
+        return PlanningResult(Outcome.INVALID_INPUT, message=str(error), seconds=time.monotonic() - started)
     except (PDDLError, OSError) as error:
         invalid = _reader_error(error, domain_path, problem_path)
         up_problem = search.up_problem()
