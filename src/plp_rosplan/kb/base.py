@@ -12,7 +12,7 @@ from __future__ import annotations
 import hashlib
 from collections.abc import Sequence
 
-from plp_rosplan.kb.items import ADD_KNOWLEDGE, ADD_METRIC, KnowledgeItem
+from plp_rosplan.kb.items import ADD_KNOWLEDGE, ADD_METRIC, INSTANCE, KnowledgeItem
 from plp_rosplan.kb.problem_loader import problem_items
 from plp_rosplan.kb.state import KnowledgeState
 from plp_rosplan.kb.store import MessageStore, StateStore, StoreError, open_database
@@ -68,21 +68,44 @@ class KnowledgeBase:
 
     def update(self, update_type: int, item: KnowledgeItem, now: int) -> str | None:
         """Apply one update; returns None, or why it was refused (and nothing changed)."""
-        reason = self.validator.check_update(update_type, item)
+        validator = self.validator
+        reason = validator.check_update(update_type, item) or validator.check_against_state(
+            update_type, item, self.state, now
+        )
         if reason is not None:
             return reason
         self.state.apply(update_type, item, now)
         return self._commit()
 
-    def update_array(self, updates: Sequence[tuple[int, KnowledgeItem]], now: int) -> str | None:
-        """All or nothing: one invalid pair refuses the whole array; one commit for all of it."""
-        check = self.validator.check_update
-        for i, (update_type, item) in enumerate(updates):
-            reason = check(update_type, item)
+    def update_array(
+        self, update_types: Sequence[int], items: Sequence[KnowledgeItem], now: int
+    ) -> str | None:
+        """All or nothing: one invalid pair refuses the whole array; one commit for all of it.
+
+        ``update_types[i]`` applies to ``items[i]``; lists of different lengths are refused
+        (ROSPlan applies the pairs of the shorter one and drops the rest without a word).
+        Instances added earlier in the array count as declared for the items after them."""
+        if len(update_types) != len(items):
+            return (
+                f"update_type has {len(update_types)} entries and knowledge {len(items)}; "
+                "each knowledge item needs its own update type"
+            )
+        validator, state = self.validator, self.state
+        added: set[str] = set()
+
+        def declared(name: str) -> bool:
+            return state.declares(name) or name.lower() in added
+
+        for i, (update_type, item) in enumerate(zip(update_types, items)):
+            reason = validator.check_update(update_type, item) or validator.check_against_state(
+                update_type, item, state, now, declared
+            )
             if reason is not None:
                 return f"knowledge[{i}] {item.describe()}: {reason}"
-        apply = self.state.apply
-        for update_type, item in updates:
+            if update_type == ADD_KNOWLEDGE and item.knowledge_type == INSTANCE and item.initial_time <= now:
+                added.add(item.instance_name.lower())
+        apply = state.apply
+        for update_type, item in zip(update_types, items):
             apply(update_type, item, now)
         return self._commit()
 

@@ -190,10 +190,8 @@ class KnowledgeBaseNode:
         return UPDATE_RESPONSES[reason is None]
 
     def update_array(self, req: ItemsRequest) -> object:
-        # uint8[] arrives as bytes; iterating gives the ints.  Extra entries of the longer list are
-        # ignored, as in ROSPlan.
-        pairs = list(zip(req.update_type, req.items))
-        reason = self.kb.update_array(pairs, self._now())
+        # uint8[] arrives as bytes; indexing gives the ints.
+        reason = self.kb.update_array(req.update_type, req.items, self._now())
         if reason is not None:
             rospy.logwarn("knowledge base: update_array refused, nothing changed: %s", reason)
             return UPDATE_ARRAY_RESPONSES[False]

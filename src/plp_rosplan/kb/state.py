@@ -69,6 +69,8 @@ class KnowledgeState:
                 self.constants.setdefault(member, []).append(const.name)
         self.constant_names = frozenset(c.name for c in domain.constants) if domain else frozenset()
         self.instances: dict[str, dict[str, int]] = {}  # type -> name -> rid, insertion order
+        # Lower-cased instance name -> how many types it is an instance of: which names a fact may use.
+        self.instance_types: dict[str, int] = {}
         self.facts: dict[tuple, _Entry] = {}
         self.fact_index: dict[str, dict[tuple, _Entry]] = {}
         self.functions: dict[tuple, _Entry] = {}  # key + (is_negative,)
@@ -143,7 +145,43 @@ class KnowledgeState:
             if item.instance_name not in names:
                 rid = self._rid()
                 names[item.instance_name] = rid
+                self._count_instance(item.instance_name, 1)
                 self._put("instance", rid, (type_name, item.instance_name))
+
+    def _count_instance(self, name: str, change: int) -> None:
+        lowered = name.lower()
+        count = self.instance_types.get(lowered, 0) + change
+        if count > 0:
+            self.instance_types[lowered] = count
+        else:
+            self.instance_types.pop(lowered, None)
+
+    def declares(self, name: str) -> bool:
+        """Whether ``name`` is an instance (of any type) or a domain constant, ignoring case."""
+        lowered = name.lower()
+        return lowered in self.instance_types or lowered in self.constant_names
+
+    def stores_new(self, update_type: int, item: KnowledgeItem, now: int) -> bool:
+        """Whether this ADD_KNOWLEDGE or ADD_GOAL stores the item itself, rather than changing or
+        keeping a stored item it matches (which a wildcard may do) or being ignored."""
+        if update_type == ADD_GOAL:
+            return not any(matches(item, goal) for goal in self.goals.values())
+        if update_type != ADD_KNOWLEDGE:
+            return False
+        if item.initial_time > now:
+            return True  # timed knowledge is kept as given
+        if item.knowledge_type == FACT:
+            return self._first_fact(item, item.is_negative) is None and (
+                self._first_fact(item, not item.is_negative) is None
+            )
+        if item.knowledge_type == FUNCTION:
+            return item.assign_op == AP_ASSIGN and self._first_function(item) is None
+        return item.knowledge_type == INSTANCE
+
+    def stored_function(self, item: KnowledgeItem) -> KnowledgeItem | None:
+        """The stored function an ADD_KNOWLEDGE of ``item`` changes, if any."""
+        entry = self._first_function(item)
+        return entry.item if entry is not None else None
 
     def _add_fact(self, item: KnowledgeItem) -> None:
         key = ground_key(item)
@@ -217,6 +255,7 @@ class KnowledgeState:
             gone = [n for n in names if not item.instance_name or n == item.instance_name]
             for name in gone:
                 self._delete("instance", names.pop(name))
+                self._count_instance(name, -1)
             removed += gone
         if not removed:
             return
@@ -265,6 +304,7 @@ class KnowledgeState:
         """ROSPlan's ``clear``: keeps domain constants, one-of constraints and sensed flags."""
         self.timed.clear()
         self.instances.clear()
+        self.instance_types.clear()
         self.facts.clear()
         self.fact_index.clear()
         self.functions.clear()
@@ -467,7 +507,10 @@ class KnowledgeState:
         """Put back one record exactly as journaled (no update semantics)."""
         if collection == "instance":
             type_name, name = payload
-            self.instances.setdefault(type_name, {})[name] = rid
+            names = self.instances.setdefault(type_name, {})
+            if name not in names:
+                self._count_instance(name, 1)
+            names[name] = rid
         elif collection == "fact":
             self._restore_entry(self.facts, self.fact_index, item_key(payload), rid, payload)
         elif collection == "function":

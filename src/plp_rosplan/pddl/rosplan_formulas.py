@@ -16,6 +16,7 @@ from __future__ import annotations
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
+from plp_rosplan.pddl.input_limits import MAX_NESTING_DEPTH
 from plp_rosplan.pddl.model import (
     BinaryOp,
     Comparison,
@@ -173,7 +174,7 @@ def token_expression(tokens: Sequence[ExprToken]) -> NumericExpr:
     """
     if not tokens:
         raise ExpressionError("empty expression")
-    expr, end = _parse(tokens, 0)
+    expr, end = _parse(tokens, 0, 0)
     if end != len(tokens):
         raise ExpressionError(
             f"{len(tokens) - end} token(s) left over after a complete expression (token {end})"
@@ -181,7 +182,11 @@ def token_expression(tokens: Sequence[ExprToken]) -> NumericExpr:
     return expr
 
 
-def _parse(tokens: Sequence[ExprToken], i: int) -> tuple[NumericExpr, int]:
+def _too_deep(i: int) -> ExpressionError:
+    return ExpressionError(f"token {i}: operators nested more than {MAX_NESTING_DEPTH} deep")
+
+
+def _parse(tokens: Sequence[ExprToken], i: int, depth: int) -> tuple[NumericExpr, int]:
     if i >= len(tokens):
         raise ExpressionError(f"expression ends after {len(tokens)} token(s); an operand is missing")
     tok = tokens[i]
@@ -198,13 +203,15 @@ def _parse(tokens: Sequence[ExprToken], i: int) -> tuple[NumericExpr, int]:
             raise ExpressionError(f"token {i}: unknown special_type {tok.special_type}")
         return Special(SPECIAL_NAMES[tok.special_type]), i + 1
     if kind == OPERATOR:
+        if depth >= MAX_NESTING_DEPTH:
+            raise _too_deep(i)
         if tok.op == UMINUS:
-            operand, j = _parse(tokens, i + 1)
+            operand, j = _parse(tokens, i + 1, depth + 1)
             return UnaryMinus(operand), j
         if tok.op not in OPERATOR_SYMBOLS:
             raise ExpressionError(f"token {i}: unknown operator code {tok.op}")
-        lhs, j = _parse(tokens, i + 1)
-        rhs, k = _parse(tokens, j)
+        lhs, j = _parse(tokens, i + 1, depth + 1)
+        rhs, k = _parse(tokens, j, depth + 1)
         return BinaryOp(OPERATOR_SYMBOLS[tok.op], lhs, rhs), k
     raise ExpressionError(f"token {i}: unknown expr_type {kind}")
 
@@ -214,14 +221,14 @@ def _parse(tokens: Sequence[ExprToken], i: int) -> tuple[NumericExpr, int]:
 
 def evaluate(tokens: Sequence[ExprToken], function_value: Callable[[FormulaRef], float]) -> float:
     """Value of a prefix token list; SPECIAL tokens are 0 (as in ROSPlan's KB)."""
-    value, end = _evaluate(tokens, 0, function_value)
+    value, end = _evaluate(tokens, 0, function_value, 0)
     if end != len(tokens):
         raise ExpressionError(f"{len(tokens) - end} token(s) left over after a complete expression")
     return value
 
 
 def _evaluate(
-    tokens: Sequence[ExprToken], i: int, function_value: Callable[[FormulaRef], float]
+    tokens: Sequence[ExprToken], i: int, function_value: Callable[[FormulaRef], float], depth: int
 ) -> tuple[float, int]:
     if i >= len(tokens):
         raise ExpressionError("expression ends early; an operand is missing")
@@ -235,11 +242,13 @@ def _evaluate(
         return 0.0, i + 1
     if kind != OPERATOR:
         raise ExpressionError(f"token {i}: unknown expr_type {kind}")
+    if depth >= MAX_NESTING_DEPTH:
+        raise _too_deep(i)
     if tok.op == UMINUS:
-        value, j = _evaluate(tokens, i + 1, function_value)
+        value, j = _evaluate(tokens, i + 1, function_value, depth + 1)
         return -value, j
-    lhs, j = _evaluate(tokens, i + 1, function_value)
-    rhs, k = _evaluate(tokens, j, function_value)
+    lhs, j = _evaluate(tokens, i + 1, function_value, depth + 1)
+    rhs, k = _evaluate(tokens, j, function_value, depth + 1)
     if tok.op == ADD:
         return lhs + rhs, k
     if tok.op == SUB:

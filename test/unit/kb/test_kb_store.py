@@ -67,7 +67,10 @@ def test_update_array_is_one_transaction(tmp_path):
     kb = load("turtlebot/domain.pddl", None, path)
     statements = []
     kb.store.db.set_trace_callback(statements.append)
-    assert kb.update_array([(ADD_KNOWLEDGE, fact("visited", f"wp{i}")) for i in range(1000)], NOW) is None
+    items = [instance("waypoint", f"wp{i}") for i in range(1000)] + [
+        fact("visited", f"wp{i}") for i in range(1000)
+    ]
+    assert kb.update_array([ADD_KNOWLEDGE] * len(items), items, NOW) is None
     assert statements.count("COMMIT") == 1
     rows = sqlite3.connect(path).execute("SELECT COUNT(*) FROM state WHERE collection='fact'").fetchone()
     assert rows == (1000,)

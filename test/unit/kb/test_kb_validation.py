@@ -106,19 +106,14 @@ def test_wildcards_stay_valid(rich):
 def test_update_array_is_all_or_nothing(rich):
     before = snapshot(rich)
     reason = rich.update_array(
-        [
-            (ADD_KNOWLEDGE, fact("free", "right")),
-            (REMOVE_KNOWLEDGE, fact("at", "", "")),
-            (ADD_KNOWLEDGE, fact("fre", "right")),
-        ],
+        [ADD_KNOWLEDGE, REMOVE_KNOWLEDGE, ADD_KNOWLEDGE],
+        [fact("free", "right"), fact("at", "", ""), fact("fre", "right")],
         NOW,
     )
     assert reason.startswith("knowledge[2] (fre right): attribute_name 'fre' is not a predicate")
     assert snapshot(rich) == before
     assert (
-        rich.update_array(
-            [(ADD_KNOWLEDGE, fact("free", "right")), (REMOVE_KNOWLEDGE, fact("at", "", ""))], NOW
-        )
+        rich.update_array([ADD_KNOWLEDGE, REMOVE_KNOWLEDGE], [fact("free", "right"), fact("at", "", "")], NOW)
         is None
     )
     assert described(rich.state.propositions("free")) == ["(free left)", "(free right)"]
