@@ -7,7 +7,12 @@ from pathlib import Path
 
 import pytest
 
-from plp_rosplan.pddl.input_limits import MAX_NESTING_DEPTH, MAX_PDDL_FILE_BYTES, ReadingTimedOut
+from plp_rosplan.pddl.input_limits import (
+    MAX_DOMAIN_FILE_BYTES,
+    MAX_NESTING_DEPTH,
+    MAX_PROBLEM_FILE_BYTES,
+    ReadingTimedOut,
+)
 from plp_rosplan.pddl.model import PDDLError
 from plp_rosplan.pddl.reader import read_domain, read_domain_file, read_problem, read_problem_file
 from plp_rosplan.planning.plan_command import main
@@ -100,24 +105,24 @@ def test_plan_answers_invalid_input_for_a_hostile_problem(capsys, tmp_path, doma
 
 def test_a_file_over_the_size_bound_is_refused_before_it_is_read(capsys, tmp_path, domain_file):
     path = tmp_path / "big.pddl"
-    facts = "(link a b)\n" * (MAX_PDDL_FILE_BYTES // 11 + 1)
+    facts = "(link a b)\n" * (MAX_PROBLEM_FILE_BYTES // 11 + 1)
     path.write_text(problem(init=facts))
     size = path.stat().st_size / 1e6
-    limit = f"{MAX_PDDL_FILE_BYTES / 1e6:g} MB"
+    limit = f"{MAX_PROBLEM_FILE_BYTES / 1e6:g} MB"
     with pytest.raises(PDDLError) as err:
         read_problem_file(str(path))
     assert str(err.value).startswith(f"{path}:1: problem file is {size:.1f} MB; the limit is {limit}")
     status, _, err_text = plan(capsys, domain_file, path, "--timeout", "5")
     assert status == 2 and err_text.startswith(f"{path}:1: problem file is {size:.1f} MB")
     domain_path = tmp_path / "big_domain.pddl"
-    domain_path.write_text(DOMAIN + ";" * MAX_PDDL_FILE_BYTES)
+    domain_path.write_text(DOMAIN + ";" * MAX_DOMAIN_FILE_BYTES)
     with pytest.raises(PDDLError, match=r"domain file is .* MB; the limit is"):
         read_domain_file(str(domain_path))
 
 
 def test_a_text_over_the_size_bound_is_refused():
     with pytest.raises(PDDLError, match=r"^topic:1: problem file is .* MB; the limit is"):
-        read_problem(problem(init="(link a b) " * (MAX_PDDL_FILE_BYTES // 11 + 1)), "topic")
+        read_problem(problem(init="(link a b) " * (MAX_PROBLEM_FILE_BYTES // 11 + 1)), "topic")
 
 
 def test_reading_stops_at_the_deadline():

@@ -278,10 +278,13 @@ class _Reader(TokenStream):
             else:
                 dom.functions = self.signatures("function", self.functions)
             self.close(keyword)
+        action_names: set[str] = set()
         for keyword, start in sections:
             if keyword in _ACTION_SECTIONS:
+                if self.deadline is not None and time.monotonic() > self.deadline:
+                    raise ReadingTimedOut(self.source)
                 self.pos = start + 2
-                dom.actions.append(self.action(keyword == ":durative-action", dom))
+                dom.actions.append(self.action(keyword == ":durative-action", action_names))
         return dom
 
     def problem(self) -> Problem:
@@ -450,11 +453,13 @@ class _Reader(TokenStream):
                     )
         return out
 
-    def action(self, durative: bool, dom: Domain) -> Action:
+    def action(self, durative: bool, declared: set[str]) -> Action:
+        """One action; ``declared``: the names of the actions read before it (this one is added)."""
         line = self.line()
         name = self.name("the action name")
-        if dom.action(name) is not None:
+        if name in declared:
             raise self.error(f"action '{name}' is declared twice", self.pos - 1)
+        declared.add(name)
         keys = (
             {":parameters", ":precondition", ":effect"}
             if not durative

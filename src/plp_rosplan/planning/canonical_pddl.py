@@ -17,15 +17,18 @@ from plp_rosplan.pddl.reader import KNOWN_REQUIREMENTS, read_domain, read_proble
 from plp_rosplan.pddl.writer import write_domain, write_problem
 
 
-def canonical_files(domain: Domain, problem: Problem, folder: Path) -> tuple[str, str] | None:
+def canonical_files(
+    domain: Domain, problem: Problem, folder: Path, deadline: float | None = None
+) -> tuple[str, str] | None:
     """Paths of ``domain.pddl`` and ``problem.pddl`` written into ``folder``; None when the rewrite
-    would not read back as the same domain and problem."""
+    would not read back as the same domain and problem.  Reading back stops at ``deadline``
+    (``input_limits.ReadingTimedOut``)."""
     plain = replace(domain, requirements=tuple(r for r in domain.requirements if r in KNOWN_REQUIREMENTS))
     domain_text, problem_text = write_domain(plain), write_problem(problem)
     try:
-        same = _comparable(read_domain(domain_text, "domain.pddl")) == _comparable(plain) and _comparable(
-            read_problem(problem_text, "problem.pddl", plain)
-        ) == _comparable(problem)
+        same = _comparable(read_domain(domain_text, "domain.pddl", deadline)) == _comparable(
+            plain
+        ) and _comparable(read_problem(problem_text, "problem.pddl", plain, deadline)) == _comparable(problem)
     except PDDLError:
         return None
     if not same:

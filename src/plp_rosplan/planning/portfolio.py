@@ -188,7 +188,7 @@ def _solve(
         if search.remaining() <= 0:
             raise ReadingTimedOut(problem_path)
         features = features_of(search.domain, search.problem)
-        plain = canonical_files(search.domain, search.problem, folder)
+        plain = canonical_files(search.domain, search.problem, folder, search.deadline)
         if plain is not None:
             search.domain_path, search.problem_path = plain
     except ReadingTimedOut as timed_out:
