@@ -122,6 +122,7 @@ REFUSED = [
     (ADD_KNOWLEDGE, function("distance", "", "kitchen", value=3), "value 0 is empty"),
     (ADD_KNOWLEDGE, function("energy", "r1", value=math.nan), "function_value nan is not a finite number"),
     (ADD_KNOWLEDGE, function("energy", "r1", value=math.inf), "function_value inf is not a finite number"),
+    (ADD_KNOWLEDGE, KnowledgeItem(FUNCTION, function_value=math.nan), "function_value nan is not a finite"),
     (ADD_KNOWLEDGE, function("energy", "r2", value=-math.inf, initial_time=LATER), "-inf is not a finite"),
     (ADD_GOAL, fact("at", "r9", "kitchen"), "'r9' is not an instance"),
     (ADD_GOAL, fact("at", "", "hall"), "value 0 is empty"),

@@ -108,9 +108,13 @@ class Validator:
         return None
 
     def check_attribute(self, item: KnowledgeItem) -> str | None:
+        fact = item.knowledge_type == FACT
+        if not fact and not 0 <= item.assign_op <= AP_ASSIGN_CTS:
+            return f"unknown assign_op {item.assign_op} (expected 0..5)"
+        if not fact and not math.isfinite(item.function_value):
+            return f"function_value {item.function_value} is not a finite number"
         if not item.attribute_name or self.domain is None:
             return None  # ROSPlan's wildcard
-        fact = item.knowledge_type == FACT
         table = self.predicates if fact else self.functions
         what = "predicate" if fact else "function"
         arity = table.get(item.attribute_name.lower())
@@ -122,10 +126,6 @@ class Validator:
             )
         if len(item.values) != arity:
             return f"{what} '{item.attribute_name}' takes {arity} value(s), {len(item.values)} given"
-        if not fact and not 0 <= item.assign_op <= AP_ASSIGN_CTS:
-            return f"unknown assign_op {item.assign_op} (expected 0..5)"
-        if not fact and not math.isfinite(item.function_value):
-            return f"function_value {item.function_value} is not a finite number"
         return None
 
     def check_inequality(self, item: KnowledgeItem) -> str | None:

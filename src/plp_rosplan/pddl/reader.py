@@ -161,7 +161,10 @@ def _is_number(token: str) -> bool:
 
 
 def _nesting_error(what: str) -> str:
-    return f"{what} nested more than {MAX_NESTING_DEPTH} levels deep (the limit is MAX_NESTING_DEPTH)"
+    return (
+        f"{what} nested more than {MAX_NESTING_DEPTH} levels deep "
+        "(plp_rosplan.pddl.input_limits.MAX_NESTING_DEPTH)"
+    )
 
 
 class _TypeTree:
