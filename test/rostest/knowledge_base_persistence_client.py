@@ -71,6 +71,10 @@ def fact(name, *values, negative=False):
     )
 
 
+def waypoint(name):
+    return KnowledgeItem(knowledge_type=KnowledgeItem.INSTANCE, instance_type="waypoint", instance_name=name)
+
+
 def snapshot():
     props = rospy.ServiceProxy(KB + "state/propositions", srv.GetAttributeService)("").attributes
     goals = rospy.ServiceProxy(KB + "state/goals", srv.GetAttributeService)("").attributes
@@ -92,7 +96,10 @@ class Persistence(unittest.TestCase):
         update = rospy.ServiceProxy(KB + "update", srv.KnowledgeUpdateService)
         array = rospy.ServiceProxy(KB + "update_array", srv.KnowledgeUpdateServiceArray)
         self.assertTrue(update(ADD, fact("docked", ("v", "kenny"), negative=True)).success)  # flip in place
-        self.assertTrue(array([ADD] * 50, [fact("visited", ("wp", f"wp{i}")) for i in range(50)]).success)
+        # the problem declares wp0..wp4: the others are added in the same array, before their facts
+        waypoints = [waypoint(f"wp{i}") for i in range(5, 50)]
+        visits = [fact("visited", ("wp", f"wp{i}")) for i in range(50)]
+        self.assertTrue(array([ADD] * 95, waypoints + visits).success)
         self.assertTrue(update(REMOVE, fact("dock_at", ("wp", ""))).success)
         put = rospy.ServiceProxy(KB + "message_store/put", store_srv.MessageStorePut)
         pose = Pose(Point(1.0, 2.0, 3.0), Quaternion(0.0, 0.0, 0.0, 1.0))
