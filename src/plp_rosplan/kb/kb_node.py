@@ -37,7 +37,7 @@ from plp_rosplan.kb.wire import (
     fast_service,
 )
 from plp_rosplan.pddl.model import PDDLError
-from plp_rosplan.pddl.reader import read_domain, read_problem_file
+from plp_rosplan.pddl.reader import read_domain, read_pddl_file, read_problem_file
 from plp_rosplan.ros_node_support import param
 
 # The busy services decode requests and encode item lists with the wire codec (same types and md5s).
@@ -190,10 +190,8 @@ class KnowledgeBaseNode:
         return UPDATE_RESPONSES[reason is None]
 
     def update_array(self, req: ItemsRequest) -> object:
-        # uint8[] arrives as bytes; iterating gives the ints.  Extra entries of the longer list are
-        # ignored, as in ROSPlan.
-        pairs = list(zip(req.update_type, req.items))
-        reason = self.kb.update_array(pairs, self._now())
+        # uint8[] arrives as bytes; indexing gives the ints.
+        reason = self.kb.update_array(req.update_type, req.items, self._now())
         if reason is not None:
             rospy.logwarn("knowledge base: update_array refused, nothing changed: %s", reason)
             return UPDATE_ARRAY_RESPONSES[False]
@@ -289,11 +287,7 @@ def open_knowledge_base() -> tuple[KnowledgeBase, float]:
             "only PDDL domains (.pddl) are supported "
             "(ROSPlan's PPDDL, RDDL and HDDL knowledge bases are not)",
         )
-    try:
-        with open(domain_path, encoding="utf-8") as handle:
-            text = handle.read()
-    except OSError as exc:
-        raise PDDLError(domain_path, 0, f"cannot read the domain file: {exc.strerror}") from exc
+    text = read_pddl_file(domain_path, "domain")
     domain = read_domain(text, domain_path)
     kb = KnowledgeBase(domain, persist_path, durable=persist_fsync, domain_text=text)
     if kb.resumed:
