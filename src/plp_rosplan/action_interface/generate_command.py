@@ -15,7 +15,7 @@ import sys
 from pathlib import Path
 
 from plp_rosplan.action_interface.problem_validate_command import add_problem_arguments
-from plp_rosplan.compiler.options import CompileOptions, Mode
+from plp_rosplan.compiler.options import add_compile_arguments, compile_options
 from plp_rosplan.runs.timeouts import ROS_LATENCY_MARGIN, TimeoutPolicy
 
 
@@ -31,9 +31,7 @@ def run(arguments: argparse.Namespace) -> int:
         print(f"plp generate: --parameters {error}", file=sys.stderr)
         return 1
     options = GenerateOptions(
-        CompileOptions(
-            Mode(arguments.mode), not arguments.classical, not arguments.no_numeric, arguments.domain_name
-        ),
+        compile_options(arguments),
         arguments.assumptions or "",
         TimeoutPolicy(
             arguments.timeout_quantile,
@@ -63,19 +61,8 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("plp_dir", metavar="PLP_DIR", help="folder of PLP and glue files")
     parser.add_argument("-o", "--output", required=True, metavar="OUT_DIR", help="output folder")
-    parser.add_argument(
-        "--mode",
-        choices=[m.value for m in Mode],
-        default=Mode.NFO.value,
-        help="as given to plp compile (default: %(default)s)",
-    )
-    parser.add_argument("--classical", action="store_true", help="as given to plp compile")
-    parser.add_argument("--no-numeric", action="store_true", help="as given to plp compile")
-    parser.add_argument(
-        "--domain-name",
-        default=CompileOptions.domain_name,
-        metavar="NAME",
-        help="as given to plp compile (default: %(default)s)",
+    add_compile_arguments(
+        parser, "those plp compile wrote the knowledge base's domain with: the dispatchers expect its actions"
     )
     parser.add_argument(
         "--assumptions",

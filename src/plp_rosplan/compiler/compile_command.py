@@ -18,7 +18,7 @@ from pathlib import Path
 
 from plp_rosplan.compiler.check import check_written
 from plp_rosplan.compiler.compilation import DOMAIN_FILE, Compilation, compile_library, write_outputs
-from plp_rosplan.compiler.options import CompileOptions, Mode
+from plp_rosplan.compiler.options import CompileOptions, Mode, add_compile_arguments, compile_options
 from plp_rosplan.compiler.po_problem import ProblemError
 from plp_rosplan.pddl.model import PDDLError
 from plp_rosplan.pddl.reader import read_problem_file
@@ -71,9 +71,7 @@ def run(arguments: argparse.Namespace) -> int:
             f"{'fix the errors above' if errors else f'no PLP in {arguments.plp_dir}'}"
         )
         return 1
-    options = CompileOptions(
-        Mode(arguments.mode), not arguments.classical, not arguments.no_numeric, arguments.domain_name
-    )
+    options = compile_options(arguments)
     compilation = compile_library(library, options)
     for line in summary(compilation):
         print(line)
@@ -128,15 +126,7 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
     )
     parser.add_argument("plp_dir", metavar="PLP_DIR", help="folder of PLP and glue files")
     parser.add_argument("-o", "--output", required=True, metavar="OUT_DIR", help="output folder")
-    parser.add_argument(
-        "--mode",
-        choices=[m.value for m in Mode],
-        default=Mode.NFO.value,
-        help="nfo: the world state is known (default); po: knowledge translation with assumptions",
-    )
-    parser.add_argument(
-        "--classical", action="store_true", help="plain :action instead of :durative-action (same costs)"
-    )
+    add_compile_arguments(parser, "the kind of PDDL written")
     parser.add_argument(
         "--check",
         action="store_true",
@@ -158,17 +148,5 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
         default=[],
         metavar="PREDICATE=true|false",
         help="PO mode: the value assumed for unstated facts of PREDICATE",
-    )
-    parser.add_argument(
-        "--no-numeric",
-        action="store_true",
-        help="report numeric conditions and assignments instead of emitting "
-        "numeric fluents (for planners without them)",
-    )
-    parser.add_argument(
-        "--domain-name",
-        default=CompileOptions.domain_name,
-        metavar="NAME",
-        help="the domain's name (default: %(default)s)",
     )
     parser.set_defaults(run=run, quick_exit=True)

@@ -6,9 +6,11 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
 from compiler_support import COFFEE, REFERENCE
 
-from plp_rosplan.cli import run
+from plp_rosplan.cli import build_parser, run
+from plp_rosplan.compiler.options import CompileOptions, Mode, compile_options
 
 FINDING = re.compile(r"^  (?P<file>[^:]+\.xml):(?P<line>\d+): warning: .+$")
 
@@ -173,3 +175,37 @@ def test_the_program_prints_its_whole_report_and_exits_with_its_status(tmp_path,
     assert done.stdout.endswith(f"(6 loader warning(s): 'plp validate {REFERENCE}' lists them)\n")
     refused = _program("compile", str(REFERENCE), "-o", str(out), "--assume", "p=true")
     assert (refused.returncode, refused.stdout) == (1, "plp compile: --assume is for --mode po\n")
+
+
+def _compile_options_help(command: str) -> str:
+    """The help of ``plp COMMAND`` from its first compile option to the end (the group comes last)."""
+    subcommands = next(a for a in build_parser(command)._actions if a.dest == "command")
+    help_text = subcommands.choices[command].format_help()
+    return help_text[help_text.index("  --mode {nfo,po}") :]
+
+
+def test_compile_and_generate_list_the_compile_options_with_the_same_help():
+    compile_help, generate_help = _compile_options_help("compile"), _compile_options_help("generate")
+    for flag in ("--mode {nfo,po}", "--classical", "--no-numeric", "--domain-name NAME"):
+        assert f"  {flag}" in compile_help
+    assert "the domain's name (default: plp_domain)" in compile_help
+    assert compile_help == generate_help
+
+
+@pytest.mark.parametrize(
+    "flags, expected",
+    [
+        ([], CompileOptions()),
+        (
+            ["--mode", "po", "--classical", "--no-numeric", "--domain-name", "house"],
+            CompileOptions(Mode.PO, temporal=False, numeric=False, domain_name="house"),
+        ),
+        (["--no-numeric"], CompileOptions(numeric=False)),
+    ],
+)
+def test_compile_and_generate_build_the_same_compile_options_from_the_same_flags(flags, expected):
+    built = [
+        compile_options(build_parser(command).parse_args([command, "plps", "-o", "out", *flags]))
+        for command in ("compile", "generate")
+    ]
+    assert built == [expected, expected]
