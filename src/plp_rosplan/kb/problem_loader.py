@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import cast
 
 from plp_rosplan.kb.items import EXPRESSION, FACT, FUNCTION, INEQUALITY, INSTANCE, KnowledgeItem
 from plp_rosplan.pddl.model import (
@@ -36,6 +37,7 @@ from plp_rosplan.pddl.model import (
     Timed,
 )
 from plp_rosplan.pddl.rosplan_formulas import FormulaRef, comparison_inequality, expression_tokens
+from plp_rosplan.pddl.walk import children
 
 _NS = 1_000_000_000
 
@@ -143,14 +145,7 @@ class _Labels:
                 f"goal contains '{kind}': its parts are stored as separate goals, "
                 "as ROSPlan does, which asks for all of them"
             )
-            parts = (
-                f.operands
-                if isinstance(f, Or)
-                else (f.antecedent, f.consequent)
-                if isinstance(f, Imply)
-                else (f.body,)
-            )
-            for part in parts:
+            for part in cast(tuple[Formula, ...], children(f)):  # a goal's parts are goals
                 self.goals(part, negated, out)
         elif isinstance(f, Timed):
             out.warnings.append("timed goal ignored (as in ROSPlan)")

@@ -18,7 +18,7 @@ kept here in ``unlisted_conditions`` / ``unlisted_effects``, and the whole condi
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields, is_dataclass, replace
+from dataclasses import dataclass, fields, replace
 from typing import Any, TypeVar, cast
 
 from plp_rosplan.pddl.model import (
@@ -39,7 +39,6 @@ from plp_rosplan.pddl.model import (
     Signature,
     Term,
     Timed,
-    TypedName,
     Variable,
     When,
 )
@@ -53,6 +52,8 @@ from plp_rosplan.pddl.rosplan_formulas import (
     substitute_ref,
     substitute_tokens,
 )
+from plp_rosplan.pddl.walk import Node as WalkedNode
+from plp_rosplan.pddl.walk import children, with_children
 
 __all__ = [
     "FormulaRef",
@@ -244,23 +245,20 @@ def _ground_item(
 
 def substitute(node: Node, bindings: dict[str, str]) -> Node:
     """A model formula/effect with bound variables (``?x`` for key ``x``) replaced by constants."""
-    return cast(Node, _substitute(node, bindings))
-
-
-def _substitute(node: object, bindings: dict[str, str]) -> object:
-    if node is None or isinstance(node, (str, int, float, bool)):
+    if node is None:
         return node
-    if isinstance(node, Variable):
-        value = bindings.get(node.name[1:])
-        return node if value is None else Constant(value)
-    if isinstance(node, tuple):
-        return tuple(_substitute(x, bindings) for x in node)
-    if isinstance(node, (Forall, Exists, ForallEffect)):
+    return cast(Node, _substitute(cast(WalkedNode, node), bindings))
+
+
+def _substitute(node: WalkedNode, bindings: dict[str, str]) -> WalkedNode:
+    if isinstance(node, Atom | FunctionTerm):
+        return replace(node, args=tuple(_bound(arg, bindings) for arg in node.args))
+    if isinstance(node, Forall | Exists | ForallEffect):
         shadowed = {v.name[1:] for v in node.variables}
         bindings = {k: v for k, v in bindings.items() if k not in shadowed}
-    if isinstance(node, TypedName) or not is_dataclass(node) or isinstance(node, type):
-        return node
-    return replace(
-        node,
-        **{f.name: _substitute(getattr(node, f.name), bindings) for f in fields(node) if f.name != "line"},
-    )
+    return with_children(node, tuple(_substitute(child, bindings) for child in children(node)))
+
+
+def _bound(term: Term, bindings: dict[str, str]) -> Term:
+    value = bindings.get(term.name[1:]) if isinstance(term, Variable) else None
+    return term if value is None else Constant(value)

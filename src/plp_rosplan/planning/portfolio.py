@@ -18,29 +18,19 @@ from __future__ import annotations
 
 import tempfile
 import time
-from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 from plp_rosplan.pddl.model import (
-    And,
     Assign,
     Comparison,
     Domain,
-    Effect,
-    Exists,
-    Forall,
-    ForallEffect,
     Formula,
-    Imply,
-    Not,
-    Or,
     PDDLError,
     Problem,
-    Timed,
-    When,
 )
 from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
+from plp_rosplan.pddl.walk import effect_parts, nodes
 from plp_rosplan.pddl.writer import write_domain
 from plp_rosplan.planning import fast_downward
 from plp_rosplan.planning.canonical_pddl import canonical_files
@@ -53,7 +43,6 @@ from plp_rosplan.planning.sequential_form import (
     RouteUnavailable,
     classical_requirements,
     condition_conjuncts,
-    effect_conjuncts,
     plan_steps,
     sequential_domain,
     timed_conditions,
@@ -96,36 +85,16 @@ def _numeric_parts(action) -> bool:
     conditions: list[Formula] = [c for _, c in parts] or list(condition_conjuncts(action.condition))
     if any(_has_comparison(c) for c in conditions):
         return True
-    effects = (
-        [e for _, e in timed_effects(action)] if action.durative else list(effect_conjuncts(action.effect))
+    effects = [e for _, e in timed_effects(action)] if action.durative else [action.effect]
+    return any(
+        isinstance(part, Assign) and part.target.name != "total-cost"
+        for effect in effects
+        for part in effect_parts(effect)
     )
-    return any(isinstance(e, Assign) and e.target.name != "total-cost" for e in _flat_effects(effects))
 
 
 def _has_comparison(formula: Formula) -> bool:
-    if isinstance(formula, Comparison):
-        return True
-    if isinstance(formula, And | Or):
-        return any(_has_comparison(operand) for operand in formula.operands)
-    if isinstance(formula, Not):
-        return _has_comparison(formula.operand)
-    if isinstance(formula, Imply):
-        return _has_comparison(formula.antecedent) or _has_comparison(formula.consequent)
-    if isinstance(formula, Forall | Exists):
-        return _has_comparison(formula.body)
-    if isinstance(formula, Timed):
-        return _has_comparison(formula.formula)
-    return False
-
-
-def _flat_effects(effects: Iterable[Effect]) -> Iterator[Effect]:
-    for effect in effects:
-        if isinstance(effect, When | ForallEffect):
-            yield from _flat_effects(effect_conjuncts(effect.effect))
-        elif isinstance(effect, And):
-            yield from _flat_effects(effect_conjuncts(effect))
-        else:
-            yield effect
+    return any(isinstance(node, Comparison) for node in nodes(formula))
 
 
 def _features_from_unified_planning(problem) -> Features:

@@ -33,16 +33,12 @@ from plp_rosplan.pddl.model import (
     Constant,
     Domain,
     Effect,
-    Exists,
-    Forall,
     ForallEffect,
     Formula,
     FunctionTerm,
-    Imply,
     Not,
     Number,
     NumericExpr,
-    Or,
     Problem,
     Special,
     Term,
@@ -50,7 +46,9 @@ from plp_rosplan.pddl.model import (
     UnaryMinus,
     Variable,
     When,
+    literal_atom,
 )
+from plp_rosplan.pddl.walk import effect_parts, nodes
 from plp_rosplan.planning.schedule import FactKey, Point, Step
 
 # The requirements Fast Downward's translator accepts; it refuses a domain naming any other.
@@ -185,7 +183,7 @@ def _check_duration(action: Action, changing: set[str]) -> None:
         and duration.lhs.name == "?duration"
     ):
         raise RouteUnavailable(f"the duration of '{action.name}' is not one value")
-    read = {node.name for node in _numeric_nodes(duration.rhs) if isinstance(node, FunctionTerm)}
+    read = {node.name for node in nodes(duration.rhs) if isinstance(node, FunctionTerm)}
     if read & changing:
         raise RouteUnavailable(
             f"the duration of '{action.name}' reads {', '.join(sorted(read & changing))}, "
@@ -245,68 +243,27 @@ def _target(effect: Effect) -> Atom | FunctionTerm | None:
 # ---------------------------------------------------------------- what a step touches
 
 
-def _numeric_nodes(expression: NumericExpr) -> Iterator[NumericExpr]:
-    yield expression
-    if isinstance(expression, BinaryOp):
-        yield from _numeric_nodes(expression.lhs)
-        yield from _numeric_nodes(expression.rhs)
-    elif isinstance(expression, UnaryMinus):
-        yield from _numeric_nodes(expression.operand)
-
-
 def _formula_nodes(formula: Formula | None) -> Iterator[Atom | FunctionTerm]:
-    if formula is None:
-        return
-    if isinstance(formula, Atom):
-        yield formula
-    elif isinstance(formula, Not):
-        yield from _formula_nodes(formula.operand)
-    elif isinstance(formula, And | Or):
-        for operand in formula.operands:
-            yield from _formula_nodes(operand)
-    elif isinstance(formula, Imply):
-        yield from _formula_nodes(formula.antecedent)
-        yield from _formula_nodes(formula.consequent)
-    elif isinstance(formula, Forall | Exists):
-        yield from _formula_nodes(formula.body)
-    elif isinstance(formula, Comparison):
-        for side in (formula.lhs, formula.rhs):
-            yield from (n for n in _numeric_nodes(side) if isinstance(n, FunctionTerm))
-    elif isinstance(formula, Timed):
-        yield from _formula_nodes(formula.formula)
+    """The facts and functions a condition reads."""
+    return (node for node in nodes(formula) if isinstance(node, Atom | FunctionTerm))
 
 
 def _effect_nodes(effect: Effect | None) -> Iterator[Atom | FunctionTerm]:
     """The facts and functions an effect writes."""
-    if effect is None:
-        return
-    if isinstance(effect, Atom):
-        yield effect
-    elif isinstance(effect, Not) and isinstance(effect.operand, Atom):
-        yield effect.operand
-    elif isinstance(effect, And):
-        for operand in effect_conjuncts(effect):
-            yield from _effect_nodes(operand)
-    elif isinstance(effect, Assign):
-        yield effect.target
-    elif isinstance(effect, (When, ForallEffect)):
-        yield from _effect_nodes(effect.effect)
-    elif isinstance(effect, Timed):
-        yield from _effect_nodes(effect.formula)
+    for part in effect_parts(effect):
+        if isinstance(part, Assign):
+            yield part.target
+        else:
+            yield literal_atom(part)
 
 
 def _effect_reads(effect: Effect) -> Iterator[Atom | FunctionTerm]:
-    """What an effect reads: conditions of ``when``, values and arguments of assignments."""
-    if isinstance(effect, And):
-        for operand in effect_conjuncts(effect):
-            yield from _effect_reads(operand)
-    elif isinstance(effect, Assign):
-        yield from (n for n in _numeric_nodes(effect.value) if isinstance(n, FunctionTerm))
-    elif isinstance(effect, When):
-        yield from _formula_nodes(effect.condition)
-        yield from _effect_reads(effect.effect)
-    elif isinstance(effect, ForallEffect):
-        yield from _effect_reads(effect.effect)
+    """What an effect reads: conditions of ``when``, values of assignments."""
+    for node in nodes(effect):
+        if isinstance(node, Assign):
+            yield from (n for n in nodes(node.value) if isinstance(n, FunctionTerm))
+        elif isinstance(node, When):
+            yield from _formula_nodes(node.condition)
 
 
 def _predicates(formula: Formula) -> set[str]:
