@@ -5,7 +5,8 @@ goes to stdout as POPF plan lines (``0.000: (action args)  [duration]``); one li
 which engine answered, in how long, by which route, and why the other engines were not used.
 
 Exit status: 0 a plan, 1 proven unsolvable, 2 invalid input (``file:line: reason``), 3 planner
-failure (no installed engine could plan it, or one crashed), 124 timeout (as coreutils ``timeout``).
+failure (no installed engine could plan it, one crashed, or none is installed), 124 timeout (as
+coreutils ``timeout``).
 """
 
 from __future__ import annotations
@@ -23,6 +24,7 @@ EXIT_STATUS = {
     Outcome.NO_PLAN: 1,
     Outcome.INVALID_INPUT: 2,
     Outcome.CRASHED: 3,
+    Outcome.NOT_INSTALLED: 3,
     Outcome.TIMEOUT: 124,
 }
 

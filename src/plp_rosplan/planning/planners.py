@@ -42,6 +42,7 @@ class Outcome(str, Enum):
     TIMEOUT = "timeout"
     CRASHED = "crashed"
     INVALID_INPUT = "invalid_input"
+    NOT_INSTALLED = "not_installed"  # the engine asked for, or every engine for the problem, is missing
 
 
 @dataclass(frozen=True)
@@ -70,6 +71,7 @@ class PlanningResult:
             Outcome.TIMEOUT: "planner timed out",
             Outcome.CRASHED: "planner crashed",
             Outcome.INVALID_INPUT: "planner rejected its input",
+            Outcome.NOT_INSTALLED: "planner not installed",
         }[self.outcome]
         detail = f": {self.message}" if self.message and not self.found else ""
         route = f" [{self.route}]" if self.route else ""

@@ -208,6 +208,7 @@ def _short(result: PlanningResult) -> str:
         Outcome.TIMEOUT: "timed out",
         Outcome.CRASHED: "failed",
         Outcome.INVALID_INPUT: "refused",
+        Outcome.NOT_INSTALLED: "not installed",
     }[result.outcome]
     return f"{what} ({result.message})" if result.message else what
 
@@ -223,6 +224,8 @@ def _no_engine_planned(search: _Search, last: PlanningResult | None) -> Planning
         return PlanningResult(
             Outcome.NO_PLAN, message="no engine found a plan (none proved that none exists)"
         )
+    if search.outcomes and all(outcome is Outcome.NOT_INSTALLED for outcome in search.outcomes):
+        return PlanningResult(Outcome.NOT_INSTALLED, message="no engine for this problem is installed")
     return PlanningResult(
         Outcome.CRASHED,
         message="no installed engine could plan this problem" + (f"; last: {last.message}" if last else ""),
@@ -238,12 +241,17 @@ def _ask(search: _Search, engine: Engine, features: Features, seconds: float) ->
 
 
 def _unavailable(engine: Engine, why: str) -> PlanningResult:
+    """The engine refuses the problem."""
     return PlanningResult(Outcome.INVALID_INPUT, message=why, planner=engine.name)
+
+
+def _not_installed(engine: Engine) -> PlanningResult:
+    return PlanningResult(Outcome.NOT_INSTALLED, message=f"pip package {engine.package}", planner=engine.name)
 
 
 def _fast_downward(search: _Search, engine: Engine, features: Features, seconds: float) -> PlanningResult:
     if fast_downward.driver() is None:
-        return _unavailable(engine, f"not installed ({engine.package})")
+        return _not_installed(engine)
     if features.problem_class != "classical":
         return _unavailable(engine, f"not for {features.problem_class} problems")
     with tempfile.TemporaryDirectory(prefix="plp_classical_") as work:
@@ -300,7 +308,7 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
     if search.domain is None or search.problem is None:
         return _unavailable(engine, "needs plp_rosplan's reader to accept the files")
     if fast_downward.driver() is None:
-        return _unavailable(engine, f"not installed ({engine.package})")
+        return _not_installed(engine)
     if not features.problem_class.startswith("temporal"):
         return _unavailable(engine, "only for temporal problems")
     try:
@@ -340,7 +348,7 @@ def _unified_planning(search: _Search, engine: Engine, seconds: float) -> Planni
 
     up_engines.configure_environment()
     if not up_engines.installed(engine.up_name):
-        return _unavailable(engine, f"not installed ({engine.package})")
+        return _not_installed(engine)
     problem = search.up_problem()
     if problem is None:
         return _unavailable(engine, search._up_error)
