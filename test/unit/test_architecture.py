@@ -7,6 +7,7 @@ layers only; a new package must be given a layer before it can be imported by an
 from __future__ import annotations
 
 import ast
+import re
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -144,3 +145,97 @@ def test_the_import_walk_sees_every_form(source, expected):
     found = {dotted for _, dotted in imported_modules(module, source)}
     assert expected <= found
     assert is_edge(module) and not is_edge(SOURCE / "planning" / "dispatch.py")
+
+
+# ---------------------------------------------------------------- package docstrings
+
+# In a package's docstring, a name in double back-quotes that is a bare lower-case identifier is a
+# module: one of the package's, or a package of plp_rosplan; ``module.name`` (also as the start of a
+# call, ``module.function(args)``) names something the module defines; ``name.py`` a module file and
+# ``name/`` a folder of the package; :mod:`x` a module (``.x`` in the package).  Anything else (a
+# class's field, a command line) is written otherwise, e.g. ``Class.field`` or with spaces.
+_QUOTED = re.compile(r"``([^`]+)``")
+_IDENTIFIER = re.compile(r"[a-z][a-z0-9_]*")
+_DOTTED_START = re.compile(r"([a-z][a-z0-9_]*(?:\.[A-Za-z_]\w*)+)(?![\w.])")
+_MODULE_ROLE = re.compile(r":mod:`~?([.\w]+)`")
+
+
+def _defined_names(module: Path) -> set[str]:
+    names: set[str] = set()
+    for node in ast.parse(module.read_text(encoding="utf-8")).body:
+        if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+            names.add(node.name)
+        elif isinstance(node, ast.Assign):
+            names |= {t.id for t in node.targets if isinstance(t, ast.Name)}
+        elif isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+            names.add(node.target.id)
+        elif isinstance(node, ast.ImportFrom):
+            names |= {alias.asname or alias.name for alias in node.names}
+    return names
+
+
+def _module_or_package(folder: Path, name: str) -> Path | None:
+    for candidate in (folder / name / "__init__.py", folder / f"{name}.py"):
+        if candidate.exists():
+            return candidate
+    return None
+
+
+def _resolves(dotted: str, package: Path, anywhere: bool = True) -> bool:
+    """Whether ``dotted`` starts with a module (of ``package``, else, when ``anywhere``, a package of
+    plp_rosplan; or absolute) and goes on with a module or a name defined in the one before."""
+    first, *rest = dotted.split(".")
+    if first == "plp_rosplan":
+        found: Path | None = SOURCE / "__init__.py"
+    else:
+        found = _module_or_package(package, first) or (
+            _module_or_package(SOURCE, first) if anywhere else None
+        )
+    for part in rest:
+        if found is None:
+            return False
+        inner = _module_or_package(found.parent, part) if found.name == "__init__.py" else None
+        if inner is None:
+            return part in _defined_names(found)  # what follows is the name's own attribute
+        found = inner
+    return found is not None
+
+
+def docstring_references(text: str) -> Iterator[tuple[str, str]]:
+    """(kind, reference) of every module reference the docstring rule above covers."""
+    for quoted in _QUOTED.findall(text):
+        if _IDENTIFIER.fullmatch(quoted):
+            yield "module", quoted
+        elif re.fullmatch(r"[a-z][a-z0-9_]*\.py", quoted):
+            yield "file", quoted
+        elif re.fullmatch(r"[a-z][a-z0-9_]*/", quoted):
+            yield "folder", quoted
+        elif match := _DOTTED_START.match(quoted):
+            yield "dotted", match.group(1)
+    for module in _MODULE_ROLE.findall(text):
+        yield "module", module
+
+
+def unresolved_references(init: Path) -> list[str]:
+    package = init.parent
+    text = ast.get_docstring(ast.parse(init.read_text(encoding="utf-8"))) or ""
+    missing = []
+    for kind, reference in docstring_references(text):
+        if kind == "file":
+            ok = (package / reference).is_file()
+        elif kind == "folder":
+            ok = (package / reference).is_dir()
+        elif reference.startswith("."):
+            ok = _resolves(reference[1:], package, anywhere=False)
+        else:
+            ok = _resolves(reference, package)
+        if not ok:
+            missing.append(f"{kind} {reference}")
+    return missing
+
+
+@pytest.mark.parametrize(
+    "init", sorted(SOURCE.rglob("__init__.py")), ids=lambda p: str(p.parent.relative_to(SOURCE.parent))
+)
+def test_every_module_a_package_docstring_names_exists(init):
+    assert unresolved_references(init) == []

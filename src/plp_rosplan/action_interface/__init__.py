@@ -2,7 +2,7 @@
 the plan dispatcher and the PLP's glue channels to a module that knows nothing about planning.
 
 Layer 4: above ``runs`` (the run rules it shares with the monitor: wiring, values, termination,
-timeouts, message types), ``compiler`` (how a PLP was compiled: ``mapping``, assumptions) and
+timeouts, message types), ``compiler`` (how a PLP was compiled: ``compiler.mapping``, assumptions) and
 ``planning`` (plan actions, effect updates); it imports nothing of ``monitor``.
 
 Generating (``plp generate``): ``generate_command`` (the subcommand), ``codegen`` (checks every
@@ -15,5 +15,6 @@ replanning requests), ``resolution`` (where each execution parameter's value com
 (deciding and writing facts), ``observation`` (what a sensing module's answer says),
 ``assumption_revision`` (PO mode), ``goal_gate`` (goals on their way to an action server).
 
-ROS edge: ``dispatcher_node`` (the ports over rospy and actionlib; ``main`` of a generated file).
+ROS edge: ``dispatcher_node`` (the ports over rospy and actionlib; a generated file run alone calls
+``dispatcher_node.run_dispatcher``).
 """

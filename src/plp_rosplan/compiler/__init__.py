@@ -7,7 +7,7 @@ Public API:
 * ``options.CompileOptions(mode=Mode.NFO|PO, temporal=True, numeric=True, domain_name=...)``;
 * ``mapping.action_mapping(plp, library, options) -> ActionMapping`` and
   ``mapping.mappings(compilation)``: what was compiled per PLP, for dispatchers;
-* ``assumption_file.read_assumptions(path) -> AssumptionSet`` (and ``write_assumptions``);
+* ``assumption_file.read_assumptions(path) -> AssumptionSet`` (and ``assumption_file.write_assumptions``);
 * ``po_problem.po_problem(domain, schemas, problem, assume)``: a user problem at knowledge level;
 * ``check.check_written(domain, problems, classical)``: re-reading with independent readers;
 * ``compile_command``: the ``plp compile`` subcommand.

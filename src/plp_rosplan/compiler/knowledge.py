@@ -17,7 +17,7 @@ K(p) = ``know_p``, K(not p) = ``know_not_p``, K distributes over ``and``, ``or``
   might hold, L's opposite is no longer known.
 * A sensing action for a literal l gets ``(when l (and K(l) (not K(not l))))`` and
   ``(when (not l) (and K(not l) (not K(l))))``: the planner's state carries an assumed value of l
-  (:mod:`.assumptions`), and sensing makes it known.  A conjunction of literals can only be planned
+  (:mod:`.assumption_file`), and sensing makes it known.  A conjunction of literals can only be planned
   for its positive outcome; anything else is reported and only its ``kv_`` fact is planned.
 """
 

@@ -1,4 +1,4 @@
-"""The knowledge base's state and ROSPlan's update and query semantics (reference section 6).
+"""The knowledge base's state and ROSPlan's update and query semantics.
 
 Pure Python, no ROS.  Facts and functions live in insertion-ordered dictionaries keyed by
 ``matching.item_key`` plus a per-predicate index, so ground look-ups are O(1) while listings keep
@@ -10,7 +10,8 @@ Items passed in are owned by the state afterwards (they are stored, not copied).
 reported to an optional ``journal`` (the SQLite store) as put/delete/clear of a record id in a named
 collection; record ids grow monotonically, so ordering by id restores insertion order.
 
-Times are integer nanoseconds.  Validation is not done here (see ``validate``).
+Times are integer nanoseconds.  Updates are checked against the domain before they get here
+(``update_checks``).
 """
 
 from __future__ import annotations
@@ -99,7 +100,7 @@ class KnowledgeState:
     def _refresh_due(self) -> None:
         self.next_due = min((i.initial_time for i in self.timed.values()), default=None)
 
-    # ------------------------------------------------------------ updates (section 6.3)
+    # ------------------------------------------------------------ updates
 
     def apply(self, update_type: int, item: KnowledgeItem, now: int) -> None:
         if update_type == ADD_KNOWLEDGE:
@@ -312,7 +313,7 @@ class KnowledgeState:
             self.set_sensed(name, False)
         return self.sensed[name][1]
 
-    # ------------------------------------------------------------ queries (section 6.4)
+    # ------------------------------------------------------------ queries
 
     def holds(self, item: KnowledgeItem) -> bool:
         kind = item.knowledge_type

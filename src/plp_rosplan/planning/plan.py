@@ -1,7 +1,7 @@
 """The plan as the parsers produce it and the dispatchers consume it (ROSPlan's ActionDispatch, in core form).
 
 Kept free of ROS so that plan parsing, the Esterel graph and the dispatch schedulers can be tested
-without a master; ``planning/nodes/messages.py`` converts these to and from the wire types.
+without a master; ``planning/nodes/message_conversion.py`` converts these to and from the wire types.
 """
 
 from __future__ import annotations
