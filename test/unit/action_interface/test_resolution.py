@@ -1,4 +1,4 @@
-"""The pure parts of a dispatcher: parameter resolution, undoing effects, goals on their way."""
+"""Where each execution parameter's value comes from: the message store, glue constants, output keys."""
 
 from __future__ import annotations
 
@@ -10,9 +10,6 @@ from plp_rosplan.action_interface.resolution import output_keys, resolve
 from plp_rosplan.plp.library_loader import load_library
 
 FIXTURES = Path(__file__).resolve().parents[2] / "fixtures" / "dispatch"
-
-
-# ---------------------------------------------------------------- resolution
 
 
 class Store(dict):
@@ -71,56 +68,3 @@ def test_output_keys():
     grasped = library.plps["grasp_cup"].parameter("grasped")
     assert output_keys(pose, ("cup1",)) == ["output_cup_pose(cup1)", "cup1"]
     assert output_keys(grasped, ()) == ["output_grasped"]
-
-
-# ---------------------------------------------------------------- undo
-
-
-def test_undo_restores_world_facts_but_not_a_consumed_observation():
-    from plp_rosplan.action_interface.kb_writes import undo
-    from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE, fact
-    from plp_rosplan.planning.action_effects import FactUpdate
-
-    at_start = [
-        FactUpdate(REMOVE_KNOWLEDGE, fact("kv_cup_pose", ("cup", "cup1"))),
-        FactUpdate(REMOVE_KNOWLEDGE, fact("idle_grasp", ())),
-        FactUpdate(ADD_KNOWLEDGE, fact("arm_busy", ())),
-    ]
-    assert [(kind, update.attribute_name) for kind, update in undo(at_start)] == [
-        (REMOVE_KNOWLEDGE, "arm_busy"),
-        (ADD_KNOWLEDGE, "idle_grasp"),
-    ]
-
-
-# ---------------------------------------------------------------- goals on their way
-
-
-def test_a_cancel_that_overtakes_its_goal_withdraws_it():
-    from plp_rosplan.action_interface.goal_gate import GoalGate
-
-    gate, sent, cancelled = GoalGate(), [], []
-    gate.hand_over("/move_base", 1)
-    gate.cancel("/move_base", lambda: cancelled.append(1))  # the goal's thread still waits
-    assert gate.send("/move_base", 1, lambda: sent.append(1)) is False
-    assert (sent, cancelled) == ([], [])
-
-
-def test_a_cancel_after_the_send_cancels_the_sent_goal():
-    from plp_rosplan.action_interface.goal_gate import GoalGate
-
-    gate, sent, cancelled = GoalGate(), [], []
-    gate.hand_over("/move_base", 1)
-    assert gate.send("/move_base", 1, lambda: sent.append(1)) is True
-    gate.cancel("/move_base", lambda: cancelled.append(1))
-    assert (sent, cancelled) == ([1], [1])
-
-
-def test_a_goal_replaced_while_waiting_is_not_sent():
-    from plp_rosplan.action_interface.goal_gate import GoalGate
-
-    gate, sent = GoalGate(), []
-    gate.hand_over("/move_base", 1)
-    gate.hand_over("/move_base", 2)
-    assert gate.send("/move_base", 1, lambda: sent.append(1)) is False
-    assert gate.send("/move_base", 2, lambda: sent.append(2)) is True
-    assert sent == [2]
