@@ -1,3 +1,5 @@
+import random
+
 import pytest
 
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE
@@ -45,7 +47,12 @@ def test_seeded_outcomes_repeat_and_follow_the_probability(pddl_dir):
     assert 110 < sum(first) < 170
     assert behaviour(pddl_dir, "dock").duration(3.0) == 3.0
     assert behaviour(pddl_dir, "dock", duration=0.5).duration(3.0) == 0.5
-    assert behaviour(pddl_dir, "dock", duration=0.0, duration_stddev=1.0, seed=1).duration(3.0) >= 0.0
+
+
+def test_a_negative_duration_sample_is_clamped_to_zero(pddl_dir):
+    seed = 5
+    assert random.Random(seed).gauss(0.0, 1.0) < 0.0  # the first sample of this seed is negative
+    assert behaviour(pddl_dir, "dock", duration=0.0, duration_stddev=1.0, seed=seed).duration(3.0) == 0.0
 
 
 def test_sensed_predicates_are_not_written(pddl_dir):
