@@ -2,6 +2,7 @@
 """ROSPlan's ProblemInterfaceTests against plp_rosplan's problem interface."""
 
 import os
+import shutil
 import tempfile
 import unittest
 
@@ -27,33 +28,40 @@ class ProblemInterfaceTests(unittest.TestCase):
     def setUpClass(cls):
         rospy.init_node("problem_interface_client")
         rospy.wait_for_service(SERVICE, 30)
-        cls.path = os.path.join(tempfile.mkdtemp(), "generated_test_problem.pddl")
+
+    def setUp(self):
+        folder = tempfile.mkdtemp()
+        self.addCleanup(shutil.rmtree, folder)
+        self.path = os.path.join(folder, "generated_test_problem.pddl")
 
     def generate(self):
         return rospy.ServiceProxy(SERVICE, ProblemService)(self.path, True)
 
-    def test_1_problem_is_generated(self):
+    def test_problem_is_generated(self):
         self.assertTrue(self.generate().problem_generated)
+        self.assertTrue(os.path.isfile(self.path))
 
-    def test_2_problem_string_is_rosplans(self):
+    def test_problem_string_is_rosplans(self):
         reply = self.generate()
         self.assertEqual(reply.problem_string, AMAZON)
         with open(self.path) as written:
             self.assertEqual(written.read(), AMAZON)
 
-    def test_3_problem_is_published_latched(self):
+    def test_problem_is_published_latched(self):
         self.generate()
         self.assertEqual(
             rospy.wait_for_message("/rosplan_problem_interface/problem_instance", String, 10).data, AMAZON
         )
 
-    def test_4_default_service_uses_the_problem_path_param(self):
-        rospy.set_param("/rosplan_problem_interface/problem_path", self.path + ".default.pddl")
+    def test_default_service_uses_the_problem_path_param(self):
+        parameter = "/rosplan_problem_interface/problem_path"
+        self.addCleanup(rospy.set_param, parameter, rospy.get_param(parameter))
+        rospy.set_param(parameter, self.path + ".default.pddl")
         rospy.ServiceProxy("/rosplan_problem_interface/problem_generation_server", Empty)()
         with open(self.path + ".default.pddl") as written:
             self.assertEqual(written.read(), AMAZON)
 
-    def test_5_non_pddl_path_fails_the_call(self):
+    def test_non_pddl_path_fails_the_call(self):
         with self.assertRaises(rospy.ServiceException):
             rospy.ServiceProxy(SERVICE, ProblemService)(self.path + ".txt", True)
 
