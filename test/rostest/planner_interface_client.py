@@ -2,6 +2,7 @@
 """ROSPlan's PlannerInterfaceTests, with the embedded planner, plus the external-command path."""
 
 import os
+import shutil
 import tempfile
 import unittest
 
@@ -26,7 +27,15 @@ class PlannerInterfaceTests(unittest.TestCase):
         rospy.init_node("planner_interface_client")
         rospy.wait_for_service(NODE + "/planning_server_params", 30)
         cls.plan_service = rospy.ServiceProxy(NODE + "/planning_server_params", PlanningService)
-        cls.data_path = tempfile.mkdtemp()  # no trailing slash, as in ROSPlan's test
+
+    def setUp(self):
+        self.data_path = tempfile.mkdtemp()  # no trailing slash, as in ROSPlan's test
+        self.addCleanup(shutil.rmtree, self.data_path)
+
+    def set_node_param(self, name, value):
+        """Sets the node's parameter for this test only."""
+        self.addCleanup(rospy.set_param, NODE + "/" + name, rospy.get_param(NODE + "/" + name))
+        rospy.set_param(NODE + "/" + name, value)
 
     def plan(self, problem, command="embedded"):
         return self.plan_service(
@@ -37,34 +46,34 @@ class PlannerInterfaceTests(unittest.TestCase):
             False,
         ).plan_found
 
-    def test_1_plan_found(self):
+    def test_plan_found(self):
         self.assertTrue(self.plan("test_problem.pddl"))
 
-    def test_2_planner_output_is_popf_text(self):
+    def test_planner_output_is_popf_text(self):
         self.assertTrue(self.plan("test_problem.pddl"))
         output = rospy.wait_for_message(NODE + "/planner_output", String, 10)
         self.assertEqual(output.data, "0.000: (movetob ball)  [0.001]\n")
         with open(os.path.join(self.data_path, "plan.pddl")) as plan_file:
             self.assertIn("0.000: (movetob ball)  [0.001]\n", plan_file.read())
 
-    def test_3_no_solution(self):
+    def test_no_solution(self):
         self.assertFalse(self.plan("test_problem_no_solution.pddl"))
         self.assertIn("no plan exists", rospy.wait_for_message(NODE + "/planning_outcome", String, 10).data)
 
-    def test_4_invalid_syntax(self):
+    def test_invalid_syntax(self):
         self.assertFalse(self.plan("test_problem_invalid_syntax.pddl"))
         self.assertIn(
             "rejected its input", rospy.wait_for_message(NODE + "/planning_outcome", String, 10).data
         )
 
-    def test_5_external_command_output_is_read_as_popf(self):
+    def test_external_command_output_is_read_as_popf(self):
         raw_popf = os.path.join(FIXTURES, "amazon", "test_plan.pddl")
         self.assertTrue(self.plan("test_problem.pddl", f"cat {raw_popf} # DOMAIN PROBLEM"))
         output = rospy.wait_for_message(NODE + "/planner_output", String, 10).data
         self.assertEqual(output.splitlines()[-1], "0.004: (unload-truck mydvd truck myhouse)  [0.001]")
         self.assertEqual(len(output.splitlines()), 6)
 
-    def test_6_planning_server_uses_the_problem_topic(self):
+    def test_planning_server_uses_the_problem_topic(self):
         with open(os.path.join(TEST_DOMAIN, "test_problem.pddl")) as problem:
             text = problem.read()
         publisher = rospy.Publisher(
@@ -80,17 +89,13 @@ class PlannerInterfaceTests(unittest.TestCase):
         with open("/tmp/plp_rosplan_planner_test/problem.pddl") as written:
             self.assertEqual(written.read(), text)
 
-    def test_7_planning_server_fails_the_call_without_a_plan(self):
-        rospy.set_param(NODE + "/use_problem_topic", False)
-        rospy.set_param(NODE + "/problem_path", os.path.join(TEST_DOMAIN, "test_problem_no_solution.pddl"))
-        try:
-            with self.assertRaises(rospy.ServiceException):
-                rospy.ServiceProxy(NODE + "/planning_server", Empty)()
-        finally:
-            rospy.set_param(NODE + "/use_problem_topic", True)
-            rospy.set_param(NODE + "/problem_path", "/tmp/plp_rosplan_planner_test/problem.pddl")
+    def test_planning_server_fails_the_call_without_a_plan(self):
+        self.set_node_param("use_problem_topic", False)
+        self.set_node_param("problem_path", os.path.join(TEST_DOMAIN, "test_problem_no_solution.pddl"))
+        with self.assertRaises(rospy.ServiceException):
+            rospy.ServiceProxy(NODE + "/planning_server", Empty)()
 
-    def test_8_start_planning_action(self):
+    def test_start_planning_action(self):
         client = actionlib.SimpleActionClient(NODE + "/start_planning", PlanAction)
         self.assertTrue(client.wait_for_server(rospy.Duration(10)))
         goal = PlanGoal(
@@ -106,12 +111,13 @@ class PlannerInterfaceTests(unittest.TestCase):
         client.send_goal_and_wait(goal, rospy.Duration(30))
         self.assertEqual(client.get_state(), actionlib.GoalStatus.ABORTED)
 
-    def test_9_with_action_costs_the_cheaper_alternative_is_planned(self):
+    def test_with_action_costs_the_cheaper_alternative_is_planned(self):
         for hand, cart, chosen in (
             (105, 511, "(carry_by_hand box depot office)  [3.000]"),
             (511, 105, "(carry_by_cart box depot office)  [5.000]"),
         ):
             folder = tempfile.mkdtemp()
+            self.addCleanup(shutil.rmtree, folder)
             with open(os.path.join(folder, "domain.pddl"), "w") as domain:
                 domain.write(DELIVERY_DOMAIN % (hand, cart))
             with open(os.path.join(folder, "problem.pddl"), "w") as problem:
