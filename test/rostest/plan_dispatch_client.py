@@ -1,10 +1,15 @@
 #!/usr/bin/env python3
-"""ROSPlan's PlanDispatchTests: problem, plan, parse and dispatch turtlebot with simulated actions."""
+"""ROSPlan's PlanDispatchTests: problem, plan, parse and dispatch turtlebot with simulated actions.
+
+ROSPlan's suite runs its tests in order, each on the KB the ones before left; here each test starts
+from the problem's initial state, loaded again into the KB, and makes the case it checks itself.
+"""
 
 import unittest
 
 import actionlib
 import rospy
+from initial_state import InitialState
 from rosplan_dispatch_msgs.msg import (
     ActionDispatch,
     ActionFeedback,
@@ -34,6 +39,10 @@ class PlanDispatchTests(unittest.TestCase):
         cls.esterel = rospy.get_param("~dispatcher", "esterel") == "esterel"
         for name in [*SERVICES, "/rosplan_plan_dispatcher/dispatch_plan"]:
             rospy.wait_for_service(name, 60)
+        cls.initial = InitialState()
+
+    def setUp(self):
+        self.initial.restore()
 
     def prepare(self):
         for name in SERVICES:
@@ -42,7 +51,7 @@ class PlanDispatchTests(unittest.TestCase):
     def dispatch(self):
         return rospy.ServiceProxy("/rosplan_plan_dispatcher/dispatch_plan", DispatchService)()
 
-    def test_1_execute_the_plan(self):
+    def test_execute_the_plan(self):
         self.prepare()
         plan_type = EsterelPlan if self.esterel else CompletePlan
         plan = rospy.wait_for_message("/rosplan_parsing_interface/complete_plan", plan_type, 10)
@@ -56,12 +65,15 @@ class PlanDispatchTests(unittest.TestCase):
         self.assertEqual(len(last.parameters), 2)
         self.assertEqual(last.duration, 3.0)
 
-    def test_2_replan_when_the_goals_hold(self):
+    def test_replan_when_the_goals_hold(self):
+        self.initial.make_the_goals_hold()
         self.prepare()
         reply = self.dispatch()
         self.assertTrue(reply.success and reply.goal_achieved)
 
-    def test_3_one_latched_feedback_per_action_interface(self):
+    def test_one_latched_feedback_per_action_interface(self):
+        self.prepare()
+        self.assertTrue(self.dispatch().goal_achieved)  # every action interface has run
         received = []
         subscriber = rospy.Subscriber(
             "/rosplan_plan_dispatcher/action_feedback", ActionFeedback, received.append
@@ -72,9 +84,10 @@ class PlanDispatchTests(unittest.TestCase):
         self.assertEqual(len(received), expected)
         self.assertEqual(sorted(m.status for m in received)[-4:], [2, 2, 2, 2])
 
-    def test_4_plan_graph_of_the_empty_plan(self):
+    def test_plan_graph_of_the_empty_plan(self):
         if not self.esterel:
             self.skipTest("only the Esterel dispatcher publishes a plan graph")
+        self.initial.make_the_goals_hold()
         self.prepare()
         self.assertTrue(self.dispatch().success)
         rospy.sleep(1.0)  # the graph is published off the dispatch path
@@ -82,7 +95,7 @@ class PlanDispatchTests(unittest.TestCase):
             rospy.wait_for_message("/rosplan_plan_dispatcher/plan_graph", String, 10).data, EMPTY_PLAN_DOT
         )
 
-    def test_5_dispatch_action_server(self):
+    def test_dispatch_action_server(self):
         self.prepare()
         client = actionlib.SimpleActionClient(
             "/rosplan_plan_dispatcher/dispatch_plan_action", NonBlockingDispatchAction

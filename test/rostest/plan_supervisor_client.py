@@ -1,22 +1,23 @@
 #!/usr/bin/env python3
 """The supervisor replans after simulated failures (probability 0.3 per action) until the goals hold,
-reports every attempt and its result, and replans on request while a plan is being dispatched."""
+reports every attempt and its result, and replans on request while a plan is being dispatched.
+
+Each test starts from the problem's initial state, loaded again into the KB."""
 
 import json
 import threading
 import unittest
 
 import rospy
+from initial_state import InitialState
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 from rosplan_dispatch_msgs.srv import DispatchService
-from rosplan_knowledge_msgs.srv import GetAttributeService, KnowledgeUpdateServiceArray
 from std_msgs.msg import String
 
 import rostest
 from plp_rosplan.srv import RequestReplan
 
 FAILED = 10
-REMOVE_KNOWLEDGE = 2
 SUPERVISOR = "/rosplan_plan_supervisor"
 REASON = "test: wp3 was found blocked"
 WAIT = 120.0
@@ -56,7 +57,11 @@ class PlanSupervisorTests(unittest.TestCase):
             lambda m: m.name in ("goto_waypoint", "cancel_action"),
         )
         cls.attempts = Collector(f"{SUPERVISOR}/attempts", String)
+        cls.initial = InitialState()
         rospy.sleep(1.0)
+
+    def setUp(self):
+        self.initial.restore()
 
     def supervise(self):
         self.failures.clear()  # latched messages from before the run
@@ -65,16 +70,22 @@ class PlanSupervisorTests(unittest.TestCase):
         result = json.loads(rospy.wait_for_message(f"{SUPERVISOR}/result", String, 10).data)
         return reply, result
 
-    def test_1_replan_request_without_a_run_is_refused(self):
+    def test_replan_request_without_a_run_is_refused(self):
         reply = self.request_replan(REASON)
         self.assertFalse(reply.accepted)
         self.assertIn("nothing to replan", reply.message)
 
-    def test_2_goals_are_reached_despite_failures(self):
-        reply, result = self.supervise()
+    def test_goals_are_reached_despite_failures(self):
+        # With every action failing with probability 0.3, nearly every run has a failure; which
+        # ones do depends on the draws earlier tests took, so the first run that has one is checked.
+        for _ in range(4):
+            reply, result = self.supervise()
+            if self.failures.messages:
+                break
+            self.initial.restore()
         self.assertTrue(reply.success)
         self.assertTrue(reply.goal_achieved)
-        self.assertGreater(len(self.failures.messages), 0, "the seeds were chosen so that some actions fail")
+        self.assertGreater(len(self.failures.messages), 0, "no action failed in 4 runs")
         self.assertTrue(result["goal_achieved"])
         self.assertGreater(result["attempts"], 1)
         self.assertEqual(result["attempts"], len(self.failures.messages) + 1)
@@ -97,8 +108,7 @@ class PlanSupervisorTests(unittest.TestCase):
             lines[1],
         )
 
-    def test_3_replan_request_during_dispatch(self):
-        self.forget_visited_waypoints()
+    def test_replan_request_during_dispatch(self):
         answers = []
         runner = threading.Thread(target=lambda: answers.append(self.supervise()))
         self.dispatches.clear()
@@ -120,15 +130,6 @@ class PlanSupervisorTests(unittest.TestCase):
             f"replanning because a replan was requested: {REASON}",
             " | ".join(m.data for m in self.attempts.messages),
         )
-
-    def forget_visited_waypoints(self):
-        """The goals hold after test 2: without the visited facts there is a plan to dispatch again."""
-        visited = rospy.ServiceProxy("/rosplan_knowledge_base/state/propositions", GetAttributeService)(
-            "visited"
-        ).attributes
-        self.assertGreater(len(visited), 0)
-        update = rospy.ServiceProxy("/rosplan_knowledge_base/update_array", KnowledgeUpdateServiceArray)
-        self.assertTrue(update([REMOVE_KNOWLEDGE] * len(visited), visited).success)
 
 
 if __name__ == "__main__":
