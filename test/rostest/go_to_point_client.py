@@ -80,7 +80,7 @@ class GoToPointTests(GeneratedSystemTestCase):
         query = rospy.ServiceProxy("/rosplan_knowledge_base/query_state", KnowledgeQueryService)
         self.assertTrue(query([robot_at(name, key)]).all_true, name)
 
-    def test_1_the_fixture_is_scaffold_output_edited_inside_the_choices_only(self):
+    def test_the_fixture_is_scaffold_output_edited_inside_the_choices_only(self):
         for name in ("go_to_point.xml", "go_to_point_glue.xml"):
             with (
                 open(os.path.join(PLPS, name), encoding="utf-8") as edited,
@@ -88,7 +88,7 @@ class GoToPointTests(GeneratedSystemTestCase):
             ):
                 self.assertEqual(without_choices(edited.read()), without_choices(written.read()), name)
 
-    def test_2_two_waypoints_are_reached_through_the_planning_system(self):
+    def test_two_waypoints_are_reached_through_the_planning_system(self):
         details = rospy.ServiceProxy(
             "/rosplan_knowledge_base/domain/predicate_details", GetDomainPredicateDetailsService
         )("robot_at")

@@ -1,11 +1,11 @@
 #!/usr/bin/env python3
 """Checks what the PLP monitor says and logs about runs it can see.
 
-1. A script triggers the toy module: the toy PLP (test/fixtures/monitor/plps/toy_fetch.xml) promises
-   success with probability 0.9 for a light load and a runtime normal(1, 0.25); the toy module takes
-   2 s, past the 90% quantile (1.64 s) but within the timeout (the 99.9% quantile, 2.55 s).
-2. A dispatcher drives toy_press, which is started through a service (invisible in ROS 1): the
-   monitor follows it through the dispatcher's action_dispatch and action_feedback messages.
+* A script triggers the toy module: the toy PLP (test/fixtures/monitor/plps/toy_fetch.xml) promises
+  success with probability 0.9 for a light load and a runtime normal(1, 0.25); the toy module takes
+  2 s, past the 90% quantile (1.64 s) but within the timeout (the 99.9% quantile, 2.55 s).
+* A dispatcher drives toy_press, which is started through a service (invisible in ROS 1): the
+  monitor follows it through the dispatcher's action_dispatch and action_feedback messages.
 """
 
 import json
@@ -32,10 +32,6 @@ def wait_for(condition, timeout=20.0):
     return condition()
 
 
-REPORTS = []
-SUBSCRIPTION = []
-
-
 def records(log, plp):
     return (
         [
@@ -49,11 +45,20 @@ def records(log, plp):
 
 
 class MonitorTest(unittest.TestCase):
-    def test_1_a_script_driven_run(self):
-        self.assertTrue(
-            wait_for(lambda: SUBSCRIPTION[0].get_num_connections() >= 1),
-            "the monitor does not publish its reports",
+    @classmethod
+    def setUpClass(cls):
+        cls.received = []
+        cls.subscription = rospy.Subscriber(
+            "/plp_monitor/reports", PLPExecutionReport, cls.received.append, queue_size=100
         )
+        assert wait_for(lambda: cls.subscription.get_num_connections() >= 1), (
+            "the monitor publishes no reports"
+        )
+
+    def reports(self, plp):
+        return [r for r in self.received if r.plp_name == plp]
+
+    def test_a_script_driven_run(self):
         load = rospy.Publisher("/toy_fetch/load", Float64, queue_size=1, latch=True)
         command = rospy.Publisher("/toy_fetch/cmd", String, queue_size=1)
         self.assertTrue(
@@ -67,10 +72,10 @@ class MonitorTest(unittest.TestCase):
         command.publish(String("cup"))
 
         self.assertTrue(
-            wait_for(lambda: any(r.event == r.ENDED for r in REPORTS)),
-            f"no end report; got {[r.message for r in REPORTS]}",
+            wait_for(lambda: any(r.event == r.ENDED for r in self.reports("toy_fetch"))),
+            f"no end report; got {[r.message for r in self.reports('toy_fetch')]}",
         )
-        mine = [r for r in REPORTS if r.plp_name == "toy_fetch"]
+        mine = self.reports("toy_fetch")
         events = [r.event for r in mine]
         self.assertEqual(events[0], PLPExecutionReport.TRIGGERED)
         self.assertEqual(events[-1], PLPExecutionReport.ENDED)
@@ -106,7 +111,7 @@ class MonitorTest(unittest.TestCase):
         self.assertEqual(record["estimate"]["success"]["point"], 0.9)
         self.assertEqual(record["source"], "topic /toy_fetch/cmd")
 
-    def test_2_a_run_seen_through_the_dispatcher(self):
+    def test_a_run_seen_through_the_dispatcher(self):
         dispatch = rospy.Publisher("/rosplan_plan_dispatcher/action_dispatch", ActionDispatch, queue_size=10)
         feedback = rospy.Publisher("/rosplan_plan_dispatcher/action_feedback", ActionFeedback, queue_size=10)
         self.assertTrue(
@@ -118,7 +123,7 @@ class MonitorTest(unittest.TestCase):
         )
         time.sleep(0.3)
         feedback.publish(ActionFeedback(action_id=7, plan_id=1, status=ActionFeedback.ACTION_ENABLED))
-        self.assertTrue(wait_for(lambda: any(r.plp_name == "toy_press" for r in REPORTS)))
+        self.assertTrue(wait_for(lambda: self.reports("toy_press")))
         feedback.publish(
             ActionFeedback(
                 action_id=7,
@@ -130,10 +135,8 @@ class MonitorTest(unittest.TestCase):
                 ],
             )
         )
-        self.assertTrue(
-            wait_for(lambda: any(r.plp_name == "toy_press" and r.event == r.ENDED for r in REPORTS))
-        )
-        triggered, ended = [r for r in REPORTS if r.plp_name == "toy_press"]
+        self.assertTrue(wait_for(lambda: any(r.event == r.ENDED for r in self.reports("toy_press"))))
+        triggered, ended = self.reports("toy_press")
         self.assertEqual((triggered.event, triggered.source), ("triggered", "dispatcher action 7"))
         self.assertEqual([(p.key, p.value) for p in triggered.parameters], [("button", "b1")])
         self.assertAlmostEqual(triggered.success_probability, 0.9)
@@ -149,7 +152,4 @@ class MonitorTest(unittest.TestCase):
 
 if __name__ == "__main__":
     rospy.init_node("monitor_client")
-    SUBSCRIPTION.append(
-        rospy.Subscriber("/plp_monitor/reports", PLPExecutionReport, REPORTS.append, queue_size=100)
-    )
     rostest.rosrun("plp_rosplan", "monitor", MonitorTest, sys.argv)
