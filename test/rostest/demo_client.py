@@ -69,13 +69,13 @@ class CoffeeDelivery(unittest.TestCase):
     def setUp(self) -> None:
         self.assertIsNotNone(self.result, "/plp_demo/result was not published in time")
 
-    def test_1_the_coffee_is_delivered(self) -> None:
+    def test_the_coffee_is_delivered(self) -> None:
         self.assertTrue(self.result["delivered"], self.result.get("description"))
         self.assertIn("coffee delivered", (self.out_dir / "summary.txt").read_text())
         [goal] = [e for e in self.events if e["event"] == "goal"]
         self.assertTrue(goal["goal_achieved"])
 
-    def test_2_every_action_is_dispatched_enabled_and_ended(self) -> None:
+    def test_every_action_is_dispatched_enabled_and_ended(self) -> None:
         cut = attempts(self.events)
         self.assertTrue(cut, "the log has no attempt")
         dispatched = 0
@@ -107,7 +107,7 @@ class CoffeeDelivery(unittest.TestCase):
         self.assertGreaterEqual(dispatched, 10)  # the shortest delivery: ten actions
         self.assertTrue(any(e["event"] == "kb_change" for e in self.events))
 
-    def test_3_failures_and_replans_are_told(self) -> None:
+    def test_failures_and_replans_are_told(self) -> None:
         failed = [e for e in self.events if e["event"] == "feedback" and e["status"] == FAILED]
         replans = [e for e in self.events if e["event"] == "attempt" and e["attempt"] >= 2]
         if not self.failed_action:
@@ -137,7 +137,7 @@ class CoffeeDelivery(unittest.TestCase):
             f"{[r['reason'] for r in replans]}",
         )
 
-    def test_4_the_timeline_is_a_png_picture(self) -> None:
+    def test_the_timeline_is_a_png_picture(self) -> None:
         picture = self.out_dir / "timeline.png"
         self.assertTrue(picture.exists(), f"{picture} is missing")
         self.assertEqual(picture.read_bytes()[:8], PNG_SIGNATURE)

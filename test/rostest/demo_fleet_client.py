@@ -60,14 +60,14 @@ class FleetDelivery(unittest.TestCase):
     def setUp(self) -> None:
         self.assertIsNotNone(self.result, "/plp_demo/result was not published in time")
 
-    def test_1_both_cups_are_delivered(self) -> None:
+    def test_both_cups_are_delivered(self) -> None:
         self.assertTrue(self.result["delivered"], self.result.get("description"))
         placed = {
             tuple(r["arguments"][1:3]) for r in self.runs if r["name"] == "place_cup" and r["succeeded"]
         }
         self.assertEqual(placed, {("cup_1", "corridor_shelf"), ("cup_2", "hall_table")})
 
-    def test_2_the_two_robots_work_at_the_same_time(self) -> None:
+    def test_the_two_robots_work_at_the_same_time(self) -> None:
         first = [r for r in self.runs if r["robot"] == "robot1"]
         second = [r for r in self.runs if r["robot"] == "robot2"]
         overlapping = [
@@ -84,7 +84,7 @@ class FleetDelivery(unittest.TestCase):
             f"no action of robot1 overlaps one that robot2 finished in the same plan: {self.runs}",
         )
 
-    def test_3_robot1_times_out_and_robot2_recovers_after_a_replan(self) -> None:
+    def test_robot1_times_out_and_robot2_recovers_after_a_replan(self) -> None:
         [timeout] = [
             r
             for r in self.runs
