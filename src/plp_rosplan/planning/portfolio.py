@@ -19,31 +19,21 @@ from __future__ import annotations
 
 import tempfile
 import time
-from collections.abc import Iterable, Iterator
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 from plp_rosplan.pddl.input_limits import ReadingTimedOut
 from plp_rosplan.pddl.model import (
-    And,
     Assign,
     Comparison,
     Domain,
-    Effect,
-    Exists,
-    Forall,
-    ForallEffect,
     Formula,
-    Imply,
-    Not,
-    Or,
     PDDLError,
     PDDLLimitError,
     Problem,
-    Timed,
-    When,
 )
 from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
+from plp_rosplan.pddl.walk import effect_parts, nodes
 from plp_rosplan.pddl.writer import write_domain
 from plp_rosplan.planning import fast_downward
 from plp_rosplan.planning.canonical_pddl import canonical_files
@@ -56,7 +46,6 @@ from plp_rosplan.planning.sequential_form import (
     RouteUnavailable,
     classical_requirements,
     condition_conjuncts,
-    effect_conjuncts,
     plan_steps,
     sequential_domain,
     timed_conditions,
@@ -99,36 +88,16 @@ def _numeric_parts(action) -> bool:
     conditions: list[Formula] = [c for _, c in parts] or list(condition_conjuncts(action.condition))
     if any(_has_comparison(c) for c in conditions):
         return True
-    effects = (
-        [e for _, e in timed_effects(action)] if action.durative else list(effect_conjuncts(action.effect))
+    effects = [e for _, e in timed_effects(action)] if action.durative else [action.effect]
+    return any(
+        isinstance(part, Assign) and part.target.name != "total-cost"
+        for effect in effects
+        for part in effect_parts(effect)
     )
-    return any(isinstance(e, Assign) and e.target.name != "total-cost" for e in _flat_effects(effects))
 
 
 def _has_comparison(formula: Formula) -> bool:
-    if isinstance(formula, Comparison):
-        return True
-    if isinstance(formula, And | Or):
-        return any(_has_comparison(operand) for operand in formula.operands)
-    if isinstance(formula, Not):
-        return _has_comparison(formula.operand)
-    if isinstance(formula, Imply):
-        return _has_comparison(formula.antecedent) or _has_comparison(formula.consequent)
-    if isinstance(formula, Forall | Exists):
-        return _has_comparison(formula.body)
-    if isinstance(formula, Timed):
-        return _has_comparison(formula.formula)
-    return False
-
-
-def _flat_effects(effects: Iterable[Effect]) -> Iterator[Effect]:
-    for effect in effects:
-        if isinstance(effect, When | ForallEffect):
-            yield from _flat_effects(effect_conjuncts(effect.effect))
-        elif isinstance(effect, And):
-            yield from _flat_effects(effect_conjuncts(effect))
-        else:
-            yield effect
+    return any(isinstance(node, Comparison) for node in nodes(formula))
 
 
 def _features_from_unified_planning(problem) -> Features:
@@ -248,6 +217,7 @@ def _short(result: PlanningResult) -> str:
         Outcome.TIMEOUT: "timed out",
         Outcome.CRASHED: "failed",
         Outcome.INVALID_INPUT: "refused",
+        Outcome.NOT_INSTALLED: "not installed",
     }[result.outcome]
     return f"{what} ({result.message})" if result.message else what
 
@@ -263,6 +233,8 @@ def _no_engine_planned(search: _Search, last: PlanningResult | None) -> Planning
         return PlanningResult(
             Outcome.NO_PLAN, message="no engine found a plan (none proved that none exists)"
         )
+    if search.outcomes and all(outcome is Outcome.NOT_INSTALLED for outcome in search.outcomes):
+        return PlanningResult(Outcome.NOT_INSTALLED, message="no engine for this problem is installed")
     return PlanningResult(
         Outcome.CRASHED,
         message="no installed engine could plan this problem" + (f"; last: {last.message}" if last else ""),
@@ -278,12 +250,17 @@ def _ask(search: _Search, engine: Engine, features: Features, seconds: float) ->
 
 
 def _unavailable(engine: Engine, why: str) -> PlanningResult:
+    """The engine refuses the problem."""
     return PlanningResult(Outcome.INVALID_INPUT, message=why, planner=engine.name)
+
+
+def _not_installed(engine: Engine) -> PlanningResult:
+    return PlanningResult(Outcome.NOT_INSTALLED, message=f"pip package {engine.package}", planner=engine.name)
 
 
 def _fast_downward(search: _Search, engine: Engine, features: Features, seconds: float) -> PlanningResult:
     if fast_downward.driver() is None:
-        return _unavailable(engine, f"not installed ({engine.package})")
+        return _not_installed(engine)
     if features.problem_class != "classical":
         return _unavailable(engine, f"not for {features.problem_class} problems")
     with tempfile.TemporaryDirectory(prefix="plp_classical_") as work:
@@ -340,7 +317,7 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
     if search.domain is None or search.problem is None:
         return _unavailable(engine, "needs plp_rosplan's reader to accept the files")
     if fast_downward.driver() is None:
-        return _unavailable(engine, f"not installed ({engine.package})")
+        return _not_installed(engine)
     if not features.problem_class.startswith("temporal"):
         return _unavailable(engine, "only for temporal problems")
     try:
@@ -380,7 +357,7 @@ def _unified_planning(search: _Search, engine: Engine, seconds: float) -> Planni
 
     up_engines.configure_environment()
     if not up_engines.installed(engine.up_name):
-        return _unavailable(engine, f"not installed ({engine.package})")
+        return _not_installed(engine)
     problem = search.up_problem()
     if problem is None:
         return _unavailable(engine, search._up_error)
