@@ -45,6 +45,7 @@ NOT_NODES = {
     model.Metric,
     model.Problem,
     model.PDDLError,
+    model.PDDLLimitError,
 }
 # Annotation names that mark a field holding sub-nodes.
 NODE_ANNOTATIONS = ("Formula", "Effect", "NumericExpr", "Operand", "FunctionTerm")
