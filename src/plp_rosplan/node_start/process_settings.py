@@ -29,6 +29,34 @@ def read() -> dict[str, Any]:
     }
 
 
+def check(settings: Any) -> dict[str, Any]:
+    """``settings`` as :func:`read` gives them; raises ValueError naming the first field that is not."""
+
+    def integers(value: Any, count: int | None, field: str) -> list[int]:
+        if not isinstance(value, list) or (count is not None and len(value) != count):
+            raise ValueError(f"process setting {field!r}: expected a list of {count or 'some'} integers")
+        if not all(isinstance(v, int) and not isinstance(v, bool) for v in value):
+            raise ValueError(f"process setting {field!r}: expected integers, got {value!r}")
+        return value
+
+    if not isinstance(settings, dict):
+        raise ValueError(f"process settings: expected an object, got {type(settings).__name__}")
+    for field in ("umask", "nice"):
+        value = settings.get(field)
+        if not isinstance(value, int) or isinstance(value, bool):
+            raise ValueError(f"process setting {field!r}: expected an integer, got {value!r}")
+    integers(settings.get("affinity"), None, "affinity")
+    integers(settings.get("policy"), 2, "policy")
+    limits = settings.get("limits")
+    if not isinstance(limits, dict):
+        raise ValueError(f"process setting 'limits': expected an object, got {limits!r}")
+    for name, value in limits.items():
+        if name not in _LIMITS:
+            raise ValueError(f"process setting 'limits': unknown limit {name!r}")
+        integers(value, 2, f"limits.{name}")
+    return settings
+
+
 def take(settings: dict[str, Any]) -> str | None:
     """Give this process ``settings``; what it could not take, or None."""
     os.umask(int(settings["umask"]))

@@ -15,6 +15,7 @@ fails before forking, or its node cannot take the script's priority or limits.
 from __future__ import annotations
 
 import contextlib
+import fcntl
 import importlib
 import os
 import select
@@ -43,8 +44,12 @@ PRELOAD = (
     "plp_rosplan.monitor.monitor_node",
     "plp_rosplan.mock.sim_modules_node",
 )
-# How long a script waits for a server it started to listen before it runs the node itself.
-SERVER_START_WAIT = 3.0
+# How long a script waits for a server that is starting (it holds its name's lock) to listen before
+# it runs the node itself; and how long, when the lock is free, for a server it started to take it.
+SERVER_START_WAIT = 10.0
+SERVER_CLAIM_WAIT = 2.0
+# A listening server forks at once: one that has not said it forked the node by then is not used.
+REPLY_WAIT = 2.0
 # How long the server may take to report the status of a node that has ended.
 STATUS_WAIT = 5.0
 FORWARDED_SIGNALS = (
@@ -55,6 +60,10 @@ FORWARDED_SIGNALS = (
     signal.SIGUSR1,
     signal.SIGUSR2,
 )
+
+
+class NotServed(Exception):
+    """Why no fork server runs this script's node: the script says so and runs it itself."""
 
 
 def start_node(target: str, *args: Any) -> None:
@@ -76,25 +85,26 @@ def _run_here(target: str, args: Any) -> None:
 
 
 class _Forwarder:
-    """Passes the signals the script gets to the node, once the node's pid is known."""
+    """Passes the signals the script gets to the node, once the node is known (by a descriptor of
+    the process, so a signal never reaches another process that took its pid)."""
 
     def __init__(self) -> None:
-        self.pid: int | None = None
+        self.node: int | None = None
         self.pending: list[int] = []
         self.previous: dict[int, Any] = {
             number: signal.signal(number, self._received) for number in FORWARDED_SIGNALS
         }
 
     def _received(self, number: int, _frame: object) -> None:
-        if self.pid is None:
+        if self.node is None:
             self.pending.append(number)
         else:
-            _send_signal(self.pid, number)
+            _send_signal(self.node, number)
 
-    def node_started(self, pid: int) -> None:
-        self.pid = pid
+    def node_started(self, node: int) -> None:
+        self.node = node
         for number in self.pending:
-            _send_signal(pid, number)
+            _send_signal(node, number)
         self.pending.clear()
 
     def give_back(self) -> None:
@@ -105,33 +115,28 @@ class _Forwarder:
             os.kill(os.getpid(), number)
 
 
-def _send_signal(pid: int, number: int) -> None:
+def _send_signal(node: int, number: int) -> None:
     # A node that has just ended has no one to signal; the server reports how it ended.
     with contextlib.suppress(ProcessLookupError):
-        os.kill(pid, number)
+        signal.pidfd_send_signal(node, number)
 
 
 def _run_forked(name: str, target: str, args: list[Any]) -> int | None:
     """The node's exit status (negative: the signal that ended it), or None if it was not forked."""
     forwarder = _Forwarder()
     try:
-        forked = _fork_node(name, target, args)
-    except OSError as error:
+        status = _fork_node(name, target, args, forwarder)
+    except (NotServed, server_link.UnsafeFolder, OSError) as error:
         print(f"fork server: {error}; starting the node in this process", file=sys.stderr)
-        forked = None
-    if forked is None:
-        forwarder.give_back()
-        return None
-    link, pid = forked
-    forwarder.node_started(pid)
-    status = _follow(link, pid)
+        status = None
     if status is None:
         forwarder.give_back()
     return status
 
 
-def _fork_node(name: str, target: str, args: list[Any]) -> tuple[socket.socket, int] | None:
-    """The link to the server and the pid of the node it forked; None if no server forked it."""
+def _fork_node(name: str, target: str, args: list[Any], forwarder: _Forwarder) -> int | None:
+    """The status of the node the server forked, or None if it did not fork it; raises NotServed
+    saying why no server could."""
     request = {
         "target": target,
         "args": args,
@@ -142,59 +147,196 @@ def _fork_node(name: str, target: str, args: list[Any]) -> tuple[socket.socket, 
         "process": process_settings.read(),
     }
     modules = list(dict.fromkeys([*PRELOAD, target.split(":", 1)[0]]))
-    # A stale server stops listening as it answers, so the second try starts a fresh one.
-    for _ in range(2):
-        link = _connect(name, modules)
-        if link is None:
-            return None
-        reply = _ask(link, request)
-        if reply is not None and "pid" in reply:
-            return link, int(reply["pid"])
-        link.close()
-        # The node may say it cannot take the script's settings before the server says it forked it.
-        if reply is not None and ("error" in reply or "unfit" in reply):
-            _say_not_forked(reply)
-            return None
-    return None
+    folder = server_link.open_socket_folder()
+    try:
+        # A stale server gives up its name as it answers, so the second try starts a fresh one.
+        for _ in range(2):
+            link, server = _connect(folder, name, modules)
+            with link:
+                status = _Node(link, server, forwarder).follow(request)
+            if status is not _TRY_AGAIN:
+                return status
+    finally:
+        os.close(folder)
+    raise NotServed(f"the fork server at {server_link.socket_path(name)} did not fork the node")
 
 
-def _say_not_forked(reply: dict[str, Any]) -> None:
-    reason = reply["error"] if "error" in reply else f"the node cannot take {reply['unfit']}"
-    print(f"fork server: {reason}; starting the node in this process", file=sys.stderr)
+_TRY_AGAIN: Any = object()
 
 
-def _connect(name: str, modules: list[str]) -> socket.socket | None:
-    link = _try_connect(name)
-    if link is not None:
-        return link
-    _start_server(name, modules)
-    deadline = time.monotonic() + SERVER_START_WAIT
-    while time.monotonic() < deadline:
+class _Node:
+    """The forked node as the script follows it: the server's and the node's messages on the link."""
+
+    def __init__(self, link: socket.socket, server: int, forwarder: _Forwarder) -> None:
+        self.link = link
+        self.server = server
+        self.forwarder = forwarder
+        self.pid: int | None = None
+        self.watch: int | None = None  # a descriptor of the node's process, once checked
+        self.ended = False  # the watched process has ended
+        self.own_report: int | None = None
+
+    def follow(self, request: dict[str, Any]) -> int | None:
+        """The node's status; None when it was not forked here; _TRY_AGAIN when the server said
+        it is stale or closed the link unanswered."""
+        streams = [fd for fd in server_link.STREAMS if _is_open(fd)]
+        server_link.send(self.link, {**request, "streams": streams}, streams)
+        deadline = time.monotonic() + REPLY_WAIT
+        try:
+            while True:
+                waited: list[Any] = [self.link]
+                if self.watch is not None and not self.ended:
+                    waited.append(self.watch)
+                timeout = None if self.pid is not None else max(0.0, deadline - time.monotonic())
+                if self.ended:
+                    timeout = max(0.0, deadline - time.monotonic())
+                ready, _, _ = select.select(waited, [], [], timeout)
+                if not ready:
+                    return self._no_report()
+                if self.watch in ready:
+                    self.ended = True
+                    deadline = time.monotonic() + STATUS_WAIT
+                    continue
+                outcome = self._read()
+                if outcome is not None:
+                    return None if outcome is _NOT_FORKED else outcome
+        finally:
+            if self.watch is not None:
+                os.close(self.watch)
+
+    def _read(self) -> Any:
+        try:
+            message, fds = server_link.receive(self.link)
+        except (OSError, ValueError):
+            message, fds = None, []
+        for fd in fds:
+            os.close(fd)
+        if message is None:
+            # The server and the node have both closed the link: neither runs any more.
+            if self.pid is None:
+                return _TRY_AGAIN
+            return self.own_report if self.own_report is not None else self._lost()
+        if "exit" in message:
+            return int(message["exit"])
+        if "node_exit" in message:
+            self.own_report = int(message["node_exit"])
+        elif "stale" in message:
+            return _TRY_AGAIN
+        elif "error" in message:
+            raise NotServed(str(message["error"]))
+        elif "unfit" in message:
+            print(
+                f"fork server: the node cannot take {message['unfit']}; starting the node in this process",
+                file=sys.stderr,
+            )
+            return _NOT_FORKED
+        elif "pid" in message and self.pid is None:
+            self.pid = int(message["pid"])
+            self.watch = _checked_node(self.pid, self.server)
+            if self.watch is not None:
+                self.forwarder.node_started(self.watch)
+        return None
+
+    def _no_report(self) -> int:
+        if self.pid is None:
+            raise NotServed(f"the fork server (pid {self.server}) did not answer within {REPLY_WAIT:g} s")
+        if self.own_report is not None:
+            return self.own_report
+        print(f"fork server: no exit status came for node {self.pid}; exiting with 1", file=sys.stderr)
+        return 1
+
+    def _lost(self) -> int:
+        print(
+            f"fork server: node {self.pid} ended without reporting its status and the fork server "
+            "that would have is gone (a signal ended the node, or it crashed); exiting with 1",
+            file=sys.stderr,
+        )
+        return 1
+
+
+_NOT_FORKED: Any = object()
+
+
+def _checked_node(pid: int, server: int) -> int | None:
+    """A descriptor of the process ``pid`` once it is checked to be a child of the server, of this
+    user; None when it has already ended (its status follows).  Raises NotServed when it is not
+    such a process: the script never signals a process it has not checked."""
+    try:
+        watch = os.pidfd_open(pid)
+    except ProcessLookupError:
+        return None
+    # Read after the descriptor is open, so the process checked is the one it refers to.
+    try:
+        with open(f"/proc/{pid}/stat", "rb") as stat:
+            parent = int(stat.read().rsplit(b")", 1)[1].split()[1])
+        with open(f"/proc/{pid}/status", "rb") as status:
+            uid = next(int(line.split()[2]) for line in status if line.startswith(b"Uid:"))
+    except (OSError, StopIteration, ValueError, IndexError):
+        os.close(watch)
+        return None
+    if parent != server or uid != os.geteuid():
+        os.close(watch)
+        raise NotServed(
+            f"the fork server (pid {server}) said it forked process {pid}, which is not its child "
+            "of this user; the node is not forked"
+        )
+    return watch
+
+
+def _connect(folder: int, name: str, modules: list[str]) -> tuple[socket.socket, int]:
+    """A link to this user's server ``name`` and the server's pid, starting the server if none has
+    the name; raises NotServed when none comes up."""
+    connected = _try_connect(folder, name)
+    if connected is not None:
+        return connected
+    started = time.monotonic()
+    if not _name_claimed(folder, name):
+        _start_server(name, modules)
+    while time.monotonic() < started + SERVER_START_WAIT:
         time.sleep(0.005)
-        link = _try_connect(name)
-        if link is not None:
-            return link
-    return None
+        connected = _try_connect(folder, name)
+        if connected is not None:
+            return connected
+        if time.monotonic() > started + SERVER_CLAIM_WAIT and not _name_claimed(folder, name):
+            break  # the server it started failed, or gave up the name
+    raise NotServed(f"no fork server came to listen at {server_link.socket_path(name)}")
 
 
-def _try_connect(name: str) -> socket.socket | None:
+def _try_connect(folder: int, name: str) -> tuple[socket.socket, int] | None:
     link = server_link.new_socket()
     try:
-        link.connect(server_link.address(name))
+        link.connect(server_link.address(folder, name))
+        pid, uid, _gid = server_link.peer_credentials(link)
     except (ConnectionRefusedError, FileNotFoundError):
         link.close()
         return None
-    return link
+    except OSError:
+        link.close()
+        raise
+    if uid != os.geteuid():
+        link.close()
+        raise NotServed(f"the socket {server_link.socket_path(name)} is served by uid {uid}, not this user")
+    return link, pid
 
 
-def _ask(link: socket.socket, request: dict[str, Any]) -> dict[str, Any] | None:
-    streams = [fd for fd in server_link.STREAMS if _is_open(fd)]
-    server_link.send(link, {**request, "streams": streams}, streams)
+def _name_claimed(folder: int, name: str) -> bool:
+    """Whether a server holds the lock on ``name`` (is starting, or listens)."""
     try:
-        reply, _ = server_link.receive(link)
-    except (ConnectionResetError, ValueError):
-        return None
-    return reply
+        lock = os.open(
+            server_link.lock_file(name),
+            os.O_RDONLY | os.O_CREAT | os.O_NOFOLLOW | os.O_CLOEXEC,
+            0o600,
+            dir_fd=folder,
+        )
+    except OSError:
+        return False
+    try:
+        fcntl.flock(lock, fcntl.LOCK_SH | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(lock)
+    return False
 
 
 def _is_open(fd: int) -> bool:
@@ -225,33 +367,6 @@ def _start_server(name: str, modules: list[str]) -> None:
             os.execve(sys.executable, command, environment)
     finally:
         os._exit(0)
-
-
-def _follow(link: socket.socket, pid: int) -> int | None:
-    """Wait for the forked node to end: its status as the server reports it, or None when the node
-    could not take the script's process settings and did not run."""
-    try:
-        watch: int | None = os.pidfd_open(pid)
-    except OSError:
-        watch = None  # it has already ended: the server's report follows
-    waited_on: list[socket.socket | int] = [link] if watch is None else [link, watch]
-    ready, _, _ = select.select(waited_on, [], [])
-    # Either the link speaks (a report, or the server's end) or the node ended and its report is due.
-    if link in ready or select.select([link], [], [], STATUS_WAIT)[0]:
-        try:
-            report, _ = server_link.receive(link)
-        except (OSError, ValueError):
-            report = None
-        if report is not None and "unfit" in report:
-            _say_not_forked(report)
-            link.close()
-            return None
-        if report is not None:
-            return int(report["exit"])
-        if watch is not None:
-            select.select([watch], [], [])  # the server is gone: the node's end is all there is to see
-    print(f"fork server: no exit status came for node {pid}; exiting with 1", file=sys.stderr)
-    return 1
 
 
 def _exit_as(status: int) -> None:

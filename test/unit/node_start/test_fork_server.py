@@ -7,14 +7,17 @@ the first script of a test starts that server, as the first node of a roslaunch 
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
 import resource
+import shutil
 import signal
 import socket
 import subprocess
 import sys
+import tempfile
 import threading
 import time
 import uuid
@@ -108,11 +111,16 @@ class Folder:
 
 
 @pytest.fixture
-def folder(tmp_path: Path):
+def folder(tmp_path: Path, monkeypatch: pytest.MonkeyPatch):
     server = f"plp-rosplan-test-{uuid.uuid4().hex[:12]}"
+    # a socket folder of the test's own, short enough for a socket address
+    cache = tempfile.mkdtemp(prefix="plp-test-")
+    monkeypatch.setenv("XDG_CACHE_HOME", cache)
+    monkeypatch.delenv("XDG_RUNTIME_DIR", raising=False)
     yield Folder(tmp_path, server)
     for pid in _server_pids(server):
         os.kill(pid, signal.SIGTERM)
+    shutil.rmtree(cache, ignore_errors=True)
 
 
 def _server_pids(server: str) -> list[int]:
@@ -126,6 +134,18 @@ def _server_pids(server: str) -> list[int]:
             if server.encode() in command and b"plp_rosplan.node_start.fork_server" in command:
                 pids.append(int(entry.name))
     return pids
+
+
+def _listen_as_server(name: str) -> socket.socket:
+    """A stand-in for the server ``name``, where the scripts look for it."""
+    folder = server_link.open_socket_folder()
+    with contextlib.suppress(FileNotFoundError):
+        os.unlink(server_link.socket_file(name), dir_fd=folder)
+    listener = server_link.new_socket()
+    listener.bind(server_link.address(folder, name))
+    os.close(folder)
+    listener.listen(8)
+    return listener
 
 
 def _wait_until(condition, what: str, limit: float = 20.0) -> None:
@@ -198,16 +218,16 @@ def test_settings_a_process_cannot_take_are_named():
 
 def test_a_node_that_cannot_take_the_scripts_settings_runs_in_the_script(folder):
     """The node forked for the script reports it could not take the script's settings."""
-    listener = server_link.new_socket()
-    listener.bind(server_link.address(folder.server))
-    listener.listen(8)
+    listener = _listen_as_server(folder.server)
 
     def fork_an_unfit_node() -> None:
         link, _ = listener.accept()
         link.recv(server_link.MAX_MESSAGE)
-        server_link.send(link, {"pid": os.getpid()})
-        server_link.send(link, {"unfit": "its limit RLIMIT_NOFILE 10/10 (not permitted)"})
-        link.recv(16)  # until the script closes the link
+        with subprocess.Popen(["sleep", "30"]) as node:
+            server_link.send(link, {"pid": node.pid})
+            server_link.send(link, {"unfit": "its limit RLIMIT_NOFILE 10/10 (not permitted)"})
+            link.recv(16)  # until the script closes the link
+            node.kill()
         link.close()
 
     server = threading.Thread(target=fork_an_unfit_node, daemon=True)
@@ -275,9 +295,7 @@ def test_the_off_switch_runs_the_node_in_the_script(folder):
 
 def test_a_server_that_never_forks_leaves_the_node_to_the_script(folder):
     """Something listens under the server's name but closes every connection unanswered."""
-    listener = server_link.new_socket()
-    listener.bind(server_link.address(folder.server))
-    listener.listen(8)
+    listener = _listen_as_server(folder.server)
     served: list[int] = []
 
     def refuse() -> None:
