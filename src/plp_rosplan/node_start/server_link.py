@@ -26,7 +26,6 @@ Messages are JSON objects:
 from __future__ import annotations
 
 import contextlib
-import hashlib
 import json
 import os
 import re
@@ -108,7 +107,8 @@ def socket_file(name: str) -> str:
     """The name of the socket's file in the socket folder."""
     if _PLAIN_NAME.fullmatch(name):
         return name
-    return "server-" + hashlib.sha256(name.encode()).hexdigest()[:32]
+    data = name.encode()
+    return f"server-{zlib.crc32(data):08x}{zlib.adler32(data):08x}"
 
 
 def lock_file(name: str) -> str:
