@@ -380,3 +380,29 @@ def test_a_message_that_is_not_a_json_object_is_refused_and_its_descriptors_clos
         assert server_link.receive(ours) == ({"pid": 7}, [])
         theirs.close()
         assert server_link.receive(ours) == (None, [])
+
+
+def test_the_socket_folder_is_the_users_runtime_folder_only_when_that_is_private(tmp_path, monkeypatch):
+    runtime = tmp_path / "run"
+    runtime.mkdir(mode=0o700)
+    monkeypatch.setenv("XDG_RUNTIME_DIR", str(runtime))
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "cache"))
+    assert server_link.socket_folder_path() == str(runtime / "plp_rosplan")
+    runtime.chmod(0o755)
+    assert server_link.socket_folder_path() == str(tmp_path / "cache" / "plp_rosplan" / "fork_server")
+    folder = server_link.open_socket_folder()
+    try:
+        made = os.fstat(folder)
+        assert (made.st_uid, made.st_mode & 0o777) == (os.geteuid(), 0o700)
+    finally:
+        os.close(folder)
+
+
+def test_a_long_or_unusual_server_name_still_makes_a_short_socket_address():
+    plain = "plp_rosplan-fork-server-0-0123abcd"
+    assert server_link.socket_file(plain) == plain
+    for name in ("x" * 300, "../elsewhere", "a/b"):
+        file_name = server_link.socket_file(name)
+        assert "/" not in file_name and len(file_name) < 40
+        assert len(server_link.address(12345, name).encode()) < 108
+    assert server_link.socket_file("a/b") != server_link.socket_file("a/c")
