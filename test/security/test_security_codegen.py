@@ -464,3 +464,35 @@ def test_every_glue_name_reaching_a_generated_file_is_checked_at_its_line():
         (6, 'message_table file "$(eval 1).yaml"'),
     ]
     assert all(d.is_error and "\n" not in str(d) for d in sink.diagnostics)
+
+
+@pytest.mark.parametrize(
+    ("old", "new"),
+    [
+        ('message_type="nav_msgs/Odometry"', 'message_type="planted_module.Odometry"'),
+        ('message_type="nav_msgs/Odometry"', 'message_type="planted_module.msg.sub.Odometry"'),
+        (
+            "  <parameter_location>",
+            '  <import from="planted_module"><python_class>Odometry</python_class></import>\n'
+            "  <parameter_location>",
+        ),
+    ],
+    ids=["type module", "nested type module", "import"],
+)
+def test_a_glue_file_cannot_make_the_checker_import_a_module_of_its_choosing(
+    tmp_path, capsys, monkeypatch, old, new
+):
+    """Importing a module runs it: a glue file may name only a ROS package's msg or srv module, so a
+    module planted beside the PLPs (or anywhere on the path) is never imported by validate."""
+    marker = tmp_path / "imported"
+    planted = tmp_path / "path"
+    planted.mkdir()
+    (planted / "planted_module.py").write_text(f"open({str(marker)!r}, 'w').close()\n")
+    monkeypatch.syspath_prepend(str(planted))
+    glue, line = _hostile_library(tmp_path / "plps", old, new)
+    with pytest.raises(SystemExit) as exit_status:
+        cli.main(["validate", "--check-imports", str(tmp_path / "plps")])
+    assert exit_status.value.code == 1
+    errors = [e for e in capsys.readouterr().out.splitlines() if ": error: " in e]
+    assert errors and errors[0].startswith(f"{glue}:{line}: error: ")
+    assert not marker.exists()

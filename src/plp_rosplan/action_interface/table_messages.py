@@ -11,13 +11,14 @@ from typing import Any
 
 import genpy
 
+from plp_rosplan.plp.glue import is_ros_message_module
 from plp_rosplan.plp.message_table import Table, TableEntry, TableError
 
 
 def message_class(type_name: str) -> type:
     """``pkg/Type`` -> the genpy class ``pkg.msg.Type``; raises ValueError saying why not."""
     package, slash, name = type_name.partition("/")
-    if not slash or not package or not name:
+    if not slash or not is_ros_message_module(f"{package}.msg") or not name.isidentifier():
         raise ValueError(f"'{type_name}' is not a message type such as geometry_msgs/Pose2D")
     try:
         module = importlib.import_module(f"{package}.msg")

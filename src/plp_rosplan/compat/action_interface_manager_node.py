@@ -44,6 +44,7 @@ from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, KnowledgeBaseError
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.action_effects import FactUpdate
 from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_REASON, FeedbackStatus
+from plp_rosplan.plp.glue import is_ros_message_module
 from plp_rosplan.ros_node_support import param
 
 SERVER_WAIT = 10.0  # s, per attempt to reach an action server or service
@@ -62,6 +63,8 @@ def _rosparam(name: str) -> Any:
 
 
 def _import(package: str, kind: str, name: str) -> Any:
+    if not is_ros_message_module(f"{package}.{kind}"):
+        raise ConfigError(f"{package}/{name} is not a ROS type: its package must be a ROS package name")
     try:
         return getattr(importlib.import_module(f"{package}.{kind}"), name)
     except (ImportError, AttributeError) as error:

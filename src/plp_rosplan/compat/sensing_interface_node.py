@@ -48,6 +48,7 @@ from plp_rosplan.compat.sensing_config import (
 )
 from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, KnowledgeBaseError
+from plp_rosplan.plp.glue import is_ros_message_module
 from plp_rosplan.ros_node_support import param
 
 _FIND = re.compile(r"\$\(find ([^)\s]+)\)")
@@ -70,6 +71,8 @@ def _load_script(path: str, kb_attribute: Callable[[str], list]) -> ModuleType:
 
 def _import(ros_type: str, kind: str) -> Any:
     package, _, name = ros_type.partition("/")
+    if not is_ros_message_module(f"{package}.{kind}"):
+        raise SensingConfigError(f"{ros_type} is not a ROS type such as std_msgs/Bool")
     try:
         return getattr(importlib.import_module(f"{package}.{kind}"), name)
     except (ImportError, AttributeError) as error:

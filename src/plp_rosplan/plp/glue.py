@@ -62,7 +62,8 @@ Binding and ``field_value`` expressions use the PLP expression language; there, 
 Names are held to ROS's grammars when the file is read (:func:`check_names`), because they reach
 the files ``plp generate`` writes and the names the dispatcher registers: a channel name is a ROS
 graph resource name (``/move_base/result``, ``~cmd``, ``/${robot}/arm``), a type ``pkg/Type``, a
-dotted Python name or a class name, an import a dotted module name, a message table's file name has
+Python name in a package's ``msg`` or ``srv`` module or a class name, an import such a module (no
+other module is ever imported for a glue file), a message table's file name has
 no ``$`` (roslaunch, which loads the table, would read ``$(...)`` as a substitution).
 """
 
@@ -463,8 +464,13 @@ MESSAGE_TYPE_RULE = (
 _GRAPH_NAME = re.compile(r"[~/A-Za-z][A-Za-z0-9_/]*")
 _ROBOT_TEMPLATE = re.compile(r"\$\{\s*[A-Za-z_][A-Za-z0-9_]*\s*\}")
 _IDENTIFIER = r"[A-Za-z_][A-Za-z0-9_]*"
-_MESSAGE_TYPE = re.compile(rf"[A-Za-z][A-Za-z0-9_]*/[A-Za-z][A-Za-z0-9_]*|{_IDENTIFIER}(\.{_IDENTIFIER})*")
-_PYTHON_MODULE = re.compile(rf"{_IDENTIFIER}(\.{_IDENTIFIER})*")
+# Python names of types and imports are those of a ROS package's generated message or service module:
+# importing any other module would run whatever code it holds.
+_ROS_MODULE = r"[A-Za-z][A-Za-z0-9_]*\.(msg|srv)"
+_MESSAGE_TYPE = re.compile(
+    rf"[A-Za-z][A-Za-z0-9_]*/[A-Za-z][A-Za-z0-9_]*|{_ROS_MODULE}\.{_IDENTIFIER}|{_IDENTIFIER}"
+)
+_PYTHON_MODULE = re.compile(_ROS_MODULE)
 _FIELD_TYPE = re.compile(r"[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)?(\[[0-9]*\])?")
 
 
@@ -475,6 +481,12 @@ def is_ros_name(text: str, *, namespace: bool = False) -> bool:
     if _GRAPH_NAME.fullmatch(name) is None or "//" in name:
         return False
     return namespace or not (name.endswith("/") or name == "~")
+
+
+def is_ros_message_module(module: str) -> bool:
+    """Whether ``module`` is a ROS package's generated ``msg`` or ``srv`` module, the only modules a
+    glue file may have imported."""
+    return _PYTHON_MODULE.fullmatch(module) is not None
 
 
 def is_message_type(text: str) -> bool:
@@ -511,7 +523,8 @@ def check_names(glue: Glue, sink: DiagnosticSink) -> None:
         if imported.module and _PYTHON_MODULE.fullmatch(imported.module.strip()) is None:
             sink.error(
                 imported.line,
-                f"import from {shown(imported.module)} is not a Python module name such as geometry_msgs.msg",
+                f"import from {shown(imported.module)} is not the message or service module of a ROS "
+                "package, such as geometry_msgs.msg or std_srvs.srv",
             )
         for name in imported.classes:
             if name and re.fullmatch(_IDENTIFIER, name) is None:
@@ -572,6 +585,8 @@ def check_types(glue: Glue, sink: DiagnosticSink, *, check_imports: bool) -> Non
 
 
 def _import_problem(type_name: TypeName) -> str | None:
+    if not is_ros_message_module(type_name.module):
+        return None  # check_names reports it; importing it would run it
     try:
         module = importlib.import_module(type_name.module)
     except Exception as error:  # any failure of a third-party import is only reported

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from plp_rosplan.plp.expressions import FieldPath
-from plp_rosplan.plp.glue import Channel, MessagePart
+from plp_rosplan.plp.glue import Channel, MessagePart, is_ros_message_module
 
 NUMERIC_TYPES = frozenset(
     {
@@ -68,7 +68,11 @@ class ChannelTypes:
 
 
 def import_class(module: str, name: str) -> type:
-    """The class ``name`` of ``module``; :class:`MessageTypeError` says why it cannot be had."""
+    """The class ``name`` of ``module``; :class:`MessageTypeError` says why it cannot be had.  Only
+    a ROS package's ``msg`` or ``srv`` module is imported: any other would run code a glue file
+    chose."""
+    if not is_ros_message_module(module):
+        raise MessageTypeError(f"{module} is not the msg or srv module of a ROS package")
     try:
         imported = importlib.import_module(module)
     except Exception as error:  # a broken third-party package is reported, not raised through
@@ -83,6 +87,8 @@ def import_class(module: str, name: str) -> type:
 
 def check_action_name(module: str, written: str, base: str) -> None:
     """One clear error for a misspelt action type, naming the actions the package has."""
+    if not is_ros_message_module(module):
+        return  # reported by import_class
     try:
         imported = importlib.import_module(module)
     except Exception:  # reported by import_class with the reason
