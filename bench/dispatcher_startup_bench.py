@@ -96,8 +96,8 @@ import time
 t = [time.perf_counter()]
 import rospy
 t.append(time.perf_counter())
-from plp_rosplan.action_interface import dispatcher_node
-from plp_rosplan.action_interface.configure import import_types
+from plp_rosplan.plp_dispatcher import dispatcher_node
+from plp_rosplan.plp_dispatcher.configure import import_types
 from plp_rosplan.compiler.mapping import action_mapping
 from plp_rosplan.plp.library_loader import load_library
 t.append(time.perf_counter())

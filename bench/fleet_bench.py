@@ -15,7 +15,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from plp_rosplan.planning.planners import PlanningResult
+from plp_rosplan.planner.backends import PlanningResult
 
 ROOT = Path(__file__).resolve().parents[1]
 FLEET = ROOT / "plps_fleet"
@@ -76,7 +76,7 @@ def engine(result: PlanningResult) -> str:
 def main() -> None:
     from plp_rosplan.compiler.compilation import compile_library, write_outputs
     from plp_rosplan.pddl.reader import read_problem
-    from plp_rosplan.planning.planners import EmbeddedPlanner, PlanningRequest
+    from plp_rosplan.planner.backends import EmbeddedPlanner, PlanningRequest
     from plp_rosplan.plp.library_loader import load_library
 
     compilation = compile_library(load_library(FLEET))

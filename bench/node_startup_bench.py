@@ -12,7 +12,7 @@ its last service registered with the master; and, on the first start, the CPU it
 of the 3 s after that (what it takes from the nodes still starting).  The knowledge base also
 prints the time it says it took to load the domain and problem.
 
-Then the embedded planner's worker (``python -m plp_rosplan.planning.embedded_worker``, as the
+Then the embedded planner's worker (``python -m plp_rosplan.planner.embedded_worker``, as the
 planner node starts it): CPU at its ready line, at its answer to the demo's first planning request
 (with the forked search child and Fast Downward's processes), once it has stood idle after that
 answer (the engines it may load then), and at its answer to a second request.  Last, where each
@@ -291,7 +291,7 @@ def bench_worker(domain: Path, problem: Path) -> None:
     environment = dict(os.environ, PYTHONUNBUFFERED="1")
     started = time.perf_counter()
     worker = subprocess.Popen(
-        [sys.executable, "-m", "plp_rosplan.planning.embedded_worker"],
+        [sys.executable, "-m", "plp_rosplan.planner.embedded_worker"],
         stdin=subprocess.PIPE,
         stdout=subprocess.PIPE,
         text=True,
@@ -369,7 +369,7 @@ def import_seconds(module: str) -> tuple[float, float]:
 
 def bench_imports() -> None:
     print(f"{'imports, wall s':<48} {'rospy':>6} {'module':>6}")
-    modules = [spec.module for spec in NODES] + ["plp_rosplan.planning.embedded_worker"]
+    modules = [spec.module for spec in NODES] + ["plp_rosplan.planner.embedded_worker"]
     for module in modules:
         rospy_s, module_s = import_seconds(module)
         print(f"  {module:<46} {rospy_s:>6.3f} {module_s:>6.3f}")

@@ -176,7 +176,7 @@ def dispatch_overheads(procs: Processes, kind: str, work: Path) -> list[float]:
 
 def planner_times() -> tuple[float, float, list[float]]:
     """The worker's start-up (paid once per planner node) and the time per request after it."""
-    from plp_rosplan.planning.planners import EmbeddedPlanner, PlanningRequest
+    from plp_rosplan.planner.backends import EmbeddedPlanner, PlanningRequest
 
     work = tempfile.mkdtemp(prefix="planning_bench_")
     tiny = PlanningRequest(
@@ -228,9 +228,9 @@ def reference_cost(domain: Path, problem: Path, seconds: float, with_aries: bool
     cost search on the temporal problem itself."""
     from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
     from plp_rosplan.pddl.writer import write_domain
-    from plp_rosplan.planning import fast_downward
-    from plp_rosplan.planning.plan_command import plan_files
-    from plp_rosplan.planning.sequential_form import sequential_domain
+    from plp_rosplan.planner import fast_downward
+    from plp_rosplan.planner.plan_command import plan_files
+    from plp_rosplan.planner.sequential_form import sequential_domain
 
     parsed = read_domain_file(str(domain))
     form = sequential_domain(parsed, read_problem_file(str(problem), parsed))
@@ -262,7 +262,7 @@ def _cost(quality: str) -> float | None:
 
 
 def scale_table(quick: bool, reference_seconds: float) -> None:
-    from plp_rosplan.planning.plan_command import plan_files
+    from plp_rosplan.planner.plan_command import plan_files
 
     work = Path(tempfile.mkdtemp(prefix="planning_scale_"))
     domain, facts = compiled_coffee(work)
@@ -332,8 +332,8 @@ def corpus(work: Path) -> list[tuple[str, Path, Path]]:
 
 
 def coverage_table(quick: bool) -> None:
-    from plp_rosplan.planning.engine_registry import ENGINES
-    from plp_rosplan.planning.plan_command import plan_files
+    from plp_rosplan.planner.engine_registry import ENGINES
+    from plp_rosplan.planner.plan_command import plan_files
 
     seconds = 10.0 if quick else 30.0
     work = Path(tempfile.mkdtemp(prefix="planning_coverage_"))
@@ -373,7 +373,7 @@ def coverage_table(quick: bool) -> None:
 def demo_latency(quick: bool) -> None:
     """The demo as ``make demo`` runs it: launch -> first attempt, plan, first dispatch; failure ->
     next dispatch (targets <= 3 s and <= 1 s)."""
-    from plp_rosplan.planning.plan import FeedbackStatus
+    from plp_rosplan.plans.plan_model import FeedbackStatus
 
     print(
         "\ndemo latency (roslaunch plp_rosplan demo.launch; t = 0 when the demo launches the system, "

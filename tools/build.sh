@@ -14,7 +14,7 @@ for pkg in rosplan_dispatch_msgs rosplan_knowledge_msgs; do
   ln -sfn "$root/rosplan_msgs/$pkg" "$ws/src/$pkg"
 done
 # ROSPlan's package names (launch files, executables, the C++ action-interface base).
-for pkg in "$root"/rosplan_compat/rosplan_*/; do
+for pkg in "$root"/rosplan_packages/rosplan_*/; do
   ln -sfn "${pkg%/}" "$ws/src/$(basename "$pkg")"
 done
 # Packages the tests run, written as other people's code (they import nothing of plp_rosplan): a module
@@ -25,7 +25,7 @@ done
 
 interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs test/packages CMakeLists.txt -type f \
   2>/dev/null || true
-  find rosplan_compat \( -name CMakeLists.txt -o -name package.xml -o -name '*.cmake' \) 2>/dev/null || true; } \
+  find rosplan_packages \( -name CMakeLists.txt -o -name package.xml -o -name '*.cmake' \) 2>/dev/null || true; } \
   | sort | md5sum)"
 force=()
 if [ "$(cat "$ws/.interfaces" 2>/dev/null)" != "$interface_list" ]; then force=(--force-cmake); fi

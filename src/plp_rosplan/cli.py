@@ -14,11 +14,11 @@ import os
 import sys
 
 COMMAND_MODULES: dict[str, str] = {
-    "validate": "plp_rosplan.action_interface.problem_validate_command",  # and --problem
+    "validate": "plp_rosplan.generator.problem_validate_command",  # and --problem
     "compile": "plp_rosplan.compiler.compile_command",
-    "generate": "plp_rosplan.action_interface.generate_command",
-    "load-table": "plp_rosplan.action_interface.load_table_command",
-    "scaffold": "plp_rosplan.action_interface.scaffold_command",
+    "generate": "plp_rosplan.generator.generate_command",
+    "load-table": "plp_rosplan.kb.load_table_command",
+    "scaffold": "plp_rosplan.generator.scaffold_command",
     "calibrate": "plp_rosplan.monitor.calibrate_command",
 }
 

@@ -12,7 +12,7 @@ import unittest
 import roslaunch
 import rospy
 
-from plp_rosplan.action_interface.dispatchers_client import listening_dispatchers
+from plp_rosplan.plp_dispatcher.dispatchers_client import listening_dispatchers
 
 DISPATCH_TOPIC = "/rosplan_plan_dispatcher/action_dispatch"
 PLANNING_LAUNCH = os.path.join(

@@ -28,7 +28,7 @@ from rosplan_knowledge_msgs.srv import (
 from std_msgs.msg import String
 
 import rostest
-from plp_rosplan.action_interface.scaffold import without_choices
+from plp_rosplan.generator.scaffold import without_choices
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIXTURE = os.path.join(HERE, "..", "fixtures", "go_to_point")

@@ -24,7 +24,7 @@ from rosplan_knowledge_msgs.srv import KnowledgeQueryService
 from std_msgs.msg import String
 
 import rostest
-from plp_rosplan.action_interface.dispatchers_client import listening_dispatchers
+from plp_rosplan.plp_dispatcher.dispatchers_client import listening_dispatchers
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 FIXTURES = os.path.join(HERE, "..", "fixtures", "dispatch")

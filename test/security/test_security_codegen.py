@@ -18,8 +18,8 @@ import pytest
 from lxml import etree
 
 from plp_rosplan import cli
-from plp_rosplan.action_interface import codegen
-from plp_rosplan.action_interface.scaffold import skeleton
+from plp_rosplan.generator import codegen
+from plp_rosplan.generator.scaffold import skeleton
 from plp_rosplan.plp.conditions import ParameterRef
 from plp_rosplan.plp.diagnostics import DiagnosticSink
 from plp_rosplan.plp.expressions import FieldPath

@@ -13,7 +13,7 @@ import pytest
 
 pytest.importorskip("genpy")  # the table's messages are genpy classes: the ROS environment is needed
 
-from plp_rosplan.action_interface.table_messages import table_messages
+from plp_rosplan.kb.table_messages import table_messages
 from plp_rosplan.plp.library_loader import check_glue, check_plp
 from plp_rosplan.plp.message_table import MAX_TABLE_BYTES, read_table
 from plp_rosplan.plp.xmlio import MAX_PLP_FILE_BYTES

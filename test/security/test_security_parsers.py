@@ -15,7 +15,7 @@ from plp_rosplan.pddl.input_limits import (
 )
 from plp_rosplan.pddl.model import PDDLError
 from plp_rosplan.pddl.reader import read_domain, read_domain_file, read_problem, read_problem_file
-from plp_rosplan.planning.plan_command import main
+from plp_rosplan.planner.plan_command import main
 
 DOMAIN = """(define (domain d) (:requirements :strips :typing :numeric-fluents)
   (:types place)

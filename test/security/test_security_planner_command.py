@@ -9,16 +9,16 @@ from pathlib import Path
 
 import pytest
 
-from plp_rosplan.planning.planner_commands import (
+from plp_rosplan.planner.backends import Planners, PlanningRequest
+from plp_rosplan.planner.binary_commands import (
     ALLOW_REQUEST_COMMANDS,
     WRAPPER_MARKER,
     RequestCommandPolicy,
     wrapper_call,
 )
-from plp_rosplan.planning.planners import Planners, PlanningRequest
 
 ROOT = Path(__file__).resolve().parents[2]
-BIN = ROOT / "rosplan_compat" / "rosplan_planning_system" / "common" / "bin"
+BIN = ROOT / "rosplan_packages" / "rosplan_planning_system" / "common" / "bin"
 CONFIGURED = f"timeout 10 {BIN}/popf DOMAIN PROBLEM"
 
 

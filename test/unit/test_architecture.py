@@ -22,12 +22,16 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("pddl", "plp"),
     # What is built on one model: the knowledge base core, the PLP compiler, the rules of a PLP run.
     ("kb", "compiler", "runs"),
-    # Problem, planners, plan text, Esterel graph, plan dispatch, replanning.
+    # Plans: their actions and effects, POPF plan lines, the Esterel graph.
+    ("plans",),
+    # The embedded planner.
+    ("planner",),
+    # The planning system: problem, plan dispatch, replanning, and their nodes.
     ("planning",),
-    # Runtimes over a plan's actions: PLP dispatchers, monitors, ROSPlan-compatible interfaces.
-    ("action_interface", "monitor", "compat"),
-    # What an execution tells a person.
-    ("report",),
+    # Runtimes over a plan's actions: PLP dispatchers, monitors, ROSPlan's YAML-configured interfaces.
+    ("plp_dispatcher", "monitor", "yaml_interfaces"),
+    # What configures the runtimes (the generator), and what an execution tells a person.
+    ("generator", "report"),
     # Programs: the demo, the simulated building, the plp command, how node programs start.
     ("demo", "mock", "cli", "node_start"),
 )

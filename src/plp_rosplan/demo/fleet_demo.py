@@ -12,7 +12,7 @@ import time
 
 import rospy
 
-from plp_rosplan.action_interface.dispatchers_client import listening_dispatchers
+from plp_rosplan.plp_dispatcher.dispatchers_client import listening_dispatchers
 from plp_rosplan.ros_node_support import ACTION_DISPATCH_TOPIC
 
 SUPPORTED_ROBOTS = (1, 2)

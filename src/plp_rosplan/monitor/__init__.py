@@ -1,7 +1,7 @@
 """PLP monitors and profile calibration: is each module performing as its PLP promises?
 
 Layer 4: the run rules it judges by (termination, estimates, distributions, wiring) are
-:mod:`plp_rosplan.runs`, shared with the dispatchers; it imports nothing of ``action_interface``.
+:mod:`plp_rosplan.runs`, shared with the dispatchers; it imports nothing of ``plp_dispatcher``.
 
 Pure core: ``tracker`` (one execution, on the dispatcher's termination rules), ``monitor`` (every
 module, mutex and resource conflicts), ``execution_report`` (the report message fields), ``watch``

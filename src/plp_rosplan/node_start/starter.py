@@ -40,7 +40,7 @@ PRELOAD = (
     "plp_rosplan.planning.nodes.parsing_interface",
     "plp_rosplan.planning.nodes.plan_dispatcher",
     "plp_rosplan.planning.nodes.supervisor_node",
-    "plp_rosplan.action_interface.dispatcher_node",
+    "plp_rosplan.plp_dispatcher.dispatcher_node",
     "plp_rosplan.monitor.monitor_node",
     "plp_rosplan.mock.sim_modules_node",
 )

@@ -23,9 +23,9 @@ from typing import Protocol
 
 from plp_rosplan.kb.items import FACT, INEQUALITY, KnowledgeItem
 from plp_rosplan.pddl.details import OperatorDetails, grounded
-from plp_rosplan.planning.esterel import EsterelPlan, NodeType
-from plp_rosplan.planning.plan import FeedbackStatus, PlanAction, describe_failure
 from plp_rosplan.planning.problem import condition_text
+from plp_rosplan.plans.esterel import EsterelPlan, NodeType
+from plp_rosplan.plans.plan_model import FeedbackStatus, PlanAction, describe_failure
 
 
 @dataclass(frozen=True)

@@ -12,8 +12,8 @@ import random
 from collections.abc import Iterable
 
 from plp_rosplan.pddl.details import OperatorDetails
-from plp_rosplan.planning.action_effects import FactUpdate, PredicateLabels, effect_updates
-from plp_rosplan.planning.plan import PlanAction
+from plp_rosplan.plans.action_effects import FactUpdate, PredicateLabels, effect_updates
+from plp_rosplan.plans.plan_model import PlanAction
 
 
 class MalformedDispatch(ValueError):

@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import IO
 
-from plp_rosplan.planning.plan import FeedbackStatus
+from plp_rosplan.plans.plan_model import FeedbackStatus
 
 OUTCOME_BY_STATUS = {
     FeedbackStatus.SUCCEEDED: "succeeded",

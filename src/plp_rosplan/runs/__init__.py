@@ -1,6 +1,6 @@
 """What a PLP run means, without ROS: the rules the dispatchers and the monitor share.
 
-Layer 2: imports only ``plp``, ``pddl`` and itself; ``action_interface`` and ``monitor`` sit above
+Layer 2: imports only ``plp``, ``pddl`` and itself; ``plp_dispatcher`` and ``monitor`` sit above
 it, and the compiler needs nothing from it (a PLP's numbers for planning are in the PLP model and
 its kind profiles, :mod:`plp_rosplan.plp.kinds`).
 

@@ -16,8 +16,8 @@ from compiler_support import ALTERNATIVES, COFFEE, FIXTURES, REFERENCE
 from plp_rosplan.compiler.compilation import compile_library, write_outputs
 from plp_rosplan.compiler.options import CompileOptions, Mode
 from plp_rosplan.pddl.reader import read_problem_file
-from plp_rosplan.planning.plan_text import read_plan_lines
-from plp_rosplan.planning.planners import Planners, PlanningRequest
+from plp_rosplan.planner.backends import Planners, PlanningRequest
+from plp_rosplan.plans.plan_lines import read_plan_lines
 from plp_rosplan.plp.library_loader import load_library
 
 DELIVERY = {
@@ -151,7 +151,7 @@ def plan_satisficing(domain: Path, problem: Path) -> list[Step]:
     from unified_planning.io import PDDLReader
     from unified_planning.shortcuts import OneshotPlanner
 
-    from plp_rosplan.planning.up_engines import choose_engine, configure_environment, plan_text
+    from plp_rosplan.planner.up_engines import choose_engine, configure_environment, plan_text
 
     configure_environment()
     choice = choose_engine(PDDLReader().parse_problem(str(domain), str(problem)), "aries")

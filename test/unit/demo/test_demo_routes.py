@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from plp_rosplan.cli import run as plp
-from plp_rosplan.planning.planners import EmbeddedPlanner, Outcome, PlanningRequest
+from plp_rosplan.planner.backends import EmbeddedPlanner, Outcome, PlanningRequest
 
 PLPS = Path(__file__).resolve().parents[3] / "plps"
 DOOR_ROUTE = {

@@ -4,11 +4,11 @@ from pathlib import Path
 
 import pytest
 
-from plp_rosplan.action_interface.configure import ConfigurationError, DispatcherSettings, configure
-from plp_rosplan.action_interface.fleet_dispatch import OutOfServiceOnTimeout, serves
 from plp_rosplan.kb.items import REMOVE_KNOWLEDGE
-from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FeedbackStatus, PlanAction
+from plp_rosplan.plans.plan_model import CANCEL_ACTION, FAILURE_MODE, FeedbackStatus, PlanAction
 from plp_rosplan.plp.library_loader import load_library
+from plp_rosplan.plp_dispatcher.configure import ConfigurationError, DispatcherSettings, configure
+from plp_rosplan.plp_dispatcher.fleet_dispatch import OutOfServiceOnTimeout, serves
 
 FLEET = Path(__file__).resolve().parents[3] / "plps_fleet"
 

@@ -3,8 +3,8 @@
 from dataclasses import dataclass, field
 
 from plp_rosplan.planning.dispatch import DispatchOptions, EsterelDispatch, SimpleDispatch
-from plp_rosplan.planning.esterel import EdgeType, EsterelNode, EsterelPlan, NodeType
-from plp_rosplan.planning.plan import CANCEL_ACTION, FeedbackStatus, PlanAction
+from plp_rosplan.plans.esterel import EdgeType, EsterelNode, EsterelPlan, NodeType
+from plp_rosplan.plans.plan_model import CANCEL_ACTION, FeedbackStatus, PlanAction
 
 ENABLED, SUCCEEDED, FAILED = FeedbackStatus.ENABLED, FeedbackStatus.SUCCEEDED, FeedbackStatus.FAILED
 

@@ -7,10 +7,10 @@ pytest.importorskip("rosplan_dispatch_msgs.msg")
 from plp_rosplan.kb.convert import details_to_msg, operator_details_from_msg
 from plp_rosplan.pddl.details import grounded, operator_details
 from plp_rosplan.pddl.reader import read_domain, read_domain_file
-from plp_rosplan.planning.esterel import build_esterel_plan
 from plp_rosplan.planning.nodes.message_conversion import action_of, dispatch_msg, esterel_msg, esterel_of
-from plp_rosplan.planning.plan import PlanAction
-from plp_rosplan.planning.plan_text import bind_plan, read_plan_lines
+from plp_rosplan.plans.esterel import build_esterel_plan
+from plp_rosplan.plans.plan_lines import bind_plan, read_plan_lines
+from plp_rosplan.plans.plan_model import PlanAction
 
 
 def test_constants_survive_the_domain_operator_message():

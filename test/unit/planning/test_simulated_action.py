@@ -5,8 +5,8 @@ import pytest
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE
 from plp_rosplan.pddl.details import operator_details
 from plp_rosplan.pddl.reader import read_domain_file
-from plp_rosplan.planning.plan import PlanAction
 from plp_rosplan.planning.simulated_action import MalformedDispatch, SimulatedBehaviour
+from plp_rosplan.plans.plan_model import PlanAction
 
 
 def behaviour(pddl_dir, name, **kwargs):

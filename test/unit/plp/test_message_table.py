@@ -3,7 +3,7 @@
 import pytest
 from geometry_msgs.msg import Point, Pose2D
 
-from plp_rosplan.action_interface.table_messages import table_messages
+from plp_rosplan.kb.table_messages import table_messages
 from plp_rosplan.plp.message_table import TableError, read_table
 
 

@@ -3,7 +3,7 @@ import json
 
 import pytest
 
-from plp_rosplan.planning.plan import FeedbackStatus
+from plp_rosplan.plans.plan_model import FeedbackStatus
 from plp_rosplan.report.journal import Journal
 from plp_rosplan.report.timeline import draw_timeline
 

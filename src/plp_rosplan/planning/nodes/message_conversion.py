@@ -11,8 +11,8 @@ from rosplan_dispatch_msgs.msg import (
 )
 from rosplan_dispatch_msgs.msg import EsterelPlan as EsterelPlanMsg
 
-from plp_rosplan.planning.esterel import EsterelEdge, EsterelNode, EsterelPlan, NodeType
-from plp_rosplan.planning.plan import PlanAction
+from plp_rosplan.plans.esterel import EsterelEdge, EsterelNode, EsterelPlan, NodeType
+from plp_rosplan.plans.plan_model import PlanAction
 
 
 def dispatch_msg(action: PlanAction) -> ActionDispatch:

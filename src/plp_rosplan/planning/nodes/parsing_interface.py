@@ -19,10 +19,10 @@ from plp_rosplan.kb.items import KnowledgeItem
 from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT, KnowledgeBaseError
 from plp_rosplan.pddl.details import OperatorDetails
-from plp_rosplan.planning.esterel import build_esterel_plan
 from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.message_conversion import complete_plan_msg, esterel_msg
-from plp_rosplan.planning.plan_text import PlanTextError, bind_plan, read_plan_lines
+from plp_rosplan.plans.esterel import build_esterel_plan
+from plp_rosplan.plans.plan_lines import PlanTextError, bind_plan, read_plan_lines
 from plp_rosplan.ros_node_support import param, private_name
 
 SIMPLE, ESTEREL = "simple", "esterel"

@@ -40,11 +40,11 @@ from plp_rosplan.planning.dispatch import (
     RealClock,
     SimpleDispatch,
 )
-from plp_rosplan.planning.dot import DispatchView, plan_graph_dot
-from plp_rosplan.planning.esterel import EsterelPlan
 from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.message_conversion import action_of, dispatch_msg, esterel_of
-from plp_rosplan.planning.plan import PlanAction
+from plp_rosplan.plans.dot import DispatchView, plan_graph_dot
+from plp_rosplan.plans.esterel import EsterelPlan
+from plp_rosplan.plans.plan_model import PlanAction
 from plp_rosplan.ros_node_support import fail_service, param, private_name
 
 SIMPLE, ESTEREL = "simple", "esterel"

@@ -26,9 +26,7 @@ from rosplan_dispatch_msgs.srv import PlanningService, PlanningServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty, EmptyResponse
 
-from plp_rosplan.planning.inbox import Inbox
-from plp_rosplan.planning.planner_commands import ALLOW_REQUEST_COMMANDS, RequestCommandPolicy, wrapper_call
-from plp_rosplan.planning.planners import (
+from plp_rosplan.planner.backends import (
     DEFAULT_QUIET_WINDOW,
     EMBEDDED,
     Planners,
@@ -36,6 +34,8 @@ from plp_rosplan.planning.planners import (
     PlanningResult,
     with_trailing_slash,
 )
+from plp_rosplan.planner.binary_commands import ALLOW_REQUEST_COMMANDS, RequestCommandPolicy, wrapper_call
+from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.ros_node_support import fail_service, param, private_name
 
 # ROSPlan's values when the parameters are unset (except the planner: embedded instead of POPF).

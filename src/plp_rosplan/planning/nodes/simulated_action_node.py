@@ -22,10 +22,16 @@ from rosplan_knowledge_msgs.msg import DomainFormula
 from plp_rosplan.kb.convert import formula_to_msg
 from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT, KnowledgeBaseError
-from plp_rosplan.planning.action_effects import FactUpdate, undo
 from plp_rosplan.planning.nodes.message_conversion import action_of
-from plp_rosplan.planning.plan import CANCEL_ACTION, FAILURE_MODE, FAILURE_REASON, FeedbackStatus, PlanAction
 from plp_rosplan.planning.simulated_action import SimulatedBehaviour
+from plp_rosplan.plans.action_effects import FactUpdate, undo
+from plp_rosplan.plans.plan_model import (
+    CANCEL_ACTION,
+    FAILURE_MODE,
+    FAILURE_REASON,
+    FeedbackStatus,
+    PlanAction,
+)
 from plp_rosplan.ros_node_support import param, private_name
 
 _ATOM_LISTS = (

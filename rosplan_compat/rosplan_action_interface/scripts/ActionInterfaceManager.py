@@ -1,6 +1,0 @@
-#!/usr/bin/env python3
-"""ROSPlan's Python action interface node, run by plp_rosplan."""
-
-from plp_rosplan.compat.action_interface_manager_node import main
-
-main()

@@ -1,6 +1,0 @@
-#!/usr/bin/env python3
-"""ROSPlan's sensing interface node, run by plp_rosplan."""
-
-from plp_rosplan.compat.sensing_interface_node import main
-
-main()

@@ -1,0 +1,71 @@
+"""``plp scaffold (--action NAME | --service NAME | --topic NAME) --out DIR [--type pkg/Type]``:
+writes a PLP and glue skeleton for a running module (see :mod:`plp_rosplan.generator.scaffold`).
+``--type`` skips the ROS master (the type as the master would say it)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from plp_rosplan.plp.glue import (
+    MESSAGE_TYPE_RULE,
+    ROS_NAME_RULE,
+    ChannelKind,
+    is_message_type,
+    is_ros_name,
+    shown,
+)
+
+
+def run(arguments: argparse.Namespace) -> int:
+    from plp_rosplan.generator.scaffold import channel_fields, skeleton, write_skeleton
+    from plp_rosplan.runs.message_types import MessageTypeError
+
+    kind, name = next(
+        (k, n)
+        for k, n in (
+            (ChannelKind.ACTION, arguments.action),
+            (ChannelKind.SERVICE, arguments.service),
+            (ChannelKind.TOPIC, arguments.topic),
+        )
+        if n
+    )
+    if not is_ros_name(name):
+        sys.stderr.write(
+            f"plp scaffold: --{kind.name.lower()} {shown(name)} is not a ROS name: {ROS_NAME_RULE}\n"
+        )
+        return 1
+    type_name = arguments.type
+    try:
+        if not type_name:
+            from plp_rosplan.generator.scaffold_client import ChannelNotFound, channel_type
+
+            try:
+                type_name = channel_type(kind, name)
+            except ChannelNotFound as error:
+                sys.stderr.write(f"plp scaffold: {error}\n")
+                return 1
+        if not is_message_type(type_name):
+            sys.stderr.write(
+                f"plp scaffold: type {shown(type_name)} is not a message type: {MESSAGE_TYPE_RULE}\n"
+            )
+            return 1
+        made = skeleton(kind, name, type_name, channel_fields(kind, name, type_name))
+        written = write_skeleton(made, Path(arguments.out))
+    except (MessageTypeError, FileExistsError, OSError) as error:
+        sys.stderr.write(f"plp scaffold: {error}\n")
+        return 1
+    print("wrote " + ", ".join(str(p) for p in written))
+    return 0
+
+
+def add_command(subcommands: argparse._SubParsersAction) -> None:
+    parser = subcommands.add_parser("scaffold", help="write a PLP and glue skeleton for a running module")
+    which = parser.add_mutually_exclusive_group(required=True)
+    which.add_argument("--action", metavar="NAME", help="an actionlib server, e.g. /go_to_point")
+    which.add_argument("--service", metavar="NAME")
+    which.add_argument("--topic", metavar="NAME", help="a topic the module listens to")
+    parser.add_argument("--out", required=True, metavar="DIR", help="folder for NAME.xml and NAME_glue.xml")
+    parser.add_argument("--type", metavar="pkg/Type", help="the channel's type (default: ask the ROS master)")
+    parser.set_defaults(run=run)

@@ -1,0 +1,374 @@
+"""The embedded planner: engines chosen from the problem's features, each tried until one plans.
+
+``solve`` reads the files with plp_rosplan's own PDDL reader (fast, and its errors name file and
+line), classifies the problem (classical, numeric, temporal, temporal-numeric; with a metric or
+not) and asks the engines of that row of ``engine_registry.PORTFOLIO`` in order.  An engine that is
+not installed, refuses the problem, crashes, runs out of its share of the time or cannot plan the
+problem's classical form moves the search on to the next one; an engine that proves on the problem
+itself that no plan exists ends it.  The result names the engine that answered, the route a temporal
+problem took (a classical plan scheduled, or a temporal search) and, in ``notes``, why the other
+engines were not used.
+
+A file that plp_rosplan's reader rejects but unified-planning's reads is planned by the
+unified-planning engines alone; one that both reject is the user's invalid input, reported with the
+reader's ``file:line: reason``.  A file beyond a bound of ``input_limits`` (size, nesting) is invalid
+input at once, without asking unified-planning's reader, and reading counts against the timeout.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from plp_rosplan.pddl.input_limits import ReadingTimedOut
+from plp_rosplan.pddl.model import (
+    Assign,
+    Comparison,
+    Domain,
+    Formula,
+    PDDLError,
+    PDDLLimitError,
+    Problem,
+)
+from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
+from plp_rosplan.pddl.walk import effect_parts, nodes
+from plp_rosplan.pddl.writer import write_domain
+from plp_rosplan.planner import fast_downward
+from plp_rosplan.planner.backends import Outcome, PlanningResult
+from plp_rosplan.planner.canonical_pddl import canonical_files
+from plp_rosplan.planner.engine_registry import Engine, engine_named, engine_order
+from plp_rosplan.planner.forked import run_forked
+from plp_rosplan.planner.schedule import ScheduleError, schedule
+from plp_rosplan.planner.sequential_form import (
+    RouteUnavailable,
+    classical_requirements,
+    condition_conjuncts,
+    plan_steps,
+    sequential_domain,
+    timed_conditions,
+    timed_effects,
+)
+from plp_rosplan.plans.plan_lines import format_plan_line
+
+# An engine that is not the last may use this share of the time left, so that the next ones get
+# some when it fails; the last one gets all of it.
+TIME_SHARE = 0.6
+SEQUENTIAL_STEP = 0.001  # POPF prints classical plans one action per millisecond
+_ANSWER_MARGIN = 0.5  # seconds a forked engine leaves to the answer before the caller's deadline
+SCHEDULED_ROUTE = "classical plan, scheduled"
+TEMPORAL_ROUTE = "temporal search"
+
+
+@dataclass(frozen=True)
+class Features:
+    problem_class: str  # "classical", "numeric", "temporal" or "temporal-numeric"
+    metric: bool  # the problem minimises total-cost (FD) or has some metric (unified-planning)
+
+
+def features_of(domain: Domain, problem: Problem) -> Features:
+    temporal = any(action.durative for action in domain.actions)
+    numeric = any(_numeric(action) for action in domain.actions)
+    problem_class = ("temporal" if temporal else "") + ("-numeric" if temporal and numeric else "")
+    problem_class = problem_class or ("numeric" if numeric else "classical")
+    return Features(problem_class, problem.metric is not None)
+
+
+def _numeric(action) -> bool:
+    """Conditions comparing numbers, or effects changing a number other than the plan's cost."""
+    try:
+        return _numeric_parts(action)
+    except RouteUnavailable:  # times where the classical route does not look for them
+        return action.condition is not None and _has_comparison(action.condition)
+
+
+def _numeric_parts(action) -> bool:
+    parts = list(timed_conditions(action)) if action.durative else []
+    conditions: list[Formula] = [c for _, c in parts] or list(condition_conjuncts(action.condition))
+    if any(_has_comparison(c) for c in conditions):
+        return True
+    effects = [e for _, e in timed_effects(action)] if action.durative else [action.effect]
+    return any(
+        isinstance(part, Assign) and part.target.name != "total-cost"
+        for effect in effects
+        for part in effect_parts(effect)
+    )
+
+
+def _has_comparison(formula: Formula) -> bool:
+    return any(isinstance(node, Comparison) for node in nodes(formula))
+
+
+def _features_from_unified_planning(problem) -> Features:
+    kind = problem.kind
+    temporal = bool({"CONTINUOUS_TIME", "DISCRETE_TIME"} & set(kind.features))
+    numeric = bool({"NUMERIC_FLUENTS", "INT_FLUENTS", "REAL_FLUENTS"} & set(kind.features))
+    problem_class = ("temporal" if temporal else "") + ("-numeric" if temporal and numeric else "")
+    return Features(problem_class or ("numeric" if numeric else "classical"), kind.has_quality_metrics())
+
+
+class _Search:
+    """One request: the engines asked so far, what they said, and the time left."""
+
+    def __init__(self, domain_path: str, problem_path: str, timeout: float, quiet_window: float):
+        self.domain_path, self.problem_path = domain_path, problem_path
+        self.deadline = time.monotonic() + timeout
+        self.quiet_window = quiet_window
+        self.notes: list[str] = []
+        self.outcomes: list[Outcome] = []
+        self.domain: Domain | None = None
+        self.problem: Problem | None = None
+        self._up_problem: object = None
+        self._up_error: str = ""
+
+    def remaining(self) -> float:
+        return self.deadline - time.monotonic()
+
+    def up_problem(self):
+        """The problem as unified-planning reads it (once); None with the reason in ``_up_error``."""
+        if self._up_problem is None and not self._up_error:
+            from plp_rosplan.planner import up_engines
+
+            up_engines.configure_environment()
+            try:
+                self._up_problem = up_engines.read_problem(self.domain_path, self.problem_path)
+            except Exception as error:  # the reader raises many types for PDDL it cannot take
+                self._up_error = f"unified-planning cannot read it: {str(error).strip().splitlines()[0]}"
+        return self._up_problem
+
+
+def solve(
+    domain_path: str, problem_path: str, timeout: float, quiet_window: float, engine: str = ""
+) -> PlanningResult:
+    """A plan, or the reason there is none; never raises for bad input."""
+    with tempfile.TemporaryDirectory(prefix="plp_rosplan_plain_pddl_") as folder:
+        return _solve(domain_path, problem_path, timeout, quiet_window, engine, Path(folder))
+
+
+def _solve(
+    domain_path: str, problem_path: str, timeout: float, quiet_window: float, engine: str, folder: Path
+) -> PlanningResult:
+    started = time.monotonic()
+    search = _Search(domain_path, problem_path, timeout, quiet_window)
+    try:
+        search.domain = read_domain_file(domain_path, search.deadline)
+        search.problem = read_problem_file(problem_path, search.domain, search.deadline)
+        if search.remaining() <= 0:
+            raise ReadingTimedOut(problem_path)
+        features = features_of(search.domain, search.problem)
+        plain = canonical_files(search.domain, search.problem, folder, search.deadline)
+        if plain is not None:
+            search.domain_path, search.problem_path = plain
+    except ReadingTimedOut as timed_out:
+        return PlanningResult(Outcome.TIMEOUT, message=str(timed_out), seconds=time.monotonic() - started)
+    except PDDLLimitError as error:
+        return PlanningResult(Outcome.INVALID_INPUT, message=str(error), seconds=time.monotonic() - started)
+    except (PDDLError, OSError) as error:
+        invalid = _reader_error(error, domain_path, problem_path)
+        up_problem = search.up_problem()
+        if up_problem is None:
+            return PlanningResult(Outcome.INVALID_INPUT, message=invalid, seconds=time.monotonic() - started)
+        search.notes.append(f"plp_rosplan's reader: {invalid}; planned with unified-planning engines only")
+        features = _features_from_unified_planning(up_problem)
+    if engine:
+        chosen = engine_named(engine)
+        if chosen is None:
+            return PlanningResult(Outcome.INVALID_INPUT, message=f"unknown engine '{engine}'")
+        order: tuple[Engine, ...] = (chosen,)
+    else:
+        order = engine_order(features.problem_class, features.metric)
+    result = _ask_in_order(search, order, features)
+    return replace(result, notes=tuple(search.notes), seconds=time.monotonic() - started)
+
+
+def _reader_error(error: Exception, domain_path: str, problem_path: str) -> str:
+    if isinstance(error, PDDLError):
+        return str(error)
+    return f"{getattr(error, 'filename', None) or problem_path}: {getattr(error, 'strerror', None) or error}"
+
+
+def _ask_in_order(search: _Search, order: tuple[Engine, ...], features: Features) -> PlanningResult:
+    last: PlanningResult | None = None
+    for position, engine in enumerate(order):
+        remaining = search.remaining()
+        if remaining <= 0:
+            search.notes.append(f"{', '.join(e.name for e in order[position:])}: no time left")
+            search.outcomes.append(Outcome.TIMEOUT)
+            break
+        share = remaining if position == len(order) - 1 else remaining * TIME_SHARE
+        result = _ask(search, engine, features, share)
+        if result.found:
+            rest = [e.name for e in order[position + 1 :]]
+            if rest:
+                search.notes.append(f"{', '.join(rest)} not needed")
+            return replace(result, planner=result.planner or engine.name)
+        search.outcomes.append(result.outcome)
+        last = result
+        if result.outcome is Outcome.NO_PLAN and engine.runner != "scheduled":
+            return replace(result, planner=result.planner or engine.name)
+        search.notes.append(f"{engine.name}: {_short(result)}")
+    return _no_engine_planned(search, last)
+
+
+def _short(result: PlanningResult) -> str:
+    what = {
+        Outcome.NO_PLAN: "no plan",
+        Outcome.TIMEOUT: "timed out",
+        Outcome.CRASHED: "failed",
+        Outcome.INVALID_INPUT: "refused",
+        Outcome.NOT_INSTALLED: "not installed",
+    }[result.outcome]
+    return f"{what} ({result.message})" if result.message else what
+
+
+def _no_engine_planned(search: _Search, last: PlanningResult | None) -> PlanningResult:
+    if last is not None and len(search.outcomes) == 1:
+        search.notes.pop()  # the answer itself says it
+        # an engine refusing the problem is the planner's failure, not the user's invalid input
+        return replace(last, outcome=Outcome.CRASHED) if last.outcome is Outcome.INVALID_INPUT else last
+    if Outcome.TIMEOUT in search.outcomes:
+        return PlanningResult(Outcome.TIMEOUT, message="no engine found a plan in time")
+    if Outcome.NO_PLAN in search.outcomes:
+        return PlanningResult(
+            Outcome.NO_PLAN, message="no engine found a plan (none proved that none exists)"
+        )
+    if search.outcomes and all(outcome is Outcome.NOT_INSTALLED for outcome in search.outcomes):
+        return PlanningResult(Outcome.NOT_INSTALLED, message="no engine for this problem is installed")
+    return PlanningResult(
+        Outcome.CRASHED,
+        message="no installed engine could plan this problem" + (f"; last: {last.message}" if last else ""),
+    )
+
+
+def _ask(search: _Search, engine: Engine, features: Features, seconds: float) -> PlanningResult:
+    if engine.runner == "fast-downward":
+        return _fast_downward(search, engine, features, seconds)
+    if engine.runner == "scheduled":
+        return _scheduled(search, engine, features, seconds)
+    return _unified_planning(search, engine, seconds)
+
+
+def _unavailable(engine: Engine, why: str) -> PlanningResult:
+    """The engine refuses the problem."""
+    return PlanningResult(Outcome.INVALID_INPUT, message=why, planner=engine.name)
+
+
+def _not_installed(engine: Engine) -> PlanningResult:
+    return PlanningResult(Outcome.NOT_INSTALLED, message=f"pip package {engine.package}", planner=engine.name)
+
+
+def _fast_downward(search: _Search, engine: Engine, features: Features, seconds: float) -> PlanningResult:
+    if fast_downward.driver() is None:
+        return _not_installed(engine)
+    if features.problem_class != "classical":
+        return _unavailable(engine, f"not for {features.problem_class} problems")
+    with tempfile.TemporaryDirectory(prefix="plp_classical_") as work:
+        domain_file = Path(search.domain_path)
+        if search.domain is not None:  # FD refuses requirements it does not know (":fluents")
+            domain_file = Path(work) / "domain.pddl"
+            domain_file.write_text(write_domain(classical_requirements(search.domain)))
+        found = fast_downward.search(
+            domain_file, Path(search.problem_path), features.metric, seconds, search.quiet_window
+        )
+    plan = "".join(
+        format_plan_line(index * SEQUENTIAL_STEP, name, arguments, SEQUENTIAL_STEP)
+        for index, (name, arguments) in enumerate(found.plan)
+    )
+    return _from_search(engine, found, plan, features.metric, seconds)
+
+
+def _from_search(
+    engine: Engine,
+    found: fast_downward.SearchResult,
+    plan: str,
+    metric: bool,
+    seconds: float,
+    route: str = "",
+) -> PlanningResult:
+    if found.status == "solved":
+        return PlanningResult(
+            Outcome.PLAN_FOUND, plan, planner=engine.name, quality=_quality(found, metric), route=route
+        )
+    outcome = {
+        "unsolvable": Outcome.NO_PLAN,
+        "timeout": Outcome.TIMEOUT,
+        "unsupported": Outcome.INVALID_INPUT,
+        "input_error": Outcome.INVALID_INPUT,
+    }.get(found.status, Outcome.CRASHED)
+    message = {
+        "unsolvable": "fast-downward proved that no plan exists",
+        "timeout": f"no plan within {seconds:.3g} s",
+        "unsupported": "does not support this problem",
+        "input_error": "cannot read this PDDL",
+    }.get(found.status, found.message)
+    return PlanningResult(outcome, message=message, planner=engine.name, route=route)
+
+
+def _quality(found: fast_downward.SearchResult, metric: bool) -> str:
+    if not metric or found.cost is None:
+        return ""
+    improved = f", {found.improvements} improvement(s) on the first plan (cost {found.first_cost:g})"
+    stop = "; no cheaper plan within the quiet window" if found.stopped_by_window else ""
+    return f"cost {found.cost:g}{improved if found.improvements else ''}{stop}; not proven cost-optimal"
+
+
+def _scheduled(search: _Search, engine: Engine, features: Features, seconds: float) -> PlanningResult:
+    if search.domain is None or search.problem is None:
+        return _unavailable(engine, "needs plp_rosplan's reader to accept the files")
+    if fast_downward.driver() is None:
+        return _not_installed(engine)
+    if not features.problem_class.startswith("temporal"):
+        return _unavailable(engine, "only for temporal problems")
+    try:
+        form = sequential_domain(search.domain, search.problem)
+    except RouteUnavailable as why:
+        return _unavailable(engine, f"the problem needs a temporal planner: {why}")
+    with tempfile.TemporaryDirectory(prefix="plp_sequential_") as work:
+        domain_file = Path(work) / "domain.pddl"
+        domain_file.write_text(write_domain(form.domain))
+        metric = features.metric and search.problem.metric is not None
+        found = fast_downward.search(
+            domain_file, Path(search.problem_path), metric, seconds, search.quiet_window
+        )
+    if found.status != "solved":
+        result = _from_search(engine, found, "", metric, seconds, SCHEDULED_ROUTE)
+        if result.outcome is Outcome.NO_PLAN:
+            return replace(result, message="its classical form has no plan; the problem may need concurrency")
+        return result
+    try:
+        timing = schedule(plan_steps(form, search.problem, found.plan))
+    except (ScheduleError, RouteUnavailable) as why:
+        return PlanningResult(
+            Outcome.CRASHED, message=f"the classical plan has no schedule: {why}", planner=engine.name
+        )
+    plan = "".join(
+        format_plan_line(start, name, arguments, duration)
+        for (name, arguments), start, duration in zip(found.plan, timing.starts, timing.durations)
+    )
+    quality = "; ".join(q for q in (_quality(found, metric), f"makespan {timing.makespan:.3f}") if q)
+    return PlanningResult(
+        Outcome.PLAN_FOUND, plan, planner=engine.name, quality=quality, route=SCHEDULED_ROUTE
+    )
+
+
+def _unified_planning(search: _Search, engine: Engine, seconds: float) -> PlanningResult:
+    from plp_rosplan.planner import up_engines
+
+    up_engines.configure_environment()
+    if not up_engines.installed(engine.up_name):
+        return _not_installed(engine)
+    problem = search.up_problem()
+    if problem is None:
+        return _unavailable(engine, search._up_error)
+    temporal = "CONTINUOUS_TIME" in problem.kind.features
+    seconds = min(seconds, search.remaining())  # reading the problem took some of it
+    if seconds <= 0:
+        return PlanningResult(
+            Outcome.TIMEOUT, message="no time left after reading the problem", planner=engine.name
+        )
+    limit = max(seconds - _ANSWER_MARGIN, 0.05)
+    result = run_forked(
+        lambda: up_engines.solve(problem, engine.up_name, limit, search.quiet_window), seconds, engine.name
+    )
+    return replace(result, planner=result.planner or engine.name, route=TEMPORAL_ROUTE if temporal else "")
