@@ -22,7 +22,7 @@ from plp_rosplan.generator import codegen
 from plp_rosplan.generator.scaffold import skeleton
 from plp_rosplan.plp.conditions import ParameterRef
 from plp_rosplan.plp.diagnostics import DiagnosticSink
-from plp_rosplan.plp.expressions import FieldPath
+from plp_rosplan.plp.expression_tree import FieldPath
 from plp_rosplan.plp.glue import (
     Channel,
     ChannelKind,

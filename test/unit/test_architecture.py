@@ -41,7 +41,10 @@ LAYER_OF = {name: level for level, names in enumerate(LAYERS) for name in names}
 # Modules that may import rospy: the ROS edge.
 EDGE_PACKAGES = ("planning/nodes", "mock", "demo")
 EDGE_SUFFIXES = ("_node.py", "_client.py")
-EDGE_MODULES = ("ros_node_support.py",)
+# What the nodes share, and the ports a runtime reaches ROS through.
+EDGE_PREFIX = "ros_"
+# More modules than this in one package, and a change there means reading too much of it.
+MOST_MODULES_IN_A_PACKAGE = 20
 
 
 def modules() -> Iterator[Path]:
@@ -107,10 +110,20 @@ def test_no_import_runs_up_the_layers():
 def is_edge(path: Path) -> bool:
     relative = path.relative_to(SOURCE).as_posix()
     return (
-        relative in EDGE_MODULES
+        path.name.startswith(EDGE_PREFIX)
         or relative.endswith(EDGE_SUFFIXES)
         or relative.startswith(tuple(p + "/" for p in EDGE_PACKAGES))
     )
+
+
+def test_no_package_holds_more_modules_than_a_reader_takes_in():
+    crowded = {
+        folder.relative_to(SOURCE).as_posix(): count
+        for folder in [SOURCE, *(p for p in SOURCE.rglob("*") if p.is_dir() and p.name != "__pycache__")]
+        if (count := len([m for m in folder.glob("*.py") if m.name != "__init__.py"]))
+        > MOST_MODULES_IN_A_PACKAGE
+    }
+    assert crowded == {}
 
 
 ROS_CLIENT_LIBRARIES = {"rospy", "actionlib", "rosgraph", "roslaunch", "rosservice", "rostopic"}

@@ -23,7 +23,7 @@ from plp_rosplan.compiler.scope import Declarations
 from plp_rosplan.compiler.vocabulary import build_vocabulary
 from plp_rosplan.pddl.model import Domain, Problem, Signature, Variable
 from plp_rosplan.pddl.writer import write_domain, write_problem
-from plp_rosplan.plp.expressions import Name
+from plp_rosplan.plp.expression_tree import Name
 from plp_rosplan.plp.library_loader import Library
 from plp_rosplan.plp.plp_model import PLP, Concurrency
 from plp_rosplan.plp.value_sources import SourceKind, source_uses

@@ -43,7 +43,7 @@ from plp_rosplan.plp.conditions import (
 )
 from plp_rosplan.plp.conditions import Effect as PLPEffect
 from plp_rosplan.plp.conditions import ForallEffect as PLPForallEffect
-from plp_rosplan.plp.expressions import Boolean, Comparison, Expr, Indexed, Name, Null, String
+from plp_rosplan.plp.expression_tree import Boolean, Comparison, Expr, Indexed, Name, Null, String
 
 
 def _one(effects: list[Effect]) -> Effect:

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 from typing import TypeVar
 
 from plp_rosplan.plp.evaluation import constant_number
-from plp_rosplan.plp.expressions import Expr, Unparsed, format_expression, names_used
+from plp_rosplan.plp.expression_tree import Expr, Unparsed, format_expression, names_used
 from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import (
     PLP,

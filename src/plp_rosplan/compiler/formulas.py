@@ -37,8 +37,8 @@ from plp_rosplan.plp.conditions import (
     RangeCondition,
     format_condition,
 )
-from plp_rosplan.plp.expressions import Boolean, Expr, Indexed, Name, Null
-from plp_rosplan.plp.expressions import Comparison as PLPComparison
+from plp_rosplan.plp.expression_tree import Boolean, Expr, Indexed, Name, Null
+from plp_rosplan.plp.expression_tree import Comparison as PLPComparison
 from plp_rosplan.plp.plp_model import ParameterGroup
 
 _OPERATORS = {

@@ -13,7 +13,7 @@ from plp_rosplan.compiler import naming
 from plp_rosplan.compiler.scope import Scope
 from plp_rosplan.pddl.model import BinaryOp, FunctionTerm, Number, NumericExpr, UnaryMinus
 from plp_rosplan.plp.evaluation import constant_number
-from plp_rosplan.plp.expressions import (
+from plp_rosplan.plp.expression_tree import (
     Arithmetic,
     Expr,
     Indexed,
@@ -23,7 +23,7 @@ from plp_rosplan.plp.expressions import (
     Previous,
     format_expression,
 )
-from plp_rosplan.plp.expressions import Number as PLPNumber
+from plp_rosplan.plp.expression_tree import Number as PLPNumber
 
 
 class Unplanned(Exception):

@@ -17,7 +17,7 @@ from plp_rosplan.compiler.predicate_labels import OBJECT, DeclaredSignatures, de
 from plp_rosplan.compiler.vocabulary import Vocabulary
 from plp_rosplan.pddl.model import Constant, Signature, Term, TypedName, Variable
 from plp_rosplan.plp.conditions import QuantifiedVariable
-from plp_rosplan.plp.expressions import String
+from plp_rosplan.plp.expression_tree import String
 from plp_rosplan.plp.plp_model import PLP, ParameterGroup
 
 _GROUP_DESCRIPTION = {

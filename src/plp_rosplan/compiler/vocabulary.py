@@ -27,7 +27,7 @@ from plp_rosplan.plp.conditions import (
     ParameterRef,
     condition_names,
 )
-from plp_rosplan.plp.expressions import Boolean, Comparison, Expr, Indexed, Name, Null, String
+from plp_rosplan.plp.expression_tree import Boolean, Comparison, Expr, Indexed, Name, Null, String
 from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.plp_model import (
     PLP,

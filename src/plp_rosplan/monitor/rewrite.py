@@ -33,7 +33,7 @@ from plp_rosplan.monitor.calibrate import ENDED, ModuleCalibration, RuntimeCheck
 from plp_rosplan.monitor.log import ExecutionRecord
 from plp_rosplan.monitor.tracker import Outcome
 from plp_rosplan.plp.evaluation import constant_number
-from plp_rosplan.plp.expressions import Expr
+from plp_rosplan.plp.expression_tree import Expr
 from plp_rosplan.plp.kinds import profile
 from plp_rosplan.plp.library_loader import Library, check_plp
 from plp_rosplan.plp.plp_model import (

@@ -42,7 +42,7 @@ from plp_rosplan.plp.conditions import (
 )
 from plp_rosplan.plp.diagnostics import DiagnosticSink
 from plp_rosplan.plp.evaluation import constant_number
-from plp_rosplan.plp.expressions import (
+from plp_rosplan.plp.expression_tree import (
     Absolute,
     Arithmetic,
     Boolean,

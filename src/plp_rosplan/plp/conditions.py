@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
-from plp_rosplan.plp.expressions import Compare, Comparison, Expr, format_expression, names_used
+from plp_rosplan.plp.expression_tree import Compare, Comparison, Expr, format_expression, names_used
 
 # ---------------------------------------------------------------- shared pieces
 

@@ -14,7 +14,7 @@ from collections.abc import Callable, Iterator, Mapping, MutableMapping, Sequenc
 from dataclasses import dataclass, field, fields, is_dataclass
 from typing import Any
 
-from plp_rosplan.plp.expressions import (
+from plp_rosplan.plp.expression_tree import (
     Absolute,
     Arithmetic,
     ArithmeticOperator,

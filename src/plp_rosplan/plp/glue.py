@@ -81,7 +81,8 @@ from lxml import etree
 
 from plp_rosplan.plp.conditions import ParameterRef
 from plp_rosplan.plp.diagnostics import DiagnosticSink
-from plp_rosplan.plp.expressions import Expr, FieldPath, ParseError, names_used, parse_field_path
+from plp_rosplan.plp.expression_tree import Expr, FieldPath, ParseError, names_used
+from plp_rosplan.plp.expressions import parse_field_path
 from plp_rosplan.plp.model_builder import ExpressionReader
 from plp_rosplan.plp.plp_model import PLP, ParameterGroup
 from plp_rosplan.plp.value_sources import parameters_read

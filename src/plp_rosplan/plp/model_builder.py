@@ -33,14 +33,8 @@ from plp_rosplan.plp.conditions import (
     RangeCondition,
 )
 from plp_rosplan.plp.diagnostics import Diagnostic, DiagnosticSink, Severity
-from plp_rosplan.plp.expressions import (
-    Comparison,
-    Expr,
-    ParseError,
-    Unparsed,
-    bare_words_as_strings,
-    parse_expression,
-)
+from plp_rosplan.plp.expression_tree import Comparison, Expr, ParseError, Unparsed, bare_words_as_strings
+from plp_rosplan.plp.expressions import parse_expression
 from plp_rosplan.plp.plp_model import (
     PLP,
     PLP_CLASSES,

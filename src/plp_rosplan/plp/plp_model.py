@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import ClassVar
 
 from plp_rosplan.plp.conditions import Condition, Effect, ParameterRef, Range
-from plp_rosplan.plp.expressions import Expr
+from plp_rosplan.plp.expression_tree import Expr
 
 # ---------------------------------------------------------------- declarations
 

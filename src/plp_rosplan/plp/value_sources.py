@@ -24,7 +24,7 @@ from enum import Enum
 from typing import Any, Protocol
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, UnboundName
-from plp_rosplan.plp.expressions import Expr, Indexed, Name, String, walk
+from plp_rosplan.plp.expression_tree import Expr, Indexed, Name, String, walk
 
 STORED = "stored"
 ROS_PARAM = "ros_param"

@@ -15,7 +15,8 @@ replanning requests), ``resolution`` (where each execution parameter's value com
 ``assumption_revision`` (PO mode), ``goal_gate`` (goals on their way to an action server),
 ``fleet_dispatch`` (one dispatcher per robot for a per-robot PLP).
 
-ROS edge: ``dispatcher_node`` (the ports over rospy and actionlib; a generated file run alone calls
-``dispatcher_node.run_dispatcher``), ``dispatchers_client`` (which dispatchers listen, seen from the
-master).
+ROS edge: ``ros_ports`` (the runtime's ports over rospy, actionlib and the KB services),
+``dispatcher_node`` (a generated file run alone calls ``dispatcher_node.run_dispatcher``, the host
+of several ``dispatcher_node.run_hosted_files``), ``dispatchers_client`` (which dispatchers
+listen, seen from the master).
 """

@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
-from plp_rosplan.plp.expressions import Expr
+from plp_rosplan.plp.expression_tree import Expr
 from plp_rosplan.plp.plp_model import NUMERIC_DISTRIBUTIONS, Distribution, OtherDistribution
 
 if TYPE_CHECKING:

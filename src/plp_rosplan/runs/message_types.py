@@ -17,7 +17,7 @@ from collections.abc import Mapping
 from dataclasses import dataclass, field
 from typing import Any
 
-from plp_rosplan.plp.expressions import FieldPath
+from plp_rosplan.plp.expression_tree import FieldPath
 from plp_rosplan.plp.glue import Channel, MessagePart, is_ros_message_module
 
 NUMERIC_TYPES = frozenset(

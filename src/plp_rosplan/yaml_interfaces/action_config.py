@@ -22,7 +22,8 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from plp_rosplan.plp.evaluation import EvaluationError, read_path, write_path
-from plp_rosplan.plp.expressions import ParseError, parse_field_path
+from plp_rosplan.plp.expression_tree import ParseError
+from plp_rosplan.plp.expressions import parse_field_path
 
 INTERFACE_TYPES = ("actionlib", "service")
 # The parts of each kind, as suffixes of the entry keys: name, type, message to send, expected reply

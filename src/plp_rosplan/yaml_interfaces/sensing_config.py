@@ -19,7 +19,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate
-from plp_rosplan.plp.expressions import Expr, ParseError, parse_expression
+from plp_rosplan.plp.expression_tree import Expr, ParseError
+from plp_rosplan.plp.expressions import parse_expression
 
 WILDCARDS = ("*", "_")
 _QUOTED = re.compile(r"('[^']*'|\"[^\"]*\")")

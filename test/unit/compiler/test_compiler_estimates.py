@@ -7,7 +7,7 @@ from compiler_support import compile_plps, messages
 
 from plp_rosplan.compiler.estimates import action_cost, success_probability
 from plp_rosplan.plp.conditions import FormulaCondition
-from plp_rosplan.plp.expressions import Boolean, Comparison, Name, Number
+from plp_rosplan.plp.expression_tree import Boolean, Comparison, Name, Number
 from plp_rosplan.plp.plp_model import (
     AchievePLP,
     ConditionalDistribution,

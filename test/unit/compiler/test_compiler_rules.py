@@ -21,7 +21,7 @@ from plp_rosplan.plp.conditions import (
     Range,
     RangeCondition,
 )
-from plp_rosplan.plp.expressions import (
+from plp_rosplan.plp.expression_tree import (
     Arithmetic,
     ArithmeticOperator,
     Boolean,

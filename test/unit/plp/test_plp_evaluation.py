@@ -33,16 +33,8 @@ from plp_rosplan.plp.evaluation import (
     set_field,
     write_path,
 )
-from plp_rosplan.plp.expressions import (
-    FUNCTION_NAMES,
-    Call,
-    Comparison,
-    Name,
-    Number,
-    Unparsed,
-    parse_expression,
-    parse_field_path,
-)
+from plp_rosplan.plp.expression_tree import FUNCTION_NAMES, Call, Comparison, Name, Number, Unparsed
+from plp_rosplan.plp.expressions import parse_expression, parse_field_path
 
 
 class Point:

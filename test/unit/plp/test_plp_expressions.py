@@ -8,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from plp_rosplan.plp.expressions import (
+from plp_rosplan.plp.expression_tree import (
     Absolute,
     Arithmetic,
     ArithmeticOperator,
@@ -31,11 +31,13 @@ from plp_rosplan.plp.expressions import (
     Pi,
     Previous,
     String,
-    _expression_by_grammar,
-    _lone_token,
     bare_words_as_strings,
     format_expression,
     names_used,
+)
+from plp_rosplan.plp.expressions import (
+    _expression_by_grammar,
+    _lone_token,
     parse_expression,
     parse_field_path,
 )
@@ -307,7 +309,8 @@ def test_a_text_that_does_not_parse_fails_every_time_with_the_same_message(text,
 
 
 _PARSED_IN_A_FRESH_PROCESS = """
-from plp_rosplan.plp.expressions import ParseError, parse_expression
+from plp_rosplan.plp.expressions import parse_expression
+from plp_rosplan.plp.expression_tree import ParseError
 for text in ["a + 2 * b", "not (x.y[3] >= 1e-3) or |d - e| < PI", "f(a, 'b c')@pre", "a +", "(a", "1 ==== 2"]:
     try:
         print(repr(parse_expression(text)))

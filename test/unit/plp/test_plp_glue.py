@@ -3,7 +3,7 @@
 import pytest
 
 from plp_rosplan.plp.conditions import ParameterRef
-from plp_rosplan.plp.expressions import Call, Field, FieldPath, Name, Number, String
+from plp_rosplan.plp.expression_tree import Call, Field, FieldPath, Name, Number, String
 from plp_rosplan.plp.glue import Channel, ChannelKind, Glue, MessagePart, PythonImport, TypeName
 from plp_rosplan.plp.library_loader import check_glue, load_glue, load_plp
 from plp_rosplan.plp.plp_model import ParameterGroup

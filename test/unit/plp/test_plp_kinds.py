@@ -3,7 +3,7 @@
 import pytest
 
 from plp_rosplan.plp.conditions import ParameterRef
-from plp_rosplan.plp.expressions import Number
+from plp_rosplan.plp.expression_tree import Number
 from plp_rosplan.plp.kinds import PROFILES, profile
 from plp_rosplan.plp.plp_model import (
     PLP,

@@ -22,7 +22,7 @@ from plp_rosplan.plp.conditions import (
     RangeCondition,
 )
 from plp_rosplan.plp.diagnostics import DiagnosticSink, PLPError, Severity
-from plp_rosplan.plp.expressions import Comparison, Name, Null, Number, String, Unparsed
+from plp_rosplan.plp.expression_tree import Comparison, Name, Null, Number, String, Unparsed
 from plp_rosplan.plp.library_loader import check_plp, load_library, load_plp, survey
 from plp_rosplan.plp.model_builder import read_plp
 from plp_rosplan.plp.plp_model import (
