@@ -53,7 +53,7 @@ class FeedbackStatus:
 # Keys of ``ActionFeedback.information`` with which an action interface says why an action failed.
 FAILURE_REASON = "reason"  # the reason, in words
 FAILURE_MODE = "failure_mode"  # a PLP failure mode's name, or one of FAILURE_KINDS
-# Failures that are not a PLP failure mode, as the PLP dispatchers name them (plp_rosplan.action_interface).
+# Failures that are not a PLP failure mode, as the PLP dispatchers name them (plp_rosplan.plp_dispatcher).
 FAILURE_KINDS = frozenset(
     {
         "timeout",
