@@ -54,7 +54,7 @@ class DispatcherSettings:
     compile_options: CompileOptions = CompileOptions()
     assumptions_file: str = ""  # PO mode: the compiler's assumptions.json
     timeouts: TimeoutPolicy = TimeoutPolicy()
-    robot: str = ""  # a per-robot PLP: the robot this dispatcher drives (action_interface.fleet_dispatch)
+    robot: str = ""  # a per-robot PLP: the robot this dispatcher drives (fleet_dispatch)
 
 
 # The name a generated file gives what it says, so that a process hosting several dispatchers can
