@@ -12,6 +12,10 @@ ask for a replan while the loop runs (``Supervision.request_replan``):
 - a request that reaches the dispatcher before its dispatch has begun is ignored by the dispatcher
   (ROSPlan's ``cancel_dispatch`` cancels only a running dispatch); that plan then runs to its end and
   the next attempt, if one is needed, still says the reason.
+
+An action that fails the same way attempt after attempt is not simply retried: ``RepeatedFailures``
+(:mod:`plp_rosplan.planning.repeated_failures`) takes its module out of service for the rest of the
+run, or stops the run early when that cannot lead to another plan; the log says what was learned.
 """
 
 from __future__ import annotations
@@ -23,6 +27,8 @@ from dataclasses import asdict, dataclass, field
 from enum import Enum
 from typing import Protocol
 
+from plp_rosplan.planning.repeated_failures import ActionFailure, Lesson, RepeatedFailures
+
 
 class StepFailed(Exception):
     """A pipeline step that did not succeed; the message says which and why."""
@@ -33,6 +39,7 @@ class DispatchOutcome:
     success: bool
     goal_achieved: bool
     reason: str = ""
+    failed_action: ActionFailure | None = None  # the action whose failure ended the dispatch, if known
 
 
 class PlanningPipeline(Protocol):
@@ -55,15 +62,20 @@ class SupervisionResult:
     goal_achieved: bool
     attempts: int
     failures: list[str] = field(default_factory=list)  # one reason per failed attempt, in order
+    learned: list[str] = field(default_factory=list)  # "attempt N: what it taught", in order
+    stopped_early: str = ""  # why the run stopped before using all its attempts
 
     def describe(self) -> str:
         if self.goal_achieved:
             return f"goals achieved after {self.attempts} attempt(s)"
+        if self.stopped_early:
+            return f"goals not achieved: {self.stopped_early}"
         last = self.failures[-1] if self.failures else "no attempt was made"
         return f"goals not achieved after {self.attempts} attempt(s); last failure: {last}"
 
     def to_json(self) -> str:
-        """``{"goal_achieved", "attempts", "failures", "description"}``, for tools that record runs."""
+        """``{"goal_achieved", "attempts", "failures", "learned", "stopped_early", "description"}``,
+        for tools that record runs."""
         return json.dumps({**asdict(self), "description": self.describe()})
 
 
@@ -77,6 +89,8 @@ class Phase(Enum):
 class _Failure:
     reason: str
     requested: bool = False  # a replan was asked for, rather than something going wrong
+    planning: bool = False  # the planner found no plan
+    action: ActionFailure | None = None  # the action whose failure ended the dispatch
 
     def next_attempt(self) -> str:
         if self.requested:
@@ -96,9 +110,12 @@ class Supervision:
         max_attempts: int,
         log: Callable[[str], None],
         should_stop: Callable[[], bool] = lambda: False,
+        repeated_failures: RepeatedFailures | None = None,
     ):
+        """``repeated_failures``: what to do about identical failures in a row (None: retry them all)."""
         self._pipeline = pipeline
         self._max_attempts = max_attempts
+        self._repeated = repeated_failures if repeated_failures is not None else RepeatedFailures(None, 0)
         self._log = log
         self._should_stop = should_stop
         self._lock = threading.Lock()
@@ -106,21 +123,40 @@ class Supervision:
         self._requested: str | None = None  # reason of a replan asked for during this attempt
 
     def run(self) -> SupervisionResult:
-        failures: list[str] = []
-        attempt = 0
+        result = SupervisionResult(False, 0)
         why = "planning from the current knowledge base"
         try:
-            while attempt < self._max_attempts and not self._should_stop():
-                attempt += 1
-                self._log(f"attempt {attempt}/{self._max_attempts}: {why}")
+            while result.attempts < self._max_attempts and not self._should_stop():
+                result.attempts += 1
+                self._log(f"attempt {result.attempts}/{self._max_attempts}: {why}")
                 failure = self._attempt()
                 if failure is None:
-                    return SupervisionResult(True, attempt, failures)
-                failures.append(failure.record())
+                    result.goal_achieved = True
+                    return result
+                result.failures.append(failure.record())
                 why = failure.next_attempt()
+                lesson = self._lesson(failure)
+                if lesson.learned:
+                    result.learned.append(f"attempt {result.attempts}: {lesson.learned}")
+                    why += f"; learned: {lesson.learned}"
+                if lesson.stop:
+                    result.stopped_early = (
+                        f"{lesson.stop}; stopping after attempt {result.attempts} of {self._max_attempts}"
+                    )
+                    self._log(result.stopped_early)
+                    return result
         finally:
             self._enter(Phase.IDLE)
-        return SupervisionResult(False, attempt, failures)
+            for problem in self._repeated.end_of_run():
+                self._log(problem)
+        return result
+
+    def _lesson(self, failure: _Failure) -> Lesson:
+        if failure.requested:
+            return self._repeated.after_dispatch(None)
+        if failure.planning:
+            return self._repeated.after_planning_failure(failure.reason)
+        return self._repeated.after_dispatch(failure.action)
 
     def request_replan(self, reason: str) -> tuple[bool, str]:
         """Asks the run to drop its current plan and plan again; (accepted, what will happen)."""
@@ -149,7 +185,13 @@ class Supervision:
         self._enter(Phase.PREPARING)
         try:
             self._pipeline.generate_problem()
+        except StepFailed as error:
+            return _Failure(str(error))
+        try:
             self._pipeline.plan()
+        except StepFailed as error:
+            return _Failure(str(error), planning=True)
+        try:
             self._pipeline.parse()
         except StepFailed as error:
             return _Failure(str(error))
@@ -180,7 +222,9 @@ def _judge(outcome: DispatchOutcome) -> _Failure | None:
     if outcome.success and outcome.goal_achieved:
         return None
     if not outcome.success:
-        return _Failure(f"dispatch failed: {outcome.reason or 'no reason given'}")
+        return _Failure(
+            f"dispatch failed: {outcome.reason or 'no reason given'}", action=outcome.failed_action
+        )
     return _Failure(
         "the plan was executed but the goals do not hold (the world differs from what the plan expected)"
     )

@@ -75,6 +75,8 @@ def test_gives_up_after_the_bound_and_reports_json():
         "goal_achieved": False,
         "attempts": 3,
         "failures": ["parsing failed"] * 3,
+        "learned": [],
+        "stopped_early": "",
         "description": "goals not achieved after 3 attempt(s); last failure: parsing failed",
     }
 
