@@ -26,6 +26,8 @@
   <arg name="plan_dispatcher"        default="pddl_esterel_plan_dispatcher"/>
   <arg name="supervise"              default="false"/>
   <arg name="max_attempts"           default="10"/>
+  <!-- identical failures of one action in a row after which its module is out of service for the run -->
+  <arg name="same_failure_limit"     default="2"/>
   <arg name="supervisor_autostart"   default="false"/>
   <!-- SQLite file keeping the KB state across restarts; empty = memory only (ROSPlan's behaviour). -->
   <arg name="persist_path"           default=""/>
@@ -75,6 +77,7 @@
   <node if="$(arg supervise)" name="rosplan_plan_supervisor" pkg="plp_rosplan" type="plan_supervisor"
         respawn="false" output="screen">
     <param name="max_attempts" value="$(arg max_attempts)"/>
+    <param name="same_failure_limit" value="$(arg same_failure_limit)"/>
     <param name="autostart" value="$(arg supervisor_autostart)"/>
   </node>
 </launch>

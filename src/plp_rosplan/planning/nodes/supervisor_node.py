@@ -6,11 +6,17 @@ and ``dispatch_outcome`` topics.
 
 Parameters: ``~max_attempts`` (10), ``~autostart`` (true: run once at start-up), the node names of
 the four interfaces (``~problem_interface``, ``~planner_interface``, ``~parsing_interface``,
-``~plan_dispatcher``, ROSPlan's defaults).  Services: ``~supervise`` (DispatchService) runs the loop
+``~plan_dispatcher``, ROSPlan's defaults), ``~same_failure_limit`` (2; 0 turns it off): after that
+many attempts in a row that end with the same grounded action failing the same way, its module is
+taken out of service for the rest of the run through the KB (``~knowledge_base``,
+rosplan_knowledge_base), or the run stops early saying why (``planning.repeated_failures``).  Which
+action failed, and how, the supervisor reads from the plan dispatcher's ``action_dispatch`` and
+``action_feedback`` topics.  Services: ``~supervise`` (DispatchService) runs the loop
 on demand; ``~request_replan`` (plp_rosplan/RequestReplan) cancels the running dispatch
 (``/<plan_dispatcher>/cancel_dispatch``) and plans again, the next attempt saying the given reason.
 Latched topics: ``~attempts`` (String) one line per attempt, ``~result`` (String) how the last run
-ended, as JSON ``{"goal_achieved", "attempts", "failures", "description"}``.
+ended, as JSON ``{"goal_achieved", "attempts", "failures", "learned", "stopped_early",
+"description"}``.
 """
 
 from __future__ import annotations
@@ -18,11 +24,24 @@ from __future__ import annotations
 import threading
 
 import rospy
+from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 from rosplan_dispatch_msgs.srv import DispatchService, DispatchServiceResponse
 from std_msgs.msg import String
 from std_srvs.srv import Empty
 
+from plp_rosplan.kb.items import KnowledgeItem
+from plp_rosplan.kb.kb_client import KnowledgeBaseClient
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE
+from plp_rosplan.pddl.details import OperatorDetails
+from plp_rosplan.planning.nodes.message_conversion import action_of
+from plp_rosplan.planning.repeated_failures import (
+    DEFAULT_SAME_FAILURE_LIMIT,
+    ActionFailure,
+    ModuleLocks,
+    RepeatedFailures,
+)
 from plp_rosplan.planning.supervisor import DispatchOutcome, StepFailed, Supervision, SupervisionResult
+from plp_rosplan.plans.plan_model import FAILURE_MODE, FeedbackStatus, PlanAction, describe_failure
 from plp_rosplan.ros_node_support import fail_service, param, private_name, wait_for_services
 from plp_rosplan.srv import RequestReplan, RequestReplanResponse
 
@@ -56,6 +75,65 @@ class OutcomeListener:
             return self._text if self._count > count else ""
 
 
+class FailedActions:
+    """The first action that failed during a dispatch, from the dispatcher's topics."""
+
+    def __init__(self, dispatch_topic: str, feedback_topic: str):
+        self._condition = threading.Condition()
+        self._dispatched: dict[tuple[int, int], PlanAction] = {}
+        self._failure: ActionFailure | None = None
+        rospy.Subscriber(dispatch_topic, ActionDispatch, self._dispatch_callback, queue_size=100)
+        rospy.Subscriber(feedback_topic, ActionFeedback, self._feedback_callback, queue_size=100)
+
+    def forget(self) -> None:
+        """A new dispatch begins: what earlier ones dispatched and failed is not its."""
+        with self._condition:
+            self._dispatched.clear()
+            self._failure = None
+
+    def _dispatch_callback(self, message: ActionDispatch) -> None:
+        action = action_of(message)
+        with self._condition:
+            self._dispatched.setdefault((action.plan_id, action.action_id), action)
+
+    def _feedback_callback(self, message: ActionFeedback) -> None:
+        if message.status != FeedbackStatus.FAILED:
+            return
+        information = [(pair.key, pair.value) for pair in message.information]
+        with self._condition:
+            action = self._dispatched.get((message.plan_id, message.action_id))
+            if action is None or self._failure is not None:
+                return
+            self._failure = ActionFailure(
+                action, dict(information).get(FAILURE_MODE, "").strip(), describe_failure(information)
+            )
+            self._condition.notify_all()
+
+    def first(self) -> ActionFailure | None:
+        with self._condition:
+            self._condition.wait_for(lambda: self._failure is not None, _OUTCOME_WAIT)
+            return self._failure
+
+
+class KnowledgeBaseModules:
+    """``ModuleKnowledge`` over the KB's services."""
+
+    def __init__(self, kb: KnowledgeBaseClient):
+        self._kb = kb
+
+    def operator(self, name: str) -> OperatorDetails:
+        return self._kb.operator(name)
+
+    def labels(self, predicate: str) -> list[str]:
+        return [key for key, _ in self._kb.predicate(predicate).formula.typed_parameters]
+
+    def holds(self, item: KnowledgeItem) -> bool:
+        return self._kb.holds(item)
+
+    def update(self, update_type: int, item: KnowledgeItem) -> None:
+        self._kb.update(update_type, item)
+
+
 class ServicePipeline:
     def __init__(self):
         names = {
@@ -76,6 +154,9 @@ class ServicePipeline:
         }
         self.planning_outcome = OutcomeListener(f"/{names['planner_interface']}/planning_outcome")
         self.dispatch_outcome = OutcomeListener(f"/{names['plan_dispatcher']}/dispatch_outcome")
+        self.failed_actions = FailedActions(
+            f"/{names['plan_dispatcher']}/action_dispatch", f"/{names['plan_dispatcher']}/action_feedback"
+        )
 
     def wait(self) -> None:
         wait_for_services(self.services.values(), _SERVICE_WAIT)
@@ -99,9 +180,12 @@ class ServicePipeline:
 
     def dispatch(self) -> DispatchOutcome:
         before = self.dispatch_outcome.count
+        self.failed_actions.forget()
         answer = self._call("dispatch", DispatchService)
-        reason = "" if answer.success else self.dispatch_outcome.text_after(before)
-        return DispatchOutcome(answer.success, answer.goal_achieved, reason)
+        if answer.success:
+            return DispatchOutcome(True, answer.goal_achieved)
+        reason = self.dispatch_outcome.text_after(before)
+        return DispatchOutcome(False, answer.goal_achieved, reason, self.failed_actions.first())
 
     def cancel_dispatch(self) -> None:
         self._call("cancel", Empty)
@@ -111,6 +195,14 @@ class Supervisor:
     def __init__(self):
         self.pipeline = ServicePipeline()
         self.max_attempts = int(param("max_attempts", 10))
+        self.same_failure_limit = int(param("same_failure_limit", DEFAULT_SAME_FAILURE_LIMIT))
+        if self.same_failure_limit < 0:
+            rospy.logwarn(
+                f"~same_failure_limit is {self.same_failure_limit}: use 0 (every failure is retried) or "
+                f"the number of identical failures in a row; {DEFAULT_SAME_FAILURE_LIMIT} is used"
+            )
+            self.same_failure_limit = DEFAULT_SAME_FAILURE_LIMIT
+        self.kb = KnowledgeBaseClient(str(param("knowledge_base", KNOWLEDGE_BASE_NODE)))
         self.result_publisher = rospy.Publisher(private_name("result"), String, queue_size=1, latch=True)
         self.attempts_publisher = rospy.Publisher(private_name("attempts"), String, queue_size=10, latch=True)
         self._running = threading.Lock()
@@ -124,8 +216,9 @@ class Supervisor:
             return None
         try:
             self.pipeline.wait()
+            repeated = RepeatedFailures(ModuleLocks(KnowledgeBaseModules(self.kb)), self.same_failure_limit)
             self._current = Supervision(
-                self.pipeline, self.max_attempts, self._attempt_line, rospy.is_shutdown
+                self.pipeline, self.max_attempts, self._attempt_line, rospy.is_shutdown, repeated
             )
             result = self._current.run()
         finally:
