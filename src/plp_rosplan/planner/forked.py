@@ -30,12 +30,18 @@ def run_forked(work: Callable[[], PlanningResult], timeout: float, name: str = "
     os.close(write_fd)
     try:
         return _wait(pid, read_fd, timeout, name)
+    except BaseException:
+        # the caller is being stopped (a signal, ^C): the search must not outlive it
+        kill_group(pid)
+        os.waitpid(pid, 0)
+        raise
     finally:
         os.close(read_fd)
 
 
 def _child(write_fd: int, work: Callable[[], PlanningResult]) -> None:
     os.setpgid(0, 0)  # engines may start helper processes (aries does): kill them with the child
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the parent's handler: the parent kills this group
     # stdout may be a reply channel (the worker's): engine chatter must not reach it.
     devnull = os.open(os.devnull, os.O_WRONLY)
     os.dup2(devnull, 1)
@@ -44,8 +50,8 @@ def _child(write_fd: int, work: Callable[[], PlanningResult]) -> None:
     except BaseException:
         lines = traceback.format_exc(limit=-1).strip().splitlines()
         reply = {"outcome": Outcome.CRASHED.value, "message": lines[-1] if lines else "unknown error"}
-    with os.fdopen(write_fd, "w") as pipe:
-        json.dump(reply, pipe)
+    with contextlib.suppress(BrokenPipeError), os.fdopen(write_fd, "w") as pipe:
+        json.dump(reply, pipe)  # a parent that is gone wants no reply, nor a traceback about it
     os._exit(0)
 
 
