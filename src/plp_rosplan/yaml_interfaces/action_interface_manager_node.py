@@ -7,7 +7,8 @@ names in the node's namespace as with ROSPlan's) and ``~knowledge_base`` (defaul
 1, its at-start effects, then the goal or service call; success (actionlib SUCCEEDED or a service
 reply, and every expected result field equal) writes the at-end effects and sends 2, anything else
 undoes the at-start effects and sends 10 with a ``reason``.  ``cancel_action`` with an action's id
-cancels its goal and undoes its start effects, without feedback.
+cancels its goal and undoes its start effects, without feedback.  An entry whose operator the domain
+lacks is warned about at start and its dispatches get 10 with the reason (ROSPlan's runs on too).
 """
 
 from __future__ import annotations
@@ -22,16 +23,11 @@ import rospy
 from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
-from rosplan_knowledge_msgs.srv import (
-    GetDomainOperatorDetailsService,
-    GetDomainPredicateDetailsService,
-    KnowledgeUpdateServiceArray,
-)
+from rosplan_knowledge_msgs.srv import GetDomainPredicateDetailsService, KnowledgeUpdateServiceArray
 
-from plp_rosplan.kb.convert import item_to_msg, operator_details_from_msg
+from plp_rosplan.kb.convert import item_to_msg
 from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, KnowledgeBaseError
-from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.plans.action_effects import FactUpdate
 from plp_rosplan.plans.plan_model import CANCEL_ACTION, FAILURE_REASON, FeedbackStatus
 from plp_rosplan.plp.glue import is_ros_message_module
@@ -46,6 +42,7 @@ from plp_rosplan.yaml_interfaces.action_config import (
     substitute,
 )
 from plp_rosplan.yaml_interfaces.action_tracking import ActionKey, ActionTracker
+from plp_rosplan.yaml_interfaces.configured_operators import ConfiguredOperators
 
 SERVER_WAIT = 10.0  # s, per attempt to reach an action server or service
 ATOM_FIELDS = (
@@ -75,14 +72,13 @@ class ActionInterfaceManager:
     def __init__(self, configs: list[ActionConfig]):
         self.kb = KnowledgeBaseClient(str(param("knowledge_base", KNOWLEDGE_BASE_NODE)))
         self.configs = {config.name: config for config in configs}
-        self.operators: dict[str, OperatorDetails] = {}
+        self.operators = ConfiguredOperators(
+            configs, self.kb.operator, f"~actions ({rospy.resolve_name('~actions')})", rospy.logwarn
+        )
         labels: dict[str, list[str]] = {}
         sensed: set[str] = set()
-        for name in self.configs:
-            self.operators[name] = operator_details_from_msg(
-                self.kb.call("domain/operator_details", GetDomainOperatorDetailsService, name).op
-            )
-            for atom in {ref.name for f in ATOM_FIELDS for ref in getattr(self.operators[name], f)}:
+        for details in self.operators.details.values():
+            for atom in {ref.name for f in ATOM_FIELDS for ref in getattr(details, f)}:
                 reply = self.kb.call("domain/predicate_details", GetDomainPredicateDetailsService, atom)
                 labels[atom] = [kv.key for kv in reply.predicate.typed_parameters]
                 if reply.is_sensed:
@@ -115,13 +111,12 @@ class ActionInterfaceManager:
         key = (message.plan_id, message.action_id)
         bindings = {kv.key: kv.value for kv in message.parameters}
         try:
-            missing = [
-                p for p, _ in self.operators[config.name].formula.typed_parameters if p not in bindings
-            ]
+            operator = self.operators.operator(config.name)
+            missing = [p for p, _ in operator.formula.typed_parameters if p not in bindings]
             if missing:
                 raise ConfigError(f"the dispatch has no value for parameter(s) {', '.join(missing)}")
             target = self._resolve(config.target(bindings), bindings)
-            start = self.tracker.start(key, self.operators[config.name], bindings)
+            start = self.tracker.start(key, operator, bindings)
         except (ConfigError, ValueError) as error:
             self._send(message, FeedbackStatus.FAILED, f"action {message.action_id} {config.name}: {error}")
             return

@@ -21,3 +21,10 @@ actions:
       parameter_values:
           - values: [letter]
             service: /compat_test/pick_gently
+
+    # kept from the example this file was copied from: the courier's domain has no such action, and the
+    # interface runs on without it, as ROSPlan's does
+    - name: clear_costmap
+      interface_type: service
+      default_service: /move_base/clear_costmaps
+      default_service_type: std_srvs/Empty
