@@ -39,8 +39,8 @@ class ConfiguredOperators:
                     f"the domain has no operator '{config.name}', configured by {entry}"
                 )
                 warn(
-                    f"{entry}: the domain has no operator '{config.name}' ({error.reason}); the interface "
-                    "runs without it and each dispatch of it fails: remove the entry or correct its name"
+                    f"{entry}: the domain has no operator '{config.name}'; the interface runs without it "
+                    "and each dispatch of it fails: remove the entry or correct its name"
                 )
 
     def operator(self, name: str) -> OperatorDetails:
