@@ -58,6 +58,8 @@ class KnowledgeBase:
                 self.state.add_goal(goal)
             if items.metric is not None:
                 self.state.apply(ADD_METRIC, items.metric, now)
+            for constraint in items.oneof:
+                self.state.add_oneof(constraint)
         if self.store is not None:
             self.store.commit(
                 {"initialised": "1", "domain": self.domain.name, "domain_sha256": self._domain_digest}

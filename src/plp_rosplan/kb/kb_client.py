@@ -118,6 +118,11 @@ class KnowledgeBaseClient:
     def domain_types(self) -> list[str]:
         return list(self.call("domain/types", ks.GetDomainTypeService).types)
 
+    def domain_supertypes(self) -> dict[str, str]:
+        """Each type, in domain/types order, and its super type ("" when the KB names none)."""
+        reply = self.call("domain/types", ks.GetDomainTypeService)
+        return dict(zip(reply.types, reply.super_types))
+
     def domain_predicates(self) -> list[FormulaRef]:
         return [
             formula_from_msg(f) for f in self.call("domain/predicates", ks.GetDomainAttributeService).items

@@ -297,9 +297,10 @@ def open_knowledge_base() -> tuple[KnowledgeBase, float]:
                 "knowledge base: %s was saved with a different domain file than %s", persist_path, domain_path
             )
         return kb, kb_rate
-    # A problem that does not fit the domain is refused whole (PDDLError ends the node), never
-    # loaded half-way as ROSPlan does.
-    problem = read_problem_file(problem_path, domain) if problem_path else None
+    # The slips ROSPlan's KB loads (an object of another type, an undeclared object, an empty '()' in
+    # the goal, contingent :init elements) are loaded with a warning each; any other mismatch with the
+    # domain is refused whole (PDDLError ends the node), never loaded half-way as ROSPlan does.
+    problem = read_problem_file(problem_path, domain, tolerant=True) if problem_path else None
     for warning in [*domain.warnings, *(problem.warnings if problem else ())]:
         rospy.logwarn("knowledge base: %s", warning)
     for warning in kb.load_problem(problem, rospy.get_rostime().to_nsec()):

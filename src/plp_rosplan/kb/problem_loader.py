@@ -6,7 +6,8 @@
 * ``:goal`` is flattened: conjunctions descended, atoms become FACT goals (negative under an odd
   number of ``not``), comparisons INEQUALITY goals.  Like ROSPlan, ``or``/``imply``/quantified goals
   are walked as if conjunctive; that loses meaning, so each is reported in the returned warnings;
-* ``:metric`` becomes the EXPRESSION item.
+* ``:metric`` becomes the EXPRESSION item, its time left 0 as ROSPlan leaves it;
+* a contingent ``(oneof p q ...)`` of ``:init`` becomes a one-of constraint of FACTs.
 
 Values are keyed by the predicate's (or function's) declared parameter names without ``?``.
 """
@@ -48,6 +49,7 @@ class ProblemItems:
     knowledge: list[KnowledgeItem] = field(default_factory=list)  # facts, functions, timed (future)
     goals: list[KnowledgeItem] = field(default_factory=list)
     metric: KnowledgeItem | None = None
+    oneof: list[list[KnowledgeItem]] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
 
 
@@ -67,12 +69,14 @@ def problem_items(domain: Domain, problem: Problem, now: int) -> ProblemItems:
         out.knowledge.append(
             labels.fact_item(item, stamp) if isinstance(item, InitFact) else labels.function_item(item, stamp)
         )
+    for atoms in problem.oneof:
+        out.oneof.append([labels.fact_item(InitFact(atom), 0) for atom in atoms])
     if problem.goal is not None:
         labels.goals(problem.goal, False, out)
     if problem.metric is not None:
         out.metric = KnowledgeItem(
             EXPRESSION,
-            now,
+            0,  # ROSPlan's metric item keeps its default time, which state/metric returns
             optimization=problem.metric.optimization,
             expr=expression_tokens(problem.metric.expr, labels.function_ref, uminus_as_sub_zero=True),
         )

@@ -98,13 +98,19 @@ class OperatorDetails:
     unlisted_effects: tuple[Effect, ...] = ()
 
 
+def type_label(type_name: str) -> str:
+    """A parameter's type as ROSPlan's KB reports it: VAL gives an ``(either a b)`` parameter no single
+    type, and ROSPlan labels it ``object``."""
+    return "object" if type_name.startswith("(either ") else type_name
+
+
 def signature_ref(sig: Signature) -> FormulaRef:
     """``domain/predicates`` / ``domain/functions`` entry: parameter names without ``?`` and types."""
-    return FormulaRef(sig.name, tuple((p.name.lstrip("?"), p.type) for p in sig.params))
+    return FormulaRef(sig.name, tuple((p.name.lstrip("?"), type_label(p.type)) for p in sig.params))
 
 
 def action_ref(action: Action) -> FormulaRef:
-    return FormulaRef(action.name, tuple((p.name.lstrip("?"), p.type) for p in action.params))
+    return FormulaRef(action.name, tuple((p.name.lstrip("?"), type_label(p.type)) for p in action.params))
 
 
 def operator_details(domain: Domain, name: str) -> OperatorDetails | None:
@@ -144,9 +150,9 @@ class _Splitter:
         params = []
         for arg in args:
             if isinstance(arg, Variable):
-                params.append((arg.name[1:], self.scope.get(arg.name, "object")))
+                params.append((arg.name[1:], type_label(self.scope.get(arg.name, "object"))))
             else:
-                params.append((arg.name, self.constant_types.get(arg.name, "object")))
+                params.append((arg.name, type_label(self.constant_types.get(arg.name, "object"))))
         return FormulaRef(name, tuple(params), args)
 
     def function_ref(self, term: FunctionTerm) -> FormulaRef:

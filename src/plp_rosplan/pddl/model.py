@@ -302,6 +302,7 @@ class Problem:
     metric: Metric | None = None
     source: str = ""
     warnings: list[str] = field(default_factory=list)
+    oneof: list[tuple[Atom, ...]] = field(default_factory=list)  # contingent (oneof ...) of :init
 
 
 @dataclass

@@ -12,7 +12,15 @@ also that every argument of an ``:init`` or goal atom is an object of the parame
 The dialect is ROSPlan's (VAL's): comments and any case anywhere, ``?v -robot`` (the dash glued to
 the type), ``(either a b)`` types, ``(= ?a ?b)`` between objects, a type, an object and a predicate
 sharing one name, numbers written ``3``, ``3.``, ``.5``, ``-2.5`` or ``1e+06``, and ``:requirements``
-it does not know, which are kept and reported in ``warnings`` instead of refused.
+it does not know, which are kept and reported in ``warnings`` instead of refused.  A contingent
+action's ``:observe`` is read and reported in ``warnings`` too: the KB has no use for it.
+
+``tolerant`` problem reading (the KB's problem file at start) loads what ROSPlan's KB loads and reports
+each slip as a ``file:line: warning``: an object of another type than the predicate's parameter (kept
+as written), an undeclared object (declared with the parameter's type, so that generated problems stay
+readable), an empty ``()`` inside the goal (an empty conjunction), and contingent ``:init`` elements:
+``(unknown p)`` (not a fact of the closed-world KB) and ``(oneof p q ...)`` (a one-of constraint).
+Without ``tolerant`` each of these is an error.
 """
 
 from __future__ import annotations
@@ -121,18 +129,24 @@ def read_domain(text: str, source: str = "", deadline: float | None = None) -> D
 
 
 def read_problem(
-    text: str, source: str = "", domain: Domain | None = None, deadline: float | None = None
+    text: str,
+    source: str = "",
+    domain: Domain | None = None,
+    deadline: float | None = None,
+    tolerant: bool = False,
 ) -> Problem:
     _check_size(text, source, "problem")
-    return _Reader(text, source, domain, deadline).problem()
+    return _Reader(text, source, domain, deadline, tolerant).problem()
 
 
 def read_domain_file(path: str, deadline: float | None = None) -> Domain:
     return read_domain(read_pddl_file(path, "domain"), path, deadline)
 
 
-def read_problem_file(path: str, domain: Domain | None = None, deadline: float | None = None) -> Problem:
-    return read_problem(read_pddl_file(path, "problem"), path, domain, deadline)
+def read_problem_file(
+    path: str, domain: Domain | None = None, deadline: float | None = None, tolerant: bool = False
+) -> Problem:
+    return read_problem(read_pddl_file(path, "problem"), path, domain, deadline, tolerant)
 
 
 def _check_size(text: str, source: str, kind: str) -> None:
@@ -154,6 +168,10 @@ def read_pddl_file(path: str, kind: str) -> str:
         raise PDDLError(path, 0, f"cannot read the file: {exc.strerror}") from exc
     except UnicodeDecodeError as exc:
         raise PDDLError(path, 0, f"not UTF-8 text ({exc.reason} at byte {exc.start})") from exc
+
+
+def _atom_text(atom: Atom) -> str:
+    return "(" + " ".join([atom.predicate, *(arg.name for arg in atom.args)]) + ")"
 
 
 def _is_number(token: str) -> bool:
@@ -199,9 +217,19 @@ class _TypeTree:
 
 
 class _Reader(TokenStream):
-    def __init__(self, text: str, source: str, domain: Domain | None = None, deadline: float | None = None):
+    def __init__(
+        self,
+        text: str,
+        source: str,
+        domain: Domain | None = None,
+        deadline: float | None = None,
+        tolerant: bool = False,
+    ):
         super().__init__(text, source, deadline)
         self.dom = domain
+        self.tolerant = tolerant and domain is not None
+        self.slip_objects: list[TypedName] = []  # undeclared objects a tolerant reading declares
+        self.in_goal = False
         self.depth = 0  # conditions, effects and numeric expressions being read, innermost last
         self.predicates: dict[str, Signature] = {}
         self.functions: dict[str, Signature] = {}
@@ -288,6 +316,7 @@ class _Reader(TokenStream):
                     raise ReadingTimedOut(self.source)
                 self.pos = start + 2
                 dom.actions.append(self.action(keyword == ":durative-action", action_names))
+        dom.warnings = self.warnings
         return dom
 
     def problem(self) -> Problem:
@@ -313,13 +342,41 @@ class _Reader(TokenStream):
             elif keyword == ":init":
                 self.init(prob)
             elif keyword == ":goal":
+                self.in_goal = True
                 prob.goal = self.top_formula({})
+                self.in_goal = False
             else:
                 prob.metric = self.metric()
             self.close(keyword)
         if not prob.domain_name:
             raise self.error("the problem has no (:domain NAME) section", 0)
+        prob.objects.extend(self.slip_objects)
+        prob.warnings = self.warnings
         return prob
+
+    # ------------------------------------------------------------ slips
+
+    def warn(self, message: str, pos: int) -> None:
+        self.warnings.append(f"{self.source or '<string>'}:{self.line(pos)}: warning: {message}")
+
+    def slip(self, message: str, pos: int, consequence: str) -> None:
+        """A problem-file slip ROSPlan's KB loads: a warning when tolerant, else the error."""
+        if not self.tolerant:
+            raise self.error(message, pos)
+        self.warn(f"{message}; {consequence}", pos)
+
+    def undeclared_object(self, name: str, sig: Signature | None, index: int, pos: int) -> None:
+        """An argument naming no object or constant: refused, or (tolerant) declared with the type
+        the argument takes, as a planner needs every name of the problem declared."""
+        wanted = sig.params[index].type if sig is not None and index < len(sig.params) else "object"
+        declared = type_members(wanted)[0]
+        self.slip(
+            f"'{name}' is not a declared object or constant",
+            pos,
+            f"ROSPlan loads it undeclared; it is declared here as an object of type {declared}",
+        )
+        self.constants[name] = declared
+        self.slip_objects.append(TypedName(name, declared))
 
     # ------------------------------------------------------------ declarations
 
@@ -474,6 +531,15 @@ class _Reader(TokenStream):
         self.durative = durative
         while self.peek() != ")":
             key = self.name("an action keyword")
+            if key == ":observe" and not durative:
+                observed_at = self.pos - 1
+                self.top_formula(scope)
+                self.warn(
+                    f"':observe' of action '{name}' (contingent PDDL) is not used: operator details carry no "
+                    "observations, and planners get the action without it",
+                    observed_at,
+                )
+                continue
             if key not in keys:
                 raise self.error(
                     f"unknown keyword '{key}' in action '{name}' (expected {', '.join(sorted(keys))})",
@@ -515,15 +581,17 @@ class _Reader(TokenStream):
             if tok not in scope:
                 raise self.error(f"variable '{tok}' is not a parameter or quantified variable here", pos)
             return Variable(tok)
-        if (self.dom is not None or self.predicates) and tok not in self.constants:
+        if (self.dom is not None or self.predicates) and tok not in self.constants and not self.tolerant:
             raise self.error(f"'{tok}' is not a declared {'object or ' if self.dom else ''}constant", pos)
-        return Constant(tok)
+        return Constant(tok)  # tolerant: an undeclared name is declared by the caller, which knows its type
 
     def args(self, scope: Scope, sig: Signature | None, what: str, name: str, pos: int) -> tuple[Term, ...]:
-        args = []
+        args: list[Term] = []
         while self.peek() != ")":
             if self.peek() == "(":
                 raise self.error(f"argument of {what} '{name}' must be a name or variable, not '('")
+            if self.tolerant and self.peek() not in self.constants and not self.peek().startswith("?"):
+                self.undeclared_object(self.peek(), sig, len(args), self.pos)
             args.append(self.term(scope))
         self.pos += 1
         if sig is not None and len(sig.params) != len(args):
@@ -539,10 +607,14 @@ class _Reader(TokenStream):
         wanted = sig.params[index].type
         have = self.constants.get(obj, "object")
         if self.type_tree is not None and not self.type_tree.fits(have, wanted):
-            raise self.error(
+            self.slip(
                 f"'{obj}' is of type {have}, but argument {index + 1} of {what} '{sig.name}' "
                 f"({sig.params[index].name}) takes type {wanted}",
                 pos,
+                "loaded as written, as ROSPlan does; no plan can reach it"
+                if self.in_goal
+                else "loaded as written, as ROSPlan does; no action can use it, and generated problems "
+                "leave it out",
             )
 
     def function_term(self, scope: Scope) -> FunctionTerm:
@@ -668,7 +740,9 @@ class _Reader(TokenStream):
         self.expect("(", "to open a condition")
         head = self.peek()
         if head == ")":
-            raise self.error("empty '()' inside a condition", start)
+            self.slip("empty '()' inside a condition", start, "read as an empty (and), as ROSPlan does")
+            self.pos += 1
+            return And(())
         tag = self.timed_tag()
         if tag is not None:
             if not self.durative:
@@ -820,6 +894,9 @@ class _Reader(TokenStream):
             head = toks[pos + 1]
             if head in ("(", ")", ""):
                 raise self.error("expected a predicate name after '(' in :init", pos + 1)
+            if head in ("unknown", "oneof") and head not in predicates:
+                self.contingent_init(prob, head, pos)
+                continue
             if head not in ("not", "=", "at", "forall", "when", "and"):
                 # Hot path: a plain ground atom.
                 sig = predicates.get(head)
@@ -831,7 +908,9 @@ class _Reader(TokenStream):
                     if tok in ("(", ""):
                         raise self.error(f"argument of predicate '{head}' must be an object name", end)
                     if checked and tok not in objects:
-                        raise self.error(f"'{tok}' is not a declared object or constant", end)
+                        if not self.tolerant:
+                            raise self.error(f"'{tok}' is not a declared object or constant", end)
+                        self.undeclared_object(tok, sig, end - pos - 2, end)
                     end += 1
                 names = toks[pos + 2 : end]
                 if sig is not None and len(names) != len(sig.params):
@@ -866,6 +945,34 @@ class _Reader(TokenStream):
                 facts.append(item)
             else:
                 prob.functions.append(item)
+
+    def contingent_init(self, prob: Problem, head: str, start: int) -> None:
+        """``(unknown (p a))`` or ``(oneof (p a) (p b) ...)``: contingent planning's initial state."""
+        if not self.tolerant:
+            raise self.error(
+                f"'({head} ...)' in :init is contingent PDDL; only the knowledge base's problem file may "
+                "hold it (the knowledge base loads it with a warning)",
+                start,
+            )
+        self.pos = start + 2
+        atoms = []
+        while self.peek() == "(":
+            self.pos += 1
+            atoms.append(self.atom({}))
+        self.close(f"({head}")
+        if head == "unknown":
+            self.warn(
+                "'(unknown ...)' is not a fact of the knowledge base, which is closed-world: "
+                f"{' '.join(_atom_text(a) for a in atoms)} is false until it is added (e.g. by sensing)",
+                start,
+            )
+        else:
+            prob.oneof.append(tuple(atoms))
+            self.warn(
+                "'(oneof ...)' is kept as a one-of constraint (as update_constraints_oneof stores one) and "
+                "its facts are false until added; planners are not given it",
+                start,
+            )
 
     def init_element(self, start: int) -> InitFact | InitFunction:
         head = self.peek(1)

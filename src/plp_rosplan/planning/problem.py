@@ -15,7 +15,10 @@ writes is valid PDDL for its domain:
 * a number ``%g`` would print with an exponent (``1.01234e+06``, which PDDL has not) is written in
   full positional form;
 * a unary minus token prints as ``(- x)``, where ROSPlan prints nothing (its own KB never produces
-  that token in problem expressions; it writes ``(- 0 x)``).
+  that token in problem expressions; it writes ``(- 0 x)``);
+* a fact or function value naming an object of another type than its predicate's (function's)
+  parameter is left out of ``:init``: ROSPlan's KB loads such a slip from a problem file, planners
+  refuse it, and no action can use it.  Goals are written as they are.
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from dataclasses import dataclass, field
 from decimal import Decimal
 
 from plp_rosplan.kb.items import EXPRESSION, FACT, KnowledgeItem
+from plp_rosplan.pddl.model import type_members
 from plp_rosplan.pddl.rosplan_formulas import (
     ADD,
     CONSTANT,
@@ -59,12 +63,14 @@ class PredicateState:
     name: str
     facts: list[KnowledgeItem] = field(default_factory=list)  # state/propositions
     timed: list[KnowledgeItem] = field(default_factory=list)  # state/timed_knowledge
+    parameter_types: tuple[str, ...] = ()  # domain/predicates; none known: facts are not type-checked
 
 
 @dataclass
 class FunctionState:
     name: str
     values: list[KnowledgeItem] = field(default_factory=list)  # state/functions
+    parameter_types: tuple[str, ...] = ()  # domain/functions
 
 
 @dataclass
@@ -79,6 +85,7 @@ class ProblemSnapshot:
     goals: list[KnowledgeItem] = field(default_factory=list)
     metric: KnowledgeItem | None = None
     now: int = 0  # KB time in nanoseconds when the snapshot was taken
+    supertypes: dict[str, str] = field(default_factory=dict)  # domain/types: type -> its super type
 
 
 def _number(value: float) -> str:
@@ -130,22 +137,55 @@ def _offset(time: int, now: int) -> str:
     return _number((time - now) / _NANOSECONDS - _PLAN_START_DELAY)
 
 
+class _TypeCheck:
+    """Whether an item's declared objects are of its predicate's or function's parameter types."""
+
+    def __init__(self, snapshot: ProblemSnapshot):
+        self.object_types: dict[str, set[str]] = {}
+        for type_name, instances in snapshot.objects:
+            for name in instances:
+                self.object_types.setdefault(name, set()).add(type_name)
+        self.supertypes = snapshot.supertypes
+
+    def _ancestors(self, type_name: str) -> set[str]:
+        chain = {type_name, "object"}
+        parent = self.supertypes.get(type_name)
+        while parent and parent not in chain:
+            chain.add(parent)
+            parent = self.supertypes.get(parent)
+        return chain
+
+    def fits(self, item: KnowledgeItem, parameter_types: Sequence[str]) -> bool:
+        if not self.supertypes:
+            return True  # the domain's types are not known: nothing to check against
+        for (_, name), wanted in zip(item.values, parameter_types):
+            held = self.object_types.get(name)
+            if wanted in ("", "object") or held is None:
+                continue  # any type; or a domain constant, which the domain itself type-checks
+            wanted_members = set(type_members(wanted))
+            if not any(self._ancestors(t) & wanted_members for t in held):
+                return False
+        return True
+
+
 def problem_text(snapshot: ProblemSnapshot) -> str:
     out = ["(define (problem task)\n", f"(:domain {snapshot.domain_name})\n", "(:objects\n"]
     out.extend(_objects_lines(snapshot.objects))
     out.append(")\n(:init\n")
+    check = _TypeCheck(snapshot)
     for predicate in snapshot.predicates:
-        out.extend(f"    {_literal_text(fact)}\n" for fact in predicate.facts)
+        types = predicate.parameter_types
+        out.extend(f"    {_literal_text(fact)}\n" for fact in predicate.facts if check.fits(fact, types))
         out.append("\n")
+        timed = [fact for fact in predicate.timed if check.fits(fact, types)]
         out.extend(
-            f"    (at {_offset(fact.initial_time, snapshot.now)} {_literal_text(fact)})\n"
-            for fact in predicate.timed
+            f"    (at {_offset(fact.initial_time, snapshot.now)} {_literal_text(fact)})\n" for fact in timed
         )
-        if predicate.timed:
+        if timed:
             out.append("\n")
     later = snapshot.now + int(_PLAN_START_DELAY * _NANOSECONDS)
     for function in snapshot.functions:
-        for value in function.values:
+        for value in (v for v in function.values if check.fits(v, function.parameter_types)):
             assignment = f"(= {_item_atom(value)} {_number(value.function_value)})"
             if value.initial_time > later:
                 assignment = f"(at {_offset(value.initial_time, snapshot.now)} {assignment})"

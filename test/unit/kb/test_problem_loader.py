@@ -63,6 +63,7 @@ def test_rich_goals_metric_and_negative_init(rich):
     )
     assert described(goals[4:]) == ["(free left)", "(free right)"]  # the "or", walked as ROSPlan does
     assert st.metric.knowledge_type == EXPRESSION and st.metric.optimization == "minimize"
+    assert st.metric.initial_time == 0  # ROSPlan's state/metric: the item's default time, not the load time
     assert st.metric.expr == (
         ExprToken(OPERATOR, op=ADD),
         ExprToken(FUNCTION, function=FormulaRef("total-cost")),

@@ -181,3 +181,41 @@ def test_numbers_are_rosplans_g_without_exponents():
         "(= (f) 0.0000001)",
         "(= (f) 250000000000000000000)",
     ]
+
+
+def test_only_facts_naming_an_object_of_another_type_are_left_out():
+    domain_text = (
+        "(define (domain fleet) (:requirements :typing) (:types truck - vehicle vehicle place)\n"
+        "(:constants depot - place)\n"
+        "(:predicates (at ?v - vehicle ?p - place) (home ?p - place)) (:functions (fuel ?v - vehicle))\n"
+        "(:action stay :parameters (?v - vehicle ?p - place) :precondition (at ?v ?p) :effect (home ?p)))"
+    )
+    snapshot = ProblemSnapshot(
+        "fleet",
+        [("truck", ["t1"]), ("vehicle", []), ("place", ["shop"]), ("object", [])],
+        [
+            PredicateState(
+                "at",
+                [fact("at", "t1", "shop"), fact("at", "shop", "t1"), fact("at", "t1", "depot")],
+                parameter_types=("vehicle", "place"),
+            ),
+            PredicateState("home", [fact("home", "t1")], parameter_types=("place",)),
+        ],
+        [
+            FunctionState(
+                "fuel",
+                [function_item("fuel", "t1", value=3.0), function_item("fuel", "shop", value=1.0)],
+                parameter_types=("vehicle",),
+            )
+        ],
+        [fact("home", "shop")],
+        supertypes={"truck": "vehicle", "vehicle": "", "place": ""},
+    )
+    text = problem_text(snapshot)
+    # A truck is a vehicle (its super type), and a domain constant is the domain's to check.
+    assert "(at t1 shop)" in text and "(at t1 depot)" in text and "(= (fuel t1) 3)" in text
+    assert "(at shop t1)" not in text and "(home t1)" not in text and "(fuel shop)" not in text
+    read_by_planners(domain_text, text)
+    # Without the domain's types nothing is left out (nothing to check against).
+    snapshot.supertypes = {}
+    assert "(at shop t1)" in problem_text(snapshot)

@@ -19,34 +19,44 @@ NOW = 1_000 * 1_000_000_000
 
 # Constructs unified-planning's reader refuses in the fixture itself (so not in what we generate).
 UNIFIED_PLANNING_REFUSES = {
+    "contingent": "contingent PDDL (:observe, unknown, oneof)",
     "either": "(either ...) types",
     "requirements": "requirements it does not know",
     "shared_names": "an object named like a predicate",
 }
 
 
-def loaded(name: str) -> KnowledgeBase:
-    domain = read_domain_file(str(DIALECT / f"{name}_domain.pddl"))
+def loaded(name: str, problem_path: Path | None = None, domain_name: str = "") -> KnowledgeBase:
+    """The KB as the node starts it: the problem file read tolerantly, as ROSPlan's KB reads it."""
+    domain = read_domain_file(str(DIALECT / f"{domain_name or name}_domain.pddl"))
     kb = KnowledgeBase(domain)
-    kb.load_problem(read_problem_file(str(DIALECT / f"{name}_problem.pddl"), domain), NOW)
+    path = problem_path or DIALECT / f"{name}_problem.pddl"
+    kb.load_problem(read_problem_file(str(path), domain, tolerant=True), NOW)
     return kb
 
 
 def generated(kb: KnowledgeBase) -> str:
     """The problem interface's text: the KB asked as the node asks it (types, then the root type)."""
-    types, _ = kb.domain_types()
+    types, supertypes = kb.domain_types()
     state = kb.state
+
+    def parameter_types(formula):
+        return tuple(type_name for _, type_name in formula.typed_parameters)
+
     snapshot = ProblemSnapshot(
         kb.domain_name(),
         [(t, state.instance_names(t, False, False)) for t in dict.fromkeys([*types, "object"])],
         [
-            PredicateState(p.name, state.propositions(p.name), state.timed_knowledge(p.name))
+            PredicateState(
+                p.name, state.propositions(p.name), state.timed_knowledge(p.name), parameter_types(p)
+            )
             for p in kb.predicates()
         ],
-        [FunctionState(f.name, state.function_items(f.name)) for f in kb.functions()],
+        [FunctionState(f.name, state.function_items(f.name), parameter_types(f)) for f in kb.functions()],
         state.goal_items(),
         state.metric,
         now=NOW,
+        supertypes=dict(zip(types, supertypes)),
     )
     return problem_text(snapshot)
 
@@ -84,7 +94,15 @@ def test_dash_glued_to_the_type():
 def test_either_types_belong_to_each_member():
     kb = loaded("either")
     assert kb.domain_types()[0] == ["person", "plane", "city", "cargo", "tool"]
-    assert kb.predicates()[0] == f("at", ("x", "(either person plane)"), ("c", "city"))
+    # ROSPlan labels a parameter, argument or constant of an (either ...) type "object".
+    assert kb.predicates()[0] == f("at", ("x", "object"), ("c", "city"))
+    assert kb.predicate_details("stowed")[0] == f("stowed", ("t", "object"), ("a", "plane"))
+    stow = kb.operator_details("stow")
+    assert stow.formula == f("stow", ("t", "object"), ("a", "plane"))
+    assert stow.at_start_add_effects == (f("stowed", ("t", "object"), ("a", "plane")),)
+    assert kb.operator_details("take_towbar").at_start_add_effects == (
+        f("stowed", ("towbar", "object"), ("a", "plane")),
+    )
     # An object or constant of (either cargo tool) is found by each member type.
     assert kb.state.instance_names("cargo", False, False) == ["crate"]
     assert kb.state.instance_names("tool", True, False) == ["crate", "towbar"]
@@ -225,35 +243,131 @@ def test_every_dialect_fixture_is_tested_here():
     names = {p.name.removesuffix("_domain.pddl") for p in DIALECT.glob("*_domain.pddl")}
     tested = {
         "glued_dash", "either", "equality", "shared_names", "comments_case",
-        "requirements", "numbers", "untyped", "mixed",
+        "requirements", "numbers", "untyped", "mixed", "contingent",
     }  # fmt: skip
     assert names == tested
 
 
-@pytest.mark.parametrize(
-    ("name", "line", "reason"),
-    [
-        ("wrong_domain", 2, "the problem is for domain 'door' but the domain read is 'doors'"),
-        ("undeclared_object", 6, "'hallway' is not a declared object or constant"),
-        ("unknown_goal_object", 6, "'garden' is not a declared object or constant"),
-        ("unknown_predicate", 5, "undeclared predicate 'located'"),
-        ("wrong_arity", 5, "predicate 'joins' takes 3 argument(s), 2 given"),
-        (
-            "wrong_type",
-            5,
-            "'kitchen' is of type room, but argument 1 of predicate 'in' (?r) takes type robot",
-        ),
-        ("undeclared_type", 4, "undeclared type 'location'"),
-        ("declared_twice", 4, "object 'kitchen' is declared of type room and here of type door"),
-    ],
-)
-def test_a_problem_that_does_not_fit_its_domain_is_refused_whole(name, line, reason):
+DOORS = "shared_names"
+REFUSED = [
+    ("wrong_domain", 2, "the problem is for domain 'door' but the domain read is 'doors'"),
+    ("unknown_predicate", 5, "undeclared predicate 'located'"),
+    ("wrong_arity", 5, "predicate 'joins' takes 3 argument(s), 2 given"),
+    ("undeclared_type", 4, "undeclared type 'location'"),
+    ("declared_twice", 4, "object 'kitchen' is declared of type room and here of type door"),
+]
+# The slips ROSPlan's KB loads from its problem file (a planner's strict reading refuses them).
+SLIPS = [
+    ("undeclared_object", 6, "'hallway' is not a declared object or constant"),
+    ("unknown_goal_object", 6, "'garden' is not a declared object or constant"),
+    ("wrong_type", 5, "'kitchen' is of type room, but argument 1 of predicate 'in' (?r) takes type robot"),
+    ("empty_condition", 7, "empty '()' inside a condition"),
+]
+
+
+def mismatch(name):
+    return DIALECT / "mismatch" / f"{name}.pddl"
+
+
+@pytest.mark.parametrize(("name", "line", "reason"), REFUSED + SLIPS)
+def test_a_strict_reading_refuses_a_problem_that_does_not_fit_its_domain(name, line, reason):
     domain = read_domain_file(str(DIALECT / "shared_names_domain.pddl"))
-    path = DIALECT / "mismatch" / f"{name}.pddl"
     with pytest.raises(PDDLError) as refused:
-        read_problem_file(str(path), domain)
-    assert str(refused.value) == f"{path}:{line}: {reason}"
+        read_problem_file(str(mismatch(name)), domain)
+    assert str(refused.value) == f"{mismatch(name)}:{line}: {reason}"
+
+
+@pytest.mark.parametrize(("name", "line", "reason"), REFUSED)
+def test_the_knowledge_base_refuses_what_rosplan_cannot_load_either(name, line, reason):
+    domain = read_domain_file(str(DIALECT / "shared_names_domain.pddl"))
+    with pytest.raises(PDDLError) as refused:
+        read_problem_file(str(mismatch(name)), domain, tolerant=True)
+    assert str(refused.value) == f"{mismatch(name)}:{line}: {reason}"
+
+
+@pytest.mark.parametrize(("name", "line", "reason"), SLIPS)
+def test_the_knowledge_base_loads_each_slip_with_a_warning(name, line, reason):
+    domain = read_domain_file(str(DIALECT / "shared_names_domain.pddl"))
+    problem = read_problem_file(str(mismatch(name)), domain, tolerant=True)
+    assert problem.warnings[0].startswith(f"{mismatch(name)}:{line}: warning: {reason}; ")
+    # (in kitchen robot) has both arguments wrong: a warning for each, nothing else anywhere
+    assert len(problem.warnings) == (2 if name == "wrong_type" else 1)
+
+
+def facts(kb, predicate):
+    return [tuple(v for _, v in item.values) for item in kb.state.propositions(predicate)]
+
+
+def test_a_fact_on_an_undeclared_object_is_kept_and_the_object_declared():
+    kb = loaded(DOORS, mismatch("undeclared_object"))
+    # ROSPlan's answer: the fact, keyed by the predicate's labels.
+    assert facts(kb, "in") == [("robot", "kitchen"), ("robot", "hallway")]
+    assert kb.state.propositions("in")[1].values == (("r", "robot"), ("x", "hallway"))
+    # Beyond ROSPlan, which lists no such instance and writes a problem no planner reads: hallway is
+    # an instance of the type the argument takes, so the generated problem declares it.
+    assert kb.state.instance_names("room", False, False) == ["kitchen", "hallway"]
+    problem = checked(DOORS, kb)
+    assert ("hallway", "room") in objects(problem)
+    assert len(problem.facts) == 3
+
+
+def test_a_goal_on_an_undeclared_object_is_kept():
+    kb = loaded(DOORS, mismatch("unknown_goal_object"))
+    assert [tuple(v for _, v in g.values) for g in kb.state.goal_items()] == [
+        ("robot", "kitchen"),
+        ("robot", "garden"),
+    ]
+    problem = checked(DOORS, kb)
+    assert ("garden", "room") in objects(problem)
+
+
+def test_a_fact_of_the_wrong_type_is_kept_but_not_given_to_planners():
+    kb = loaded(DOORS, mismatch("wrong_type"))
+    assert facts(kb, "in") == [("kitchen", "robot")]  # ROSPlan's state/propositions
+    text = generated(kb)
+    assert "(in kitchen robot)" not in text and "(robot robot)" in text
+    assert [fact.atom.predicate for fact in checked(DOORS, kb).facts] == ["robot"]
+
+
+def test_an_empty_condition_in_the_goal_is_an_empty_conjunction():
+    kb = loaded(DOORS, mismatch("empty_condition"))
+    assert [(g.attribute_name, tuple(v for _, v in g.values)) for g in kb.state.goal_items()] == [
+        ("in", ("robot", "hallway"))
+    ]
+    assert "(:goal (and\n    (in robot hallway)\n))" in generated(kb)
+    checked(DOORS, kb)
+
+
+def test_contingent_pddl_loads_without_what_the_knowledge_base_does_not_use():
+    domain_path = DIALECT / "contingent_domain.pddl"
+    domain = read_domain_file(str(domain_path))
+    assert domain.warnings == [
+        f"{domain_path}:15: warning: ':observe' of action 'look' (contingent PDDL) is not used: operator "
+        "details carry no observations, and planners get the action without it"
+    ]
+    problem_path = DIALECT / "contingent_problem.pddl"
+    with pytest.raises(
+        PDDLError, match=r"contingent_problem.pddl:7: '\(unknown \.\.\.\)' in :init is contingent"
+    ):
+        read_problem_file(str(problem_path), domain)
+    problem = read_problem_file(str(problem_path), domain, tolerant=True)
+    assert [w.split(": warning: ")[0] for w in problem.warnings] == [f"{problem_path}:{n}" for n in (7, 8, 9)]
+    assert "(ball_in red kitchen) is false until it is added" in problem.warnings[0]
+    assert "one-of constraint" in problem.warnings[2]
+    kb = loaded("contingent")
+    assert facts(kb, "robot_in") == [("kitchen",)]
+    assert facts(kb, "ball_in") == []  # unknown is not true in a closed-world KB
+    (constraint,) = kb.state.oneof.values()
+    assert [(i.attribute_name, i.values) for i in constraint] == [
+        ("ball_in", (("b", "red"), ("r", "kitchen"))),
+        ("ball_in", (("b", "red"), ("r", "lounge"))),
+    ]
+    look = kb.operator_details("look")
+    assert look.formula == f("look", ("b", "ball"), ("r", "room"))
+    assert look.at_start_simple_condition == (f("robot_in", ("r", "room")),)
+    assert look.at_start_add_effects == () and look.at_end_add_effects == ()
+    assert objects(checked("contingent", kb)) == [("kitchen", "room"), ("lounge", "room"), ("red", "ball")]
 
 
 def test_every_mismatch_fixture_is_tested_here():
-    assert len(list((DIALECT / "mismatch").glob("*.pddl"))) == 8
+    assert {p.stem for p in (DIALECT / "mismatch").glob("*.pddl")} == {name for name, _, _ in REFUSED + SLIPS}

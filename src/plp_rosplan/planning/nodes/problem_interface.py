@@ -15,7 +15,6 @@ from std_srvs.srv import Empty, EmptyResponse
 
 from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import ROSPLAN_CPP_KNOWLEDGE_BASE_DEFAULT, KnowledgeBaseError
-from plp_rosplan.pddl.rosplan_formulas import FormulaRef
 from plp_rosplan.planning.problem import FunctionState, PredicateState, ProblemSnapshot, problem_text
 from plp_rosplan.ros_node_support import fail_service, param, private_name
 
@@ -71,30 +70,33 @@ class ProblemInterface:
         """The KB content, asked in ROSPlan's order; a failing section is logged and left out."""
         kb = self.kb
         snapshot = ProblemSnapshot(kb.domain_name(), now=rospy.Time.now().to_nsec())
+        snapshot.supertypes = self._section("domain/types", kb.domain_supertypes) or {}
         # Beyond ROSPlan: instances of the root type too (every object of an untyped domain).
-        for type_name in dict.fromkeys([*(self._section("domain/types", kb.domain_types) or []), "object"]):
+        for type_name in dict.fromkeys([*snapshot.supertypes, "object"]):
             instances = self._section(f"state/instances {type_name}", partial(kb.instances, type_name))
             snapshot.objects.append((type_name, instances or []))
-        for name in self._names("domain/predicates", kb.domain_predicates):
+        for predicate in self._section("domain/predicates", kb.domain_predicates) or []:
+            name = predicate.name
             snapshot.predicates.append(
                 PredicateState(
                     name,
                     self._section(f"state/propositions {name}", partial(kb.propositions, name)) or [],
                     self._section(f"state/timed_knowledge {name}", partial(kb.timed_knowledge, name)) or [],
+                    tuple(type_name for _, type_name in predicate.typed_parameters),
                 )
             )
-        for name in self._names("domain/functions", kb.domain_functions):
+        for function in self._section("domain/functions", kb.domain_functions) or []:
+            name = function.name
             snapshot.functions.append(
                 FunctionState(
-                    name, self._section(f"state/functions {name}", partial(kb.function_values, name)) or []
+                    name,
+                    self._section(f"state/functions {name}", partial(kb.function_values, name)) or [],
+                    tuple(type_name for _, type_name in function.typed_parameters),
                 )
             )
         snapshot.goals = self._section("state/goals", kb.goals) or []
         snapshot.metric = self._section("state/metric", kb.metric)
         return snapshot
-
-    def _names(self, what: str, fetch: Callable[[], list[FormulaRef]]) -> list[str]:
-        return [formula.name for formula in self._section(what, fetch) or []]
 
     @staticmethod
     def _section(what: str, fetch: Callable[[], T]) -> T | None:
