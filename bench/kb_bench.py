@@ -50,8 +50,10 @@ rospy.spin()
 
 
 def write_problem(path: Path) -> None:
-    """10,000 waypoints, 9,999 visited facts and one robot: 10,000 facts in :init."""
-    waypoints = " ".join(f"wp{i}" for i in range(FACTS))
+    """10,000 waypoints, 9,999 visited facts and one robot: 10,000 facts in :init.  The waypoints the
+    timed updates visit (``extra``, ``batch0`` ...) are declared too, since the KB refuses facts on
+    objects it does not hold."""
+    waypoints = " ".join([*(f"wp{i}" for i in range(FACTS)), "extra", *(f"batch{i}" for i in range(1000))])
     init = "\n".join(f"    (visited wp{i})" for i in range(FACTS - 1))
     path.write_text(
         f"(define (problem bench) (:domain turtlebot)\n(:objects {waypoints} - waypoint\n"
