@@ -10,8 +10,9 @@
   <arg name="problem_topic"     default="/rosplan_problem_interface/problem_instance"/>
   <arg name="planner_topic"     default="planner_output"/>
   <arg name="domain_path"       default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
-  <arg name="problem_path"      default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/problem.pddl"/>
-  <arg name="data_path"         default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/"/>
+  <!-- Unlike ROSPlan, whose defaults write into its package's test/pddl/turtlebot/. -->
+  <arg name="data_path"         default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/')"/>
+  <arg name="problem_path"      default="$(arg data_path)problem.pddl"/>
   <arg name="planner_command"   default="timeout 10 $(find rosplan_planning_system)/common/bin/popf DOMAIN PROBLEM"/>
   <arg name="planner_interface" default="popf_planner_interface"/>
 
