@@ -5,23 +5,25 @@
      asks the plan supervisor to reach the goal (replanning after failures), prints one line per
      action and a summary, and writes its files to out_dir. The launch ends when the demo is done. -->
 <launch>
-  <!-- 39: the first grasp slips, the supervisor replans, the coffee is delivered (plps/README.md
-       lists the seeds and what they do; 0 runs without a failure). -->
-  <arg name="seed" default="39"/>
-  <!-- 2: two robots, two cups, two destinations (plps_fleet/; README: fleets) -->
-  <arg name="robots" default="1"/>
+  <arg name="seed" default="39"
+       doc="Integer seed of the simulated modules' chance; with one robot, 39 makes the first grasp slip and the supervisor replan, 0 runs without a failure (plps/README.md lists the seeds)."/>
+  <arg name="robots" default="1"
+       doc="1: one robot, one cup (plps/); 2: two robots, two cups, two destinations (plps_fleet/; README: Fleets)."/>
   <arg name="library" value="$(eval 'plps' if int(arg('robots')) == 1 else 'plps_fleet')"/>
-  <!-- robots:=2: robot1's cup detector stalls this many first requests (its module times out) -->
-  <arg name="stall_robot1" default="0"/>
-  <!-- robots:=2, false: start no robot's modules and dispatchers here; they run elsewhere (each
-       robot's robot_modules.launch, e.g. on its own computer) and the demo waits for them -->
-  <arg name="robot_modules" default="true"/>
-  <arg name="plp_dir" default="$(find plp_rosplan)/$(arg library)"/>
-  <arg name="problem_path" default="$(find plp_rosplan)/$(arg library)/problem_goal.pddl"/>
-  <arg name="out_dir" default="$(env HOME)/.ros/plp_rosplan_demo"/>
-  <arg name="timeout" default="150"/>
-  <!-- false keeps the demo node up after the run (a rostest reads its result), true ends the launch. -->
-  <arg name="exit_when_done" default="true"/>
+  <arg name="stall_robot1" default="0"
+       doc="With robots:=2, how many first requests robot1's cup detector stalls, so that its observe_cup times out and robot2 takes over (0: none)."/>
+  <arg name="robot_modules" default="true"
+       doc="With robots:=2, false: start no robot's modules and dispatchers here, they run elsewhere (each robot's robot_modules.launch, e.g. on its own computer) and the demo waits for them."/>
+  <arg name="plp_dir" default="$(find plp_rosplan)/$(arg library)"
+       doc="Folder of the PLPs and glue files the demo compiles (read); default: plps/, or plps_fleet/ with robots:=2."/>
+  <arg name="problem_path" default="$(find plp_rosplan)/$(arg library)/problem_goal.pddl"
+       doc="PDDL problem with the initial state and the goal (read); default: problem_goal.pddl of the PLP folder."/>
+  <arg name="out_dir" default="$(env HOME)/.ros/plp_rosplan_demo"
+       doc="Folder the demo writes everything to: compiled PDDL, generated dispatchers, knowledge base file, logs, execution log, timeline and summary."/>
+  <arg name="timeout" default="150"
+       doc="Seconds the demo waits for the goal once it has asked the supervisor to reach it."/>
+  <arg name="exit_when_done" default="true"
+       doc="true: the launch ends when the demo is done; false: the demo node stays up afterwards (a rostest reads its result)."/>
 
   <node pkg="plp_rosplan" type="plp_demo" name="plp_demo" output="screen" required="$(arg exit_when_done)">
     <param name="seed" value="$(arg seed)"/>

@@ -1,15 +1,17 @@
 <launch>
   <!-- The two-robot coffee demo's world: plps_fleet/building.yaml with robot1 in the lab and
        robot2 in the kitchen (sim_fleet_world), and each robot's modules and dispatchers in its
-       namespace (robot_modules.launch, the same nodes launched twice).
-       stall_robot1: robot1's cup detector stalls this many first requests, so that its
-       observe_cup times out and robot2 takes over.
-       robot_modules: false starts only the world here, the robots' modules run elsewhere. -->
-  <arg name="seed" default="0" />
-  <arg name="dispatchers_launch" />
-  <arg name="stall_robot1" default="0" />
-  <arg name="robot_modules" default="true" />
-  <arg name="building" default="$(find plp_rosplan)/plps_fleet/building.yaml" />
+       namespace (robot_modules.launch, the same nodes launched twice). -->
+  <arg name="seed" default="0"
+       doc="Integer seed of the simulated modules' chance (/sim_seed)." />
+  <arg name="dispatchers_launch"
+       doc="The dispatchers.launch plp generate wrote for plps_fleet/." />
+  <arg name="stall_robot1" default="0"
+       doc="How many first requests robot1's cup detector stalls, so that its observe_cup times out and robot2 takes over (0: none)." />
+  <arg name="robot_modules" default="true"
+       doc="false: start only the world here; the robots' modules and dispatchers run elsewhere (each robot's robot_modules.launch)." />
+  <arg name="building" default="$(find plp_rosplan)/plps_fleet/building.yaml"
+       doc="YAML building (rooms, passages, doors, surfaces, cups), loaded as /building; default: the fleet demo's." />
 
   <rosparam command="load" param="/building" file="$(arg building)" />
   <param name="/sim_seed" value="$(arg seed)" />

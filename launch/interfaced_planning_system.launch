@@ -7,28 +7,37 @@
      first; supervisor_autostart:=true makes it start at once instead, as soon as the planning
      services answer (for systems whose action interfaces are surely up by then). -->
 <launch>
-  <arg name="domain_path"            default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
-  <arg name="problem_path"           default=""/>
-  <!-- What the planning system writes (the generated problem, the planner's plan.pddl) goes to a
-       data folder, $ROS_HOME/plp_rosplan/ (~/.ros/plp_rosplan/ when ROS_HOME is unset), never into
-       the package, which may be read-only. -->
-  <arg name="data_path"              default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/')"/>
-  <arg name="autom_gen_problem_path" default="$(arg data_path)problem.pddl"/>
-  <arg name="use_problem_topic"      default="true"/>
-  <arg name="planner_command"        default="embedded"/>
-  <arg name="planner_interface"      default="popf_planner_interface"/>
+  <arg name="domain_path"            default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"
+       doc="PDDL domain file (.pddl) of the knowledge base and the planner; default: the turtlebot test domain."/>
+  <arg name="problem_path"           default=""
+       doc="PDDL problem file whose objects, facts, goals and metric the knowledge base starts with; empty: it starts empty."/>
+  <arg name="data_path"              default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/')"
+       doc="Folder the planner writes plan.pddl to; default: $ROS_HOME/plp_rosplan/ (~/.ros/plp_rosplan/ when ROS_HOME is unset), not the package, which may be read-only."/>
+  <arg name="autom_gen_problem_path" default="$(arg data_path)problem.pddl"
+       doc="File (.pddl) the problem interface writes the generated problem to and the planner plans; default: problem.pddl in data_path."/>
+  <arg name="use_problem_topic"      default="true"
+       doc="true: the planner plans the problem the problem interface published (writing it to autom_gen_problem_path first); false: it reads autom_gen_problem_path."/>
+  <arg name="planner_command"        default="embedded"
+       doc="embedded (or empty): the embedded planner, no binary needed; else a shell command with DOMAIN and PROBLEM placeholders whose output is in POPF or FF format (ROSPlan's common/bin/popf and ff commands are planned by the embedded planner too)."/>
+  <arg name="planner_interface"      default="popf_planner_interface"
+       doc="Planner interface executable: popf_planner_interface (ROSPlan's name) or planner_interface, the same node."/>
   <!-- beyond ROSPlan -->
-  <arg name="planner_timeout"        default="60"/>
-  <!-- true: a planning_server_params request may carry any planner_command, run through the shell as
-       in ROSPlan; false: only "embedded", planner_command above and the common/bin wrappers -->
-  <arg name="allow_request_planner_commands" default="false"/>
-  <arg name="parsing_interface"      default="pddl_esterel_plan_parser"/>
-  <arg name="plan_dispatcher"        default="pddl_esterel_plan_dispatcher"/>
-  <arg name="supervise"              default="false"/>
-  <arg name="max_attempts"           default="10"/>
-  <arg name="supervisor_autostart"   default="false"/>
-  <!-- SQLite file keeping the KB state across restarts; empty = memory only (ROSPlan's behaviour). -->
-  <arg name="persist_path"           default=""/>
+  <arg name="planner_timeout"        default="60"
+       doc="Seconds a planner run may take; a longer one is stopped and reported as a timeout."/>
+  <arg name="allow_request_planner_commands" default="false"
+       doc="false: a planning_server_params request or start_planning goal may name only embedded, this planner_command or a common/bin wrapper, other commands are refused; true: any command runs through the shell as in ROSPlan (whoever can call the service runs programs as this node's user)."/>
+  <arg name="parsing_interface"      default="pddl_esterel_plan_parser"
+       doc="Parser executable: pddl_esterel_plan_parser (publishes an EsterelPlan) or pddl_simple_plan_parser (a CompletePlan); the dispatcher must take the same kind."/>
+  <arg name="plan_dispatcher"        default="pddl_esterel_plan_dispatcher"
+       doc="Dispatcher executable: pddl_esterel_plan_dispatcher (concurrent, takes an EsterelPlan) or pddl_simple_plan_dispatcher (one action after the other, a CompletePlan); pair it with the parser."/>
+  <arg name="supervise"              default="false"
+       doc="true: also start the plan supervisor (rosplan_plan_supervisor), which replans until the goals hold."/>
+  <arg name="max_attempts"           default="10"
+       doc="With supervise, how many problem, plan, parse and dispatch attempts the supervisor makes at most."/>
+  <arg name="supervisor_autostart"   default="false"
+       doc="With supervise, true: the supervisor starts as soon as the planning services answer; false: it waits for a call of /rosplan_plan_supervisor/supervise."/>
+  <arg name="persist_path"           default=""
+       doc="SQLite file keeping the knowledge base's state across restarts (each accepted change is committed before the answer; a saved state is resumed instead of loading problem_path); empty: memory only, as in ROSPlan."/>
 
   <node name="rosplan_knowledge_base" pkg="plp_rosplan" type="knowledgeBase" respawn="false" output="screen">
     <param name="domain_path" value="$(arg domain_path)"/>

@@ -1,14 +1,18 @@
 <?xml version="1.0"?>
 <!-- ROSPlan's rosplan_knowledge_base.launch, plus problem_path and persist_path. -->
 <launch>
-  <arg name="domain_path" default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
-  <arg name="problem_path" default=""/>
-  <arg name="use_unknowns" default="false"/>
-  <arg name="kb_rate" default="100"/>
-  <!-- SQLite file keeping the KB state across restarts; empty = memory only (ROSPlan's behaviour). -->
-  <arg name="persist_path" default=""/>
-  <!-- true: fsync every commit, so it also survives a power cut (slower updates). -->
-  <arg name="persist_fsync" default="false"/>
+  <arg name="domain_path" default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"
+       doc="PDDL domain file (.pddl) the knowledge base serves; default: the turtlebot test domain."/>
+  <arg name="problem_path" default=""
+       doc="PDDL problem file whose objects, facts, goals and metric the knowledge base starts with; empty: it starts empty."/>
+  <arg name="use_unknowns" default="false"
+       doc="Accepted for ROSPlan compatibility; it has no effect, as in ROSPlan."/>
+  <arg name="kb_rate" default="100"
+       doc="Hz (positive) at which timed initial literals are looked at under simulated time; on the wall clock they fire when due."/>
+  <arg name="persist_path" default=""
+       doc="SQLite file keeping the knowledge base's state across restarts (each accepted change is committed before the answer; a saved state is resumed instead of loading problem_path); empty: memory only, as in ROSPlan."/>
+  <arg name="persist_fsync" default="false"
+       doc="true: fsync every commit of persist_path, so that the state also survives a power cut (slower updates)."/>
 
   <node name="rosplan_knowledge_base" pkg="plp_rosplan" type="knowledge_base" output="screen">
     <param name="domain_path" value="$(arg domain_path)"/>

@@ -1,13 +1,13 @@
 <launch>
   <!-- One robot of the fleet demo: its simulated module nodes (the same nodes as sim_world.launch
        starts for the one robot) and its dispatchers of the per-robot PLPs, all in the robot's
-       namespace. Launch it on the robot's own computer as well as here (README: several machines).
-       robot: the robot's PDDL object and namespace.
-       dispatchers_launch: the dispatchers.launch plp generate wrote for plps_fleet/.
-       stall_detector: the robot's cup detector stalls this many first requests (a seeded outage). -->
-  <arg name="robot" />
-  <arg name="dispatchers_launch" />
-  <arg name="stall_detector" default="0" />
+       namespace. Launch it on the robot's own computer as well as here (README: several machines). -->
+  <arg name="robot"
+       doc="The robot's PDDL object and namespace (robot1, robot2)." />
+  <arg name="dispatchers_launch"
+       doc="The dispatchers.launch plp generate wrote for plps_fleet/." />
+  <arg name="stall_detector" default="0"
+       doc="How many first requests the robot's cup detector stalls, a seeded outage (0: none)." />
 
   <group ns="$(arg robot)">
     <node pkg="plp_rosplan" type="sim_navigation" name="sim_navigation" output="log" />

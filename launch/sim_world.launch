@@ -1,11 +1,13 @@
 <launch>
-  <!-- The simulated service robot: the building world and its modules, one per capability.
-       seed: replays the modules' chance (grasp slips, missed buttons, blocked paths ...).
-       start_room: where the robot starts (a room of plps/building.yaml). -->
-  <arg name="seed" default="0" />
-  <arg name="start_room" default="lab" />
-  <arg name="one_process" default="true" />
-  <arg name="building" default="$(find plp_rosplan)/plps/building.yaml" />
+  <!-- The simulated service robot: the building world and its modules, one per capability. -->
+  <arg name="seed" default="0"
+       doc="Integer seed that replays the modules' chance (grasp slips, missed buttons, blocked paths; plps/README.md lists the seeds)." />
+  <arg name="start_room" default="lab"
+       doc="Room of the building the robot starts in." />
+  <arg name="one_process" default="true"
+       doc="true: the ten modules in one process (sim_modules), which starts them in a fraction of the CPU time; false: one node each, as on a robot." />
+  <arg name="building" default="$(find plp_rosplan)/plps/building.yaml"
+       doc="YAML building (rooms, passages, doors, surfaces, cups), loaded as /building; default: the coffee demo's." />
 
   <rosparam command="load" param="/building" file="$(arg building)" />
   <param name="/sim_seed" value="$(arg seed)" />
@@ -13,9 +15,7 @@
   <node pkg="plp_rosplan" type="sim_world" name="sim_world" output="log">
     <param name="start_room" value="$(arg start_room)" />
   </node>
-  <!-- true: the ten modules in one process (sim_modules), which starts them in a fraction of the
-       CPU time; false: one node each, as on a robot. Their parameters have the same names either
-       way (/sim_grasp/slip_probability). -->
+  <!-- The modules' parameters have the same names either way (/sim_grasp/slip_probability). -->
   <node if="$(arg one_process)" pkg="plp_rosplan" type="sim_modules" name="sim_modules" output="log" />
   <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_localiser" name="sim_localiser" output="log" />
   <node unless="$(arg one_process)" pkg="plp_rosplan" type="sim_navigation" name="sim_navigation" output="log" />

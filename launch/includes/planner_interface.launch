@@ -1,22 +1,27 @@
 <?xml version="1.0"?>
 <launch>
-  <arg name="node_name"         default="rosplan_planner_interface"/>
-  <arg name="use_problem_topic" default="true"/>
-  <arg name="problem_topic"     default="/rosplan_problem_interface/problem_instance"/>
-  <arg name="planner_topic"     default="planner_output"/>
-  <arg name="domain_path"       default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
-  <!-- written files go to a data folder ($ROS_HOME/plp_rosplan/), never into the package -->
-  <arg name="data_path"         default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/')"/>
-  <arg name="problem_path"      default="$(arg data_path)problem.pddl"/>
-  <!-- "embedded" (or empty): unified-planning in-process; else a shell command with DOMAIN and PROBLEM -->
-  <arg name="planner_command"   default="embedded"/>
-  <arg name="planner_interface" default="popf_planner_interface"/>
-  <arg name="planner_timeout"   default="60"/>
-  <!-- false: a planning_server_params request or start_planning goal may name only "embedded", this
-       node's planner_command or rosplan_planning_system's common/bin wrappers, any other command is
-       refused; true: a request's command runs through the shell, as in ROSPlan (anyone who can call
-       the service runs programs as this node's user) -->
-  <arg name="allow_request_planner_commands" default="false"/>
+  <arg name="node_name"         default="rosplan_planner_interface"
+       doc="Name of the planner interface node."/>
+  <arg name="use_problem_topic" default="true"
+       doc="true: plan the last problem received on problem_topic (written to problem_path first); false: plan problem_path as it is."/>
+  <arg name="problem_topic"     default="/rosplan_problem_interface/problem_instance"
+       doc="Topic of the generated problem (std_msgs/String) planned with use_problem_topic; a relative name is under the node."/>
+  <arg name="planner_topic"     default="planner_output"
+       doc="Topic the plan is published on (std_msgs/String, POPF plan lines, latched); a relative name is under the node."/>
+  <arg name="domain_path"       default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"
+       doc="PDDL domain file the planner reads; default: the turtlebot test domain."/>
+  <arg name="data_path"         default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/')"
+       doc="Folder the planner writes plan.pddl to; default: $ROS_HOME/plp_rosplan/ (~/.ros/plp_rosplan/ when ROS_HOME is unset), not the package, which may be read-only."/>
+  <arg name="problem_path"      default="$(arg data_path)problem.pddl"
+       doc="PDDL problem file the planner reads, written first from problem_topic when use_problem_topic is true; default: problem.pddl in data_path."/>
+  <arg name="planner_command"   default="embedded"
+       doc="embedded (or empty): the embedded planner, no binary needed; else a shell command with DOMAIN and PROBLEM placeholders whose output is in POPF or FF format (ROSPlan's common/bin/popf and ff commands are planned by the embedded planner too)."/>
+  <arg name="planner_interface" default="popf_planner_interface"
+       doc="Planner interface executable: popf_planner_interface (ROSPlan's name) or planner_interface, the same node."/>
+  <arg name="planner_timeout"   default="60"
+       doc="Seconds a planner run may take; a longer one is stopped and reported as a timeout."/>
+  <arg name="allow_request_planner_commands" default="false"
+       doc="false: a planning_server_params request or start_planning goal may name only embedded, this planner_command or a common/bin wrapper, other commands are refused; true: any command runs through the shell as in ROSPlan (whoever can call the service runs programs as this node's user)."/>
 
   <node name="$(arg node_name)" pkg="plp_rosplan" type="$(arg planner_interface)" respawn="false" output="screen">
     <param name="use_problem_topic" value="$(arg use_problem_topic)"/>

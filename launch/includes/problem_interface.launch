@@ -1,12 +1,17 @@
 <?xml version="1.0"?>
 <launch>
-  <arg name="node_name"         default="rosplan_problem_interface"/>
-  <arg name="knowledge_base"    default="rosplan_knowledge_base"/>
-  <arg name="domain_path"       default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"/>
-  <!-- the generated problem goes to a data folder ($ROS_HOME/plp_rosplan/), never into the package -->
-  <arg name="problem_path"      default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/problem.pddl')"/>
-  <arg name="problem_topic"     default="problem_instance"/>
-  <arg name="planning_language" default="PDDL"/>
+  <arg name="node_name"         default="rosplan_problem_interface"
+       doc="Name of the problem interface node."/>
+  <arg name="knowledge_base"    default="rosplan_knowledge_base"
+       doc="Node name of the knowledge base whose services are called."/>
+  <arg name="domain_path"       default="$(find plp_rosplan)/test/fixtures/pddl/turtlebot/domain.pddl"
+       doc="PDDL domain file, passed on as ~domain_path as in ROSPlan (the problem interface takes the domain from the knowledge base)."/>
+  <arg name="problem_path"      default="$(eval optenv('ROS_HOME', env('HOME') + '/.ros') + '/plp_rosplan/problem.pddl')"
+       doc="File (.pddl) the generated problem is written to; default: $ROS_HOME/plp_rosplan/problem.pddl (~/.ros/plp_rosplan/ when ROS_HOME is unset), not the package, which may be read-only."/>
+  <arg name="problem_topic"     default="problem_instance"
+       doc="Topic the generated problem is published on (std_msgs/String, latched); a relative name is under the node."/>
+  <arg name="planning_language" default="PDDL"
+       doc="Language of the generated problem: PDDL (or empty); others are refused."/>
 
   <node name="$(arg node_name)" pkg="plp_rosplan" type="problemInterface" respawn="false" output="screen">
     <param name="knowledge_base"    value="$(arg knowledge_base)"/>
