@@ -98,7 +98,11 @@ class Monitor:
             reports += self.end(name, Outcome.PREEMPTED, now, f"triggered again ({source})")
         plp = self.plp(name)
         self.values[name].start_run(arguments)
-        tracker = ExecutionTracker(plp, self.values[name], self.world, now, self.settings)
+        glue = self.library.glue_for(name)
+        sent = glue.done_when_sent if glue is not None else None
+        tracker = ExecutionTracker(
+            plp, self.values[name], self.world, now, self.settings, sent.settle_time if sent else None
+        )
         self.counts[name] += 1
         shown = {str(p.ref): show(v) for p, v in arguments.items()}
         execution = _Execution(f"{name}#{self.counts[name]}", source, shown, tracker)

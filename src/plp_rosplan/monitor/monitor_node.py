@@ -38,7 +38,7 @@ from plp_rosplan.monitor.monitor import Monitor
 from plp_rosplan.monitor.tracker import Outcome, TrackerSettings
 from plp_rosplan.monitor.watch import Watch, arguments, dispatched_arguments, is_stop, watch
 from plp_rosplan.msg import PLPExecutionReport
-from plp_rosplan.plans.plan_model import FAILURE_MODE, FAILURE_REASON
+from plp_rosplan.plans.plan_model import FAILURE_MODE, FAILURE_REASON, UNCONFIRMED
 from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.glue import Channel, ChannelKind, MessagePart
 from plp_rosplan.plp.library_loader import Library, load_library
@@ -274,9 +274,13 @@ class MonitorNode:
                     )
                 )
         elif message.status == ActionFeedback.ACTION_SUCCEEDED_TO_GOAL_STATE:
+            unconfirmed = f" (unconfirmed: {info[UNCONFIRMED]})" if info.get(UNCONFIRMED) else ""
             self._publish(
                 self.monitor.end(
-                    name, Outcome.SUCCESS, now, f"{source} succeeded: {info.get(FAILURE_REASON, '')}"
+                    name,
+                    Outcome.SUCCESS,
+                    now,
+                    f"{source} succeeded: {info.get(FAILURE_REASON, '')}{unconfirmed}",
                 )
             )
         elif message.status == ActionFeedback.ACTION_FAILED:

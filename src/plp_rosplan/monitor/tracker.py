@@ -99,9 +99,12 @@ class ExecutionTracker:
         world: World,
         started_at: float,
         settings: TrackerSettings = TrackerSettings(),
+        settle: float | None = None,
     ):
+        """``settle``: the glue's done_when_sent settle time, which ends the run as the
+        dispatcher's does."""
         self.plp, self.values, self.world, self.started_at = plp, values, world, started_at
-        self.run = RunMonitor.start(plp, values, world, started_at, settings.timeouts)
+        self.run = RunMonitor.start(plp, values, world, started_at, settings.timeouts, settle)
         self.estimate: RunEstimate = estimate_run(plp, self.run.start_env, world)
         self.ended: Ending | None = None
         runtime = self.estimate.runtime_given_success
@@ -190,7 +193,8 @@ class ExecutionTracker:
         if verdict is None:
             return []
         if verdict.succeeded:
-            return [self.finish(Outcome.SUCCESS, now, verdict.reason)]
+            unconfirmed = f" (unconfirmed: {verdict.unconfirmed})" if verdict.unconfirmed else ""
+            return [self.finish(Outcome.SUCCESS, now, verdict.reason + unconfirmed)]
         if verdict.mode == "timeout":
             return [self.finish(Outcome.TIMEOUT, now, verdict.reason)]
         events: list[Alert | Ending] = []

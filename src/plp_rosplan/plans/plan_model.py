@@ -53,6 +53,8 @@ class FeedbackStatus:
 # Keys of ``ActionFeedback.information`` with which an action interface says why an action failed.
 FAILURE_REASON = "reason"  # the reason, in words
 FAILURE_MODE = "failure_mode"  # a PLP failure mode's name, or one of FAILURE_KINDS
+# On a success the module did not confirm (a PLP dispatcher's done_when_sent): why it was assumed.
+UNCONFIRMED = "unconfirmed"
 # Failures that are not a PLP failure mode, as the PLP dispatchers name them (plp_rosplan.plp_dispatcher).
 FAILURE_KINDS = frozenset(
     {
@@ -65,6 +67,7 @@ FAILURE_KINDS = frozenset(
         "parameters",
         "knowledge_base",
         "domain",
+        "no_subscriber",
     }
 )
 

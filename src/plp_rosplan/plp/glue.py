@@ -46,6 +46,12 @@ PLP's declaration) with a ``ROS_topic`` and an optional ``field_in_message``.  E
       <!-- a parameter only the planner needs: the module does not take it (no warning) -->
       <planning_only><param name="origin"/></planning_only>
 
+      <!-- a module that answers nothing (a topic command without a reply topic): its command
+           succeeds once published and settle_time seconds (default 1) have passed with no failure
+           condition holding, unless the PLP's own success condition is decidably false then; a
+           command published while nobody subscribes to the topic fails ("no_subscriber") -->
+      <done_when_sent settle_time="0.5"/>
+
       <!-- what stops it: a message or service call with constant fields; for an action, a cancel -->
       <stop>
         <ROS_topic name="/walk_cmd" message_type="String">
@@ -58,6 +64,14 @@ PLP's declaration) with a ``ROS_topic`` and an optional ``field_in_message``.  E
 the others.  A message type is a class named by an ``import``, a ROS name (``pkg/Type``), a dotted
 Python name (``pkg.msg.Type``) or a std_msgs type (``String``, as the original toolchain assumed).
 Binding and ``field_value`` expressions use the PLP expression language; there, strings are quoted.
+
+``done_when_sent`` is for a module whose trigger is only published (every trigger channel a topic):
+without it, such a run ends only when the PLP's goal or success termination condition is seen to
+hold, and a goal that is a predicate the action itself writes is never seen, so every run would time
+out.  The dispatcher and the monitor end the run the same way (:mod:`plp_rosplan.runs.termination`);
+the dispatcher's success feedback says the module did not confirm it.  Its settle time is the time
+the module needs to act on the command before the plan goes on; a trigger that answers (a service
+or action) is an error beside it, since its answer ends the run.
 
 Names are held to ROS's grammars when the file is read (:func:`check_names`), because they reach
 the files ``plp generate`` writes and the names the dispatcher registers: a channel name is a ROS
@@ -115,6 +129,8 @@ class MessagePart(str, Enum):
     FEEDBACK = "feedback"
 
 
+ANSWERING_KINDS = frozenset({ChannelKind.SERVICE, ChannelKind.ACTION})
+"""Channels whose answer to a trigger ends the run (the transports' ``answer_part``)."""
 _SENT_PARTS = frozenset({MessagePart.REQUEST, MessagePart.GOAL})
 _CHANNEL_PARTS = {
     ChannelKind.SERVICE: (MessagePart.REQUEST, MessagePart.RESPONSE),
@@ -258,6 +274,17 @@ class MessageTable:
     line: int = field(default=0, compare=False)
 
 
+DEFAULT_SETTLE_TIME = 1.0
+
+
+@dataclass(frozen=True)
+class DoneWhenSent:
+    """The module's command succeeds once published, after ``settle_time`` seconds."""
+
+    settle_time: float = DEFAULT_SETTLE_TIME
+    line: int = field(default=0, compare=False)
+
+
 @dataclass(frozen=True, kw_only=True)
 class Glue:
     """The model of one glue file."""
@@ -271,6 +298,7 @@ class Glue:
     stop: ChannelCall | None = None
     message_tables: tuple[MessageTable, ...] = ()
     planning_only: tuple[ParameterRef, ...] = ()
+    done_when_sent: DoneWhenSent | None = None
     # the root's namespace attribute: a prefix of every channel name (plp.robot_scope)
     namespace: str | None = None
 
@@ -385,6 +413,21 @@ class GlueReader(ExpressionReader):
             )
         return self.call(elements[0]) if elements else None
 
+    def done_when_sent(self, root: etree._Element) -> DoneWhenSent | None:
+        elements = children(root, "done_when_sent")
+        for extra in elements[1:]:
+            self.sink.error(
+                line_of(extra),
+                f"a second <done_when_sent> (the first is at line {line_of(elements[0])}); "
+                "a glue file has at most one",
+            )
+        if not elements:
+            return None
+        written = elements[0].get("settle_time")
+        # The schema holds settle_time to a non-negative decimal.
+        settle = float(written) if written is not None else DEFAULT_SETTLE_TIME
+        return DoneWhenSent(settle, line_of(elements[0]))
+
     def read(self) -> Glue:
         base = self.document.path.parent if self.document.path is not None else Path()
         # Built once per distinct file content and folder (message tables are found from it).
@@ -430,6 +473,7 @@ class GlueReader(ExpressionReader):
             variable_bindings=bindings,
             trigger=self.single_call(root, "trigger"),
             stop=self.single_call(root, "stop"),
+            done_when_sent=self.done_when_sent(root),
             namespace=root.get("namespace"),
         )
 
@@ -645,6 +689,15 @@ def check_against_plp(
         sink.warning(
             glue.line, f"nothing starts {plp.name}: locate its execution parameters or add a <trigger>"
         )
+    if glue.done_when_sent is not None:
+        for channel in glue.trigger_channels(plp):
+            if channel.kind in ANSWERING_KINDS:
+                sink.error(
+                    glue.done_when_sent.line,
+                    f"<done_when_sent> is for a module that answers nothing, but {plp.name} is "
+                    f"started on the {channel.kind.value} {channel.name}, whose answer ends the run: "
+                    "remove <done_when_sent>",
+                )
 
 
 def _read_by_trigger(glue: Glue, plp: PLP, sink: DiagnosticSink) -> set[str]:

@@ -237,6 +237,10 @@ class RosModule:
     def cancel_goal(self, channel: Channel) -> None:
         self._goals.cancel(channel, self._endpoints[channel].cancel_goal)
 
+    def subscribers(self, channel: Channel) -> int | None:
+        endpoint = self._endpoints.get(channel)
+        return endpoint.get_num_connections() if isinstance(endpoint, rospy.Publisher) else None
+
 
 # What the dispatcher keeps open on a channel it sends on, per channel kind (a service is looked up
 # at each call); the rest of what a kind means is its transport, plp_rosplan.runs.transports.

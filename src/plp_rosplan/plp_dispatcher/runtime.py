@@ -38,6 +38,7 @@ from plp_rosplan.plans.plan_model import (
     CANCEL_ACTION,
     FAILURE_MODE,
     FAILURE_REASON,
+    UNCONFIRMED,
     FeedbackStatus,
     PlanAction,
 )
@@ -292,7 +293,15 @@ class DispatcherRuntime:
         self._update_kb(start_updates, f"at-start effects of {action}")
         written = effects.written_atoms(bindings)
         world = KnowledgeWorld(self.kb, written)
-        monitor = RunMonitor.start(self.plp, self.values, world, self.clock.now(), self.options.timeouts)
+        done_when_sent = self.glue.done_when_sent if self.glue is not None else None
+        monitor = RunMonitor.start(
+            self.plp,
+            self.values,
+            world,
+            self.clock.now(),
+            self.options.timeouts,
+            done_when_sent.settle_time if done_when_sent is not None else None,
+        )
         run = _Run(action, effects, start_updates, end_updates, written, monitor)
         self._run = run
         sources = ", ".join(f"{k} from {v}" for k, v in (resolution.sources or {}).items())
@@ -302,6 +311,22 @@ class DispatcherRuntime:
         )
         monitor.begin(self.clock.now())
         self._send(run, messages)
+        unheard = self.driver.unheard(messages)
+        if unheard and done_when_sent is not None:
+            self._conclude(
+                run,
+                Verdict(
+                    False,
+                    f"sent on {', '.join(unheard)}, but no subscriber was listening: no module received "
+                    "the command, so done_when_sent cannot count it as done",
+                    "no_subscriber",
+                ),
+            )
+        elif unheard:
+            self.log.warn(
+                f"{self.plp.name}: action {action.action_id} {action}: sent on {', '.join(unheard)}, "
+                "but no subscriber was listening"
+            )
 
     def _fail_at_once(self, action: PlanAction, reason: str, mode: str) -> None:
         self.log.error(f"{self.plp.name}: action {action.action_id} {action} failed: {reason}")
@@ -353,8 +378,16 @@ class DispatcherRuntime:
             run.next_repeat = self.clock.now() + self.repeat.period
         else:
             self._run = None
-        self.log.info(f"{self.plp.name}: action {action.action_id} {action} succeeded: {verdict.reason}")
-        self.planner.feedback(action, FeedbackStatus.SUCCEEDED, ((FAILURE_REASON, verdict.reason),))
+        information: tuple[tuple[str, str], ...] = ((FAILURE_REASON, verdict.reason),)
+        if verdict.unconfirmed:
+            information += ((UNCONFIRMED, verdict.unconfirmed),)
+            self.log.warn(
+                f"{self.plp.name}: action {action.action_id} {action} succeeded unconfirmed: "
+                f"{verdict.reason}; {verdict.unconfirmed}"
+            )
+        else:
+            self.log.info(f"{self.plp.name}: action {action.action_id} {action} succeeded: {verdict.reason}")
+        self.planner.feedback(action, FeedbackStatus.SUCCEEDED, information)
         self._revise_after_observation(seen)
 
     def _end_unanswered(self, run: _Run) -> None:

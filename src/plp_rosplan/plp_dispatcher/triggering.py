@@ -131,6 +131,14 @@ class ModuleDriver:
             sending.send(self.port, trigger.channel, message, self._tickets)
         return ticket
 
+    def unheard(self, messages: list[tuple[Trigger, Any]]) -> list[str]:
+        """The topics among ``messages`` that nobody subscribed to when they were published."""
+        return [
+            trigger.channel.name
+            for trigger, _ in messages
+            if transport(trigger.channel).answer_part is None and self.port.subscribers(trigger.channel) == 0
+        ]
+
     # ------------------------------------------------------------ stopping
 
     def stop(self, goal_active: bool) -> str:

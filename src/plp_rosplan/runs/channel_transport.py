@@ -31,6 +31,9 @@ class ModulePort(Protocol):
 
     def cancel_goal(self, channel: Channel) -> None: ...
 
+    def subscribers(self, channel: Channel) -> int | None:
+        """How many nodes subscribe to a topic the port publishes on (None: cannot tell)."""
+
 
 class Transport(ABC):
     """One kind of glue channel."""

@@ -20,6 +20,10 @@ failure if it says so, and with success when the PLP's success condition is not 
 it is (an achieve PLP's success termination conditions, an observe or detect PLP's observation
 decidably false), the module answered before its work showed, and the run goes on until the
 condition holds, a failure condition does or the timeout passes.
+A module that answers nothing and whose glue says ``<done_when_sent>`` succeeds once its command
+has been published and the settle time has passed with no failure condition holding, unless the
+PLP's own success condition is decidably false by then (its values, not the settle time, decide);
+such a success is marked unconfirmed, since nothing the module sent says it acted.
 Timeouts come from a high quantile of the runtime distributions, progress measures from their own
 conditions checked ``frequency`` times per second against the values one period earlier.
 """
@@ -59,6 +63,7 @@ class Verdict:
     succeeded: bool
     reason: str
     mode: str = ""
+    unconfirmed: str = ""  # a success nothing from the module confirmed: why it was assumed
 
 
 @dataclass(frozen=True)
@@ -138,11 +143,19 @@ class RunMonitor:
     establish_by: float | None = None  # maintain, initially false: when it must have held
     establish_budget: str = ""
     answered: str = ""  # observe/detect: the module answered before its observation arrived
+    settle: float | None = None  # done_when_sent: seconds after sending that the command is done
 
     @classmethod
     def start(
-        cls, plp: PLP, values: ParameterValues, world: World, now: float, policy: TimeoutPolicy
+        cls,
+        plp: PLP,
+        values: ParameterValues,
+        world: World,
+        now: float,
+        policy: TimeoutPolicy,
+        settle: float | None = None,
     ) -> RunMonitor:
+        """``settle``: the glue's done_when_sent settle time (None: the module must show success)."""
         start_env = values.environment()
         seconds, why = timeout(plp, start_env, world, policy)
         kind = profile(plp)
@@ -150,10 +163,14 @@ class RunMonitor:
         longest = max((t for t in times if t is not None), default=None)
         if longest is not None and longest + policy.floor > seconds:
             seconds, why = longest + policy.floor, f"a time exception ends the run at {longest:g} s"
+        if settle is not None and settle + policy.floor > seconds:
+            seconds, why = settle + policy.floor, f"done_when_sent settles after {settle:g} s"
         progress = [
             _Progress(m, now + 1.0 / m.frequency, start_env) for m in plp.progress_measures if m.frequency > 0
         ]
-        monitor = cls(plp, values, start_env, now, now + seconds, f"{seconds:.3g} s ({why})", progress)
+        monitor = cls(
+            plp, values, start_env, now, now + seconds, f"{seconds:.3g} s ({why})", progress, settle=settle
+        )
         holds = kind.holds_while_running
         monitor.established = holds and kind.initially_true(plp) is not False
         if holds and not monitor.established:
@@ -193,6 +210,13 @@ class RunMonitor:
         success = self._success(env, world, now)
         if success.value is True:
             return Verdict(True, success.reason)
+        if self.settle is not None and success.value is None and now >= self.started + self.settle:
+            return Verdict(
+                True,
+                f"done when sent: the command was published {self.settle:g} s ago and no failure "
+                "condition held",
+                unconfirmed="the module answers nothing (done_when_sent), so it did not confirm the command",
+            )
         if module_end is not None:
             if profile(self.plp).answer_awaits_evidence and (
                 success.value is False or self._contradicted(env, world)

@@ -97,6 +97,7 @@ class FakeModule:
     goals: list = field(default_factory=list)
     cancelled: list = field(default_factory=list)
     tickets: list = field(default_factory=list)
+    listeners: dict = field(default_factory=dict)  # subscribers per topic name; one if not given
 
     def publish(self, channel, message):
         self.published.append((channel.name, message))
@@ -111,6 +112,9 @@ class FakeModule:
 
     def cancel_goal(self, channel):
         self.cancelled.append(channel.name)
+
+    def subscribers(self, channel):
+        return self.listeners.get(channel.name, 1)
 
 
 @dataclass
