@@ -29,9 +29,10 @@ def problem_check(arguments: argparse.Namespace) -> list[Diagnostic]:
 def run(arguments: argparse.Namespace) -> int:
     from plp_rosplan.generator.problem_checks import ParametersFileError
 
-    diagnostics = validate_command.validate_paths(
+    validation = validate_command.validate(
         arguments.paths, arguments.strict, check_imports=arguments.check_imports
     )
+    diagnostics = validation.diagnostics
     if arguments.problem and not has_errors(diagnostics):
         try:
             found = problem_check(arguments)
@@ -41,6 +42,7 @@ def run(arguments: argparse.Namespace) -> int:
         diagnostics = sorted({*diagnostics, *(as_errors(found) if arguments.strict else found)})
     for diagnostic in diagnostics:
         print(diagnostic)
+    print(validation.summary(arguments.paths, diagnostics))
     return 1 if has_errors(diagnostics) else 0
 
 

@@ -24,6 +24,7 @@ from plp_rosplan.plp.glue import Glue, check_against_plp, read_glue
 from plp_rosplan.plp.model_builder import read_plp
 from plp_rosplan.plp.plp_model import PLP
 from plp_rosplan.plp.robot_scope import check_templates, sourced_by_namespace
+from plp_rosplan.plp.success_routes import check_success_routes
 from plp_rosplan.plp.xmlio import (
     GLUE_ROOT,
     SCHEMA_OF_ROOT,
@@ -77,6 +78,7 @@ def _check_glue(
     if plp is not None:
         check_against_plp(glue, plp, sink, sourced=sourced_by_namespace(glue, plp))
         check_templates(glue, plp, sink)
+        check_success_routes(glue, plp, sink)
     return (None if sink.has_errors else glue), in_order(sink.diagnostics)
 
 
@@ -114,6 +116,9 @@ class Library:
     plps: Mapping[str, PLP] = field(default_factory=dict)
     glues: Mapping[str, Glue] = field(default_factory=dict)
     diagnostics: tuple[Diagnostic, ...] = ()
+    # how many PLP and glue files were read, loaded or not (for plp validate's summary)
+    plp_files: int = 0
+    glue_files: int = 0
 
     def glue_for(self, plp_name: str) -> Glue | None:
         return self.glues.get(plp_name)
@@ -380,7 +385,10 @@ def survey(
         if kind == GLUE_ROOT and where not in paired:
             diagnostics += _check_glue(path, trees.pop(where, None), None, check_imports)[1]
     unique = in_order(set(diagnostics))
-    return Library(plps, glues, tuple(d for d in unique if not d.is_error)), unique
+    glue_files = sum(1 for _, kind, _ in files.values() if kind == GLUE_ROOT)
+    plp_files = sum(1 for _, kind, _ in files.values() if kind in SCHEMA_OF_ROOT and kind != GLUE_ROOT)
+    warnings = tuple(d for d in unique if not d.is_error)
+    return Library(plps, glues, warnings, plp_files, glue_files), unique
 
 
 # Below this many files per process, forking and sending the models back cost more than they save.

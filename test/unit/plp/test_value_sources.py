@@ -106,6 +106,7 @@ def test_planning_only_must_name_an_unsent_execution_parameter(tmp_path, navigat
         "</parameter_location>\n"
         '<planning_only><param name="destination"/><param name="origin"/>\n'
         '<param name="nav_result"/></planning_only>\n'
+        "<done_when_sent/>\n"
         "</plps:code_generator_glue>\n"
     )
     diagnostics = check_glue(glue_file, navigate)[1]
