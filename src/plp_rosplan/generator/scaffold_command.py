@@ -1,10 +1,13 @@
-"""``plp scaffold (--action NAME | --service NAME | --topic NAME) --out DIR [--type pkg/Type]``:
-writes a PLP and glue skeleton for a running module (see :mod:`plp_rosplan.generator.scaffold`).
-``--type`` skips the ROS master (the type as the master would say it)."""
+"""``plp scaffold (--action NAME | --service NAME | --topic NAME) --out DIR [--type pkg/Type]
+[--kind achieve|observe|maintain|detect] [--name PLP_NAME]``: writes a PLP and glue skeleton for a
+running module (see :mod:`plp_rosplan.generator.scaffold`).  ``--type`` skips the ROS master (the
+type as the master would say it); ``--kind`` defaults to observe for a service that answers data,
+else achieve; ``--name`` defaults to the channel's name."""
 
 from __future__ import annotations
 
 import argparse
+import re
 import sys
 from pathlib import Path
 
@@ -17,9 +20,12 @@ from plp_rosplan.plp.glue import (
     shown,
 )
 
+_PLP_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
+
 
 def run(arguments: argparse.Namespace) -> int:
-    from plp_rosplan.generator.scaffold import channel_fields, skeleton, write_skeleton
+    from plp_rosplan.generator.scaffold import ScaffoldError, channel_fields, skeleton, write_skeleton
+    from plp_rosplan.plp.plp_model import PLPKind
     from plp_rosplan.runs.message_types import MessageTypeError
 
     kind, name = next(
@@ -34,6 +40,12 @@ def run(arguments: argparse.Namespace) -> int:
     if not is_ros_name(name):
         sys.stderr.write(
             f"plp scaffold: --{kind.name.lower()} {shown(name)} is not a ROS name: {ROS_NAME_RULE}\n"
+        )
+        return 1
+    if arguments.name is not None and _PLP_NAME.fullmatch(arguments.name) is None:
+        sys.stderr.write(
+            f"plp scaffold: --name {shown(arguments.name)} is not a PLP name: letters, digits and "
+            '"_", starting with a letter (it names the PDDL action and the files NAME.xml, NAME_glue.xml)\n'
         )
         return 1
     type_name = arguments.type
@@ -51,16 +63,22 @@ def run(arguments: argparse.Namespace) -> int:
                 f"plp scaffold: type {shown(type_name)} is not a message type: {MESSAGE_TYPE_RULE}\n"
             )
             return 1
-        made = skeleton(kind, name, type_name, channel_fields(kind, name, type_name))
+        plp_kind = PLPKind(arguments.kind) if arguments.kind else None
+        made = skeleton(
+            kind, name, type_name, channel_fields(kind, name, type_name), plp_kind, arguments.name
+        )
         written = write_skeleton(made, Path(arguments.out))
-    except (MessageTypeError, FileExistsError, OSError) as error:
+    except (MessageTypeError, ScaffoldError, FileExistsError, OSError) as error:
         sys.stderr.write(f"plp scaffold: {error}\n")
         return 1
-    print("wrote " + ", ".join(str(p) for p in written))
+    article = "an" if made.kind[0] in "aeiou" else "a"
+    print(f"wrote {', '.join(str(p) for p in written)} ({article} {made.kind} PLP)")
     return 0
 
 
 def add_command(subcommands: argparse._SubParsersAction) -> None:
+    from plp_rosplan.plp.plp_model import PLPKind
+
     parser = subcommands.add_parser("scaffold", help="write a PLP and glue skeleton for a running module")
     which = parser.add_mutually_exclusive_group(required=True)
     which.add_argument("--action", metavar="NAME", help="an actionlib server, e.g. /go_to_point")
@@ -68,4 +86,15 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
     which.add_argument("--topic", metavar="NAME", help="a topic the module listens to")
     parser.add_argument("--out", required=True, metavar="DIR", help="folder for NAME.xml and NAME_glue.xml")
     parser.add_argument("--type", metavar="pkg/Type", help="the channel's type (default: ask the ROS master)")
+    parser.add_argument(
+        "--kind",
+        choices=[k.value for k in PLPKind],
+        help="the PLP kind to draft (default: observe for a service that answers data, i.e. whose "
+        "response has fields beyond a bool success and a string message; achieve otherwise)",
+    )
+    parser.add_argument(
+        "--name",
+        metavar="PLP_NAME",
+        help="the PLP's name (default: from the channel, /arm/grasp -> arm_grasp)",
+    )
     parser.set_defaults(run=run)
