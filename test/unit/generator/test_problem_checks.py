@@ -78,7 +78,8 @@ def test_validate_problem_names_the_missing_waypoint_and_the_table(tmp_path, cap
     assert cli.run(["validate", str(plps), "--problem", problem]) == 1
     assert capsys.readouterr().out.splitlines() == [
         f"{plps}/go_to_point_glue.xml:32: error: object 'wp1' ({problem}:4) has no entry in {table}, "
-        "which field_values 'x', 'y' and 'theta' read as stored(destination): add 'wp1:' to the table"
+        "which field_values 'x', 'y' and 'theta' read as stored(destination): add 'wp1:' to the table",
+        f"{plps}: 1 PLP, 1 glue file, 1 error, 0 warnings",
     ]
     assert cli.run(["validate", str(GO_TO_POINT / "plps"), "--problem", problem]) == 0
 
@@ -96,7 +97,8 @@ def test_ros_parameters_are_checked_against_a_parameters_file(tmp_path, capsys):
     assert capsys.readouterr().out.splitlines() == [
         f"{PLACES}/go_to_place_glue.xml:11: error: object 'wp2' ({problem}:2) has no ROS parameter "
         "/waypoints/wp2/w, which field_value 'target_pose.pose.orientation.w' reads: set it (a <param> "
-        "or <rosparam> in the launch file, and in the --parameters file)"
+        "or <rosparam> in the launch file, and in the --parameters file)",
+        f"{PLACES}: 1 PLP, 1 glue file, 1 error, 0 warnings",
     ]
     parameters.write_text("waypoints:\n  wp1: {w: 1.0}\n  wp2: {w: 0.5}\n")
     assert cli.run(arguments) == 0

@@ -15,15 +15,18 @@ REPOSITORY = Path(__file__).resolve().parents[3]
 
 def test_validate_reference_examples_exits_0_and_prints_located_warnings(reference, capsys):
     assert run(["validate", str(reference / "plp-examples")]) == 0
-    lines = capsys.readouterr().out.splitlines()
+    *lines, summary = capsys.readouterr().out.splitlines()
     assert len(lines) == 6
     assert all(LINE.match(line) and LINE.match(line)["severity"] == "warning" for line in lines)
     assert any(":66: warning: 'begin_Aspeed'" in line for line in lines)
+    assert summary == f"{reference / 'plp-examples'}: 2 PLPs, 2 glue files, 0 errors, 6 warnings"
 
 
 def test_strict_makes_the_reference_examples_fail(reference, capsys):
     assert run(["validate", "--strict", str(reference / "plp-examples")]) == 1
-    assert all(": error: " in line for line in capsys.readouterr().out.splitlines())
+    *lines, summary = capsys.readouterr().out.splitlines()
+    assert len(lines) == 6 and all(": error: " in line for line in lines)
+    assert summary.endswith(": 2 PLPs, 2 glue files, 6 errors, 0 warnings")
 
 
 def test_an_error_exits_1(fixtures, capsys):
@@ -33,9 +36,9 @@ def test_an_error_exits_1(fixtures, capsys):
     assert f"{path}:8: error: probability 1.5 is outside [0, 1]" in out.splitlines()
 
 
-def test_good_files_print_nothing(fixtures, capsys):
+def test_good_files_print_only_the_summary(fixtures, capsys):
     assert run(["validate", str(fixtures / "good")]) == 0
-    assert capsys.readouterr().out == ""
+    assert capsys.readouterr().out == f"{fixtures / 'good'}: 5 PLPs, 5 glue files, 0 errors, 0 warnings\n"
 
 
 def test_the_plp_script_runs_validate(fixtures):
