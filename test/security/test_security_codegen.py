@@ -19,7 +19,7 @@ from lxml import etree
 
 from plp_rosplan import cli
 from plp_rosplan.generator import codegen
-from plp_rosplan.generator.scaffold import skeleton
+from plp_rosplan.generator.scaffold import ScaffoldError, skeleton
 from plp_rosplan.plp.conditions import ParameterRef
 from plp_rosplan.plp.diagnostics import DiagnosticSink
 from plp_rosplan.plp.expression_tree import FieldPath
@@ -275,7 +275,10 @@ def test_cmake_code_slots_refuse_anything_but_a_plain_name(slot, hostile):
 )
 def test_scaffold_writes_hostile_names_as_attribute_values(hostile):
     made = skeleton(
-        ChannelKind.ACTION, hostile, hostile, {MessagePart.GOAL: ["x"], MessagePart.RESULT: ["ok"]}
+        ChannelKind.ACTION,
+        hostile,
+        hostile,
+        {MessagePart.GOAL: [("x", "float64")], MessagePart.RESULT: [("ok", "bool")]},
     )
     glue = etree.fromstring(made.glue_text.encode())
     channels = glue.findall(".//ROS_action")
@@ -286,6 +289,18 @@ def test_scaffold_writes_hostile_names_as_attribute_values(hostile):
     for text in (made.glue_text, made.plp_text):
         # The one comment about the channel is still one comment: nothing closed it early.
         assert len(_top_comments(text)) == 1
+
+
+@pytest.mark.parametrize("hostile", HOSTILE, ids=repr)
+def test_scaffold_refuses_a_plp_name_that_is_not_one(hostile):
+    with pytest.raises(ScaffoldError, match="is not a PLP name"):
+        skeleton(
+            ChannelKind.TOPIC,
+            "/cmd",
+            "std_msgs/String",
+            {MessagePart.MESSAGE: [("data", "string")]},
+            plp_name=f"ok{hostile}",
+        )
 
 
 def test_plp_scaffold_refuses_a_channel_name_that_is_not_a_ros_name(tmp_path, capsys):

@@ -16,7 +16,7 @@ import re
 from dataclasses import dataclass
 from pathlib import Path
 
-from plp_rosplan.plp.glue import TYPE_ATTRIBUTE, Channel, ChannelKind, Glue, MessagePart
+from plp_rosplan.plp.glue import TYPE_ATTRIBUTE, Channel, ChannelKind, Glue, MessagePart, shown
 from plp_rosplan.plp.plp_model import PLPKind
 from plp_rosplan.plp.xmlio import xml_comment_text, xml_escaped
 from plp_rosplan.runs.transports import channel_types
@@ -32,6 +32,7 @@ _ANSWERED = {ChannelKind.SERVICE: MessagePart.RESPONSE, ChannelKind.ACTION: Mess
 # A reply of only these (std_srvs/Trigger's) says whether the module did it, not what it found.
 _STATUS_FIELDS = (("success", "bool"), ("message", "string"))
 _FREQUENCY = ' read_frequency="1"'
+_PLP_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 SETTLE_TIME = 1.0  # what a drafted done_when_sent waits, until the user measures the module
 
 Fields = dict[MessagePart, list[tuple[str, str]]]
@@ -91,6 +92,11 @@ def skeleton(
     """The PLP and glue texts; the channel's name and type are written as XML attribute values and,
     in the comment that says where the skeleton comes from, as an inert one-line rendition.
     Raises :class:`ScaffoldError` for a kind the channel cannot serve."""
+    if plp_name is not None and _PLP_NAME.fullmatch(plp_name) is None:
+        raise ScaffoldError(
+            f'--name {shown(plp_name)} is not a PLP name: letters, digits and "_", starting with a '
+            "letter (it names the PDDL action and the files NAME.xml and NAME_glue.xml)"
+        )
     plp_kind = plp_kind or default_kind(kind, fields)
     plp = plp_name or plp_name_of(name)
     origin = xml_comment_text(f"{kind.value} {name} ({type_name})")

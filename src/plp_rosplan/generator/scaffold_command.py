@@ -7,7 +7,6 @@ else achieve; ``--name`` defaults to the channel's name."""
 from __future__ import annotations
 
 import argparse
-import re
 import sys
 from pathlib import Path
 
@@ -19,8 +18,6 @@ from plp_rosplan.plp.glue import (
     is_ros_name,
     shown,
 )
-
-_PLP_NAME = re.compile(r"[A-Za-z][A-Za-z0-9_]*")
 
 
 def run(arguments: argparse.Namespace) -> int:
@@ -40,12 +37,6 @@ def run(arguments: argparse.Namespace) -> int:
     if not is_ros_name(name):
         sys.stderr.write(
             f"plp scaffold: --{kind.name.lower()} {shown(name)} is not a ROS name: {ROS_NAME_RULE}\n"
-        )
-        return 1
-    if arguments.name is not None and _PLP_NAME.fullmatch(arguments.name) is None:
-        sys.stderr.write(
-            f"plp scaffold: --name {shown(arguments.name)} is not a PLP name: letters, digits and "
-            '"_", starting with a letter (it names the PDDL action and the files NAME.xml, NAME_glue.xml)\n'
         )
         return 1
     type_name = arguments.type
