@@ -8,6 +8,14 @@ preconditions, the goal, the probabilities and runtimes, and the execution param
 (replace numeric goal fields by a PDDL object and glue ``field_value``s from data, see
 :mod:`plp_rosplan.plp.value_sources`).  Everything here is pure: the field lists come from the genpy
 classes (:func:`channel_fields`), the ROS master is only asked for the type (``scaffold_client``).
+
+The kind (:func:`default_kind`, or the user's): a service whose response holds data, not only
+std_srvs/Trigger's ``success`` and ``message``, is an observe PLP of its first data field, indexed by
+the request fields (one value per request) and observed only while not known (``value = NULL``, the
+compiler's ``(not (kv_value ...))``); anything else is an achieve PLP, whose run a topic command
+ends with the glue's ``done_when_sent`` (a topic answers nothing, so no run could succeed
+otherwise).  detect needs a bool in the answer, observe any answer; maintain drafts a condition held
+for a time.  Every draft validates without a warning and compiles as written.
 """
 
 from __future__ import annotations
