@@ -238,8 +238,21 @@ class RosModule:
         self._goals.cancel(channel, self._endpoints[channel].cancel_goal)
 
     def subscribers(self, channel: Channel) -> int | None:
+        """The nodes connected to the topic, but the PLP monitor: it listens to every trigger topic
+        to watch the modules, and hearing a command is not acting on it."""
         endpoint = self._endpoints.get(channel)
-        return endpoint.get_num_connections() if isinstance(endpoint, rospy.Publisher) else None
+        if not isinstance(endpoint, rospy.Publisher):
+            return None
+        # rospy keeps each subscriber's connection with its node name (endpoint_id).
+        connections = list(getattr(endpoint.impl, "connections", ()))
+        return sum(1 for c in connections if _node_base_name(getattr(c, "endpoint_id", "")) != MONITOR_NODE)
+
+
+MONITOR_NODE = "plp_monitor"  # the PLP monitor's node name, as plp_rosplan's launch files give it
+
+
+def _node_base_name(name: str) -> str:
+    return name.rstrip("/").rpartition("/")[2]
 
 
 # What the dispatcher keeps open on a channel it sends on, per channel kind (a service is looked up
