@@ -49,7 +49,8 @@ PLP's declaration) with a ``ROS_topic`` and an optional ``field_in_message``.  E
       <!-- a module that answers nothing (a topic command without a reply topic): its command
            succeeds once published and settle_time seconds (default 1) have passed with no failure
            condition holding, unless the PLP's own success condition is decidably false then; a
-           command published while nobody subscribes to the topic fails ("no_subscriber") -->
+           command published while no node but the PLP monitor subscribes to the topic fails
+           ("no_subscriber") -->
       <done_when_sent settle_time="0.5"/>
 
       <!-- what stops it: a message or service call with constant fields; for an action, a cancel -->
