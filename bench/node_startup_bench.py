@@ -114,7 +114,9 @@ def demo_config(work: Path, domain: Path, problem: Path):
     import roslaunch.config
 
     dispatchers = work / "dispatchers.launch"
-    dispatchers.write_text('<launch><arg name="monitor"/><arg name="monitor_log"/></launch>\n')
+    dispatchers.write_text(
+        '<launch><arg name="monitor"/><arg name="monitor_log"/><arg name="service_wait"/></launch>\n'
+    )
     args = {
         "domain_path": domain,
         "problem_path": problem,

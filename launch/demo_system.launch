@@ -1,8 +1,8 @@
 <?xml version="1.0"?>
 <!-- Everything the coffee-delivery demo runs, started by the plp_demo node (demo.launch) once it has
-     compiled plps/ and generated the dispatchers: the durable knowledge base and the planning system
-     with the plan supervisor (interfaced_planning_system.launch), the generated dispatchers with the
-     PLP monitor, and the simulated building with its module nodes. -->
+     compiled plps/ and generated the dispatchers: plp_system.launch (the durable knowledge base, the
+     planning system with the plan supervisor, the generated dispatchers with the PLP monitor), and
+     the simulated building with its module nodes. -->
 <launch>
   <arg name="domain_path"/>
   <arg name="problem_path"/>
@@ -27,28 +27,21 @@
        search improves within tenths of a second; every second here delays each replan). -->
   <param name="/rosplan_planner_interface/planner_quiet_window" value="0.5"/>
 
-  <include file="$(find plp_rosplan)/launch/interfaced_planning_system.launch">
+  <!-- the fleet's per-robot dispatchers are started with each robot's modules (fleet_world.launch);
+       the monitor watches the one-robot library's channels only -->
+  <include file="$(find plp_rosplan)/launch/plp_system.launch">
     <arg name="domain_path" value="$(arg domain_path)"/>
     <arg name="problem_path" value="$(arg problem_path)"/>
-    <arg name="autom_gen_problem_path" value="$(arg generated_problem_path)"/>
+    <arg name="generated_problem_path" value="$(arg generated_problem_path)"/>
     <arg name="data_path" value="$(arg data_path)"/>
     <arg name="persist_path" value="$(arg persist_path)"/>
-    <arg name="supervise" value="true"/>
-    <arg name="supervisor_autostart" value="false"/>
+    <arg name="dispatchers_launch" value="$(arg dispatchers_launch)"/>
+    <arg name="monitor" value="$(eval int(arg('robots')) == 1)"/>
+    <arg name="monitor_log" value="$(arg monitor_log)"/>
     <arg name="max_attempts" value="8"/>
     <!-- a plan for this building is found in about 2 s; a problem without a plan must not cost
          the demo a minute -->
     <arg name="planner_timeout" value="$(arg planner_timeout)"/>
-    <!-- the planner reads the problem file the problem interface has written when its service
-         answers; the problem topic may still carry the previous problem when planning starts -->
-    <arg name="use_problem_topic" value="false"/>
-  </include>
-
-  <!-- the fleet's per-robot dispatchers are started with each robot's modules (fleet_world.launch);
-       the monitor watches the one-robot library's channels only -->
-  <include file="$(arg dispatchers_launch)">
-    <arg name="monitor" value="$(eval int(arg('robots')) == 1)"/>
-    <arg name="monitor_log" value="$(arg monitor_log)"/>
   </include>
 
   <include if="$(eval int(arg('robots')) > 1)" file="$(find plp_rosplan)/launch/fleet_world.launch">

@@ -1,4 +1,4 @@
-"""The ``plp`` command: ``plp validate|compile|generate|calibrate ...``.
+"""The ``plp`` command: ``plp validate|compile|generate|run|calibrate ...``.
 
 Each subcommand lives in its own package as a module with ``add_command(subcommands)``, which adds
 its parser and sets ``run`` (a function from the parsed arguments to an exit status).  To add one,
@@ -20,6 +20,7 @@ COMMAND_MODULES: dict[str, str] = {
     "load-table": "plp_rosplan.kb.load_table_command",
     "scaffold": "plp_rosplan.generator.scaffold_command",
     "calibrate": "plp_rosplan.monitor.calibrate_command",
+    "run": "plp_rosplan.session.run_command",
 }
 
 

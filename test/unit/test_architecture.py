@@ -32,6 +32,8 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     ("plp_dispatcher", "monitor", "yaml_interfaces"),
     # What configures the runtimes (the generator), and what an execution tells a person.
     ("generator", "report"),
+    # One run of a library against its goal: preparation, the launched system, its story and outcome.
+    ("session",),
     # Programs: the demo, the simulated building, the plp command, how node programs start.
     ("demo", "mock", "cli", "node_start"),
 )

@@ -8,12 +8,7 @@ robots' own computers, and the demo waits for them).
 
 from __future__ import annotations
 
-import time
-
 import rospy
-
-from plp_rosplan.plp_dispatcher.dispatchers_client import listening_dispatchers
-from plp_rosplan.ros_node_support import ACTION_DISPATCH_TOPIC
 
 SUPPORTED_ROBOTS = (1, 2)
 
@@ -39,16 +34,3 @@ def fleet_robots() -> list[str]:
     """The robots' PDDL objects and namespaces (none for the one-robot demo)."""
     robots = int(rospy.get_param("~robots", 1))
     return [f"robot{number}" for number in range(1, robots + 1)] if robots > 1 else []
-
-
-def missing_dispatchers(nodes: list[str], timeout: float) -> list[str]:
-    """Waits until every dispatcher of ``nodes`` listens to the action dispatch topic; returns those
-    that did not within ``timeout`` s.  An action dispatched before its dispatcher listens is lost,
-    and a plan is found in about two seconds, sooner than a robot's dispatchers come up."""
-    deadline = time.monotonic() + timeout
-    while True:
-        listening = listening_dispatchers(ACTION_DISPATCH_TOPIC, rospy.get_name())
-        missing = [node for node in nodes if node not in listening]
-        if not missing or time.monotonic() > deadline or rospy.is_shutdown():
-            return missing
-        rospy.sleep(0.05)

@@ -9,13 +9,12 @@ reloaded from the database, i.e. put back to the last committed state, and the c
 
 from __future__ import annotations
 
-import hashlib
 from collections.abc import Sequence
 
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, ADD_METRIC, INSTANCE, KnowledgeItem
 from plp_rosplan.kb.problem_loader import problem_items
 from plp_rosplan.kb.state import KnowledgeState
-from plp_rosplan.kb.store import MessageStore, StateStore, StoreError, open_database
+from plp_rosplan.kb.store import MessageStore, StateStore, StoreError, domain_digest, open_database
 from plp_rosplan.kb.update_checks import Validator
 from plp_rosplan.pddl.details import OperatorDetails, action_ref, operator_details, signature_ref
 from plp_rosplan.pddl.model import Domain, Problem
@@ -30,7 +29,7 @@ class KnowledgeBase:
         self.state = KnowledgeState(domain)
         self.store: StateStore | None = None
         self._details: dict[str, OperatorDetails | None] = {}
-        self._domain_digest = hashlib.sha256(domain_text.encode()).hexdigest() if domain_text else ""
+        self._domain_digest = domain_digest(domain_text) if domain_text else ""
         db = open_database(persist_path or ":memory:", durable)
         self.messages = MessageStore(db, persist_path)
         self.resumed = False

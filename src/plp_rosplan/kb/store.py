@@ -19,12 +19,15 @@ Payloads are JSON: readable with the ``sqlite3`` shell, and independent of Pytho
 
 from __future__ import annotations
 
+import hashlib
 import json
+import os
 import sqlite3
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
+from urllib.parse import quote
 
 from plp_rosplan.kb.items import KnowledgeItem
 from plp_rosplan.kb.state import KnowledgeState
@@ -269,3 +272,61 @@ class MessageStore:
             return self.db.execute("DELETE FROM messages WHERE name = ?", (name,)).rowcount > 0
         except sqlite3.Error as exc:
             raise StoreError(f"{self.path or 'message store'}: could not delete '{name}': {exc}") from exc
+
+
+# ---------------------------------------------------------------- a saved state, seen from outside
+
+
+@dataclass(frozen=True)
+class SavedState:
+    """What a KB database holds, read without starting a KB: a restart resumes exactly this."""
+
+    path: str
+    records: dict[str, int]  # records per collection ("fact", "goal", "instance", ...)
+    domain_sha256: str
+
+    def count(self, collection: str) -> int:
+        return self.records.get(collection, 0)
+
+
+def domain_digest(domain_text: str) -> str:
+    """How a saved state names the domain it was saved with, so that a restart tells a change."""
+    return hashlib.sha256(domain_text.encode()).hexdigest()
+
+
+def saved_state(path: str) -> SavedState | None:
+    """The state a KB started with ``persist_path`` = ``path`` would resume; None when it would
+    start from its problem instead (no file, or a file no KB has initialised).  Opened read-only,
+    so looking never changes the file."""
+    if not os.path.isfile(path):
+        return None
+    try:
+        db = sqlite3.connect(f"file:{quote(path)}?mode=ro", uri=True)
+        try:
+            tables = {row[0] for row in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+            if not {"meta", "state"} <= tables:
+                return None
+            meta = dict(db.execute("SELECT key, value FROM meta").fetchall())
+            rows = db.execute("SELECT collection, COUNT(*) FROM state GROUP BY collection").fetchall()
+        finally:
+            db.close()
+    except sqlite3.Error as exc:
+        raise StoreError(f"{path}: cannot read the KB state: {exc}") from exc
+    if not meta.get("initialised"):
+        return None
+    return SavedState(path, {collection: count for collection, count in rows}, meta.get("domain_sha256", ""))
+
+
+def remove_database(path: str) -> list[str]:
+    """Deletes a KB database with its write-ahead log and shared-memory files (a stale log would be
+    replayed into a new database of the same name); returns the files removed."""
+    removed = []
+    for name in (path, path + "-wal", path + "-shm"):
+        try:
+            os.remove(name)
+        except FileNotFoundError:
+            continue
+        except OSError as exc:
+            raise StoreError(f"{name}: cannot remove the saved KB state: {exc}") from exc
+        removed.append(name)
+    return removed

@@ -3,7 +3,7 @@
 from pathlib import Path
 
 from plp_rosplan.cli import run as plp
-from plp_rosplan.demo.steps import dispatcher_nodes
+from plp_rosplan.session.preparation import dispatcher_nodes
 
 ROOT = Path(__file__).resolve().parents[3]
 
