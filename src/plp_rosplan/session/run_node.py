@@ -122,6 +122,9 @@ class SystemRun:
         # Closed by stop(): the journal is written until the system stops.
         self.journal_file = open(files.journal, "w", encoding="utf-8")  # noqa: SIM115
         self.journal = Journal(self.journal_file)
+        if settings.monitor:
+            # The monitor appends a line per execution: a run without one leaves an empty log.
+            files.monitor_log.touch()
 
     def _not_up(self, reason: str) -> RunOutcome:
         return RunOutcome(ExitStatus.SYSTEM_NOT_UP, f"{reason} (log {self.files.system_log})")
