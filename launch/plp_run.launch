@@ -2,11 +2,12 @@
 <!-- `plp run` as a launch file: roslaunch plp_rosplan plp_run.launch plp_dir:=DIR problem:=FILE
      compiles the PLP library, generates its dispatchers, starts the knowledge base, the planning
      system with the plan supervisor, the dispatchers and the monitor, reaches the problem's goal with
-     your modules (started by you: here with an <include> beside this one, or elsewhere), prints the
+     your modules (started by you, e.g. by a launch file that includes this one), prints the
      story and writes it to out, then ends the launch. roslaunch's exit status does not tell the
      outcome: summary.txt in out ends with "plp run: goal achieved" or why not, and the node's exit
      status (0 achieved, 1 the supervisor gave up, 2 bad input, 3 system not up, 4 timeout) is in
-     roslaunch's "process has died" line. Paths must be absolute ($(find my_pkg)/plps): a node that
+     roslaunch's "process has died" line. roslaunch's ros-args listing shows the empty defaults (timeout,
+     options) as required; they are not. Paths must be absolute ($(find my_pkg)/plps): a node that
      roslaunch starts runs in ROS_HOME. -->
 <launch>
   <arg name="plp_dir" doc="the folder of your PLP and glue files (absolute)"/>
@@ -20,8 +21,9 @@
   <arg name="options" default="" doc="further plp run options, e.g. '--classical' or '--mode po'"/>
 
   <!-- roslaunch evaluates $(eval) only as a whole attribute -->
-  <arg name="timeout_option" value="$(eval '--timeout ' + str(arg('timeout')) if str(arg('timeout')) else '')"/>
-  <arg name="fresh_option" value="$(eval '--fresh' if arg('fresh') else '')"/>
+  <arg name="timeout_option" value="$(eval '--timeout ' + str(arg('timeout')) if str(arg('timeout')) else '')"
+       doc="set from timeout"/>
+  <arg name="fresh_option" value="$(eval '--fresh' if arg('fresh') else '')" doc="set from fresh"/>
 
   <node name="plp_run" pkg="plp_rosplan" type="plp" output="screen" required="true"
         args="run $(arg plp_dir) --problem $(arg problem) --out $(arg out) --service-wait $(arg service_wait)

@@ -39,7 +39,8 @@ class RunOutcome:
         """The run's last line: what happened, and why when the goal was not achieved."""
         if self.achieved:
             return "goal achieved"
-        kind = {ExitStatus.TIMEOUT: "timeout", ExitStatus.SYSTEM_NOT_UP: "system not up"}.get(self.status, "")
+        kinds: dict[int, str] = {ExitStatus.TIMEOUT: "timeout", ExitStatus.SYSTEM_NOT_UP: "system not up"}
+        kind = kinds.get(self.status, "")
         return f"goal NOT achieved{f' ({kind})' if kind else ''}: {self.reason}"
 
     def as_json(self) -> str:
