@@ -31,11 +31,16 @@ STARTED_NODES = ("/rosplan_knowledge_base", "/rosplan_plan_supervisor", "/plp_di
 GOAL_ACHIEVED, GOAL_NOT_ACHIEVED, TIMEOUT = 0, 1, 4
 
 
-def problem_with_goal(folder: Path, name: str, goal: str) -> Path:
-    """The fixture's problem (robot at wp1) with another goal."""
-    text = (FIXTURE / "problem.pddl").read_text()
+def problem_with_goal(folder: Path, name: str, goal: str, classical: bool = False) -> Path:
+    """The fixture's problem (robot at wp1) with another goal; ``classical``: without the busy
+    module's lock, which only a durative domain declares."""
+    text = (
+        (FIXTURE / "problem.pddl")
+        .read_text()
+        .replace("(:goal (and (robot_at wp3)))", f"(:goal (and {goal}))")
+    )
     path = folder / f"{name}.pddl"
-    path.write_text(text.replace("(:goal (and (robot_at wp3)))", f"(:goal (and {goal}))"))
+    path.write_text(text.replace("    (idle_go_to_point)\n", "") if classical else text)
     return path
 
 
@@ -128,7 +133,7 @@ class PlpRun(unittest.TestCase):
 
     def test_4_an_unreachable_goal_ends_with_the_supervisors_reason(self):
         # go_to_point leaves its origin: the robot is never at two waypoints at once
-        problem = problem_with_goal(self.work, "two_places", "(robot_at wp2) (robot_at wp3)")
+        problem = problem_with_goal(self.work, "two_places", "(robot_at wp2) (robot_at wp3)", classical=True)
         # classical: Fast Downward proves it unsolvable at once, where the temporal search takes 40 s
         run = self.plp_run(problem, "--fresh", "--classical", "--max-attempts", "1", "--timeout", "120")
         self.assertEqual(run.returncode, GOAL_NOT_ACHIEVED, run.stdout)

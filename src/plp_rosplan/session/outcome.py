@@ -39,7 +39,11 @@ class RunOutcome:
         """The run's last line: what happened, and why when the goal was not achieved."""
         if self.achieved:
             return "goal achieved"
-        kinds: dict[int, str] = {ExitStatus.TIMEOUT: "timeout", ExitStatus.SYSTEM_NOT_UP: "system not up"}
+        kinds: dict[int, str] = {
+            ExitStatus.BAD_INPUT: "bad input",
+            ExitStatus.SYSTEM_NOT_UP: "system not up",
+            ExitStatus.TIMEOUT: "timeout",
+        }
         kind = kinds.get(self.status, "")
         return f"goal NOT achieved{f' ({kind})' if kind else ''}: {self.reason}"
 

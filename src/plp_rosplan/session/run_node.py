@@ -71,7 +71,7 @@ def run_library(settings: RunSettings) -> int:
         say(f"plp run: {settings.plp_dir} with {settings.problem}, files in {files.out_dir}")
         failed = _prepare(settings, files)
         if failed is not None:
-            say(f"plp run: {failed.verdict()}")
+            say(f"plp run: {failed.verdict()}; nothing was started")
             return failed.status
         run = SystemRun(settings, files)
     except Interrupted as interrupted:

@@ -179,12 +179,18 @@ def test_the_supervisors_result_decides_the_status_and_reason():
     assert timeout.status == ExitStatus.TIMEOUT == 4
     assert timeout.verdict() == "goal NOT achieved (timeout): the supervisor published no result within 30 s"
     assert RunOutcome(0, "").verdict() == "goal achieved"
+    assert (
+        RunOutcome(ExitStatus.BAD_INPUT, "x.xml:3: error").verdict()
+        == "goal NOT achieved (bad input): x.xml:3: error"
+    )
 
 
-def test_the_statuses_are_those_the_help_lists():
+def test_the_statuses_are_those_the_help_lists(capsys):
     assert [int(s) for s in ExitStatus] == [0, 1, 2, 3, 4]
     assert interrupted_status(signal.SIGINT) == 130 and interrupted_status(signal.SIGTERM) == 143
-    described = " ".join(build_parser("run")._subparsers._group_actions[0].choices["run"].description.split())
+    with pytest.raises(SystemExit):
+        parsed("--help")
+    described = " ".join(capsys.readouterr().out.split())
     assert (
         "Exit status: 0 goal achieved, 1 the supervisor gave up, 2 bad input, 3 the system did not come up, "
         "4 timeout, 128+N interrupted by signal N." in described
