@@ -29,7 +29,7 @@ import tempfile
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[1] / "plp_rosplan"  # the catkin package
 sys.path.insert(0, str(ROOT / "src"))
 REFERENCE = ROOT / "test" / "fixtures" / "reference" / "plp-examples"
 REFERENCE_PLP = "walk_through_gateway"

@@ -27,7 +27,7 @@ from pathlib import Path
 
 from processes import Processes, cpu_seconds, node_cpu_seconds, stop_fork_server
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[1] / "plp_rosplan"  # the catkin package
 sys.path.insert(0, str(ROOT / "src"))
 
 BUDGET = 1.0

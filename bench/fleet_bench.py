@@ -17,7 +17,7 @@ from pathlib import Path
 
 from plp_rosplan.planner.backends import PlanningResult
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[1] / "plp_rosplan"  # the catkin package
 FLEET = ROOT / "plps_fleet"
 # The demo's cups (cup_1 from the kitchen to the corridor shelf, cup_2 from the lab to the hall
 # table) and two more, so that four robots have work for four: each robot starts beside one cup.

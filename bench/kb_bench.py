@@ -25,7 +25,7 @@ from pathlib import Path
 from processes import Processes
 
 FACTS = 10_000
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[1] / "plp_rosplan"  # the catkin package
 DOMAIN = ROOT / "test" / "fixtures" / "pddl" / "turtlebot" / "domain.pddl"
 BARE_SERVER = """
 import rospy

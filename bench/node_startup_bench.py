@@ -44,7 +44,7 @@ from pathlib import Path
 
 from processes import Processes, cpu_seconds, fork_server_pids, node_cpu_seconds, stop_fork_server
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[1] / "plp_rosplan"  # the catkin package
 WORKER_TIMEOUT = 10.0  # the demo's planner_timeout
 QUIET_WINDOW = 0.5  # the demo's planner_quiet_window
 IDLE_WINDOW = 3.0

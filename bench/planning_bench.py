@@ -42,7 +42,7 @@ from pathlib import Path
 from coffee_buildings import coffee_problem, template_facts
 from processes import Processes
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[1] / "plp_rosplan"  # the catkin package
 FIXTURES = ROOT / "test" / "fixtures" / "pddl"
 CORPUS = ROOT / "test" / "fixtures" / "planning_corpus"
 ACTIONS = 50

@@ -9,7 +9,7 @@ ws="${PLP_ROSPLAN_WS:-${XDG_CACHE_HOME:-$HOME/.cache}/plp_rosplan/ws-$(printf %s
 mkdir -p "$ws/src"
 # Links to packages that moved or went away would break catkin's package search.
 find "$ws/src" -maxdepth 1 -xtype l -delete
-ln -sfn "$root" "$ws/src/plp_rosplan"
+ln -sfn "$root/plp_rosplan" "$ws/src/plp_rosplan"
 for pkg in rosplan_dispatch_msgs rosplan_knowledge_msgs; do
   ln -sfn "$root/rosplan_msgs/$pkg" "$ws/src/$pkg"
 done
@@ -19,11 +19,12 @@ for pkg in "$root"/rosplan_packages/rosplan_*/; do
 done
 # Packages the tests run, written as other people's code (they import nothing of plp_rosplan): a module
 # server, and C++ and Python action interfaces written as ROSPlan users write them.
-for pkg in "$root"/test/packages/*/; do
+for pkg in "$root"/plp_rosplan/test/packages/*/; do
   ln -sfn "${pkg%/}" "$ws/src/$(basename "$pkg")"
 done
 
-interface_list="$(cd "$root" && { find msg srv action scripts rosplan_msgs test/packages CMakeLists.txt -type f \
+interface_list="$(cd "$root" && { find plp_rosplan/msg plp_rosplan/srv plp_rosplan/action plp_rosplan/scripts rosplan_msgs \
+  plp_rosplan/test/packages plp_rosplan/CMakeLists.txt -type f \
   2>/dev/null || true
   find rosplan_packages \( -name CMakeLists.txt -o -name package.xml -o -name '*.cmake' \) 2>/dev/null || true; } \
   | sort | md5sum)"
@@ -42,7 +43,7 @@ echo "$interface_list" >"$ws/.interfaces"
 # Every ROS node is its own Python process: without byte code on disk each one compiles our modules
 # and the generated messages again (about 0.4 s of CPU a node), and the environment may forbid
 # Python to write it on import (PYTHONDONTWRITEBYTECODE).
-/usr/bin/python3 -m compileall -q -j 0 "$root/src" "$ws/devel/lib/python3/dist-packages" >/dev/null
+/usr/bin/python3 -m compileall -q -j 0 "$root/plp_rosplan/src" "$ws/devel/lib/python3/dist-packages" >/dev/null
 
 cat >"$root/env.sh" <<ENV
 # Made by 'make build'. 'source env.sh' gives ROS 1, the built workspace and the virtualenv.

@@ -17,7 +17,7 @@ fi
 
 if [ "$what" = unit ] || [ "$what" = all ]; then
   echo "== unit and security tests (pytest)"
-  python -m pytest test/unit test/security -q -p no:cacheprovider
+  python -m pytest plp_rosplan/test/unit plp_rosplan/test/security -q -p no:cacheprovider
   rc=$?
   if [ $rc -eq 5 ]; then echo "pytest collected no tests: that is a failure"; status=1
   elif [ $rc -ne 0 ]; then status=1; fi
@@ -27,8 +27,8 @@ if [ "$what" = rostest ] || [ "$what" = all ]; then
   echo "== integration tests (rostest files, then multi-machine scripts)"
   passed=0; failed=0
   shopt -s nullglob
-  files=(test/rostest/*.test)
-  [ ${#files[@]} -gt 0 ] || echo "no rostest files in test/rostest"
+  files=(plp_rosplan/test/rostest/*.test)
+  [ ${#files[@]} -gt 0 ] || echo "no rostest files in plp_rosplan/test/rostest"
   for file in "${files[@]}"; do
     name="$(basename "$file")"
     log="$PLP_ROSPLAN_WS/rostest-${name%.test}.log"
@@ -41,7 +41,7 @@ if [ "$what" = rostest ] || [ "$what" = all ]; then
   done
   # scripts that start their own master and several roslaunch sessions (exit 77: skipped here)
   skipped=0
-  for script in test/machines/*.py; do
+  for script in plp_rosplan/test/machines/*.py; do
     name="$(basename "$script")"
     log="$PLP_ROSPLAN_WS/machines-${name%.py}.log"
     python "$script" >"$log" 2>&1

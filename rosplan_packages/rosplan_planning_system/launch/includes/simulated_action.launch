@@ -16,5 +16,5 @@
   <arg name="action_feedback_topic"  default="/rosplan_plan_dispatcher/action_feedback"
        doc="Topic the feedback (ActionFeedback) is sent on; a relative name is under the node."/>
 
-  <include file="$(find plp_rosplan)/launch/simulated_action.launch" pass_all_args="true"/>
+  <include file="$(find plp_rosplan)/launch/includes/simulated_action.launch" pass_all_args="true"/>
 </launch>

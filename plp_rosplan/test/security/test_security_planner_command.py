@@ -18,7 +18,7 @@ from plp_rosplan.planner.binary_commands import (
 )
 
 ROOT = Path(__file__).resolve().parents[2]
-BIN = ROOT / "rosplan_packages" / "rosplan_planning_system" / "common" / "bin"
+BIN = ROOT.parent / "rosplan_packages" / "rosplan_planning_system" / "common" / "bin"
 CONFIGURED = f"timeout 10 {BIN}/popf DOMAIN PROBLEM"
 
 

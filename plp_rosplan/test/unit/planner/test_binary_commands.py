@@ -6,7 +6,7 @@ import pytest
 from plp_rosplan.planner.binary_commands import CommandLineError, split_files, wrapper_call
 
 ROOT = Path(__file__).resolve().parents[3]
-BIN = ROOT / "rosplan_packages" / "rosplan_planning_system" / "common" / "bin"
+BIN = ROOT.parent / "rosplan_packages" / "rosplan_planning_system" / "common" / "bin"
 FOLDERS = (str(BIN),)
 
 

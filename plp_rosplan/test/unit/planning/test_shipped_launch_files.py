@@ -26,20 +26,11 @@ try:
 except rospkg.ResourceNotFound:
     pytest.skip("the workspace is not sourced (source env.sh)", allow_module_level=True)
 
-REPO = Path(__file__).resolve().parents[3]
-SHIPPED = sorted([*REPO.glob("launch/**/*.launch"), *REPO.glob("rosplan_packages/*/launch/**/*.launch")])
+PACKAGE = Path(__file__).resolve().parents[3]  # plp_rosplan's package folder
+REPO = PACKAGE.parent
+SHIPPED = sorted([*PACKAGE.glob("launch/**/*.launch"), *REPO.glob("rosplan_packages/*/launch/**/*.launch")])
 # The libraries whose generated dispatchers.launch the demo runs.
 GENERATED_FROM = ("plps", "plps_fleet")
-# Full paths where `roslaunch plp_rosplan NAME` finds two files of that name: rosplan_packages/, inside
-# plp_rosplan's package folder, has them too, and launch/includes/ repeats simulated_action.launch.
-AMBIGUOUS_IN_PLP_ROSPLAN = {
-    "interfaced_planning_system.launch",
-    "dispatch_interface.launch",
-    "parsing_interface.launch",
-    "planner_interface.launch",
-    "problem_interface.launch",
-    "simulated_action.launch",
-}
 # Values for the arguments without a default (paths go to the test's own folder).
 REQUIRED_VALUES = {"robot": "robot1", "pddl_action_name": "goto_waypoint"}
 # Parameters naming a file or folder their node writes, whichever node takes them.
@@ -49,13 +40,18 @@ WRITTEN_BY_ANY_NODE = ("data_path", "persist_path", "out_dir")
 PROBLEM_WRITERS = {"problemInterface", "problem_interface", "popf_planner_interface", "planner_interface"}
 
 
+def label(path: Path) -> str:
+    """A shipped file's path as its package's users name it: plp_rosplan's from its package folder."""
+    return str(path.relative_to(PACKAGE if path.is_relative_to(PACKAGE) else REPO))
+
+
 @pytest.fixture(scope="module")
 def launch_files(tmp_path_factory) -> dict[str, Path]:
     """Label -> path of every shipped launch file and of the generated ones."""
-    files = {str(path.relative_to(REPO)): path for path in SHIPPED}
+    files = {label(path): path for path in SHIPPED}
     out = tmp_path_factory.mktemp("generated")
     for library in GENERATED_FROM:
-        generated = generate(REPO / library, out / library)
+        generated = generate(PACKAGE / library, out / library)
         assert generated.ok, generated.diagnostics
         files[f"dispatchers.launch generated from {library}/"] = out / library / "dispatchers.launch"
     return files
@@ -67,7 +63,7 @@ def settable_arguments(path: Path) -> list[ElementTree.Element]:
 
 
 def test_the_walk_finds_the_launch_files_users_start():
-    names = {str(path.relative_to(REPO)) for path in SHIPPED}
+    names = {label(path) for path in SHIPPED}
     assert {
         "launch/demo.launch",
         "launch/interfaced_planning_system.launch",
@@ -107,15 +103,15 @@ def test_rosplan_named_files_explain_an_argument_as_the_file_they_pass_it_to():
         include = ElementTree.parse(path).find("include[@pass_all_args='true']")
         if include is None:
             continue
-        target = REPO / include.get("file").removeprefix("$(find plp_rosplan)/")
+        target = PACKAGE / include.get("file").removeprefix("$(find plp_rosplan)/")
         theirs = {arg.get("name"): arg for arg in ElementTree.parse(target).findall("arg")}
         for arg in ElementTree.parse(path).findall("arg"):
             name = arg.get("name")
-            assert name in theirs, f"{path.relative_to(REPO)}: {name} is not an argument of {target.name}"
+            assert name in theirs, f"{label(path)}: {name} is not an argument of {target.name}"
             if arg.get("default") == theirs[name].get("default") and arg.get("doc") != theirs[name].get(
                 "doc"
             ):
-                differing.append(f"{path.relative_to(REPO)}: {name}")
+                differing.append(f"{label(path)}: {name}")
     assert differing == []
 
 
@@ -201,10 +197,7 @@ def package_name(path: Path) -> str:
 def as_users_name_it(path: Path) -> list[str]:
     if not path.is_relative_to(REPO):  # a generated file: its own header says roslaunch FULL_PATH
         return [str(path)]
-    package = package_name(path)
-    if package == "plp_rosplan" and path.name in AMBIGUOUS_IN_PLP_ROSPLAN:
-        return [str(path)]
-    return [package, path.name]
+    return [package_name(path), path.name]
 
 
 def ros_args(path: Path) -> tuple[list[str], subprocess.CompletedProcess]:

@@ -10,7 +10,7 @@ from plp_rosplan.yaml_interfaces.action_config import ConfigError, read_actions
 from plp_rosplan.yaml_interfaces.configured_operators import ConfiguredOperators
 
 ROOT = Path(__file__).resolve().parents[3]
-EXAMPLE = ROOT / "rosplan_packages" / "rosplan_action_interface" / "config" / "example_config.yaml"
+EXAMPLE = ROOT.parent / "rosplan_packages" / "rosplan_action_interface" / "config" / "example_config.yaml"
 DOMAIN = ROOT / "test" / "packages" / "compat_user" / "pddl" / "domain.pddl"
 
 

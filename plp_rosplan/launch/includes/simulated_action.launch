@@ -1,6 +1,8 @@
 <?xml version="1.0"?>
-<!-- ROSPlan's simulated action interface. The node is named rosplan_interface_<action> with '-' turned
-     into '_' (ROS names cannot contain '-'; ROSPlan's launch file fails on such actions). -->
+<!-- ROSPlan's simulated action interface, at ROSPlan's path of this include (the one file of this
+     name in the package, so that `roslaunch plp_rosplan simulated_action.launch` finds it). The node
+     is named rosplan_interface_<action> with '-' turned into '_' (ROS names cannot contain '-';
+     ROSPlan's launch file fails on such actions). -->
 <launch>
   <arg name="pddl_action_name"
        doc="PDDL operator this interface executes (required); its node is rosplan_interface_NAME, with - turned into _."/>
