@@ -50,6 +50,7 @@ from plp_rosplan.planner.sequential_form import (
     timed_conditions,
     timed_effects,
 )
+from plp_rosplan.planner.static_folding import fold_statics
 from plp_rosplan.plans.plan_lines import format_plan_line
 
 # An engine that is not the last may use this share of the time left, so that the next ones get
@@ -156,8 +157,8 @@ def _solve(
         search.problem = read_problem_file(problem_path, search.domain, search.deadline)
         if search.remaining() <= 0:
             raise ReadingTimedOut(problem_path)
+        plain = _folded_files(search, folder)
         features = features_of(search.domain, search.problem)
-        plain = canonical_files(search.domain, search.problem, folder, search.deadline)
         if plain is not None:
             search.domain_path, search.problem_path = plain
     except ReadingTimedOut as timed_out:
@@ -180,6 +181,21 @@ def _solve(
         order = engine_order(features.problem_class, features.metric)
     result = _ask_in_order(search, order, features)
     return replace(result, notes=tuple(search.notes), seconds=time.monotonic() - started)
+
+
+def _folded_files(search: _Search, folder: Path) -> tuple[str, str] | None:
+    """The model with its static functions folded in (``static_folding``), written for the engines;
+    the model as read when the rewrite would not read back the same."""
+    assert search.domain is not None and search.problem is not None
+    folded = fold_statics(search.domain, search.problem)
+    if folded.notes:
+        plain = canonical_files(folded.domain, folded.problem, folder, search.deadline)
+        if plain is not None:
+            search.domain, search.problem = folded.domain, folded.problem
+            search.notes.append(f"preprocessed: {'; '.join(folded.notes)}")
+            return plain
+        search.notes.append("preprocessing skipped: its rewrite does not read back the same")
+    return canonical_files(search.domain, search.problem, folder, search.deadline)
 
 
 def _reader_error(error: Exception, domain_path: str, problem_path: str) -> str:
