@@ -34,12 +34,13 @@ from plp_rosplan.pddl.model import (
 )
 from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
 from plp_rosplan.pddl.walk import effect_parts, nodes
-from plp_rosplan.pddl.writer import write_domain
+from plp_rosplan.pddl.writer import write_domain, write_problem
 from plp_rosplan.planner import fast_downward
 from plp_rosplan.planner.backends import Outcome, PlanningResult
 from plp_rosplan.planner.canonical_pddl import canonical_files
 from plp_rosplan.planner.engine_registry import Engine, engine_named, engine_order
 from plp_rosplan.planner.forked import run_forked
+from plp_rosplan.planner.integer_costs import integer_costs
 from plp_rosplan.planner.schedule import ScheduleError, schedule
 from plp_rosplan.planner.sequential_form import (
     RouteUnavailable,
@@ -280,18 +281,48 @@ def _fast_downward(search: _Search, engine: Engine, features: Features, seconds:
     if features.problem_class != "classical":
         return _unavailable(engine, f"not for {features.problem_class} problems")
     with tempfile.TemporaryDirectory(prefix="plp_classical_") as work:
-        domain_file = Path(search.domain_path)
-        if search.domain is not None:  # FD refuses requirements it does not know (":fluents")
-            domain_file = Path(work) / "domain.pddl"
-            domain_file.write_text(write_domain(classical_requirements(search.domain)))
-        found = fast_downward.search(
-            domain_file, Path(search.problem_path), features.metric, seconds, search.quiet_window
+        domain_file, problem_file = Path(search.domain_path), Path(search.problem_path)
+        factor = 1
+        if search.domain is not None and search.problem is not None:
+            # FD refuses requirements it does not know (":fluents")
+            domain_file, problem_file, factor = _fast_downward_files(
+                classical_requirements(search.domain), search.problem, problem_file, Path(work)
+            )
+        found = _unscaled(
+            fast_downward.search(domain_file, problem_file, features.metric, seconds, search.quiet_window),
+            factor,
         )
     plan = "".join(
         format_plan_line(index * SEQUENTIAL_STEP, name, arguments, SEQUENTIAL_STEP)
         for index, (name, arguments) in enumerate(found.plan)
     )
     return _from_search(engine, found, plan, features.metric, seconds)
+
+
+def _fast_downward_files(
+    domain: Domain, problem: Problem, problem_file: Path, work: Path
+) -> tuple[Path, Path, int]:
+    """The files Fast Downward is given, and the factor its costs were multiplied by to make them
+    integers (``integer_costs``; 1 when they are already)."""
+    domain_file = work / "domain.pddl"
+    scaled = integer_costs(domain, problem)
+    if scaled is None:
+        domain_file.write_text(write_domain(domain))
+        return domain_file, problem_file, 1
+    domain_file.write_text(write_domain(scaled.domain))
+    problem_file = work / "problem.pddl"
+    problem_file.write_text(write_problem(scaled.problem))
+    return domain_file, problem_file, scaled.factor
+
+
+def _unscaled(found: fast_downward.SearchResult, factor: int) -> fast_downward.SearchResult:
+    if factor == 1:
+        return found
+    return replace(
+        found,
+        cost=None if found.cost is None else found.cost / factor,
+        first_cost=None if found.first_cost is None else found.first_cost / factor,
+    )
 
 
 def _from_search(
@@ -341,11 +372,12 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
     except RouteUnavailable as why:
         return _unavailable(engine, f"the problem needs a temporal planner: {why}")
     with tempfile.TemporaryDirectory(prefix="plp_sequential_") as work:
-        domain_file = Path(work) / "domain.pddl"
-        domain_file.write_text(write_domain(form.domain))
+        domain_file, problem_file, factor = _fast_downward_files(
+            form.domain, search.problem, Path(search.problem_path), Path(work)
+        )
         metric = features.metric and search.problem.metric is not None
-        found = fast_downward.search(
-            domain_file, Path(search.problem_path), metric, seconds, search.quiet_window
+        found = _unscaled(
+            fast_downward.search(domain_file, problem_file, metric, seconds, search.quiet_window), factor
         )
     if found.status != "solved":
         result = _from_search(engine, found, "", metric, seconds, SCHEDULED_ROUTE)

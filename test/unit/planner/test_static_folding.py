@@ -179,8 +179,8 @@ def test_the_replay_rejects_a_move_between_waypoints_without_a_distance():
         ),
         (
             "roadmap_distance",
-            "tamer",
-            "temporal search",
+            "fast-downward-scheduled",
+            SCHEDULED_ROUTE,
             [
                 "distance is given for some argument tuples only: goto_waypoint cannot apply where it is "
                 "undefined (defined_distance)",
@@ -197,6 +197,13 @@ def test_users_static_functions_are_planned_and_the_plan_is_valid_as_written(nam
     preprocessed = next(note for note in result.notes if note.startswith("preprocessed: "))
     assert all(rewrite in preprocessed for rewrite in rewrites), preprocessed
     replay(domain, problem, result.plan)
+
+
+def test_the_cheapest_roadmap_tour_is_found_and_its_cost_given_in_the_users_units():
+    # Fast Downward's costs are made integers (2.5 -> 25); the cost reported is the problem's own
+    domain, problem = pair("roadmap_distance")
+    result = solve(str(domain), str(problem), 30.0, 0.3)
+    assert result.quality.startswith("cost 25;"), result.quality  # wp1-wp3 and back, then wp4-wp5
 
 
 # ---------------------------------------------------------------- the rewrites
