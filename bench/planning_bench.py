@@ -4,14 +4,15 @@
 ``python bench/planning_bench.py [--quick]`` (``make bench`` runs the full tables; ``--quick`` is
 CI-sized).  Prints tables only; it never passes or fails.
 
-Planning scale: the coffee PLPs of plps/ (compiled as the demo compiles them) on buildings of 5, 10,
-25 and 50 rooms with 1, 3, 6 and 10 cups (``coffee_buildings``): time, actions, summed cost, the best
-cost any installed engine finds in 60 s, makespan of the scheduled plan, engine.  Coverage: the pairs
-of test/fixtures (ROSPlan's test domains, IPC-style domains written for it, the demo) solved by
-``plan`` and by each engine alone.  Demo latency: the demo launched as ``make demo`` does, from its
-execution log: launch of the system (the simulated robot already serving, as the demo starts it
-first) -> first attempt, first plan, first dispatched action; failure -> next dispatch; the full run
-adds the demo with every node in a process of its own (``PLP_ROSPLAN_FORK_SERVER=off``).
+Planning scale: the coffee PLPs of plps/ (compiled as the demo compiles them) on buildings of 5, 10, 25
+and 50 rooms with 1, 3, 6 and 10 cups (``coffee_buildings``): time, actions, summed cost, the best cost
+any installed engine finds in 60 s, makespan of the scheduled plan, engine. Coverage: the pairs of
+test/fixtures (ROSPlan's test domains, IPC-style domains written for it, ROSPlan users' constructs, the
+demo) solved by ``plan`` and by each engine alone, with the route ``plan`` took. Demo latency: the demo
+launched as ``make demo`` does, from its execution log: launch of the system (the simulated robot
+already serving, as the demo starts it first) -> first attempt, first plan, first dispatched action;
+failure -> next dispatch; the full run adds the demo with every node in a process of its own
+(``PLP_ROSPLAN_FORK_SERVER=off``).
 
 Dispatch: a plan of 50 zero-duration actions, each dispatched by the real dispatcher node over the
 real topics to a simulated action node, which applies its effects in the real KB.  For every action,
@@ -342,15 +343,19 @@ def coverage_table(quick: bool) -> None:
         f"\ncoverage: solved by plan vs by each engine alone ({seconds:g} s each; target: plan solves "
         "every pair"
     )
-    print("  any single engine solves); s = solved (time s), - = not solved, n = proven unsolvable")
-    print(f"  {'pair':<22} {'plan':>12} " + " ".join(f"{e:>14}" for e in engines))
+    print("  any single engine solves); s = solved (time s), - = not solved, n = proven unsolvable;")
+    print("  plan's route: the engine that answered, how, and whether the model was preprocessed first")
+    print(f"  {'pair':<22} {'plan':>12} " + " ".join(f"{e:>14}" for e in engines) + "  plan's route")
     solved_by = {name: 0 for name in ["plan", *engines]}
     missed = []
     for name, domain, problem in corpus(work):
         cells = []
         any_engine = False
+        route = "-"
         for engine in ["", *engines]:
             result = plan_files(str(domain), str(problem), seconds, engine)
+            if not engine:
+                route = _route(result)
             mark = (
                 f"s {result.seconds:.1f}"
                 if result.found
@@ -362,9 +367,17 @@ def coverage_table(quick: bool) -> None:
                 any_engine = any_engine or bool(engine)
         if any_engine and not cells[0].startswith("s"):
             missed.append(name)
-        print(f"  {name:<22} {cells[0]:>12} " + " ".join(f"{c:>14}" for c in cells[1:]))
+        print(f"  {name:<22} {cells[0]:>12} " + " ".join(f"{c:>14}" for c in cells[1:]) + f"  {route}")
     print("  solved: " + ", ".join(f"{k} {v}" for k, v in solved_by.items()))
     print(f"  pairs some engine solves but plan does not: {', '.join(missed) or 'none'}")
+
+
+def _route(result) -> str:
+    if not result.found:
+        return "-"
+    folded = any(note.startswith("preprocessed: ") for note in result.notes)
+    route = f" [{result.route}]" if result.route else ""
+    return f"{result.planner}{route}" + (", preprocessed" if folded else "")
 
 
 # ---------------------------------------------------------------- demo latency

@@ -1,7 +1,8 @@
 """The embedded planner: engines chosen from the problem's features, each tried until one plans.
 
 ``solve`` reads the files with plp_rosplan's own PDDL reader (fast, and its errors name file and
-line), classifies the problem (classical, numeric, temporal, temporal-numeric; with a metric or
+line), folds static functions into the model (``static_folding``; the log line's notes say what it
+rewrote), classifies the problem (classical, numeric, temporal, temporal-numeric; with a metric or
 not) and asks the engines of that row of ``engine_registry.PORTFOLIO`` in order.  An engine that is
 not installed, refuses the problem, crashes, runs out of its share of the time or cannot plan the
 problem's classical form moves the search on to the next one; an engine that proves on the problem
