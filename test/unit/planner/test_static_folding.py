@@ -199,6 +199,24 @@ def test_users_static_functions_are_planned_and_the_plan_is_valid_as_written(nam
     replay(domain, problem, result.plan)
 
 
+def test_a_static_comparison_in_an_or_with_every_value_given_goes_to_the_classical_route(tmp_path):
+    # Fast Downward's translator refuses the numeric comparison inside the or until it is folded
+    domain, problem = pair("static_or")
+    rooms = ("lobby", "corridor", "kitchen", "office")
+    text = problem.read_text()
+    missing = [
+        f"(= (door_width {a} {b}) 0)" for a in rooms for b in rooms if f"(door_width {a} {b})" not in text
+    ]
+    full = tmp_path / "problem.pddl"
+    full.write_text(
+        text.replace("(= (robot_width tiago) 0.6)", "(= (robot_width tiago) 0.6) " + " ".join(missing))
+    )
+    result = solve(str(domain), str(full), 30.0, 0.3)
+    assert (result.planner, result.route) == ("fast-downward-scheduled", SCHEDULED_ROUTE), result.describe()
+    assert not any("given for some argument tuples only" in note for note in result.notes)
+    replay(domain, full, result.plan)
+
+
 def test_the_cheapest_roadmap_tour_is_found_and_its_cost_given_in_the_users_units():
     # Fast Downward's costs are made integers (2.5 -> 25); the cost reported is the problem's own
     domain, problem = pair("roadmap_distance")
