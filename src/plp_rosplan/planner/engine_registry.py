@@ -9,6 +9,8 @@ by its ``runner``:
 - ``fast-downward``: Fast Downward on the PDDL files directly (``fast_downward``);
 - ``scheduled``: a temporal problem planned classically by Fast Downward, then scheduled
   (``sequential_form`` + ``schedule``); only where that keeps the problem's meaning;
+- ``numeric-scheduled``: the same with numbers kept, planned by enhsp, each duration read in the
+  state where its action starts (a recharge lasting as long as the battery is empty);
 - ``unified-planning``: a unified-planning engine by its name (tamer, aries, enhsp), with
   quantifiers and conditional effects compiled away when the engine needs it.
 """
@@ -21,7 +23,7 @@ from dataclasses import dataclass
 @dataclass(frozen=True)
 class Engine:
     name: str  # what ``--engine`` and the log call it
-    runner: str  # "fast-downward", "scheduled" or "unified-planning"
+    runner: str  # "fast-downward", "scheduled", "numeric-scheduled" or "unified-planning"
     up_name: str = ""  # the unified-planning engine, for that runner
     package: str = ""  # the PyPI package that brings it
     minimises_costs: bool = False  # searches for cheaper plans where there is a metric
@@ -34,6 +36,7 @@ ENGINES: dict[str, Engine] = {
         Engine("fast-downward", "fast-downward", package="up-fast-downward", minimises_costs=True),
         Engine("fast-downward-scheduled", "scheduled", package="up-fast-downward", minimises_costs=True),
         Engine("enhsp", "unified-planning", "enhsp", "up-enhsp"),
+        Engine("enhsp-scheduled", "numeric-scheduled", "enhsp", "up-enhsp"),
         Engine("tamer", "unified-planning", "tamer", "up-tamer"),
         Engine("aries", "unified-planning", "aries", "up-aries", minimises_costs=True),
     )
@@ -49,8 +52,8 @@ PORTFOLIO: dict[tuple[str, bool], tuple[str, ...]] = {
     ("numeric", True): ("enhsp", "aries", "tamer"),
     ("temporal", False): ("fast-downward-scheduled", "tamer", "aries"),
     ("temporal", True): ("fast-downward-scheduled", "aries", "tamer"),
-    ("temporal-numeric", False): ("fast-downward-scheduled", "tamer", "aries"),
-    ("temporal-numeric", True): ("fast-downward-scheduled", "aries", "tamer"),
+    ("temporal-numeric", False): ("fast-downward-scheduled", "enhsp-scheduled", "tamer", "aries"),
+    ("temporal-numeric", True): ("fast-downward-scheduled", "enhsp-scheduled", "aries", "tamer"),
 }
 
 

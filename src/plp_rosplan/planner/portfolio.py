@@ -7,7 +7,7 @@ not) and asks the engines of that row of ``engine_registry.PORTFOLIO`` in order.
 not installed, refuses the problem, crashes, runs out of its share of the time or cannot plan the
 problem's classical form moves the search on to the next one; an engine that proves on the problem
 itself that no plan exists ends it.  The result names the engine that answered, the route a temporal
-problem took (a classical plan scheduled, or a temporal search) and, in ``notes``, why the other
+problem took (a classical or numeric plan scheduled, or a temporal search) and, in ``notes``, why the other
 engines were not used.
 
 A file that plp_rosplan's reader rejects but unified-planning's reads is planned by the
@@ -53,7 +53,7 @@ from plp_rosplan.planner.sequential_form import (
     timed_effects,
 )
 from plp_rosplan.planner.static_folding import fold_statics
-from plp_rosplan.plans.plan_lines import format_plan_line
+from plp_rosplan.plans.plan_lines import format_plan_line, read_plan_lines
 
 # An engine that is not the last may use this share of the time left, so that the next ones get
 # some when it fails; the last one gets all of it.
@@ -62,6 +62,9 @@ SEQUENTIAL_STEP = 0.001  # POPF prints classical plans one action per millisecon
 _ANSWER_MARGIN = 0.5  # seconds a forked engine leaves to the answer before the caller's deadline
 SCHEDULED_ROUTE = "classical plan, scheduled"
 TEMPORAL_ROUTE = "temporal search"
+NUMERIC_SCHEDULED_ROUTE = "numeric plan, scheduled"
+# Their "no plan" is about the problem made sequential, not the problem itself.
+_SEQUENTIAL_RUNNERS = frozenset({"scheduled", "numeric-scheduled"})
 
 
 @dataclass(frozen=True)
@@ -223,7 +226,7 @@ def _ask_in_order(search: _Search, order: tuple[Engine, ...], features: Features
             return replace(result, planner=result.planner or engine.name)
         search.outcomes.append(result.outcome)
         last = result
-        if result.outcome is Outcome.NO_PLAN and engine.runner != "scheduled":
+        if result.outcome is Outcome.NO_PLAN and engine.runner not in _SEQUENTIAL_RUNNERS:
             return replace(result, planner=result.planner or engine.name)
         search.notes.append(f"{engine.name}: {_short(result)}")
     return _no_engine_planned(search, last)
@@ -264,6 +267,8 @@ def _ask(search: _Search, engine: Engine, features: Features, seconds: float) ->
         return _fast_downward(search, engine, features, seconds)
     if engine.runner == "scheduled":
         return _scheduled(search, engine, features, seconds)
+    if engine.runner == "numeric-scheduled":
+        return _numeric_scheduled(search, engine, features, seconds)
     return _unified_planning(search, engine, seconds)
 
 
@@ -398,6 +403,62 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
     quality = "; ".join(q for q in (_quality(found, metric), f"makespan {timing.makespan:.3f}") if q)
     return PlanningResult(
         Outcome.PLAN_FOUND, plan, planner=engine.name, quality=quality, route=SCHEDULED_ROUTE
+    )
+
+
+def _numeric_scheduled(search: _Search, engine: Engine, features: Features, seconds: float) -> PlanningResult:
+    """The temporal problem made sequential with its numbers kept, planned by a numeric engine, and
+    scheduled with each duration read in the state where its action starts."""
+    from plp_rosplan.planner import up_engines
+
+    if search.domain is None or search.problem is None:
+        return _unavailable(engine, "needs plp_rosplan's reader to accept the files")
+    if features.problem_class != "temporal-numeric":
+        return _unavailable(engine, "only for temporal problems with numbers")
+    up_engines.configure_environment()
+    if not up_engines.installed(engine.up_name):
+        return _not_installed(engine)
+    try:
+        form = sequential_domain(search.domain, search.problem, changing_durations=True)
+    except RouteUnavailable as why:
+        return _unavailable(engine, f"the problem needs a temporal planner: {why}")
+    numeric = replace(form.domain, requirements=(*form.domain.requirements, ":numeric-fluents"))
+    with tempfile.TemporaryDirectory(prefix="plp_numeric_") as work:
+        domain_file = Path(work) / "domain.pddl"
+        domain_file.write_text(write_domain(numeric))
+        try:
+            problem = up_engines.read_problem(str(domain_file), search.problem_path)
+        except Exception as error:  # the reader raises many types for PDDL it cannot take
+            return _unavailable(engine, f"unified-planning cannot read its sequential form: {error}")
+    seconds = min(seconds, search.remaining())
+    limit = max(seconds - _ANSWER_MARGIN, 0.05)
+    found = run_forked(
+        lambda: up_engines.solve(problem, engine.up_name, limit, search.quiet_window), seconds, engine.name
+    )
+    if not found.found:
+        if found.outcome is Outcome.NO_PLAN:
+            found = replace(
+                found, message="its sequential form has no plan; the problem may need concurrency"
+            )
+        return replace(found, planner=engine.name, route=NUMERIC_SCHEDULED_ROUTE)
+    sequence = [(line.name, line.arguments) for line in read_plan_lines(found.plan)]
+    try:
+        timing = schedule(plan_steps(form, search.problem, sequence))
+    except (ScheduleError, RouteUnavailable) as why:
+        return PlanningResult(
+            Outcome.CRASHED, message=f"the numeric plan has no schedule: {why}", planner=engine.name
+        )
+    plan = "".join(
+        format_plan_line(start, name, arguments, duration)
+        for (name, arguments), start, duration in zip(sequence, timing.starts, timing.durations)
+    )
+    return PlanningResult(
+        Outcome.PLAN_FOUND,
+        plan,
+        planner=engine.name,
+        quality=f"makespan {timing.makespan:.3f}",
+        warnings=found.warnings,
+        route=NUMERIC_SCHEDULED_ROUTE,
     )
 
 

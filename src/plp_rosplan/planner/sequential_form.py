@@ -8,13 +8,16 @@ every effect, an at-end effect winning over an at-start one on the same fact.  `
 says what each step of the plan touches at its start and end, and for how long it runs, for
 ``schedule`` to give the actions their time back.
 
-Not every temporal domain keeps its meaning this way: ``RouteUnavailable`` says why when a duration
-is not fixed by the problem (it reads functions that actions change, or is given as bounds), or when
-the problem has timed facts.  Facts an action adds at start and deletes at end (an *envelope*, as a
-maintain module's condition) are kept: the sequential form adds them, every other action that reads
-one uses it up (so each use needs its own run of the holder, as it does in time), and the schedule
-keeps that use inside the holder's run.  When no schedule exists (the uses take longer than the
-holder runs) the problem goes on to the temporal engines.
+Not every temporal domain keeps its meaning this way: ``RouteUnavailable`` says why when a duration is
+not fixed by the problem (it reads functions that actions change, or is given as bounds), when an action
+reads a number after changing it at start, or when the problem has timed facts.  A duration read from
+changing functions is kept when a numeric planner plans the sequential form (``changing_durations``):
+``plan_steps`` then reads it in the state the steps before leave, and the step's start reads those
+functions, so the schedule keeps it after what changes them.  Facts an action adds at start and deletes
+at end (an *envelope*, as a maintain module's condition) are kept: the sequential form adds them, every
+other action that reads one uses it up (so each use needs its own run of the holder, as it does in
+time), and the schedule keeps that use inside the holder's run.  When no schedule exists (the uses take
+longer than the holder runs) the problem goes on to the temporal engines.
 """
 
 from __future__ import annotations
@@ -134,12 +137,13 @@ def changed_functions(domain: Domain) -> set[str]:
     }
 
 
-def sequential_domain(domain: Domain, problem: Problem) -> SequentialDomain:
+def sequential_domain(domain: Domain, problem: Problem, changing_durations: bool = False) -> SequentialDomain:
     """The domain with every durative action made instantaneous (``RouteUnavailable`` if that
-    would change what the problem means)."""
+    would change what the problem means).  ``changing_durations``: durations may read functions that
+    actions change (``plan_steps`` then evaluates each in the state where its action starts)."""
     if problem.timed:
         raise RouteUnavailable("the problem has timed initial facts")
-    changing = changed_functions(domain) - {"total-cost"}
+    changing = set() if changing_durations else changed_functions(domain) - {"total-cost"}
     envelopes = {a.name: _envelope(a) for a in domain.actions if a.durative}
     every_envelope = frozenset().union(*envelopes.values()) if envelopes else frozenset()
     actions = []
@@ -196,6 +200,19 @@ def _instantaneous(action: Action, own_envelope: frozenset[str], used_up: frozen
     start_effects = [e for when, e in timed_effects(action) if when == "start"]
     end_effects = [e for when, e in timed_effects(action) if when == "end"]
     made_at_start = {e for e in start_effects if isinstance(e, Atom)}
+    changed_at_start = {
+        n.name for e in start_effects for n in _effect_nodes(e) if isinstance(n, FunctionTerm)
+    }
+    read_later = {
+        n.name
+        for when, condition in timed_conditions(action)
+        if when != "start"
+        for n in _formula_nodes(condition)
+        if isinstance(n, FunctionTerm)
+    }
+    if changed_at_start & read_later:
+        names = ", ".join(sorted(changed_at_start & read_later))
+        raise RouteUnavailable(f"'{action.name}' reads {names} after changing it at start")
     conditions: list[Formula] = []
     consumed: list[Atom] = []
     for _, condition in timed_conditions(action):
@@ -345,6 +362,8 @@ def _step_template(action: Action, envelope: frozenset[str]) -> _StepTemplate:
     for when, effect in timed_effects(action):
         effects[when].append(effect)
     start = _point_template(conditions["start"], effects["start"], index)
+    duration_reads = frozenset(_template(n, index) for n in _formula_nodes(action.duration))
+    start = replace(start, reads=start.reads | duration_reads)
     end = _point_template(conditions["end"], effects["end"], index)
     invariant = frozenset(_template(n, index) for c in conditions["all"] for n in _formula_nodes(c))
     held = frozenset(t for t in start.writes & end.writes if t[0] in envelope)
@@ -376,8 +395,15 @@ def _bound(term: Term, bindings: dict[str, str]) -> str:
 def plan_steps(
     form: SequentialDomain, problem: Problem, plan: Sequence[tuple[str, tuple[str, ...]]]
 ) -> list[Step]:
-    """What each step of the sequential plan (``(action, arguments)``) touches, and how long it runs."""
+    """What each step of the sequential plan (``(action, arguments)``) touches, and how long it runs:
+    its duration read in the state the steps before it leave."""
     functions = {(f.term.name, tuple(a.name for a in f.term.args)): f.value for f in problem.functions}
+    read_by_durations = {
+        node.name
+        for action in form.original.actions
+        for node in nodes(action.duration)
+        if isinstance(node, FunctionTerm)
+    } & changed_functions(form.original)
     templates: dict[str, _StepTemplate] = {}
     steps: list[Step] = []
     for name, arguments in plan:
@@ -388,8 +414,11 @@ def plan_steps(
         if template is None:
             template = templates[name] = _step_template(action, form.envelopes.get(name, frozenset()))
         duration = 0.0
+        bindings = dict(zip(template.parameters, arguments))
         if isinstance(action.duration, Comparison):
-            duration = _value(action.duration.rhs, dict(zip(template.parameters, arguments)), functions)
+            duration = _value(action.duration.rhs, bindings, functions)
+        if read_by_durations:
+            _apply_assignments(action, bindings, functions, read_by_durations)
         steps.append(
             Step(
                 duration,
@@ -400,3 +429,33 @@ def plan_steps(
             )
         )
     return steps
+
+
+def _apply_assignments(action: Action, bindings: dict[str, str], functions: dict, tracked: set[str]) -> None:
+    """The values of the ``tracked`` functions after the step: its start effects, then its end ones,
+    each point's read in the state before it."""
+    points = [[e for when, e in timed_effects(action) if when == w] for w in ("start", "end")]
+    if not action.durative:
+        points = [list(effect_conjuncts(action.effect))]
+    for effects in points:
+        changes = {}
+        for effect in effects:
+            if not isinstance(effect, Assign):
+                if any(isinstance(p, Assign) and p.target.name in tracked for p in effect_parts(effect)):
+                    raise RouteUnavailable(f"'{action.name}' changes a duration's value under a condition")
+                continue
+            if effect.target.name not in tracked:
+                continue
+            key = (effect.target.name, tuple(_bound(a, bindings) for a in effect.target.args))
+            amount = _value(effect.value, bindings, functions)
+            if effect.op == "assign":
+                changes[key] = amount
+                continue
+            old = _value(effect.target, bindings, functions)
+            changes[key] = {
+                "increase": old + amount,
+                "decrease": old - amount,
+                "scale-up": old * amount,
+                "scale-down": old / amount if amount else 0.0,
+            }[effect.op]
+        functions.update(changes)

@@ -247,7 +247,9 @@ def test_temporal_problem_with_action_costs(embedded, tmp_path, engine):
     ]
 
 
-def test_metric_is_dropped_with_a_warning_when_only_that_makes_the_problem_solvable(embedded, tmp_path):
+def test_metric_is_dropped_with_a_warning_when_only_that_makes_the_problem_solvable_by_tamer(
+    embedded, tmp_path
+):
     # real-valued fuel: aries rejects it, tamer takes it but not with action costs
     (tmp_path / "domain.pddl").write_text("""(define (domain fuel)
       (:requirements :typing :durative-actions :numeric-fluents :action-costs)
@@ -265,14 +267,17 @@ def test_metric_is_dropped_with_a_warning_when_only_that_makes_the_problem_solva
       (:init (at hall) (connected hall kitchen) (= (fuel) 2.5) (= (total-cost) 0))
       (:goal (at kitchen))
       (:metric minimize (total-cost)))""")
-    result = embedded.plan(
-        PlanningRequest(str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path))
-    )
+    files = (str(tmp_path / "domain.pddl"), str(tmp_path / "problem.pddl"), str(tmp_path))
+    result = embedded.plan(PlanningRequest(*files, engine="tamer"))
     assert result.found and result.planner == "embedded tamer"
     assert result.route == "temporal search"
     assert result.plan == "0.000: (move hall kitchen)  [2.000]\n"
     assert result.warnings == ("metric ignored: tamer does not support it with this problem",)
-    assert "aries: refused" in result.describe()
+    # the portfolio plans it with its metric: numerically, then scheduled
+    result = embedded.plan(PlanningRequest(*files))
+    assert result.found and result.planner == "embedded enhsp-scheduled", result.describe()
+    assert result.plan == "0.000: (move hall kitchen)  [2.000]\n"
+    assert result.warnings == ()
 
 
 # Two alternative ways to deliver, as a PLP compiler writes them: cost -1000 ln(success probability).
