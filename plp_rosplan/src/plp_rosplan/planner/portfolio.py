@@ -1,12 +1,13 @@
 """The embedded planner: engines chosen from the problem's features, each tried until one plans.
 
 ``solve`` reads the files with plp_rosplan's own PDDL reader (fast, and its errors name file and
-line), classifies the problem (classical, numeric, temporal, temporal-numeric; with a metric or
+line), folds static functions into the model (``static_folding``; the log line's notes say what it
+rewrote), classifies the problem (classical, numeric, temporal, temporal-numeric; with a metric or
 not) and asks the engines of that row of ``engine_registry.PORTFOLIO`` in order.  An engine that is
 not installed, refuses the problem, crashes, runs out of its share of the time or cannot plan the
 problem's classical form moves the search on to the next one; an engine that proves on the problem
 itself that no plan exists ends it.  The result names the engine that answered, the route a temporal
-problem took (a classical plan scheduled, or a temporal search) and, in ``notes``, why the other
+problem took (a classical or numeric plan scheduled, or a temporal search) and, in ``notes``, why the other
 engines were not used.
 
 A file that plp_rosplan's reader rejects but unified-planning's reads is planned by the
@@ -34,12 +35,13 @@ from plp_rosplan.pddl.model import (
 )
 from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
 from plp_rosplan.pddl.walk import effect_parts, nodes
-from plp_rosplan.pddl.writer import write_domain
+from plp_rosplan.pddl.writer import write_domain, write_problem
 from plp_rosplan.planner import fast_downward
 from plp_rosplan.planner.backends import Outcome, PlanningResult
 from plp_rosplan.planner.canonical_pddl import canonical_files
 from plp_rosplan.planner.engine_registry import Engine, engine_named, engine_order
 from plp_rosplan.planner.forked import run_forked
+from plp_rosplan.planner.integer_costs import integer_costs
 from plp_rosplan.planner.schedule import ScheduleError, schedule
 from plp_rosplan.planner.sequential_form import (
     RouteUnavailable,
@@ -50,7 +52,8 @@ from plp_rosplan.planner.sequential_form import (
     timed_conditions,
     timed_effects,
 )
-from plp_rosplan.plans.plan_lines import format_plan_line
+from plp_rosplan.planner.static_folding import fold_statics
+from plp_rosplan.plans.plan_lines import format_plan_line, read_plan_lines
 
 # An engine that is not the last may use this share of the time left, so that the next ones get
 # some when it fails; the last one gets all of it.
@@ -59,6 +62,9 @@ SEQUENTIAL_STEP = 0.001  # POPF prints classical plans one action per millisecon
 _ANSWER_MARGIN = 0.5  # seconds a forked engine leaves to the answer before the caller's deadline
 SCHEDULED_ROUTE = "classical plan, scheduled"
 TEMPORAL_ROUTE = "temporal search"
+NUMERIC_SCHEDULED_ROUTE = "numeric plan, scheduled"
+# Their "no plan" is about the problem made sequential, not the problem itself.
+_SEQUENTIAL_RUNNERS = frozenset({"scheduled", "numeric-scheduled"})
 
 
 @dataclass(frozen=True)
@@ -156,8 +162,8 @@ def _solve(
         search.problem = read_problem_file(problem_path, search.domain, search.deadline)
         if search.remaining() <= 0:
             raise ReadingTimedOut(problem_path)
+        plain = _folded_files(search, folder)
         features = features_of(search.domain, search.problem)
-        plain = canonical_files(search.domain, search.problem, folder, search.deadline)
         if plain is not None:
             search.domain_path, search.problem_path = plain
     except ReadingTimedOut as timed_out:
@@ -180,6 +186,21 @@ def _solve(
         order = engine_order(features.problem_class, features.metric)
     result = _ask_in_order(search, order, features)
     return replace(result, notes=tuple(search.notes), seconds=time.monotonic() - started)
+
+
+def _folded_files(search: _Search, folder: Path) -> tuple[str, str] | None:
+    """The model with its static functions folded in (``static_folding``), written for the engines;
+    the model as read when the rewrite would not read back the same."""
+    assert search.domain is not None and search.problem is not None
+    folded = fold_statics(search.domain, search.problem)
+    if folded.notes:
+        plain = canonical_files(folded.domain, folded.problem, folder, search.deadline)
+        if plain is not None:
+            search.domain, search.problem = folded.domain, folded.problem
+            search.notes.append(f"preprocessed: {'; '.join(folded.notes)}")
+            return plain
+        search.notes.append("preprocessing skipped: its rewrite does not read back the same")
+    return canonical_files(search.domain, search.problem, folder, search.deadline)
 
 
 def _reader_error(error: Exception, domain_path: str, problem_path: str) -> str:
@@ -205,7 +226,7 @@ def _ask_in_order(search: _Search, order: tuple[Engine, ...], features: Features
             return replace(result, planner=result.planner or engine.name)
         search.outcomes.append(result.outcome)
         last = result
-        if result.outcome is Outcome.NO_PLAN and engine.runner != "scheduled":
+        if result.outcome is Outcome.NO_PLAN and engine.runner not in _SEQUENTIAL_RUNNERS:
             return replace(result, planner=result.planner or engine.name)
         search.notes.append(f"{engine.name}: {_short(result)}")
     return _no_engine_planned(search, last)
@@ -246,6 +267,8 @@ def _ask(search: _Search, engine: Engine, features: Features, seconds: float) ->
         return _fast_downward(search, engine, features, seconds)
     if engine.runner == "scheduled":
         return _scheduled(search, engine, features, seconds)
+    if engine.runner == "numeric-scheduled":
+        return _numeric_scheduled(search, engine, features, seconds)
     return _unified_planning(search, engine, seconds)
 
 
@@ -264,18 +287,48 @@ def _fast_downward(search: _Search, engine: Engine, features: Features, seconds:
     if features.problem_class != "classical":
         return _unavailable(engine, f"not for {features.problem_class} problems")
     with tempfile.TemporaryDirectory(prefix="plp_classical_") as work:
-        domain_file = Path(search.domain_path)
-        if search.domain is not None:  # FD refuses requirements it does not know (":fluents")
-            domain_file = Path(work) / "domain.pddl"
-            domain_file.write_text(write_domain(classical_requirements(search.domain)))
-        found = fast_downward.search(
-            domain_file, Path(search.problem_path), features.metric, seconds, search.quiet_window
+        domain_file, problem_file = Path(search.domain_path), Path(search.problem_path)
+        factor = 1
+        if search.domain is not None and search.problem is not None:
+            # FD refuses requirements it does not know (":fluents")
+            domain_file, problem_file, factor = _fast_downward_files(
+                classical_requirements(search.domain), search.problem, problem_file, Path(work)
+            )
+        found = _unscaled(
+            fast_downward.search(domain_file, problem_file, features.metric, seconds, search.quiet_window),
+            factor,
         )
     plan = "".join(
         format_plan_line(index * SEQUENTIAL_STEP, name, arguments, SEQUENTIAL_STEP)
         for index, (name, arguments) in enumerate(found.plan)
     )
     return _from_search(engine, found, plan, features.metric, seconds)
+
+
+def _fast_downward_files(
+    domain: Domain, problem: Problem, problem_file: Path, work: Path
+) -> tuple[Path, Path, int]:
+    """The files Fast Downward is given, and the factor its costs were multiplied by to make them
+    integers (``integer_costs``; 1 when they are already)."""
+    domain_file = work / "domain.pddl"
+    scaled = integer_costs(domain, problem)
+    if scaled is None:
+        domain_file.write_text(write_domain(domain))
+        return domain_file, problem_file, 1
+    domain_file.write_text(write_domain(scaled.domain))
+    problem_file = work / "problem.pddl"
+    problem_file.write_text(write_problem(scaled.problem))
+    return domain_file, problem_file, scaled.factor
+
+
+def _unscaled(found: fast_downward.SearchResult, factor: int) -> fast_downward.SearchResult:
+    if factor == 1:
+        return found
+    return replace(
+        found,
+        cost=None if found.cost is None else found.cost / factor,
+        first_cost=None if found.first_cost is None else found.first_cost / factor,
+    )
 
 
 def _from_search(
@@ -325,11 +378,12 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
     except RouteUnavailable as why:
         return _unavailable(engine, f"the problem needs a temporal planner: {why}")
     with tempfile.TemporaryDirectory(prefix="plp_sequential_") as work:
-        domain_file = Path(work) / "domain.pddl"
-        domain_file.write_text(write_domain(form.domain))
+        domain_file, problem_file, factor = _fast_downward_files(
+            form.domain, search.problem, Path(search.problem_path), Path(work)
+        )
         metric = features.metric and search.problem.metric is not None
-        found = fast_downward.search(
-            domain_file, Path(search.problem_path), metric, seconds, search.quiet_window
+        found = _unscaled(
+            fast_downward.search(domain_file, problem_file, metric, seconds, search.quiet_window), factor
         )
     if found.status != "solved":
         result = _from_search(engine, found, "", metric, seconds, SCHEDULED_ROUTE)
@@ -349,6 +403,62 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
     quality = "; ".join(q for q in (_quality(found, metric), f"makespan {timing.makespan:.3f}") if q)
     return PlanningResult(
         Outcome.PLAN_FOUND, plan, planner=engine.name, quality=quality, route=SCHEDULED_ROUTE
+    )
+
+
+def _numeric_scheduled(search: _Search, engine: Engine, features: Features, seconds: float) -> PlanningResult:
+    """The temporal problem made sequential with its numbers kept, planned by a numeric engine, and
+    scheduled with each duration read in the state where its action starts."""
+    from plp_rosplan.planner import up_engines
+
+    if search.domain is None or search.problem is None:
+        return _unavailable(engine, "needs plp_rosplan's reader to accept the files")
+    if features.problem_class != "temporal-numeric":
+        return _unavailable(engine, "only for temporal problems with numbers")
+    up_engines.configure_environment()
+    if not up_engines.installed(engine.up_name):
+        return _not_installed(engine)
+    try:
+        form = sequential_domain(search.domain, search.problem, changing_durations=True)
+    except RouteUnavailable as why:
+        return _unavailable(engine, f"the problem needs a temporal planner: {why}")
+    numeric = replace(form.domain, requirements=(*form.domain.requirements, ":numeric-fluents"))
+    with tempfile.TemporaryDirectory(prefix="plp_numeric_") as work:
+        domain_file = Path(work) / "domain.pddl"
+        domain_file.write_text(write_domain(numeric))
+        try:
+            problem = up_engines.read_problem(str(domain_file), search.problem_path)
+        except Exception as error:  # the reader raises many types for PDDL it cannot take
+            return _unavailable(engine, f"unified-planning cannot read its sequential form: {error}")
+    seconds = min(seconds, search.remaining())
+    limit = max(seconds - _ANSWER_MARGIN, 0.05)
+    found = run_forked(
+        lambda: up_engines.solve(problem, engine.up_name, limit, search.quiet_window), seconds, engine.name
+    )
+    if not found.found:
+        if found.outcome is Outcome.NO_PLAN:
+            found = replace(
+                found, message="its sequential form has no plan; the problem may need concurrency"
+            )
+        return replace(found, planner=engine.name, route=NUMERIC_SCHEDULED_ROUTE)
+    sequence = [(line.name, line.arguments) for line in read_plan_lines(found.plan)]
+    try:
+        timing = schedule(plan_steps(form, search.problem, sequence))
+    except (ScheduleError, RouteUnavailable) as why:
+        return PlanningResult(
+            Outcome.CRASHED, message=f"the numeric plan has no schedule: {why}", planner=engine.name
+        )
+    plan = "".join(
+        format_plan_line(start, name, arguments, duration)
+        for (name, arguments), start, duration in zip(sequence, timing.starts, timing.durations)
+    )
+    return PlanningResult(
+        Outcome.PLAN_FOUND,
+        plan,
+        planner=engine.name,
+        quality=f"makespan {timing.makespan:.3f}",
+        warnings=found.warnings,
+        route=NUMERIC_SCHEDULED_ROUTE,
     )
 
 
