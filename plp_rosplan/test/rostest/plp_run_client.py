@@ -10,15 +10,14 @@ leaving the master it found running.
 import json
 import math
 import shutil
-import subprocess
 import sys
 import tempfile
 import unittest
 from pathlib import Path
 
-import rosgraph
 import rospy
 from nav_msgs.msg import Odometry
+from plp_run_support import dispatched, events, plp_run
 
 import rostest
 
@@ -27,7 +26,6 @@ FIXTURE = HERE.parent / "fixtures" / "go_to_point"
 PLPS = FIXTURE / "plps"
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 REACHED = 0.1  # metres: the server stops within 0.05 of the goal
-STARTED_NODES = ("/rosplan_knowledge_base", "/rosplan_plan_supervisor", "/plp_dispatchers", "/plp_monitor")
 GOAL_ACHIEVED, GOAL_NOT_ACHIEVED, TIMEOUT = 0, 1, 4
 
 
@@ -60,27 +58,14 @@ class PlpRun(unittest.TestCase):
     def tearDownClass(cls):
         shutil.rmtree(cls.work, ignore_errors=True)
 
-    def plp_run(self, problem: Path, *options: str) -> subprocess.CompletedProcess:
-        command = ["rosrun", "plp_rosplan", "plp", "run", str(PLPS), "--problem", str(problem)]
-        run = subprocess.run(
-            [*command, "--out", str(self.out), *options], capture_output=True, text=True, timeout=240
-        )
-        print(run.stdout, run.stderr, sep="\n", file=sys.stderr)
-        self.assert_everything_started_is_stopped()
-        return run
-
-    def assert_everything_started_is_stopped(self):
-        self.assertTrue(rosgraph.is_master_online(), "plp run stopped the master it did not start")
-        state = rosgraph.Master("/plp_run_client").getSystemState()
-        nodes = {node for kind in state for _, names in kind for node in names}
-        self.assertEqual(sorted(nodes & set(STARTED_NODES)), [], "nodes plp run started are still up")
+    def plp_run(self, problem: Path, *options: str):
+        return plp_run(self, PLPS, problem, self.out, *options)
 
     def events(self) -> list[dict]:
-        lines = (self.out / "execution_log.jsonl").read_text().splitlines()
-        return [json.loads(line) for line in lines if line.strip()]
+        return events(self.out)
 
     def dispatched(self) -> list[list[str]]:
-        return [[e["name"], *e["arguments"]] for e in self.events() if e["event"] == "dispatch"]
+        return dispatched(self.out)
 
     def assert_robot_at(self, x: float, y: float):
         pose = rospy.wait_for_message("/odom", Odometry, 10).pose.pose.position
