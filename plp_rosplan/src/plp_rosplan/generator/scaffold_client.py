@@ -9,11 +9,16 @@ from plp_rosplan.plp.glue import ChannelKind
 
 
 class ChannelNotFound(RuntimeError):
-    """The master does not know the name (the message says what it knows)."""
+    """No master answers, or it does not know the name (the message says what to do)."""
 
 
 def channel_type(kind: ChannelKind, name: str) -> str:
     """``pkg/Type`` of ``name``: an action server by its ``<name>/goal`` topic."""
+    if not rosgraph.is_master_online():
+        raise ChannelNotFound(
+            f"no ROS master answers at {rosgraph.get_master_uri()} (ROS_MASTER_URI): start roscore and "
+            "your module, or give the channel's type with --type pkg/Type"
+        )
     if kind is ChannelKind.SERVICE:
         found = rosservice.get_service_type(name)
         if not found:

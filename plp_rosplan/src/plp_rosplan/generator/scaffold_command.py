@@ -73,7 +73,7 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
     parser = subcommands.add_parser("scaffold", help="write a PLP and glue skeleton for a running module")
     which = parser.add_mutually_exclusive_group(required=True)
     which.add_argument("--action", metavar="NAME", help="an actionlib server, e.g. /go_to_point")
-    which.add_argument("--service", metavar="NAME")
+    which.add_argument("--service", metavar="NAME", help="a service the module serves, e.g. /where_is")
     which.add_argument("--topic", metavar="NAME", help="a topic the module listens to")
     parser.add_argument("--out", required=True, metavar="DIR", help="folder for NAME.xml and NAME_glue.xml")
     parser.add_argument("--type", metavar="pkg/Type", help="the channel's type (default: ask the ROS master)")

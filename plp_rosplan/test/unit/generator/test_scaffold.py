@@ -124,3 +124,23 @@ def test_edits_inside_the_choices_leave_the_rest_as_scaffold_wrote_it():
     text = f"a {CHOICE_BEGIN} x -->\n  one\n  <!-- END CHOICE -->\n b"
     edited = text.replace("one", "two")
     assert without_choices(text) == without_choices(edited) == "a \n b"
+
+
+@pytest.mark.parametrize("flag", ["--action", "--service", "--topic"])
+def test_asking_a_master_that_is_not_running_says_to_start_it_or_give_the_type(
+    tmp_path, capsys, monkeypatch, flag
+):
+    monkeypatch.setenv("ROS_MASTER_URI", "http://127.0.0.1:1")
+    assert cli.run(["scaffold", flag, "/go_to_room", "--out", str(tmp_path)]) == 1
+    assert capsys.readouterr().err == (
+        "plp scaffold: no ROS master answers at http://127.0.0.1:1 (ROS_MASTER_URI): start roscore and "
+        "your module, or give the channel's type with --type pkg/Type\n"
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_every_channel_option_says_what_it_names(capsys):
+    with pytest.raises(SystemExit):
+        cli.run(["scaffold", "--help"])
+    shown = " ".join(capsys.readouterr().out.split())
+    assert "--service NAME a service the module serves, e.g. /where_is" in shown
