@@ -25,6 +25,7 @@ Without ``tolerant`` each of these is an error.
 
 from __future__ import annotations
 
+import difflib
 import math
 import os
 import re
@@ -182,6 +183,25 @@ def _nesting_error(what: str) -> str:
     return (
         f"{what} nested more than {MAX_NESTING_DEPTH} levels deep "
         "(plp_rosplan.pddl.input_limits.MAX_NESTING_DEPTH)"
+    )
+
+
+LISTED_PREDICATES = 20
+
+
+def undeclared_predicate(name: str, declared: dict[str, Signature]) -> str:
+    """The error for a predicate the domain does not declare, with the nearest declared name or,
+    failing one, the declared names, since a hand-written problem usually misspells or half-remembers
+    a compiled domain's names (an observed value's predicate is kv_<name>)."""
+    nearest = difflib.get_close_matches(name, declared, n=1)
+    if nearest:
+        return f"undeclared predicate '{name}': did you mean '{nearest[0]}'?"
+    names = sorted(declared)
+    listed = ", ".join(names[:LISTED_PREDICATES]) + (", ..." if len(names) > LISTED_PREDICATES else "")
+    return (
+        f"undeclared predicate '{name}': the domain declares {listed}"
+        if names
+        else f"undeclared predicate '{name}'"
     )
 
 
@@ -694,7 +714,7 @@ class _Reader(TokenStream):
         name = self.name("a predicate name")
         sig = self.predicates.get(name)
         if sig is None and (self.predicates or self.dom is not None):
-            raise self.error(f"undeclared predicate '{name}'", pos)
+            raise self.error(undeclared_predicate(name, self.predicates), pos)
         return Atom(name, self.args(scope, sig, "predicate", name, pos), self.line(pos))
 
     def quantified_scope(self, scope: Scope) -> tuple[tuple[TypedName, ...], Scope]:
@@ -901,7 +921,7 @@ class _Reader(TokenStream):
                 # Hot path: a plain ground atom.
                 sig = predicates.get(head)
                 if checked and sig is None:
-                    raise self.error(f"undeclared predicate '{head}'", pos + 1)
+                    raise self.error(undeclared_predicate(head, predicates), pos + 1)
                 end = pos + 2
                 while toks[end] != ")":
                     tok = toks[end]

@@ -268,6 +268,24 @@ def test_problem_errors_name_the_line(init, line, words):
     assert (err.value.line, words in err.value.message) == (line, True), str(err.value)
 
 
+@pytest.mark.parametrize(
+    "where, atom, hint",
+    [
+        ("init", "(kv_located a)", "did you mean 'kv_location'?"),
+        ("goal", "(location a)", "did you mean 'kv_location'?"),
+        ("goal", "(zzz a)", "the domain declares kv_location, p, q"),
+    ],
+)
+def test_an_undeclared_predicate_names_the_nearest_declared_one_or_lists_them(where, atom, hint):
+    domain = read_domain(DOMAIN.replace("(:predicates", "(:predicates (kv_location ?x - t)"))
+    init, goal = (atom, "(q)") if where == "init" else ("(p a)", atom)
+    text = f"(define (problem p) (:domain d)\n(:objects a - t)\n(:init\n  {init})\n(:goal {goal}))"
+    with pytest.raises(PDDLError) as err:
+        read_problem(text, "p.pddl", domain)
+    name = atom[1:].split()[0]
+    assert err.value.message == f"undeclared predicate '{name}': {hint}"
+
+
 def test_problem_checks_domain_and_types():
     domain = read_domain(DOMAIN)
     with pytest.raises(PDDLError, match="is for domain 'other'"):

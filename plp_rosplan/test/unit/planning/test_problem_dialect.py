@@ -251,7 +251,11 @@ def test_every_dialect_fixture_is_tested_here():
 DOORS = "shared_names"
 REFUSED = [
     ("wrong_domain", 2, "the problem is for domain 'door' but the domain read is 'doors'"),
-    ("unknown_predicate", 5, "undeclared predicate 'located'"),
+    (
+        "unknown_predicate",
+        5,
+        "undeclared predicate 'located': the domain declares door, in, joins, open, robot",
+    ),
     ("wrong_arity", 5, "predicate 'joins' takes 3 argument(s), 2 given"),
     ("undeclared_type", 4, "undeclared type 'location'"),
     ("declared_twice", 4, "object 'kitchen' is declared of type room and here of type door"),
