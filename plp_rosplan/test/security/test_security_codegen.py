@@ -511,3 +511,17 @@ def test_a_glue_file_cannot_make_the_checker_import_a_module_of_its_choosing(
     errors = [e for e in capsys.readouterr().out.splitlines() if ": error: " in e]
     assert errors and errors[0].startswith(f"{glue}:{line}: error: ")
     assert not marker.exists()
+
+
+def test_the_runtime_type_import_refuses_a_module_that_is_not_a_ros_message_module(tmp_path, monkeypatch):
+    """Dispatchers and ROSPlan's YAML interfaces import types through ``import_class``: a module a
+    data file names that is not a package's msg or srv module is never imported."""
+    from plp_rosplan.runs.message_types import MessageTypeError, import_class
+
+    marker = tmp_path / "imported"
+    (tmp_path / "planted_module.py").write_text(f"open({str(marker)!r}, 'w').close()\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    with pytest.raises(MessageTypeError, match="not the msg or srv module of a ROS package"):
+        import_class("planted_module", "Odometry")
+    assert not marker.exists()
+    assert import_class("std_msgs.msg", "String").__name__ == "String"

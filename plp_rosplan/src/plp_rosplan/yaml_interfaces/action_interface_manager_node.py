@@ -13,7 +13,6 @@ lacks is warned about at start and its dispatches get 10 with the reason (ROSPla
 
 from __future__ import annotations
 
-import importlib
 import sys
 import threading
 from typing import Any
@@ -30,8 +29,8 @@ from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, KnowledgeBaseError
 from plp_rosplan.plans.action_effects import FactUpdate
 from plp_rosplan.plans.plan_model import CANCEL_ACTION, FAILURE_REASON, FeedbackStatus
-from plp_rosplan.plp.glue import is_ros_message_module
 from plp_rosplan.ros_node_support import param
+from plp_rosplan.runs.message_types import MessageTypeError, import_class
 from plp_rosplan.yaml_interfaces.action_config import (
     ActionConfig,
     ConfigError,
@@ -60,12 +59,10 @@ def _rosparam(name: str) -> Any:
 
 
 def _import(package: str, kind: str, name: str) -> Any:
-    if not is_ros_message_module(f"{package}.{kind}"):
-        raise ConfigError(f"{package}/{name} is not a ROS type: its package must be a ROS package name")
     try:
-        return getattr(importlib.import_module(f"{package}.{kind}"), name)
-    except (ImportError, AttributeError) as error:
-        raise ConfigError(f"cannot import {package}.{kind}.{name}: {error}") from None
+        return import_class(f"{package}.{kind}", name)
+    except MessageTypeError as error:
+        raise ConfigError(f"cannot import {package}/{name}: {error}") from None
 
 
 class ActionInterfaceManager:

@@ -37,8 +37,8 @@ from rosplan_knowledge_msgs.srv import (
 
 from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, KnowledgeBaseError
-from plp_rosplan.plp.glue import is_ros_message_module
 from plp_rosplan.ros_node_support import param
+from plp_rosplan.runs.message_types import MessageTypeError, import_class
 from plp_rosplan.yaml_interfaces.action_config import fill_message
 from plp_rosplan.yaml_interfaces.sensing_config import (
     Arguments,
@@ -71,11 +71,9 @@ def _load_script(path: str, kb_attribute: Callable[[str], list]) -> ModuleType:
 
 def _import(ros_type: str, kind: str) -> Any:
     package, _, name = ros_type.partition("/")
-    if not is_ros_message_module(f"{package}.{kind}"):
-        raise SensingConfigError(f"{ros_type} is not a ROS type such as std_msgs/Bool")
     try:
-        return getattr(importlib.import_module(f"{package}.{kind}"), name)
-    except (ImportError, AttributeError) as error:
+        return import_class(f"{package}.{kind}", name)
+    except MessageTypeError as error:
         raise SensingConfigError(f"cannot import the type {ros_type}: {error}") from None
 
 
