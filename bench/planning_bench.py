@@ -46,6 +46,15 @@ from processes import Processes
 ROOT = Path(__file__).resolve().parents[1] / "plp_rosplan"  # the catkin package
 FIXTURES = ROOT / "test" / "fixtures" / "pddl"
 CORPUS = ROOT / "test" / "fixtures" / "planning_corpus"
+# The corpus pairs written the way ROSPlan users' projects write each construct that once stopped
+# every engine: the number is the construct's row in the coverage table's legend.
+USERS_CONSTRUCTS = {
+    "roadmap_distance": "1",
+    "travel_time": "2",
+    "charging": "3",
+    "static_or": "4",
+    "ppddl_doors": "5",
+}
 ACTIONS = 50
 ROUND_TRIPS = 500
 ECHO = """
@@ -328,7 +337,10 @@ def corpus(work: Path) -> list[tuple[str, Path, Path]]:
         ("coffee demo (PLPs)", coffee_domain, coffee_problem_file),
     ]
     for folder in sorted(CORPUS.iterdir()):
-        pairs.append((folder.name, folder / "domain.pddl", folder / "problem.pddl"))
+        (domain,) = [*folder.glob("domain.pddl"), *folder.glob("domain.ppddl")]
+        (problem,) = folder.glob("problem.*pddl")
+        construct = USERS_CONSTRUCTS.get(folder.name)
+        pairs.append((f"{folder.name} ({construct})" if construct else folder.name, domain, problem))
     return pairs
 
 
@@ -345,7 +357,12 @@ def coverage_table(quick: bool) -> None:
     )
     print("  any single engine solves); s = solved (time s), - = not solved, n = proven unsolvable;")
     print("  plan's route: the engine that answered, how, and whether the model was preprocessed first")
-    print(f"  {'pair':<22} {'plan':>12} " + " ".join(f"{e:>14}" for e in engines) + "  plan's route")
+    print(
+        "  users' constructs: (1) a function given for some pairs only, (2) durations from static "
+        "functions, (3) a duration"
+    )
+    print("  from a changing value, (4) a static comparison in an 'or', (5) PPDDL probabilistic effects")
+    print(f"  {'pair':<26} {'plan':>12} " + " ".join(f"{e:>14}" for e in engines) + "  plan's route")
     solved_by = {name: 0 for name in ["plan", *engines]}
     missed = []
     for name, domain, problem in corpus(work):
@@ -367,7 +384,7 @@ def coverage_table(quick: bool) -> None:
                 any_engine = any_engine or bool(engine)
         if any_engine and not cells[0].startswith("s"):
             missed.append(name)
-        print(f"  {name:<22} {cells[0]:>12} " + " ".join(f"{c:>14}" for c in cells[1:]) + f"  {route}")
+        print(f"  {name:<26} {cells[0]:>12} " + " ".join(f"{c:>14}" for c in cells[1:]) + f"  {route}")
     print("  solved: " + ", ".join(f"{k} {v}" for k, v in solved_by.items()))
     print(f"  pairs some engine solves but plan does not: {', '.join(missed) or 'none'}")
 
@@ -376,8 +393,13 @@ def _route(result) -> str:
     if not result.found:
         return "-"
     folded = any(note.startswith("preprocessed: ") for note in result.notes)
+    determinised = any(note.startswith("PPDDL: ") for note in result.notes)
     route = f" [{result.route}]" if result.route else ""
-    return f"{result.planner}{route}" + (", preprocessed" if folded else "")
+    return (
+        f"{result.planner}{route}"
+        + (", preprocessed" if folded else "")
+        + (", all-outcomes determinisation" if determinised else "")
+    )
 
 
 # ---------------------------------------------------------------- demo latency

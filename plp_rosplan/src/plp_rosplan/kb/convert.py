@@ -26,12 +26,20 @@ from rosplan_knowledge_msgs.msg import (
     ExprBase,
     ExprComposite,
     KnowledgeItem,
+    ProbabilisticEffect,
 )
 
 from plp_rosplan.kb.items import KnowledgeItem as Item
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.pddl.model import Constant, Variable
-from plp_rosplan.pddl.rosplan_formulas import FUNCTION, Assignment, ExprToken, FormulaRef, Inequality
+from plp_rosplan.pddl.rosplan_formulas import (
+    FUNCTION,
+    Assignment,
+    ExprToken,
+    FormulaRef,
+    Inequality,
+    ProbabilisticOutcome,
+)
 
 _NS = 1_000_000_000
 _ZERO_TIME = genpy.Time(0, 0)
@@ -86,10 +94,20 @@ def operator_details_from_msg(msg: DomainOperator) -> OperatorDetails:
     """
     lists: dict[str, Any] = {}  # each field's tuple has its own element type
     for name in DomainOperator.__slots__:
-        if name in ("formula", "probabilistic_effects"):
+        if name == "formula":
             continue
         values = getattr(msg, name)
-        if name.endswith("assign_effects"):
+        if name == "probabilistic_effects":
+            lists[name] = tuple(
+                ProbabilisticOutcome(
+                    tokens_from_msg(p.probability.tokens),
+                    tuple(formula_from_msg(f) for f in p.add_effects),
+                    tuple(formula_from_msg(f) for f in p.del_effects),
+                    tuple(assignment_from_msg(a) for a in p.assign_effects),
+                )
+                for p in values
+            )
+        elif name.endswith("assign_effects"):
             lists[name] = tuple(assignment_from_msg(a) for a in values)
         elif name.endswith("comparison"):
             lists[name] = tuple(inequality_from_msg(i) for i in values)
@@ -119,6 +137,18 @@ def _with_constants(details: OperatorDetails) -> OperatorDetails:
         value = getattr(details, field.name)
         if field.name.endswith("assign_effects"):
             changes[field.name] = tuple(replace(a, lhs=with_terms(a.lhs), rhs=tokens(a.rhs)) for a in value)
+        elif field.name == "probabilistic_effects":
+            changes[field.name] = tuple(
+                replace(
+                    p,
+                    add_effects=tuple(with_terms(ref) for ref in p.add_effects),
+                    del_effects=tuple(with_terms(ref) for ref in p.del_effects),
+                    assign_effects=tuple(
+                        replace(a, lhs=with_terms(a.lhs), rhs=tokens(a.rhs)) for a in p.assign_effects
+                    ),
+                )
+                for p in value
+            )
         elif field.name.endswith(("_effects", "_condition")):
             changes[field.name] = tuple(with_terms(ref) for ref in value)
         elif field.name.endswith("_comparison"):
@@ -194,10 +224,20 @@ def details_to_msg(details: OperatorDetails) -> DomainOperator:
     msg = DomainOperator()
     msg.formula = formula_to_msg(details.formula)
     for name in DomainOperator.__slots__:
-        if name in ("formula", "probabilistic_effects"):
+        if name == "formula":
             continue
         values = getattr(details, name)
-        if name.endswith("assign_effects"):
+        if name == "probabilistic_effects":
+            msg.probabilistic_effects = [
+                ProbabilisticEffect(
+                    ExprComposite(tokens_to_msg(p.probability)),
+                    [formula_to_msg(f) for f in p.add_effects],
+                    [formula_to_msg(f) for f in p.del_effects],
+                    [assignment_to_msg(a) for a in p.assign_effects],
+                )
+                for p in values
+            ]
+        elif name.endswith("assign_effects"):
             setattr(msg, name, [assignment_to_msg(a) for a in values])
         elif name.endswith("comparison"):
             setattr(msg, name, [inequality_to_msg(i) for i in values])

@@ -280,12 +280,12 @@ def open_knowledge_base() -> tuple[KnowledgeBase, float]:
     kb_rate = float(param("kb_rate", 100.0))
     if kb_rate <= 0:
         raise ValueError(f"~kb_rate must be positive, got {kb_rate}")
-    if not domain_path.endswith(".pddl"):
+    if not domain_path.endswith((".pddl", ".ppddl")):
         raise PDDLError(
             domain_path,
             0,
-            "only PDDL domains (.pddl) are supported "
-            "(ROSPlan's PPDDL, RDDL and HDDL knowledge bases are not)",
+            "only PDDL (.pddl) and PPDDL (.ppddl) domains are supported "
+            "(ROSPlan's RDDL and HDDL knowledge bases are not)",
         )
     text = read_pddl_file(domain_path, "domain")
     domain = read_domain(text, domain_path)

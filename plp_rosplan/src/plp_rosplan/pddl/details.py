@@ -14,6 +14,11 @@ The lists cannot hold disjunctions, implications, quantifiers, negated compound 
 conditional or universal effects, or continuous effects; ROSPlan drops those.  They are
 kept here in ``unlisted_conditions`` / ``unlisted_effects``, and the whole condition and effect in
 ``condition`` / ``effect``, for a dispatcher that wants to check them.
+
+A PPDDL ``probabilistic`` effect becomes ``probabilistic_effects``: one entry per outcome, with its
+probability as a constant expression and the outcome's adds, deletes and assignments, as ROSPlan's
+PPDDL knowledge base lists them; its outcomes are in none of the timed lists, since none of them is
+certain to happen.
 """
 
 from __future__ import annotations
@@ -36,6 +41,8 @@ from plp_rosplan.pddl.model import (
     Formula,
     FunctionTerm,
     Not,
+    Number,
+    Probabilistic,
     Signature,
     Term,
     Timed,
@@ -47,6 +54,7 @@ from plp_rosplan.pddl.rosplan_formulas import (
     Assignment,
     FormulaRef,
     Inequality,
+    ProbabilisticOutcome,
     comparison_inequality,
     expression_tokens,
     substitute_ref,
@@ -72,7 +80,7 @@ Refs = tuple[FormulaRef, ...]
 
 @dataclass(frozen=True)
 class OperatorDetails:
-    """A ``DomainOperator`` (without ``probabilistic_effects``, which only PPDDL/RDDL KBs fill)."""
+    """A ``DomainOperator``; ``probabilistic_effects`` holds the outcomes of a PPDDL action."""
 
     formula: FormulaRef
     at_start_add_effects: Refs = ()
@@ -90,6 +98,7 @@ class OperatorDetails:
     at_start_comparison: tuple[Inequality, ...] = ()
     at_end_comparison: tuple[Inequality, ...] = ()
     over_all_comparison: tuple[Inequality, ...] = ()
+    probabilistic_effects: tuple[ProbabilisticOutcome, ...] = ()
     # Beyond ROSPlan's lists:
     durative: bool = False
     condition: Formula | None = None
@@ -125,7 +134,9 @@ class _Splitter:
         self.constant_types = {c.name: c.type for c in domain.constants}
         self.scope = {p.name: p.type for p in action.params}
         self.lists: dict[str, list] = {
-            f.name: [] for f in fields(OperatorDetails) if f.name.startswith(("at_", "over_"))
+            f.name: []
+            for f in fields(OperatorDetails)
+            if f.name.startswith(("at_", "over_", "probabilistic"))
         }
         self.unlisted_conditions: list[Formula] = []
         self.unlisted_effects: list[Effect] = []
@@ -183,7 +194,10 @@ class _Splitter:
         elif isinstance(e, And):
             for part in e.operands:
                 self.effect_part(part, tag)
-        elif tag is None or isinstance(e, (When, ForallEffect)):
+        elif isinstance(e, Probabilistic) and tag is not None:
+            for probability, outcome in zip(e.probabilities, e.outcomes):
+                self.lists["probabilistic_effects"].append(self.outcome(probability, outcome, e))
+        elif tag is None or isinstance(e, (When, ForallEffect, Probabilistic)):
             # Continuous (untagged numeric) effects of durative actions, conditional and universal
             # effects: ROSPlan's lists have no place for them.
             self.unlisted_effects.append(Timed(tag, e) if tag and self.action.durative else e)
@@ -199,6 +213,39 @@ class _Splitter:
                     expression_tokens(e.value, self.function_ref),
                 )
             )
+
+    def outcome(self, probability: float, effect: Effect, whole: Probabilistic) -> ProbabilisticOutcome:
+        """One outcome's adds, deletes and assignments; an outcome with a part the lists cannot hold
+        (a conditional, universal or nested probabilistic effect) puts the whole effect in
+        ``unlisted_effects`` too, as ROSPlan's lists drop such parts."""
+        adds: list[FormulaRef] = []
+        deletes: list[FormulaRef] = []
+        assigns: list[Assignment] = []
+        parts = [effect]
+        while parts:
+            part = parts.pop(0)
+            if isinstance(part, And):
+                parts[:0] = part.operands
+            elif isinstance(part, Atom):
+                adds.append(self.ref(part.predicate, part.args))
+            elif isinstance(part, Not):
+                deletes.append(self.ref(part.operand.predicate, part.operand.args))
+            elif isinstance(part, Assign):
+                assigns.append(
+                    Assignment(
+                        ASSIGN_CODES[part.op],
+                        self.function_ref(part.target),
+                        expression_tokens(part.value, self.function_ref),
+                    )
+                )
+            elif whole not in self.unlisted_effects:
+                self.unlisted_effects.append(whole)
+        return ProbabilisticOutcome(
+            expression_tokens(Number(probability), self.function_ref),
+            tuple(adds),
+            tuple(deletes),
+            tuple(assigns),
+        )
 
 
 # ---------------------------------------------------------------- grounding
@@ -230,8 +277,17 @@ def grounded(details: OperatorDetails, bindings: dict[str, str]) -> OperatorDeta
 
 
 def _ground_item(
-    item: FormulaRef | Inequality | Assignment, bindings: dict[str, str], parameters: frozenset[str]
-) -> FormulaRef | Inequality | Assignment:
+    item: FormulaRef | Inequality | Assignment | ProbabilisticOutcome,
+    bindings: dict[str, str],
+    parameters: frozenset[str],
+) -> FormulaRef | Inequality | Assignment | ProbabilisticOutcome:
+    if isinstance(item, ProbabilisticOutcome):
+        return ProbabilisticOutcome(
+            item.probability,
+            tuple(substitute_ref(ref, bindings, parameters) for ref in item.add_effects),
+            tuple(substitute_ref(ref, bindings, parameters) for ref in item.del_effects),
+            tuple(cast(Assignment, _ground_item(a, bindings, parameters)) for a in item.assign_effects),
+        )
     if isinstance(item, FormulaRef):
         return substitute_ref(item, bindings, parameters)
     if isinstance(item, Inequality):

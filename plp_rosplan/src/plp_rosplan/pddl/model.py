@@ -161,9 +161,23 @@ class ForallEffect:
     effect: Effect
 
 
+@dataclass(frozen=True)
+class Probabilistic:
+    """PPDDL's ``(probabilistic p1 e1 p2 e2 ...)``: outcome ``i`` happens with probability ``p_i``, and
+    with what is left of 1 (``1 - sum``) nothing happens."""
+
+    probabilities: tuple[float, ...]
+    outcomes: tuple[Effect, ...]
+
+    @property
+    def remainder(self) -> float:
+        """The probability that no outcome happens."""
+        return max(0.0, 1.0 - sum(self.probabilities))
+
+
 # An effect is a conjunction (And) of: Atom (add), Not(Atom) (delete), Assign, When, ForallEffect,
-# each possibly wrapped in Timed for durative actions.
-Effect = Atom | Not[Atom] | And["Effect"] | Assign | When | ForallEffect | Timed["Effect"]
+# Probabilistic, each possibly wrapped in Timed for durative actions.
+Effect = Atom | Not[Atom] | And["Effect"] | Assign | When | ForallEffect | Probabilistic | Timed["Effect"]
 
 # An add or a delete as an effect, a fact that holds or does not as a condition.
 Literal = Atom | Not[Atom]
@@ -303,6 +317,16 @@ class Problem:
     source: str = ""
     warnings: list[str] = field(default_factory=list)
     oneof: list[tuple[Atom, ...]] = field(default_factory=list)  # contingent (oneof ...) of :init
+
+
+def fresh_name(name: str, taken: set[str]) -> str:
+    """``name``, or ``name_2``, ``name_3``... the first not in ``taken``; it is added to ``taken``."""
+    candidate, number = name, 1
+    while candidate in taken:
+        number += 1
+        candidate = f"{name}_{number}"
+    taken.add(candidate)
+    return candidate
 
 
 @dataclass

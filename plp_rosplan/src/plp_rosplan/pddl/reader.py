@@ -59,6 +59,7 @@ from plp_rosplan.pddl.model import (
     Or,
     PDDLError,
     PDDLLimitError,
+    Probabilistic,
     Problem,
     Signature,
     Special,
@@ -116,6 +117,8 @@ KNOWN_REQUIREMENTS = frozenset(
         ":open-world",
         ":true-negation",
         ":ucpop",
+        ":probabilistic-effects",  # PPDDL
+        ":rewards",
     ]
 )
 _NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:e[+-]?\d+)?")
@@ -329,6 +332,11 @@ class _Reader(TokenStream):
             else:
                 dom.functions = self.signatures("function", self.functions)
             self.close(keyword)
+        if ":rewards" in dom.requirements and "reward" not in self.functions:
+            # PPDDL's :rewards declares the (reward) fluent that effects increase and metrics maximise.
+            reward = Signature("reward")
+            dom.functions.append(reward)
+            self.functions["reward"] = reward
         action_names: set[str] = set()
         for keyword, start in sections:
             if keyword in _ACTION_SECTIONS:
@@ -341,9 +349,9 @@ class _Reader(TokenStream):
 
     def problem(self) -> Problem:
         name = self.header("problem")
-        sections = self.sections((":domain", ":requirements", ":objects", ":init", ":goal", ":metric"))
+        order = (":domain", ":requirements", ":objects", ":init", ":goal", ":goal-reward", ":metric")
+        sections = self.sections(order)
         prob = Problem(name=name, domain_name="", source=self.source)
-        order = (":domain", ":requirements", ":objects", ":init", ":goal", ":metric")
         for keyword, start in sorted(sections, key=lambda s: order.index(s[0])):
             self.pos = start + 2
             if keyword == ":domain":
@@ -365,6 +373,11 @@ class _Reader(TokenStream):
                 self.in_goal = True
                 prob.goal = self.top_formula({})
                 self.in_goal = False
+            elif keyword == ":goal-reward":
+                # PPDDL: the reward for reaching the goal only matters to a planner that trades the goal
+                # against other rewards; plp_rosplan's planners always reach the goal.
+                self.numeric({})
+                self.warn("the PPDDL goal reward is read and ignored: plans always reach the goal", start + 1)
             else:
                 prob.metric = self.metric()
             self.close(keyword)
@@ -892,7 +905,39 @@ class _Reader(TokenStream):
             body = self.effect(inner)
             self.close("(forall")
             return ForallEffect(variables, body)
+        if head == "probabilistic":
+            return self.probabilistic(scope, start)
         return self.atom(scope)
+
+    def probabilistic(self, scope: Scope, start: int) -> Probabilistic:
+        """PPDDL's ``(probabilistic p1 e1 ...)``: each probability a number in [0, 1], together at most 1."""
+        self.pos += 1
+        probabilities: list[float] = []
+        outcomes: list[Effect] = []
+        while self.peek() != ")":
+            token_pos = self.pos
+            token = self.peek()
+            if not _is_number(token):
+                raise self.error(
+                    f"expected a probability (a number such as 0.8) before each outcome of 'probabilistic', "
+                    f"found '{token}'",
+                    token_pos,
+                )
+            self.pos += 1
+            value = self.finite(float(token), token_pos)
+            if not 0.0 <= value <= 1.0:
+                raise self.error(f"probability {token} is not between 0 and 1", token_pos)
+            probabilities.append(value)
+            outcomes.append(self.effect(scope))
+        if not outcomes:
+            raise self.error("'probabilistic' needs at least one 'probability effect' pair", start)
+        if sum(probabilities) > 1.0 + 1e-9:
+            raise self.error(
+                f"the probabilities of this 'probabilistic' add up to {sum(probabilities):g}, more than 1",
+                start,
+            )
+        self.pos += 1
+        return Probabilistic(tuple(probabilities), tuple(outcomes))
 
     # ------------------------------------------------------------ problem sections
 

@@ -106,6 +106,16 @@ class Assignment:
     grounded: bool = False
 
 
+@dataclass(frozen=True)
+class ProbabilisticOutcome:
+    """A ``ProbabilisticEffect``: one outcome of a PPDDL ``probabilistic`` effect and its probability."""
+
+    probability: Tokens
+    add_effects: tuple[FormulaRef, ...] = ()
+    del_effects: tuple[FormulaRef, ...] = ()
+    assign_effects: tuple[Assignment, ...] = ()
+
+
 class ExpressionError(ValueError):
     """A token list that is not exactly one well-formed prefix expression, or cannot be evaluated."""
 

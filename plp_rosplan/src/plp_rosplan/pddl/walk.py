@@ -32,6 +32,7 @@ from plp_rosplan.pddl.model import (
     Number,
     NumericExpr,
     Or,
+    Probabilistic,
     Special,
     Timed,
     UnaryMinus,
@@ -41,8 +42,8 @@ from plp_rosplan.pddl.model import (
 Node: TypeAlias = Formula | Effect | NumericExpr
 Rebuilt = TypeVar("Rebuilt", bound=Node)
 
-# Per node type, the fields holding its sub-nodes, in the order they are written; ``operands`` holds
-# a tuple of them, every other field one.
+# Per node type, the fields holding its sub-nodes, in the order they are written; ``operands`` and
+# ``outcomes`` hold a tuple of them, every other field one.
 CHILD_FIELDS: dict[type, tuple[str, ...]] = {
     Number: (),
     Special: (),
@@ -61,8 +62,10 @@ CHILD_FIELDS: dict[type, tuple[str, ...]] = {
     Assign: ("target", "value"),
     When: ("condition", "effect"),
     ForallEffect: ("effect",),
+    Probabilistic: ("outcomes",),
 }
-_SEQUENCE_FIELD = "operands"
+# Fields holding a tuple of sub-nodes; a node has at most one, and then no other.
+_SEQUENCE_FIELDS = frozenset({"operands", "outcomes"})
 
 
 def _fields(node: object) -> tuple[str, ...]:
@@ -77,7 +80,7 @@ def children(node: Node) -> tuple[Node, ...]:
     return tuple(
         child
         for name in _fields(node)
-        for child in (getattr(node, name) if name == _SEQUENCE_FIELD else (getattr(node, name),))
+        for child in (getattr(node, name) if name in _SEQUENCE_FIELDS else (getattr(node, name),))
     )
 
 
@@ -87,8 +90,8 @@ def with_children(node: Rebuilt, new_children: tuple[Node, ...]) -> Rebuilt:
     if not names:
         return node
     changes: dict[str, Any]
-    if names == (_SEQUENCE_FIELD,):
-        changes = {_SEQUENCE_FIELD: new_children}
+    if len(names) == 1 and names[0] in _SEQUENCE_FIELDS:
+        changes = {names[0]: new_children}
     elif len(new_children) == len(names):
         changes = {name: new_children[index] for index, name in enumerate(names)}
     else:
@@ -107,8 +110,9 @@ def nodes(node: Node | None) -> Iterator[Node]:
 
 
 def effect_parts(effect: Effect | None) -> Iterator[Literal | Assign]:
-    """The adds, deletes and assignments an effect makes, whatever conjunctions, times, conditions
-    and quantifiers they sit under (a ``when``'s condition is read, not made, so is not among them)."""
+    """The adds, deletes and assignments an effect makes, whatever conjunctions, times, conditions,
+    quantifiers and probabilistic outcomes they sit under (a ``when``'s condition is read, not made,
+    so is not among them)."""
     if effect is None:
         return
     if isinstance(effect, And):
@@ -118,5 +122,8 @@ def effect_parts(effect: Effect | None) -> Iterator[Literal | Assign]:
         yield from effect_parts(effect.formula)
     elif isinstance(effect, When | ForallEffect):
         yield from effect_parts(effect.effect)
+    elif isinstance(effect, Probabilistic):
+        for outcome in effect.outcomes:
+            yield from effect_parts(outcome)
     else:
         yield effect

@@ -32,6 +32,7 @@ from plp_rosplan.pddl.model import (
     Number,
     NumericExpr,
     Or,
+    Probabilistic,
     Problem,
     Special,
     Term,
@@ -158,6 +159,9 @@ def effect(e: Effect | None) -> str:
         return f"(when {formula(e.condition)} {effect(e.effect)})"
     if isinstance(e, ForallEffect):
         return f"(forall ({typed_names(e.variables)}) {effect(e.effect)})"
+    if isinstance(e, Probabilistic):
+        branches = " ".join(f"{number(p)} {effect(o)}" for p, o in zip(e.probabilities, e.outcomes))
+        return f"(probabilistic {branches})"
     if isinstance(e, Timed):
         return f"({_TIME_TAGS[e.when]} {effect(e.formula)})"
     raise TypeError(f"not an effect: {e!r}")

@@ -1,11 +1,11 @@
 """The embedded planner: engines chosen from the problem's features, each tried until one plans.
 
 ``solve`` reads the files with plp_rosplan's own PDDL reader (fast, and its errors name file and
-line), folds static functions into the model (``static_folding``; the log line's notes say what it
-rewrote), classifies the problem (classical, numeric, temporal, temporal-numeric; with a metric or
-not) and asks the engines of that row of ``engine_registry.PORTFOLIO`` in order.  An engine that is
-not installed, refuses the problem, crashes, runs out of its share of the time or cannot plan the
-problem's classical form moves the search on to the next one; an engine that proves on the problem
+line), makes a PPDDL model deterministic (``determinisation``), folds static functions into the model
+(``static_folding``; the log line's notes say what either rewrote), classifies the problem
+(classical, numeric, temporal, temporal-numeric; with a metric or not) and asks the engines of
+that row of ``engine_registry.PORTFOLIO`` in order.  An engine that is not installed, refuses the
+problem, crashes, runs out of its share of the time or cannot plan the problem's classical form moves the search on to the next one; an engine that proves on the problem
 itself that no plan exists ends it.  The result names the engine that answered, the route a temporal
 problem took (a classical or numeric plan scheduled, or a temporal search) and, in ``notes``, why the other
 engines were not used.
@@ -39,6 +39,7 @@ from plp_rosplan.pddl.writer import write_domain, write_problem
 from plp_rosplan.planner import fast_downward
 from plp_rosplan.planner.backends import Outcome, PlanningResult
 from plp_rosplan.planner.canonical_pddl import canonical_files
+from plp_rosplan.planner.determinisation import Determinised, all_outcomes, original_plan
 from plp_rosplan.planner.engine_registry import Engine, engine_named, engine_order
 from plp_rosplan.planner.forked import run_forked
 from plp_rosplan.planner.integer_costs import integer_costs
@@ -157,11 +158,13 @@ def _solve(
 ) -> PlanningResult:
     started = time.monotonic()
     search = _Search(domain_path, problem_path, timeout, quiet_window)
+    determinised: Determinised | None = None
     try:
         search.domain = read_domain_file(domain_path, search.deadline)
         search.problem = read_problem_file(problem_path, search.domain, search.deadline)
         if search.remaining() <= 0:
             raise ReadingTimedOut(problem_path)
+        determinised = _determinised(search, domain_path)
         plain = _folded_files(search, folder)
         features = features_of(search.domain, search.problem)
         if plain is not None:
@@ -185,7 +188,22 @@ def _solve(
     else:
         order = engine_order(features.problem_class, features.metric)
     result = _ask_in_order(search, order, features)
+    if determinised is not None and result.found:
+        result = replace(result, plan=original_plan(result.plan, determinised.original_names))
     return replace(result, notes=tuple(search.notes), seconds=time.monotonic() - started)
+
+
+def _determinised(search: _Search, domain_path: str) -> Determinised | None:
+    """A PPDDL problem made deterministic in ``search`` (``determinisation``); None for PDDL."""
+    assert search.domain is not None and search.problem is not None
+    try:
+        determinised = all_outcomes(search.domain, search.problem)
+    except PDDLError as error:
+        raise PDDLError(domain_path, error.line, error.message) from None
+    if determinised is not None:
+        search.domain, search.problem = determinised.domain, determinised.problem
+        search.notes.extend(determinised.notes)
+    return determinised
 
 
 def _folded_files(search: _Search, folder: Path) -> tuple[str, str] | None:

@@ -52,6 +52,7 @@ from plp_rosplan.pddl.model import (
     TypedName,
     UnaryMinus,
     Variable,
+    fresh_name,
     type_members,
 )
 from plp_rosplan.pddl.walk import Node, children, nodes, with_children
@@ -124,7 +125,7 @@ def fold_statics(domain: Domain, problem: Problem) -> Folded:
     for name in sorted(partial):
         signature = domain.function(name)
         assert signature is not None
-        predicate = _fresh(f"defined_{name}", taken)
+        predicate = fresh_name(f"defined_{name}", taken)
         new_predicates.append(Signature(predicate, signature.params))
         new_facts.extend(
             InitFact(Atom(predicate, tuple(Constant(a) for a in args)))
@@ -187,15 +188,6 @@ def fold_statics(domain: Domain, problem: Problem) -> Folded:
 
 def _names(args: tuple[Term, ...]) -> tuple[str, ...]:
     return tuple(a.name for a in args)
-
-
-def _fresh(name: str, taken: set[str]) -> str:
-    candidate, number = name, 1
-    while candidate in taken:
-        number += 1
-        candidate = f"{name}_{number}"
-    taken.add(candidate)
-    return candidate
 
 
 def _action_nodes(action: Action) -> Iterator[Node]:
@@ -304,7 +296,7 @@ class _ComparisonFolder:
                     "left as written"
                 )
                 return None
-            name = _fresh(f"{self.owner}_static", self.taken)
+            name = fresh_name(f"{self.owner}_static", self.taken)
             self._made[key] = name
             self.predicates.append(Signature(name, tuple(TypedName(v, t) for v, t in zip(variables, types))))
             for args in tuples:

@@ -76,8 +76,18 @@ def test_operator_details_message_round_trip():
         msg = details_to_msg(details)
         assert msg.formula.name == action.name
         back = operator_details_from_msg(msg)
-        lists = [n for n in msgs.DomainOperator.__slots__ if n not in ("formula", "probabilistic_effects")]
+        lists = [n for n in msgs.DomainOperator.__slots__ if n != "formula"]
         assert {n: getattr(back, n) for n in lists} == {n: getattr(details, n) for n in lists}
+
+
+def test_a_ppddl_operator_carries_its_outcomes_over_ros():
+    domain = read_domain_file(fixture("../planning_corpus/ppddl_doors/domain.ppddl"))
+    details = operator_details(domain, "goto_waypoint")
+    msg = details_to_msg(details)
+    assert [p.probability.tokens[0].constant for p in msg.probabilistic_effects] == [0.9, 0.1]
+    assert [f.name for f in msg.probabilistic_effects[0].add_effects] == ["robot_at", "visited"]
+    assert msg.probabilistic_effects[1].del_effects[0].name == "battery_ok"
+    assert operator_details_from_msg(msg).probabilistic_effects == details.probabilistic_effects
 
 
 def test_message_store_codec_keeps_type_and_md5():

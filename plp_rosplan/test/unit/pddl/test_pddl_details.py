@@ -141,3 +141,24 @@ def test_grounding_details_without_terms_treats_non_parameters_as_constants():
     assert grounded(details, {"x": "o"}).at_start_simple_condition == (
         F("p", (("x", "o"), ("home", "home"))),
     )
+
+
+def test_a_ppddl_action_lists_each_outcome_with_its_probability():
+    from pathlib import Path
+
+    doors = Path(__file__).resolve().parents[2] / "fixtures" / "planning_corpus" / "ppddl_doors"
+    domain = read_domain_file(str(doors / "domain.ppddl"))
+    details = operator_details(domain, "goto_waypoint")
+    keys = (("r", "robot"), ("from", "waypoint"), ("to", "waypoint"), ("d", "door"))
+    assert details.at_start_del_effects == (F("robot_at", (keys[0], keys[1])),)
+    assert details.at_start_add_effects == ()  # no outcome is certain
+    first, second = details.probabilistic_effects
+    assert first.probability == (ExprToken(CONSTANT, 0.9),)
+    assert first.add_effects == (F("robot_at", (keys[0], keys[2])), F("visited", (keys[2],)))
+    assert [a.lhs.name for a in first.assign_effects] == ["reward"]
+    assert second.probability == (ExprToken(CONSTANT, 0.1),)
+    assert second.add_effects == (F("robot_at", (keys[0], keys[1])),)
+    assert second.del_effects == (F("battery_ok", (keys[0],)),)
+    assert details.unlisted_effects == ()
+    ground = grounded(details, {"r": "kenny", "from": "wp0", "to": "wp1", "d": "d01"})
+    assert ground.probabilistic_effects[0].add_effects[1] == F("visited", (("to", "wp1"),))

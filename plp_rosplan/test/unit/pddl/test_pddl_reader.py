@@ -305,3 +305,59 @@ def test_missing_file_is_a_pddl_error(tmp_path):
     with pytest.raises(PDDLError) as err:
         read_domain_file(str(tmp_path / "nope.pddl"))
     assert "cannot read the file" in str(err.value)
+
+
+PPDDL = """(define (domain coin) (:requirements :probabilistic-effects)
+  (:predicates (heads) (tails))
+  (:action toss :parameters () :effect {effect}))"""
+
+
+def test_a_probabilistic_effect_reads_and_writes_back():
+    from plp_rosplan.pddl.model import Probabilistic
+    from plp_rosplan.pddl.writer import write_domain
+
+    domain = read_domain(PPDDL.format(effect="(probabilistic 0.5 (heads) .25 (and (tails)))"), "coin.ppddl")
+    effect = domain.actions[0].effect
+    assert isinstance(effect, Probabilistic)
+    assert effect.probabilities == (0.5, 0.25) and effect.remainder == 0.25
+    assert domain.warnings == []  # :probabilistic-effects is a requirement the reader knows
+    assert read_domain(write_domain(domain)).actions[0].effect == effect
+
+
+@pytest.mark.parametrize(
+    ("effect", "message"),
+    [
+        ("(probabilistic 1.5 (heads))", "coin.ppddl:3: probability 1.5 is not between 0 and 1"),
+        (
+            "(probabilistic 0.7 (heads) 0.6 (tails))",
+            "coin.ppddl:3: the probabilities of this 'probabilistic' add up to 1.3",
+        ),
+        (
+            "(probabilistic (heads))",
+            "coin.ppddl:3: expected a probability (a number such as 0.8) before each outcome",
+        ),
+        ("(probabilistic)", "coin.ppddl:3: 'probabilistic' needs at least one"),
+    ],
+)
+def test_a_wrong_probability_is_refused_with_file_and_line(effect, message):
+    with pytest.raises(PDDLError) as raised:
+        read_domain(PPDDL.format(effect=effect), "coin.ppddl")
+    assert str(raised.value).startswith(message)
+
+
+def test_a_ppddl_problem_reads_its_goal_reward_with_a_warning_and_declares_reward():
+    text = PPDDL.replace(":probabilistic-effects", ":probabilistic-effects :rewards").format(
+        effect="(and (heads) (increase (reward) 1))"
+    )
+    domain = read_domain(text, "coin.ppddl")
+    assert domain.function("reward") is not None
+    problem = read_problem(
+        "(define (problem p) (:domain coin) (:init (= (reward) 0))\n (:goal (heads))\n"
+        " (:goal-reward 10) (:metric maximize (reward)))",
+        "p.ppddl",
+        domain,
+    )
+    assert problem.metric.optimization == "maximize"
+    assert problem.warnings == [
+        "p.ppddl:3: warning: the PPDDL goal reward is read and ignored: plans always reach the goal"
+    ]

@@ -22,6 +22,7 @@ from plp_rosplan.pddl.model import (
     Not,
     Number,
     Or,
+    Probabilistic,
     Special,
     Timed,
     TypedName,
@@ -69,6 +70,7 @@ EFFECT = And(
         Timed("end", Assign("decrease", ENERGY, BinaryOp("-", Number(1), FunctionTerm("load", (R,))))),
         When(Atom("charged", (R,)), Atom("ready", (R,))),
         ForallEffect((TypedName("?g", "gripper"),), Not(FREE)),
+        Probabilistic((0.8,), (Atom("ready", (R,)),)),
     )
 )
 
@@ -171,6 +173,7 @@ def test_effect_parts_are_the_adds_deletes_and_assignments_not_what_a_when_reads
         Assign("decrease", ENERGY, BinaryOp("-", Number(1), FunctionTerm("load", (R,)))),
         Atom("ready", (R,)),
         Not(FREE),
+        Atom("ready", (R,)),  # the probabilistic outcome
     ]
     assert list(effect_parts(None)) == []
 
