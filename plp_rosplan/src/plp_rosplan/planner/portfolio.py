@@ -1,14 +1,14 @@
 """The embedded planner: engines chosen from the problem's features, each tried until one plans.
 
-``solve`` reads the files with plp_rosplan's own PDDL reader (fast, and its errors name file and
-line), makes a PPDDL model deterministic (``determinisation``), folds static functions into the model
-(``static_folding``; the log line's notes say what either rewrote), classifies the problem
-(classical, numeric, temporal, temporal-numeric; with a metric or not) and asks the engines of
-that row of ``engine_registry.PORTFOLIO`` in order.  An engine that is not installed, refuses the
-problem, crashes, runs out of its share of the time or cannot plan the problem's classical form moves the search on to the next one; an engine that proves on the problem
-itself that no plan exists ends it.  The result names the engine that answered, the route a temporal
-problem took (a classical or numeric plan scheduled, or a temporal search) and, in ``notes``, why the other
-engines were not used.
+``solve`` reads the files with plp_rosplan's own PDDL reader (fast, and its errors name file and line),
+makes a PPDDL model deterministic (``determinisation``), folds static functions into the model
+(``static_folding``; the log line's notes say what either rewrote), classifies the problem (classical,
+numeric, temporal, temporal-numeric; with a metric or not) and asks the engines of that row of
+``engine_registry.PORTFOLIO`` in order. An engine that is not installed, refuses the problem, crashes,
+runs out of its share of the time or cannot plan the problem's classical form moves the search on to the
+next one; an engine that proves on the problem itself that no plan exists ends it. The result names the
+engine that answered, the route a temporal problem took (a classical or numeric plan scheduled, or a
+temporal search) and, in ``notes``, why the other engines were not used.
 
 A file that plp_rosplan's reader rejects but unified-planning's reads is planned by the
 unified-planning engines alone; one that both reject is the user's invalid input, reported with the
