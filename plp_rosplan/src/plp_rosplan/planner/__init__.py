@@ -12,14 +12,14 @@ input, not installed) says what happened, ``PlanningResult.plan`` holds POPF pla
 
 Modules: ``backends`` (the outcome and result types, the ``Planner`` protocol, the client of the planner
 node's worker and the external-command planner), ``engine_registry`` (the engines and their order per
-problem class, as data), ``portfolio`` (asks them in order), ``determinisation`` (PPDDL's
-probabilistic effects made one action per outcome), ``static_folding`` (static functions folded
-into the model before the engines are chosen), ``canonical_pddl`` (the user's PDDL in the plain dialect
-every engine reads), ``fast_downward`` (Fast Downward on PDDL files), ``integer_costs`` (fractional
-action costs made integers for it), ``up_engines`` (tamer, aries, enhsp through unified-planning),
-``cost_search`` (aries' cheapest plan), ``sequential_form`` and ``schedule`` (a temporal problem planned
-classically, then given its concurrency back), ``forked`` (a search in a child process killed at its
-deadline), ``embedded_worker`` (the planner node's planning process), ``plan_command`` (``rosrun
-plp_rosplan plan``), ``binary_commands`` and ``binary_wrapper`` (ROSPlan's planner programs
+problem class, as data), ``portfolio`` (asks them in order), ``determinisation`` (PPDDL's probabilistic
+effects made one action per outcome), ``static_folding`` (static functions folded into the model before
+the engines are chosen), ``canonical_pddl`` (the user's PDDL in the plain dialect every engine reads),
+``fast_downward`` (Fast Downward on PDDL files), ``integer_costs`` (fractional action costs made
+integers for it), ``enhsp`` (ENHSP on PDDL files), ``up_engines`` (tamer, aries, enhsp through unified-
+planning), ``cost_search`` (aries' cheapest plan), ``sequential_form`` and ``schedule`` (a temporal
+problem planned classically, then given its concurrency back), ``forked`` (a search in a child process
+killed at its deadline), ``embedded_worker`` (the planner node's planning process), ``plan_command``
+(``rosrun plp_rosplan plan``), ``binary_commands`` and ``binary_wrapper`` (ROSPlan's planner programs
 common/bin/popf, Metric-FF and ff: recognising their command lines, and the programs themselves).
 """

@@ -95,7 +95,7 @@ def search(
             )
             result = _watch(process, Path(work), metric, time.monotonic() + timeout, quiet_window)
         if result.status == "failed":
-            result.message = _tail((Path(work) / "log").read_text(errors="replace"))
+            result.message = log_tail((Path(work) / "log").read_text(errors="replace"))
         return result
 
 
@@ -210,6 +210,6 @@ def _stop(process: subprocess.Popen) -> None:
     process.wait()
 
 
-def _tail(text: str, count: int = 3) -> str:
+def log_tail(text: str, count: int = 3) -> str:
     lines = [line.strip() for line in text.strip().splitlines() if line.strip()]
     return " | ".join(lines[-count:]) if lines else "no output"

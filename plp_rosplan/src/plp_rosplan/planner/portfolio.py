@@ -36,7 +36,7 @@ from plp_rosplan.pddl.model import (
 from plp_rosplan.pddl.reader import read_domain_file, read_problem_file
 from plp_rosplan.pddl.walk import effect_parts, nodes
 from plp_rosplan.pddl.writer import write_domain, write_problem
-from plp_rosplan.planner import fast_downward
+from plp_rosplan.planner import enhsp, fast_downward
 from plp_rosplan.planner.backends import Outcome, PlanningResult
 from plp_rosplan.planner.canonical_pddl import canonical_files
 from plp_rosplan.planner.determinisation import Determinised, all_outcomes, original_plan
@@ -287,7 +287,29 @@ def _ask(search: _Search, engine: Engine, features: Features, seconds: float) ->
         return _scheduled(search, engine, features, seconds)
     if engine.runner == "numeric-scheduled":
         return _numeric_scheduled(search, engine, features, seconds)
+    if (
+        engine.up_name == "enhsp"
+        and search.domain is not None
+        and not features.problem_class.startswith("temporal")
+    ):
+        return _enhsp(search, engine, seconds)
     return _unified_planning(search, engine, seconds)
+
+
+def _enhsp(search: _Search, engine: Engine, seconds: float) -> PlanningResult:
+    """ENHSP on the files as written for the engines (``enhsp``), or through unified-planning when
+    its own parser refuses them."""
+    if enhsp.jar() is None:
+        return _not_installed(engine)
+    found = enhsp.search(Path(search.domain_path), Path(search.problem_path), seconds, engine.name)
+    if found.outcome not in (Outcome.INVALID_INPUT, Outcome.CRASHED):
+        return found
+    search.notes.append(_asked_again(engine, found))
+    return _unified_planning(search, engine, search.remaining())
+
+
+def _asked_again(engine: Engine, found: PlanningResult) -> str:
+    return f"{engine.name} on plp_rosplan's files: {_short(found)}; asked again through unified-planning"
 
 
 def _unavailable(engine: Engine, why: str) -> PlanningResult:
@@ -427,14 +449,11 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
 def _numeric_scheduled(search: _Search, engine: Engine, features: Features, seconds: float) -> PlanningResult:
     """The temporal problem made sequential with its numbers kept, planned by a numeric engine, and
     scheduled with each duration read in the state where its action starts."""
-    from plp_rosplan.planner import up_engines
-
     if search.domain is None or search.problem is None:
         return _unavailable(engine, "needs plp_rosplan's reader to accept the files")
     if features.problem_class != "temporal-numeric":
         return _unavailable(engine, "only for temporal problems with numbers")
-    up_engines.configure_environment()
-    if not up_engines.installed(engine.up_name):
+    if enhsp.jar() is None:
         return _not_installed(engine)
     try:
         form = sequential_domain(search.domain, search.problem, changing_durations=True)
@@ -444,15 +463,15 @@ def _numeric_scheduled(search: _Search, engine: Engine, features: Features, seco
     with tempfile.TemporaryDirectory(prefix="plp_numeric_") as work:
         domain_file = Path(work) / "domain.pddl"
         domain_file.write_text(write_domain(numeric))
-        try:
-            problem = up_engines.read_problem(str(domain_file), search.problem_path)
-        except Exception as error:  # the reader raises many types for PDDL it cannot take
-            return _unavailable(engine, f"unified-planning cannot read its sequential form: {error}")
-    seconds = min(seconds, search.remaining())
-    limit = max(seconds - _ANSWER_MARGIN, 0.05)
-    found = run_forked(
-        lambda: up_engines.solve(problem, engine.up_name, limit, search.quiet_window), seconds, engine.name
-    )
+        seconds = min(seconds, search.remaining())
+        found = enhsp.search(domain_file, Path(search.problem_path), seconds, engine.name)
+        if found.outcome in (Outcome.INVALID_INPUT, Outcome.CRASHED):
+            # ENHSP's own parser is stricter than unified-planning's: let unified-planning write the
+            # files for it, as the engines' other route does.
+            search.notes.append(
+                f"{engine.name} on plp_rosplan's files: {_short(found)}; asked again through unified-planning"
+            )
+            found = _numeric_through_unified_planning(search, engine, domain_file)
     if not found.found:
         if found.outcome is Outcome.NO_PLAN:
             found = replace(
@@ -477,6 +496,21 @@ def _numeric_scheduled(search: _Search, engine: Engine, features: Features, seco
         quality=f"makespan {timing.makespan:.3f}",
         warnings=found.warnings,
         route=NUMERIC_SCHEDULED_ROUTE,
+    )
+
+
+def _numeric_through_unified_planning(search: _Search, engine: Engine, domain_file: Path) -> PlanningResult:
+    from plp_rosplan.planner import up_engines
+
+    up_engines.configure_environment()
+    try:
+        problem = up_engines.read_problem(str(domain_file), search.problem_path)
+    except Exception as error:  # the reader raises many types for PDDL it cannot take
+        return _unavailable(engine, f"unified-planning cannot read its sequential form: {error}")
+    seconds = search.remaining()
+    limit = max(seconds - _ANSWER_MARGIN, 0.05)
+    return run_forked(
+        lambda: up_engines.solve(problem, engine.up_name, limit, search.quiet_window), seconds, engine.name
     )
 
 

@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from plp_rosplan.planner import fast_downward, up_engines
+from plp_rosplan.planner import enhsp, fast_downward, up_engines
 from plp_rosplan.planner.backends import Outcome
 from plp_rosplan.planner.plan_command import main
 from plp_rosplan.planner.portfolio import solve
@@ -40,6 +40,7 @@ def test_a_missing_engine_of_the_portfolio_is_noted_as_not_installed_and_the_nex
 
 def test_no_engine_installed_is_not_installed(no_fast_downward, monkeypatch):
     monkeypatch.setattr(up_engines, "installed", lambda name: False)
+    monkeypatch.setattr(enhsp, "jar", lambda: None)
     result = solve(str(DOMAIN), str(PROBLEM), 10.0, 0.3)
     assert (result.outcome, result.message) == (
         Outcome.NOT_INSTALLED,
