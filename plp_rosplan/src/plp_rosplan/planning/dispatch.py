@@ -351,6 +351,13 @@ class EsterelDispatch(Dispatch):
         self.state = EsterelState()
         self._by_id = {action.action_id: action for action in plan.actions}
         self._window_timers: dict[int, Timer] = {}
+        # Each event looks only at the nodes it may have enabled, not at the whole graph: on a plan
+        # of a hundred actions a full scan per feedback costs more than the feedback's own trip.
+        self._sinks: dict[int, list[int]] = {}  # edge -> the positions of the nodes it leads into
+        for position, node in enumerate(plan.nodes):
+            for edge_id in node.edges_in:
+                self._sinks.setdefault(edge_id, []).append(position)
+        self._ready: set[int] = set()  # positions of unfired nodes whose in-edges are all active
 
     def _action(self, action_id: int) -> PlanAction | None:
         return self._by_id.get(action_id)
@@ -359,32 +366,52 @@ class EsterelDispatch(Dispatch):
         # A dispatcher that has not received a plan yet holds one without nodes: nothing to start,
         # so the dispatch ends at once, as the simple dispatcher's does on an empty plan.
         if self.plan.nodes:
-            self._fire(self.plan.nodes[0])
+            self._fire(0)
+            self._ready = {
+                position
+                for position, node in enumerate(self.plan.nodes)
+                if node.node_id not in self.state.fired_nodes and self._enabled(node)
+            }
 
-    def _fire(self, node) -> None:
+    def _fire(self, position: int) -> None:
+        node = self.plan.nodes[position]
         self.state.fired_nodes.add(node.node_id)
         self.state.node_times[node.node_id] = self._clock.now() - self._started
         self.state.active_edges.difference_update(node.edges_in)
         self.state.active_edges.update(node.edges_out)
+        self._ready.discard(position)
+        for edge_id in node.edges_in:  # a node sharing a consumed edge is no longer enabled
+            self._ready.difference_update(self._sinks.get(edge_id, ()))
+        for edge_id in node.edges_out:
+            for sink in self._sinks.get(edge_id, ()):
+                other = self.plan.nodes[sink]
+                if other.node_id not in self.state.fired_nodes and self._enabled(other):
+                    self._ready.add(sink)
 
     def _advance(self) -> None:
         progress = True
         while progress and self.result is None:
             progress = False
             self._blocked.clear()
-            for node in self.plan.nodes:
-                if node.node_id in self.state.fired_nodes or not self._enabled(node):
-                    continue
+            # One pass in graph order, as ROSPlan's: a node enabled by a firing later in the order
+            # fires in the same pass, one earlier in the next.
+            cursor = -1
+            while self.result is None:
+                position = min((p for p in self._ready if p > cursor), default=None)
+                if position is None:
+                    break
+                cursor = position
+                node = self.plan.nodes[position]
                 if node.node_type == NodeType.ACTION_END:
                     if node.plan_action.action_id in self.completed:
-                        self._fire(node)
+                        self._fire(position)
                         progress = True
                 elif (
                     node.node_type == NodeType.ACTION_START
                     and self._in_window(node)
                     and self._try_dispatch(node.plan_action)
                 ):
-                    self._fire(node)
+                    self._fire(position)
                     progress = True
         if self.result is not None:
             return

@@ -11,6 +11,7 @@ the ``reason`` and ``failure_mode`` a failed action's feedback carries in ``info
 from __future__ import annotations
 
 import threading
+import time
 
 import actionlib
 import rospy
@@ -52,7 +53,15 @@ DEFAULT_NODE_NAMES = {SIMPLE: "rosplan_simple_plan_dispatcher", ESTEREL: "rospla
 
 
 class GraphPublisher(threading.Thread):
-    """Publishes the DOT graph off the dispatch path: state changes only mark it stale."""
+    """Publishes the DOT graph off the dispatch path: state changes only mark it stale.
+
+    Rendering holds the interpreter's lock for a millisecond or more on a plan of some size, and a
+    feedback arriving meanwhile waits for it; so the changes of a burst (actions that end as soon as
+    they start) are gathered for ``COALESCE`` seconds and drawn once, and a viewer still sees each
+    state within a tenth of a second.
+    """
+
+    COALESCE = 0.1
 
     def __init__(self, publisher: rospy.Publisher, render):
         super().__init__(daemon=True)
@@ -66,6 +75,7 @@ class GraphPublisher(threading.Thread):
     def run(self) -> None:
         while not rospy.is_shutdown():
             if self._stale.wait(0.5):
+                time.sleep(self.COALESCE)
                 self._stale.clear()
                 self._publisher.publish(String(self._render()))
 
