@@ -40,11 +40,13 @@ from plp_rosplan.planner import fast_downward
 from plp_rosplan.planner.backends import Outcome, PlanningResult
 from plp_rosplan.planner.canonical_pddl import canonical_files
 from plp_rosplan.planner.engine_registry import Engine, engine_named, engine_order
+from plp_rosplan.planner.fleet_split import FLEET_ROUTE, FleetPlan, fleet_plan
 from plp_rosplan.planner.forked import run_forked
 from plp_rosplan.planner.integer_costs import integer_costs
 from plp_rosplan.planner.schedule import ScheduleError, schedule
 from plp_rosplan.planner.sequential_form import (
     RouteUnavailable,
+    SequentialDomain,
     classical_requirements,
     condition_conjuncts,
     plan_steps,
@@ -377,6 +379,11 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
         form = sequential_domain(search.domain, search.problem)
     except RouteUnavailable as why:
         return _unavailable(engine, f"the problem needs a temporal planner: {why}")
+    started = time.monotonic()
+    fleet = _fleet_split(search, form, features, seconds)
+    if fleet is not None:
+        return replace(fleet, planner=engine.name)
+    seconds -= time.monotonic() - started
     with tempfile.TemporaryDirectory(prefix="plp_sequential_") as work:
         domain_file, problem_file, factor = _fast_downward_files(
             form.domain, search.problem, Path(search.problem_path), Path(work)
@@ -404,6 +411,48 @@ def _scheduled(search: _Search, engine: Engine, features: Features, seconds: flo
     return PlanningResult(
         Outcome.PLAN_FOUND, plan, planner=engine.name, quality=quality, route=SCHEDULED_ROUTE
     )
+
+
+def _fleet_split(
+    search: _Search, form: SequentialDomain, features: Features, seconds: float
+) -> PlanningResult | None:
+    """A fleet's goals shared among its robots and planned per robot (``fleet_split``); None, with
+    the reason in the notes, where that does not apply or fails."""
+    assert search.problem is not None
+    metric = features.metric and search.problem.metric is not None
+
+    def plan_agent(problem: Problem, limit: float) -> fast_downward.SearchResult:
+        with tempfile.TemporaryDirectory(prefix="plp_fleet_") as work:
+            problem_file = Path(work) / "agent_problem.pddl"
+            problem_file.write_text(write_problem(problem))
+            domain_file, problem_file, factor = _fast_downward_files(
+                form.domain, problem, problem_file, Path(work)
+            )
+            found = fast_downward.search(domain_file, problem_file, metric, limit, search.quiet_window)
+            return _unscaled(found, factor)
+
+    fleet, why = fleet_plan(form, search.problem, seconds * TIME_SHARE, plan_agent)
+    if fleet is None:
+        if why:
+            search.notes.append(f"fleet split not used: {why}")
+        return None
+    search.notes.append(f"fleet split: {fleet.summary()}")
+    return PlanningResult(
+        Outcome.PLAN_FOUND, _timed_plan(fleet), quality=_fleet_quality(fleet, metric), route=FLEET_ROUTE
+    )
+
+
+def _timed_plan(fleet: FleetPlan) -> str:
+    timing = fleet.timing
+    return "".join(
+        format_plan_line(start, name, arguments, duration)
+        for (name, arguments), start, duration in zip(fleet.sequence, timing.starts, timing.durations)
+    )
+
+
+def _fleet_quality(fleet: FleetPlan, metric: bool) -> str:
+    cost = f"cost {fleet.cost:g}; " if metric else ""
+    return f"{cost}makespan {fleet.timing.makespan:.3f}"
 
 
 def _numeric_scheduled(search: _Search, engine: Engine, features: Features, seconds: float) -> PlanningResult:
