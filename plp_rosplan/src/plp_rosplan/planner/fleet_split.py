@@ -18,7 +18,7 @@ from collections.abc import Callable, Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 
-from plp_rosplan.pddl.model import And, Atom, Constant, Problem
+from plp_rosplan.pddl.model import And, Atom, Constant, InitFact, Problem
 from plp_rosplan.planner.fast_downward import SearchResult
 from plp_rosplan.planner.fleet_assignment import (
     Assignment,
@@ -54,7 +54,8 @@ class FleetPlan:
             f"{agent}: {len(goals)}" for agent, goals in sorted(self.assignment.goals_of.items())
         )
         exact = "" if self.assignment.exact else ", best of a bounded search"
-        return f"goals per robot {shares} (estimated makespan {self.assignment.makespan:.1f} s{exact})"
+        joint = "".join(f"; {note}" for note in self.assignment.notes)
+        return f"goals per robot {shares} (estimated makespan {self.assignment.makespan:.1f} s{exact}){joint}"
 
 
 def agent_problem(problem: Problem, agent: str, agents: Sequence[str], goals: Sequence[Fact]) -> Problem:
@@ -118,9 +119,17 @@ def fleet_plan(
             raise FleetSplitUnavailable("fewer than two goals")
         actions = ground_actions(form.domain, problem)
         estimates = estimates_per_agent(form, problem, actions, agents, goals, started + seconds / 2)
-        assignment = assign(agents, estimates)
+        holding = {
+            (f.atom.predicate, tuple(a.name for a in f.atom.args)) for f in problem.facts if not f.negative
+        }
+        open_goals = [g for g in range(len(goals)) if goals[g] not in holding]
+        alone = [g for g in open_goals if any(row[g] is not None for row in estimates)]
+        if not alone:
+            raise FleetSplitUnavailable("no goal left is reached by one robot alone")
+        assignment = assign(agents, [[row[g] for g in alone] for row in estimates])
     except (FleetSplitUnavailable, RouteUnavailable) as why:
         return None, str(why)
+    assignment.goals_of = {agent: [alone[g] for g in own] for agent, own in assignment.goals_of.items()}
     working = [agent for agent in agents if assignment.goals_of.get(agent)]
     plans: dict[str, list[PlanStep]] = {}
     for agent in working:
@@ -142,6 +151,14 @@ def fleet_plan(
                 return None, f"{agent}'s part: {result.status} {result.message}".strip()
             plans[agent] = result.plan
     sequence = [step for agent in working for step in plans[agent]]
+    if len(alone) < len(open_goals):
+        # goals that need several robots (one observes, another grasps): planned for the whole
+        # fleet from the state the robots' own parts leave, keeping their goals
+        joined = plan_agent(after(actions, problem, sequence), seconds - (time.monotonic() - started))
+        if joined.status != "solved":
+            return None, f"the goals no robot reaches alone: {joined.status} {joined.message}".strip()
+        sequence += joined.plan
+        assignment.notes.append(f"{len(open_goals) - len(alone)} goal(s) planned for the whole fleet")
     broken = first_broken_step(actions, problem, sequence)
     if broken:
         return None, f"the robots' plans do not fit together: {broken}"
@@ -150,6 +167,18 @@ def fleet_plan(
     except (ScheduleError, RouteUnavailable) as why:
         return None, f"the merged plan has no schedule: {why}"
     return FleetPlan(sequence, timing, sum(a.cost for a in actions_of(actions, sequence)), assignment), ""
+
+
+def after(actions: Sequence[GroundAction], problem: Problem, sequence: Sequence[PlanStep]) -> Problem:
+    """``problem`` starting where ``sequence`` ends."""
+    by_step = {(a.name, a.arguments): a for a in actions}
+    state = {(f.atom.predicate, tuple(a.name for a in f.atom.args)) for f in problem.facts if not f.negative}
+    for step in sequence:
+        action = by_step.get(step)  # an unknown step is reported by the check of the whole plan
+        if action is not None:
+            state = (state - action.deletes) | action.adds
+    facts = [InitFact(Atom(name, tuple(Constant(a) for a in arguments))) for name, arguments in sorted(state)]
+    return replace(problem, facts=facts)
 
 
 def actions_of(actions: Sequence[GroundAction], sequence: Sequence[PlanStep]) -> list[GroundAction]:

@@ -188,3 +188,22 @@ def test_a_robot_with_several_goals_is_planned_by_the_engine(compilation, tmp_pa
     fleet, why = fleet_plan(form, problem, 30.0, engine)
     assert fleet is None and why == "robot1's part: unsolvable proved"
     assert asked == [["robot1"]]
+
+
+def test_a_cup_no_robot_delivers_alone_is_planned_for_the_whole_fleet(compilation, tmp_path):
+    """robot1's observe_cup and robot2's grasp_cup are out of service (their dispatchers took their
+    idle facts away): cup_2 needs robot2's camera and robot1's arm; robot2 keeps the cup it holds."""
+    state = ["(robot_at robot1 lab) (hand_empty robot1) (cup_in cup_2 lab)"]
+    state += ["(robot_at robot2 corridor) (holding robot2 cup_1)"]
+    goals = [("cup_1", "corridor_shelf"), ("cup_2", "hall_table")]
+    compiled(compilation, tmp_path, problem_text(["robot1", "robot2"], state, ["cup_1", "cup_2"], goals))
+    problem_file = tmp_path / "problem.pddl"
+    text = problem_file.read_text().replace("(idle_observe_cup robot1)", "")
+    problem_file.write_text(text.replace("(idle_grasp_cup robot2)", ""))
+    result = solve(str(tmp_path / "domain.pddl"), str(problem_file), 60.0, 0.5)
+    assert result.found and result.route == FLEET_ROUTE, result.describe()
+    sequence = [(line.name, line.arguments) for line in read_plan_lines(result.plan)]
+    assert robot_of(sequence, "cup_1") == {"robot2"}
+    assert ("observe_cup", ("robot2", "cup_2", "lab")) in sequence
+    assert ("grasp_cup", ("robot1", "cup_2", "lab")) in sequence
+    assert "1 goal(s) planned for the whole fleet" in " ".join(result.notes)

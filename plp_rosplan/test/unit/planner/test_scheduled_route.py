@@ -9,6 +9,7 @@ from unified_planning.plans import ActionInstance, TimeTriggeredPlan
 from unified_planning.shortcuts import PlanValidator
 
 from plp_rosplan.pddl.reader import read_domain, read_domain_file, read_problem, read_problem_file
+from plp_rosplan.planner.fleet_split import FLEET_ROUTE
 from plp_rosplan.planner.portfolio import NUMERIC_SCHEDULED_ROUTE, SCHEDULED_ROUTE, solve
 from plp_rosplan.planner.sequential_form import RouteUnavailable, plan_steps, sequential_domain
 from plp_rosplan.planner.up_engines import configure_environment
@@ -33,11 +34,13 @@ def validate(domain: Path, problem: Path, plan_text: str) -> str:
         return validator.validate(parsed, plan).status.name
 
 
-@pytest.mark.parametrize("name", ["durative_logistics", "match_cellar"])
-def test_scheduled_plans_validate(name):
+@pytest.mark.parametrize(
+    ("name", "route"), [("durative_logistics", FLEET_ROUTE), ("match_cellar", SCHEDULED_ROUTE)]
+)
+def test_scheduled_plans_validate(name, route):
     domain = CORPUS / name / "domain.pddl"
     result = solve(str(domain), str(domain.with_name("problem.pddl")), 30.0, 0.3)
-    assert result.found and result.route == SCHEDULED_ROUTE, result.describe()
+    assert result.found and result.route == route, result.describe()
     assert validate(domain, domain.with_name("problem.pddl"), result.plan) == "VALID"
 
 

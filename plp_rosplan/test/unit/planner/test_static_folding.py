@@ -23,6 +23,7 @@ from plp_rosplan.pddl.model import (
 )
 from plp_rosplan.pddl.reader import read_domain, read_domain_file, read_problem, read_problem_file
 from plp_rosplan.planner import static_folding
+from plp_rosplan.planner.fleet_split import FLEET_ROUTE
 from plp_rosplan.planner.portfolio import SCHEDULED_ROUTE, solve
 from plp_rosplan.planner.static_folding import fold_statics
 from plp_rosplan.plans.plan_lines import read_plan_lines
@@ -162,9 +163,9 @@ def test_the_replay_rejects_a_move_between_waypoints_without_a_distance():
     ("name", "engine", "route", "rewrites"),
     [
         (
-            "travel_time",
+            "travel_time",  # two robots, three rooms to patrol: shared among them
             "fast-downward-scheduled",
-            SCHEDULED_ROUTE,
+            FLEET_ROUTE,
             ["travel_time is given for some argument tuples only: move cannot apply where it is undefined"],
         ),
         (
