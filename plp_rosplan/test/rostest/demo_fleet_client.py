@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Checks one run of the two-robot coffee demo (demo.launch robots:=2 stall_robot1:=1): both cups
 are delivered, the two robots' actions overlap in time, robot1's cup detector times out, the
-supervisor replans, and robot2 does the observation robot1 could not.
+supervisor replans, and robot2 does the observation robot1 could not; the monitor follows each
+robot's modules apart (``observe_cup@robot1``).
 
 Private parameter: ~result_timeout (s to wait for the demo's result).
 """
@@ -102,6 +103,17 @@ class FleetDelivery(unittest.TestCase):
             f"robot2 did not observe {cup} after robot1's detector timed out: {later}",
         )
         self.assertFalse(any(r["robot"] == "robot1" and r["name"] == "observe_cup" for r in later))
+
+    def test_the_monitor_follows_each_robot_s_modules_apart(self) -> None:
+        log = Path(rospy.get_param("/plp_demo/out_dir")) / "monitor_log.jsonl"
+        records = [json.loads(line) for line in log.read_text().splitlines() if line.strip()]
+        followed = {(r["execution"].split("#")[0], r["outcome"]) for r in records}
+        # the monitor's own timeout or the dispatcher's failure, whichever it sees first
+        self.assertTrue(
+            {("observe_cup@robot1", "failure"), ("observe_cup@robot1", "timeout")} & followed, followed
+        )
+        self.assertIn(("observe_cup@robot2", "success"), followed)
+        self.assertIn(("grasp_cup@robot2", "success"), followed)
 
 
 if __name__ == "__main__":

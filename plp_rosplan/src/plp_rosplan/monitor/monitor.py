@@ -67,6 +67,11 @@ def shared_exclusive_resources(a: PLP, b: PLP) -> list[str]:
     ]
 
 
+def robot_module(name: str, robot: str) -> str:
+    """How a robot's module is named in reports and execution ids: ``grasp_cup@robot1``."""
+    return f"{name}@{robot}"
+
+
 class Monitor:
     """Follows the executions of every PLP in ``library``; ``record`` receives each ended one."""
 
@@ -85,9 +90,24 @@ class Monitor:
         }
         self.counts: dict[str, int] = {n: 0 for n in library.plps}
         self.digests = {n: file_digest(p) for n, p in library.plps.items()}
+        self.plp_names: dict[str, str] = {}  # a robot's module -> its PLP
+        self.robots: dict[str, str] = {}  # a robot's module -> the robot
 
     def plp(self, name: str) -> PLP:
-        return self.library.plps[name]
+        return self.library.plps[self.plp_names.get(name, name)]
+
+    def follow_robot(self, name: str, robot: str) -> str:
+        """Module ``name`` of ``robot`` followed on its own: its runs, inputs and counts apart from
+        the other robots' (two robots grasp at once without preempting each other).  Returns the
+        name the events of that robot's module go by."""
+        key = robot_module(name, robot)
+        if key not in self.plp_names:
+            self.plp_names[key], self.robots[key] = name, robot
+            glue = self.library.glue_for(name)
+            self.values[key] = ParameterValues(self.plp(name), glue.variable_bindings if glue else ())
+            self.counts[key] = 0
+            self.digests[key] = self.digests[name]
+        return key
 
     # ------------------------------------------------------------ events
 
@@ -98,7 +118,7 @@ class Monitor:
             reports += self.end(name, Outcome.PREEMPTED, now, f"triggered again ({source})")
         plp = self.plp(name)
         self.values[name].start_run(arguments)
-        glue = self.library.glue_for(name)
+        glue = self.library.glue_for(plp.name)
         sent = glue.done_when_sent if glue is not None else None
         tracker = ExecutionTracker(
             plp, self.values[name], self.world, now, self.settings, sent.settle_time if sent else None
@@ -111,7 +131,7 @@ class Monitor:
                 ReportEvent.TRIGGERED, name, execution, now, estimate=tracker.estimate, budget=tracker.budget
             )
         )
-        for alert in self._conflicts(plp):
+        for alert in self._conflicts(plp, name):
             reports.append(self._warn(name, execution, alert, now))
         self.running[name] = execution
         return reports
@@ -167,9 +187,11 @@ class Monitor:
             return []
         return self._handle(name, execution, execution.tracker.changed(now), now)
 
-    def _conflicts(self, plp: PLP) -> list[Alert]:
+    def _conflicts(self, plp: PLP, name: str) -> list[Alert]:
         alerts = []
         for other_name, other in self.running.items():
+            if self._other_robots(name, other_name):
+                continue  # a robot's locks and resources are its own
             other_plp = self.plp(other_name)
             if mutex(plp, other_plp):
                 alerts.append(
@@ -188,6 +210,11 @@ class Monitor:
                     )
                 )
         return alerts
+
+    def _other_robots(self, name: str, other: str) -> bool:
+        """Whether the two modules are per-robot modules of two robots."""
+        ours, theirs = self.robots.get(name), self.robots.get(other)
+        return ours is not None and theirs is not None and ours != theirs
 
     def _handle(
         self, name: str, execution: _Execution, events: list[Alert | Ending], now: float
@@ -213,7 +240,7 @@ class Monitor:
     def _record(self, name: str, execution: _Execution, ending: Ending) -> ExecutionRecord:
         plp, tracker = self.plp(name), execution.tracker
         return ExecutionRecord(
-            plp=name,
+            plp=plp.name,
             execution=execution.id,
             triggered_at=tracker.started_at,
             outcome=ending.outcome,

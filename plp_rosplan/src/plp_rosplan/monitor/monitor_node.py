@@ -12,7 +12,9 @@ Parameters (private): ``~plp_dir`` (if no argument is given), ``~log`` (default
 ``~warn_quantiles`` ([0.9, 0.99]), ``~timeout_quantile`` (0.99), ``~timeout_margin`` (2 s, as the
 generated dispatchers), ``~default_timeout`` (120 s, for a PLP without runtimes), ``~rate`` (10 Hz: time
 checks), ``~action_dispatch_topic`` and
-``~action_feedback_topic`` (``/rosplan_plan_dispatcher/action_dispatch``, ``.../action_feedback``).
+``~action_feedback_topic`` (``/rosplan_plan_dispatcher/action_dispatch``, ``.../action_feedback``),
+``~robots`` (the robots' objects, separated by spaces: each per-robot module whose glue places it in
+its robot's namespace is followed once per robot, in that namespace, as ``grasp_cup@robot1``).
 """
 
 from __future__ import annotations
@@ -34,14 +36,15 @@ from plp_rosplan.compiler.compilation import compile_library
 from plp_rosplan.compiler.mapping import mappings
 from plp_rosplan.monitor.execution_report import Report, ReportEvent, report_fields
 from plp_rosplan.monitor.log import ExecutionLog, ExecutionRecord
-from plp_rosplan.monitor.monitor import Monitor
+from plp_rosplan.monitor.monitor import Monitor, robot_module
 from plp_rosplan.monitor.tracker import Outcome, TrackerSettings
-from plp_rosplan.monitor.watch import Watch, arguments, dispatched_arguments, is_stop, watch
+from plp_rosplan.monitor.watch import Watch, arguments, dispatched_arguments, is_stop, robot_watches
 from plp_rosplan.msg import PLPExecutionReport
 from plp_rosplan.plans.plan_model import FAILURE_MODE, FAILURE_REASON, UNCONFIRMED
 from plp_rosplan.plp.diagnostics import PLPError
 from plp_rosplan.plp.glue import Channel, ChannelKind, MessagePart
 from plp_rosplan.plp.library_loader import Library, load_library
+from plp_rosplan.plp.robot_scope import dispatched_robot
 from plp_rosplan.ros_node_support import ACTION_DISPATCH_TOPIC, ACTION_FEEDBACK_TOPIC, param, private_name
 from plp_rosplan.runs.message_types import MessageTypeError
 from plp_rosplan.runs.termination import TimeoutPolicy
@@ -62,7 +65,7 @@ class MonitorNode:
         self.publisher = rospy.Publisher(
             private_name(param("report_topic", "reports")), PLPExecutionReport, queue_size=100
         )
-        self.watches = {name: watch(plp, library.glue_for(name)) for name, plp in library.plps.items()}
+        self.watches = self._robot_watches(library, robots_parameter())
         self.pending: dict[str, dict] = {}
         self.goal_ids: dict[str, str] = {}
         self.dispatched: OrderedDict[int, tuple[str, dict[str, str]]] = OrderedDict()
@@ -81,6 +84,21 @@ class MonitorNode:
         rospy.on_shutdown(self._on_shutdown)
 
     # ------------------------------------------------------------ wiring
+
+    def _robot_watches(self, library: Library, robots: list[str]) -> dict[str, Watch]:
+        """The watches by the name the monitor follows each module under (``grasp_cup@robot1``
+        for a robot's module)."""
+        watches = {}
+        for name, robot, watched in robot_watches(library, robots):
+            watches[self.monitor.follow_robot(name, robot) if robot else name] = watched
+        return watches
+
+    def _followed(self, name: str, dispatch: dict[str, str], pddl_parameters: dict[str, str]) -> str:
+        """The module a dispatched action runs: its robot's when the monitor follows robots."""
+        pddl_keys = {plp_name: pddl_name for pddl_name, plp_name in pddl_parameters.items()}
+        robot = dispatched_robot(self.monitor.plp(name), pddl_keys, dispatch)
+        key = robot_module(name, robot) if robot else name
+        return key if key in self.watches else name
 
     @staticmethod
     def _action_names(library: Library) -> dict[str, tuple[str, dict[str, str]]]:
@@ -113,7 +131,7 @@ class MonitorNode:
 
     def _types(self, name: str, channel: Channel):
         try:
-            glue = self.monitor.library.glue_for(name)
+            glue = self.monitor.library.glue_for(self.monitor.plp(name).name)
             return channel_types(glue, channel) if glue is not None else None
         except MessageTypeError as error:
             rospy.logwarn(f"plp_monitor: {name}: {channel.name} is not watched: {error}")
@@ -262,7 +280,8 @@ class MonitorNode:
         if entry is None:
             return
         action, dispatch = entry
-        name, pddl_parameters = self.actions[action]
+        plp_name, pddl_parameters = self.actions[action]
+        name = self._followed(plp_name, dispatch, pddl_parameters)
         info = {kv.key: kv.value for kv in message.information}
         now, source = rospy.get_time(), f"dispatcher action {message.action_id}"
         if message.status == ActionFeedback.ACTION_ENABLED:
@@ -315,6 +334,13 @@ class MonitorNode:
     def _on_shutdown(self) -> None:
         with self.lock:
             self.monitor.stop(rospy.get_time())
+
+
+def robots_parameter() -> list[str]:
+    """``~robots``: the robots' objects (a list, or names separated by spaces or commas)."""
+    value = param("robots", "")
+    names = value if isinstance(value, list) else str(value).replace(",", " ").split()
+    return [str(name) for name in names]
 
 
 def settings_from_parameters() -> TrackerSettings:

@@ -12,13 +12,15 @@ a script that calls the service directly goes unseen.  Likewise values in a serv
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
 from plp_rosplan.plp.evaluation import Environment, EvaluationError, evaluate, read_path
 from plp_rosplan.plp.glue import Channel, ChannelCall, Glue
+from plp_rosplan.plp.library_loader import Library
 from plp_rosplan.plp.plp_model import PLP, Parameter
+from plp_rosplan.plp.robot_scope import for_robot, is_templated, robot_parameter
 from plp_rosplan.runs.transports import transport
 from plp_rosplan.runs.wiring import Route, Trigger, Wiring, wire
 
@@ -56,6 +58,20 @@ def watch(plp: PLP, glue: Glue | None) -> Watch:
     ):
         stop = None
     return Watch(plp, wiring, seen, unseen, stop)
+
+
+def robot_watches(library: Library, robots: Sequence[str]) -> list[tuple[str, str | None, Watch]]:
+    """(PLP, robot, watch) for every module to follow: a per-robot PLP whose glue places its module
+    in the robot's namespace once per robot of ``robots``, on that robot's channels; any other
+    once, with no robot."""
+    found: list[tuple[str, str | None, Watch]] = []
+    for name, plp in library.plps.items():
+        glue = library.glue_for(name)
+        if robots and glue is not None and robot_parameter(plp) is not None and is_templated(glue):
+            found += [(name, robot, watch(plp, for_robot(glue, robot))) for robot in robots]
+        else:
+            found.append((name, None, watch(plp, glue)))
+    return found
 
 
 def is_stop(stop: ChannelCall | None, channel: Channel, message: Any) -> bool:
