@@ -40,6 +40,8 @@
 
   <!-- the fleet's per-robot dispatchers are started with each robot's modules (fleet_world.launch);
        the monitor follows each robot's modules in the robot's namespace -->
+  <param if="$(eval int(arg('robots')) > 1)" name="/plp_monitor/robots"
+         value="$(eval ' '.join('robot' + str(number) for number in range(1, int(arg('robots')) + 1)))"/>
   <include file="$(find plp_rosplan)/launch/plp_system.launch">
     <arg name="domain_path" value="$(arg domain_path)"/>
     <arg name="problem_path" value="$(arg problem_path)"/>
@@ -48,7 +50,6 @@
     <arg name="persist_path" value="$(arg persist_path)"/>
     <arg name="dispatchers_launch" value="$(arg dispatchers_launch)"/>
     <arg name="monitor_log" value="$(arg monitor_log)"/>
-    <arg name="monitor_robots" value="$(eval ' '.join('robot' + str(number) for number in range(1, int(arg('robots')) + 1)) if int(arg('robots')) > 1 else '')"/>
     <arg name="max_attempts" value="8"/>
     <!-- a plan for this building is found in about 2 s; a problem without a plan must not cost
          the demo a minute -->

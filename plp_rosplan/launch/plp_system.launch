@@ -14,7 +14,6 @@
   <arg name="dispatchers_launch" doc="plp generate's dispatchers.launch"/>
   <arg name="monitor" default="true" doc="true: start plp_monitor on the library's PLPs"/>
   <arg name="monitor_log" doc="the monitor's JSON-lines log"/>
-  <arg name="monitor_robots" default="" doc="the robots' objects, separated by spaces, whose per-robot modules the monitor follows in their namespaces"/>
   <arg name="max_attempts" default="10" doc="planning attempts the supervisor makes before it gives up"/>
   <arg name="planner_timeout" default="60" doc="seconds the planner may take for one attempt"/>
   <arg name="service_wait" default="5" doc="seconds a dispatcher waits for its module's service or action server at each action"/>
@@ -37,7 +36,6 @@
   <include file="$(arg dispatchers_launch)">
     <arg name="monitor" value="$(arg monitor)"/>
     <arg name="monitor_log" value="$(arg monitor_log)"/>
-    <arg name="monitor_robots" value="$(arg monitor_robots)"/>
     <arg name="service_wait" value="$(arg service_wait)"/>
   </include>
 </launch>

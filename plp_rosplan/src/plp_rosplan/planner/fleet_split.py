@@ -1,15 +1,17 @@
 """A fleet's temporal problem planned per robot: goals assigned, each robot's part planned alone, merged.
 
 Planning the whole fleet at once minimises the summed cost, and the schedule of that plan lasts as
-long as its busiest robot's queue.  Here ``fleet_assignment`` gives each goal to an agent; every
-agent with goals gets its own problem (the same state without the other agents and what names
-them, and its goals), planned at the same time as the others' (each search is its own process).
-The agents' plans are put one after the other and run through the full problem as one sequential
-plan: every condition must hold in the state the steps before leave, and the whole goal at the
-end, or the split is given up and the caller plans the problem as a whole.  Shared facts (a cup,
-a door) are what the merged plan is checked against; ``schedule`` then orders only the steps that
-touch the same facts, so the robots' plans run side by side.
-"""
+long as its busiest robot's queue.  Here ``fleet_assignment`` gives each goal to an agent.  An agent
+with one goal keeps the plan its single-goal search found; one with several gets its own problem
+(the same state without the other agents and what names them, and its goals), planned at the same
+time as the others' (each search is its own process).  Goals that no agent reaches alone (one
+robot's camera and another's arm) are planned for the whole fleet afterwards, from the state the
+agents' parts leave and keeping their goals.  The plans are put one after the other and run
+through the full problem as one sequential plan: every condition must hold in the state the steps
+before leave, and the whole goal at the end, or the split is given up and the caller plans the
+problem as a whole.  Shared facts (a cup, a door) are what the merged plan is checked against;
+``schedule`` then orders only the steps that touch the same facts, so the robots' plans run side
+by side."""
 
 from __future__ import annotations
 

@@ -115,7 +115,6 @@ def test_the_launch_file_starts_every_dispatcher_with_rosplan_defaults(tmp_path)
         "report_topic",
         "action_dispatch_topic",
         "action_feedback_topic",
-        "robots",
     }
 
 
