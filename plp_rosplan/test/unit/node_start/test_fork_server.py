@@ -406,3 +406,20 @@ def test_a_long_or_unusual_server_name_still_makes_a_short_socket_address():
         assert "/" not in file_name and len(file_name) < 40
         assert len(server_link.address(12345, name).encode()) < 108
     assert server_link.socket_file("a/b") != server_link.socket_file("a/c")
+
+
+def test_a_killed_server_loses_no_running_node_nor_its_exit_status(folder):
+    script = folder.start("wait")
+    node = _first_line(script)
+    server = node["ppid"]  # the forked node shows the server's command line too
+    assert server in _server_pids(folder.server)
+    os.kill(server, signal.SIGKILL)
+    _wait_until(lambda: server not in _server_pids(folder.server), "the killed server is still there")
+    assert Path(f"/proc/{node['pid']}").exists(), "the node died with its server"
+    script.send_signal(signal.SIGINT)
+    out, _ = script.communicate(timeout=30)
+    assert out.splitlines() == ["interrupted"]
+    assert script.returncode == 3, "the node's own exit status reached its script"
+    later = folder.run("0")[1]
+    assert later["ppid"] != server
+    assert later["ppid"] in _server_pids(folder.server), "the next node was forked by a fresh server"
