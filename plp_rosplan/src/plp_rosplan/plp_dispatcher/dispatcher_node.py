@@ -13,23 +13,35 @@ Node parameters (private; the launch file of ``plp generate`` sets them):
 (/rosplan_parsing_interface/complete_plan, EsterelPlan or CompletePlan), ``~tick_rate`` (10 Hz),
 ``~service_wait`` (5 s to wait for a module's service or action server before failing),
 ``~timeout_quantile``, ``~timeout_floor``, ``~default_timeout`` (override the generated file),
-``~robot`` (the robot whose per-robot PLPs the dispatchers drive).
+``~robot`` (the robot whose per-robot PLPs the dispatchers drive), ``~journal`` (the restart
+journal of the actions the node enabled and has not finished,
+:mod:`~plp_rosplan.plp_dispatcher.restart_journal`; default
+``$ROS_HOME/plp_dispatchers/NODE.json``, with the node's full name; empty: none).
+
+A node started again after it was killed (roslaunch respawns it) reports each action its journal
+holds ACTION_FAILED, "the dispatcher was restarted", once something other than the PLP monitor
+listens for the feedback, so that the plan dispatcher moves on and the supervisor replans.
 """
 
 from __future__ import annotations
 
+import functools
 import runpy
 import sys
+import threading
 from collections.abc import Mapping
+from pathlib import Path
 from typing import Any
 
 import genpy
+import rospkg
 import rospy
 from rosplan_dispatch_msgs.msg import ActionDispatch
 
 from plp_rosplan.kb.kb_client import KnowledgeBaseClient
 from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE
 from plp_rosplan.planning.nodes.message_conversion import action_of
+from plp_rosplan.plans.plan_model import CANCEL_ACTION, PlanAction
 from plp_rosplan.plp.glue import Channel, MessagePart
 from plp_rosplan.plp_dispatcher.configure import (
     CONFIGURATION_ERRORS,
@@ -41,6 +53,13 @@ from plp_rosplan.plp_dispatcher.configure import (
     read_dispatcher_file,
 )
 from plp_rosplan.plp_dispatcher.fleet_dispatch import OutOfServiceOnTimeout, serves
+from plp_rosplan.plp_dispatcher.restart_journal import (
+    RESTARTED_MODE,
+    RESTARTED_REASON,
+    JournalError,
+    JournalingPlanner,
+    RestartJournal,
+)
 from plp_rosplan.plp_dispatcher.ros_ports import (
     Events,
     RosClock,
@@ -50,6 +69,7 @@ from plp_rosplan.plp_dispatcher.ros_ports import (
     RosMessageStore,
     RosModule,
     RosPlanner,
+    feedback_listeners,
     plan_actions,
 )
 from plp_rosplan.plp_dispatcher.runtime import DispatcherRuntime, PlannerPort
@@ -88,7 +108,36 @@ class _Ticker:
                 events.put(runtime.tick)
 
 
-def _start(config: Configuration, parameters: Mapping[str, Any], ticker: _Ticker) -> DispatcherRuntime:
+class _Hosted:
+    """A started dispatcher: its name in the journal, its queue, its runtime and its feedback."""
+
+    def __init__(self, name: str, events: Events, runtime: DispatcherRuntime, feedback: RosPlanner):
+        self.name, self.events, self.runtime, self.feedback = name, events, runtime, feedback
+
+
+def _open_journal(parameters: Mapping[str, Any]) -> RestartJournal | None:
+    default = (
+        Path(rospkg.get_ros_home())
+        / "plp_dispatchers"
+        / (rospy.get_name().strip("/").replace("/", "__") + ".json")
+    )
+    path = str(parameters.get("journal", default))
+    if not path:
+        return None
+    try:
+        return RestartJournal(Path(path), str(rospy.get_param("/run_id", "")), rospy.logerr)
+    except JournalError as error:
+        rospy.logerr(f"{rospy.get_name()}: {error}; running without a restart journal")
+        return None
+
+
+def _start(
+    name: str,
+    config: Configuration,
+    parameters: Mapping[str, Any],
+    ticker: _Ticker,
+    journal: RestartJournal | None,
+) -> _Hosted:
     """Connects one configured dispatcher; ``parameters``: the node's private parameters."""
     events = Events()
     client = KnowledgeBaseClient(str(parameters.get("knowledge_base", KNOWLEDGE_BASE_NODE)))
@@ -96,10 +145,11 @@ def _start(config: Configuration, parameters: Mapping[str, Any], ticker: _Ticker
         [config.wiring.stop.channel] if config.wiring.stop is not None else []
     )
     module = RosModule(sent, dict(config.types), events, float(parameters.get("service_wait", 5.0)))
-    planner: PlannerPort = RosPlanner(
+    feedback = RosPlanner(
         private_name(str(parameters.get("action_feedback_topic", ACTION_FEEDBACK_TOPIC))),
         str(parameters.get("replan_service", REQUEST_REPLAN_SERVICE)),
     )
+    planner: PlannerPort = feedback if journal is None else JournalingPlanner(feedback, journal, name)
     kb, store = RosKnowledgeBase(client), RosMessageStore(client)
     robot = config.robot
     if robot:
@@ -123,9 +173,19 @@ def _start(config: Configuration, parameters: Mapping[str, Any], ticker: _Ticker
     )
     module.runtime = runtime
 
+    def cancelled(action: PlanAction) -> None:
+        runtime.on_dispatch(action)
+        running = runtime.running
+        if journal is not None and (
+            running is None or (running.action_id, running.plan_id) != (action.action_id, action.plan_id)
+        ):
+            journal.remove(name, action)  # a cancelled run ends without feedback
+
     def dispatched(message: ActionDispatch) -> None:
         action = action_of(message)
-        if serves(config.plp, config.binding.action, config.binding.pddl_keys, robot, action):
+        if action.name == CANCEL_ACTION:
+            events.put(lambda: cancelled(action))
+        elif serves(config.plp, config.binding.action, config.binding.pddl_keys, robot, action):
             events.put(lambda: runtime.on_dispatch(action))
 
     rospy.Subscriber(
@@ -155,7 +215,41 @@ def _start(config: Configuration, parameters: Mapping[str, Any], ticker: _Ticker
 
         rospy.Subscriber(channel.name, config.types[channel].handle, received, queue_size=10)
     ticker.add(events, runtime)
-    return runtime
+    return _Hosted(name, events, runtime, feedback)
+
+
+def _fail_interrupted(runtime: DispatcherRuntime, action: PlanAction) -> None:
+    runtime.fail_interrupted(action, RESTARTED_REASON, RESTARTED_MODE)
+
+
+def _report_interrupted(journal: RestartJournal | None, hosted: list[_Hosted]) -> None:
+    """Fails the actions a killed predecessor of this node left unfinished, once something other
+    than the PLP monitor listens for feedback (the plan dispatcher may be starting too)."""
+    if journal is None:
+        return
+    loaded = journal.load()
+    for problem in loaded.problems:
+        rospy.logerr(f"{rospy.get_name()}: restart journal: {problem}")
+    if not loaded.entries:
+        return
+    by_name = {h.name: h for h in hosted}
+    for entry in loaded.entries:
+        if entry.dispatcher not in by_name:
+            rospy.logerr(
+                f"{rospy.get_name()}: the journal names action {entry.action.action_id} {entry.action} "
+                f"of {entry.dispatcher}, which this node no longer runs: not reported"
+            )
+            journal.remove(entry.dispatcher, entry.action)
+
+    def report() -> None:
+        while not rospy.is_shutdown() and not any(feedback_listeners(h.feedback.publisher) for h in hosted):
+            rospy.sleep(0.1)
+        for entry in loaded.entries:
+            target = by_name.get(entry.dispatcher)
+            if target is not None:
+                target.events.put(functools.partial(_fail_interrupted, target.runtime, entry.action))
+
+    threading.Thread(target=report, name="plp_dispatcher_restart", daemon=True).start()
 
 
 def _announce(label: str, config: Configuration) -> None:
@@ -178,8 +272,10 @@ def run_dispatcher(dispatcher: DispatcherFile) -> None:
     except CONFIGURATION_ERRORS as error:
         rospy.logfatal(f"{node}: cannot start the dispatcher of {dispatcher.plp}:\n{error}")
         sys.exit(1)
-    _start(config, parameters, _Ticker(parameters))
+    journal = _open_journal(parameters)
+    hosted = _start(dispatcher.node_name, config, parameters, _Ticker(parameters), journal)
     _announce(node, config)
+    _report_interrupted(journal, [hosted])
     rospy.spin()
 
 
@@ -216,16 +312,19 @@ def run_hosted_files() -> None:
             rospy.logfatal(f"{node}: {error}")
     configurations = configure_all([f.settings(parameters.get, robot) for f in files])
     running: list[str] = []
+    hosted: list[_Hosted] = []
     ticker = _Ticker(parameters)
+    journal = _open_journal(parameters)
     for dispatcher, config in zip(files, configurations):
         label = f"{node}/{dispatcher.node_name}"
         if isinstance(config, Exception):
             rospy.logfatal(f"{label}: cannot start the dispatcher of {dispatcher.plp}:\n{config}")
             continue
-        _start(config, parameters, ticker)
+        hosted.append(_start(dispatcher.node_name, config, parameters, ticker, journal))
         _announce(label, config)
         running.append(dispatcher.node_name)
     if not running:
         sys.exit(1)
+    _report_interrupted(journal, hosted)
     rospy.set_param("~dispatchers", running)
     rospy.spin()

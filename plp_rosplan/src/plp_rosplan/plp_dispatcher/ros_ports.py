@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import queue
 import threading
+import time
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -178,6 +179,7 @@ class RosModule:
         self.runtime: DispatcherRuntime | None = None
         self._endpoints: dict[Channel, Any] = {}
         self._goals = GoalGate()
+        self._latest_goal: dict[Channel, int] = {}  # channel -> ticket of the goal last sent on it
         for channel in sent:
             channel_types = types.get(channel)
             if channel_types is None:
@@ -220,7 +222,10 @@ class RosModule:
             self._deliver(lambda runtime: runtime.on_module_end(channel, end, None, ticket))
             return
 
+        finished = threading.Event()
+
         def done(state: int, result: Any) -> None:
+            finished.set()
             text = client.get_goal_status_text()
             name = _STATE_NAMES.get(state, str(state))
             end = ModuleEnd(
@@ -232,7 +237,33 @@ class RosModule:
         def feedback(message: Any) -> None:
             self._deliver(lambda runtime: runtime.on_message(channel, MessagePart.FEEDBACK, message))
 
-        self._goals.send(channel, ticket, lambda: client.send_goal(goal, done_cb=done, feedback_cb=feedback))
+        if self._goals.send(
+            channel, ticket, lambda: client.send_goal(goal, done_cb=done, feedback_cb=feedback)
+        ):
+            self._latest_goal[channel] = ticket
+            self._watch_server(channel, client, ticket, finished)
+
+    def _watch_server(
+        self, channel: Channel, client: actionlib.SimpleActionClient, ticket: int, finished: threading.Event
+    ) -> None:
+        """Fails the goal when its action server falls silent: a server publishes its goals'
+        status several times a second, and one whose node died (killed, crashed) never answers
+        the goal, which would leave the run to its timeout, or to none."""
+        last, heard = None, time.monotonic()
+        while not finished.wait(0.2) and self._latest_goal.get(channel) == ticket and not rospy.is_shutdown():
+            status = client.action_client.last_status_msg
+            if status is not last:
+                last, heard = status, time.monotonic()
+            elif time.monotonic() - heard > SERVER_SILENCE:
+                break
+        else:
+            return
+        end = ModuleEnd(
+            False,
+            f"action server {channel.name} sent no goal status for {SERVER_SILENCE:g} s while the goal "
+            "was active: its node has ended",
+        )
+        self._deliver(lambda runtime: runtime.on_module_end(channel, end, None, ticket))
 
     def cancel_goal(self, channel: Channel) -> None:
         self._goals.cancel(channel, self._endpoints[channel].cancel_goal)
@@ -248,7 +279,18 @@ class RosModule:
         return sum(1 for c in connections if _node_base_name(getattr(c, "endpoint_id", "")) != MONITOR_NODE)
 
 
+# Seconds without a status message from an action server, while a goal is active, after which its
+# node is taken for dead (actionlib servers publish status at 5 Hz by default).
+SERVER_SILENCE = 3.0
+
 MONITOR_NODE = "plp_monitor"  # the PLP monitor's node name, as plp_rosplan's launch files give it
+
+
+def feedback_listeners(publisher: rospy.Publisher) -> int:
+    """The nodes connected to a feedback publisher, but the PLP monitor: it hears feedback too,
+    and a feedback only it heard would reach no plan dispatcher."""
+    connections = list(getattr(publisher.impl, "connections", ()))
+    return sum(1 for c in connections if _node_base_name(getattr(c, "endpoint_id", "")) != MONITOR_NODE)
 
 
 def _node_base_name(name: str) -> str:

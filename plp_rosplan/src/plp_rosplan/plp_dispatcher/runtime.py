@@ -232,6 +232,27 @@ class DispatcherRuntime:
                 return
             self._conclude(run, run.monitor.check(self._world(run), now))
 
+    def fail_interrupted(self, action: PlanAction, reason: str, mode: str) -> None:
+        """An action an earlier process of this dispatcher enabled and never finished (it was
+        killed): its at-start effects are undone, as for any failed run, and it is reported
+        failed with ``reason``, so that the plan dispatcher moves on and the plan is made again
+        from a knowledge base that does not hold the interrupted action's start."""
+        with self._lock:
+            try:
+                details = self.kb.operator(action.name)
+            except KnowledgeBaseError as error:
+                details = None
+                self.log.error(f"{self.plp.name}: cannot read the operator '{action.name}': {error}")
+            if details is not None:
+                try:
+                    started = ActionEffects(details, self._labels).at_start(action.bindings)
+                except ValueError as error:
+                    self.log.error(f"{self.plp.name}: cannot undo the at-start effects of {action}: {error}")
+                else:
+                    self._update_kb(undo(started), f"undoing the at-start effects of {action}")
+            self.log.warn(f"{self.plp.name}: action {action.action_id} {action} failed: {reason}")
+            self.planner.feedback(action, FeedbackStatus.FAILED, _information(reason, mode))
+
     # ------------------------------------------------------------ dispatch
 
     def _dispatch(self, action: PlanAction) -> None:
