@@ -11,6 +11,12 @@ A line (keys in this order; ``format`` names the version of this layout)::
 
 Lines are appended and flushed one at a time, so a monitor that is killed loses only the executions
 still running.  ``triggered_at`` is in seconds of the ROS clock; ``runtime`` in seconds.
+
+A monitor started again on the same log (roslaunch respawns it) first reads what is there
+(:meth:`ExecutionLog.resume`): each module's executions go on being numbered after the last one
+logged, so no execution id is given twice and the statistics read from the log count each run once.
+A last line cut short by a kill while it was written is removed (it holds no whole record), so the
+next record starts on a line of its own; a bad line elsewhere is reported and left in place.
 """
 
 from __future__ import annotations
@@ -108,12 +114,66 @@ class ExecutionRecord:
         )
 
 
+@dataclass(frozen=True)
+class LogSummary:
+    """What a log already holds: per module, the number of its last logged execution and how many
+    ended in each outcome; and the lines that could not be read."""
+
+    last_execution: Mapping[str, int] = field(default_factory=dict)
+    outcomes: Mapping[str, Mapping[Outcome, int]] = field(default_factory=dict)
+    problems: tuple[str, ...] = ()
+
+    def describe(self) -> str:
+        if not self.outcomes:
+            return "no executions logged yet"
+        return "; ".join(
+            f"{plp}: " + ", ".join(f"{count} {outcome.value}" for outcome, count in sorted(counts.items()))
+            for plp, counts in sorted(self.outcomes.items())
+        )
+
+
+def execution_number(record: ExecutionRecord) -> int:
+    """The N of an execution id ``PLP#N`` (0 when the id has another form)."""
+    _, sep, number = record.execution.rpartition("#")
+    return int(number) if sep and number.isdigit() else 0
+
+
 class ExecutionLog:
     """Appends records to a JSON lines file (its folder is created if needed)."""
 
     def __init__(self, path: str | Path):
         self.path = Path(path).expanduser()
         self.path.parent.mkdir(parents=True, exist_ok=True)
+
+    def resume(self) -> LogSummary:
+        """Reads the records already logged, removing a last line cut short, before any append."""
+        try:
+            data = self.path.read_bytes()
+        except FileNotFoundError:
+            return LogSummary()
+        problems: list[str] = []
+        whole = data.rfind(b"\n") + 1
+        if whole < len(data):
+            with self.path.open("r+b") as stream:
+                stream.truncate(whole)
+            problems.append(
+                f"{self.path}: the last line was cut short ({len(data) - whole} bytes, the monitor was "
+                "stopped while writing it): removed"
+            )
+        last: dict[str, int] = {}
+        outcomes: dict[str, dict[Outcome, int]] = {}
+        for number, line in enumerate(data[:whole].decode("utf-8", errors="replace").splitlines(), start=1):
+            if not line.strip():
+                continue
+            try:
+                record = parse_line(line, self.path, number)
+            except LogError as error:
+                problems.append(f"{error}; skipped")
+                continue
+            last[record.plp] = max(last.get(record.plp, 0), execution_number(record))
+            counts = outcomes.setdefault(record.plp, {})
+            counts[record.outcome] = counts.get(record.outcome, 0) + 1
+        return LogSummary(last, outcomes, tuple(problems))
 
     def append(self, record: ExecutionRecord) -> None:
         line = json.dumps(record.to_json(), ensure_ascii=False, allow_nan=False)
@@ -131,14 +191,16 @@ def read_log(path: str | Path) -> Iterator[ExecutionRecord]:
         raise LogError(f"{path}: cannot read the execution log: {error.strerror}") from None
     with stream:
         for number, line in enumerate(stream, start=1):
-            if not line.strip():
-                continue
-            try:
-                yield ExecutionRecord.from_json(json.loads(line))
-            except json.JSONDecodeError as error:
-                raise LogError(f"{path}:{number}: not JSON: {error.msg} (column {error.colno})") from None
-            except (KeyError, TypeError, ValueError, AttributeError, DistributionError) as error:
-                what = f"missing key {error}" if isinstance(error, KeyError) else str(error)
-                raise LogError(
-                    f"{path}:{number}: not an execution record of the PLP monitor: {what}"
-                ) from None
+            if line.strip():
+                yield parse_line(line, path, number)
+
+
+def parse_line(line: str, path: Path, number: int) -> ExecutionRecord:
+    """The record of line ``number`` of the log ``path``; raises :class:`LogError` naming both."""
+    try:
+        return ExecutionRecord.from_json(json.loads(line))
+    except json.JSONDecodeError as error:
+        raise LogError(f"{path}:{number}: not JSON: {error.msg} (column {error.colno})") from None
+    except (KeyError, TypeError, ValueError, AttributeError, DistributionError) as error:
+        what = f"missing key {error}" if isinstance(error, KeyError) else str(error)
+        raise LogError(f"{path}:{number}: not an execution record of the PLP monitor: {what}") from None

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from plp_rosplan.monitor.execution_report import Report, ReportEvent, show
-from plp_rosplan.monitor.log import ExecutionRecord, LoggedWarning
+from plp_rosplan.monitor.log import ExecutionRecord, LoggedWarning, LogSummary
 from plp_rosplan.monitor.tracker import Alert, Ending, ExecutionTracker, Outcome, TrackerSettings, WarningKind
 from plp_rosplan.plp.conditions import World
 from plp_rosplan.plp.library_loader import Library
@@ -88,6 +88,13 @@ class Monitor:
 
     def plp(self, name: str) -> PLP:
         return self.library.plps[name]
+
+    def resume(self, summary: LogSummary) -> None:
+        """Goes on from what the log already holds: each module's executions are numbered after
+        its last logged one (a respawned monitor must not give an id twice)."""
+        for name, last in summary.last_execution.items():
+            if name in self.counts:
+                self.counts[name] = max(self.counts[name], last)
 
     # ------------------------------------------------------------ events
 

@@ -13,6 +13,9 @@ Parameters (private): ``~plp_dir`` (if no argument is given), ``~log`` (default
 generated dispatchers), ``~default_timeout`` (120 s, for a PLP without runtimes), ``~rate`` (10 Hz: time
 checks), ``~action_dispatch_topic`` and
 ``~action_feedback_topic`` (``/rosplan_plan_dispatcher/action_dispatch``, ``.../action_feedback``).
+
+Started again on the same log (roslaunch respawns it), it reads the log first and goes on numbering
+each module's executions after the last one logged (:meth:`ExecutionLog.resume`).
 """
 
 from __future__ import annotations
@@ -33,7 +36,7 @@ from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 from plp_rosplan.compiler.compilation import compile_library
 from plp_rosplan.compiler.mapping import mappings
 from plp_rosplan.monitor.execution_report import Report, ReportEvent, report_fields
-from plp_rosplan.monitor.log import ExecutionLog, ExecutionRecord
+from plp_rosplan.monitor.log import ExecutionLog, ExecutionRecord, LogSummary
 from plp_rosplan.monitor.monitor import Monitor
 from plp_rosplan.monitor.tracker import Outcome, TrackerSettings
 from plp_rosplan.monitor.watch import Watch, arguments, dispatched_arguments, is_stop, watch
@@ -343,6 +346,16 @@ def main(argv: list[str] | None = None) -> None:
         rospy.logfatal(f"plp_monitor: the PLPs in {plp_dir} do not load:\n{error}")
         sys.exit(1)
     log = ExecutionLog(param("log", os.path.join(rospkg.get_ros_home(), "plp_monitor.jsonl")))
-    MonitorNode(library, log, settings_from_parameters())
-    rospy.loginfo(f"plp_monitor: watching {', '.join(sorted(library.plps))}; log {log.path}")
+    try:
+        summary = log.resume()
+    except OSError as error:
+        rospy.logerr(f"plp_monitor: cannot read the log {log.path} ({error.strerror}): numbering from 1")
+        summary = LogSummary()
+    for problem in summary.problems:
+        rospy.logwarn(f"plp_monitor: {problem}")
+    node = MonitorNode(library, log, settings_from_parameters())
+    node.monitor.resume(summary)
+    rospy.loginfo(
+        f"plp_monitor: watching {', '.join(sorted(library.plps))}; log {log.path} ({summary.describe()})"
+    )
     rospy.spin()

@@ -84,3 +84,52 @@ def test_a_bad_outcome_or_runtime_is_refused(tmp_path):
 def test_a_missing_log_is_named(tmp_path):
     with pytest.raises(LogError, match="cannot read the execution log"):
         list(read_log(tmp_path / "nothing.jsonl"))
+
+
+def test_a_resumed_log_gives_each_module_its_last_execution_and_outcome_counts(tmp_path):
+    log = ExecutionLog(tmp_path / "runs.jsonl")
+    for item in (record(1), record(2, Outcome.FAILURE), record(3)):
+        log.append(item)
+    summary = ExecutionLog(log.path).resume()
+    assert summary.last_execution == {"toy_place": 3}
+    assert summary.outcomes == {"toy_place": {Outcome.SUCCESS: 2, Outcome.FAILURE: 1}}
+    assert summary.problems == ()
+    assert summary.describe() == "toy_place: 1 failure, 2 success"
+
+
+def test_a_last_line_cut_short_by_a_kill_is_removed_and_the_next_record_has_its_own_line(tmp_path):
+    log = ExecutionLog(tmp_path / "runs.jsonl")
+    log.append(record(1))
+    whole = log.path.read_bytes()
+    with log.path.open("ab") as stream:
+        stream.write(json.dumps(record(2).to_json()).encode()[:40])  # killed mid-write
+    resumed = ExecutionLog(log.path)
+    summary = resumed.resume()
+    assert summary.last_execution == {"toy_place": 1}
+    [problem] = summary.problems
+    assert problem.startswith(f"{log.path}: the last line was cut short (40 bytes")
+    assert log.path.read_bytes() == whole
+    resumed.append(record(2))
+    assert list(read_log(log.path)) == [record(1), record(2)]
+
+
+def test_a_bad_line_inside_the_log_is_reported_and_kept(tmp_path):
+    log = ExecutionLog(tmp_path / "runs.jsonl")
+    log.append(record(1))
+    with log.path.open("a") as stream:
+        stream.write("not json\n")
+    log.append(record(4))
+    summary = ExecutionLog(log.path).resume()
+    assert summary.last_execution == {"toy_place": 4}
+    [problem] = summary.problems
+    assert problem.startswith(f"{log.path}:2: not JSON") and problem.endswith("; skipped")
+    assert "not json" in log.path.read_text()
+
+
+def test_a_missing_log_resumes_empty(tmp_path):
+    summary = ExecutionLog(tmp_path / "none.jsonl").resume()
+    assert (dict(summary.last_execution), summary.problems, summary.describe()) == (
+        {},
+        (),
+        "no executions logged yet",
+    )

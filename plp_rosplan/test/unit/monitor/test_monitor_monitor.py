@@ -6,6 +6,7 @@ import math
 import pytest
 
 from plp_rosplan.monitor.execution_report import ReportEvent, report_fields
+from plp_rosplan.monitor.log import ExecutionLog, read_log
 from plp_rosplan.monitor.monitor import Monitor, mutex, shared_exclusive_resources
 from plp_rosplan.monitor.tracker import Outcome, WarningKind
 from plp_rosplan.runs.truth import NoFacts
@@ -148,3 +149,18 @@ def test_report_fields_of_a_range_a_warning_and_an_end(monitor):
     fields = report_fields(ended)
     assert (fields["outcome"], fields["elapsed"], fields["failure_mode"]) == ("timeout", 8.0, "")
     assert fields["message"] == "toy_look#1 ended: timeout after 8.00 s: no end"
+
+
+def test_a_resumed_monitor_numbers_executions_after_the_last_logged(library, logged, tmp_path):
+    log = ExecutionLog(tmp_path / "runs.jsonl")
+    first = Monitor(library, NoFacts(), log.append)
+    for now in (1.0, 3.0):
+        start(first, "toy_place", now, spot="table")
+        first.end("toy_place", Outcome.SUCCESS, now + 1.0, "done")
+    respawned = Monitor(library, NoFacts(), log.append)
+    respawned.resume(ExecutionLog(log.path).resume())
+    reports = start(respawned, "toy_place", 10.0, spot="table")
+    assert reports[0].execution == "toy_place#3"
+    respawned.end("toy_place", Outcome.FAILURE, 11.0, "dropped")
+    assert [r.execution for r in read_log(log.path)] == ["toy_place#1", "toy_place#2", "toy_place#3"]
+    assert start(respawned, "toy_look", 12.0, area="kitchen")[0].execution == "toy_look#1"
