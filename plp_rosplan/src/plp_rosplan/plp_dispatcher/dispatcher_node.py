@@ -58,6 +58,7 @@ from plp_rosplan.plp_dispatcher.restart_journal import (
     RESTARTED_REASON,
     JournalError,
     JournalingPlanner,
+    Loaded,
     RestartJournal,
 )
 from plp_rosplan.plp_dispatcher.ros_ports import (
@@ -115,20 +116,22 @@ class _Hosted:
         self.name, self.events, self.runtime, self.feedback = name, events, runtime, feedback
 
 
-def _open_journal(parameters: Mapping[str, Any]) -> RestartJournal | None:
-    default = (
-        Path(rospkg.get_ros_home())
-        / "plp_dispatchers"
-        / (rospy.get_name().strip("/").replace("/", "__") + ".json")
-    )
-    path = str(parameters.get("journal", default))
+def _open_journal(parameters: Mapping[str, Any]) -> tuple[RestartJournal | None, Loaded]:
+    """The node's restart journal and what a killed predecessor left in it, read before the node
+    subscribes to anything, so that a latched dispatch is recognised from its first message."""
+    name = rospy.get_name().strip("/").replace("/", "__") + ".json"
+    path = str(parameters.get("journal", Path(rospkg.get_ros_home()) / "plp_dispatchers" / name))
     if not path:
-        return None
+        return None, Loaded((), ())
     try:
-        return RestartJournal(Path(path), str(rospy.get_param("/run_id", "")), rospy.logerr)
+        journal = RestartJournal(Path(path), str(rospy.get_param("/run_id", "")), rospy.logerr)
     except JournalError as error:
         rospy.logerr(f"{rospy.get_name()}: {error}; running without a restart journal")
-        return None
+        return None, Loaded((), ())
+    loaded = journal.load()
+    for problem in loaded.problems:
+        rospy.logerr(f"{rospy.get_name()}: restart journal: {problem}")
+    return journal, loaded
 
 
 def _start(
@@ -181,8 +184,24 @@ def _start(
         ):
             journal.remove(name, action)  # a cancelled run ends without feedback
 
+    connections: set[int] = set()
+
     def dispatched(message: ActionDispatch) -> None:
         action = action_of(message)
+        header = getattr(message, "_connection_header", None) or {}
+        first_on_connection = id(header) not in connections
+        connections.add(id(header))
+        if (
+            journal is not None
+            and first_on_connection
+            and header.get("latching") == "1"
+            and journal.handled(name, action)
+        ):
+            rospy.loginfo(
+                f"{name}: action {action.action_id} {action}, latched, was handled before the restart: "
+                "not run again"
+            )
+            return
         if action.name == CANCEL_ACTION:
             events.put(lambda: cancelled(action))
         elif serves(config.plp, config.binding.action, config.binding.pddl_keys, robot, action):
@@ -222,15 +241,10 @@ def _fail_interrupted(runtime: DispatcherRuntime, action: PlanAction) -> None:
     runtime.fail_interrupted(action, RESTARTED_REASON, RESTARTED_MODE)
 
 
-def _report_interrupted(journal: RestartJournal | None, hosted: list[_Hosted]) -> None:
+def _report_interrupted(journal: RestartJournal | None, loaded: Loaded, hosted: list[_Hosted]) -> None:
     """Fails the actions a killed predecessor of this node left unfinished, once something other
     than the PLP monitor listens for feedback (the plan dispatcher may be starting too)."""
-    if journal is None:
-        return
-    loaded = journal.load()
-    for problem in loaded.problems:
-        rospy.logerr(f"{rospy.get_name()}: restart journal: {problem}")
-    if not loaded.entries:
+    if journal is None or not loaded.entries:
         return
     by_name = {h.name: h for h in hosted}
     for entry in loaded.entries:
@@ -272,10 +286,10 @@ def run_dispatcher(dispatcher: DispatcherFile) -> None:
     except CONFIGURATION_ERRORS as error:
         rospy.logfatal(f"{node}: cannot start the dispatcher of {dispatcher.plp}:\n{error}")
         sys.exit(1)
-    journal = _open_journal(parameters)
+    journal, loaded = _open_journal(parameters)
     hosted = _start(dispatcher.node_name, config, parameters, _Ticker(parameters), journal)
     _announce(node, config)
-    _report_interrupted(journal, [hosted])
+    _report_interrupted(journal, loaded, [hosted])
     rospy.spin()
 
 
@@ -314,7 +328,7 @@ def run_hosted_files() -> None:
     running: list[str] = []
     hosted: list[_Hosted] = []
     ticker = _Ticker(parameters)
-    journal = _open_journal(parameters)
+    journal, loaded = _open_journal(parameters)
     for dispatcher, config in zip(files, configurations):
         label = f"{node}/{dispatcher.node_name}"
         if isinstance(config, Exception):
@@ -325,6 +339,6 @@ def run_hosted_files() -> None:
         running.append(dispatcher.node_name)
     if not running:
         sys.exit(1)
-    _report_interrupted(journal, hosted)
+    _report_interrupted(journal, loaded, hosted)
     rospy.set_param("~dispatchers", running)
     rospy.spin()

@@ -8,8 +8,14 @@ dispatcher moves on and the supervisor replans.  Crossing out comes before the f
 killed in between loses that one feedback, where the other order could report a succeeded action
 failed.
 
+The plan dispatcher latches its last dispatch, so a host started again receives that message once
+more as it subscribes.  The journal also keeps the last action each dispatcher finished: a latched
+dispatch that is that action, or one written down as unfinished, was handled by the killed host and
+is not run again (:meth:`RestartJournal.handled`); any other one never reached it and is run.
+
 The file is JSON data, never code: one object with the ROS session's ``run_id`` (entries of another
-session are someone else's actions, and plan ids start again in each) and the entries.  It is
+session are someone else's actions, and plan ids start again in each), the entries and the last
+finished action of each dispatcher.  It is
 written whole to a temporary file in the same folder and renamed over the old one, so a reader sees
 the old or the new journal, never half of one.  Its folder is made owner-only (mode 700) and checked;
 the file is mode 600.  A journal that cannot be read is reported and ignored: nothing in it is acted
@@ -50,10 +56,12 @@ class Entry:
 
 @dataclass(frozen=True)
 class Loaded:
-    """What a start finds: this session's unfinished actions, and why anything else was dropped."""
+    """What a start finds: this session's unfinished actions, and why anything else was dropped;
+    ``finished``: the last action each dispatcher finished."""
 
     entries: tuple[Entry, ...]
     problems: tuple[str, ...]
+    finished: tuple[Entry, ...] = ()
 
 
 def private_folder(folder: Path) -> None:
@@ -116,6 +124,10 @@ def parse(text: str, run_id: str, source: str) -> Loaded:
         if not isinstance(listed, list):
             raise ValueError("'entries' is not a list")
         entries = tuple(_entry_of(item, f"entry {index + 1}") for index, item in enumerate(listed))
+        last = data.get("finished", [])
+        if not isinstance(last, list):
+            raise ValueError("'finished' is not a list")
+        finished = tuple(_entry_of(item, f"finished action {index + 1}") for index, item in enumerate(last))
     except ValueError as error:
         return Loaded((), (f"{source}: {error}: ignored, nothing in it is acted on",))
     if data["run_id"] != run_id:
@@ -125,7 +137,7 @@ def parse(text: str, run_id: str, source: str) -> Loaded:
             else ()
         )
         return Loaded((), dropped)
-    return Loaded(entries, ())
+    return Loaded(entries, (), finished)
 
 
 def _as_data(entry: Entry) -> dict:
@@ -147,6 +159,8 @@ class RestartJournal:
         self.path, self.run_id, self.report = path, run_id, report
         self._lock = threading.Lock()
         self._entries: list[Entry] = []
+        self._finished: dict[str, Entry] = {}
+        self._handled: tuple[Entry, ...] = ()
         private_folder(path.parent)
 
     def load(self) -> Loaded:
@@ -162,8 +176,21 @@ class RestartJournal:
             loaded = parse(text, self.run_id, str(self.path))
         with self._lock:
             self._entries = list(loaded.entries)
+            self._finished = {e.dispatcher: e for e in loaded.finished}
+            self._handled = loaded.entries + loaded.finished
             self._write()
         return loaded
+
+    def handled(self, dispatcher: str, action: PlanAction) -> bool:
+        """Whether the killed host this one replaces had enabled ``action`` (the same message:
+        ids, name and parameters): a latched dispatch of it is not to be run again."""
+        return any(
+            e.dispatcher == dispatcher
+            and e.action.name == action.name
+            and _same(e, dispatcher, action)
+            and e.action.parameters == action.parameters
+            for e in self._handled
+        )
 
     def add(self, dispatcher: str, action: PlanAction) -> None:
         with self._lock:
@@ -173,10 +200,9 @@ class RestartJournal:
 
     def remove(self, dispatcher: str, action: PlanAction) -> None:
         with self._lock:
-            kept = [e for e in self._entries if not _same(e, dispatcher, action)]
-            if len(kept) != len(self._entries):
-                self._entries = kept
-                self._write()
+            self._entries = [e for e in self._entries if not _same(e, dispatcher, action)]
+            self._finished[dispatcher] = Entry(dispatcher, action)
+            self._write()
 
     @property
     def entries(self) -> tuple[Entry, ...]:
@@ -189,6 +215,7 @@ class RestartJournal:
                 "version": FORMAT_VERSION,
                 "run_id": self.run_id,
                 "entries": [_as_data(e) for e in self._entries],
+                "finished": [_as_data(e) for e in self._finished.values()],
             }
         )
         try:

@@ -164,3 +164,29 @@ def test_a_folder_others_may_enter_is_refused(tmp_path):
     link.symlink_to(folder)
     with pytest.raises(JournalError, match="is not a folder"):
         RestartJournal(link / "host.json", RUN, print)
+
+
+def test_a_restarted_host_knows_what_the_killed_one_handled_so_a_latched_dispatch_is_not_run_again(tmp_path):
+    killed = journal_at(tmp_path)
+    done = PlanAction(1, "walk_to", (("target", "hall"),))
+    running = PlanAction(2, "walk_to", (("target", "kitchen"),))
+    planner = JournalingPlanner(FakeFeedback(), killed, "d")
+    planner.feedback(done, ENABLED, ())
+    planner.feedback(done, SUCCEEDED, ())
+    planner.feedback(running, ENABLED, ())
+    restarted = journal_at(tmp_path)
+    assert not restarted.handled("d", running)  # not loaded yet
+    loaded = restarted.load()
+    assert [e.action for e in loaded.entries] == [running]
+    assert restarted.handled("d", running) and restarted.handled("d", done)
+    assert not restarted.handled("other", done)
+    assert not restarted.handled("d", PlanAction(2, "walk_to", (("target", "office"),)))
+    assert not restarted.handled("d", PlanAction(3, "walk_to", (("target", "kitchen"),)))
+
+
+class FakeFeedback:
+    def feedback(self, action, status, information):
+        pass
+
+    def request_replan(self, reason):
+        return True, ""
