@@ -30,6 +30,8 @@
        doc="With robots:=2, false: start no robot's modules and dispatchers here, they run elsewhere (each robot's robot_modules.launch, e.g. on its own computer) and the demo waits for them."/>
   <arg name="world" default="true"
        doc="true: start the one-robot demo's simulated world and modules here; false: they already run (plp_demo starts sim_world.launch first, as a robot's modules are up before its planning system starts)."/>
+  <arg name="world_state" default=""
+       doc="JSON file the simulated world saves its state to, so that a respawned world goes on where it was (empty: none)."/>
   <!-- the portfolio plans either building in about 2 s -->
   <arg name="planner_timeout" default="$(eval 10 if int(arg('robots')) == 1 else 30)"
        doc="Seconds a planner run may take; a longer one is stopped and reported as a timeout (default: 10 for one robot, 30 for two)."/>
@@ -60,10 +62,12 @@
     <arg name="dispatchers_launch" value="$(arg dispatchers_launch)"/>
     <arg name="stall_robot1" value="$(arg stall_robot1)"/>
     <arg name="robot_modules" value="$(arg robot_modules)"/>
+    <arg name="state_file" value="$(arg world_state)"/>
   </include>
 
   <include if="$(eval int(arg('robots')) == 1 and arg('world'))" file="$(find plp_rosplan)/launch/sim_world.launch">
     <arg name="seed" value="$(arg seed)"/>
     <arg name="start_room" value="$(arg start_room)"/>
+    <arg name="state_file" value="$(arg world_state)"/>
   </include>
 </launch>

@@ -43,7 +43,9 @@ def start_robot(files: RunFiles, seed: int) -> subprocess.Popen | None:
     demo, whose robots' modules start with their dispatchers (fleet_world.launch)."""
     if fleet_robots():
         return None
-    return start_launch("sim_world.launch", [f"seed:={seed}"], files.out_dir / "robot.log")
+    return start_launch(
+        "sim_world.launch", [f"seed:={seed}", f"state_file:={files.world_state}"], files.out_dir / "robot.log"
+    )
 
 
 def wait_for_robot(timeout: float) -> bool:
@@ -60,6 +62,7 @@ def start_system(files: RunFiles, seed: int, world: bool) -> subprocess.Popen:
         *system_arguments(files),
         f"seed:={seed}",
         f"world:={str(world).lower()}",
+        f"world_state:={files.world_state}",
         *fleet_arguments(),
     ]
     return start_launch("demo_system.launch", arguments, files.system_log)

@@ -91,6 +91,54 @@ class World:
                 placement.name, Point(placement.x, placement.y, surface.height), surface.name
             )
 
+    # ----------------------------------------------------------------- saving
+
+    def snapshot(self) -> dict:
+        """What a world started again needs to go on where this one is (JSON data): the time, the
+        base, the gripper, each door and each object; the building itself is the map's."""
+        return {
+            "time": self.time,
+            "pose": [self.pose.x, self.pose.y, self.pose.yaw],
+            "held": self.held,
+            "doors": {n: [d.angle, d.opening_direction, d.open_since] for n, d in self.doors.items()},
+            "objects": {
+                n: [o.position.x, o.position.y, o.position.z, o.support] for n, o in self.objects.items()
+            },
+        }
+
+    def restore(self, saved: dict) -> None:
+        """Takes up a :meth:`snapshot` of this building; raises ValueError naming what does not
+        fit, before anything is changed.  Doors and objects are changed in place, as a fleet's
+        worlds share them."""
+        try:
+            time = float(saved["time"])
+            x, y, yaw = (float(v) for v in saved["pose"])
+            held = saved["held"]
+            doors = {
+                str(n): (float(a), int(d), None if o is None else float(o))
+                for n, (a, d, o) in saved["doors"].items()
+            }
+            objects = {
+                str(n): (Point(float(x_), float(y_), float(z_)), str(support))
+                for n, (x_, y_, z_, support) in saved["objects"].items()
+            }
+        except (KeyError, TypeError, ValueError, AttributeError) as error:
+            raise ValueError(
+                f"not a saved state of the simulated world ({type(error).__name__}: {error})"
+            ) from None
+        if held is not None and held not in self.objects:
+            raise ValueError(f"the saved gripper holds {held!r}, which is no object of the map")
+        if set(doors) != set(self.doors) or set(objects) != set(self.objects):
+            raise ValueError(
+                "the saved doors or objects are not the map's (was it saved for another building?)"
+            )
+        self.time, self.pose, self.held = time, Pose2D(x, y, yaw), held
+        for name, (angle, direction, since) in doors.items():
+            door = self.doors[name]
+            door.angle, door.opening_direction, door.open_since = angle, direction, since
+        for name, (position, support) in objects.items():
+            self.objects[name].position, self.objects[name].support = position, support
+
     # ----------------------------------------------------------------- queries
 
     @property

@@ -4,12 +4,19 @@ Publishes /odom (nav_msgs/Odometry, exact, map frame), /door_states (sensor_msgs
 hinge per door, radians, pi/2 = open), /gripper/object_detected (std_msgs/Bool) and
 /sim_world/objects (plp_rosplan/ObjectStates); obeys /cmd_vel (geometry_msgs/Twist); offers the
 physics services /sim_world/close_gripper, /sim_world/open_gripper and /sim_world/push_at.
-Parameters: /building (the map), ~start_room (default lab), ~rate (Hz, default 20).
+Parameters: /building (the map), ~start_room (default lab), ~rate (Hz, default 20), ~state_file
+(default empty: none): a JSON file the world saves its state to as it changes and takes up again
+when it starts, so that a world killed and respawned goes on with the robot, doors and cups where
+they were, which is what the knowledge base still says.
 """
 
 from __future__ import annotations
 
+import json
+import os
+import tempfile
 import threading
+from pathlib import Path
 
 import rospy
 from geometry_msgs.msg import Twist
@@ -29,12 +36,19 @@ from plp_rosplan.srv import (
     PushAtResponse,
 )
 
+SAVE_PERIOD = 0.2  # seconds between two saves of a moving world's state
+
 
 class WorldNode:
     def __init__(
-        self, fleet_world: World | None = None, namespace: str = "", lock: threading.Lock | None = None
+        self,
+        fleet_world: World | None = None,
+        namespace: str = "",
+        lock: threading.Lock | None = None,
+        state_file: str | None = None,
     ) -> None:
-        """One robot of ``fleet_world`` under ``namespace`` (mock.fleet_world_node), else the one robot."""
+        """One robot of ``fleet_world`` under ``namespace`` (mock.fleet_world_node), else the one robot;
+        ``state_file``: where its state is saved and taken up again (None: ``~state_file``)."""
         building = building_parameter()
         start_room = fleet_world.robot_room if fleet_world else rospy.get_param("~start_room", "lab")
         if start_room not in building.rooms:
@@ -43,6 +57,12 @@ class WorldNode:
             )
         self.world = fleet_world or World(building, start_room=start_room)
         self.lock = lock or threading.Lock()
+        given = str(rospy.get_param("~state_file", "")) if state_file is None else state_file
+        self.state_file = Path(given) if given else None
+        self.saved: dict | None = None
+        self.last_save = -float("inf")
+        if self.state_file is not None:
+            self.take_up_saved_state(self.state_file)
         ns = namespace.rstrip("/") + "/" if namespace else "/"
         self.odom = rospy.Publisher(ns + "odom", Odometry, queue_size=10)
         self.doors = rospy.Publisher(ns + "door_states", JointState, queue_size=10)
@@ -57,7 +77,7 @@ class WorldNode:
         rospy.Timer(rospy.Duration(self.period), self.on_tick)
         rospy.loginfo(
             "sim_world: robot in %s, doors %s",
-            start_room,
+            self.world.robot_room,
             {name: ("open" if d.passable else "closed") for name, d in self.world.doors.items()},
         )
 
@@ -74,12 +94,14 @@ class WorldNode:
     def on_close_gripper(self, request) -> CloseGripperResponse:
         with self.lock:
             held = self.world.close_gripper(to_point(request.position))
+            self.save()
         rospy.loginfo("sim_world: gripper closed %s", f"on {held}" if held else "empty")
         return CloseGripperResponse(held)
 
     def on_open_gripper(self, request) -> OpenGripperResponse:
         with self.lock:
             released, resting_on = self.world.open_gripper(to_point(request.position))
+            self.save()
         if released:
             rospy.loginfo("sim_world: %s released onto %s", released, resting_on)
         return OpenGripperResponse(released, resting_on)
@@ -87,6 +109,7 @@ class WorldNode:
     def on_push(self, request) -> PushAtResponse:
         with self.lock:
             pressed = self.world.push(to_point(request.position))
+            self.save()
         rospy.loginfo("sim_world: push %s", f"pressed {pressed}" if pressed else "hit no button")
         return PushAtResponse(pressed)
 
@@ -98,6 +121,47 @@ class WorldNode:
         with self.lock:
             self.world.step(dt)
             self.publish(rospy.Time.from_sec(now))
+            if now - self.last_save >= SAVE_PERIOD:
+                self.save()
+                self.last_save = now
+
+    def take_up_saved_state(self, path: Path) -> None:
+        try:
+            text = path.read_text(encoding="utf-8")
+        except FileNotFoundError:
+            return
+        except OSError as error:
+            rospy.logerr(
+                f"sim_world: cannot read the saved state {path} ({error.strerror}): starting from the map"
+            )
+            return
+        try:
+            self.world.restore(json.loads(text))
+        except ValueError as error:
+            rospy.logerr(f"sim_world: {path}: {error}: starting from the map")
+            return
+        self.saved = self.world.snapshot()
+        rospy.logwarn(f"sim_world: took up the state saved in {path}: the world goes on where it was")
+
+    def save(self) -> None:
+        """Writes the state when it changed, whole or not at all (a temporary file renamed)."""
+        if self.state_file is None:
+            return
+        state = self.world.snapshot()
+        state.pop("time")  # the clock alone changing is no reason to write
+        if state == self.saved:
+            return
+        state["time"] = self.world.time
+        try:
+            handle, temporary = tempfile.mkstemp(prefix=".world-", dir=self.state_file.parent)
+            with os.fdopen(handle, "w", encoding="utf-8") as out:
+                json.dump(state, out)
+            os.replace(temporary, self.state_file)
+        except OSError as error:
+            rospy.logerr_throttle(10, f"sim_world: cannot save the state to {self.state_file}: {error}")
+            return
+        state.pop("time")
+        self.saved = state
 
     def publish(self, stamp: rospy.Time) -> None:
         world = self.world

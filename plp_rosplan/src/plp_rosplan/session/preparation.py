@@ -64,6 +64,11 @@ class RunFiles:
         return self.out_dir / "knowledge.sqlite"
 
     @property
+    def world_state(self) -> Path:
+        """The simulated world's saved state, which a respawned world takes up."""
+        return self.out_dir / "world_state.json"
+
+    @property
     def journal(self) -> Path:
         return self.out_dir / "execution_log.jsonl"
 
@@ -92,6 +97,8 @@ class RunFiles:
                 shutil.rmtree(folder)
         for made in (self.journal, self.timeline, self.monitor_log, self.summary, self.system_log):
             made.unlink(missing_ok=True)
+        for saved in self.out_dir.glob(f"*{self.world_state.name}"):  # the fleet's robot1_... too
+            saved.unlink()
         self.out_dir.mkdir(parents=True, exist_ok=True)
 
 

@@ -1,4 +1,6 @@
+import json
 import math
+import re
 from dataclasses import replace
 
 import pytest
@@ -131,3 +133,36 @@ def test_a_cup_released_on_a_surface_stays_on_it(building):
     assert world.open_gripper(Point(4.4, 5.35, 0.75)) == ("coffee_cup", "office_desk")
     assert world.object_states()[0].position == Point(4.4, 5.35, 0.75)
     assert world.open_gripper(Point(4.4, 5.35, 0.75)) == ("", "")
+
+
+def test_a_world_started_again_from_its_snapshot_goes_on_where_the_first_was(building):
+    world = in_kitchen_facing_the_door(building)
+    assert world.push(BUTTON) == "office_door_button"
+    world.step(0.5)
+    world.pose = Pose2D(2.3, 5.2, 1.0)
+    assert world.close_gripper(CUP) == "coffee_cup"
+    saved = json.loads(json.dumps(world.snapshot()))  # as the node writes it
+    again = World(building, start_room="lab")
+    again.restore(saved)
+    assert again.snapshot() == world.snapshot()
+    assert (again.robot_room, again.held) == ("kitchen", "coffee_cup")
+    assert again.doors["office_door"].opening_direction == 1
+
+
+@pytest.mark.parametrize(
+    "change, said",
+    [
+        (lambda s: s.pop("pose"), "not a saved state of the simulated world (KeyError"),
+        (lambda s: s.update(held="teapot"), "holds 'teapot', which is no object of the map"),
+        (lambda s: s["doors"].update(back_door=[0.0, 0, None]), "are not the map's"),
+        (lambda s: s.update(pose="here"), "not a saved state of the simulated world"),
+    ],
+)
+def test_a_snapshot_that_does_not_fit_the_map_changes_nothing(building, change, said):
+    saved = World(building, start_room="kitchen").snapshot()
+    change(saved)
+    world = World(building, start_room="lab")
+    before = world.snapshot()
+    with pytest.raises(ValueError, match=re.escape(said)):
+        world.restore(saved)
+    assert world.snapshot() == before
