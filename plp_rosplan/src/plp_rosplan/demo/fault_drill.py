@@ -1,0 +1,214 @@
+"""Fault drills: the coffee demo with one of its processes killed (SIGKILL) at a chosen dispatch.
+
+A drill runs ``demo.launch`` against a ROS master of its own (a free port, a ``ROS_HOME`` and a fork
+server name of its own, so that it shares nothing with another run on the computer), follows the
+demo's execution log, which records every ``/rosplan_plan_dispatcher/action_dispatch`` and
+``action_feedback`` message as it comes, and once the N-th dispatched action has started (its
+ACTION_ENABLED came: the kill lands while an action runs, the case that loses a feedback) kills the
+target: a node by its name (the pid its
+own ROS API reports), or ``fork_server``, the server that forked the demo's nodes.  The kill is set
+off by the event, never by a sleep.  It then waits for the demo to end and reads its summary:
+delivered or not, the planning attempts, the time the demo took.  Used by the fault test
+(``test/machines/demo_faults.py``) and the fault benchmark (``bench/fault_bench.py``).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import signal
+import socket
+import subprocess
+import tempfile
+import time
+import uuid
+import xmlrpc.client
+from dataclasses import dataclass
+from pathlib import Path
+
+import rosgraph
+
+from plp_rosplan.node_start.server_link import SERVER_VARIABLE
+
+FORK_SERVER = "fork_server"  # the target that is no node: the fork server of the demo's nodes
+FORK_SERVER_MODULE = b"plp_rosplan.node_start.fork_server"
+DELIVERED = "coffee delivered"
+ENABLED = 1  # ActionFeedback's ACTION_ENABLED: the dispatched action has started
+
+
+@dataclass(frozen=True)
+class Drill:
+    target: str  # a node name (plp_dispatchers, rosplan_knowledge_base, ...) or FORK_SERVER; "" for none
+    dispatch: int = 1  # kill once this dispatched action runs (1: the first)
+    seed: int = 0
+
+    def label(self) -> str:
+        return f"{self.target or 'no kill'}" + (f" at dispatch {self.dispatch}" if self.target else "")
+
+
+@dataclass(frozen=True)
+class DrillResult:
+    drill: Drill
+    delivered: bool
+    verdict: str
+    attempts: int
+    seconds: float | None  # the demo's total time, from its summary
+    killed: str  # what was killed, with its pid, or why nothing was
+    came_back: bool | None  # the node was running again (a new pid) after the kill; None: not a node
+    restarted_failures: int  # feedback "the dispatcher was restarted"
+    out_dir: Path
+
+
+def free_port() -> int:
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+def node_pid(master: rosgraph.Master, node: str) -> int | None:
+    """The pid node ``node`` reports through its ROS API (None when it is not registered or does not
+    answer: it is down)."""
+    try:
+        uri = master.lookupNode("/" + node.lstrip("/"))
+        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/fault_drill")
+    except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
+        return None
+    return int(pid) if code == 1 else None
+
+
+def running_nodes(master: rosgraph.Master) -> list[str]:
+    """The names of the nodes registered with ``master`` (publishers, subscribers, services)."""
+    names: set[str] = set()
+    for kind in master.getSystemState():
+        for _, nodes in kind:
+            names.update(nodes)
+    return sorted(name.lstrip("/") for name in names)
+
+
+def fork_server_pids(name: str) -> list[int]:
+    """The fork server serving under ``name`` (a forked node shows its command line too, so only
+    the processes whose parent is not such a server)."""
+    found: dict[int, int] = {}
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            with contextlib.suppress(OSError, ValueError, IndexError):
+                command = (entry / "cmdline").read_bytes().split(b"\0")
+                if name.encode() in command and FORK_SERVER_MODULE in command:
+                    parent = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+                    found[int(entry.name)] = parent
+    return [pid for pid, parent in found.items() if parent not in found]
+
+
+def running_dispatches(log: Path) -> int:
+    """Dispatched actions that have started so far (their ACTION_ENABLED feedback came), as the
+    demo's execution log holds them; cancels are not counted."""
+    try:
+        lines = log.read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        return 0
+    waiting: list[tuple[int, int]] = []
+    started = 0
+    for line in lines:
+        with contextlib.suppress(ValueError):
+            entry = json.loads(line)
+            key = (entry.get("plan_id"), entry.get("action_id"))
+            if entry.get("event") == "dispatch" and entry.get("name") != "cancel_action":
+                waiting.append(key)
+            elif entry.get("event") == "feedback" and entry.get("status") == ENABLED and key in waiting:
+                waiting.remove(key)
+                started += 1
+    return started
+
+
+def read_outcome(out_dir: Path) -> tuple[str, int, float | None, int]:
+    """The verdict, planning attempts, total time and restart failures of a finished demo."""
+    summary = out_dir / "summary.txt"
+    text = summary.read_text(encoding="utf-8") if summary.exists() else ""
+    lines = text.strip().splitlines()
+    verdict = lines[-1] if lines else "no summary written"
+    seconds = None
+    for line in lines:
+        if line.startswith("total time:"):
+            with contextlib.suppress(ValueError):
+                seconds = float(line.split(":", 1)[1].strip().rstrip("s").strip())
+    attempts = restarted = 0
+    log = out_dir / "execution_log.jsonl"
+    if log.exists():
+        for line in log.read_text(encoding="utf-8").splitlines():
+            with contextlib.suppress(ValueError):
+                entry = json.loads(line)
+                attempts += entry.get("event") == "attempt"
+                restarted += entry.get("event") == "feedback" and "the dispatcher was restarted" in str(
+                    entry.get("reason", "")
+                )
+    return verdict, attempts, seconds, restarted
+
+
+def run_drill(
+    drill: Drill, work: Path | None = None, budget: float = 240.0, timeout: float = 120.0
+) -> DrillResult:
+    """Runs the demo once with ``drill``'s kill; every process it starts is stopped at the end."""
+    work = work or Path(tempfile.mkdtemp(prefix="plp_fault_drill_"))
+    out_dir, ros_home = work / "out", work / "ros_home"
+    ros_home.mkdir(parents=True, exist_ok=True)
+    uri = f"http://127.0.0.1:{free_port()}"
+    server = f"plp-fault-drill-{uuid.uuid4().hex[:12]}"
+    env = {**os.environ, "ROS_MASTER_URI": uri, "ROS_IP": "127.0.0.1", "ROS_HOME": str(ros_home)}
+    env[SERVER_VARIABLE] = server
+    env.pop("ROS_HOSTNAME", None)
+    master = rosgraph.Master("/fault_drill", master_uri=uri)
+    command = ["roslaunch", "--skip-log-check", "plp_rosplan", "demo.launch", f"seed:={drill.seed}"]
+    command += [f"out_dir:={out_dir}", f"timeout:={timeout:g}"]
+    killed, came_back = (
+        "nothing" if not drill.target else f"{drill.target}: dispatch {drill.dispatch} never came",
+        None,
+    )
+    with open(work / "demo.log", "w") as log:
+        demo = subprocess.Popen(
+            command, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
+        )
+    deadline = time.monotonic() + budget
+    try:
+        if drill.target:
+            while demo.poll() is None and time.monotonic() < deadline:
+                if running_dispatches(out_dir / "execution_log.jsonl") >= drill.dispatch:
+                    killed, came_back = _kill(drill.target, master, server)
+                    break
+                time.sleep(0.05)
+        with contextlib.suppress(subprocess.TimeoutExpired):
+            demo.wait(max(1.0, deadline - time.monotonic()))
+    finally:
+        if demo.poll() is None:
+            os.killpg(demo.pid, signal.SIGINT)
+            try:
+                demo.wait(30)
+            except subprocess.TimeoutExpired:
+                os.killpg(demo.pid, signal.SIGKILL)
+                demo.wait()
+        for pid in fork_server_pids(server):
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(pid, signal.SIGTERM)
+    verdict, attempts, seconds, restarted = read_outcome(out_dir)
+    return DrillResult(
+        drill, verdict == DELIVERED, verdict, attempts, seconds, killed, came_back, restarted, out_dir
+    )
+
+
+def _kill(target: str, master: rosgraph.Master, server: str) -> tuple[str, bool | None]:
+    if target == FORK_SERVER:
+        pids = fork_server_pids(server)
+        for pid in pids:
+            os.kill(pid, signal.SIGKILL)
+        return (f"fork server pid {', '.join(map(str, pids))}" if pids else "no fork server ran"), None
+    pid = node_pid(master, target)
+    if pid is None:
+        return f"{target} was not running", False
+    os.kill(pid, signal.SIGKILL)
+    deadline = time.monotonic() + 20.0
+    while time.monotonic() < deadline:
+        again = node_pid(master, target)
+        if again is not None and again != pid:
+            return f"{target} pid {pid}", True
+        time.sleep(0.2)
+    return f"{target} pid {pid}", False
