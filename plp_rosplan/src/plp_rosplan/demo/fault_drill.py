@@ -58,6 +58,7 @@ class DrillResult:
     came_back: bool | None  # the node was running again (a new pid) after the kill; None: not a node
     restarted_failures: int  # feedback "the dispatcher was restarted"
     out_dir: Path
+    nodes: tuple[str, ...] = ()  # the nodes running when the kill came (or would have)
 
 
 def free_port() -> int:
@@ -158,6 +159,7 @@ def run_drill(
     env[SERVER_VARIABLE] = server
     env.pop("ROS_HOSTNAME", None)
     master = rosgraph.Master("/fault_drill", master_uri=uri)
+    nodes: tuple[str, ...] = ()
     command = ["roslaunch", "--skip-log-check", "plp_rosplan", "demo.launch", f"seed:={drill.seed}"]
     command += [f"out_dir:={out_dir}", f"timeout:={timeout:g}"]
     killed, came_back = (
@@ -170,12 +172,14 @@ def run_drill(
         )
     deadline = time.monotonic() + budget
     try:
-        if drill.target:
-            while demo.poll() is None and time.monotonic() < deadline:
-                if running_dispatches(out_dir / "execution_log.jsonl") >= drill.dispatch:
+        while demo.poll() is None and time.monotonic() < deadline:
+            if running_dispatches(out_dir / "execution_log.jsonl") >= drill.dispatch:
+                with contextlib.suppress(OSError, rosgraph.MasterError):
+                    nodes = tuple(running_nodes(master))
+                if drill.target:
                     killed, came_back = _kill(drill.target, master, server)
-                    break
-                time.sleep(0.05)
+                break
+            time.sleep(0.05)
         with contextlib.suppress(subprocess.TimeoutExpired):
             demo.wait(max(1.0, deadline - time.monotonic()))
     finally:
@@ -191,7 +195,7 @@ def run_drill(
                 os.kill(pid, signal.SIGTERM)
     verdict, attempts, seconds, restarted = read_outcome(out_dir)
     return DrillResult(
-        drill, verdict == DELIVERED, verdict, attempts, seconds, killed, came_back, restarted, out_dir
+        drill, verdict == DELIVERED, verdict, attempts, seconds, killed, came_back, restarted, out_dir, nodes
     )
 
 
