@@ -29,8 +29,9 @@ from pathlib import Path
 
 import rosgraph
 
-from plp_rosplan.node_start.server_link import SERVER_VARIABLE
-
+# The variable that names the fork server a node script uses (node_start.server_link, which sits in
+# this package's layer and so is not imported here).
+SERVER_VARIABLE = "PLP_ROSPLAN_FORK_SERVER"
 FORK_SERVER = "fork_server"  # the target that is no node: the fork server of the demo's nodes
 FORK_SERVER_MODULE = b"plp_rosplan.node_start.fork_server"
 DELIVERED = "coffee delivered"

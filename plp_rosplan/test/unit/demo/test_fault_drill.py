@@ -1,0 +1,40 @@
+"""The fault drill's reading of a demo's files: when the N-th dispatched action runs, and what the
+demo's summary and execution log say of the run."""
+
+import json
+
+from plp_rosplan.demo.fault_drill import read_outcome, running_dispatches
+
+
+def write_log(path, *entries):
+    path.write_text("".join(json.dumps(e) + "\n" for e in entries))
+
+
+def test_an_action_counts_once_its_enabled_feedback_came_and_a_cancel_never(tmp_path):
+    log = tmp_path / "execution_log.jsonl"
+    assert running_dispatches(log) == 0  # not written yet
+    write_log(
+        log,
+        {"event": "dispatch", "name": "localise", "plan_id": 0, "action_id": 0},
+        {"event": "feedback", "plan_id": 0, "action_id": 0, "status": 1},
+        {"event": "feedback", "plan_id": 0, "action_id": 0, "status": 2},
+        {"event": "dispatch", "name": "navigate", "plan_id": 0, "action_id": 1},
+        {"event": "dispatch", "name": "cancel_action", "plan_id": 0, "action_id": 1},
+    )
+    assert running_dispatches(log) == 1
+    with log.open("a") as stream:
+        stream.write(json.dumps({"event": "feedback", "plan_id": 0, "action_id": 1, "status": 1}) + "\n")
+        stream.write('{"event": "dispatch", "na')  # a line being written
+    assert running_dispatches(log) == 2
+
+
+def test_the_outcome_is_the_summary_verdict_time_attempts_and_restart_failures(tmp_path):
+    (tmp_path / "summary.txt").write_text("actions: 12\nreplans: 1\ntotal time: 24.28 s\ncoffee delivered\n")
+    write_log(
+        tmp_path / "execution_log.jsonl",
+        {"event": "attempt", "attempt": 1},
+        {"event": "feedback", "status": 10, "reason": "reason: the dispatcher was restarted"},
+        {"event": "attempt", "attempt": 2},
+    )
+    assert read_outcome(tmp_path) == ("coffee delivered", 2, 24.28, 1)
+    assert read_outcome(tmp_path / "none") == ("no summary written", 0, None, 0)
