@@ -26,6 +26,7 @@ import uuid
 import xmlrpc.client
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import rosgraph
 
@@ -73,9 +74,10 @@ def node_pid(master: rosgraph.Master, node: str) -> int | None:
     answer: it is down)."""
     try:
         uri = master.lookupNode("/" + node.lstrip("/"))
-        code, _, pid = xmlrpc.client.ServerProxy(uri).getPid("/fault_drill")
+        answer: Any = xmlrpc.client.ServerProxy(uri).getPid("/fault_drill")
     except (OSError, rosgraph.MasterError, xmlrpc.client.Error):
         return None
+    code, _, pid = answer
     return int(pid) if code == 1 else None
 
 
@@ -203,8 +205,8 @@ def run_drill(
 def _kill(target: str, master: rosgraph.Master, server: str) -> tuple[str, bool | None]:
     if target == FORK_SERVER:
         pids = fork_server_pids(server)
-        for pid in pids:
-            os.kill(pid, signal.SIGKILL)
+        for server_pid in pids:
+            os.kill(server_pid, signal.SIGKILL)
         return (f"fork server pid {', '.join(map(str, pids))}" if pids else "no fork server ran"), None
     pid = node_pid(master, target)
     if pid is None:
