@@ -64,3 +64,21 @@ def test_a_robot_s_module_is_watched_on_its_own_channels(fleet_library):
     assert all(c.startswith("/robot2/") for c in channels["robot2"])
     alone = {(name, robot) for name, robot, _ in robot_watches(fleet_library, [])}
     assert ("grasp_cup", None) in alone and len(alone) == len(fleet_library.plps)
+
+
+def test_a_respawned_monitor_numbers_each_robot_s_module_after_its_own_last(fleet_library, tmp_path):
+    from plp_rosplan.monitor.log import ExecutionLog
+
+    log = ExecutionLog(tmp_path / "runs.jsonl")
+    first = Monitor(fleet_library, NoFacts(), log.append)
+    one, two = first.follow_robot("grasp_cup", "robot1"), first.follow_robot("grasp_cup", "robot2")
+    for now in (1.0, 3.0):
+        grasp(first, one, "robot1", "cup_2", now)
+        first.end(one, Outcome.FAILURE, now + 1.0, "dropped")
+    grasp(first, two, "robot2", "cup_1", 5.0)
+    first.end(two, Outcome.SUCCESS, 6.0, "placed")
+    respawned = Monitor(fleet_library, NoFacts(), log.append)
+    one, two = respawned.follow_robot("grasp_cup", "robot1"), respawned.follow_robot("grasp_cup", "robot2")
+    respawned.resume(ExecutionLog(log.path).resume())
+    assert grasp(respawned, one, "robot1", "cup_2", 10.0)[0].execution == "grasp_cup@robot1#3"
+    assert grasp(respawned, two, "robot2", "cup_1", 10.0)[0].execution == "grasp_cup@robot2#2"
