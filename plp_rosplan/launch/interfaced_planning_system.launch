@@ -40,8 +40,27 @@
        doc="With supervise, true: the supervisor starts as soon as the planning services answer; false: it waits for a call of /rosplan_plan_supervisor/supervise."/>
   <arg name="persist_path"           default=""
        doc="SQLite file keeping the knowledge base's state across restarts (each accepted change is committed before the answer; a saved state is resumed instead of loading problem_path); empty: memory only, as in ROSPlan."/>
+  <arg name="respawn"                default="true"
+       doc="true: roslaunch starts a planning-system node again respawn_delay seconds after it died (the knowledge base only with persist_path, so that it comes back with its state, not the initial problem's); false: a dead node stays dead, as in ROSPlan."/>
+  <arg name="respawn_delay"          default="1"
+       doc="With respawn, seconds roslaunch waits before it starts a dead node again."/>
+  <!-- A planned duration is a PLP's expected runtime; the demo's slowest normal runs take up to 1.8
+       times it (carry_cup_level: 3-30 s, planned 16.5 s) and a PLP dispatcher reports its own timeout
+       by the 0.99 quantile plus 2 s, at most twice the duration or 2.6 s beyond it for the demo's
+       PLPs.  Three times the duration, and at least 10 s beyond it (a short action's module may
+       still be coming up, a loaded machine lags), comes only after an action interface had every
+       chance to answer, so the deadline fires only on an interface that is gone. -->
+  <arg name="action_deadline_factor" default="3"
+       doc="Positive: an action without final feedback (achieved or failed) after max(duration x this factor, duration + action_deadline_margin) seconds is reported ACTION_FAILED and ends the dispatch, so that the supervisor plans again; 0: no such deadline, as in ROSPlan."/>
+  <arg name="action_deadline_margin" default="10"
+       doc="With action_deadline_factor, the least seconds an action is given beyond its planned duration."/>
+  <arg name="supervisor_state_path"  default="$(eval arg('persist_path') + '.supervisor.json' if arg('persist_path') else '')"
+       doc="With supervise, JSON file where the supervisor keeps its run (attempts, what it learned) so that a restarted supervisor goes on with it; default: beside persist_path (its name plus .supervisor.json), none without persist_path."/>
 
-  <node name="rosplan_knowledge_base" pkg="plp_rosplan" type="knowledgeBase" respawn="false" output="screen">
+  <!-- A knowledge base without persist_path would come back with problem_path's initial state, and
+       every later plan would start from a world that is not there: it is not started again. -->
+  <node name="rosplan_knowledge_base" pkg="plp_rosplan" type="knowledgeBase" output="screen"
+        respawn="$(eval arg('respawn') and arg('persist_path') != '')" respawn_delay="$(arg respawn_delay)">
     <param name="domain_path" value="$(arg domain_path)"/>
     <param name="problem_path" value="$(arg problem_path)"/>
     <param name="use_unknowns" value="false"/>
@@ -49,6 +68,8 @@
   </node>
 
   <include file="$(find plp_rosplan)/launch/includes/problem_interface.launch">
+    <arg name="respawn"           value="$(arg respawn)"/>
+    <arg name="respawn_delay"     value="$(arg respawn_delay)"/>
     <arg name="knowledge_base" value="rosplan_knowledge_base"/>
     <arg name="domain_path"    value="$(arg domain_path)"/>
     <arg name="problem_path"   value="$(arg autom_gen_problem_path)"/>
@@ -56,6 +77,8 @@
   </include>
 
   <include file="$(find plp_rosplan)/launch/includes/planner_interface.launch">
+    <arg name="respawn"           value="$(arg respawn)"/>
+    <arg name="respawn_delay"     value="$(arg respawn_delay)"/>
     <arg name="use_problem_topic" value="$(arg use_problem_topic)"/>
     <arg name="problem_topic"     value="/rosplan_problem_interface/problem_instance"/>
     <arg name="planner_topic"     value="planner_output"/>
@@ -69,6 +92,8 @@
   </include>
 
   <include file="$(find plp_rosplan)/launch/includes/parsing_interface.launch">
+    <arg name="respawn"           value="$(arg respawn)"/>
+    <arg name="respawn_delay"     value="$(arg respawn_delay)"/>
     <arg name="knowledge_base"    value="rosplan_knowledge_base"/>
     <arg name="planner_topic"     value="/rosplan_planner_interface/planner_output"/>
     <arg name="plan_topic"        value="complete_plan"/>
@@ -76,6 +101,10 @@
   </include>
 
   <include file="$(find plp_rosplan)/launch/includes/dispatch_interface.launch">
+    <arg name="respawn"           value="$(arg respawn)"/>
+    <arg name="respawn_delay"     value="$(arg respawn_delay)"/>
+    <arg name="action_deadline_factor" value="$(arg action_deadline_factor)"/>
+    <arg name="action_deadline_margin" value="$(arg action_deadline_margin)"/>
     <arg name="knowledge_base"        value="rosplan_knowledge_base"/>
     <arg name="plan_topic"            value="/rosplan_parsing_interface/complete_plan"/>
     <arg name="action_dispatch_topic" value="action_dispatch"/>
@@ -84,9 +113,13 @@
   </include>
 
   <node if="$(arg supervise)" name="rosplan_plan_supervisor" pkg="plp_rosplan" type="plan_supervisor"
-        respawn="false" output="screen">
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)" output="screen">
     <param name="max_attempts" value="$(arg max_attempts)"/>
     <param name="same_failure_limit" value="$(arg same_failure_limit)"/>
     <param name="autostart" value="$(arg supervisor_autostart)"/>
+    <param name="state_path" value="$(arg supervisor_state_path)"/>
+    <!-- one value per launch: a supervisor started again by this launch goes on with the run its
+         state file holds, one started by a later launch does not -->
+    <param name="launch_id" value="$(anon launch)"/>
   </node>
 </launch>

@@ -23,8 +23,18 @@
        doc="With timeout_actions, seconds added to every deadline for message latency."/>
   <arg name="precondition_wait"       default="1.0"
        doc="Seconds to wait, while no action runs, for an action's false at-start conditions to hold before the dispatch fails."/>
+  <arg name="action_deadline_factor"  default="0"
+       doc="Positive: an action without final feedback (achieved or failed) after max(duration x this factor, duration + action_deadline_margin) seconds is reported ACTION_FAILED and ends the dispatch, whatever timeout_actions says (plp_rosplan's interfaced_planning_system.launch sets 3); 0: no such deadline, as in ROSPlan."/>
+  <arg name="action_deadline_margin"  default="10"
+       doc="With action_deadline_factor, the least seconds an action is given beyond its planned duration."/>
 
-  <node name="$(arg node_name)" pkg="plp_rosplan" type="$(arg plan_dispatcher)" respawn="false" output="screen">
+  <arg name="respawn"                 default="false"
+       doc="true: roslaunch starts the node again respawn_delay seconds after it died (plp_rosplan's interfaced_planning_system.launch sets it); false: a dead node stays dead, as in ROSPlan."/>
+  <arg name="respawn_delay"           default="1"
+       doc="With respawn, seconds roslaunch waits before it starts a dead node again."/>
+
+  <node name="$(arg node_name)" pkg="plp_rosplan" type="$(arg plan_dispatcher)" respawn="$(arg respawn)"
+        respawn_delay="$(arg respawn_delay)" output="screen">
     <param name="knowledge_base"          value="$(arg knowledge_base)"/>
     <param name="plan_topic"              value="$(arg plan_topic)"/>
     <param name="action_dispatch_topic"   value="$(arg action_dispatch_topic)"/>
@@ -34,5 +44,7 @@
     <param name="action_timeout_fraction" value="$(arg action_timeout_fraction)"/>
     <param name="action_timeout_margin"   value="$(arg action_timeout_margin)"/>
     <param name="precondition_wait"       value="$(arg precondition_wait)"/>
+    <param name="action_deadline_factor"  value="$(arg action_deadline_factor)"/>
+    <param name="action_deadline_margin"  value="$(arg action_deadline_margin)"/>
   </node>
 </launch>

@@ -13,7 +13,13 @@
   <arg name="parsing_interface" default="pddl_esterel_plan_parser"
        doc="Parser executable: pddl_esterel_plan_parser (publishes an EsterelPlan) or pddl_simple_plan_parser (a CompletePlan); the dispatcher must take the same kind."/>
 
-  <node name="$(arg node_name)" pkg="plp_rosplan" type="$(arg parsing_interface)" respawn="false" output="screen">
+  <arg name="respawn"                 default="false"
+       doc="true: roslaunch starts the node again respawn_delay seconds after it died (plp_rosplan's interfaced_planning_system.launch sets it); false: a dead node stays dead, as in ROSPlan."/>
+  <arg name="respawn_delay"           default="1"
+       doc="With respawn, seconds roslaunch waits before it starts a dead node again."/>
+
+  <node name="$(arg node_name)" pkg="plp_rosplan" type="$(arg parsing_interface)" respawn="$(arg respawn)"
+        respawn_delay="$(arg respawn_delay)" output="screen">
     <param name="knowledge_base" value="$(arg knowledge_base)"/>
     <param name="epsilon_time"   value="$(arg epsilon_time)"/>
     <param name="planner_topic"  value="$(arg planner_topic)"/>

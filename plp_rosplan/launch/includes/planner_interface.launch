@@ -23,7 +23,13 @@
   <arg name="allow_request_planner_commands" default="false"
        doc="false: a planning_server_params request or start_planning goal may name only embedded, this planner_command or a common/bin wrapper, other commands are refused; true: any command runs through the shell as in ROSPlan (whoever can call the service runs programs as this node's user)."/>
 
-  <node name="$(arg node_name)" pkg="plp_rosplan" type="$(arg planner_interface)" respawn="false" output="screen">
+  <arg name="respawn"                 default="false"
+       doc="true: roslaunch starts the node again respawn_delay seconds after it died (plp_rosplan's interfaced_planning_system.launch sets it); false: a dead node stays dead, as in ROSPlan."/>
+  <arg name="respawn_delay"           default="1"
+       doc="With respawn, seconds roslaunch waits before it starts a dead node again."/>
+
+  <node name="$(arg node_name)" pkg="plp_rosplan" type="$(arg planner_interface)" respawn="$(arg respawn)"
+        respawn_delay="$(arg respawn_delay)" output="screen">
     <param name="use_problem_topic" value="$(arg use_problem_topic)"/>
     <param name="problem_topic"     value="$(arg problem_topic)"/>
     <param name="planner_topic"     value="$(arg planner_topic)"/>

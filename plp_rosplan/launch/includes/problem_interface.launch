@@ -13,7 +13,13 @@
   <arg name="planning_language" default="PDDL"
        doc="Language of the generated problem: PDDL (or empty); others are refused."/>
 
-  <node name="$(arg node_name)" pkg="plp_rosplan" type="problemInterface" respawn="false" output="screen">
+  <arg name="respawn"                 default="false"
+       doc="true: roslaunch starts the node again respawn_delay seconds after it died (plp_rosplan's interfaced_planning_system.launch sets it); false: a dead node stays dead, as in ROSPlan."/>
+  <arg name="respawn_delay"           default="1"
+       doc="With respawn, seconds roslaunch waits before it starts a dead node again."/>
+
+  <node name="$(arg node_name)" pkg="plp_rosplan" type="problemInterface" respawn="$(arg respawn)"
+        respawn_delay="$(arg respawn_delay)" output="screen">
     <param name="knowledge_base"    value="$(arg knowledge_base)"/>
     <param name="domain_path"       value="$(arg domain_path)"/>
     <param name="problem_path"      value="$(arg problem_path)"/>

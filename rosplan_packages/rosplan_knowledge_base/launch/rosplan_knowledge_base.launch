@@ -8,5 +8,9 @@
   <arg name="kb_rate"      default="100"
        doc="Hz (positive) at which timed initial literals are looked at under simulated time; on the wall clock they fire when due."/>
 
+  <!-- beyond ROSPlan -->
+  <arg name="respawn"      default="false"
+       doc="true: with plp_rosplan's persist_path, roslaunch starts the knowledge base again after it died and it resumes its saved state; false: a dead knowledge base stays dead, as in ROSPlan."/>
+
   <include file="$(find plp_rosplan)/launch/knowledge_base.launch" pass_all_args="true"/>
 </launch>

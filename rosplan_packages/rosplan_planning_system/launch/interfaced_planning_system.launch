@@ -23,5 +23,11 @@
   <arg name="planner_interface"      default="popf_planner_interface"
        doc="Planner interface executable: popf_planner_interface (ROSPlan's name) or planner_interface, the same node."/>
 
+  <!-- beyond ROSPlan: plp_rosplan's own file restarts dead nodes and gives each action a deadline -->
+  <arg name="respawn"                default="false"
+       doc="true: roslaunch starts a planning-system node again after it died (the knowledge base only with persist_path); false: a dead node stays dead, as in ROSPlan."/>
+  <arg name="action_deadline_factor" default="0"
+       doc="Positive: an action without final feedback after max(duration x this factor, duration + 10 s) is reported ACTION_FAILED and ends the dispatch; 0: no such deadline, as in ROSPlan."/>
+
   <include file="$(find plp_rosplan)/launch/interfaced_planning_system.launch" pass_all_args="true"/>
 </launch>

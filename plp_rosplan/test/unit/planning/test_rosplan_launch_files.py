@@ -100,3 +100,69 @@ def test_simulated_action_include(package_dir):
     assert nodes(config) == {"/rosplan_interface_goto_waypoint": ("plp_rosplan", "simulatedAction")}
     assert config.params["/rosplan_interface_goto_waypoint/action_duration"].value == 0.5
     assert config.params["/rosplan_interface_goto_waypoint/action_probability"].value == 0.9
+
+
+PLANNING_NODES = {
+    "/rosplan_knowledge_base",
+    "/rosplan_problem_interface",
+    "/rosplan_planner_interface",
+    "/rosplan_parsing_interface",
+    "/rosplan_plan_dispatcher",
+    "/rosplan_plan_supervisor",
+}
+
+
+def respawning(config) -> dict[str, tuple[bool, float]]:
+    return {f"{n.namespace}{n.name}": (n.respawn, n.respawn_delay) for n in config.nodes}
+
+
+def test_rosplan_named_files_keep_dead_nodes_dead_and_set_no_deadline():
+    for path in (
+        f"{RPS}/launch/interfaced_planning_system.launch",
+        *(f"{RPS}/launch/includes/{name}_interface.launch" for name in ("problem", "planner", "parsing")),
+        f"{RPS}/launch/includes/dispatch_interface.launch",
+        f"{RKB}/launch/rosplan_knowledge_base.launch",
+    ):
+        config = load(path, persist_path="/tmp/kb.sqlite") if "knowledge_base" in path else load(path)
+        assert {respawn for respawn, _ in respawning(config).values()} == {False}, path
+    rosplan = load(f"{RPS}/launch/interfaced_planning_system.launch", persist_path="/tmp/kb.sqlite")
+    assert not any(respawn for respawn, _ in respawning(rosplan).values())
+    assert rosplan.params["/rosplan_plan_dispatcher/action_deadline_factor"].value == 0
+    asking = load(f"{RPS}/launch/interfaced_planning_system.launch", respawn="true", persist_path="/tmp/k")
+    assert respawning(asking)["/rosplan_knowledge_base"] == (True, 1.0)
+
+
+def test_plp_rosplans_system_restarts_its_nodes_and_gives_actions_a_deadline():
+    plp_rosplan = rospkg.RosPack().get_path("plp_rosplan")
+    config = load(
+        f"{plp_rosplan}/launch/interfaced_planning_system.launch",
+        supervise="true",
+        persist_path="/tmp/kb.sqlite",
+    )
+    assert respawning(config) == {name: (True, 1.0) for name in PLANNING_NODES}
+    params = {name: p.value for name, p in config.params.items()}
+    assert params["/rosplan_plan_dispatcher/action_deadline_factor"] == 3
+    assert params["/rosplan_plan_dispatcher/action_deadline_margin"] == 10
+    assert params["/rosplan_plan_supervisor/state_path"] == "/tmp/kb.sqlite.supervisor.json"
+    assert (
+        params["/rosplan_plan_supervisor/launch_id"]
+        != load(f"{plp_rosplan}/launch/interfaced_planning_system.launch", supervise="true")
+        .params["/rosplan_plan_supervisor/launch_id"]
+        .value
+    )
+
+
+def test_a_knowledge_base_that_keeps_no_state_is_not_restarted():
+    """It would come back with the initial problem, and the next plan would start from a world that
+    is not there."""
+    plp_rosplan = rospkg.RosPack().get_path("plp_rosplan")
+    for path in (
+        f"{plp_rosplan}/launch/interfaced_planning_system.launch",
+        f"{plp_rosplan}/launch/knowledge_base.launch",
+    ):
+        assert respawning(load(path))["/rosplan_knowledge_base"][0] is False, path
+        assert respawning(load(path, persist_path="/tmp/kb.sqlite"))["/rosplan_knowledge_base"][0] is True, (
+            path
+        )
+    supervised = load(f"{plp_rosplan}/launch/interfaced_planning_system.launch", supervise="true")
+    assert supervised.params["/rosplan_plan_supervisor/state_path"].value == ""

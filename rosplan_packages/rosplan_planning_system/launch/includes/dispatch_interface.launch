@@ -18,5 +18,9 @@
   <arg name="action_timeout_fraction" default="0"
        doc="With timeout_actions, widen every time window and deadline by this fraction of itself (0: none; 0.5: half as long again)."/>
 
+  <!-- beyond ROSPlan -->
+  <arg name="respawn"                 default="false"
+       doc="true: roslaunch starts the node again respawn_delay seconds after it died (plp_rosplan's interfaced_planning_system.launch sets it); false: a dead node stays dead, as in ROSPlan."/>
+
   <include file="$(find plp_rosplan)/launch/includes/dispatch_interface.launch" pass_all_args="true"/>
 </launch>

@@ -12,5 +12,9 @@
   <arg name="plan_topic"     default="complete_plan"
        doc="Topic the parsed plan is published on (latched); a relative name is under the node."/>
 
+  <!-- beyond ROSPlan -->
+  <arg name="respawn"                 default="false"
+       doc="true: roslaunch starts the node again respawn_delay seconds after it died (plp_rosplan's interfaced_planning_system.launch sets it); false: a dead node stays dead, as in ROSPlan."/>
+
   <include file="$(find plp_rosplan)/launch/includes/parsing_interface.launch" pass_all_args="true"/>
 </launch>

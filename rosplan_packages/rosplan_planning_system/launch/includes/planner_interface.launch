@@ -25,5 +25,9 @@
   <arg name="planner_interface" default="popf_planner_interface"
        doc="Planner interface executable: popf_planner_interface (ROSPlan's name) or planner_interface, the same node."/>
 
+  <!-- beyond ROSPlan -->
+  <arg name="respawn"                 default="false"
+       doc="true: roslaunch starts the node again respawn_delay seconds after it died (plp_rosplan's interfaced_planning_system.launch sets it); false: a dead node stays dead, as in ROSPlan."/>
+
   <include file="$(find plp_rosplan)/launch/includes/planner_interface.launch" pass_all_args="true"/>
 </launch>

@@ -15,5 +15,9 @@
   <arg name="planning_language" default="PDDL"
        doc="Language of the generated problem: PDDL (or empty); others are refused."/>
 
+  <!-- beyond ROSPlan -->
+  <arg name="respawn"                 default="false"
+       doc="true: roslaunch starts the node again respawn_delay seconds after it died (plp_rosplan's interfaced_planning_system.launch sets it); false: a dead node stays dead, as in ROSPlan."/>
+
   <include file="$(find plp_rosplan)/launch/includes/problem_interface.launch" pass_all_args="true"/>
 </launch>
