@@ -10,6 +10,12 @@ interface put in the feedback's ``information`` (``reason``, ``failure_mode``); 
 ``success = False``; only actions still running are sent ``cancel_action`` when a dispatch ends;
 at-start conditions with constants are checked with the constant (not a wildcard), and numeric
 at-start conditions are checked too.
+
+Beyond ROSPlan, ``action_deadline_factor`` gives every action a deadline of its own, whatever
+``timeout_actions`` says: an action interface that died (or a module that hangs) never sends the
+final feedback, and without a deadline the dispatch, and the supervisor above it, would wait for it
+forever.  When no final feedback came in time, the dispatcher itself reports the action
+``ACTION_FAILED`` with the reason, so the supervisor's log says what happened and it plans again.
 """
 
 from __future__ import annotations
@@ -25,7 +31,14 @@ from plp_rosplan.kb.items import FACT, INEQUALITY, KnowledgeItem
 from plp_rosplan.pddl.details import OperatorDetails, grounded
 from plp_rosplan.planning.problem import condition_text
 from plp_rosplan.plans.esterel import EsterelPlan, NodeType
-from plp_rosplan.plans.plan_model import FeedbackStatus, PlanAction, describe_failure
+from plp_rosplan.plans.plan_model import (
+    FAILURE_MODE,
+    FAILURE_REASON,
+    NO_FEEDBACK,
+    FeedbackStatus,
+    PlanAction,
+    describe_failure,
+)
 
 
 @dataclass(frozen=True)
@@ -40,6 +53,15 @@ class DispatchOptions:
     action_timeout_fraction: float = 0.0  # ROSPlan's widening of every window, as a fraction of it
     action_timeout_margin: float = 1.0  # seconds added to every deadline (message latency)
     precondition_wait: float = 1.0  # seconds to wait for false preconditions while nothing runs
+    # > 0: an action with no final feedback after max(duration x factor, duration + margin) s fails
+    action_deadline_factor: float = 0.0
+    action_deadline_margin: float = 10.0
+
+    def feedback_deadline(self, duration: float) -> float | None:
+        """Seconds an action planned for ``duration`` s may run without final feedback; None: no limit."""
+        if self.action_deadline_factor <= 0:
+            return None
+        return max(duration * self.action_deadline_factor, duration + self.action_deadline_margin)
 
 
 class DispatchPort(Protocol):
@@ -47,7 +69,9 @@ class DispatchPort(Protocol):
 
     def dispatch(self, action: PlanAction) -> None: ...
 
-    def feedback(self, action: PlanAction, status: int) -> None: ...
+    def feedback(
+        self, action: PlanAction, status: int, information: Sequence[tuple[str, str]] = ()
+    ) -> None: ...
 
     def unmet_conditions(self, action: PlanAction) -> list[str]: ...
 
@@ -231,7 +255,22 @@ class Dispatch(ABC):
                 + self._options.action_timeout_margin
             )
             self._later(deadline, lambda: self._check_deadline(action))
+        feedback_deadline = self._options.feedback_deadline(action.duration)
+        if feedback_deadline is not None:
+            self._later(feedback_deadline, lambda: self._no_feedback(action, feedback_deadline))
         return True
+
+    def _no_feedback(self, action: PlanAction, deadline: float) -> None:
+        with self._lock:
+            if self.result is not None or action.action_id not in self.running:
+                return
+            reason = f"no feedback from the action interface within {deadline:g} s"
+            self._port.feedback(
+                action, FeedbackStatus.FAILED, ((FAILURE_REASON, reason), (FAILURE_MODE, NO_FEEDBACK))
+            )
+            # still running here, so a hung interface is sent cancel_action with the other running ones
+            self._finish(False, f"action {action.action_id} {action} failed: {reason}")
+            self.failed.add(action.action_id)
 
     def _check_deadline(self, action: PlanAction) -> None:
         with self._lock:

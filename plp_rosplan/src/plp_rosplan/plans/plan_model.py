@@ -55,9 +55,13 @@ FAILURE_REASON = "reason"  # the reason, in words
 FAILURE_MODE = "failure_mode"  # a PLP failure mode's name, or one of FAILURE_KINDS
 # On a success the module did not confirm (a PLP dispatcher's done_when_sent): why it was assumed.
 UNCONFIRMED = "unconfirmed"
-# Failures that are not a PLP failure mode, as the PLP dispatchers name them (plp_rosplan.plp_dispatcher).
+# The plan dispatcher's own failure of an action whose interface sent no final feedback in time.
+NO_FEEDBACK = "no_feedback"
+# Failures that are not a PLP failure mode, as the PLP dispatchers name them (plp_rosplan.plp_dispatcher),
+# and the plan dispatcher's NO_FEEDBACK.
 FAILURE_KINDS = frozenset(
     {
+        NO_FEEDBACK,
         "timeout",
         "progress_measure",
         "maintained_condition",

@@ -2,7 +2,7 @@
 
 from dataclasses import dataclass, field
 
-from plp_rosplan.planning.dispatch import DispatchOptions, EsterelDispatch, SimpleDispatch
+from plp_rosplan.planning.dispatch import DispatchOptions, DispatchResult, EsterelDispatch, SimpleDispatch
 from plp_rosplan.plans.esterel import EdgeType, EsterelNode, EsterelPlan, NodeType
 from plp_rosplan.plans.plan_model import CANCEL_ACTION, FeedbackStatus, PlanAction
 
@@ -53,8 +53,8 @@ class RecordingPort:
     def dispatch(self, action):
         self.sent.append((action.name, action.action_id))
 
-    def feedback(self, action, status):
-        self.own_feedback.append((action.action_id, status))
+    def feedback(self, action, status, information=()):
+        self.own_feedback.append((action.action_id, status, *([dict(information)] if information else [])))
 
     def unmet_conditions(self, action):
         return [f for f in self.conditions.get(action.name, ()) if f not in self.knowledge]
@@ -155,6 +155,63 @@ def test_action_deadline_from_planned_duration_cancels_it():
     clock.advance(0.2)
     assert not dispatch.result.success and "did not finish within its planned 2 s" in dispatch.result.reason
     assert port.sent == [("dock", 0), (CANCEL_ACTION, 0)]
+
+
+DEADLINE = DispatchOptions(action_deadline_factor=3, action_deadline_margin=10)
+
+
+def test_the_deadline_is_the_longer_of_factor_times_duration_and_duration_plus_margin():
+    assert [DEADLINE.feedback_deadline(duration) for duration in (1.0, 4.5, 16.5)] == [11.0, 14.5, 49.5]
+    assert DispatchOptions().feedback_deadline(16.5) is None  # off by default, as in ROSPlan
+
+
+def test_an_action_without_final_feedback_is_reported_failed_at_its_deadline():
+    port, clock = RecordingPort(), ManualClock()
+    dispatch = SimpleDispatch(plan_of("dock", duration=2.0), port, clock, DEADLINE)
+    dispatch.start()
+    dispatch.on_feedback(0, ENABLED)  # the interface took it, then went silent
+    clock.advance(11.9)
+    assert dispatch.result is None
+    clock.advance(0.1)
+    reason = "no feedback from the action interface within 12 s"
+    assert port.own_feedback[-1] == (0, FAILED, {"reason": reason, "failure_mode": "no_feedback"})
+    assert dispatch.result == DispatchResult(False, f"action 0 (dock kenny) failed: {reason}")
+    assert port.sent == [("dock", 0), (CANCEL_ACTION, 0)]  # a hung interface is told to stop
+    assert dispatch.failed == {0} and not dispatch.running
+
+
+def test_each_action_has_its_deadline_from_its_own_dispatch():
+    port, clock = RecordingPort(), ManualClock()
+    dispatch = SimpleDispatch(plan_of("undock", "dock", duration=2.0), port, clock, DEADLINE)
+    dispatch.start()
+    clock.advance(11.0)
+    dispatch.on_feedback(0, SUCCEEDED)  # in time: its deadline passes without effect
+    clock.advance(5.0)
+    assert dispatch.result is None and port.sent == [("undock", 0), ("dock", 1)]
+    clock.advance(7.0)  # 12 s after dock was sent
+    assert (
+        not dispatch.result.success and "action 1 (dock kenny) failed: no feedback" in dispatch.result.reason
+    )
+
+
+def test_esterel_reports_the_silent_action_and_cancels_the_other():
+    port, clock = RecordingPort(), ManualClock()
+    dispatch = EsterelDispatch(two_parallel_actions_then_one(), port, clock, DEADLINE)
+    dispatch.start()
+    clock.advance(5.0)
+    dispatch.on_feedback(1, ENABLED)
+    clock.advance(6.0)  # 11 s: both actions of 1 s are past their deadline
+    assert port.own_feedback[0][:2] == (0, FAILED) and len(port.own_feedback) == 1
+    assert dispatch.result.reason.startswith("action 0 (a kenny) failed: no feedback from the action")
+    assert sorted(port.sent) == sorted([("a", 0), ("b", 1), (CANCEL_ACTION, 0), (CANCEL_ACTION, 1)])
+
+
+def test_without_a_deadline_a_silent_action_is_waited_for():
+    port, clock = RecordingPort(), ManualClock()
+    dispatch = SimpleDispatch(plan_of("dock", duration=2.0), port, clock)
+    dispatch.start()
+    clock.advance(3600.0)
+    assert dispatch.result is None and clock.timers == []
 
 
 def test_cancel_stops_running_actions_and_reports_failure():

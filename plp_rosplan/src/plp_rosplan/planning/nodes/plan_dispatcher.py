@@ -2,7 +2,10 @@
 
 Beyond ROSPlan: ``~dispatch_outcome`` (latched String) says how the last dispatch ended and why (with
 the ``reason`` and ``failure_mode`` a failed action's feedback carries in ``information``);
-``~precondition_wait`` and ``~action_timeout_margin`` tune the waits of ``planning.dispatch``.
+``~precondition_wait`` and ``~action_timeout_margin`` tune the waits of ``planning.dispatch``;
+``~action_deadline_factor`` (0: off, as in ROSPlan) and ``~action_deadline_margin`` (10 s) give every
+action a deadline of max(duration x factor, duration + margin) seconds, after which an action without
+final feedback is reported ``ACTION_FAILED`` ("no feedback from the action interface within N s").
 ``dispatch_plan`` called before a plan arrived since the last dispatch (clients call it right after
 ``parse_plan`` returns, while the parser's message may still be on its way) waits up to
 ``~plan_wait`` seconds (2) for it, then dispatches the last plan again, as ROSPlan does.
@@ -11,9 +14,11 @@ the ``reason`` and ``failure_mode`` a failed action's feedback carries in ``info
 from __future__ import annotations
 
 import threading
+from collections.abc import Sequence
 
 import actionlib
 import rospy
+from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import (
     ActionDispatch,
     ActionFeedback,
@@ -81,6 +86,12 @@ class PlanDispatcher:
                 param("action_timeout_margin", DispatchOptions.action_timeout_margin)
             ),
             precondition_wait=float(param("precondition_wait", DispatchOptions.precondition_wait)),
+            action_deadline_factor=float(
+                param("action_deadline_factor", DispatchOptions.action_deadline_factor)
+            ),
+            action_deadline_margin=float(
+                param("action_deadline_margin", DispatchOptions.action_deadline_margin)
+            ),
         )
         self.display_edge_type = bool(param("display_edge_type", False))
         self.conditions = AtStartConditions(self._operator_details, self.kb.query)
@@ -133,8 +144,13 @@ class PlanDispatcher:
     def dispatch(self, action: PlanAction) -> None:
         self.dispatch_publisher.publish(dispatch_msg(action))
 
-    def feedback(self, action: PlanAction, status: int) -> None:
-        message = ActionFeedback(action_id=action.action_id, plan_id=action.plan_id, status=status)
+    def feedback(self, action: PlanAction, status: int, information: Sequence[tuple[str, str]] = ()) -> None:
+        message = ActionFeedback(
+            action_id=action.action_id,
+            plan_id=action.plan_id,
+            status=status,
+            information=[KeyValue(key, value) for key, value in information],
+        )
         self.feedback_publisher.publish(message)
         self._forward(message)
 
