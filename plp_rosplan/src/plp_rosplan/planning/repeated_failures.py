@@ -92,6 +92,15 @@ class ModuleLocks:
         self._removed.append(item)
         return f"taken out of service for this run: removed {item.describe()}"
 
+    @property
+    def removed(self) -> list[KnowledgeItem]:
+        """The locks taken so far in this run."""
+        return list(self._removed)
+
+    def adopt(self, removed: Sequence[KnowledgeItem]) -> None:
+        """Locks a supervisor that died had taken in this run: they are given back at its end."""
+        self._removed.extend(removed)
+
     def give_back(self) -> list[str]:
         """Puts every removed lock back; what could not be put back, in words."""
         problems = []
@@ -126,6 +135,22 @@ class RepeatedFailures:
         self._last: ActionFailure | None = None
         self._times = 0
         self._out_of_service: list[str] = []  # why each module is out of service
+
+    @property
+    def out_of_service(self) -> list[str]:
+        """Why each module taken out of service in this run is, in words."""
+        return list(self._out_of_service)
+
+    @property
+    def removed_locks(self) -> list[KnowledgeItem]:
+        return self._locks.removed if self._locks is not None else []
+
+    def recall(self, out_of_service: Sequence[str], removed_locks: Sequence[KnowledgeItem]) -> None:
+        """What a supervisor that died had learned in the run this one goes on with (the count of
+        identical failures in a row starts again)."""
+        self._out_of_service.extend(out_of_service)
+        if self._locks is not None:
+            self._locks.adopt(removed_locks)
 
     def after_dispatch(self, failure: ActionFailure | None) -> Lesson:
         """``failure``: the action whose failure ended the attempt; None when the attempt ended

@@ -16,6 +16,13 @@ ask for a replan while the loop runs (``Supervision.request_replan``):
 An action that fails the same way attempt after attempt is not simply retried: ``RepeatedFailures``
 (:mod:`plp_rosplan.planning.repeated_failures`) takes its module out of service for the rest of the
 run, or stops the run early when that cannot lead to another plan; the log says what was learned.
+
+A supervisor that is started again in the middle of a run (its process died) goes on with it: the
+run's progress (``RunProgress``: the attempts spent, their failures, what was learned, why the next
+attempt is made) is handed to ``on_progress`` whenever it changes, the node keeps it in a state file
+(:mod:`plp_rosplan.planning.supervisor_state`), and ``Supervision.run(resume=...)`` continues from
+it: the attempt that was interrupted counts as spent, and when the goals already hold the run ends
+at once with success.
 """
 
 from __future__ import annotations
@@ -79,6 +86,16 @@ class SupervisionResult:
         return json.dumps({**asdict(self), "description": self.describe()})
 
 
+@dataclass
+class RunProgress:
+    """How far a run has come: what a supervisor started again needs to go on with it."""
+
+    attempts: int = 0
+    failures: list[str] = field(default_factory=list)
+    learned: list[str] = field(default_factory=list)
+    why: str = "planning from the current knowledge base"  # the reason of the next attempt
+
+
 class Phase(Enum):
     IDLE = "idle"
     PREPARING = "preparing"  # generating the problem, planning or parsing
@@ -111,8 +128,15 @@ class Supervision:
         log: Callable[[str], None],
         should_stop: Callable[[], bool] = lambda: False,
         repeated_failures: RepeatedFailures | None = None,
+        on_progress: Callable[[RunProgress], None] = lambda _progress: None,
+        goals_hold: Callable[[], bool] = lambda: False,
     ):
-        """``repeated_failures``: what to do about identical failures in a row (None: retry them all)."""
+        """``repeated_failures``: what to do about identical failures in a row (None: retry them all);
+        ``on_progress``: called with the run's progress at the start of each attempt and after its
+        failure (to keep it where a restarted supervisor finds it); ``goals_hold``: whether the goals
+        hold already, asked when a run is resumed."""
+        self._on_progress = on_progress
+        self._goals_hold = goals_hold
         self._pipeline = pipeline
         self._max_attempts = max_attempts
         self._repeated = repeated_failures if repeated_failures is not None else RepeatedFailures(None, 0)
@@ -122,13 +146,34 @@ class Supervision:
         self._phase = Phase.IDLE
         self._requested: str | None = None  # reason of a replan asked for during this attempt
 
-    def run(self) -> SupervisionResult:
-        result = SupervisionResult(False, 0)
-        why = "planning from the current knowledge base"
+    def run(self, resume: RunProgress | None = None) -> SupervisionResult:
+        """One run from its first attempt, or, with ``resume``, the rest of a run a supervisor that
+        died had begun."""
+        progress = RunProgress() if resume is None else resume
+        result = SupervisionResult(False, progress.attempts, list(progress.failures), list(progress.learned))
+        why = progress.why
         try:
+            if resume is not None:
+                self._log(
+                    f"going on with the run after a restart: {result.attempts} of {self._max_attempts} "
+                    "attempt(s) spent"
+                )
+                if self._goals_hold():
+                    self._log("the goals hold already: the run has reached them")
+                    result.goal_achieved = True
+                    return result
             while result.attempts < self._max_attempts and not self._should_stop():
                 result.attempts += 1
                 self._log(f"attempt {result.attempts}/{self._max_attempts}: {why}")
+                interrupted = f"the supervisor was started again during attempt {result.attempts}"
+                self._on_progress(
+                    RunProgress(
+                        result.attempts,
+                        list(result.failures),
+                        list(result.learned),
+                        f"going on because {interrupted}",
+                    )
+                )
                 failure = self._attempt()
                 if failure is None:
                     result.goal_achieved = True
@@ -139,6 +184,9 @@ class Supervision:
                 if lesson.learned:
                     result.learned.append(f"attempt {result.attempts}: {lesson.learned}")
                     why += f"; learned: {lesson.learned}"
+                self._on_progress(
+                    RunProgress(result.attempts, list(result.failures), list(result.learned), why)
+                )
                 if lesson.stop:
                     result.stopped_early = (
                         f"{lesson.stop}; stopping after attempt {result.attempts} of {self._max_attempts}"

@@ -24,7 +24,8 @@ from rosplan_knowledge_msgs.msg import StatusUpdate
 from std_msgs.msg import String
 from std_srvs.srv import Empty
 
-from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, kb_path
+from plp_rosplan.kb.kb_client import ROS_RETRY
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, Failure, kb_path
 from plp_rosplan.plp_dispatcher.dispatchers_client import listening_dispatchers
 from plp_rosplan.report.journal import Journal
 from plp_rosplan.report.timeline import draw_timeline
@@ -40,6 +41,8 @@ CANCEL_DISPATCH_SERVICE = "/rosplan_plan_dispatcher/cancel_dispatch"
 STOP_WAIT = 20.0  # s for a launch to stop its nodes after SIGINT before it is killed
 CANCEL_WAIT = 3.0  # s for the running actions to end after a cancel, before the system stops
 RESULT_AFTER_ANSWER = 2.0  # s for the latched result to follow the supervise service's answer
+# s for a supervisor that died to be started again (roslaunch's respawn) and answer
+SUPERVISOR_RESTART_WAIT = 30.0
 
 
 class Recorder:
@@ -170,7 +173,12 @@ def missing_dispatchers(nodes: list[str], timeout: float) -> list[str]:
 
 class GoalRequest:
     """Asks the supervisor to reach the goals, in a thread of its own: the service answers only when
-    the supervised run ends, and the caller keeps its own deadline and stays interruptible."""
+    the supervised run ends, and the caller keeps its own deadline and stays interruptible.
+
+    A supervisor that dies during the run is started again by roslaunch and goes on with the run:
+    the call, whose connection broke, is made again once the supervisor answers (up to
+    ``SUPERVISOR_RESTART_WAIT`` s), and the new call answers the outcome of that run; meanwhile the
+    resumed run's latched result may come first."""
 
     def __init__(self, recorder: Recorder) -> None:
         self.recorder = recorder
@@ -180,10 +188,31 @@ class GoalRequest:
         self._thread.start()
 
     def _call(self) -> None:
-        try:
-            rospy.ServiceProxy(PLAN_SUPERVISOR + "/supervise", DispatchService)()
-        except (rospy.ROSException, rospy.ServiceException) as error:
-            self.error = str(error)
+        supervise = rospy.ServiceProxy(PLAN_SUPERVISOR + "/supervise", DispatchService)
+        gone_since: float | None = None
+        while True:
+            try:
+                supervise()
+                break
+            except rospy.ROSInterruptException as error:
+                self.error = str(error)
+                break
+            except (rospy.ROSException, rospy.ServiceException) as error:
+                if ROS_RETRY.classify(error) is not Failure.TRANSIENT:
+                    self.error = str(error)  # the supervisor answered with a failure
+                    break
+                now = time.monotonic()
+                if gone_since is None:
+                    gone_since = now
+                    print(
+                        f"[{self.recorder.now():7.2f} s] the supervisor does not answer ({error}); "
+                        f"waiting up to {SUPERVISOR_RESTART_WAIT:g} s for it to come back to its run",
+                        flush=True,
+                    )
+                elif now - gone_since > SUPERVISOR_RESTART_WAIT or rospy.is_shutdown():
+                    self.error = f"it did not come back within {SUPERVISOR_RESTART_WAIT:g} s: {error}"
+                    break
+                time.sleep(0.25)
         self.answered.set()
 
     def wait(self, timeout: float | None) -> dict | None:

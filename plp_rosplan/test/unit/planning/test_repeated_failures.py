@@ -187,3 +187,23 @@ def test_a_knowledge_base_that_refuses_the_removal_stops_the_run_with_its_reason
 def test_a_negative_limit_is_refused():
     with pytest.raises(ValueError, match="use 0"):
         RepeatedFailures(None, -1)
+
+
+def test_a_restarted_supervisor_gives_back_the_locks_the_one_that_died_had_taken(two_routes):
+    kb = FakeKnowledgeBase(two_routes)
+    died = RepeatedFailures(ModuleLocks(kb), 2)
+    for _ in range(2):
+        died.after_dispatch(ActionFailure(DRIVE, "blocked"))
+    assert ("idle_drive", "kenny") not in kb.facts
+    memory = (died.out_of_service, died.removed_locks)
+    assert [lock.describe() for lock in memory[1]] == ["(idle_drive kenny)"]
+
+    again = RepeatedFailures(ModuleLocks(kb), 2)
+    again.recall(*memory)
+    kb.facts.discard(("idle_fly", "kenny"))  # no plan without the module: the restarted one knows why
+    assert (
+        "(drive kenny dock shelf) failed 2 times in a row with 'blocked'"
+        in again.after_planning_failure("no plan").stop
+    )
+    assert again.end_of_run() == []
+    assert ("idle_drive", "kenny") in kb.facts

@@ -1,7 +1,7 @@
 import json
 import threading
 
-from plp_rosplan.planning.supervisor import DispatchOutcome, StepFailed, Supervision
+from plp_rosplan.planning.supervisor import DispatchOutcome, RunProgress, StepFailed, Supervision
 
 CANCELLED = DispatchOutcome(False, False, "dispatch cancelled")
 WAIT = 30.0  # seconds; only a broken implementation waits this long
@@ -184,3 +184,53 @@ def test_a_dispatch_that_reached_the_goals_despite_a_request_ends_the_run():
     result = supervision.run()
     assert result.goal_achieved and result.attempts == 1 and result.failures == []
     assert pipeline.cancels == 1
+
+
+def test_the_progress_is_handed_on_at_each_attempt_and_after_each_failure():
+    saved = []
+    pipeline = ScriptedPipeline(["parse", DispatchOutcome(True, True)])
+    Supervision(pipeline, 5, lambda line: None, on_progress=saved.append).run()
+    assert saved == [
+        RunProgress(1, [], [], "going on because the supervisor was started again during attempt 1"),
+        RunProgress(
+            1, ["parsing failed"], [], "replanning because the previous attempt failed: parsing failed"
+        ),
+        RunProgress(
+            2, ["parsing failed"], [], "going on because the supervisor was started again during attempt 2"
+        ),
+    ]
+
+
+def test_a_resumed_run_goes_on_from_the_attempts_spent_with_the_saved_reason():
+    lines = []
+    pipeline = ScriptedPipeline(["plan", DispatchOutcome(True, True)])
+    saved = RunProgress(
+        3, ["dispatch failed: x", "parsing failed"], ["attempt 1: y"], "going on because it restarted"
+    )
+    result = Supervision(pipeline, 5, lines.append).run(resume=saved)
+    assert result.goal_achieved and result.attempts == 5
+    assert result.failures == [
+        "dispatch failed: x",
+        "parsing failed",
+        "planning failed: embedded tamer: no plan exists for this problem",
+    ]
+    assert result.learned == ["attempt 1: y"]
+    assert lines[:2] == [
+        "going on with the run after a restart: 3 of 5 attempt(s) spent",
+        "attempt 4/5: going on because it restarted",
+    ]
+
+
+def test_a_resumed_run_whose_goals_hold_reports_success_without_planning():
+    lines = []
+    pipeline = ScriptedPipeline([])
+    result = Supervision(pipeline, 5, lines.append, goals_hold=lambda: True).run(resume=RunProgress(2))
+    assert result.goal_achieved and result.attempts == 2 and pipeline.steps == []
+    assert lines[-1] == "the goals hold already: the run has reached them"
+
+
+def test_a_resumed_run_with_no_attempt_left_ends_without_one():
+    pipeline = ScriptedPipeline([])
+    result = Supervision(pipeline, 3, lambda line: None).run(resume=RunProgress(3, ["a", "b", "c"]))
+    assert not result.goal_achieved and result.attempts == 3 and pipeline.steps == []
+    assert result.describe() == "goals not achieved after 3 attempt(s); last failure: c"

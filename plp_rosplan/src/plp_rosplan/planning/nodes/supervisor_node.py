@@ -17,21 +17,36 @@ on demand; ``~request_replan`` (plp_rosplan/RequestReplan) cancels the running d
 Latched topics: ``~attempts`` (String) one line per attempt, ``~result`` (String) how the last run
 ended, as JSON ``{"goal_achieved", "attempts", "failures", "learned", "stopped_early",
 "description"}``.
+
+Nodes that die and are started again (roslaunch's ``respawn``): a call of a planning service whose
+node is gone, or is not back yet, waits for it up to ``~service_restart_wait`` seconds (30), saying
+so in the log, instead of spending an attempt on each refused connection; generating, planning and
+parsing are then asked again.  A dispatch whose plan dispatcher died during the call is a failed
+attempt: the next one plans again from the KB.  With ``~state_path`` the run's progress is kept in
+that file (``planning.supervisor_state``), and a supervisor started again by the same launch (the
+launch's ``~launch_id``) goes on with the run; a ``~supervise`` call made while a run is going on
+waits for that run and answers its outcome.
 """
 
 from __future__ import annotations
 
+import json
 import threading
+import time
+from collections.abc import Callable
+from typing import TypeVar
 
+import rosgraph
 import rospy
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
 from rosplan_dispatch_msgs.srv import DispatchService, DispatchServiceResponse
+from rospy.exceptions import TransportInitError
 from std_msgs.msg import String
 from std_srvs.srv import Empty
 
 from plp_rosplan.kb.items import KnowledgeItem
-from plp_rosplan.kb.kb_client import KnowledgeBaseClient
-from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE
+from plp_rosplan.kb.kb_client import ROS_RETRY, KnowledgeBaseClient
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE, Failure, KnowledgeBaseError, RetryPolicy
 from plp_rosplan.pddl.details import OperatorDetails
 from plp_rosplan.planning.nodes.message_conversion import action_of
 from plp_rosplan.planning.repeated_failures import (
@@ -40,13 +55,27 @@ from plp_rosplan.planning.repeated_failures import (
     ModuleLocks,
     RepeatedFailures,
 )
-from plp_rosplan.planning.supervisor import DispatchOutcome, StepFailed, Supervision, SupervisionResult
+from plp_rosplan.planning.supervisor import (
+    DispatchOutcome,
+    RunProgress,
+    StepFailed,
+    Supervision,
+    SupervisionResult,
+)
+from plp_rosplan.planning.supervisor_state import StateFileError, SupervisorState, read_state, write_state
 from plp_rosplan.plans.plan_model import FAILURE_MODE, FeedbackStatus, PlanAction, describe_failure
 from plp_rosplan.ros_node_support import fail_service, param, private_name, wait_for_services
 from plp_rosplan.srv import RequestReplan, RequestReplanResponse
 
 _SERVICE_WAIT = 30.0
 _OUTCOME_WAIT = 1.0  # seconds for a latched outcome message to follow its service answer
+# A restarted node is back after roslaunch's respawn_delay and its start-up, a few seconds.
+_SERVICE_RESTART_WAIT = 30.0
+_RETRY_PAUSE = 0.25
+# The request did not reach the service: its node is not registered, or refuses connections.
+_UNREACHED = RetryPolicy(transient=(TransportInitError, rosgraph.MasterError))
+
+T = TypeVar("T")
 
 
 class OutcomeListener:
@@ -162,12 +191,19 @@ class ServicePipeline:
         wait_for_services(self.services.values(), _SERVICE_WAIT)
 
     def _call(self, step: str, service_type, listener: OutcomeListener | None = None):
+        """Calls the step's service; a node that is gone is waited for and asked again, except
+        during a dispatch (``dispatch``): a dispatch that was under way is lost with its node."""
+        service = self.services[step]
+        proxy = rospy.ServiceProxy(service, service_type)
         before = listener.count if listener else 0
-        try:
-            return rospy.ServiceProxy(self.services[step], service_type)()
-        except (rospy.ServiceException, rospy.ROSException) as error:
-            reason = (listener.text_after(before) if listener else "") or str(error)
-            raise StepFailed(f"{self.services[step]} failed: {reason}") from error
+        return _until_back(
+            service,
+            proxy,
+            lost_is_final=step == "dispatch",
+            on_refusal=lambda error: StepFailed(
+                f"{service} failed: {(listener.text_after(before) if listener else '') or error}"
+            ),
+        )
 
     def generate_problem(self) -> None:
         self._call("problem", Empty)
@@ -191,6 +227,52 @@ class ServicePipeline:
         self._call("cancel", Empty)
 
 
+def _until_back(
+    service: str,
+    call: Callable[[], T],
+    *,
+    lost_is_final: bool,
+    on_refusal: Callable[[BaseException], StepFailed],
+    wait: float = _SERVICE_RESTART_WAIT,
+) -> T:
+    """``call()``, asked again while the service's node is gone, up to ``wait`` s.
+
+    A call the node answered with a failure is that failure (``on_refusal``).  With
+    ``lost_is_final``, a call whose connection broke after the request went out (the node died
+    while serving it) fails at once: its work is lost, and only a request that never reached the
+    node is sent again."""
+    waiting_since: float | None = None
+    while True:
+        try:
+            answer = call()
+        except rospy.ROSInterruptException:
+            raise
+        except (rospy.ServiceException, rospy.ROSException) as error:
+            if ROS_RETRY.classify(error) is not Failure.TRANSIENT:
+                raise on_refusal(error) from error
+            if lost_is_final and _UNREACHED.classify(error) is not Failure.TRANSIENT:
+                raise StepFailed(
+                    f"{service} failed: its node went away during the call ({error}); the next attempt "
+                    "plans again from the knowledge base"
+                ) from error
+            now = time.monotonic()
+            if waiting_since is None:
+                waiting_since = now
+                rospy.logwarn(
+                    f"{service} does not answer ({error}); waiting up to {wait:g} s for its node to come "
+                    "back before this attempt fails"
+                )
+            elif now - waiting_since > wait:
+                raise StepFailed(f"{service} did not come back within {wait:g} s: {error}") from error
+            if rospy.is_shutdown():
+                raise StepFailed(f"{service}: the supervisor is shutting down") from error
+            time.sleep(_RETRY_PAUSE)
+            continue
+        if waiting_since is not None:
+            rospy.loginfo(f"{service} answers again after {time.monotonic() - waiting_since:.1f} s")
+        return answer
+
+
 class Supervisor:
     def __init__(self):
         self.pipeline = ServicePipeline()
@@ -205,28 +287,105 @@ class Supervisor:
         self.kb = KnowledgeBaseClient(str(param("knowledge_base", KNOWLEDGE_BASE_NODE)))
         self.result_publisher = rospy.Publisher(private_name("result"), String, queue_size=1, latch=True)
         self.attempts_publisher = rospy.Publisher(private_name("attempts"), String, queue_size=10, latch=True)
-        self._running = threading.Lock()
+        self.state_path = str(param("state_path", "")).strip()
+        self.launch_id = str(param("launch_id", ""))
+        self._runs = threading.Condition()
+        self._active = False
+        self._last_result: SupervisionResult | None = None
         self._current: Supervision | None = None
         rospy.Service(private_name("supervise"), DispatchService, self._supervise_service)
         rospy.Service(private_name("request_replan"), RequestReplan, self._request_replan_service)
 
-    def run(self) -> SupervisionResult | None:
-        """One supervised run; None if one is already going on."""
-        if not self._running.acquire(blocking=False):
-            return None
+    def run(self, resume: SupervisorState | None = None) -> SupervisionResult | None:
+        """One supervised run (with ``resume``: the rest of the saved one); None if one is already
+        going on."""
+        with self._runs:
+            if self._active:
+                return None
+            self._active = True
+        result: SupervisionResult | None = None
         try:
             self.pipeline.wait()
             repeated = RepeatedFailures(ModuleLocks(KnowledgeBaseModules(self.kb)), self.same_failure_limit)
+            if resume is not None:
+                repeated.recall(resume.out_of_service, resume.removed_locks)
             self._current = Supervision(
-                self.pipeline, self.max_attempts, self._attempt_line, rospy.is_shutdown, repeated
+                self.pipeline,
+                self.max_attempts,
+                self._attempt_line,
+                rospy.is_shutdown,
+                repeated,
+                on_progress=lambda progress: self._save(True, progress, repeated),
+                goals_hold=self._goals_hold,
             )
-            result = self._current.run()
+            result = self._current.run(resume.progress if resume is not None else None)
+            self._save(
+                False, RunProgress(result.attempts, result.failures, result.learned, ""), repeated, result
+            )
         finally:
             self._current = None
-            self._running.release()
+            with self._runs:
+                self._active = False
+                self._last_result = result
+                self._runs.notify_all()
         (rospy.loginfo if result.goal_achieved else rospy.logerr)(result.describe())
         self.result_publisher.publish(String(result.to_json()))
         return result
+
+    def outcome_of_the_current_run(self) -> SupervisionResult | None:
+        """Waits for the run going on to end; its result (None: it ended without one)."""
+        with self._runs:
+            self._runs.wait_for(lambda: not self._active or rospy.is_shutdown())
+            return self._last_result
+
+    def saved_run(self) -> SupervisorState | None:
+        """The run this launch's supervisor was in when it died, to go on with; None otherwise."""
+        if not self.state_path:
+            return None
+        try:
+            state = read_state(self.state_path)
+        except StateFileError as error:
+            rospy.logerr(f"{error}; ignored: no saved run is resumed")
+            return None
+        if state is None or not state.running:
+            return None
+        if not self.launch_id or state.launch_id != self.launch_id:
+            rospy.loginfo(
+                f"{self.state_path}: the run saved there was begun by an earlier launch; it is not "
+                "resumed (call ~supervise to start a run)"
+            )
+            return None
+        return state
+
+    def _save(
+        self,
+        running: bool,
+        progress: RunProgress,
+        repeated: RepeatedFailures,
+        result: SupervisionResult | None = None,
+    ) -> None:
+        if not self.state_path:
+            return
+        state = SupervisorState(
+            self.launch_id,
+            running,
+            progress,
+            repeated.out_of_service,
+            repeated.removed_locks,
+            None if result is None else json.loads(result.to_json()),
+        )
+        try:
+            write_state(self.state_path, state)
+        except StateFileError as error:
+            rospy.logerr(f"{error}; a restarted supervisor would not find this run")
+
+    def _goals_hold(self) -> bool:
+        try:
+            goals = self.kb.goals()
+            return bool(goals) and all(self.kb.query(goals))
+        except KnowledgeBaseError as error:
+            rospy.logwarn(f"cannot tell whether the goals hold: {error}; planning again")
+            return False
 
     def _attempt_line(self, line: str) -> None:
         rospy.loginfo(line)
@@ -238,7 +397,10 @@ class Supervisor:
         except rospy.ROSException as error:
             fail_service(f"supervise: {error}")
         if result is None:
-            fail_service("supervise: the supervisor is already running")
+            rospy.loginfo("supervise: a run is going on already; this call answers its outcome")
+            result = self.outcome_of_the_current_run()
+        if result is None:
+            fail_service("supervise: the run going on ended without a result")
         return DispatchServiceResponse(success=result.goal_achieved, goal_achieved=result.goal_achieved)
 
     def _request_replan_service(self, request) -> RequestReplanResponse:
@@ -256,9 +418,17 @@ class Supervisor:
 def main() -> None:
     rospy.init_node("rosplan_plan_supervisor")
     supervisor = Supervisor()
-    if bool(param("autostart", True)):
-        try:
-            supervisor.run()
-        except rospy.ROSException as error:
-            rospy.logerr(f"supervisor: {error}")
+    saved = supervisor.saved_run()
+    if saved is not None:
+        # in a thread of its own: a client asking ~supervise meanwhile joins this run
+        threading.Thread(target=_run_logged, args=(supervisor, saved), daemon=True).start()
+    elif bool(param("autostart", True)):
+        _run_logged(supervisor, None)
     rospy.spin()
+
+
+def _run_logged(supervisor: Supervisor, saved: SupervisorState | None) -> None:
+    try:
+        supervisor.run(saved)
+    except rospy.ROSException as error:
+        rospy.logerr(f"supervisor: {error}")
