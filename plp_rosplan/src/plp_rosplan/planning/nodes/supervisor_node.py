@@ -75,7 +75,19 @@ _RETRY_PAUSE = 0.25
 # The request did not reach the service: its node is not registered, or refuses connections.
 _UNREACHED = RetryPolicy(transient=(TransportInitError, rosgraph.MasterError))
 
+# An action interface ends its action by one of these (ENABLED only says it started).
+_FINAL_STATUSES = (FeedbackStatus.SUCCEEDED, FeedbackStatus.FAILED, FeedbackStatus.PRECONDITION_FALSE)
+# Seconds to let the actions of a dispatch whose plan dispatcher died end before planning again: a
+# plan made while they run finds their modules busy and their effects not yet in the KB.
+_RUNNING_ACTIONS_WAIT = 60.0
+# Seconds for a cancelled dispatch to end (its actions are sent cancel_action).
+_CANCELLED_DISPATCH_WAIT = 5.0
+
 T = TypeVar("T")
+
+
+class DispatchLost(StepFailed):
+    """The plan dispatcher died while it dispatched: its dispatch, and its answer, are lost."""
 
 
 class OutcomeListener:
@@ -98,18 +110,20 @@ class OutcomeListener:
         with self._condition:
             return self._count
 
-    def text_after(self, count: int) -> str:
+    def text_after(self, count: int, timeout: float = _OUTCOME_WAIT) -> str:
         with self._condition:
-            self._condition.wait_for(lambda: self._count > count, _OUTCOME_WAIT)
+            self._condition.wait_for(lambda: self._count > count, timeout)
             return self._text if self._count > count else ""
 
 
 class FailedActions:
-    """The first action that failed during a dispatch, from the dispatcher's topics."""
+    """The first action that failed during a dispatch, and the actions still running, from the
+    dispatcher's topics."""
 
     def __init__(self, dispatch_topic: str, feedback_topic: str):
         self._condition = threading.Condition()
         self._dispatched: dict[tuple[int, int], PlanAction] = {}
+        self._ended: set[tuple[int, int]] = set()
         self._failure: ActionFailure | None = None
         rospy.Subscriber(dispatch_topic, ActionDispatch, self._dispatch_callback, queue_size=100)
         rospy.Subscriber(feedback_topic, ActionFeedback, self._feedback_callback, queue_size=100)
@@ -118,6 +132,7 @@ class FailedActions:
         """A new dispatch begins: what earlier ones dispatched and failed is not its."""
         with self._condition:
             self._dispatched.clear()
+            self._ended.clear()
             self._failure = None
 
     def _dispatch_callback(self, message: ActionDispatch) -> None:
@@ -126,6 +141,10 @@ class FailedActions:
             self._dispatched.setdefault((action.plan_id, action.action_id), action)
 
     def _feedback_callback(self, message: ActionFeedback) -> None:
+        if message.status in _FINAL_STATUSES:
+            with self._condition:
+                self._ended.add((message.plan_id, message.action_id))
+                self._condition.notify_all()
         if message.status != FeedbackStatus.FAILED:
             return
         information = [(pair.key, pair.value) for pair in message.information]
@@ -137,6 +156,16 @@ class FailedActions:
                 action, dict(information).get(FAILURE_MODE, "").strip(), describe_failure(information)
             )
             self._condition.notify_all()
+
+    def running_after(self, timeout: float) -> list[PlanAction]:
+        """Waits up to ``timeout`` s for every dispatched action to end; those still running."""
+
+        def running() -> list[PlanAction]:
+            return [action for key, action in self._dispatched.items() if key not in self._ended]
+
+        with self._condition:
+            self._condition.wait_for(lambda: not running() or rospy.is_shutdown(), timeout)
+            return running()
 
     def first(self) -> ActionFailure | None:
         with self._condition:
@@ -217,14 +246,47 @@ class ServicePipeline:
     def dispatch(self) -> DispatchOutcome:
         before = self.dispatch_outcome.count
         self.failed_actions.forget()
-        answer = self._call("dispatch", DispatchService)
+        try:
+            answer = self._call("dispatch", DispatchService)
+        except DispatchLost:
+            self._let_running_actions_end()
+            raise
         if answer.success:
             return DispatchOutcome(True, answer.goal_achieved)
         reason = self.dispatch_outcome.text_after(before)
         return DispatchOutcome(False, answer.goal_achieved, reason, self.failed_actions.first())
 
+    def _let_running_actions_end(self) -> None:
+        running = self.failed_actions.running_after(0.0)
+        if not running:
+            return
+        names = ", ".join(str(action) for action in running)
+        rospy.logwarn(
+            f"the plan dispatcher went away while {names} ran: waiting up to {_RUNNING_ACTIONS_WAIT:g} s "
+            "for them to end, so that the next plan starts from their outcome"
+        )
+        still = self.failed_actions.running_after(_RUNNING_ACTIONS_WAIT)
+        if still:
+            rospy.logwarn(f"{', '.join(str(action) for action in still)} still running: planning anyway")
+        else:
+            rospy.loginfo("the actions of the lost dispatch have ended")
+
     def cancel_dispatch(self) -> None:
         self._call("cancel", Empty)
+
+    def end_dispatch_of_a_dead_supervisor(self) -> None:
+        """The plan dispatcher may still run the dispatch a supervisor that died had asked for;
+        nobody waits for its answer, and a plan made meanwhile would find its modules busy, so it is
+        cancelled (``cancel_dispatch`` does nothing when no dispatch runs) and its end awaited."""
+        before = self.dispatch_outcome.count
+        try:
+            self.cancel_dispatch()
+        except StepFailed as error:
+            rospy.logwarn(f"cannot cancel a dispatch left from before the restart: {error}")
+            return
+        outcome = self.dispatch_outcome.text_after(before, _CANCELLED_DISPATCH_WAIT)
+        if outcome:
+            rospy.loginfo(f"the dispatch left from before the restart has ended: {outcome}")
 
 
 def _until_back(
@@ -251,7 +313,7 @@ def _until_back(
             if ROS_RETRY.classify(error) is not Failure.TRANSIENT:
                 raise on_refusal(error) from error
             if lost_is_final and _UNREACHED.classify(error) is not Failure.TRANSIENT:
-                raise StepFailed(
+                raise DispatchLost(
                     f"{service} failed: its node went away during the call ({error}); the next attempt "
                     "plans again from the knowledge base"
                 ) from error
@@ -309,6 +371,7 @@ class Supervisor:
             repeated = RepeatedFailures(ModuleLocks(KnowledgeBaseModules(self.kb)), self.same_failure_limit)
             if resume is not None:
                 repeated.recall(resume.out_of_service, resume.removed_locks)
+                self.pipeline.end_dispatch_of_a_dead_supervisor()
             self._current = Supervision(
                 self.pipeline,
                 self.max_attempts,
