@@ -44,12 +44,15 @@
        doc="true: roslaunch starts a planning-system node again respawn_delay seconds after it died (the knowledge base only with persist_path, so that it comes back with its state, not the initial problem's); false: a dead node stays dead, as in ROSPlan."/>
   <arg name="respawn_delay"          default="1"
        doc="With respawn, seconds roslaunch waits before it starts a dead node again."/>
-  <!-- A planned duration is a PLP's expected runtime; the demo's slowest normal runs take up to 1.8
-       times it (carry_cup_level: 3-30 s, planned 16.5 s) and a PLP dispatcher reports its own timeout
-       by the 0.99 quantile plus 2 s, at most twice the duration or 2.6 s beyond it for the demo's
-       PLPs.  Three times the duration, and at least 10 s beyond it (a short action's module may
-       still be coming up, a loaded machine lags), comes only after an action interface had every
-       chance to answer, so the deadline fires only on an interface that is gone. -->
+  <!-- The deadline of an action: max(duration x action_deadline_factor, duration +
+       action_deadline_margin).  A planned duration is a PLP's expected runtime, in whole seconds:
+       the demo's slowest normal runs take up to 1.9 times it (carry_cup_level: 3-30 s, planned 16 s;
+       navigate: 2-7 s, planned 4 s), and a PLP dispatcher reports its own timeout by the 0.99
+       quantile of the runtime plus 2 s: for each of the demo's PLPs within 2.3 times the duration or
+       within 3 s beyond it.  Three times the duration, and at least 10 s beyond it (a module whose service
+       is still coming up is waited for, a loaded machine lags), comes only after an action
+       interface had every chance to answer, so the deadline fires on an interface that is gone,
+       not on a slow run. -->
   <arg name="action_deadline_factor" default="3"
        doc="Positive: an action without final feedback (achieved or failed) after max(duration x this factor, duration + action_deadline_margin) seconds is reported ACTION_FAILED and ends the dispatch, so that the supervisor plans again; 0: no such deadline, as in ROSPlan."/>
   <arg name="action_deadline_margin" default="10"
