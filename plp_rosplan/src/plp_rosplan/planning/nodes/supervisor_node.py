@@ -24,8 +24,8 @@ so in the log, instead of spending an attempt on each refused connection; genera
 parsing are then asked again.  A dispatch whose plan dispatcher died during the call is a failed
 attempt: the next one plans again from the KB.  With ``~state_path`` the run's progress is kept in
 that file (``planning.supervisor_state``), and a supervisor started again by the same launch (the
-launch's ``~launch_id``) goes on with the run; a ``~supervise`` call made while a run is going on
-waits for that run and answers its outcome.
+launch's ``~launch_id``) goes on with the run, or publishes again the result of a run that had
+ended; a ``~supervise`` call made while a run is going on waits for that run and answers its outcome.
 """
 
 from __future__ import annotations
@@ -215,6 +215,7 @@ class ServicePipeline:
         self.failed_actions = FailedActions(
             f"/{names['plan_dispatcher']}/action_dispatch", f"/{names['plan_dispatcher']}/action_feedback"
         )
+        self.restart_wait = float(param("service_restart_wait", _SERVICE_RESTART_WAIT))
 
     def wait(self) -> None:
         wait_for_services(self.services.values(), _SERVICE_WAIT)
@@ -229,6 +230,7 @@ class ServicePipeline:
             service,
             proxy,
             lost_is_final=step == "dispatch",
+            wait=self.restart_wait,
             on_refusal=lambda error: StepFailed(
                 f"{service} failed: {(listener.text_after(before) if listener else '') or error}"
             ),
@@ -410,13 +412,19 @@ class Supervisor:
         except StateFileError as error:
             rospy.logerr(f"{error}; ignored: no saved run is resumed")
             return None
-        if state is None or not state.running:
+        if state is None:
             return None
         if not self.launch_id or state.launch_id != self.launch_id:
-            rospy.loginfo(
-                f"{self.state_path}: the run saved there was begun by an earlier launch; it is not "
-                "resumed (call ~supervise to start a run)"
-            )
+            if state.running:
+                rospy.loginfo(
+                    f"{self.state_path}: the run saved there was begun by an earlier launch; it is not "
+                    "resumed (call ~supervise to start a run)"
+                )
+            return None
+        if not state.running:
+            if state.result is not None:
+                # the run ended before the restart: a client that lost the latched result gets it again
+                self.result_publisher.publish(String(json.dumps(state.result)))
             return None
         return state
 
