@@ -4,7 +4,8 @@
      completed problem, or resuming its saved state), the planning system with the plan supervisor
      (interfaced_planning_system.launch; the supervisor waits for a call of
      /rosplan_plan_supervisor/supervise), and the generated dispatchers with the PLP monitor.
-     The modules the dispatchers drive are not started here. -->
+     The modules the dispatchers drive are not started here.  A planning-system node that dies is
+     started again (interfaced_planning_system.launch's respawn default). -->
 <launch>
   <arg name="domain_path" doc="the compiled domain (plp compile's domain.pddl)"/>
   <arg name="problem_path" doc="the problem the knowledge base loads when it has no saved state (plp compile's problem.pddl)"/>
@@ -16,7 +17,6 @@
   <arg name="monitor_log" doc="the monitor's JSON-lines log"/>
   <arg name="max_attempts" default="10" doc="planning attempts the supervisor makes before it gives up"/>
   <arg name="planner_timeout" default="60" doc="seconds the planner may take for one attempt"/>
-  <arg name="respawn" default="true" doc="true: roslaunch starts a dead planning-system node again (knowledge base, interfaces, plan dispatcher, supervisor), and each comes back with its saved state; false: a dead node stays dead"/>
   <arg name="service_wait" default="5" doc="seconds a dispatcher waits for its module's service or action server at each action"/>
 
   <include file="$(find plp_rosplan)/launch/interfaced_planning_system.launch">
@@ -26,7 +26,6 @@
     <arg name="data_path" value="$(arg data_path)"/>
     <arg name="persist_path" value="$(arg persist_path)"/>
     <arg name="supervise" value="true"/>
-    <arg name="respawn" value="$(arg respawn)"/>
     <arg name="supervisor_autostart" value="false"/>
     <arg name="max_attempts" value="$(arg max_attempts)"/>
     <arg name="planner_timeout" value="$(arg planner_timeout)"/>

@@ -124,6 +124,8 @@ class FailedActions:
         self._condition = threading.Condition()
         self._dispatched: dict[tuple[int, int], PlanAction] = {}
         self._ended: set[tuple[int, int]] = set()
+        # failures whose dispatch has not been seen yet: the two topics arrive on threads of their own
+        self._unmatched: dict[tuple[int, int], list[tuple[str, str]]] = {}
         self._failure: ActionFailure | None = None
         rospy.Subscriber(dispatch_topic, ActionDispatch, self._dispatch_callback, queue_size=100)
         rospy.Subscriber(feedback_topic, ActionFeedback, self._feedback_callback, queue_size=100)
@@ -133,12 +135,17 @@ class FailedActions:
         with self._condition:
             self._dispatched.clear()
             self._ended.clear()
+            self._unmatched.clear()
             self._failure = None
 
     def _dispatch_callback(self, message: ActionDispatch) -> None:
         action = action_of(message)
+        key = (action.plan_id, action.action_id)
         with self._condition:
-            self._dispatched.setdefault((action.plan_id, action.action_id), action)
+            self._dispatched.setdefault(key, action)
+            information = self._unmatched.pop(key, None)
+            if information is not None:
+                self._note_failure(self._dispatched[key], information)
 
     def _feedback_callback(self, message: ActionFeedback) -> None:
         if message.status in _FINAL_STATUSES:
@@ -148,10 +155,17 @@ class FailedActions:
         if message.status != FeedbackStatus.FAILED:
             return
         information = [(pair.key, pair.value) for pair in message.information]
+        key = (message.plan_id, message.action_id)
         with self._condition:
-            action = self._dispatched.get((message.plan_id, message.action_id))
-            if action is None or self._failure is not None:
-                return
+            action = self._dispatched.get(key)
+            if action is None:
+                self._unmatched.setdefault(key, information)
+            else:
+                self._note_failure(action, information)
+
+    def _note_failure(self, action: PlanAction, information: list[tuple[str, str]]) -> None:
+        """Called with the condition held; the first failure of the dispatch is kept."""
+        if self._failure is None:
             self._failure = ActionFailure(
                 action, dict(information).get(FAILURE_MODE, "").strip(), describe_failure(information)
             )
