@@ -15,7 +15,10 @@ Beyond ROSPlan, ``action_deadline_factor`` gives every action a deadline of its 
 ``timeout_actions`` says: an action interface that died (or a module that hangs) never sends the
 final feedback, and without a deadline the dispatch, and the supervisor above it, would wait for it
 forever.  When no final feedback came in time, the dispatcher itself reports the action
-``ACTION_FAILED`` with the reason, so the supervisor's log says what happened and it plans again.
+``ACTION_FAILED`` with the reason, so the supervisor's log says what happened and it plans again,
+and first takes back the action's at-start effects in the KB (``DispatchPort.abandon``), as an
+action interface does when its action fails: a dead interface would otherwise leave its module's
+lock taken and every later plan without it.
 """
 
 from __future__ import annotations
@@ -76,6 +79,10 @@ class DispatchPort(Protocol):
     def unmet_conditions(self, action: PlanAction) -> list[str]: ...
 
     def changed(self) -> None: ...
+
+    def abandon(self, action: PlanAction) -> None:
+        """Takes back the at-start effects of ``action``, whose interface went silent."""
+        ...
 
 
 class Timer(Protocol):
@@ -265,6 +272,7 @@ class Dispatch(ABC):
             if self.result is not None or action.action_id not in self.running:
                 return
             reason = f"no feedback from the action interface within {deadline:g} s"
+            self._port.abandon(action)
             self._port.feedback(
                 action, FeedbackStatus.FAILED, ((FAILURE_REASON, reason), (FAILURE_MODE, NO_FEEDBACK))
             )

@@ -48,6 +48,7 @@ class RecordingPort:
     knowledge: set = field(default_factory=set)
     sent: list = field(default_factory=list)
     own_feedback: list = field(default_factory=list)
+    abandoned: list = field(default_factory=list)
     changes: int = 0
 
     def dispatch(self, action):
@@ -61,6 +62,9 @@ class RecordingPort:
 
     def changed(self):
         self.changes += 1
+
+    def abandon(self, action):
+        self.abandoned.append(action.action_id)
 
 
 def plan_of(*names, duration=1.0):
@@ -178,6 +182,7 @@ def test_an_action_without_final_feedback_is_reported_failed_at_its_deadline():
     assert dispatch.result == DispatchResult(False, f"action 0 (dock kenny) failed: {reason}")
     assert port.sent == [("dock", 0), (CANCEL_ACTION, 0)]  # a hung interface is told to stop
     assert dispatch.failed == {0} and not dispatch.running
+    assert port.abandoned == [0]  # its at-start effects are taken back, as a failing interface does
 
 
 def test_each_action_has_its_deadline_from_its_own_dispatch():
@@ -187,7 +192,7 @@ def test_each_action_has_its_deadline_from_its_own_dispatch():
     clock.advance(11.0)
     dispatch.on_feedback(0, SUCCEEDED)  # in time: its deadline passes without effect
     clock.advance(5.0)
-    assert dispatch.result is None and port.sent == [("undock", 0), ("dock", 1)]
+    assert dispatch.result is None and port.sent == [("undock", 0), ("dock", 1)] and port.abandoned == []
     clock.advance(7.0)  # 12 s after dock was sent
     assert (
         not dispatch.result.success and "action 1 (dock kenny) failed: no feedback" in dispatch.result.reason

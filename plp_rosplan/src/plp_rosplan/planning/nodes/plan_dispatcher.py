@@ -47,6 +47,7 @@ from plp_rosplan.planning.dispatch import (
 )
 from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.message_conversion import action_of, dispatch_msg, esterel_of
+from plp_rosplan.plans.action_effects import effect_updates, undo
 from plp_rosplan.plans.dot import DispatchView, plan_graph_dot
 from plp_rosplan.plans.esterel import EsterelPlan
 from plp_rosplan.plans.plan_model import PlanAction
@@ -163,6 +164,29 @@ class PlanDispatcher:
     def changed(self) -> None:
         if self.graph is not None:
             self.graph.mark_stale()
+
+    def abandon(self, action: PlanAction) -> None:
+        details = self._operator_details(action.name)
+        if details is None:
+            return
+        try:
+            predicates = {ref.name for ref in (*details.at_start_add_effects, *details.at_start_del_effects)}
+            labels, sensed = {}, set()
+            for name in predicates:
+                predicate = self.kb.predicate(name)
+                labels[name] = [key for key, _ in predicate.formula.typed_parameters]
+                if predicate.is_sensed:
+                    sensed.add(name)
+            updates = undo(effect_updates(details, action.bindings, labels.__getitem__, sensed, "start"))
+            if updates:
+                self.kb.update_array(updates)
+        except (KnowledgeBaseError, ValueError) as error:
+            rospy.logerr(f"action {action.action_id} {action}: its at-start effects stay: {error}")
+            return
+        rospy.logwarn(
+            f"action {action.action_id} {action}: its interface went silent; its at-start effects are "
+            f"taken back ({len(updates)} update(s))"
+        )
 
     # -------------------------------------------------------------- KB
     def _operator_details(self, name: str) -> OperatorDetails | None:
