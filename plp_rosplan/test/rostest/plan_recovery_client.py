@@ -147,11 +147,15 @@ class PlanRecoveryTests(unittest.TestCase):
         kill(SUPERVISOR)
         call.join(30)
         self.assertIsNotNone(call.error, "the call of the killed supervisor did not fail")
-        going_on = self.attempts.wait_for(
-            lambda m: m.data.startswith("going on with the run after a restart")
-        )
+        # the first lines of the new supervisor may go out before this client is connected to it; the
+        # latched one is at least the attempt it goes on with
+        going_on = self.attempts.wait_for(lambda m: "going on" in m.data)
         self.assertIsNotNone(going_on, "the supervisor started again did not go on with the run")
-        self.assertIn("1 of 10 attempt(s) spent", going_on.data)
+        self.assertRegex(
+            going_on.data,
+            r"^(going on with the run after a restart: 1 of 10 attempt\(s\) spent"
+            r"|attempt 2/10: going on because the supervisor was started again during attempt 1)$",
+        )
         again = Supervise()  # the client calls again: it joins the run going on
         result = self.result()
         again.join(WAIT)
