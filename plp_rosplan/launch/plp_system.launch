@@ -4,7 +4,8 @@
      completed problem, or resuming its saved state), the planning system with the plan supervisor
      (interfaced_planning_system.launch; the supervisor waits for a call of
      /rosplan_plan_supervisor/supervise), and the generated dispatchers with the PLP monitor.
-     The modules the dispatchers drive are not started here. -->
+     The modules the dispatchers drive are not started here.  A planning-system node that dies is
+     started again (interfaced_planning_system.launch's respawn default). -->
 <launch>
   <arg name="domain_path" doc="the compiled domain (plp compile's domain.pddl)"/>
   <arg name="problem_path" doc="the problem the knowledge base loads when it has no saved state (plp compile's problem.pddl)"/>

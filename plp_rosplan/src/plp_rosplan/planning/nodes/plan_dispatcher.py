@@ -2,7 +2,10 @@
 
 Beyond ROSPlan: ``~dispatch_outcome`` (latched String) says how the last dispatch ended and why (with
 the ``reason`` and ``failure_mode`` a failed action's feedback carries in ``information``);
-``~precondition_wait`` and ``~action_timeout_margin`` tune the waits of ``planning.dispatch``.
+``~precondition_wait`` and ``~action_timeout_margin`` tune the waits of ``planning.dispatch``;
+``~action_deadline_factor`` (0: off, as in ROSPlan) and ``~action_deadline_margin`` (10 s) give every
+action a deadline of max(duration x factor, duration + margin) seconds, after which an action without
+final feedback is reported ``ACTION_FAILED`` ("no feedback from the action interface within N s").
 ``dispatch_plan`` called before a plan arrived since the last dispatch (clients call it right after
 ``parse_plan`` returns, while the parser's message may still be on its way) waits up to
 ``~plan_wait`` seconds (2) for it, then dispatches the last plan again, as ROSPlan does.
@@ -12,9 +15,11 @@ from __future__ import annotations
 
 import threading
 import time
+from collections.abc import Sequence
 
 import actionlib
 import rospy
+from diagnostic_msgs.msg import KeyValue
 from rosplan_dispatch_msgs.msg import (
     ActionDispatch,
     ActionFeedback,
@@ -43,6 +48,7 @@ from plp_rosplan.planning.dispatch import (
 )
 from plp_rosplan.planning.inbox import Inbox
 from plp_rosplan.planning.nodes.message_conversion import action_of, dispatch_msg, esterel_of
+from plp_rosplan.plans.action_effects import effect_updates, undo
 from plp_rosplan.plans.dot import DispatchView, plan_graph_dot
 from plp_rosplan.plans.esterel import EsterelPlan
 from plp_rosplan.plans.plan_model import PlanAction
@@ -91,6 +97,12 @@ class PlanDispatcher:
                 param("action_timeout_margin", DispatchOptions.action_timeout_margin)
             ),
             precondition_wait=float(param("precondition_wait", DispatchOptions.precondition_wait)),
+            action_deadline_factor=float(
+                param("action_deadline_factor", DispatchOptions.action_deadline_factor)
+            ),
+            action_deadline_margin=float(
+                param("action_deadline_margin", DispatchOptions.action_deadline_margin)
+            ),
         )
         self.display_edge_type = bool(param("display_edge_type", False))
         self.conditions = AtStartConditions(self._operator_details, self.kb.query)
@@ -143,8 +155,13 @@ class PlanDispatcher:
     def dispatch(self, action: PlanAction) -> None:
         self.dispatch_publisher.publish(dispatch_msg(action))
 
-    def feedback(self, action: PlanAction, status: int) -> None:
-        message = ActionFeedback(action_id=action.action_id, plan_id=action.plan_id, status=status)
+    def feedback(self, action: PlanAction, status: int, information: Sequence[tuple[str, str]] = ()) -> None:
+        message = ActionFeedback(
+            action_id=action.action_id,
+            plan_id=action.plan_id,
+            status=status,
+            information=[KeyValue(key, value) for key, value in information],
+        )
         self.feedback_publisher.publish(message)
         self._forward(message)
 
@@ -157,6 +174,29 @@ class PlanDispatcher:
     def changed(self) -> None:
         if self.graph is not None:
             self.graph.mark_stale()
+
+    def abandon(self, action: PlanAction) -> None:
+        details = self._operator_details(action.name)
+        if details is None:
+            return
+        try:
+            predicates = {ref.name for ref in (*details.at_start_add_effects, *details.at_start_del_effects)}
+            labels, sensed = {}, set()
+            for name in predicates:
+                predicate = self.kb.predicate(name)
+                labels[name] = [key for key, _ in predicate.formula.typed_parameters]
+                if predicate.is_sensed:
+                    sensed.add(name)
+            updates = undo(effect_updates(details, action.bindings, labels.__getitem__, sensed, "start"))
+            if updates:
+                self.kb.update_array(updates)
+        except (KnowledgeBaseError, ValueError) as error:
+            rospy.logerr(f"action {action.action_id} {action}: its at-start effects stay: {error}")
+            return
+        rospy.logwarn(
+            f"action {action.action_id} {action}: its interface went silent; its at-start effects are "
+            f"taken back ({len(updates)} update(s))"
+        )
 
     # -------------------------------------------------------------- KB
     def _operator_details(self, name: str) -> OperatorDetails | None:
