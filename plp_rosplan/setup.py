@@ -5,6 +5,6 @@ setup(
     **generate_distutils_setup(
         packages=find_packages("src"),
         package_dir={"": "src"},
-        package_data={"": ["*.xsd", "*.j2", "*.jinja2"]},
+        package_data={"": ["*.xsd", "*.j2", "*.jinja2"], "plp_rosplan.dashboard": ["static/*"]},
     )
 )

@@ -31,7 +31,7 @@ LAYERS: tuple[tuple[str, ...], ...] = (
     # Runtimes over a plan's actions: PLP dispatchers, monitors, ROSPlan's YAML-configured interfaces.
     ("plp_dispatcher", "monitor", "yaml_interfaces"),
     # What configures the runtimes (the generator), and what an execution tells a person.
-    ("generator", "report"),
+    ("generator", "report", "dashboard"),
     # One run of a library against its goal: preparation, the launched system, its story and outcome.
     ("session",),
     # Programs: the demo, the simulated building, the plp command, how node programs start.
