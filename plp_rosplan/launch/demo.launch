@@ -24,7 +24,12 @@
        doc="Seconds the demo waits for the goal once it has asked the supervisor to reach it."/>
   <arg name="exit_when_done" default="true"
        doc="true: the launch ends when the demo is done; false: the demo node stays up afterwards (a rostest reads its result)."/>
+  <arg name="dashboard" default="false"
+       doc="true: also serve the live mission page (rosrun plp_rosplan dashboard) at http://127.0.0.1:dashboard_port/, and write a picture of it to out_dir/dashboard.png at the end (with chromium installed)."/>
+  <arg name="dashboard_port" default="8765" doc="With dashboard, the page's TCP port on 127.0.0.1."/>
 
+  <node if="$(arg dashboard)" pkg="plp_rosplan" type="dashboard" name="plp_dashboard" output="screen"
+        args="--port $(arg dashboard_port) --screenshot $(arg out_dir)/dashboard.png"/>
   <node pkg="plp_rosplan" type="plp_demo" name="plp_demo" output="screen" required="$(arg exit_when_done)">
     <param name="seed" value="$(arg seed)"/>
     <param name="plp_dir" value="$(arg plp_dir)"/>

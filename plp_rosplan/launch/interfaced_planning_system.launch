@@ -40,6 +40,13 @@
        doc="With supervise, true: the supervisor starts as soon as the planning services answer; false: it waits for a call of /rosplan_plan_supervisor/supervise."/>
   <arg name="persist_path"           default=""
        doc="SQLite file keeping the knowledge base's state across restarts (each accepted change is committed before the answer; a saved state is resumed instead of loading problem_path); empty: memory only, as in ROSPlan."/>
+  <arg name="dashboard"              default="false"
+       doc="true: also serve the live mission page (rosrun plp_rosplan dashboard: plan, Esterel graph, knowledge base, modules, supervisor) at http://127.0.0.1:dashboard_port/, this computer only."/>
+  <arg name="dashboard_port"         default="8765"
+       doc="With dashboard, the page's TCP port."/>
+
+  <node if="$(arg dashboard)" name="plp_dashboard" pkg="plp_rosplan" type="dashboard" output="screen"
+        args="--port $(arg dashboard_port)"/>
 
   <node name="rosplan_knowledge_base" pkg="plp_rosplan" type="knowledgeBase" respawn="false" output="screen">
     <param name="domain_path" value="$(arg domain_path)"/>

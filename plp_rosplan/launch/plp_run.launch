@@ -19,13 +19,19 @@
   <arg name="service_wait" default="5" doc="seconds a dispatcher waits for its module at each action (more for modules still starting)"/>
   <arg name="max_attempts" default="10" doc="planning attempts before the supervisor gives up"/>
   <arg name="options" default="" doc="further plp run options, e.g. '--classical' or '--mode po'"/>
+  <arg name="dashboard" default="false" doc="true: also serve the live mission page at http://127.0.0.1:dashboard_port/"/>
+  <arg name="dashboard_port" default="8765" doc="with dashboard, the page's TCP port"/>
 
   <!-- roslaunch evaluates $(eval) only as a whole attribute -->
   <arg name="timeout_option" value="$(eval '--timeout ' + str(arg('timeout')) if str(arg('timeout')) else '')"
        doc="set from timeout"/>
   <arg name="fresh_option" value="$(eval '--fresh' if arg('fresh') else '')" doc="set from fresh"/>
+  <arg name="dashboard_option"
+       value="$(eval '--dashboard --dashboard-port ' + str(arg('dashboard_port')) if arg('dashboard') else '')"
+       doc="set from dashboard and dashboard_port"/>
 
   <node name="plp_run" pkg="plp_rosplan" type="plp" output="screen" required="true"
         args="run $(arg plp_dir) --problem $(arg problem) --out $(arg out) --service-wait $(arg service_wait)
-              --max-attempts $(arg max_attempts) $(arg timeout_option) $(arg fresh_option) $(arg options)"/>
+              --max-attempts $(arg max_attempts) $(arg timeout_option) $(arg fresh_option)
+              $(arg dashboard_option) $(arg options)"/>
 </launch>

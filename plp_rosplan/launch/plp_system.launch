@@ -17,6 +17,8 @@
   <arg name="max_attempts" default="10" doc="planning attempts the supervisor makes before it gives up"/>
   <arg name="planner_timeout" default="60" doc="seconds the planner may take for one attempt"/>
   <arg name="service_wait" default="5" doc="seconds a dispatcher waits for its module's service or action server at each action"/>
+  <arg name="dashboard" default="false" doc="true: also serve the live mission page (rosrun plp_rosplan dashboard) on 127.0.0.1"/>
+  <arg name="dashboard_port" default="8765" doc="with dashboard, the page's TCP port"/>
 
   <include file="$(find plp_rosplan)/launch/interfaced_planning_system.launch">
     <arg name="domain_path" value="$(arg domain_path)"/>
@@ -31,6 +33,8 @@
     <!-- the planner reads the problem file the problem interface has written when its service
          answers; the problem topic may still carry the previous problem when planning starts -->
     <arg name="use_problem_topic" value="false"/>
+    <arg name="dashboard" value="$(arg dashboard)"/>
+    <arg name="dashboard_port" value="$(arg dashboard_port)"/>
   </include>
 
   <include file="$(arg dispatchers_launch)">

@@ -50,6 +50,7 @@ def test_the_programs_are_all_found():
     programs = set(shipped_programs())
     assert {("plp_rosplan", "plp"), ("rosplan_planning_system", "popf")} <= programs
     assert ("rosplan_planning_system", "pddl_esterel_plan_dispatcher") in programs
+    assert {("plp_rosplan", "dashboard"), ("rosplan_rqt", "esterel_plan_viewer.py")} <= programs
 
 
 def test_rosrun_package_name_finds_exactly_one_program():
@@ -64,3 +65,18 @@ def test_rosrun_package_name_finds_exactly_one_program():
         or Path(answer.stdout.strip()).name != name
     ]
     assert wrong == []
+
+
+@pytest.mark.parametrize(
+    ("package", "name", "usage"),
+    [
+        ("plp_rosplan", "dashboard", "usage: dashboard [-h] [--port PORT] [--bind ADDRESS]"),
+        # the name ROSPlan launch files start the Esterel plan viewer by
+        ("rosplan_rqt", "esterel_plan_viewer.py", "usage: esterel_plan_viewer.py [-h] [--port PORT]"),
+    ],
+)
+def test_the_dashboard_programs_answer_help_as_typed(package, name, usage):
+    answer = run(["rosrun", package, name, "--help"])
+    assert answer.returncode == 0, answer.stderr
+    assert answer.stdout.startswith(usage)
+    assert "127.0.0.1" in answer.stdout

@@ -14,8 +14,11 @@ import argparse
 import math
 import sys
 import threading
+import time
+from collections.abc import Callable
 from dataclasses import replace
 from functools import partial
+from pathlib import Path
 
 import rospy
 from rosplan_dispatch_msgs.msg import ActionDispatch, ActionFeedback
@@ -23,8 +26,9 @@ from rosplan_dispatch_msgs.msg import EsterelPlan as EsterelPlanMsg
 from rosplan_knowledge_msgs.msg import StatusUpdate
 from std_msgs.msg import String
 
+from plp_rosplan.dashboard.chromium import screenshot
 from plp_rosplan.dashboard.event_hub import EventHub
-from plp_rosplan.dashboard.http_server import DashboardServer
+from plp_rosplan.dashboard.http_server import DEFAULT_PORT, DashboardServer
 from plp_rosplan.dashboard.mission import (
     GraphNodeAction,
     KnowledgeState,
@@ -39,10 +43,11 @@ from plp_rosplan.msg import PLPExecutionReport
 from plp_rosplan.plans.plan_model import FAILURE_MODE, FAILURE_REASON
 from plp_rosplan.ros_node_support import ACTION_DISPATCH_TOPIC, ACTION_FEEDBACK_TOPIC, param
 
-DEFAULT_PORT = 8765
 DEFAULT_BIND = "127.0.0.1"
 ESTEREL_ACTION_END = 1
 ESTEREL_PLAN_START = 2
+SCREENSHOT_DELAY = 1.0  # s after the result: the page has drawn it
+SCREENSHOT_WAIT = 30.0  # s shutdown waits for a screenshot under way
 
 
 def planned_actions(msg: EsterelPlanMsg) -> tuple[list[PlannedAction], list[GraphNodeAction]]:
@@ -131,9 +136,39 @@ class KnowledgeReader(threading.Thread):
         return KnowledgeState(instances, facts, functions, goals)
 
 
+class Screenshots:
+    """A PNG of the page after each supervised run's result, by headless Chromium, off the ROS threads;
+    shutdown waits for one under way, so that the demo's last picture is written."""
+
+    def __init__(self, url: str, path: Path):
+        self.url = url
+        self.path = path
+        self._thread: threading.Thread | None = None
+
+    def take(self) -> None:
+        if self._thread is not None and self._thread.is_alive():
+            return
+        self._thread = threading.Thread(target=self._take, name="dashboard-screenshot", daemon=True)
+        self._thread.start()
+
+    def _take(self) -> None:
+        time.sleep(SCREENSHOT_DELAY)
+        try:
+            screenshot(self.url, self.path)
+        except (OSError, RuntimeError, TimeoutError) as error:
+            rospy.logwarn(f"dashboard: no screenshot of the page in {self.path}: {error}")
+            return
+        rospy.loginfo(f"dashboard: screenshot of the page in {self.path}")
+
+    def finish(self) -> None:
+        if self._thread is not None:
+            self._thread.join(SCREENSHOT_WAIT)
+
+
 class DashboardNode:
-    def __init__(self, hub: EventHub):
+    def __init__(self, hub: EventHub, on_result: Callable[[], None] = lambda: None):
         self.hub = hub
+        self.on_result = on_result
         self.kb = KnowledgeBaseClient(str(param("knowledge_base", KNOWLEDGE_BASE_NODE)))
         self.reader = KnowledgeReader(self.kb, hub)
         self.reader.start()
@@ -192,6 +227,7 @@ class DashboardNode:
 
     def _result(self, msg: String, now: float) -> None:
         self.hub.update(lambda mission: mission.supervisor_result(msg.data, now))
+        self.on_result()
 
 
 def arguments_parser() -> argparse.ArgumentParser:
@@ -208,22 +244,61 @@ def arguments_parser() -> argparse.ArgumentParser:
         help="address to listen on (default: %(default)s, this computer only); another address lets "
         "everyone who reaches it see the plan, the knowledge base and the modules' record",
     )
+    parser.add_argument(
+        "--screenshot",
+        type=Path,
+        metavar="FILE.png",
+        help="after each supervised run's result, write a picture of the page there (needs chromium)",
+    )
     return parser
+
+
+def serve(bind: str, ports: list[int], screenshot_path: Path | None = None) -> None:
+    """Serves the page on the first of ``ports`` that is free, then follows the mission until shutdown."""
+    hub = EventHub(Mission())
+    server, failure = None, ""
+    for port in ports:
+        try:
+            server = DashboardServer((bind, port), hub)
+            break
+        except OSError as error:
+            failure = f"dashboard: cannot listen on {bind}:{port}: {error}; give another --port"
+    if server is None:
+        sys.exit(failure)
+    rospy.init_node("plp_dashboard")
+    if screenshot_path is None:
+        DashboardNode(hub)
+    else:
+        screenshots = Screenshots(server.url, screenshot_path)
+        DashboardNode(hub, screenshots.take)
+        rospy.on_shutdown(screenshots.finish)
+    server.serve_in_background()
+    rospy.loginfo(f"dashboard: open {server.url} in a browser")
+    print(f"dashboard: open {server.url} in a browser", flush=True)
+    rospy.on_shutdown(server.stop)
+    rospy.spin()
 
 
 def main(argv: list[str] | None = None) -> None:
     options = arguments_parser().parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
     if not 0 <= options.port <= 65535:
         sys.exit(f"dashboard: --port {options.port}: give a TCP port, 0-65535")
-    hub = EventHub(Mission())
-    try:
-        server = DashboardServer((options.bind, options.port), hub)
-    except OSError as error:
-        sys.exit(f"dashboard: cannot listen on {options.bind}:{options.port}: {error}; give another --port")
-    rospy.init_node("plp_dashboard")
-    DashboardNode(hub)
-    server.serve_in_background()
-    rospy.loginfo(f"dashboard: open {server.url} in a browser")
-    print(f"dashboard: open {server.url} in a browser", flush=True)
-    rospy.on_shutdown(server.stop)
-    rospy.spin()
+    serve(options.bind, [options.port], options.screenshot)
+
+
+def plan_viewer_main(argv: list[str] | None = None) -> None:
+    """ROSPlan's ``rosplan_rqt esterel_plan_viewer.py``: the dashboard on 127.0.0.1, on the default port
+    or, when that is taken (a second viewer), on any free one.  rqt's own options mean nothing here and
+    are ignored, saying so, so that launch files written for rqt start."""
+    parser = arguments_parser()
+    parser.prog = "esterel_plan_viewer.py"
+    parser.description = (
+        "ROSPlan's Esterel plan viewer as a web page: plp_rosplan's mission dashboard on 127.0.0.1 "
+        "(the plan's Esterel graph with each node's state, the plan, the knowledge base); open the URL "
+        "it prints."
+    )
+    options, ignored = parser.parse_known_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
+    if ignored:
+        print(f"esterel_plan_viewer.py: ignoring rqt options {' '.join(ignored)}", file=sys.stderr)
+    ports = [options.port] if options.port != DEFAULT_PORT else [DEFAULT_PORT, 0]
+    serve(options.bind, ports)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 from plp_rosplan.dashboard.event_hub import EventHub
 
+DEFAULT_PORT = 8765
 STATIC = Path(__file__).resolve().parent / "static"
 FILES = {
     "/": ("index.html", "text/html; charset=utf-8"),

@@ -277,15 +277,18 @@ class Mission:
         return {"graph"}
 
     def _node_state(self, node_id: str, dot_state: str) -> str:
+        """What the dashboard saw of the node's action, which outlives the dispatcher's colours (its
+        last graph may be drawn after the dispatch ended); the colours for actions it did not see."""
         try:
             which = self.graph_nodes.get(int(node_id))
         except ValueError:
             which = None
-        if which is not None:
-            action = self.actions.get((self.current_plan, which.action_id))
-            if action is not None and action.state == FAILED:
-                return FAILED
-        return dot_state
+        action = None if which is None else self.actions.get((self.current_plan, which.action_id))
+        if which is None or action is None or action.state == PLANNED:
+            return dot_state
+        if action.state == RUNNING:
+            return "running" if which.is_end else "done"
+        return "done" if action.state == SUCCEEDED else FAILED
 
     def _relayout(self) -> None:
         nodes, edges = parse_plan_graph(self.graph_text)

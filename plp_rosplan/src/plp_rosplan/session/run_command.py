@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from plp_rosplan.compiler.options import Mode, add_compile_arguments
+from plp_rosplan.dashboard.http_server import DEFAULT_PORT as DASHBOARD_PORT
 from plp_rosplan.session.outcome import ExitStatus
 from plp_rosplan.session.preparation import RunFiles, system_arguments
 
@@ -45,6 +46,8 @@ class RunSettings:
     planner_timeout: float
     service_wait: float
     monitor: bool
+    dashboard: bool = False
+    dashboard_port: int = DASHBOARD_PORT
 
     @property
     def files(self) -> RunFiles:
@@ -58,6 +61,8 @@ class RunSettings:
             f"max_attempts:={self.max_attempts}",
             f"planner_timeout:={self.planner_timeout:g}",
             f"service_wait:={self.service_wait:g}",
+            f"dashboard:={str(self.dashboard).lower()}",
+            f"dashboard_port:={self.dashboard_port}",
         ]
 
 
@@ -72,6 +77,8 @@ def settings_of(arguments: argparse.Namespace, environ: Mapping[str, str]) -> Ru
         value = getattr(arguments, name)
         if value is not None and not value > 0:
             raise ValueError(f"--{name.replace('_', '-')} {value:g}: give a positive number of seconds")
+    if not 1 <= arguments.dashboard_port <= 65535:
+        raise ValueError(f"--dashboard-port {arguments.dashboard_port}: give a TCP port, 1-65535")
     if arguments.max_attempts < 1:
         raise ValueError(f"--max-attempts {arguments.max_attempts}: give at least 1")
     po = arguments.mode == Mode.PO.value
@@ -94,6 +101,8 @@ def settings_of(arguments: argparse.Namespace, environ: Mapping[str, str]) -> Ru
         arguments.planner_timeout,
         arguments.service_wait,
         not arguments.no_monitor,
+        arguments.dashboard,
+        arguments.dashboard_port,
     )
 
 
@@ -174,4 +183,17 @@ def add_command(subcommands: argparse._SubParsersAction) -> None:
         "e.g. more for modules still starting (default: %(default)g)",
     )
     parser.add_argument("--no-monitor", action="store_true", help="do not start plp_monitor")
+    parser.add_argument(
+        "--dashboard",
+        action="store_true",
+        help="also serve the live mission page (plan, knowledge base, modules) at "
+        "http://127.0.0.1:PORT/, this computer only",
+    )
+    parser.add_argument(
+        "--dashboard-port",
+        type=int,
+        default=DASHBOARD_PORT,
+        metavar="PORT",
+        help="with --dashboard, the page's TCP port (default: %(default)s)",
+    )
     parser.set_defaults(run=run)

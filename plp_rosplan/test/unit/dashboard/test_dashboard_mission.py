@@ -235,6 +235,8 @@ def test_the_graph_shows_each_node_with_its_state_and_a_failed_action_as_failed(
         ("0", "1", False),
         ("1", "2", True),
     ]
+    mission.dispatched(0, 0, "grasp", ("robot1", "cup"), 0.5)
+    assert [n["state"] for n in mission.section("graph")["nodes"]] == ["start", "done", "running"]
     assert mission.feedback(0, 10, "slipped", 1.0) == {"plan", "graph"}
     # both ends of a failed action: neither will happen as planned
     assert [n["state"] for n in mission.section("graph")["nodes"]] == ["start", "failed", "failed"]
@@ -276,3 +278,12 @@ def test_a_change_is_put_down_to_the_recent_action_naming_its_objects():
     )
     (change,) = mission.section("knowledge")["changes"]
     assert (change["change"], change["action"]) == ("+ (holding robot1 cup_2)", "grasp(robot1,cup_2)")
+
+
+def test_the_graph_keeps_what_was_seen_when_the_dispatchers_last_graph_has_no_colours():
+    mission = Mission()
+    mission.plan(plan_of("grasp"), nodes_of(1), 0.0)
+    mission.dispatched(0, 0, "grasp", ("robot1", "cup"), 0.5)
+    mission.feedback(0, 2, "", 1.0)
+    mission.plan_graph(DOT.replace(",style=filled,fillcolor=darkgoldenrod2", ""), 2.0)
+    assert [n["state"] for n in mission.section("graph")["nodes"]] == ["start", "done", "done"]

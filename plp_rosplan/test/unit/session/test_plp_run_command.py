@@ -128,7 +128,16 @@ def test_the_launch_arguments_name_the_run_files(tmp_path):
         "max_attempts:=10",
         "planner_timeout:=60",
         "service_wait:=30",
+        "dashboard:=false",
+        "dashboard_port:=8765",
     ]
+
+
+def test_the_dashboard_is_asked_for_with_its_port(tmp_path):
+    arguments = parsed(str(LIBRARY), "--problem", str(PROBLEM), "--dashboard", "--dashboard-port", "9000")
+    assert settings_of(arguments, {}).launch_arguments()[-2:] == ["dashboard:=true", "dashboard_port:=9000"]
+    with pytest.raises(ValueError, match="--dashboard-port 0: give a TCP port, 1-65535"):
+        settings_of(parsed(str(LIBRARY), "--problem", str(PROBLEM), "--dashboard-port", "0"), {})
 
 
 def test_every_launch_argument_is_one_plp_system_launch_declares():
@@ -244,3 +253,6 @@ def test_the_launch_file_runs_plp_run_with_its_arguments():
     assert command(
         "plp_dir:=/lib", "problem:=/goal.pddl", "timeout:=30", "fresh:=true", "options:=--classical"
     )[-4:] == ["--timeout", "30", "--fresh", "--classical"]
+    assert command("plp_dir:=/lib", "problem:=/goal.pddl", "dashboard:=true", "dashboard_port:=9000")[
+        -3:
+    ] == [*("--dashboard", "--dashboard-port", "9000")]
