@@ -20,7 +20,7 @@ import pytest
 from plp_rosplan.dashboard import http_server
 from plp_rosplan.dashboard.event_hub import EventHub
 from plp_rosplan.dashboard.http_server import CONTENT_SECURITY_POLICY, FILES, DashboardServer
-from plp_rosplan.dashboard.mission import Mission
+from plp_rosplan.dashboard.mission import KnowledgeState, Mission
 
 DASHBOARD = Path(http_server.__file__).resolve().parent
 PATHS = [*FILES, "/state.json", "/events"]
@@ -105,7 +105,7 @@ def test_the_event_buffer_is_bounded():
     hub = EventHub(Mission(), most_events=10)
     for n in range(100):
         hub.update(partial(Mission.attempt, line=f"attempt {n + 1}/999: again", now=float(n)))
-    assert len(hub._events) == 10
+    assert hub.buffered[0] == 10
     assert hub.events_after(0, 0.0) is None  # too old: the page starts over from a snapshot
 
 
@@ -128,3 +128,17 @@ def test_it_listens_on_this_computer_only_unless_told():
 
     assert arguments_parser().parse_args([]).bind == "127.0.0.1"
     assert arguments_parser().parse_args(["--bind", "0.0.0.0"]).bind == "0.0.0.0"
+
+
+def test_the_event_buffer_is_bounded_in_size_too():
+    hub = EventHub(Mission(), most_events=1000, most_bytes=50_000)
+    state = KnowledgeState({}, frozenset(f"(fact{i} {'x' * 40})" for i in range(500)), {}, frozenset())
+    for n in range(20):
+        hub.update(partial(Mission.knowledge_state, state=state, client=str(n), now=float(n)))
+    events, size = hub.buffered
+    assert size <= 50_000 or events == 1
+    assert hub.snapshot()[1]["knowledge"]["facts"]  # the state itself is whole
+
+
+def test_a_page_that_stops_reading_frees_its_place():
+    assert http_server._Handler.timeout is not None and http_server._Handler.timeout <= 120

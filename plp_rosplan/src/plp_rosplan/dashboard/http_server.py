@@ -26,6 +26,7 @@ CONTENT_SECURITY_POLICY = (
     "default-src 'none'; script-src 'self'; style-src 'self'; img-src 'self'; connect-src 'self'; "
     "base-uri 'none'; form-action 'none'; frame-ancestors 'none'"
 )
+STALLED_PAGE = 60.0  # s
 KEEPALIVE = 15.0  # s between comments on an idle event stream, so that a gone page is noticed
 
 
@@ -57,6 +58,7 @@ class DashboardServer(ThreadingHTTPServer):
 class _Handler(BaseHTTPRequestHandler):
     server: DashboardServer
     protocol_version = "HTTP/1.1"
+    timeout = STALLED_PAGE  # a page that stops reading is dropped after this long, freeing its place
 
     def log_message(self, format: str, *args: object) -> None:
         """Requests are not logged: a page's event stream would fill the node's log."""
