@@ -62,7 +62,6 @@ def planned_actions(msg: EsterelPlanMsg) -> tuple[list[PlannedAction], list[Grap
             a.action_id,
             PlannedAction(
                 a.action_id,
-                a.plan_id,
                 a.name,
                 tuple(kv.value for kv in a.parameters),
                 float(a.dispatch_time),
@@ -204,9 +203,7 @@ class DashboardNode:
 
     def _dispatch(self, msg: ActionDispatch, now: float) -> None:
         arguments = tuple(kv.value for kv in msg.parameters)
-        self.hub.update(
-            lambda mission: mission.dispatched(msg.plan_id, msg.action_id, msg.name, arguments, now)
-        )
+        self.hub.update(lambda mission: mission.dispatched(msg.action_id, msg.name, arguments, now))
 
     def _feedback(self, msg: ActionFeedback, now: float) -> None:
         information = {kv.key: kv.value for kv in msg.information}

@@ -35,7 +35,6 @@ MOST_RECENT_ACTIONS = 20
 @dataclass(frozen=True)
 class PlannedAction:
     action_id: int
-    plan_id: int
     name: str
     arguments: tuple[str, ...]
     dispatch_time: float  # s after the plan's start, as planned
@@ -218,11 +217,7 @@ class Mission:
             )
         self.graph_nodes = {n.node_id: n for n in graph_nodes}
         self._bound_actions()
-        changed = {"plan"}
-        if self.graph_text:
-            self._relayout()
-            changed.add("graph")
-        return changed
+        return {"plan", "graph"} if self.graph_text else {"plan"}
 
     def _robot_of(self, arguments: tuple[str, ...]) -> str:
         return arguments[0] if arguments and arguments[0] in self.robots else ""
@@ -231,21 +226,19 @@ class Mission:
         while len(self.actions) > MOST_ACTIONS:
             del self.actions[next(iter(self.actions))]
 
-    def _action(self, plan_id: int, action_id: int, name: str, arguments: tuple[str, ...]) -> _Action:
+    def _action(self, action_id: int, name: str, arguments: tuple[str, ...]) -> _Action:
         key = (self.current_plan, action_id)
         if key not in self.actions or self.actions[key].planned.name != name:
             # dispatched without the plan seen (the dashboard came up late)
-            planned = PlannedAction(action_id, plan_id, name, arguments, 0.0, 0.0)
+            planned = PlannedAction(action_id, name, arguments, 0.0, 0.0)
             self.actions[key] = _Action(
                 planned, self._robot_of(arguments), attempt=self.attempt_number, plan=self.current_plan
             )
             self._bound_actions()
         return self.actions[key]
 
-    def dispatched(
-        self, plan_id: int, action_id: int, name: str, arguments: tuple[str, ...], now: float
-    ) -> set[str]:
-        action = self._action(plan_id, action_id, name, arguments)
+    def dispatched(self, action_id: int, name: str, arguments: tuple[str, ...], now: float) -> set[str]:
+        action = self._action(action_id, name, arguments)
         at = self._at(now)
         if action.state == PLANNED:
             action.state, action.started = RUNNING, at

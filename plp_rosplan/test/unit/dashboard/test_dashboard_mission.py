@@ -24,7 +24,7 @@ DOT = (
 
 
 def plan_of(*names: str, robot: str = "robot1") -> list[PlannedAction]:
-    return [PlannedAction(i, 0, name, (robot, "cup"), float(i), 2.0) for i, name in enumerate(names)]
+    return [PlannedAction(i, name, (robot, "cup"), float(i), 2.0) for i, name in enumerate(names)]
 
 
 def nodes_of(count: int) -> list[GraphNodeAction]:
@@ -48,7 +48,7 @@ def test_an_action_goes_from_planned_to_running_to_succeeded():
     mission = Mission()
     assert mission.plan(plan_of("grasp"), nodes_of(1), 100.0) == {"plan"}
     assert states(mission) == [("1.0", "grasp", "planned")]
-    mission.dispatched(0, 0, "grasp", ("robot1", "cup"), 101.0)
+    mission.dispatched(0, "grasp", ("robot1", "cup"), 101.0)
     assert states(mission) == [("1.0", "grasp", "running")]
     mission.feedback(0, 2, "", 103.5)
     action = mission.section("plan")["actions"][0]
@@ -58,7 +58,7 @@ def test_an_action_goes_from_planned_to_running_to_succeeded():
 def test_a_failure_keeps_its_reason_and_a_late_success_does_not_undo_it():
     mission = Mission()
     mission.plan(plan_of("grasp"), nodes_of(1), 0.0)
-    mission.dispatched(0, 0, "grasp", ("robot1", "cup"), 1.0)
+    mission.dispatched(0, "grasp", ("robot1", "cup"), 1.0)
     mission.feedback(0, 10, "slipped: cup slipped", 2.0)
     mission.feedback(0, 2, "", 3.0)
     action = mission.section("plan")["actions"][0]
@@ -75,12 +75,12 @@ def test_a_false_precondition_is_a_failure_saying_so():
 def test_a_new_plan_numbered_alike_is_a_new_plan_and_drops_the_old_unstarted_actions():
     mission = Mission()
     mission.plan(plan_of("observe", "grasp", "carry"), nodes_of(3), 0.0)
-    mission.dispatched(0, 0, "observe", ("robot1", "cup"), 1.0)
+    mission.dispatched(0, "observe", ("robot1", "cup"), 1.0)
     mission.feedback(0, 2, "", 2.0)
-    mission.dispatched(0, 1, "grasp", ("robot1", "cup"), 2.0)
+    mission.dispatched(1, "grasp", ("robot1", "cup"), 2.0)
     mission.feedback(1, 10, "slipped", 3.0)
     mission.plan(plan_of("grasp", "carry"), nodes_of(2), 4.0)  # the same plan id 0, ids from 0 again
-    mission.dispatched(0, 0, "grasp", ("robot1", "cup"), 5.0)
+    mission.dispatched(0, "grasp", ("robot1", "cup"), 5.0)
     assert states(mission) == [
         ("1.0", "observe", "succeeded"),
         ("1.1", "grasp", "failed"),
@@ -92,7 +92,7 @@ def test_a_new_plan_numbered_alike_is_a_new_plan_and_drops_the_old_unstarted_act
 
 def test_an_action_dispatched_before_its_plan_was_seen_is_shown():
     mission = Mission()
-    mission.dispatched(3, 7, "navigate", ("lab", "kitchen"), 10.0)
+    mission.dispatched(7, "navigate", ("lab", "kitchen"), 10.0)
     assert states(mission) == [("0.7", "navigate", "running")]
 
 
@@ -102,9 +102,9 @@ def test_lanes_are_the_robots_of_the_first_arguments():
         knowledge(instances={"robot1": "robot", "robot2": "robot", "lab": "room"}), "", 0.0
     )
     actions = [
-        PlannedAction(0, 0, "navigate", ("robot1", "lab"), 0.0, 1.0),
-        PlannedAction(1, 0, "navigate", ("robot2", "lab"), 0.0, 1.0),
-        PlannedAction(2, 0, "open", ("lab",), 0.0, 1.0),
+        PlannedAction(0, "navigate", ("robot1", "lab"), 0.0, 1.0),
+        PlannedAction(1, "navigate", ("robot2", "lab"), 0.0, 1.0),
+        PlannedAction(2, "open", ("lab",), 0.0, 1.0),
     ]
     mission.plan(actions, [], 0.0)
     plan = mission.section("plan")
@@ -144,7 +144,7 @@ def test_knowledge_changes_name_the_client_and_the_action_just_running():
     mission = Mission()
     mission.knowledge_state(knowledge({"(at lab)"}, {"(battery)": 1.0}, {"(at office)"}), "", 0.0)
     mission.plan(plan_of("navigate"), [], 0.0)
-    mission.dispatched(0, 0, "navigate", ("robot1", "cup"), 1.0)
+    mission.dispatched(0, "navigate", ("robot1", "cup"), 1.0)
     mission.knowledge_state(
         knowledge({"(at office)"}, {"(battery)": 0.5}, {"(at office)"}), "/plp_dispatchers", 2.0
     )
@@ -163,7 +163,7 @@ def test_a_change_long_after_the_last_action_is_not_put_down_to_it():
     mission = Mission()
     mission.knowledge_state(knowledge(), "", 0.0)
     mission.plan(plan_of("navigate"), [], 0.0)
-    mission.dispatched(0, 0, "navigate", ("robot1", "cup"), 1.0)
+    mission.dispatched(0, "navigate", ("robot1", "cup"), 1.0)
     mission.knowledge_state(knowledge({"(door_open)"}), "/sensing_interface", 1.0 + m.ATTRIBUTION_WINDOW + 1)
     assert mission.section("knowledge")["changes"][0]["action"] == ""
 
@@ -235,7 +235,7 @@ def test_the_graph_shows_each_node_with_its_state_and_a_failed_action_as_failed(
         ("0", "1", False),
         ("1", "2", True),
     ]
-    mission.dispatched(0, 0, "grasp", ("robot1", "cup"), 0.5)
+    mission.dispatched(0, "grasp", ("robot1", "cup"), 0.5)
     assert [n["state"] for n in mission.section("graph")["nodes"]] == ["start", "done", "running"]
     assert mission.feedback(0, 10, "slipped", 1.0) == {"plan", "graph"}
     # both ends of a failed action: neither will happen as planned
@@ -245,7 +245,7 @@ def test_the_graph_shows_each_node_with_its_state_and_a_failed_action_as_failed(
 def test_everything_kept_is_bounded():
     mission = Mission()
     for i in range(m.MOST_ACTIONS + 50):
-        mission.dispatched(0, i, "navigate", ("a", "b"), float(i))
+        mission.dispatched(i, "navigate", ("a", "b"), float(i))
     for i in range(m.MOST_ATTEMPTS + 20):
         mission.attempt(f"attempt {i + 1}/999: again", float(i))
     mission.knowledge_state(knowledge(), "", 0.0)
@@ -269,10 +269,10 @@ def test_a_change_is_put_down_to_the_recent_action_naming_its_objects():
     mission = Mission()
     robots = {"robot1": "robot", "robot2": "robot"}
     mission.knowledge_state(knowledge(instances=robots), "", 0.0)
-    mission.plan([PlannedAction(0, 0, "grasp", ("robot1", "cup_2"), 0.0, 1.0),
-                  PlannedAction(1, 0, "navigate", ("robot2", "lab"), 0.0, 1.0)], [], 0.0)  # fmt: skip
-    mission.dispatched(0, 0, "grasp", ("robot1", "cup_2"), 1.0)
-    mission.dispatched(0, 1, "navigate", ("robot2", "lab"), 1.5)
+    mission.plan([PlannedAction(0, "grasp", ("robot1", "cup_2"), 0.0, 1.0),
+                  PlannedAction(1, "navigate", ("robot2", "lab"), 0.0, 1.0)], [], 0.0)  # fmt: skip
+    mission.dispatched(0, "grasp", ("robot1", "cup_2"), 1.0)
+    mission.dispatched(1, "navigate", ("robot2", "lab"), 1.5)
     mission.knowledge_state(
         knowledge({"(holding robot1 cup_2)"}, instances=robots), "/robot1/plp_dispatchers", 2.0
     )
@@ -283,7 +283,7 @@ def test_a_change_is_put_down_to_the_recent_action_naming_its_objects():
 def test_the_graph_keeps_what_was_seen_when_the_dispatchers_last_graph_has_no_colours():
     mission = Mission()
     mission.plan(plan_of("grasp"), nodes_of(1), 0.0)
-    mission.dispatched(0, 0, "grasp", ("robot1", "cup"), 0.5)
+    mission.dispatched(0, "grasp", ("robot1", "cup"), 0.5)
     mission.feedback(0, 2, "", 1.0)
     mission.plan_graph(DOT.replace(",style=filled,fillcolor=darkgoldenrod2", ""), 2.0)
     assert [n["state"] for n in mission.section("graph")["nodes"]] == ["start", "done", "done"]
