@@ -205,6 +205,7 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--robots", type=int, default=1)
     parser.add_argument("--seed", type=int, default=39)
+    parser.add_argument("--stall", type=int, default=0, help="with --robots 2: demo.launch's stall_robot1")
     options = parser.parse_args()
     if chromium() is None:
         print("SKIP: chromium is not installed (tools/install_deps.sh installs it)")
@@ -217,6 +218,7 @@ def main() -> int:
     demo = [
         "roslaunch", "-p", str(master_port), "plp_rosplan", "demo.launch", "dashboard:=true",
         f"dashboard_port:={page_port}", f"robots:={options.robots}", f"seed:={options.seed}",
+        f"stall_robot1:={options.stall}",
         "exit_when_done:=false", f"timeout:={150 if options.robots == 1 else 400}", f"out_dir:={out_dir}",
     ]  # fmt: skip
     log = open(work / "demo.log", "w")  # noqa: SIM115  (closed with the process's end)

@@ -12,9 +12,11 @@ from collections import deque
 from dataclasses import dataclass, field
 
 from plp_rosplan.dashboard.plan_graph_layout import GraphEdge, GraphNode, layout, parse_plan_graph
+from plp_rosplan.plans.plan_model import CANCEL_ACTION
 
 SECTIONS = ("plan", "graph", "knowledge", "modules", "supervisor")
 PLANNED, RUNNING, SUCCEEDED, FAILED = "planned", "running", "succeeded", "failed"
+CANCELLED = "cancelled"  # still running when its plan was given up, and no end was heard of
 # ROSPlan's ActionFeedback status numbers
 _FEEDBACK_STATES = {0: FAILED, 1: RUNNING, 2: SUCCEEDED, 3: RUNNING, 4: RUNNING, 10: FAILED}
 PRECONDITION_FALSE = 0
@@ -200,10 +202,15 @@ class Mission:
 
     # ------------------------------------------------------------------ the plan
     def plan(self, actions: list[PlannedAction], graph_nodes: list[GraphNodeAction], now: float) -> set[str]:
-        """A new plan from the parser: what was planned and not started of the previous plan goes."""
-        self._at(now)
+        """A new plan from the parser: what was planned and not started of the previous plan goes, what
+        was running is cancelled (the dispatcher stops it, and its end may never be reported)."""
+        at = self._at(now)
         for key in [k for k, a in self.actions.items() if a.state == PLANNED]:
             del self.actions[key]
+        for action in self.actions.values():
+            if action.state == RUNNING:
+                action.state, action.ended = CANCELLED, at
+                action.reason = action.reason or "its plan was given up"
         self.current_plan += 1
         for action in actions:
             self.actions.setdefault(
@@ -238,8 +245,14 @@ class Mission:
         return self.actions[key]
 
     def dispatched(self, action_id: int, name: str, arguments: tuple[str, ...], now: float) -> set[str]:
-        action = self._action(action_id, name, arguments)
         at = self._at(now)
+        if name == CANCEL_ACTION:  # a stop request for the running action of that id, not an action
+            running = self.actions.get((self.current_plan, action_id))
+            if running is None or running.state != RUNNING:
+                return set()
+            running.reason = "cancel requested"
+            return {"plan"}
+        action = self._action(action_id, name, arguments)
         if action.state == PLANNED:
             action.state, action.started = RUNNING, at
         self.recent_actions.append((now, arguments, f"{name}({','.join(arguments)})"))
@@ -281,7 +294,7 @@ class Mission:
             return dot_state
         if action.state == RUNNING:
             return "running" if which.is_end else "done"
-        return "done" if action.state == SUCCEEDED else FAILED
+        return {SUCCEEDED: "done", FAILED: FAILED}.get(action.state, dot_state)
 
     def _relayout(self) -> None:
         nodes, edges = parse_plan_graph(self.graph_text)

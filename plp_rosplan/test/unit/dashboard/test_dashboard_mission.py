@@ -287,3 +287,31 @@ def test_the_graph_keeps_what_was_seen_when_the_dispatchers_last_graph_has_no_co
     mission.feedback(0, 2, "", 1.0)
     mission.plan_graph(DOT.replace(",style=filled,fillcolor=darkgoldenrod2", ""), 2.0)
     assert [n["state"] for n in mission.section("graph")["nodes"]] == ["start", "done", "done"]
+
+
+def test_a_cancel_request_marks_the_running_action_and_is_no_action_itself():
+    mission = Mission()
+    mission.plan(plan_of("navigate"), nodes_of(1), 0.0)
+    mission.dispatched(0, "navigate", ("robot1", "cup"), 1.0)
+    assert mission.dispatched(0, "cancel_action", ("robot1", "cup"), 2.0) == {"plan"}
+    assert states(mission) == [("1.0", "navigate", "running")]
+    mission.feedback(0, 10, "preempted", 3.0)
+    assert mission.section("plan")["actions"][0]["reason"] == "preempted"
+    assert mission.dispatched(5, "cancel_action", (), 4.0) == set()
+    assert len(states(mission)) == 1
+
+
+def test_an_action_still_running_when_its_plan_is_given_up_is_cancelled():
+    mission = Mission()
+    mission.plan(plan_of("navigate", "grasp"), nodes_of(2), 0.0)
+    mission.dispatched(0, "navigate", ("robot1", "cup"), 1.0)
+    mission.dispatched(0, "cancel_action", ("robot1", "cup"), 2.0)
+    mission.plan(plan_of("navigate"), nodes_of(1), 3.0)
+    old = mission.section("plan")["actions"][0]
+    assert (old["key"], old["state"], old["ended"], old["reason"]) == (
+        "1.0",
+        "cancelled",
+        3.0,
+        "cancel requested",
+    )
+    assert states(mission)[1:] == [("2.0", "navigate", "planned")]

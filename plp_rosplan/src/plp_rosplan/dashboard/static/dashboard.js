@@ -3,7 +3,7 @@
 "use strict";
 
 const SVG = "http://www.w3.org/2000/svg";
-const STATES = ["planned", "running", "succeeded", "failed"];
+const STATES = ["planned", "running", "succeeded", "failed", "cancelled"];
 const NODE_STATES = ["start", "done", "running", "failed", "waiting"];
 const MIN_PX_PER_S = 25, ROW = 22, LANE_LABEL = 90, NODE_W = 170, NODE_H = 40;
 const sections = {};
