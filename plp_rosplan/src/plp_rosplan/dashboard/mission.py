@@ -207,10 +207,10 @@ class Mission:
         at = self._at(now)
         for key in [k for k, a in self.actions.items() if a.state == PLANNED]:
             del self.actions[key]
-        for action in self.actions.values():
-            if action.state == RUNNING:
-                action.state, action.ended = CANCELLED, at
-                action.reason = action.reason or "its plan was given up"
+        for previous in self.actions.values():
+            if previous.state == RUNNING:
+                previous.state, previous.ended = CANCELLED, at
+                previous.reason = previous.reason or "its plan was given up"
         self.current_plan += 1
         for action in actions:
             self.actions.setdefault(
