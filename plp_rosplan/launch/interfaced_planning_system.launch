@@ -59,6 +59,13 @@
        doc="With action_deadline_factor, the least seconds an action is given beyond its planned duration."/>
   <arg name="supervisor_state_path"  default="$(eval arg('persist_path') + '.supervisor.json' if arg('persist_path') else '')"
        doc="With supervise, JSON file where the supervisor keeps its run (attempts, what it learned) so that a restarted supervisor goes on with it; default: beside persist_path (its name plus .supervisor.json), none without persist_path."/>
+  <arg name="dashboard"              default="false"
+       doc="true: also serve the live mission page (rosrun plp_rosplan dashboard: plan, Esterel graph, knowledge base, modules, supervisor) at http://127.0.0.1:dashboard_port/, this computer only."/>
+  <arg name="dashboard_port"         default="8765"
+       doc="With dashboard, the page's TCP port."/>
+
+  <node if="$(arg dashboard)" name="plp_dashboard" pkg="plp_rosplan" type="dashboard" output="screen"
+        args="--port $(arg dashboard_port)" respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)"/>
 
   <!-- A knowledge base without persist_path would come back with problem_path's initial state, and
        every later plan would start from a world that is not there: it is not started again. -->
