@@ -125,6 +125,7 @@ def main() -> None:
     total = time.monotonic() - started
     stop_launch(system)
     stop_launch(robot)
+    recorder.stop()
     journal_file.close()
 
     delivered = bool(outcome.get("goal_achieved"))

@@ -72,6 +72,13 @@ class Recorder:
     def now(self) -> float:
         return time.monotonic() - self.started
 
+    def stop(self) -> None:
+        """Records nothing more: the journal's file is about to close, and a message still arriving
+        (a late feedback, another node's line) must not write to it."""
+        for subscriber in self._subscribers:
+            subscriber.unregister()
+        self._subscribers = []
+
     def running_actions(self) -> int:
         return sum(1 for run in self.journal.runs if run.end is None)
 

@@ -167,6 +167,8 @@ class SystemRun:
                 cancel_running_actions(self.recorder)
             rospy.signal_shutdown(f"plp run: {outcome.verdict()}")
         stop_launch(self.launch)
+        if self.recorder is not None:
+            self.recorder.stop()
         self.journal_file.close()
 
     def report(self, outcome: RunOutcome) -> str:
