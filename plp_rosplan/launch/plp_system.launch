@@ -20,6 +20,8 @@
   <arg name="service_wait" default="5" doc="seconds a dispatcher waits for its module's service or action server at each action"/>
   <arg name="dashboard" default="false" doc="true: also serve the live mission page (rosrun plp_rosplan dashboard) on 127.0.0.1"/>
   <arg name="dashboard_port" default="8765" doc="with dashboard, the page's TCP port"/>
+  <arg name="load_tables" default="true"
+       doc="false: the dispatchers do not load their glues' message tables at launch (plp run stores them itself before it asks for the goal, so that no action starts before they are in)"/>
 
   <include file="$(find plp_rosplan)/launch/interfaced_planning_system.launch">
     <arg name="domain_path" value="$(arg domain_path)"/>
@@ -42,5 +44,6 @@
     <arg name="monitor" value="$(arg monitor)"/>
     <arg name="monitor_log" value="$(arg monitor_log)"/>
     <arg name="service_wait" value="$(arg service_wait)"/>
+    <arg name="load_tables" value="false" unless="$(arg load_tables)"/>
   </include>
 </launch>

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from pathlib import Path
 from typing import Any
 
 import rospy
@@ -22,7 +23,7 @@ def start_loader_node() -> None:
 
 
 def store_tables(
-    tables: Sequence[tuple[str, Sequence[tuple[str, Any]]]], knowledge_base: str, wait: float
+    tables: Sequence[tuple[str | Path, Sequence[tuple[str, Any]]]], knowledge_base: str, wait: float
 ) -> list[str]:
     """Stores the ``(object name, message)`` pairs of each table (all read and checked before);
     returns one line per table saying what was stored.  Raises :class:`LoadError`."""

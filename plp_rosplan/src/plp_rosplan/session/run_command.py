@@ -63,6 +63,7 @@ class RunSettings:
             f"service_wait:={self.service_wait:g}",
             f"dashboard:={str(self.dashboard).lower()}",
             f"dashboard_port:={self.dashboard_port}",
+            "load_tables:=false",
         ]
 
 

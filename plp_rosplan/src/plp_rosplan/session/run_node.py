@@ -6,11 +6,16 @@ from __future__ import annotations
 import signal
 import subprocess
 import time
+from pathlib import Path
 from types import FrameType
 
 import rospy
 
+from plp_rosplan.kb.kb_services import KNOWLEDGE_BASE_NODE
 from plp_rosplan.kb.store import StoreError, domain_digest, remove_database, saved_state
+from plp_rosplan.kb.table_loader_client import LoadError, store_tables
+from plp_rosplan.kb.table_messages import table_messages
+from plp_rosplan.plp.message_table import TableError, read_table
 from plp_rosplan.report.journal import Journal
 from plp_rosplan.ros_node_support import PLAN_SUPERVISOR, wait_for_services
 from plp_rosplan.session.outcome import (
@@ -20,7 +25,7 @@ from plp_rosplan.session.outcome import (
     state_line,
     supervisor_outcome,
 )
-from plp_rosplan.session.preparation import RunFiles, StepError, dispatcher_nodes, prepare
+from plp_rosplan.session.preparation import RunFiles, StepError, dispatcher_nodes, message_tables, prepare
 from plp_rosplan.session.ros_session import (
     GoalRequest,
     Recorder,
@@ -70,10 +75,13 @@ def run_library(settings: RunSettings) -> int:
     try:
         say(f"plp run: {settings.plp_dir} with {settings.problem}, files in {files.out_dir}")
         failed = _prepare(settings, files)
+        tables: list[tuple[Path, list]] = []
+        if failed is None:
+            tables, failed = _read_tables(settings)
         if failed is not None:
             say(f"plp run: {failed.verdict()}; nothing was started")
             return failed.status
-        run = SystemRun(settings, files)
+        run = SystemRun(settings, files, tables)
     except Interrupted as interrupted:
         say(f"plp run: interrupted by {interrupted} while preparing; nothing was started")
         return interrupted_status(interrupted.signal_number)
@@ -110,12 +118,23 @@ def _prepare(settings: RunSettings, files: RunFiles) -> RunOutcome | None:
     return None
 
 
+def _read_tables(settings: RunSettings) -> tuple[list[tuple[Path, list]], RunOutcome | None]:
+    """The messages of every table the glues name, read and checked before anything starts."""
+    try:
+        return [(path, table_messages(read_table(path))) for path in message_tables(settings.plp_dir)], None
+    except TableError as error:
+        return [], RunOutcome(ExitStatus.BAD_INPUT, str(error))
+
+
 class SystemRun:
     """The launched system and what it tells, from its start to its report."""
 
-    def __init__(self, settings: RunSettings, files: RunFiles) -> None:
+    def __init__(self, settings: RunSettings, files: RunFiles, tables: list[tuple[Path, list]]) -> None:
         self.settings = settings
         self.files = files
+        # Stored by the run itself, not by the dispatchers' loader node, whose end nothing waits
+        # for: the first action would read the store before the loader had filled it.
+        self.tables = tables
         self.launch: subprocess.Popen | None = None
         self.recorder: Recorder | None = None
         self.started = time.monotonic()
@@ -152,6 +171,12 @@ class SystemRun:
         missing = missing_dispatchers(nodes, SYSTEM_WAIT)
         if missing:
             return self._not_up(f"these dispatchers do not listen for actions: {', '.join(missing)}")
+        if self.tables:
+            try:
+                for line in store_tables(self.tables, KNOWLEDGE_BASE_NODE, SYSTEM_WAIT):
+                    say(f"plp run: {line}")
+            except LoadError as error:
+                return self._not_up(f"the message tables could not be stored: {error}")
         timeout = self.settings.timeout
         say(
             f"plp run: {len(nodes)} dispatcher(s) listen; asking the supervisor for the goal"

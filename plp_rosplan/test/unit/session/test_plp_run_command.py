@@ -2,6 +2,7 @@
 file, and how a run's end becomes an exit status and a reason."""
 
 import argparse
+import shutil
 import signal
 from pathlib import Path
 
@@ -17,7 +18,7 @@ from plp_rosplan.session.outcome import (
     state_line,
     supervisor_outcome,
 )
-from plp_rosplan.session.preparation import RunFiles, StepError, dispatcher_nodes, prepare
+from plp_rosplan.session.preparation import RunFiles, StepError, dispatcher_nodes, message_tables, prepare
 from plp_rosplan.session.run_command import default_out_dir, settings_of
 
 ROOT = Path(__file__).resolve().parents[3]
@@ -130,12 +131,13 @@ def test_the_launch_arguments_name_the_run_files(tmp_path):
         "service_wait:=30",
         "dashboard:=false",
         "dashboard_port:=8765",
+        "load_tables:=false",
     ]
 
 
 def test_the_dashboard_is_asked_for_with_its_port(tmp_path):
     arguments = parsed(str(LIBRARY), "--problem", str(PROBLEM), "--dashboard", "--dashboard-port", "9000")
-    assert settings_of(arguments, {}).launch_arguments()[-2:] == ["dashboard:=true", "dashboard_port:=9000"]
+    assert settings_of(arguments, {}).launch_arguments()[-3:-1] == ["dashboard:=true", "dashboard_port:=9000"]
     with pytest.raises(ValueError, match="--dashboard-port 0: give a TCP port, 1-65535"):
         settings_of(parsed(str(LIBRARY), "--problem", str(PROBLEM), "--dashboard-port", "0"), {})
 
@@ -256,3 +258,23 @@ def test_the_launch_file_runs_plp_run_with_its_arguments():
     assert command("plp_dir:=/lib", "problem:=/goal.pddl", "dashboard:=true", "dashboard_port:=9000")[
         -3:
     ] == [*("--dashboard", "--dashboard-port", "9000")]
+
+
+def test_the_run_stores_each_table_its_glues_name_once(tmp_path):
+    assert message_tables(LIBRARY) == [LIBRARY / "waypoints.yaml"]
+    library = tmp_path / "plps"
+    shutil.copytree(LIBRARY, library)
+    # a second PLP whose glue names the same table, as two PLPs reading one table of places do
+    plp = (library / "go_to_point.xml").read_text()
+    (library / "drive_to_point.xml").write_text(
+        plp.replace('name="go_to_point"', 'name="drive_to_point"').replace(
+            'glue_file_location="go_to_point_glue.xml"', 'glue_file_location="drive_to_point_glue.xml"'
+        )
+    )
+    shutil.copy(library / "go_to_point_glue.xml", library / "drive_to_point_glue.xml")
+    assert message_tables(library) == [library / "waypoints.yaml"]
+    (library / "drive_to_point_glue.xml").write_text(
+        (library / "go_to_point_glue.xml").read_text().replace("waypoints.yaml", "docks.yaml")
+    )
+    (library / "docks.yaml").write_text("type: geometry_msgs/Pose2D\nmessages:\n  dock: {x: 1.0}\n")
+    assert sorted(message_tables(library)) == [library / "docks.yaml", library / "waypoints.yaml"]
