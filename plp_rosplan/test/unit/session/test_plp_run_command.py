@@ -278,3 +278,20 @@ def test_the_run_stores_each_table_its_glues_name_once(tmp_path):
     )
     (library / "docks.yaml").write_text("type: geometry_msgs/Pose2D\nmessages:\n  dock: {x: 1.0}\n")
     assert sorted(message_tables(library)) == [library / "docks.yaml", library / "waypoints.yaml"]
+
+
+def test_a_bad_table_stops_the_run_before_anything_is_started(tmp_path, capsys):
+    from plp_rosplan.session.run_node import run_library
+
+    library = tmp_path / "plps"
+    shutil.copytree(LIBRARY, library)
+    table = library / "waypoints.yaml"
+    table.write_text(table.read_text().replace("wp1: {x: 0.0, y: 0.0, theta: 0.0}", "wp1: {x: 0.0, z: 0.0}"))
+    out = tmp_path / "out"
+    settings = settings_of(parsed(str(library), "--problem", str(PROBLEM), "--out", str(out)), {})
+    assert run_library(settings) == ExitStatus.BAD_INPUT
+    printed = capsys.readouterr().out.splitlines()[-1]
+    assert printed.startswith(f"plp run: goal NOT achieved (bad input): {table}:4: entry 'wp1': ")
+    assert "No field name [z]" in printed
+    assert printed.endswith("nothing was started")
+    assert not (out / "knowledge.sqlite").exists()
