@@ -73,7 +73,9 @@ class UntypedPLPTests(GeneratedSystemTestCase):
             cls.destinations.append(message.goal.target_pose.header.frame_id)
 
     def test_untyped_plps_reach_the_goal(self):
+        # the supervisor listens to the dispatches too, to match each failure with its action
         nodes = set(listening_dispatchers(DISPATCH_TOPIC, "/untyped_plps_client").values())
+        nodes.discard("/rosplan_plan_supervisor")
         self.assertEqual(len(nodes), 2, f"not one node per PLP: {nodes}")
         self.assertTrue(all(n.startswith("/plp_") and n.endswith("_dispatcher") for n in nodes), nodes)
         reply = rospy.ServiceProxy("/rosplan_plan_supervisor/supervise", DispatchService)()
