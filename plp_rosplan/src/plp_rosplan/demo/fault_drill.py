@@ -142,7 +142,8 @@ def read_outcome(out_dir: Path) -> tuple[str, int, float | None, int]:
         for line in log.read_text(encoding="utf-8").splitlines():
             with contextlib.suppress(ValueError):
                 entry = json.loads(line)
-                attempts += entry.get("event") == "attempt"
+                # a restarted supervisor's line "going on with the run" is numbered 0: no attempt
+                attempts += entry.get("event") == "attempt" and entry.get("attempt", 1) != 0
                 restarted += entry.get("event") == "feedback" and "the dispatcher was restarted" in str(
                     entry.get("reason", "")
                 )

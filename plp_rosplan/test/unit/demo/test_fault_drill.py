@@ -34,6 +34,7 @@ def test_the_outcome_is_the_summary_verdict_time_attempts_and_restart_failures(t
         tmp_path / "execution_log.jsonl",
         {"event": "attempt", "attempt": 1},
         {"event": "feedback", "status": 10, "reason": "reason: the dispatcher was restarted"},
+        {"event": "attempt", "attempt": 0, "reason": "going on with the run after a restart"},
         {"event": "attempt", "attempt": 2},
     )
     assert read_outcome(tmp_path) == ("coffee delivered", 2, 24.28, 1)
