@@ -25,6 +25,16 @@ fi
 
 if [ "$what" = rostest ] || [ "$what" = all ]; then
   echo "== integration tests (rostest files, then multi-machine scripts)"
+  # A rostest file passes only when rostest exits 0 and its summary says so; with --text rostest
+  # exits 0 even when a test failed, so it is not used.
+  rostest_passes() {
+    rostest "$1" >"$2" 2>&1 && grep -q 'RESULT: SUCCESS' "$2"
+  }
+  canary="plp_rosplan/test/harness/failing_on_purpose.test"
+  if rostest_passes "$canary" "$PLP_ROSPLAN_WS/rostest-failing_on_purpose.log"; then
+    echo "  FAIL $canary was counted as passed: this harness would miss every failing rostest"
+    exit 1
+  fi
   passed=0; failed=0
   shopt -s nullglob
   files=(plp_rosplan/test/rostest/*.test)
@@ -32,7 +42,7 @@ if [ "$what" = rostest ] || [ "$what" = all ]; then
   for file in "${files[@]}"; do
     name="$(basename "$file")"
     log="$PLP_ROSPLAN_WS/rostest-${name%.test}.log"
-    if rostest --text plp_rosplan "$name" >"$log" 2>&1; then
+    if rostest_passes "$file" "$log"; then
       passed=$((passed + 1)); echo "  PASS $name"
     else
       failed=$((failed + 1)); echo "  FAIL $name (log: $log)"
