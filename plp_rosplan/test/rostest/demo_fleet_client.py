@@ -44,6 +44,17 @@ def runs(events: list[dict]) -> list[dict]:
     return found
 
 
+def finished_demo(node: str, result_timeout: float) -> tuple[dict | None, list[dict]]:
+    """Waits for the demo's result (``~result_timeout`` s, default ``result_timeout``); the result
+    and the events of its execution log."""
+    rospy.init_node(node)
+    result = wait_for_result(float(rospy.get_param("~result_timeout", result_timeout)))
+    journal = Path(rospy.get_param("/plp_demo/out_dir")) / "execution_log.jsonl"
+    if not journal.exists():
+        return result, []
+    return result, [json.loads(line) for line in journal.read_text().splitlines() if line.strip()]
+
+
 class FleetDelivery(unittest.TestCase):
     result: dict | None = None
     runs: list[dict] = []
@@ -51,11 +62,7 @@ class FleetDelivery(unittest.TestCase):
 
     @classmethod
     def setUpClass(cls) -> None:
-        rospy.init_node("demo_fleet_client")
-        cls.result = wait_for_result(float(rospy.get_param("~result_timeout", 360.0)))
-        journal = Path(rospy.get_param("/plp_demo/out_dir")) / "execution_log.jsonl"
-        if journal.exists():
-            cls.events = [json.loads(line) for line in journal.read_text().splitlines() if line.strip()]
+        cls.result, cls.events = finished_demo("demo_fleet_client", 360.0)
         cls.runs = runs(cls.events)
 
     def setUp(self) -> None:
