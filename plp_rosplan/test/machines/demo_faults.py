@@ -1,14 +1,16 @@
 #!/usr/bin/env python3
-"""The coffee demo survives its processes killed outright (SIGKILL), one per run, each at a chosen
-dispatched action (the kill comes once that action has started, set off by the event): the
-dispatcher host while the first action runs (it is respawned and reports that action failed, "the
-dispatcher was restarted", and the supervisor replans), the simulated robot's modules while the
+"""The coffee demo survives its processes killed outright (SIGKILL), one per run, each at chosen
+dispatched actions (the kill comes once that action has started, set off by the event): the
+dispatcher host while the first action runs and again, once started in its place, at the fifth (it
+is respawned each time and reports the action it ran failed, "the dispatcher was restarted", and the
+supervisor replans), the simulated robot's modules while the
 robot drives (the dispatcher sees the action server go and fails the action at once), the PLP
 monitor mid-plan (respawned, it resumes its log), and the simulated world later (respawned, it
 takes up the state it saved).  Each run must end in "coffee delivered".
 
-``demo_faults.py NODE:N ...`` runs those drills instead (a node name, or fork_server), e.g. the
-knowledge base or the plan dispatcher, whose restarts the planning system's launch files decide.
+``demo_faults.py NODE:N[+M...] ...`` runs those drills instead (a node name, or fork_server, and
+the dispatched actions at which it is killed), e.g. the knowledge base or the plan dispatcher,
+whose restarts the planning system's launch files decide.
 Exit 0: passed, 1: failed.  Every process a run starts is stopped at its end.
 """
 
@@ -21,18 +23,22 @@ from pathlib import Path
 from plp_rosplan.demo.fault_drill import Drill, run_drill
 
 DRILLS = (
-    Drill("plp_dispatchers", 1),
-    Drill("sim_modules", 2),
-    Drill("plp_monitor", 4),
-    Drill("sim_world", 6),
+    Drill("plp_dispatchers", (1, 5)),
+    Drill("sim_modules", (2,)),
+    Drill("plp_monitor", (4,)),
+    Drill("sim_world", (6,)),
 )
 
 
 def parse(text: str) -> Drill:
-    node, _, index = text.partition(":")
-    if not node or not index.isdigit() or int(index) < 1:
-        raise SystemExit(f"'{text}' is not NODE:N (a node name and the dispatched action, from 1)")
-    return Drill(node, int(index))
+    node, _, points = text.partition(":")
+    try:
+        return Drill(node, tuple(int(point) for point in points.split("+")))
+    except ValueError:
+        raise SystemExit(
+            f"'{text}' is not NODE:N[+M...] (a node name and the dispatched actions, from 1, "
+            "at which it is killed, e.g. plp_dispatchers:1+5)"
+        ) from None
 
 
 def main(arguments: list[str]) -> int:
@@ -49,10 +55,15 @@ def main(arguments: list[str]) -> int:
         problems = []
         if not result.delivered:
             problems.append(f"not delivered: {result.verdict}")
+        if result.missed:
+            problems.append(f"the run ended before dispatch {result.missed[0]}: no kill then")
         if result.came_back is False:
-            problems.append(f"{drill.target} was not running again after the kill")
-        if drill.target == "plp_dispatchers" and result.restarted_failures < 1:
-            problems.append("no action was reported failed with 'the dispatcher was restarted'")
+            problems.append(f"{drill.target} was not running again after a kill")
+        if drill.target == "plp_dispatchers" and result.restarted_failures < len(drill.dispatches):
+            problems.append(
+                f"{result.restarted_failures} action(s) reported failed with 'the dispatcher was restarted' "
+                f"for {len(drill.dispatches)} kill(s)"
+            )
         if drill.target == "plp_monitor":
             problems += monitor_log_problems(result.out_dir / "monitor_log.jsonl")
         for problem in problems:

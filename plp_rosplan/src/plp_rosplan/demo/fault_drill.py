@@ -1,15 +1,16 @@
-"""Fault drills: the coffee demo with one of its processes killed (SIGKILL) at a chosen dispatch.
+"""Fault drills: the coffee demo with one of its processes killed (SIGKILL) at chosen dispatches.
 
 A drill runs ``demo.launch`` against a ROS master of its own (a free port, a ``ROS_HOME`` and a fork
 server name of its own, so that it shares nothing with another run on the computer), follows the
 demo's execution log, which records every ``/rosplan_plan_dispatcher/action_dispatch`` and
 ``action_feedback`` message as it comes, and once the N-th dispatched action has started (its
 ACTION_ENABLED came: the kill lands while an action runs, the case that loses a feedback) kills the
-target: a node by its name (the pid its
-own ROS API reports), or ``fork_server``, the server that forked the demo's nodes.  The kill is set
-off by the event, never by a sleep.  It then waits for the demo to end and reads its summary:
-delivered or not, the planning attempts, the time the demo took.  Used by the fault test
-(``test/machines/demo_faults.py``) and the fault benchmark (``bench/fault_bench.py``).
+target: a node by its name (the pid its own ROS API reports), or ``fork_server``, the server that
+forked the demo's nodes.  A drill may kill its target again at a later dispatch, the node started
+again in its place then.  Each kill is set off by the event, never by a sleep.  It then waits for
+the demo to end and reads its summary: delivered or not, the planning attempts, the time the demo
+took.  Used by the fault test (``test/machines/demo_faults.py``) and the fault benchmark
+(``bench/fault_bench.py``).
 """
 
 from __future__ import annotations
@@ -42,11 +43,25 @@ ENABLED = 1  # ActionFeedback's ACTION_ENABLED: the dispatched action has starte
 @dataclass(frozen=True)
 class Drill:
     target: str  # a node name (plp_dispatchers, rosplan_knowledge_base, ...) or FORK_SERVER; "" for none
-    dispatch: int = 1  # kill once this dispatched action runs (1: the first)
+    # kill once each of these dispatched actions runs (1: the first), in increasing order
+    dispatches: tuple[int, ...] = (1,)
     seed: int = 0
 
+    def __post_init__(self) -> None:
+        points = list(self.dispatches)
+        if not points or points != sorted(set(points)) or points[0] < 1:
+            raise ValueError(f"kill points {self.dispatches}: give increasing dispatch numbers from 1")
+
+    @property
+    def at(self) -> str:
+        """The kill points as the fault table prints them: ``1``, ``1+6``."""
+        return "+".join(map(str, self.dispatches))
+
     def label(self) -> str:
-        return f"{self.target or 'no kill'}" + (f" at dispatch {self.dispatch}" if self.target else "")
+        if not self.target:
+            return "no kill"
+        points = " and ".join(map(str, self.dispatches))
+        return f"{self.target} at dispatch{'es' if len(self.dispatches) > 1 else ''} {points}"
 
 
 @dataclass(frozen=True)
@@ -57,10 +72,11 @@ class DrillResult:
     attempts: int
     seconds: float | None  # the demo's total time, from its summary
     killed: str  # what was killed, with its pid, or why nothing was
-    came_back: bool | None  # the node was running again (a new pid) after the kill; None: not a node
+    came_back: bool | None  # the node was running again (a new pid) after each kill; None: not a node
     restarted_failures: int  # feedback "the dispatcher was restarted"
     out_dir: Path
-    nodes: tuple[str, ...] = ()  # the nodes running when the kill came (or would have)
+    nodes: tuple[str, ...] = ()  # the nodes running when the first kill came (or would have)
+    missed: tuple[int, ...] = ()  # kill points the run ended before
 
 
 def free_port() -> int:
@@ -166,24 +182,25 @@ def run_drill(
     nodes: tuple[str, ...] = ()
     command = ["roslaunch", "--skip-log-check", "plp_rosplan", "demo.launch", f"seed:={drill.seed}"]
     command += [f"out_dir:={out_dir}", f"timeout:={timeout:g}"]
-    killed, came_back = (
-        "nothing" if not drill.target else f"{drill.target}: dispatch {drill.dispatch} never came",
-        None,
-    )
+    kills: list[tuple[str, bool | None]] = []
+    pending = list(drill.dispatches)
     with open(work / "demo.log", "w") as log:
         demo = subprocess.Popen(
             command, env=env, stdout=log, stderr=subprocess.STDOUT, start_new_session=True
         )
     deadline = time.monotonic() + budget
     try:
-        while demo.poll() is None and time.monotonic() < deadline:
-            if running_dispatches(out_dir / "execution_log.jsonl") >= drill.dispatch:
-                with contextlib.suppress(OSError, rosgraph.MasterError):
-                    nodes = tuple(running_nodes(master))
-                if drill.target:
-                    killed, came_back = _kill(drill.target, master, server)
-                break
-            time.sleep(0.05)
+        while pending and demo.poll() is None and time.monotonic() < deadline:
+            if running_dispatches(out_dir / "execution_log.jsonl") >= pending[0]:
+                pending.pop(0)
+                if not nodes:
+                    with contextlib.suppress(OSError, rosgraph.MasterError):
+                        nodes = tuple(running_nodes(master))
+                if not drill.target:
+                    break
+                kills.append(_kill(drill.target, master, server))
+            else:
+                time.sleep(0.05)
         with contextlib.suppress(subprocess.TimeoutExpired):
             demo.wait(max(1.0, deadline - time.monotonic()))
     finally:
@@ -198,8 +215,20 @@ def run_drill(
             with contextlib.suppress(ProcessLookupError):
                 os.kill(pid, signal.SIGTERM)
     verdict, attempts, seconds, restarted = read_outcome(out_dir)
+    told = [what for what, _ in kills] + [f"{drill.target}: dispatch {n} never came" for n in pending]
+    backs = [back for _, back in kills if back is not None]
     return DrillResult(
-        drill, verdict == DELIVERED, verdict, attempts, seconds, killed, came_back, restarted, out_dir, nodes
+        drill,
+        verdict == DELIVERED,
+        verdict,
+        attempts,
+        seconds,
+        "; ".join(told) if drill.target else "nothing",
+        all(backs) if backs else None,
+        restarted,
+        out_dir,
+        nodes,
+        tuple(pending) if drill.target else (),
     )
 
 

@@ -3,7 +3,9 @@ demo's summary and execution log say of the run."""
 
 import json
 
-from plp_rosplan.demo.fault_drill import read_outcome, running_dispatches
+import pytest
+
+from plp_rosplan.demo.fault_drill import Drill, read_outcome, running_dispatches
 
 
 def write_log(path, *entries):
@@ -39,3 +41,13 @@ def test_the_outcome_is_the_summary_verdict_time_attempts_and_restart_failures(t
     )
     assert read_outcome(tmp_path) == ("coffee delivered", 2, 24.28, 1)
     assert read_outcome(tmp_path / "none") == ("no summary written", 0, None, 0)
+
+
+def test_a_drill_kills_at_increasing_dispatches_and_says_where():
+    assert Drill("plp_dispatchers").label() == "plp_dispatchers at dispatch 1"
+    twice = Drill("rosplan_knowledge_base", (1, 6))
+    assert (twice.label(), twice.at) == ("rosplan_knowledge_base at dispatches 1 and 6", "1+6")
+    assert Drill("").label() == "no kill"
+    for points in ((), (0,), (6, 1), (3, 3)):
+        with pytest.raises(ValueError, match="give increasing dispatch numbers from 1"):
+            Drill("sim_world", points)
