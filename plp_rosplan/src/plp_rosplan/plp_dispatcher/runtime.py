@@ -44,7 +44,7 @@ from plp_rosplan.plans.plan_model import (
 )
 from plp_rosplan.plp.glue import Channel, Glue, MessagePart
 from plp_rosplan.plp.kinds import profile
-from plp_rosplan.plp.plp_model import PLP
+from plp_rosplan.plp.plp_model import PLP, Parameter
 from plp_rosplan.plp.value_sources import Lookups
 from plp_rosplan.plp_dispatcher.assumption_revision import AssumptionBook, plan_relies_on
 from plp_rosplan.plp_dispatcher.kb_facts import KnowledgeBase, KnowledgeBaseError, KnowledgeWorld
@@ -109,6 +109,7 @@ class _Run:
     end_updates: list[FactUpdate]
     written: frozenset[Atom]
     monitor: RunMonitor
+    execution: Mapping[Parameter, Any]  # the run's execution and stored input values
     repeating: bool = False
     next_repeat: float = 0.0
     module_busy: bool = False  # a service call or action goal is outstanding
@@ -203,7 +204,7 @@ class DispatcherRuntime:
                 self._read(self._answer_readings(channel), answer)
             if run.repeating:
                 if end.succeeded:
-                    self._store_outputs(run)
+                    self._store_outputs(run, self.values)
                 else:
                     self.log.warn(
                         f"{self.plp.name}: repeated run of action {run.action.action_id} "
@@ -222,7 +223,7 @@ class DispatcherRuntime:
                 return
             now = self.clock.now()
             if run.repeating:
-                self._store_outputs(run)
+                self._store_outputs(run, self.values)
                 if self.repeat is not None and now >= run.next_repeat and not run.module_busy:
                     run.next_repeat = now + self.repeat.period
                     try:
@@ -323,7 +324,7 @@ class DispatcherRuntime:
             self.options.timeouts,
             done_when_sent.settle_time if done_when_sent is not None else None,
         )
-        run = _Run(action, effects, start_updates, end_updates, written, monitor)
+        run = _Run(action, effects, start_updates, end_updates, written, monitor, resolution.values)
         self._run = run
         sources = ", ".join(f"{k} from {v}" for k, v in (resolution.sources or {}).items())
         self.log.info(
@@ -388,9 +389,9 @@ class DispatcherRuntime:
             self.planner.feedback(action, FeedbackStatus.FAILED, _information(verdict.reason, verdict.mode))
             self._revise_after_failure(run, verdict)
             return
-        self._store_outputs(run)
+        self._store_outputs(run, self.values)
         self._update_kb(run.end_updates, f"at-end effects of {action}")
-        seen = self._observed(run)
+        seen = self._observed(run, self.values)
         self._record_observation(seen)
         if profile(self.plp).runs_on:
             self._stop(run)
@@ -419,6 +420,9 @@ class DispatcherRuntime:
 
     def _answered_late(self, run: _Run, channel: Channel, end: ModuleEnd, answer: Any) -> None:
         values = self.values.copy()  # the answer is of the ended run, not of the one going on
+        if self._run is not None:
+            # another run's parameters are in place: the ended run's own index its outputs
+            values.start_run(run.execution)
         if answer is not None:
             values.read(self._answer_readings(channel), answer)
         verdict = replace(run.monitor, values=values).check(self._world(run), self.clock.now(), end)
@@ -426,17 +430,20 @@ class DispatcherRuntime:
             return
         self.log.warn(
             f"{self.plp.name}: the module of action {run.action.action_id} {run.action}, "
-            f"which had ended, completed it after all ({verdict.reason}): writing its "
-            "at-end effects, so that the next plan starts from what the module did"
+            f"which had ended, completed it after all ({verdict.reason}): storing its outputs and "
+            "writing its at-end effects, so that the next plan starts from what the module did"
         )
+        # Outputs first: an at-end effect such as kv_button_pose promises the next plan a stored value.
+        self._store_outputs(run, values)
         self._update_kb(run.end_updates, f"at-end effects of {run.action}, completed late")
+        self._record_observation(self._observed(run, values))
 
-    def _store_outputs(self, run: _Run) -> None:
+    def _store_outputs(self, run: _Run, values: ParameterValues) -> None:
         for parameter in self.plp.output_parameters:
-            if not self.values.has_fresh(parameter):
+            if not values.has_fresh(parameter):
                 continue
-            value = self.values.value(parameter)
-            index = self.values.index_of(parameter)
+            value = values.value(parameter)
+            index = values.index_of(parameter)
             index = index if isinstance(index, tuple) else (() if index is None else (index,))
             for key in output_keys(parameter, index):
                 if run.stored.get(key) is value:
@@ -447,9 +454,9 @@ class DispatcherRuntime:
                 except (ValueError, RuntimeError) as error:
                     self._report_once(f"cannot store {parameter.ref} under '{key}': {error}")
 
-    def _observed(self, run: _Run) -> tuple[ObservedFact, ...]:
+    def _observed(self, run: _Run, values: ParameterValues) -> tuple[ObservedFact, ...]:
         try:
-            return observed_facts(self.plp, self.binding.sensed, self.values, run.action.bindings)
+            return observed_facts(self.plp, self.binding.sensed, values, run.action.bindings)
         except ValueError as error:
             self._report_once(f"cannot write the observation: {error}")
             return ()

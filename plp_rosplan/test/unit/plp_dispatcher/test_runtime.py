@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 from diagnostic_msgs.srv import AddDiagnosticsResponse
 from geometry_msgs.msg import Point, Pose, PoseStamped
 from move_base_msgs.msg import MoveBaseResult
@@ -329,6 +331,53 @@ def test_a_module_that_completes_after_its_cancel_has_its_effects_written(rig_fa
     assert ("holding", ("cup1",)) in rig.kb.facts
     assert rig.planner.statuses == [(4, ENABLED)]  # the cancel had ended the action: no feedback
     assert any("completed it after all" in line for line in rig.log.lines)
+
+
+DEMO_PLPS = Path(__file__).resolve().parents[3] / "plps"
+
+
+def button_seen_late(rig, ticket: int, x: float | None) -> None:
+    """The demo's button detector: the pose it saw (if any) is published, then the call answers."""
+    if x is not None:
+        rig.runtime.on_message(
+            rig.channel("/button_detector/button_pose"), MessagePart.MESSAGE, pose_stamped(x)
+        )
+    rig.runtime.on_module_end(
+        rig.channel("/button_detector/detect"),
+        ModuleEnd(True, "service /button_detector/detect answered"),
+        TriggerResponse(True, "button seen"),
+        ticket,
+    )
+
+
+def test_an_observation_completed_after_its_cancel_stores_what_it_saw(rig_factory):
+    # The next plan presses the button at kv_button_pose's promise: the pose must be in the store,
+    # or the press fails for want of it, again and again.
+    rig = rig_factory("observe_button", folder=str(DEMO_PLPS))
+    action = rig.dispatch(2, "observe_button", button="office_door_button", room="kitchen")
+    rig.runtime.on_dispatch(action.as_cancel())
+    [ticket] = rig.module.tickets
+    button_seen_late(rig, ticket, 1.25)
+    assert ("kv_button_pose", ("office_door_button",)) in rig.kb.facts
+    assert rig.store.items["output_button_pose(office_door_button)"].pose.position.x == 1.25
+    assert rig.planner.statuses == [(2, ENABLED)]
+    assert any("storing its outputs and writing its at-end effects" in line for line in rig.log.lines)
+
+
+def test_a_late_observation_during_another_run_promises_nothing_it_cannot_tell_apart(rig_factory):
+    # The pose topic says nothing of which request it answers: once another run has begun, a pose
+    # is that run's, so the ended run gets neither a store entry nor a kv_ fact from it.
+    rig = rig_factory("observe_button", folder=str(DEMO_PLPS))
+    first = rig.dispatch(2, "observe_button", button="office_door_button", room="kitchen")
+    rig.runtime.on_dispatch(first.as_cancel())
+    rig.dispatch(3, "observe_button", button="lab_door_button", room="lab")
+    button_seen_late(rig, rig.module.tickets[0], 2.0)
+    assert ("kv_button_pose", ("office_door_button",)) not in rig.kb.facts
+    assert "output_button_pose(office_door_button)" not in rig.store.items
+    rig.advance(0.1)
+    assert rig.planner.statuses == [(2, ENABLED), (3, ENABLED), (3, SUCCEEDED)]
+    assert rig.store.items["output_button_pose(lab_door_button)"].pose.position.x == 2.0
+    assert "output_button_pose(office_door_button)" not in rig.store.items
 
 
 def test_a_module_that_fails_after_its_cancel_changes_nothing(rig_factory):
