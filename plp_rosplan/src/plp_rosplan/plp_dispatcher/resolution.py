@@ -47,6 +47,7 @@ class Resolution:
     values: Mapping[Parameter, Any]
     problems: tuple[str, ...] = ()
     sources: Mapping[str, str] | None = None  # parameter -> where its value came from (for logs)
+    unresolved: tuple[Parameter, ...] = ()  # the parameters the problems name
 
 
 def _wants_text(ros_type: str | None) -> bool:
@@ -67,6 +68,7 @@ def resolve(
     values: dict[Parameter, Any] = {}
     sources: dict[str, str] = {}
     problems: list[str] = []
+    unresolved: list[Parameter] = []
     # An index names objects: the dispatched ones, not what they resolved to in the store.
     objects = {name: dispatched[key] for name, key in pddl_keys.items() if key in dispatched}
     for parameter in plp.execution_parameters:
@@ -91,11 +93,12 @@ def resolve(
             sources[parameter.name] = "glue trigger constant"
         else:
             problems.append(_unset(parameter, key, obj, wanted, candidates))
+            unresolved.append(parameter)
     for parameter in stored_inputs:
         found = _first_stored(store, output_keys(parameter, _index(parameter, objects)), None)
         if found is not None:
             values[parameter], sources[parameter.name] = found[1], f"message store '{found[0]}'"
-    return Resolution(values, tuple(problems), sources)
+    return Resolution(values, tuple(problems), sources, tuple(unresolved))
 
 
 def _index(parameter: Parameter, objects: Mapping[str, str]) -> list[str]:

@@ -303,6 +303,7 @@ class DispatcherRuntime:
         )
         problems = self.driver.unavailable_triggers() + list(resolution.problems)
         if problems:
+            self._forget_unstored(action, effects, [p.name for p in resolution.unresolved])
             self._fail_at_once(action, "; ".join(problems), "parameters")
             return
         self.values.start_run(resolution.values)
@@ -349,6 +350,21 @@ class DispatcherRuntime:
                 f"{self.plp.name}: action {action.action_id} {action}: sent on {', '.join(unheard)}, "
                 "but no subscriber was listening"
             )
+
+    def _forget_unstored(self, action: PlanAction, effects: ActionEffects, names: list[str]) -> None:
+        """The KB said these values were known (the plan relied on kv_ facts) but the store has
+        none: the facts go, so that the next plan observes them again instead of retrying this."""
+        try:
+            updates = effects.known_value_conditions(action.bindings, names)
+        except (KeyError, ValueError):
+            return  # a condition the KB cannot name: nothing it holds to take back
+        if updates:
+            facts = ", ".join(update.item.describe() for update in updates)
+            self.log.warn(
+                f"{self.plp.name}: the knowledge base holds {facts}, but the message store has no value "
+                "for it: removing the fact, so that the next plan observes the value again"
+            )
+            self._update_kb(updates, f"removal of {facts}")
 
     def _fail_at_once(self, action: PlanAction, reason: str, mode: str) -> None:
         self.log.error(f"{self.plp.name}: action {action.action_id} {action} failed: {reason}")

@@ -380,6 +380,23 @@ def test_a_late_observation_during_another_run_promises_nothing_it_cannot_tell_a
     assert "output_button_pose(office_door_button)" not in rig.store.items
 
 
+def test_a_known_value_with_nothing_stored_is_forgotten_so_that_it_is_observed_again(rig_factory):
+    # kv_button_pose promised the plan a stored pose; without one the press cannot run, and
+    # pressing again would fail the same way: the next plan must observe the button first.
+    known = ("kv_button_pose", ("office_door_button",))
+    rig = rig_factory("press_button", folder=str(DEMO_PLPS), facts={known, ("hand_empty", ())})
+    rig.dispatch(4, "press_button", button="office_door_button", door="office_door", room="kitchen")
+    assert rig.planner.statuses == [(4, FAILED)]
+    assert rig.planner.last_information()["failure_mode"] == "parameters"
+    assert "output_button_pose(office_door_button)" in rig.planner.last_information()["reason"]
+    assert known not in rig.kb.facts and ("hand_empty", ()) in rig.kb.facts
+    assert any(
+        "holds (kv_button_pose office_door_button), but the message store has no value" in line
+        for line in rig.log.lines
+    )
+    assert rig.module.tickets == []  # the arm was not called
+
+
 def test_a_module_that_fails_after_its_cancel_changes_nothing(rig_factory):
     rig = rig_factory("grasp_cup", facts={("near", ("cup1",))})
     action = rig.dispatch(4, "grasp_cup", cup="cup1")
