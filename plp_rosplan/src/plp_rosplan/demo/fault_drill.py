@@ -106,17 +106,20 @@ def running_nodes(master: rosgraph.Master) -> list[str]:
     return sorted(name.lstrip("/") for name in names)
 
 
-def fork_server_pids(name: str) -> list[int]:
-    """The fork server serving under ``name`` (a forked node shows its command line too, so only
-    the processes whose parent is not such a server)."""
+def fork_server_pids(name: str, proc: Path = Path("/proc")) -> list[int]:
+    """The fork server serving under ``name``.  A forked node shows the server's command line too;
+    it leads a session of its own (the server does not), and until it has made that session it is
+    the child of a server.  A node left by a killed server is no server, though its parent is gone."""
     found: dict[int, int] = {}
-    for entry in Path("/proc").iterdir():
+    for entry in proc.iterdir():
         if entry.name.isdigit():
             with contextlib.suppress(OSError, ValueError, IndexError):
                 command = (entry / "cmdline").read_bytes().split(b"\0")
                 if name.encode() in command and FORK_SERVER_MODULE in command:
-                    parent = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
-                    found[int(entry.name)] = parent
+                    fields = (entry / "stat").read_text().rsplit(")", 1)[1].split()
+                    parent, session = int(fields[1]), int(fields[3])
+                    if session != int(entry.name):
+                        found[int(entry.name)] = parent
     return [pid for pid, parent in found.items() if parent not in found]
 
 

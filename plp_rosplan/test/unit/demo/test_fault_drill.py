@@ -5,7 +5,7 @@ import json
 
 import pytest
 
-from plp_rosplan.demo.fault_drill import Drill, read_outcome, running_dispatches
+from plp_rosplan.demo.fault_drill import Drill, fork_server_pids, read_outcome, running_dispatches
 
 
 def write_log(path, *entries):
@@ -51,3 +51,23 @@ def test_a_drill_kills_at_increasing_dispatches_and_says_where():
     for points in ((), (0,), (6, 1), (3, 3)):
         with pytest.raises(ValueError, match="give increasing dispatch numbers from 1"):
             Drill("sim_world", points)
+
+
+def fake_process(proc, pid: int, parent: int, session: int, *command: str) -> None:
+    entry = proc / str(pid)
+    entry.mkdir()
+    (entry / "cmdline").write_bytes(b"\0".join(part.encode() for part in command) + b"\0")
+    (entry / "stat").write_text(f"{pid} (python3) S {parent} {session} {session} 0 -1 4194560 0\n")
+
+
+def test_the_fork_server_is_told_from_the_nodes_it_forked_even_once_it_is_gone(tmp_path):
+    serve = ("/usr/bin/python3", "-m", "plp_rosplan.node_start.fork_server", "drill-a", "rospy")
+    fake_process(tmp_path, 300, 1, 299, *serve)  # the server: detached, in its starter's session
+    fake_process(tmp_path, 310, 300, 310, *serve)  # a node it forked, leading its own session
+    fake_process(tmp_path, 311, 300, 299, *serve)  # a node forked a moment ago, before its setsid
+    fake_process(tmp_path, 320, 1, 320, *serve)  # a node whose server was killed earlier
+    fake_process(tmp_path, 400, 1, 399, *serve[:3], "drill-b", "rospy")  # another drill's server
+    (tmp_path / "self").mkdir()
+    assert fork_server_pids("drill-a", tmp_path) == [300]
+    assert fork_server_pids("drill-b", tmp_path) == [400]
+    assert fork_server_pids("drill-c", tmp_path) == []
