@@ -437,7 +437,7 @@ class DispatcherRuntime:
     def _answered_late(self, run: _Run, channel: Channel, end: ModuleEnd, answer: Any) -> None:
         values = self.values.copy()  # the answer is of the ended run, not of the one going on
         if self._run is not None:
-            # another run's parameters are in place: the ended run's own index its outputs
+            # another run has put its parameters in place; the ended run's outputs are indexed by its own
             values.start_run(run.execution)
         if answer is not None:
             values.read(self._answer_readings(channel), answer)
