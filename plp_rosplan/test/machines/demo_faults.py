@@ -3,10 +3,10 @@
 dispatched actions (the kill comes once that action has started, set off by the event): the
 dispatcher host while the first action runs and again, once started in its place, at the fifth (it
 is respawned each time and reports the action it ran failed, "the dispatcher was restarted", and the
-supervisor replans), the simulated robot's modules while the
-robot drives (the dispatcher sees the action server go and fails the action at once), the PLP
-monitor mid-plan (respawned, it resumes its log), and the simulated world later (respawned, it
-takes up the state it saved).  Each run must end in "coffee delivered".
+supervisor replans), the simulated robot's modules while the robot drives (the dispatcher sees the
+action server go and fails the action at once), the PLP monitor mid-plan (respawned, it resumes its
+log), and the simulated world later (respawned, it takes up the state it saved).  Each run must end
+in "coffee delivered".
 
 ``demo_faults.py NODE:N[+M...] ...`` runs those drills instead (a node name, or fork_server, and
 the dispatched actions at which it is killed), e.g. the knowledge base or the plan dispatcher,
