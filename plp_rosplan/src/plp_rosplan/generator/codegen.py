@@ -570,13 +570,7 @@ def _render_files(
         hosts=hosts,
         launch_hint=f"{package} {LAUNCH_FILE}" if package else str(out_dir / LAUNCH_FILE),
         monitor_plp_dir=_from_launch(plp_dir, launch_dir),
-        tables=Markup(" ").join(
-            dict.fromkeys(
-                _from_launch(table.path, launch_dir)
-                for glue in library.glues.values()
-                for table in glue.message_tables
-            )
-        ),
+        tables=Markup(" ").join(_from_launch(path, launch_dir) for path in library.message_tables()),
     )
     files.append(_File(launch_dir / LAUNCH_FILE, launch))
     if package:

@@ -123,6 +123,12 @@ class Library:
     def glue_for(self, plp_name: str) -> Glue | None:
         return self.glues.get(plp_name)
 
+    def message_tables(self) -> list[Path]:
+        """The message tables the glues name, each once, in the order they are named."""
+        return list(
+            dict.fromkeys(table.path for glue in self.glues.values() for table in glue.message_tables)
+        )
+
 
 def _root_kind(path: Path) -> str | None:
     """The root element name, if the file looks like a PLP or glue file (or is broken XML)."""

@@ -163,9 +163,8 @@ def dispatcher_nodes(plp_dir: Path, dispatchers: Path, robots: list[str]) -> lis
 
 
 def message_tables(plp_dir: Path) -> list[Path]:
-    """The message tables the library's glues name, each once, in the order they are named."""
-    library = load_library(plp_dir)
-    return list(dict.fromkeys(table.path for glue in library.glues.values() for table in glue.message_tables))
+    """The message tables the glues of the library in ``plp_dir`` name, each once."""
+    return load_library(plp_dir).message_tables()
 
 
 def system_arguments(files: RunFiles) -> list[str]:
