@@ -56,8 +56,14 @@ def effect_updates(
         deletes, adds = ground.at_end_del_effects, ground.at_end_add_effects
     action = details.formula.name
     return [
-        FactUpdate(REMOVE_KNOWLEDGE, _fact(ref, labels, action)) for ref in deletes if ref.name not in sensed
-    ] + [FactUpdate(ADD_KNOWLEDGE, _fact(ref, labels, action)) for ref in adds if ref.name not in sensed]
+        FactUpdate(REMOVE_KNOWLEDGE, grounded_fact(ref, labels, action))
+        for ref in deletes
+        if ref.name not in sensed
+    ] + [
+        FactUpdate(ADD_KNOWLEDGE, grounded_fact(ref, labels, action))
+        for ref in adds
+        if ref.name not in sensed
+    ]
 
 
 def undo(updates: Sequence[FactUpdate]) -> list[FactUpdate]:
@@ -68,7 +74,9 @@ def undo(updates: Sequence[FactUpdate]) -> list[FactUpdate]:
     ]
 
 
-def _fact(ref: FormulaRef, labels: PredicateLabels, action: str) -> KnowledgeItem:
+def grounded_fact(ref: FormulaRef, labels: PredicateLabels, action: str) -> KnowledgeItem:
+    """The KB fact of a grounded ``ref`` of ``action``, keyed by its predicate's labels; raises
+    ValueError for a predicate ``labels`` does not know or an arity it does not declare."""
     try:
         keys = labels(ref.name)
     except KeyError:

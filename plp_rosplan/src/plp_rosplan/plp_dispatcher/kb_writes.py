@@ -15,7 +15,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from plp_rosplan.compiler.naming import KNOWN_VALUE_PREFIX, know_false, know_true
 from plp_rosplan.kb.items import ADD_KNOWLEDGE, REMOVE_KNOWLEDGE, fact
 from plp_rosplan.pddl.details import OperatorDetails, grounded
-from plp_rosplan.plans.action_effects import FactUpdate, PredicateLabels, effect_updates
+from plp_rosplan.plans.action_effects import FactUpdate, PredicateLabels, effect_updates, grounded_fact
 from plp_rosplan.plans.action_effects import undo as undo_updates
 
 Atom = tuple[str, tuple[str, ...]]
@@ -47,18 +47,16 @@ class ActionEffects:
 
     def known_value_conditions(self, bindings: Mapping[str, str], names: Iterable[str]) -> list[FactUpdate]:
         """The removals of the grounded at-start conditions ``kv_<name>`` for ``names``: the facts
-        that promised the action a stored value of each of those parameters."""
+        that promised the action a stored value of each of those parameters.  Raises ValueError
+        as :func:`grounded_fact` does."""
         wanted = {f"{KNOWN_VALUE_PREFIX}{name}".lower() for name in names}
         conditions = grounded(self.details, dict(bindings)).at_start_simple_condition
-        updates = []
-        for ref in conditions:
-            if ref.name.lower() not in wanted:
-                continue
-            keys = self._labels(ref.name)
-            args = [value for _, value in ref.typed_parameters]
-            if keys is not None and len(keys) == len(args):
-                updates.append(FactUpdate(REMOVE_KNOWLEDGE, fact(ref.name, *zip(keys, args))))
-        return updates
+        action = self.details.formula.name
+        return [
+            FactUpdate(REMOVE_KNOWLEDGE, grounded_fact(ref, self._labels, action))
+            for ref in conditions
+            if ref.name.lower() in wanted
+        ]
 
     def written_atoms(self, bindings: Mapping[str, str]) -> frozenset[Atom]:
         """Every fact this action's effects write: the KB knows them from the dispatcher, so they

@@ -356,7 +356,7 @@ class DispatcherRuntime:
         none: the facts go, so that the next plan observes them again instead of retrying this."""
         try:
             updates = effects.known_value_conditions(action.bindings, names)
-        except (KeyError, ValueError):
+        except ValueError:
             return  # a condition the KB cannot name: nothing it holds to take back
         if updates:
             facts = ", ".join(update.item.describe() for update in updates)
