@@ -16,8 +16,9 @@ import pytest
 SOURCE = Path(__file__).resolve().parents[2] / "src" / "plp_rosplan"
 
 LAYERS: tuple[tuple[str, ...], ...] = (
-    # ROS helper modules shared by every node; they import nothing of ours.
-    ("ros_node_support",),
+    # ROS helper modules shared by every node, and owner-only files a node leaves for its successor;
+    # they import nothing of ours.
+    ("ros_node_support", "private_files"),
     # Models with their readers and writers.
     ("pddl", "plp"),
     # What is built on one model: the knowledge base core, the PLP compiler, the rules of a PLP run.

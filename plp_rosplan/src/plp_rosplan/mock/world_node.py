@@ -13,8 +13,6 @@ they were, which is what the knowledge base still says.
 from __future__ import annotations
 
 import json
-import os
-import tempfile
 import threading
 from pathlib import Path
 
@@ -27,6 +25,7 @@ from std_msgs.msg import Bool
 from plp_rosplan.mock.ros_io import building_parameter, pose_msg, to_point
 from plp_rosplan.mock.world import World
 from plp_rosplan.msg import ObjectStates
+from plp_rosplan.private_files import replace_whole
 from plp_rosplan.srv import (
     CloseGripper,
     CloseGripperResponse,
@@ -153,10 +152,8 @@ class WorldNode:
             return
         state["time"] = self.world.time
         try:
-            handle, temporary = tempfile.mkstemp(prefix=".world-", dir=self.state_file.parent)
-            with os.fdopen(handle, "w", encoding="utf-8") as out:
-                json.dump(state, out)
-            os.replace(temporary, self.state_file)
+            # rewritten at the world's rate while the robot moves: a power cut may lose the last one
+            replace_whole(self.state_file, json.dumps(state), durable=False)
         except OSError as error:
             rospy.logerr_throttle(10, f"sim_world: cannot save the state to {self.state_file}: {error}")
             return

@@ -16,16 +16,17 @@ is refused, since its contents decide which facts the supervisor writes into the
 
 from __future__ import annotations
 
-import contextlib
 import json
 import os
 import stat
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
 from plp_rosplan.compiler import naming
 from plp_rosplan.kb.items import KnowledgeItem, fact
 from plp_rosplan.planning.supervisor import RunProgress
+from plp_rosplan.private_files import replace_whole
 
 FORMAT = "plp_rosplan supervisor state 1"
 MAX_BYTES = 1 << 20  # a run's state is a few kB; anything larger is not one
@@ -67,17 +68,9 @@ class SupervisorState:
 
 def write_state(path: str, state: SupervisorState) -> None:
     """Replaces the file at ``path`` with ``state``, atomically, owner-only."""
-    temporary = f"{path}.{os.getpid()}.tmp"
     try:
-        descriptor = os.open(temporary, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW, 0o600)
-        with os.fdopen(descriptor, "w", encoding="utf-8") as handle:
-            handle.write(state.to_json())
-            handle.flush()
-            os.fsync(handle.fileno())
-        os.replace(temporary, path)
+        replace_whole(Path(path), state.to_json())
     except OSError as error:
-        with contextlib.suppress(OSError):
-            os.unlink(temporary)
         raise StateFileError(f"{path}: cannot write the supervisor's state: {error}") from error
 
 

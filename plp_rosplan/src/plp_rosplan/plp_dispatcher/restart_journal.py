@@ -27,7 +27,6 @@ from __future__ import annotations
 import json
 import os
 import stat
-import tempfile
 import threading
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
@@ -35,6 +34,7 @@ from pathlib import Path
 
 from plp_rosplan.plans.plan_model import FeedbackStatus, PlanAction
 from plp_rosplan.plp_dispatcher.runtime import PlannerPort
+from plp_rosplan.private_files import replace_whole
 
 RESTARTED_REASON = "the dispatcher was restarted"
 RESTARTED_MODE = "restarted"  # the failure mode in the feedback's information
@@ -219,16 +219,7 @@ class RestartJournal:
             }
         )
         try:
-            handle, temporary = tempfile.mkstemp(prefix=".journal-", dir=self.path.parent)
-            try:
-                with os.fdopen(handle, "w", encoding="utf-8") as out:  # mkstemp makes it mode 600
-                    out.write(text)
-                    out.flush()
-                    os.fsync(out.fileno())
-                os.replace(temporary, self.path)
-            except BaseException:
-                os.unlink(temporary)
-                raise
+            replace_whole(self.path, text)
         except OSError as error:
             self.report(f"cannot write the restart journal {self.path}: {error}")
 
